@@ -1,0 +1,384 @@
+#include "dds/node.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "AgentTrajectoryPubSubTypes.h"
+#include "DvsTrajectoryPubSubTypes.h"
+#include "FormationAssignmentPubSubTypes.h"
+#include "FormationShapePubSubTypes.h"
+#include "MissionGoalPubSubTypes.h"
+#include "OccupancyMapPubSubTypes.h"
+#include "OdometryPubSubTypes.h"
+#include "PointCloudPubSubTypes.h"
+#include "SwarmEventPubSubTypes.h"
+#include "msgs/validate.hpp"
+
+namespace dg::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+template <class M>
+struct PubSub;
+#define DG_PUBSUB(M)                   \
+  template <>                          \
+  struct PubSub<msg::M> {              \
+    using type = msg::M##PubSubType;   \
+    static constexpr bool keyed_by_agent = requires_agent_key<msg::M>; \
+  };
+// Keyed types carry `@key long agent` as their first member.
+template <class M>
+constexpr bool requires_agent_key = false;
+template <>
+constexpr bool requires_agent_key<msg::Odometry> = true;
+template <>
+constexpr bool requires_agent_key<msg::PointCloud> = true;
+template <>
+constexpr bool requires_agent_key<msg::AgentTrajectory> = true;
+DG_PUBSUB(Odometry)
+DG_PUBSUB(PointCloud)
+DG_PUBSUB(AgentTrajectory)
+DG_PUBSUB(DvsTrajectory)
+DG_PUBSUB(OccupancyMap)
+DG_PUBSUB(SwarmEvent)
+DG_PUBSUB(FormationShape)
+DG_PUBSUB(FormationAssignment)
+DG_PUBSUB(MissionGoal)
+#undef DG_PUBSUB
+
+constexpr const char* kMapFlowController = "dg_map_limiter";
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return (v && *v) ? std::string(v) : fallback;
+}
+
+eprosima::fastrtps::Duration_t seconds(double s) { return eprosima::fastrtps::Duration_t(s); }
+
+// The semantics of each topic (DESIGN §4); transport timing (heartbeats, buffers) comes from the
+// profile XML. Writer and reader QoS share these policies, so one function serves both.
+template <class Q>
+void topic_qos(Topic t, Q& q) {
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = 1;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // Bounded types up to 4 MiB: allocate what a sample needs, not its bound.
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  q.data_sharing().off();
+  switch (t) {
+    case Topic::Odometry:
+    case Topic::Scan:
+      q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      break;
+    case Topic::SwarmCloud:
+      q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      q.lifespan().duration = seconds(0.3);
+      break;
+    case Topic::AgentTrajectory:
+      q.deadline().period = seconds(0.5);
+      q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+      q.liveliness().lease_duration = seconds(1.0);
+      q.liveliness().announcement_period = seconds(0.25);
+      break;
+    case Topic::SwarmEvent:
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      // Transient local keeps every event for late joiners; 20k events is far beyond a mission.
+      q.resource_limits().max_samples = 20000;
+      q.resource_limits().max_instances = 1;
+      q.resource_limits().max_samples_per_instance = 20000;
+      q.resource_limits().allocated_samples = 64;
+      break;
+    case Topic::OccupancyMap:
+    case Topic::FormationShape:
+    case Topic::FormationAssignment:
+    case Topic::Dvs:
+    case Topic::MissionGoal:
+      q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      break;
+  }
+}
+
+std::mutex g_xml_mutex;
+
+}  // namespace
+
+std::string profile_path(const std::string& profile) {
+  std::vector<std::filesystem::path> tried;
+  const char* dir = std::getenv("DG_QOS_DIR");
+  if (dir && *dir) tried.emplace_back(dir);
+  tried.emplace_back(DG_SOURCE_QOS_DIR);
+  tried.emplace_back("/usr/share/deformguide/qos");
+  std::string list;
+  for (const auto& d : tried) {
+    const auto p = d / (profile + ".xml");
+    if (std::filesystem::exists(p)) return p.string();
+    list += (list.empty() ? "" : ", ") + p.string();
+  }
+  throw std::runtime_error("QoS profile '" + profile + "' not found (tried " + list + ")");
+}
+
+struct ParticipantCore {
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  util::MissionClock clock;
+  std::string profile;
+  int domain = 0;
+  int sender = 0;
+  std::mutex mutex;
+  std::map<Topic, fdds::Topic*> topic_handles;
+
+  fdds::Topic* topic(Topic t, fdds::TypeSupport type) {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = topic_handles.find(t);
+    if (it != topic_handles.end()) return it->second;
+    const TopicInfo& ti = info(t);
+    if (type.get_type_name() != ti.type)
+      throw std::logic_error(std::string("topic ") + ti.name + " carries " + ti.type + ", not " + type.get_type_name());
+    if (participant->find_type(ti.type).empty() && type.register_type(participant) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(std::string("cannot register type ") + ti.type);
+    fdds::Topic* handle = participant->create_topic(ti.name, ti.type, fdds::TOPIC_QOS_DEFAULT);
+    if (!handle) throw std::runtime_error(std::string("cannot create topic ") + ti.name);
+    topic_handles[t] = handle;
+    return handle;
+  }
+
+  ~ParticipantCore() {
+    if (!participant) return;
+    participant->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+};
+
+Participant::Participant(const NodeOptions& options, util::MissionClock clock)
+    : core_(std::make_shared<ParticipantCore>()) {
+  core_->clock = clock;
+  core_->sender = options.sender;
+  core_->profile = options.profile.empty() ? env_or("DG_PROFILE", "local") : options.profile;
+  core_->domain = options.domain >= 0 ? options.domain : std::stoi(env_or("DG_DOMAIN", "0"));
+  if (core_->domain < 0 || core_->domain > 232) throw std::runtime_error("DDS domain must be in [0, 232]");
+
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const std::string path = profile_path(core_->profile);
+  {
+    std::lock_guard<std::mutex> lock(g_xml_mutex);
+    if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot load QoS profile file " + path);
+  }
+  fdds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile("dg_" + core_->profile, pqos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(path + ": no <participant profile_name=\"dg_" + core_->profile + "\">");
+  pqos.name(options.name);
+  // Flow controllers cannot be given in XML on Fast DDS 2.9: the map writer's limiter lives here.
+  auto limiter = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+  limiter->name = kMapFlowController;
+  limiter->max_bytes_per_period = 250000;  // per 100 ms: 20 Mbit/s, well inside a busy 5G uplink
+  limiter->period_ms = 100;
+  pqos.flow_controllers().push_back(limiter);
+
+  core_->participant = factory->create_participant(core_->domain, pqos);
+  if (!core_->participant)
+    throw std::runtime_error("cannot create DDS participant (profile " + core_->profile + ", domain " +
+                             std::to_string(core_->domain) + ")");
+  core_->publisher = core_->participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  core_->subscriber = core_->participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!core_->publisher || !core_->subscriber) throw std::runtime_error("cannot create DDS publisher/subscriber");
+}
+
+Participant::~Participant() = default;
+
+const util::MissionClock& Participant::clock() const { return core_->clock; }
+const std::string& Participant::profile() const { return core_->profile; }
+int Participant::domain() const { return core_->domain; }
+
+// ---------------------------------------------------------------------------------------------
+template <class M>
+struct Writer<M>::Impl {
+  std::shared_ptr<ParticipantCore> core;
+  fdds::DataWriter* writer = nullptr;
+  int sender = 0;
+  std::uint64_t seq = 0;
+  ~Impl() {
+    if (writer) core->publisher->delete_datawriter(writer);
+  }
+};
+
+template <class M>
+Writer<M>::Writer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+template <class M>
+Writer<M>::~Writer() = default;
+
+template <class M>
+bool Writer<M>::write(M& sample) {
+  sample.header().sender(impl_->sender);
+  sample.header().seq(++impl_->seq);
+  sample.header().stamp_ns(impl_->core->clock.now_ns());
+  return impl_->writer->write(&sample);
+}
+
+template <class M>
+int Writer<M>::matched_readers() const {
+  fdds::PublicationMatchedStatus status;
+  impl_->writer->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+template <class M>
+bool Writer<M>::wait_for_readers(int n, std::chrono::milliseconds timeout) const {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (matched_readers() < n) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+template <class M>
+bool Writer<M>::wait_for_acks(std::chrono::milliseconds timeout) const {
+  return impl_->writer->wait_for_acknowledgments(seconds(1e-3 * static_cast<double>(timeout.count()))) ==
+         ReturnCode_t::RETCODE_OK;
+}
+
+template <class M>
+std::unique_ptr<Writer<M>> Participant::writer(Topic t, std::optional<int> sender) {
+  fdds::Topic* topic = core_->topic(t, fdds::TypeSupport(new typename PubSub<M>::type()));
+  fdds::DataWriterQos qos = core_->publisher->get_default_datawriter_qos();
+  core_->publisher->get_datawriter_qos_from_profile("dg_writer_" + core_->profile, qos);  // optional
+  topic_qos(t, qos);
+  if (t == Topic::OccupancyMap) {
+    qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+    qos.publish_mode().flow_controller_name = kMapFlowController;
+  }
+  auto impl = std::make_unique<typename Writer<M>::Impl>();
+  impl->core = core_;
+  impl->sender = sender.value_or(core_->sender);
+  impl->writer = core_->publisher->create_datawriter(topic, qos);
+  if (!impl->writer) throw std::runtime_error(std::string("cannot create writer on ") + info(t).name);
+  return std::make_unique<Writer<M>>(std::move(impl));
+}
+
+// ---------------------------------------------------------------------------------------------
+template <class M>
+struct Reader<M>::Impl : fdds::DataReaderListener {
+  std::shared_ptr<ParticipantCore> core;
+  fdds::DataReader* reader = nullptr;
+  Topic topic{};
+  std::function<void(const M&)> on_sample;
+  std::mutex lost_mutex;
+  std::function<void(int)> on_lost;
+  std::map<fdds::InstanceHandle_t, int> instance_keys;  // listener thread only
+  std::atomic<std::uint64_t> accepted{0};
+  std::atomic<std::uint64_t> dropped{0};
+
+  void on_data_available(fdds::DataReader* r) override {
+    M sample;
+    fdds::SampleInfo si;
+    while (r->take_next_sample(&sample, &si) == ReturnCode_t::RETCODE_OK) {
+      if (si.valid_data) {
+        const std::string why = msgs::validate(sample);
+        if (!why.empty()) {
+          const auto n = ++dropped;
+          if (n <= 10 || n % 100 == 0)
+            spdlog::warn("dropped invalid sample on {} from sender {}: {} ({} dropped so far)", info(topic).name,
+                         sample.header().sender(), why, n);
+          continue;
+        }
+        if constexpr (PubSub<M>::keyed_by_agent) instance_keys[si.instance_handle] = sample.agent();
+        ++accepted;
+        on_sample(sample);
+      } else if constexpr (PubSub<M>::keyed_by_agent) {
+        if (si.instance_state == fdds::ALIVE_INSTANCE_STATE) continue;
+        auto it = instance_keys.find(si.instance_handle);
+        if (it == instance_keys.end()) continue;
+        std::lock_guard<std::mutex> lock(lost_mutex);
+        if (on_lost) on_lost(it->second);
+      }
+    }
+  }
+
+  ~Impl() override {
+    if (!reader) return;
+    reader->set_listener(nullptr);
+    core->subscriber->delete_datareader(reader);
+  }
+};
+
+template <class M>
+Reader<M>::Reader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+template <class M>
+Reader<M>::~Reader() = default;
+template <class M>
+std::uint64_t Reader<M>::accepted() const {
+  return impl_->accepted.load();
+}
+template <class M>
+std::uint64_t Reader<M>::dropped() const {
+  return impl_->dropped.load();
+}
+template <class M>
+int Reader<M>::matched_writers() const {
+  fdds::SubscriptionMatchedStatus status;
+  impl_->reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+template <class M>
+void Reader<M>::on_instance_lost(std::function<void(int)> callback) {
+  std::lock_guard<std::mutex> lock(impl_->lost_mutex);
+  impl_->on_lost = std::move(callback);
+}
+
+template <class M>
+std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const M&)> on_sample) {
+  fdds::Topic* topic = core_->topic(t, fdds::TypeSupport(new typename PubSub<M>::type()));
+  fdds::DataReaderQos qos = core_->subscriber->get_default_datareader_qos();
+  core_->subscriber->get_datareader_qos_from_profile("dg_reader_" + core_->profile, qos);  // optional
+  topic_qos(t, qos);
+  auto impl = std::make_unique<typename Reader<M>::Impl>();
+  impl->core = core_;
+  impl->topic = t;
+  impl->on_sample = std::move(on_sample);
+  // The listener must be in place before the first sample (transient local data arrives at once).
+  impl->reader = core_->subscriber->create_datareader(topic, qos, impl.get(), fdds::StatusMask::data_available());
+  if (!impl->reader) throw std::runtime_error(std::string("cannot create reader on ") + info(t).name);
+  return std::make_unique<Reader<M>>(std::move(impl));
+}
+
+#define DG_INSTANTIATE(M)                                                                              \
+  template class Writer<msg::M>;                                                                       \
+  template class Reader<msg::M>;                                                                       \
+  template std::unique_ptr<Writer<msg::M>> Participant::writer<msg::M>(Topic, std::optional<int>);                         \
+  template std::unique_ptr<Reader<msg::M>> Participant::reader<msg::M>(Topic, std::function<void(const msg::M&)>);
+DG_INSTANTIATE(Odometry)
+DG_INSTANTIATE(PointCloud)
+DG_INSTANTIATE(AgentTrajectory)
+DG_INSTANTIATE(DvsTrajectory)
+DG_INSTANTIATE(OccupancyMap)
+DG_INSTANTIATE(SwarmEvent)
+DG_INSTANTIATE(FormationShape)
+DG_INSTANTIATE(FormationAssignment)
+DG_INSTANTIATE(MissionGoal)
+#undef DG_INSTANTIATE
+
+}  // namespace dg::dds

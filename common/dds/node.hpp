@@ -1,0 +1,102 @@
+#pragma once
+// A process's presence on the DDS domain and its typed endpoints. Fast DDS stays behind this
+// header: services include it, algorithm code never does.
+//
+//   dds::Participant node({"dg-paas", msg::SENDER_PAAS});
+//   auto out = node.writer<msg::FormationAssignment>(dds::Topic::FormationAssignment);
+//   auto in = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& e) {...});
+//
+// Readers validate every sample (msgs/validate.hpp) before the callback sees it; invalid ones are
+// dropped, counted and logged. Callbacks run on a DDS thread: guard shared state.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "dds/topics.hpp"
+#include "util/clock.hpp"
+
+namespace dg::dds {
+
+struct NodeOptions {
+  NodeOptions(std::string name_, int sender_) : name(std::move(name_)), sender(sender_) {}
+  std::string name;     // participant name, normally the process name
+  int sender = 0;       // header.sender of every sample written: agent id or msg::SENDER_*
+  std::string profile;  // QoS profile local | lan | 5g; empty: $DG_PROFILE, else "local"
+  int domain = -1;      // DDS domain; -1: $DG_DOMAIN, else 0
+};
+
+// The XML file of a profile: $DG_QOS_DIR/<profile>.xml, else the source tree's deploy/qos, else
+// /usr/share/deformguide/qos. Throws std::runtime_error naming what was tried.
+std::string profile_path(const std::string& profile);
+
+struct ParticipantCore;
+template <class M>
+class Writer;
+template <class M>
+class Reader;
+
+class Participant {
+ public:
+  // Throws std::runtime_error if the profile is unknown or the participant cannot be created.
+  explicit Participant(const NodeOptions& options, util::MissionClock clock = util::MissionClock::from_env());
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // `sender` overrides the participant's sender id (a process hosting several agents).
+  template <class M>
+  std::unique_ptr<Writer<M>> writer(Topic topic, std::optional<int> sender = std::nullopt);
+  template <class M>
+  std::unique_ptr<Reader<M>> reader(Topic topic, std::function<void(const M&)> on_sample);
+
+  const util::MissionClock& clock() const;
+  const std::string& profile() const;
+  int domain() const;
+
+ private:
+  std::shared_ptr<ParticipantCore> core_;
+};
+
+template <class M>
+class Writer {
+ public:
+  ~Writer();
+  // Fills header (sender, next seq, mission time now) and publishes. Reliable topics may block up
+  // to 100 ms when the reader side is behind; false means the sample was not accepted.
+  bool write(M& sample);
+  int matched_readers() const;
+  // True once at least n readers are matched (discovery done), false on timeout or stop.
+  bool wait_for_readers(int n, std::chrono::milliseconds timeout) const;
+  // Reliable topics: true once every matched reader acknowledged every sample written so far.
+  bool wait_for_acks(std::chrono::milliseconds timeout) const;
+
+  struct Impl;
+  explicit Writer(std::unique_ptr<Impl> impl);
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+template <class M>
+class Reader {
+ public:
+  ~Reader();
+  std::uint64_t accepted() const;  // valid samples handed to the callback
+  std::uint64_t dropped() const;   // invalid samples rejected
+  int matched_writers() const;
+  // Keyed topics: called with the key (agent id) of an instance whose writer lost liveliness or was
+  // disposed; used to detect a drone that went silent.
+  void on_instance_lost(std::function<void(int key)> callback);
+
+  struct Impl;
+  explicit Reader(std::unique_ptr<Impl> impl);
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dg::dds

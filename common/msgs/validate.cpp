@@ -1,0 +1,190 @@
+#include "msgs/validate.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "AgentTrajectory.h"
+#include "DvsTrajectory.h"
+#include "FormationAssignment.h"
+#include "FormationShape.h"
+#include "MissionGoal.h"
+#include "OccupancyMap.h"
+#include "Odometry.h"
+#include "PointCloud.h"
+#include "SwarmEvent.h"
+
+namespace dg::msgs {
+
+namespace {
+
+// Collects the first problem found; later checks are skipped once one failed.
+class Check {
+ public:
+  bool ok() const { return reason_.empty(); }
+  std::string reason() const { return reason_; }
+  void require(bool cond, const std::string& what) {
+    if (ok() && !cond) reason_ = what;
+  }
+  void finite(double v, const std::string& name) { require(std::isfinite(v), name + " is not finite"); }
+  void finite(const msg::Vec3& v, const std::string& name) {
+    finite(v.x(), name + ".x");
+    finite(v.y(), name + ".y");
+    finite(v.z(), name + ".z");
+  }
+  void agent_id(int id, const std::string& name) {
+    require(id >= 0 && id <= msg::MAX_AGENT_ID,
+            name + " = " + std::to_string(id) + " is outside [0, " + std::to_string(msg::MAX_AGENT_ID) + "]");
+  }
+  void header(const msg::Header& h) {
+    require(h.sender() >= msg::SENDER_MIN && h.sender() <= msg::MAX_AGENT_ID,
+            "header.sender = " + std::to_string(h.sender()) + " is not an agent or service id");
+    require(h.seq() >= 1, "header.seq must start at 1");
+  }
+  // Piecewise polynomial: durations > 0 and finite, coeffs = 6 * dims per piece, all finite.
+  void pieces(const std::vector<double>& durations, const std::vector<double>& coeffs, int dims,
+              std::size_t max_pieces) {
+    require(!durations.empty(), "durations is empty");
+    require(durations.size() <= max_pieces, "more than " + std::to_string(max_pieces) + " pieces");
+    require(coeffs.size() == durations.size() * 6 * dims,
+            "coeffs has " + std::to_string(coeffs.size()) + " values, expected " +
+                std::to_string(durations.size() * 6 * dims));
+    for (std::size_t i = 0; ok() && i < durations.size(); ++i)
+      require(std::isfinite(durations[i]) && durations[i] > 0.0,
+              "durations[" + std::to_string(i) + "] must be finite and > 0");
+    for (std::size_t i = 0; ok() && i < coeffs.size(); ++i) finite(coeffs[i], "coeffs[" + std::to_string(i) + "]");
+  }
+
+ private:
+  std::string reason_;
+};
+
+}  // namespace
+
+std::string validate(const msg::Odometry& m) {
+  Check c;
+  c.header(m.header());
+  c.agent_id(m.agent(), "agent");
+  c.finite(m.position(), "position");
+  c.finite(m.velocity(), "velocity");
+  c.finite(m.acceleration(), "acceleration");
+  c.finite(m.yaw(), "yaw");
+  return c.reason();
+}
+
+std::string validate(const msg::PointCloud& m) {
+  Check c;
+  c.header(m.header());
+  c.agent_id(m.agent(), "agent");
+  c.finite(m.origin(), "origin");
+  c.require(m.points().size() <= static_cast<std::size_t>(msg::MAX_CLOUD_POINTS),
+            std::to_string(m.points().size()) + " points, more than " + std::to_string(msg::MAX_CLOUD_POINTS));
+  for (std::size_t i = 0; c.ok() && i < m.points().size(); ++i) {
+    const auto& p = m.points()[i];
+    c.require(std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()),
+              "points[" + std::to_string(i) + "] is not finite");
+  }
+  return c.reason();
+}
+
+std::string validate(const msg::AgentTrajectory& m) {
+  Check c;
+  c.header(m.header());
+  c.agent_id(m.agent(), "agent");
+  c.pieces(m.durations(), m.coeffs(), 3, msg::MAX_TRAJ_PIECES);
+  return c.reason();
+}
+
+std::string validate(const msg::DvsTrajectory& m) {
+  Check c;
+  c.header(m.header());
+  c.pieces(m.durations(), m.coeffs(), 5, msg::MAX_TRAJ_PIECES);
+  return c.reason();
+}
+
+std::string validate(const msg::OccupancyMap& m) {
+  Check c;
+  c.header(m.header());
+  c.finite(m.min(), "min");
+  c.finite(m.max(), "max");
+  c.require(m.min().x() < m.max().x() && m.min().y() < m.max().y() && m.min().z() < m.max().z(),
+            "min must be below max on every axis");
+  c.require(std::isfinite(m.resolution()) && m.resolution() > 0.0, "resolution must be finite and > 0");
+  c.require(!m.octree().empty(), "octree is empty");
+  return c.reason();
+}
+
+std::string validate(const msg::SwarmEvent& m) {
+  Check c;
+  c.header(m.header());
+  c.require(m.event_id() != 0, "event_id must not be 0");
+  c.require(m.kind() == msg::JOIN || m.kind() == msg::LEAVE, "kind is neither JOIN nor LEAVE");
+  c.require(!m.agents().empty(), "agents is empty");
+  c.require(m.agents().size() <= 256, "more than 256 agents");
+  std::set<int> seen;
+  for (std::size_t i = 0; c.ok() && i < m.agents().size(); ++i) {
+    c.agent_id(m.agents()[i], "agents[" + std::to_string(i) + "]");
+    c.require(seen.insert(m.agents()[i]).second, "agent " + std::to_string(m.agents()[i]) + " listed twice");
+  }
+  if (m.kind() == msg::JOIN) {
+    c.require(m.positions().size() == m.agents().size(), "JOIN needs one position per agent");
+    for (std::size_t i = 0; c.ok() && i < m.positions().size(); ++i)
+      c.finite(m.positions()[i], "positions[" + std::to_string(i) + "]");
+  } else {
+    c.require(m.positions().empty(), "LEAVE carries no positions");
+  }
+  return c.reason();
+}
+
+std::string validate(const msg::FormationShape& m) {
+  Check c;
+  c.header(m.header());
+  c.require(!m.layers().empty(), "no layers");
+  c.require(m.layers().size() <= 32, "more than 32 layers");
+  auto ring = [&c](const msg::Ring& r, const std::string& name) {
+    c.require(r.points().size() >= 3 && r.points().size() <= 1024, name + " needs 3 to 1024 points");
+    for (std::size_t i = 0; c.ok() && i < r.points().size(); ++i) {
+      c.finite(r.points()[i].x(), name + "[" + std::to_string(i) + "].x");
+      c.finite(r.points()[i].y(), name + "[" + std::to_string(i) + "].y");
+    }
+  };
+  for (std::size_t l = 0; c.ok() && l < m.layers().size(); ++l) {
+    const auto& layer = m.layers()[l];
+    const std::string name = "layers[" + std::to_string(l) + "]";
+    c.finite(layer.z(), name + ".z");
+    ring(layer.outer(), name + ".outer");
+    c.require(layer.holes().size() <= 16, name + " has more than 16 holes");
+    for (std::size_t h = 0; c.ok() && h < layer.holes().size(); ++h)
+      ring(layer.holes()[h], name + ".holes[" + std::to_string(h) + "]");
+  }
+  return c.reason();
+}
+
+std::string validate(const msg::FormationAssignment& m) {
+  Check c;
+  c.header(m.header());
+  c.require(m.seq() >= 1, "seq must start at 1");
+  for (double v : {m.r0(), m.r(), m.l_min(), m.l_s()})
+    c.require(std::isfinite(v) && v > 0.0, "r0, r, l_min and l_s must be finite and > 0");
+  c.require(m.slots().size() <= 1024, "more than 1024 slots");
+  std::set<int> seen;
+  for (std::size_t i = 0; c.ok() && i < m.slots().size(); ++i) {
+    const auto& s = m.slots()[i];
+    const std::string name = "slots[" + std::to_string(i) + "]";
+    c.agent_id(s.agent(), name + ".agent");
+    c.require(seen.insert(s.agent()).second, "agent " + std::to_string(s.agent()) + " has two slots");
+    c.require(s.layer() >= 0 && s.layer() < 32, name + ".layer out of range");
+    c.finite(s.offset(), name + ".offset");
+  }
+  return c.reason();
+}
+
+std::string validate(const msg::MissionGoal& m) {
+  Check c;
+  c.header(m.header());
+  c.finite(m.position(), "position");
+  c.require(std::isfinite(m.v_max()) && m.v_max() > 0.0, "v_max must be finite and > 0");
+  c.require(std::isfinite(m.a_max()) && m.a_max() > 0.0, "a_max must be finite and > 0");
+  return c.reason();
+}
+
+}  // namespace dg::msgs

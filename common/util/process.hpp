@@ -1,0 +1,35 @@
+#pragma once
+// What every process of deformguide does the same way: a named spdlog logger with --log-level, and
+// an orderly stop on SIGINT/SIGTERM (the main loop polls `running()` and tears down its DDS entities).
+#include <chrono>
+#include <functional>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace dg::util {
+
+struct ProcessOptions {
+  std::string log_level = "info";
+};
+
+// Adds --log-level to `app`.
+void add_process_options(CLI::App& app, ProcessOptions& options);
+
+// Installs the default logger named `name` (to stderr) at the chosen level, and the signal handlers.
+// Throws std::invalid_argument for an unknown level.
+void init_process(const std::string& name, const ProcessOptions& options);
+
+// init_process, then body(); an exception is logged as the reason the process stops. Returns the
+// exit code: body's, or 1 after an exception.
+int run_main(const std::string& name, const ProcessOptions& options, const std::function<int()>& body);
+
+// False once SIGINT or SIGTERM arrived (or request_stop() was called).
+bool running();
+void request_stop();
+// Sleeps up to `d`, returning early (false) when a stop was requested.
+bool sleep_while_running(std::chrono::nanoseconds d);
+
+}  // namespace dg::util

@@ -1,0 +1,2 @@
+add_subdirectory(ctl)
+add_subdirectory(skeleton)

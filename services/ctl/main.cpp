@@ -1,0 +1,140 @@
+// dg-ctl: the command line for people and scripts — join, leave, goal, echo (DESIGN §2).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "MissionGoal.h"
+#include "SwarmEvent.h"
+#include "ctl/echo.hpp"
+#include "dds/node.hpp"
+#include "util/clock.hpp"
+#include "util/process.hpp"
+
+using namespace dg;
+
+namespace {
+
+// Publishes one sample and returns only when the readers present have acknowledged it: dg-ctl
+// exits right after, and a transient-local sample dies with its writer.
+template <class M>
+int deliver(dds::Topic topic, M& sample, double wait_s) {
+  dds::Participant node({"dg-ctl", msg::SENDER_CTL});
+  auto writer = node.writer<M>(topic);
+  const auto wait = std::chrono::milliseconds(static_cast<long>(1000 * wait_s));
+  if (!writer->wait_for_readers(1, wait)) {
+    spdlog::error("no reader of {} appeared within {} s: nothing sent (is the mission running, same domain "
+                  "and profile?)", dds::info(topic).name, wait_s);
+    return 1;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the other readers match too
+  const int readers = writer->matched_readers();
+  if (!writer->write(sample) || !writer->wait_for_acks(wait)) {
+    spdlog::error("{}: not acknowledged within {} s", dds::info(topic).name, wait_s);
+    return 1;
+  }
+  spdlog::info("{}: delivered to {} reader(s)", dds::info(topic).name, readers);
+  return 0;
+}
+
+// Unique across dg-ctl invocations: wall time with the pid in the low bits.
+unsigned long long new_event_id() {
+  const auto t = static_cast<unsigned long long>(util::MissionClock::wall_ns());
+  return (t & ~0xFFFFull) | (static_cast<unsigned long long>(getpid()) & 0xFFFFull);
+}
+
+msg::Vec3 vec3(const std::vector<double>& v) {
+  msg::Vec3 out;
+  out.x(v.at(0));
+  out.y(v.at(1));
+  out.z(v.at(2));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dg-ctl: send join/leave events and the mission goal, or echo any topic as JSON lines.\n"
+               "DDS domain and QoS profile come from DG_DOMAIN and DG_PROFILE (default 0, local)."};
+  app.require_subcommand(1);
+  util::ProcessOptions process;
+  util::add_process_options(app, process);
+  double wait_s = 5.0;
+  app.add_option("--wait", wait_s, "seconds to wait for readers and acknowledgements")->capture_default_str();
+
+  std::vector<int> ids;
+  std::vector<std::vector<double>> at;
+  std::string reason = "dg-ctl";
+  auto* join = app.add_subcommand("join", "agents join the formation, hovering where they are");
+  join->add_option("--id", ids, "agent id (repeat for several)")->required();
+  join->add_option("--at", at, "x,y,z position of each joining agent, m (one per --id)")
+      ->required()
+      ->delimiter(',')
+      ->expected(1, 256);
+  join->add_option("--reason", reason, "why, for the log");
+
+  auto* leave = app.add_subcommand("leave", "agents leave the formation");
+  leave->add_option("--id", ids, "agent id (repeat for several)")->required();
+  leave->add_option("--reason", reason, "why, for the log");
+
+  std::vector<double> goal_xyz;
+  double v_max = 2.0, a_max = 7.0;
+  auto* goal = app.add_subcommand("goal", "set the mission goal of the formation's centroid");
+  goal->add_option("position", goal_xyz, "x,y,z, m")->required()->delimiter(',')->expected(3);
+  goal->add_option("--v-max", v_max, "speed limit, m/s")->capture_default_str()->check(CLI::PositiveNumber);
+  goal->add_option("--a-max", a_max, "acceleration limit, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
+
+  std::string topic;
+  int count = 0;
+  double timeout_s = 0;
+  auto* echo = app.add_subcommand("echo", "print every sample of a topic as one JSON line");
+  echo->add_option("topic", topic, "topic name, e.g. dg/swarm/event")->required();
+  echo->add_option("--count", count, "exit after this many samples (exit 1 if not reached)");
+  echo->add_option("--timeout", timeout_s, "exit after this many seconds");
+
+  auto* list = app.add_subcommand("topics", "list the topics with their types and QoS");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    util::init_process("dg-ctl", process);
+    if (*list) {
+      for (const auto& t : dds::topics()) std::printf("%-26s %-31s %s\n", t.name, t.type, t.qos);
+      return 0;
+    }
+    if (*echo) return ctl::echo(topic, count, timeout_s);
+    if (*join || *leave) {
+      msg::SwarmEvent e;
+      e.event_id(new_event_id());
+      e.kind(*join ? msg::JOIN : msg::LEAVE);
+      e.agents(ids);
+      if (*join) {
+        if (at.size() != ids.size()) {
+          spdlog::error("join: {} --id but {} --at; give one position per agent", ids.size(), at.size());
+          return 2;
+        }
+        for (const auto& p : at) {
+          if (p.size() != 3) {
+            spdlog::error("join: --at takes x,y,z");
+            return 2;
+          }
+          e.positions().push_back(vec3(p));
+        }
+      }
+      e.reason(reason);
+      return deliver(dds::Topic::SwarmEvent, e, wait_s);
+    }
+    if (*goal) {
+      msg::MissionGoal g;
+      g.position(vec3(goal_xyz));
+      g.v_max(v_max);
+      g.a_max(a_max);
+      return deliver(dds::Topic::MissionGoal, g, wait_s);
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 2;
+}

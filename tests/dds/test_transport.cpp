@@ -1,0 +1,182 @@
+// Every topic's type and QoS across two processes: this test writes, a `dg-ctl echo` child process
+// reads, both pinned to loopback (profile "local") on a domain of their own.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "dds/node.hpp"
+#include "msgs/json.hpp"
+#include "samples.hpp"
+
+using namespace dg;
+namespace t = dg::test;
+using nlohmann::json;
+
+namespace {
+
+// The child: `dg-ctl echo TOPIC --count N`, its stdout read line by line.
+class Echo {
+ public:
+  Echo(const std::string& topic, int count, double timeout_s = 30) {
+    const std::string cmd = std::string("exec ") + DG_BIN_DIR + "/dg-ctl --log-level warn echo " + topic +
+                            " --count " + std::to_string(count) + " --timeout " + std::to_string(timeout_s);
+    pipe_ = popen(cmd.c_str(), "r");
+  }
+  ~Echo() {
+    if (pipe_) pclose(pipe_);
+  }
+  // Reads until the child exits; returns its lines as JSON and sets exit_code.
+  std::vector<json> finish() {
+    std::vector<json> out;
+    std::string line;
+    char buf[65536];
+    while (fgets(buf, sizeof buf, pipe_)) {
+      line += buf;
+      if (!line.empty() && line.back() == '\n') {
+        out.push_back(json::parse(line));
+        line.clear();
+      }
+    }
+    exit_code = WEXITSTATUS(pclose(pipe_));
+    pipe_ = nullptr;
+    return out;
+  }
+  int exit_code = -1;
+
+ private:
+  FILE* pipe_ = nullptr;
+};
+
+class Transport : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // A domain of our own (ctest may run other DDS tests at the same time), loopback only.
+    setenv("DG_DOMAIN", std::to_string(100 + getpid() % 120).c_str(), 1);
+    setenv("DG_PROFILE", "local", 1);
+  }
+  dds::Participant node{dds::NodeOptions("test-transport", msg::SENDER_TEST)};
+};
+
+// Transient local, keep last 1: a reader that starts after two samples were written gets the last.
+template <class M>
+void late_joiner_gets_last(dds::Participant& node, dds::Topic topic, M first, M last) {
+  auto writer = node.writer<M>(topic);
+  ASSERT_TRUE(writer->write(first));
+  ASSERT_TRUE(writer->write(last));
+  Echo echo(dds::info(topic).name, 1);
+  const auto lines = echo.finish();
+  ASSERT_EQ(echo.exit_code, 0) << dds::info(topic).name;
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0], msgs::to_json(last)) << dds::info(topic).name;
+}
+
+}  // namespace
+
+TEST_F(Transport, TransientLocalLateJoinerReceivesLastSample) {
+  late_joiner_gets_last(node, dds::Topic::FormationShape, t::shape(0), t::shape(1));
+  late_joiner_gets_last(node, dds::Topic::FormationAssignment, t::assignment(0), t::assignment(1, 100));
+  late_joiner_gets_last(node, dds::Topic::Dvs, t::dvs_trajectory(0), t::dvs_trajectory(1, 20));
+  late_joiner_gets_last(node, dds::Topic::MissionGoal, t::goal(0), t::goal(1));
+  late_joiner_gets_last(node, dds::Topic::OccupancyMap, t::occupancy_map(0), t::occupancy_map(1));
+}
+
+TEST_F(Transport, ReliableTrajectoryReachesALiveReader) {
+  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory);
+  Echo echo("dg/agent/trajectory", 1);
+  ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
+  auto sample = t::agent_trajectory(2, 64);
+  ASSERT_TRUE(writer->write(sample));
+  const auto lines = echo.finish();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0], msgs::to_json(sample));
+}
+
+// Best effort may lose the first samples while the reader's side settles; keep sending until the
+// child has what it asked for, as a sensor stream would.
+template <class M>
+void best_effort_stream(dds::Participant& node, dds::Topic topic, M sample) {
+  auto writer = node.writer<M>(topic);
+  std::atomic<bool> done{false};
+  std::thread sender([&] {
+    while (!done) {
+      M copy = sample;
+      writer->write(copy);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  Echo echo(dds::info(topic).name, 3);
+  const auto lines = echo.finish();
+  done = true;
+  sender.join();
+  ASSERT_EQ(echo.exit_code, 0) << dds::info(topic).name;
+  ASSERT_EQ(lines.size(), 3u);
+  for (auto line : lines) {
+    line.erase("header");  // the writer stamps seq and time per sample
+    json expected = msgs::to_json(sample);
+    expected.erase("header");
+    EXPECT_EQ(line, expected) << dds::info(topic).name;
+  }
+}
+
+TEST_F(Transport, BestEffortSensorStreams) {
+  best_effort_stream(node, dds::Topic::Odometry, t::odometry(1));
+  best_effort_stream(node, dds::Topic::Scan, t::cloud(1, 2000));
+  best_effort_stream(node, dds::Topic::SwarmCloud, t::cloud(2, 500));
+}
+
+TEST_F(Transport, KeepAllEventTopicLosesNoneOfTenThousandEvents) {
+  constexpr int kEvents = 10000;
+  auto writer = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  Echo echo("dg/swarm/event", kEvents, 120);
+  ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
+  for (int k = 0; k < kEvents; ++k) {
+    auto e = t::join_event(k);
+    // Reliable keep-all blocks (up to 100 ms) when the reader is behind; it must never refuse.
+    ASSERT_TRUE(writer->write(e)) << "event " << k;
+  }
+  const auto lines = echo.finish();
+  ASSERT_EQ(echo.exit_code, 0);
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(kEvents));
+  for (int k = 0; k < kEvents; ++k) ASSERT_EQ(lines[k]["event_id"], 1000 + k) << "order broken at " << k;
+}
+
+TEST_F(Transport, KeepAllEventTopicReplaysEveryEventToALateJoiner) {
+  auto writer = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  for (int k = 0; k < 50; ++k) {
+    auto e = t::join_event(k);
+    ASSERT_TRUE(writer->write(e));
+  }
+  Echo echo("dg/swarm/event", 50);
+  const auto lines = echo.finish();
+  ASSERT_EQ(lines.size(), 50u);
+  for (int k = 0; k < 50; ++k) EXPECT_EQ(lines[k]["event_id"], 1000 + k);
+}
+
+TEST_F(Transport, ReaderDropsAndCountsInvalidSamples) {
+  std::atomic<int> delivered{0};
+  dds::Participant other(dds::NodeOptions("test-reader", msg::SENDER_TEST));
+  auto reader = other.reader<msg::MissionGoal>(dds::Topic::MissionGoal, [&](const msg::MissionGoal& g) {
+    EXPECT_TRUE(std::isfinite(g.position().x()));
+    ++delivered;
+  });
+  auto writer = node.writer<msg::MissionGoal>(dds::Topic::MissionGoal);
+  ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
+  auto bad = t::goal();
+  bad.position().x(std::numeric_limits<double>::quiet_NaN());
+  ASSERT_TRUE(writer->write(bad));
+  // Keep last 1: the bad sample must reach the reader before the good one replaces it.
+  ASSERT_TRUE(writer->wait_for_acks(std::chrono::seconds(10)));
+  auto good = t::goal(1);
+  ASSERT_TRUE(writer->write(good));
+  ASSERT_TRUE(writer->wait_for_acks(std::chrono::seconds(10)));
+  for (int i = 0; i < 200 && reader->accepted() + reader->dropped() < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(reader->dropped(), 1u);
+  EXPECT_EQ(reader->accepted(), 1u);
+  EXPECT_EQ(delivered.load(), 1);
+}
