@@ -1,1 +1,2 @@
 add_subdirectory(dds)
+add_subdirectory(traj)

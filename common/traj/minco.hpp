@@ -1,0 +1,67 @@
+#pragma once
+// MINCO for s = 3 (minimum jerk) in D dimensions [paper III-C, DESIGN §5.3-5.4; Wang et al. 2022].
+// For fixed start/end states (p, v, a), interior waypoints q_1..q_{M-1} and piece durations T, the
+// unique minimum-jerk M-piece quintic is the solution of a banded (6M x 6M, bandwidth 6) linear
+// system M(T) c = b(q): position at the waypoints, continuity up to snap between pieces, boundary
+// states. Solved in O(M); any cost K(c, T) is mapped back to dK/dq and dK/dT with one transposed
+// solve (the adjoint), again O(M).
+//
+// Typical use, once per cost evaluation (buffers are reused, so nothing is allocated after the first
+// call with a given M and D):
+//   minco.set_parameters(q, T);
+//   gc.setZero(); gT.setZero();
+//   double K = minco.energy(); minco.add_energy_grad(gc, gT);
+//   K += <any cost of minco.coeffs(), T, adding dK/dc to gc and explicit dK/dT to gT>;
+//   minco.propagate_grad(gc, gT, gq, gT_total);
+#include <Eigen/Core>
+
+#include <cstdint>
+
+#include "traj/banded.hpp"
+#include "traj/trajectory.hpp"
+
+namespace dg::traj {
+
+class Minco {
+ public:
+  Minco() = default;
+  Minco(const Eigen::MatrixXd& head, const Eigen::MatrixXd& tail, int pieces) { set_conditions(head, tail, pieces); }
+
+  // head, tail: D x 3, columns position, velocity, acceleration at the start and at the end.
+  // Throws std::invalid_argument on mismatched sizes, pieces < 1 or non-finite states.
+  void set_conditions(const Eigen::MatrixXd& head, const Eigen::MatrixXd& tail, int pieces);
+  // q: D x (M-1) interior waypoints, T: M durations (> 0, finite). Computes the coefficients.
+  // Throws std::invalid_argument on bad input (the previous solution is then kept), and
+  // std::runtime_error if durations are so extreme that the system is numerically singular (no
+  // solution is held then; the accessors below throw std::logic_error).
+  void set_parameters(const Eigen::Ref<const Eigen::MatrixXd>& q, const Eigen::Ref<const Eigen::VectorXd>& T);
+
+  int dim() const { return static_cast<int>(head_.rows()); }
+  int pieces() const { return pieces_; }
+  // Coefficients (6M x D) in the layout of Trajectory, and the durations they were solved for.
+  const Eigen::MatrixXd& coeffs() const { return coeffs_; }
+  const Eigen::VectorXd& durations() const { return T_; }
+  Trajectory trajectory(std::int64_t t0_ns) const { return Trajectory(t0_ns, T_, coeffs_); }
+
+  // Jerk energy: sum over pieces and dimensions of the integral of the squared jerk.
+  double energy() const;
+  // Adds dE/dc (6M x D) to gc and the explicit dE/dT (M) to gT.
+  void add_energy_grad(Eigen::MatrixXd& gc, Eigen::VectorXd& gT) const;
+  // From the partial gradients gc = dK/dc and gT = explicit dK/dT of a cost K(c(q, T), T), the total
+  // gradients gq = dK/dq (D x (M-1)) and gT_total = dK/dT (M). Outputs are resized if needed.
+  void propagate_grad(const Eigen::MatrixXd& gc, const Eigen::VectorXd& gT, Eigen::MatrixXd& gq,
+                      Eigen::VectorXd& gT_total);
+
+ private:
+  void require_solved() const;
+
+  int pieces_ = 0;
+  Eigen::MatrixXd head_, tail_;  // D x 3 each
+  Eigen::VectorXd T_;
+  BandedSystem system_;     // M(T), factorized
+  Eigen::MatrixXd coeffs_;  // 6M x D
+  Eigen::MatrixXd adjoint_;  // 6M x D: M(T)^-T gc
+  bool solved_ = false;
+};
+
+}  // namespace dg::traj

@@ -1,0 +1,2 @@
+add_executable(dg-bench main.cpp bench_minco.cpp)
+target_link_libraries(dg-bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json dg_traj)

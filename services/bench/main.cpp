@@ -1,0 +1,32 @@
+// dg-bench SUBCOMMAND [flags]: every benchmark of the project behind one binary, so that a person
+// finds them all with `dg-bench --help`. Each subcommand prints a table and can write JSON.
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+struct Bench {
+  const char* name;
+  const char* what;
+  int (*run)(int argc, char** argv);
+};
+
+int bench_minco(int argc, char** argv);
+
+static const std::vector<Bench> kBenches = {
+    {"minco", "MINCO solve+gradient and L-BFGS timings (issue 4)", bench_minco},
+};
+
+static int usage(FILE* out) {
+  std::fprintf(out, "usage: dg-bench SUBCOMMAND [flags]   (dg-bench SUBCOMMAND --help for flags)\n\n");
+  for (const Bench& b : kBenches) std::fprintf(out, "  %-10s %s\n", b.name, b.what);
+  return out == stdout ? 0 : 2;
+}
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage(stderr);
+  if (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) return usage(stdout);
+  for (const Bench& b : kBenches)
+    if (!std::strcmp(argv[1], b.name)) return b.run(argc - 1, argv + 1);
+  std::fprintf(stderr, "dg-bench: unknown subcommand '%s'\n", argv[1]);
+  return usage(stderr);
+}
