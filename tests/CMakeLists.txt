@@ -1,2 +1,3 @@
 add_subdirectory(dds)
 add_subdirectory(traj)
+add_subdirectory(planner)

@@ -1,0 +1,134 @@
+#include "planner/agent_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "traj/objective.hpp"
+
+namespace dg::planner {
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Ok: return "ok";
+    case PlanStatus::KeptPrevious: return "kept previous";
+    case PlanStatus::Braking: return "braking";
+  }
+  return "unknown";
+}
+
+AgentPlanner::AgentPlanner(const PlannerParams& params) : params_(params) {
+  const PlannerParams& p = params_;
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("PlannerParams: ") + what);
+  };
+  auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
+  require(positive(p.v_max) && positive(p.a_max) && positive(p.r_a), "v_max, a_max and r_a must be positive");
+  require(positive(p.horizon) && p.pieces >= 1 && p.samples_per_piece >= 1, "horizon, pieces and samples must be positive");
+  require(p.rho >= 0.0 && std::isfinite(p.rho), "rho must be >= 0");
+  require(positive(p.formation_scale), "formation_scale must be positive");
+  require(positive(p.w_formation) && positive(p.w_obstacle) && positive(p.w_swarm) && positive(p.w_v) && positive(p.w_a),
+          "weights must be positive");
+  require(p.obstacle_margin >= 0.0 && p.swarm_margin >= 0.0, "margins must be >= 0");
+  require(p.downwash >= 1.0 && std::isfinite(p.downwash), "downwash must be >= 1");
+  require(positive(p.check_dt) && p.limit_tolerance >= 1.0 && p.keep_margin >= 0.0,
+          "check_dt > 0, limit_tolerance >= 1, keep_margin >= 0");
+}
+
+bool AgentPlanner::safe(const Clearance& c) const {
+  const PlannerParams& p = params_;
+  return c.obstacle >= p.r_a && c.agents >= 2.0 * p.r_a && c.speed <= p.limit_tolerance * p.v_max &&
+         c.accel <= p.limit_tolerance * p.a_max;
+}
+
+bool AgentPlanner::keepable(const PlanInput& input, Clearance& c) const {
+  if (last_.empty()) return false;
+  c = measure(last_, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+  const double end = last_.duration();
+  const bool at_rest = last_.velocity(end).norm() < 1e-6 && last_.acceleration(end).norm() < 1e-6;
+  return safe(c) && (at_rest || end - last_.local_time(input.t0_ns) >= params_.keep_margin);
+}
+
+traj::Trajectory AgentPlanner::solve(const PlanInput& input, PlanResult& result) const {
+  const PlannerParams& p = params_;
+  const int M = p.pieces;
+  const double step = p.horizon / M;
+  // The slot at t seconds, pulled in to where the agent can be by then: v_max t from the start.
+  auto reachable = [&](double t) {
+    Motion m = input.slot(input.t0_ns, t);
+    const Eigen::Vector3d ahead = m.p - input.start.p;
+    m.p = input.start.p + ahead * std::min(1.0, p.v_max * t / std::max(ahead.norm(), 1e-12));
+    m.v *= std::min(1.0, p.v_max / std::max(m.v.norm(), 1e-12));
+    return m;
+  };
+  const Motion end = reachable(p.horizon);
+  if (!end.p.allFinite() || !end.v.allFinite()) return {};
+  Eigen::MatrixXd head(3, 3), tail(3, 3);
+  head << input.start.p, input.start.v, input.start.a;
+  tail << end.p, end.v, Eigen::Vector3d::Zero();
+
+  Eigen::MatrixXd q(3, M - 1);
+  const double warm = last_.empty() ? 0.0 : last_.local_time(input.t0_ns);
+  for (int k = 1; k < M; ++k) {
+    const double t = k * step;
+    const bool reaches = !last_.empty() && warm + t <= last_.duration();
+    q.col(k - 1) = reaches ? Eigen::Vector3d(last_.position(warm + t)) : reachable(t).p;
+  }
+
+  traj::SampledPenalty penalty(p.samples_per_piece, {traj::dynamic_limits(p.v_max, p.a_max, p.w_v, p.w_a),
+                                                     formation_term(input.slot, input.t0_ns, p.w_formation, p.formation_scale)});
+  if (input.distance) penalty.add(obstacle_term(input.distance, p.r_a + p.obstacle_margin, p.w_obstacle));
+  if (!input.others.empty())
+    penalty.add(swarm_term(input.others, input.t0_ns, 2.0 * p.r_a + p.swarm_margin, p.downwash, p.w_swarm));
+  traj::MincoObjective objective(head, tail, M, p.rho, std::move(penalty));
+  Eigen::VectorXd x = objective.pack(q, Eigen::VectorXd::Constant(M, step));
+  const traj::LbfgsResult r = traj::minimize(std::ref(objective), x, p.lbfgs);
+  result.solver = r.status;
+  result.iterations = r.iterations;
+  if (r.status == traj::LbfgsStatus::NaN || !std::isfinite(r.cost)) return {};
+  try {
+    return objective.trajectory(x, input.t0_ns);
+  } catch (const std::runtime_error&) {  // durations driven numerically singular
+    return {};
+  }
+}
+
+PlanResult AgentPlanner::replan(const PlanInput& input) {
+  const auto started = std::chrono::steady_clock::now();
+  if (!input.start.p.allFinite() || !input.start.v.allFinite() || !input.start.a.allFinite())
+    throw std::invalid_argument("AgentPlanner::replan: non-finite start state");
+  for (const traj::Trajectory& other : input.others)
+    if (!other.empty() && other.dim() != 3) throw std::invalid_argument("AgentPlanner::replan: other agents' trajectories must be 3-D");
+
+  PlanResult result;
+  if (input.slot) {
+    traj::Trajectory candidate = solve(input, result);
+    result.solved = !candidate.empty();
+    if (result.solved) {
+      result.candidate = measure(candidate, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+      if (safe(result.candidate)) {
+        result.status = PlanStatus::Ok;
+        result.clearance = result.candidate;
+        result.trajectory = std::move(candidate);
+      }
+    }
+  }
+  if (result.trajectory.empty()) {
+    if (keepable(input, result.clearance)) {
+      result.status = PlanStatus::KeptPrevious;
+      result.trajectory = last_;
+    } else {
+      result.status = PlanStatus::Braking;
+      result.trajectory = brake_trajectory(input.start, params_.a_max, input.t0_ns);
+      result.clearance = measure(result.trajectory, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+    }
+  }
+  last_ = result.trajectory;
+  result.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace dg::planner

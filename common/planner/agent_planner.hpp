@@ -1,0 +1,105 @@
+#pragma once
+// The per-drone trajectory optimizer [paper III-D, DESIGN §5.4], one step per replan (5 Hz):
+//
+//   min over q, T   jerk energy + rho T_Sigma + J_d (v, a limits) + J_f (slot) + J_o (ESDF) + J_s (swarm)
+//
+// MINCO s = 3 in 3-D, `pieces` pieces over a nominal `horizon`, from the state being flown at t0 to
+// the slot's predicted position and velocity at t0 + horizon (acceleration 0), pulled in to at most
+// v_max * horizon from the start and v_max in speed, so that the end is reachable when the agent is
+// far behind its slot. T stays free: when the slot outruns the limits the plan stretches and J_f pulls
+// it back onto the slot's timeline.
+// Initial guess: the previous plan at the same absolute times where it reaches, else the slot (pulled
+// in the same way).
+//
+// After the solve the plan is measured densely (planner/safety.hpp). It is returned only if it passes:
+// obstacle distance >= r_a, downwash distance to every other agent >= 2 r_a at the same absolute
+// times, |v|, |a| <= limit_tolerance x limits. Otherwise the previous plan is kept if it passes the
+// same check from t0 on and either ends at rest or still runs keep_margin seconds; else the agent
+// brakes to a hover along its current velocity; that is returned even if it fails the check too (its
+// clearance says so), as nothing safer is left. A lost DVS (no slot) takes the same fallback path, so
+// the agent flies its last plan and then brakes.
+#include <cstdint>
+#include <vector>
+
+#include "planner/safety.hpp"
+#include "planner/terms.hpp"
+#include "traj/lbfgs.hpp"
+#include "traj/trajectory.hpp"
+
+namespace dg::planner {
+
+struct PlannerParams {
+  double v_max = 2.0;  // m/s
+  double a_max = 7.0;  // m/s^2
+  double r_a = 0.2;    // agent radius, m: obstacle distance >= r_a, agent distance >= 2 r_a
+  double horizon = 2.5;  // nominal plan length, s
+  int pieces = 5;
+  int samples_per_piece = 12;
+  double rho = 20.0;  // time weight
+  double formation_scale = 1.0;  // m, delta of the pseudo-Huber J_f
+  // Penalty weights of J_f, J_o, J_s and of J_d's velocity and acceleration parts. J_d outweighs J_f
+  // so that chasing a slot never trades the limits away.
+  double w_formation = 200.0, w_obstacle = 1e5, w_swarm = 1e5, w_v = 1e4, w_a = 100.0;
+  double obstacle_margin = 0.15;  // the penalties aim past the checked clearance by these, m
+  double swarm_margin = 0.15;
+  double downwash = 2.0;  // z semi-axis / horizontal semi-axis of the agent-agent ellipsoid
+  double check_dt = 0.01;  // s between safety-check samples
+  double limit_tolerance = 1.05;
+  double keep_margin = 0.4;  // s a moving previous plan must still run to be kept instead of braking
+  traj::LbfgsParams lbfgs = [] {
+    traj::LbfgsParams p;
+    p.max_iterations = 200;
+    p.g_epsilon = 1e-5;
+    return p;
+  }();
+};
+
+struct PlanInput {
+  std::int64_t t0_ns = 0;  // start of the new plan, mission clock
+  State start;             // state of the trajectory being flown at t0_ns
+  SlotFunction slot;       // p_{i,f}; empty when the DVS stream is lost
+  // The other agents' latest broadcast plans (3-D, absolute t0; not this agent's). Past its end a plan
+  // is extrapolated at its final velocity, so the caller drops plans too stale to trust.
+  std::vector<traj::Trajectory> others;
+  DistanceFunction distance;             // own local map; empty in free space
+};
+
+enum class PlanStatus {
+  Ok,            // the fresh solve passed the check
+  KeptPrevious,  // no safe solve (or no slot): the previous plan, still safe from t0
+  Braking,       // neither: brake_trajectory from the start state
+};
+const char* to_string(PlanStatus status);
+
+struct PlanResult {
+  traj::Trajectory trajectory;  // what to fly and publish: 3-D, absolute t0
+  PlanStatus status = PlanStatus::Braking;
+  Clearance clearance;          // of `trajectory` from t0_ns on
+  bool solved = false;          // a fresh candidate was produced (false without a slot or if the solver failed)
+  Clearance candidate;          // of that candidate: why it was rejected, when it was
+  traj::LbfgsStatus solver = traj::LbfgsStatus::NaN;
+  int iterations = 0;
+  double solve_ms = 0.0;  // wall time of the whole replan
+};
+
+class AgentPlanner {
+ public:
+  explicit AgentPlanner(const PlannerParams& params = {});  // throws std::invalid_argument on bad params
+
+  // Throws std::invalid_argument on a non-finite start state or a non-3-D trajectory in others;
+  // everything else ends in one of the three statuses.
+  PlanResult replan(const PlanInput& input);
+
+  const PlannerParams& params() const { return params_; }
+  const traj::Trajectory& last() const { return last_; }  // the last returned plan; empty before the first
+
+ private:
+  bool safe(const Clearance& c) const;
+  bool keepable(const PlanInput& input, Clearance& c) const;
+  traj::Trajectory solve(const PlanInput& input, PlanResult& result) const;
+
+  PlannerParams params_;
+  traj::Trajectory last_;
+};
+
+}  // namespace dg::planner

@@ -1,0 +1,34 @@
+#pragma once
+// The check every plan passes before it is flown [DESIGN §5.4: "a failed solve never sends a worse
+// trajectory"], and the last resort when nothing passes.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "planner/terms.hpp"
+#include "traj/trajectory.hpp"
+
+namespace dg::planner {
+
+// Worst values along a plan, sampled densely.
+struct Clearance {
+  double obstacle = std::numeric_limits<double>::infinity();  // min signed obstacle distance, m
+  double agents = std::numeric_limits<double>::infinity();    // min swarm_distance to another agent at the same time, m
+  double speed = 0.0;                                          // max |v|, m/s
+  double accel = 0.0;                                          // max |a|, m/s^2
+};
+
+// Samples plan every dt seconds (and at its end) from max(from_ns, t0) to its end; a plan that has
+// already ended is measured at its final, held state. distance may be empty (free space); empty
+// trajectories in others are ignored. Throws std::invalid_argument on an empty or non-3-D plan, or
+// dt <= 0.
+Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const DistanceFunction& distance,
+                  const std::vector<traj::Trajectory>& others, double downwash, double dt);
+
+// Constant deceleration a_max along the current velocity down to hover, then a 1 s hover piece so
+// that evaluating past the end holds v = a = 0. The start acceleration is not matched: braking is
+// the fallback when no smooth plan is safe. Throws std::invalid_argument on a non-finite state or
+// a_max <= 0.
+traj::Trajectory brake_trajectory(const State& state, double a_max, std::int64_t t0_ns);
+
+}  // namespace dg::planner

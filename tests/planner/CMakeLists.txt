@@ -1,0 +1,3 @@
+dg_add_test(test_planner
+  SOURCES test_terms.cpp test_safety.cpp test_agent_planner.cpp
+  LIBS dg_planner LABELS planner)
