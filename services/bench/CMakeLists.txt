@@ -1,2 +1,2 @@
-add_executable(dg-bench main.cpp bench_minco.cpp)
-target_link_libraries(dg-bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json dg_traj)
+add_executable(dg-bench main.cpp bench_minco.cpp bench_paas.cpp)
+target_link_libraries(dg-bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json dg_traj dg_formation)

@@ -11,9 +11,11 @@ struct Bench {
 };
 
 int bench_minco(int argc, char** argv);
+int bench_paas(int argc, char** argv);
 
 static const std::vector<Bench> kBenches = {
     {"minco", "MINCO solve+gradient and L-BFGS timings (issue 4)", bench_minco},
+    {"paas", "PAAS partition+scale+assign timings and quality (issue 3)", bench_paas},
 };
 
 static int usage(FILE* out) {

@@ -1,0 +1,264 @@
+#include "formation/paas.hpp"
+
+#include "formation/assignment.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+namespace dg::formation {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+bool positive(double x) { return x > 0 && std::isfinite(x); }
+
+std::string ids_text(const std::vector<int>& ids) {
+  std::string s;
+  for (int id : ids) s += (s.empty() ? "" : ", ") + std::to_string(id);
+  return "[" + s + "]";
+}
+
+// Agent ids name one agent each: non-negative and distinct.
+void check_ids(const std::vector<int>& ids) {
+  std::vector<int> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  if (!sorted.empty() && sorted.front() < 0)
+    throw FormationError("agent id " + std::to_string(sorted.front()) + " is negative");
+  const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+  if (dup != sorted.end()) throw FormationError("agent id " + std::to_string(*dup) + " is repeated");
+}
+
+// The l_min of the header: weighted minimum xy distance at scale r0.
+double weighted_min_distance(const std::vector<Slot>& slots, double l_s, double r0) {
+  double l_min = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < slots.size(); ++a) {
+    for (std::size_t b = a + 1; b < slots.size(); ++b) {
+      const Vector3d d = slots[a].offset - slots[b].offset;
+      const double dz = std::abs(d.z());
+      if (dz >= l_s) continue;
+      const double weight = dz == 0 ? 1.0 : l_s / std::sqrt(l_s * l_s - dz * dz);
+      l_min = std::min(l_min, d.head<2>().norm() * weight);
+    }
+  }
+  return std::isinf(l_min) ? 2 * r0 : l_min;
+}
+
+}  // namespace
+
+std::vector<int> allocate_layers(const std::vector<double>& areas, int n) {
+  const int k = static_cast<int>(areas.size());
+  if (n < 1) throw FormationError("need at least one agent, got " + std::to_string(n));
+  if (n < k)
+    throw FormationError(std::to_string(n) + " agents cannot fill " + std::to_string(k) +
+                         " layers (at least one agent per layer)");
+  double total = 0;
+  for (int i = 0; i < k; ++i) {
+    if (!positive(areas[i])) throw FormationError("layer " + std::to_string(i) + " has zero area");
+    total += areas[i];
+  }
+  std::vector<int> count(k);
+  std::vector<double> remainder(k);
+  int left = n;
+  for (int i = 0; i < k; ++i) {
+    const double quota = n * areas[i] / total;
+    count[i] = static_cast<int>(std::floor(quota));
+    remainder[i] = quota - count[i];
+    left -= count[i];
+  }
+  std::vector<int> order(k);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return remainder[a] > remainder[b]; });
+  for (int i = 0; i < left; ++i) ++count[order[i % k]];
+  for (int i = 0; i < k; ++i) {
+    if (count[i] > 0) continue;
+    --*std::max_element(count.begin(), count.end());  // n ≥ k: the largest has at least two
+    count[i] = 1;
+  }
+  return count;
+}
+
+Formation make_formation(const Shape& shape, int n, const FormationParams& params) {
+  if (!positive(params.r_agent)) throw FormationError("agent radius r_a must be > 0");
+  if (!(params.h >= 1) || !std::isfinite(params.h)) throw FormationError("safety factor h must be >= 1");
+  if (!positive(params.r0)) throw FormationError("reference scale r0 must be > 0");
+  const auto& layers = shape.layers();
+  std::vector<double> areas;
+  for (const ShapeLayer& layer : layers) areas.push_back(area(layer.region));
+  const std::vector<int> counts = allocate_layers(areas, n);
+
+  Formation f;
+  f.r0 = params.r0;
+  f.l_s = 2 * params.h * params.r_agent;
+  for (std::size_t k = 0; k < layers.size(); ++k) {
+    const double z = layers[k].z - shape.z_centre();
+    Cvt cvt;
+    try {
+      cvt = lloyd(shape.unit_region(k), counts[k], params.lloyd);
+    } catch (const FormationError& e) {
+      throw FormationError("shape '" + shape.name() + "' layer " + std::to_string(k) + ": " + e.what());
+    }
+    for (const Vector2d& u : cvt.points)
+      f.slots.push_back({-1, static_cast<int>(k), Vector3d(f.r0 * u.x(), f.r0 * u.y(), z), shape.to_shape(u)});
+    f.layers.push_back({z, areas[k], counts[k]});
+    f.energy += cvt.energy;
+  }
+  f.l_min = weighted_min_distance(f.slots, f.l_s, f.r0);
+  if (!(f.l_min > 1e-12 * f.r0))
+    throw FormationError("shape '" + shape.name() + "': two slots coincide in xy on layers closer than l_s = " +
+                         std::to_string(f.l_s) + " m; no scale separates them (increase d_z)");
+  f.r = f.r0 * f.l_s / f.l_min;
+  return f;
+}
+
+double converged_energy(const Shape& shape, int n, const FormationParams& params) {
+  std::vector<double> areas;
+  for (const ShapeLayer& layer : shape.layers()) areas.push_back(area(layer.region));
+  const std::vector<int> counts = allocate_layers(areas, n);
+  double energy = 0;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    LloydParams full = params.lloyd;
+    full.grid_offset = lloyd(shape.unit_region(k), counts[k], params.lloyd).grid_offset;
+    full.tolerance = 0;
+    full.max_iterations = std::numeric_limits<int>::max();
+    energy += lloyd(shape.unit_region(k), counts[k], full).energy;
+  }
+  return energy;
+}
+
+Vector3d slot_world(const Formation& formation, const Slot& slot, const DvsState& dvs) {
+  const double s = dvs.r.value_or(formation.r) / formation.r0;
+  return dvs.p_W + Vector3d(dvs.alpha * s, s / dvs.alpha, 1.0).cwiseProduct(slot.offset);
+}
+
+double min_spacing(const Formation& formation) {
+  const Vector3d scale(formation.r / formation.r0, formation.r / formation.r0, 1.0);
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < formation.slots.size(); ++a)
+    for (std::size_t b = a + 1; b < formation.slots.size(); ++b)
+      d = std::min(d, (formation.slots[a].offset - formation.slots[b].offset).cwiseProduct(scale).norm());
+  return d;
+}
+
+Assignment assign(Formation formation, const std::vector<int>& agents,
+                  const std::vector<Vector3d>& positions, const DvsState& dvs) {
+  if (agents.size() != positions.size())
+    throw FormationError(std::to_string(agents.size()) + " agents but " +
+                         std::to_string(positions.size()) + " positions");
+  check_ids(agents);
+  for (std::size_t i = 0; i < agents.size(); ++i)
+    if (!positions[i].allFinite())
+      throw FormationError("position of agent " + std::to_string(agents[i]) + " is not finite");
+  if (!dvs.p_W.allFinite()) throw FormationError("DVS centroid p_W is not finite");
+  if (!positive(dvs.alpha)) throw FormationError("DVS stretch alpha must be > 0");
+  if (dvs.r && !positive(*dvs.r)) throw FormationError("DVS scale r must be > 0");
+
+  const auto n = static_cast<Eigen::Index>(agents.size());
+  const auto m = static_cast<Eigen::Index>(formation.slots.size());
+  std::vector<Vector3d> world;
+  for (const Slot& slot : formation.slots) world.push_back(slot_world(formation, slot, dvs));
+  CostMatrix cost(n, m);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < m; ++j) cost(i, j) = (world[j] - positions[i]).squaredNorm();
+  const std::vector<int> slot_of = solve_assignment(cost);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (slot_of[i] >= 0) formation.slots[slot_of[i]].agent = agents[i];
+  std::stable_sort(formation.slots.begin(), formation.slots.end(), [](const Slot& a, const Slot& b) {
+    return (a.agent < 0) != (b.agent < 0) ? b.agent < 0 : a.agent < b.agent;
+  });
+  Assignment out;
+  static_cast<Formation&>(out) = std::move(formation);
+  return out;
+}
+
+Assignment solve_paas(const Shape& shape, const std::vector<int>& agents,
+                      const std::vector<Vector3d>& positions, const DvsState& dvs,
+                      const FormationParams& params) {
+  return assign(make_formation(shape, static_cast<int>(agents.size()), params), agents, positions, dvs);
+}
+
+Paas::Paas(Shape shape, FormationParams params) : shape_(std::move(shape)), params_(std::move(params)) {}
+
+bool Paas::apply(const SwarmEvent& event) {
+  const bool join = event.kind == SwarmEvent::Kind::Join;
+  const std::string what = "paas: event " + std::to_string(event.id) + " (" + (join ? "join" : "leave") + ")";
+  if (!applied_.insert(event.id).second) {
+    spdlog::info("{}: already applied, ignored", what);
+    return false;
+  }
+  last_event_id_ = event.id;
+  try {
+    check_ids(event.agents);
+    if (join && event.positions.size() != event.agents.size())
+      throw FormationError(std::to_string(event.agents.size()) + " agents but " +
+                           std::to_string(event.positions.size()) + " positions");
+    for (std::size_t i = 0; join && i < event.agents.size(); ++i)
+      if (!event.positions[i].allFinite())
+        throw FormationError("position of agent " + std::to_string(event.agents[i]) + " is not finite");
+  } catch (const FormationError& e) {
+    spdlog::warn("{}: rejected, nothing changed: {}", what, e.what());
+    return false;
+  }
+  std::vector<int> changed, ignored;
+  for (std::size_t i = 0; i < event.agents.size(); ++i) {
+    const int id = event.agents[i];
+    const bool present = agents_.count(id) > 0;
+    if (join == present) {
+      ignored.push_back(id);
+    } else {
+      changed.push_back(id);
+      if (join)
+        agents_.emplace(id, event.positions[i]);
+      else
+        agents_.erase(id);
+    }
+  }
+  if (!ignored.empty())
+    spdlog::warn("{}: {} {} ignored", what, join ? "already present:" : "unknown:", ids_text(ignored));
+  if (changed.empty()) return false;
+  spdlog::info("{}: {} {} -> {} agents", what, join ? "joined" : "left", ids_text(changed), agents_.size());
+  return true;
+}
+
+void Paas::set_shape(Shape shape) {
+  spdlog::info("paas: shape '{}' -> '{}' ({} layers)", shape_.name(), shape.name(), shape.layers().size());
+  shape_ = std::move(shape);
+}
+
+const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, const DvsState& dvs) {
+  if (agents_.empty()) throw FormationError("no agents to assign");
+  std::vector<int> ids;
+  std::vector<Vector3d> current;
+  for (const auto& [id, last] : agents_) {
+    const auto given = positions.find(id);
+    ids.push_back(id);
+    current.push_back(given == positions.end() ? last : given->second);
+  }
+  Assignment next = solve_paas(shape_, ids, current, dvs, params_);  // throws before any change
+  next.seq = assignment_ ? assignment_->seq + 1 : 1;
+  next.last_event_id = last_event_id_;
+  for (std::size_t i = 0; i < ids.size(); ++i) agents_[ids[i]] = current[i];
+  assignment_ = std::move(next);
+
+  std::string counts;
+  for (const LayerSummary& l : assignment_->layers) counts += (counts.empty() ? "" : ", ") + std::to_string(l.count);
+  double motion = 0;  // the minimized objective, Σ‖slot − p_i‖²
+  for (const Slot& s : assignment_->slots) motion += (slot_world(*assignment_, s, dvs) - agents_.at(s.agent)).squaredNorm();
+  spdlog::info("paas: assignment {}: {} agents on '{}', r = {:.3f} m, l_min = {:.4f}, agents per layer [{}], "
+               "total squared motion {:.3f} m²",
+               assignment_->seq, ids.size(), shape_.name(), assignment_->r, assignment_->l_min, counts, motion);
+  return *assignment_;
+}
+
+std::vector<int> Paas::agents() const {
+  std::vector<int> ids;
+  for (const auto& entry : agents_) ids.push_back(entry.first);
+  return ids;
+}
+
+}  // namespace dg::formation
