@@ -1,4 +1,6 @@
 add_subdirectory(dds)
 add_subdirectory(traj)
 add_subdirectory(formation)
+add_subdirectory(sim)
+add_subdirectory(map)
 add_subdirectory(planner)

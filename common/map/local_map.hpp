@@ -1,0 +1,84 @@
+#pragma once
+// An agent's local map (paper II-C, DESIGN §5.5): a rolling occupancy grid that follows the drone,
+// built from its own scans, and the signed distance field its trajectory optimizer reads.
+//
+// Each scan recentres the window on the sensor origin (cells that leave are forgotten, cells that
+// enter are unknown), then updates log-odds along every ray: free up to the point, occupied at the
+// point. As in OctoMap a cell changes at most once per scan and a hit wins over a miss, so a thin
+// obstacle grazed by many rays is not erased by them. Rays are clipped to the window; a point
+// outside it only clears space.
+//
+// Unknown space policy: the distance field treats unknown as free. Treating it as occupied would
+// wall the drone in at the edge of the ±30° vertical field and behind every obstacle, so the
+// optimizer would find no trajectory at all; being safe in unknown space is the planner's job — its
+// horizon stays inside the sensed range, it replans at 5 Hz as new space is seen, and the LiDAR
+// sees 360° around. `occupancy()` still tells unknown from free for anyone who needs to know.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "map/cloud.hpp"
+#include "map/distance_field.hpp"
+#include "map/grid.hpp"
+
+namespace dg::map {
+
+struct LocalMapParams {
+  Eigen::Vector3d size{10.0, 10.0, 4.0};  // window, m, centred on the latest sensor origin
+  double resolution = 0.1;                // m
+  double max_distance = 5.0;              // distance field clamp, m; also its value outside the window
+  std::size_t max_points = kMaxCloudPoints;
+  // Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]);
+  // occupied above 0.
+  float hit = 0.85f;
+  float miss = -0.41f;
+  float clamp_min = -2.0f;
+  float clamp_max = 3.5f;
+};
+
+class LocalMap {
+ public:
+  explicit LocalMap(const LocalMapParams& params = {});  // throws std::invalid_argument
+
+  // Recentres on `origin`, integrates the scan and recomputes the distance field. A rejected scan
+  // (see CloudStats) changes nothing.
+  CloudStatus insert(const Eigen::Vector3d& origin, const Points& points);
+
+  Occupancy occupancy(const Eigen::Vector3d& p) const;  // unknown outside the window
+  // Signed distance to the nearest occupied cell, m; d/dp into *gradient when given.
+  double distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const {
+    return field_.distance(p, gradient);
+  }
+
+  const GridGeometry& grid() const { return grid_; }
+  const DistanceField& field() const { return field_; }
+  const CloudStats& stats() const { return stats_; }
+  const LocalMapParams& params() const { return params_; }
+
+ private:
+  void recentre(const Eigen::Vector3d& origin);
+  void integrate(const Eigen::Vector3d& origin, const Points& points);
+  void update(long cell, float delta);
+
+  LocalMapParams params_;
+  GridGeometry grid_;
+  Eigen::Vector3i min_cell_;  // window corner in global cells (multiples of the resolution)
+  // Together in one array: a ray step touches one cache line, not three.
+  struct Cell {
+    float log_odds;      // kUnknown where never observed
+    std::uint32_t mark;  // 2 * scan + 1 if that scan hit the cell, 2 * scan if it missed it
+  };
+  std::vector<Cell> cells_;
+  std::vector<std::uint8_t> occupied_;  // log_odds > 0: the distance field's input
+  std::vector<Cell> shifted_;           // scratch for recentre
+  std::vector<std::uint8_t> shifted_occupied_;
+  std::vector<long> hits_;
+  std::vector<std::pair<float, std::uint32_t>> order_;  // (azimuth, point) of the scan's rays
+  std::uint32_t scan_ = 0;
+  DistanceField field_;
+  CloudStats stats_;
+};
+
+}  // namespace dg::map

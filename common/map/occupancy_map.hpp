@@ -1,0 +1,48 @@
+#pragma once
+// The reading side of dg/map/occupancy (used by dg-guidance): decodes the mapper's OctoMap binary
+// into a dense grid over the map's bounds, for O(1) occupancy queries in the DVS search, and a
+// signed distance field for the DVS optimizer's slot clearance. Unknown space reads as not occupied
+// and as free in the distance field, as in LocalMap: the guidance plans through space no outline
+// agent has seen yet, and the agents' own maps and replanning keep them safe there.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "map/distance_field.hpp"
+#include "map/grid.hpp"
+
+namespace dg::map {
+
+struct MapDecodeError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class OccupancyMap {
+ public:
+  // `octree`, `bounds` and `resolution` as in msg::OccupancyMap. The bytes are checked before
+  // OctoMap reads them (its reader trusts its input and recurses without limit on corrupt data).
+  // Throws MapDecodeError naming the problem: not an OcTree binary, truncated or trailing data,
+  // a structure deeper than the octree, a resolution other than `resolution`, bad bounds, or a
+  // dense grid above 4096 cells on an axis or 2^24 in all.
+  static OccupancyMap decode(const std::vector<std::uint8_t>& octree, const Eigen::AlignedBox3d& bounds,
+                             double resolution, double max_distance = 5.0);
+
+  Occupancy occupancy(const Eigen::Vector3d& p) const;  // unknown outside the bounds
+  bool occupied(const Eigen::Vector3d& p) const { return occupancy(p) == Occupancy::occupied; }
+  // Signed distance to the nearest occupied voxel, m; d/dp into *gradient when given.
+  double distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const {
+    return field_.distance(p, gradient);
+  }
+
+  const GridGeometry& grid() const { return grid_; }
+  const DistanceField& field() const { return field_; }
+
+ private:
+  GridGeometry grid_;
+  std::vector<Occupancy> cells_;
+  DistanceField field_;
+};
+
+}  // namespace dg::map

@@ -1,0 +1,1 @@
+dg_add_test(test_sim SOURCES test_world.cpp test_lidar.cpp LIBS dg_sim dg_util LABELS sim)
