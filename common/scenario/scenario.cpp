@@ -1,0 +1,273 @@
+#include "scenario/scenario.hpp"
+
+#include "util/yaml.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+namespace dg::scenario {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Short form ("12", "0.15"), unlike std::to_string's fixed six decimals.
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+Eigen::Vector3d vec3(const util::Yaml& y) {
+  const auto v = y.as<std::vector<double>>();
+  if (v.size() != 3) y.fail("expected [x, y, z]");
+  return {v[0], v[1], v[2]};
+}
+
+double positive(const util::Yaml& y) {
+  const double v = y.as<double>();
+  if (!(v > 0.0)) y.fail("must be > 0, got " + num(v));
+  return v;
+}
+
+std::string describe(const Eigen::Vector3d& p) {
+  std::ostringstream s;
+  s << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
+  return s.str();
+}
+
+bool is_builtin(const std::string& name) {
+  const auto& names = formation::builtin_shape_names();
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+formation::FormationParams params_for(double r_agent, double h) {
+  formation::FormationParams p;
+  p.r_agent = r_agent;
+  p.h = h;
+  return p;
+}
+
+// A name that is not a built-in is a file relative to the scenario. Shape problems (including
+// ConfigErrors naming the shape file) are reported at the scenario key that named the shape.
+formation::Shape shape_at(const util::Yaml& key, const std::string& name_or_path,
+                          const std::string& base_dir) {
+  const std::string resolved =
+      is_builtin(name_or_path) || fs::path(name_or_path).is_absolute() ? name_or_path
+                                                       : (fs::path(base_dir) / name_or_path).string();
+  try {
+    return formation::load_shape(resolved);
+  } catch (const std::exception& e) {
+    key.fail(e.what());
+  }
+}
+
+// Clear of every obstacle by more than the agent radius, inside the mission box.
+void require_free(const util::Yaml& key, const sim::World& world, const Eigen::Vector3d& p,
+                  double radius, const std::string& what) {
+  if (!world.bounds().contains(p)) key.fail(what + " " + describe(p) + " is outside the world bounds");
+  const double d = world.distance(p);
+  if (d < 0.0) key.fail(what + " " + describe(p) + " is inside an obstacle");
+  if (!(d > radius))
+    key.fail(what + " " + describe(p) + " is " + num(d) +
+             " m from an obstacle, not more than the agent radius " + num(radius));
+}
+
+AgentSpec parse_agents(const util::Yaml& y) {
+  y.only_keys({"count", "radius", "v_max", "a_max", "start"});
+  AgentSpec a;
+  a.count = y["count"].as<int>();
+  if (a.count < 1) y["count"].fail("must be >= 1, got " + std::to_string(a.count));
+  a.radius = positive(y["radius"]);
+  a.v_max = positive(y["v_max"]);
+  a.a_max = positive(y["a_max"]);
+  return a;
+}
+
+// Slot offsets of the start formation, scaled so the y-extent is `width`.
+std::vector<Eigen::Vector3d> start_positions(const util::Yaml& y, const AgentSpec& agents,
+                                             const formation::FormationParams& params,
+                                             const std::string& base_dir) {
+  y.only_keys({"center", "formation", "width"});
+  const Eigen::Vector3d center = vec3(y["center"]);
+  const util::Yaml shape_key = y["formation"];
+  const formation::Shape shape = shape_at(shape_key, shape_key.as<std::string>(), base_dir);
+  const double width = positive(y["width"]);
+  formation::Formation f;
+  try {
+    f = formation::make_formation(shape, agents.count, params);
+  } catch (const std::exception& e) {
+    shape_key.fail(e.what());
+  }
+  double y_lo = INFINITY, y_hi = -INFINITY;
+  for (const auto& s : f.slots) {
+    y_lo = std::min(y_lo, s.offset.y());
+    y_hi = std::max(y_hi, s.offset.y());
+  }
+  const bool flat_in_y = !(y_hi - y_lo > 1e-9 * f.r0);
+  if (flat_in_y && agents.count > 1)
+    y["width"].fail("the start formation of " + std::to_string(agents.count) +
+                    " agents has no extent across y to scale");
+  const double k = flat_in_y ? 0.0 : width / (y_hi - y_lo);
+  std::vector<Eigen::Vector3d> start;
+  for (const auto& s : f.slots)
+    start.push_back(center + Eigen::Vector3d(k * s.offset.x(), k * s.offset.y(), s.offset.z()));
+  return start;
+}
+
+void check_start(const util::Yaml& start_key, const sim::World& world,
+                 const std::vector<Eigen::Vector3d>& start, double radius, double l_s) {
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    require_free(start_key, world, start[i], radius, "agent " + std::to_string(i) + " starts at");
+    for (std::size_t j = 0; j < i; ++j) {
+      const double d = (start[i] - start[j]).norm();
+      if (d < l_s)
+        start_key["width"].fail("agents " + std::to_string(j) + " and " + std::to_string(i) +
+                                " start " + num(d) + " m apart, closer than l_s = 2·h·r_a = " +
+                                num(l_s) + " m; widen the start formation");
+    }
+  }
+}
+
+// Parses, orders and replays the events against the agent set.
+std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std::size_t layers,
+                                     double time_limit, const sim::World& world, double radius,
+                                     double l_s) {
+  std::vector<double> times;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const util::Yaml e = y.at(i);
+    e.only_keys({"t", "join", "leave"});
+    const double t = e["t"].as<double>();
+    if (t < 0.0 || t > time_limit)
+      e["t"].fail("must be within [0, limits.time = " + num(time_limit) + "]");
+    if (e.has("join") == e.has("leave")) e.fail("needs exactly one of 'join' or 'leave'");
+    times.push_back(t);
+  }
+  // Order indices, not Yaml values: assigning a YAML::Node writes through to the document.
+  std::vector<std::size_t> order(times.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+
+  std::set<int> present;
+  for (int i = 0; i < initial_count; ++i) present.insert(i);
+  std::vector<TimedEvent> events;
+  for (const std::size_t i : order) {
+    const util::Yaml key = y.at(i);
+    TimedEvent te{times[i], {}};
+    te.event.id = events.size() + 1;
+    if (key.has("join")) {
+      const util::Yaml join = key["join"];
+      if (join.size() == 0) join.fail("empty join list");
+      te.event.kind = formation::SwarmEvent::Kind::Join;
+      for (std::size_t k = 0; k < join.size(); ++k) {
+        const util::Yaml j = join.at(k);
+        j.only_keys({"id", "at"});
+        const int id = j["id"].as<int>();
+        if (id < 0) j["id"].fail("agent ids are >= 0");
+        if (!present.insert(id).second)
+          j["id"].fail("agent " + std::to_string(id) + " is already in the swarm at t = " +
+                       num(te.t));
+        const Eigen::Vector3d at = vec3(j["at"]);
+        require_free(j["at"], world, at, radius, "joining agent " + std::to_string(id) + " at");
+        for (std::size_t m = 0; m < te.event.positions.size(); ++m)
+          if ((te.event.positions[m] - at).norm() < l_s)
+            j["at"].fail("closer than l_s = " + num(l_s) + " m to joining agent " +
+                         std::to_string(te.event.agents[m]));
+        te.event.agents.push_back(id);
+        te.event.positions.push_back(at);
+      }
+    } else {
+      const util::Yaml leave = key["leave"];
+      if (leave.size() == 0) leave.fail("empty leave list");
+      te.event.kind = formation::SwarmEvent::Kind::Leave;
+      for (std::size_t k = 0; k < leave.size(); ++k) {
+        const int id = leave.at(k).as<int>();
+        if (present.erase(id) == 0)
+          leave.at(k).fail("agent " + std::to_string(id) + " is not in the swarm at t = " +
+                           num(te.t));
+        te.event.agents.push_back(id);
+      }
+      if (present.size() < layers)
+        leave.fail("leaves " + std::to_string(present.size()) + " agents, fewer than the " +
+                   std::to_string(layers) + " layers of the formation shape");
+    }
+    events.push_back(std::move(te));
+  }
+  return events;
+}
+
+}  // namespace
+
+formation::FormationParams Scenario::formation_params() const { return params_for(agents.radius, h); }
+
+std::vector<int> Scenario::agents_at(double t) const {
+  std::set<int> present;
+  for (int i = 0; i < agents.count; ++i) present.insert(i);
+  for (const TimedEvent& e : events) {
+    if (e.t > t) break;
+    for (int id : e.event.agents) {
+      if (e.event.kind == formation::SwarmEvent::Kind::Join) present.insert(id);
+      else present.erase(id);
+    }
+  }
+  return {present.begin(), present.end()};
+}
+
+Scenario load_scenario(const std::string& path) {
+  return parse_scenario(util::Yaml::load_file(path), fs::path(path).parent_path().string());
+}
+
+Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
+  doc.only_keys({"name", "seed", "time_scale", "agents", "formation", "world", "goal", "events", "limits"});
+  const std::string name = doc["name"].as<std::string>();
+  const int seed = doc.get<int>("seed", 0);
+  if (seed < 0) doc["seed"].fail("expected a non-negative integer");
+  const double time_scale = doc.get<double>("time_scale", 1.0);
+  if (!(time_scale > 0.0 && time_scale <= 1.0)) doc["time_scale"].fail("must be in (0, 1]");
+
+  const util::Yaml agents_key = doc["agents"];
+  const AgentSpec agents = parse_agents(agents_key);
+
+  const util::Yaml form = doc["formation"];
+  form.only_keys({"shape", "shape_file", "h"});
+  if (form.has("shape") == form.has("shape_file")) form.fail("needs exactly one of 'shape' or 'shape_file'");
+  const util::Yaml shape_key = form.has("shape") ? form["shape"] : form["shape_file"];
+  const std::string shape_name = shape_key.as<std::string>();
+  if (form.has("shape") && !is_builtin(shape_name))
+    shape_key.fail("'" + shape_name + "' is not a built-in shape; use shape_file for a file");
+  formation::Shape shape = shape_at(shape_key, shape_name, base_dir);
+  const double h = form.get<double>("h", formation::FormationParams().h);
+  if (!(h >= 1.0)) form["h"].fail("the safety factor must be >= 1");
+
+  const util::Yaml limits = doc["limits"];
+  limits.only_keys({"time"});
+  const double time_limit = positive(limits["time"]);
+
+  sim::World world = sim::World::from_yaml(doc["world"]);
+
+  const util::Yaml start_key = agents_key["start"];
+  std::vector<Eigen::Vector3d> start =
+      start_positions(start_key, agents, params_for(agents.radius, h), base_dir);
+  check_start(start_key, world, start, agents.radius, 2.0 * h * agents.radius);
+  if (static_cast<std::size_t>(agents.count) < shape.layers().size())
+    agents_key["count"].fail("fewer agents than the " + std::to_string(shape.layers().size()) +
+                             " layers of the formation shape");
+
+  const Eigen::Vector3d goal = vec3(doc["goal"]);
+  require_free(doc["goal"], world, goal, agents.radius, "the goal");
+
+  std::vector<TimedEvent> events;
+  if (doc.has("events"))
+    events = parse_events(doc["events"], agents.count, shape.layers().size(), time_limit, world,
+                          agents.radius, 2.0 * h * agents.radius);
+
+  return Scenario{name,       doc.file(),     static_cast<std::uint64_t>(seed),
+                  time_scale, agents,         std::move(start),
+                  std::move(shape), h,        std::move(world),
+                  goal,       std::move(events), time_limit};
+}
+
+}  // namespace dg::scenario
