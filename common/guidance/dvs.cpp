@@ -1,0 +1,95 @@
+#include "guidance/dvs.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace dg::guidance {
+
+Gain gain_x(double r, double alpha) { return {alpha * r, alpha, r, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0}; }
+
+Gain gain_y(double r, double alpha) {
+  const double ia = 1.0 / alpha, ia2 = ia * ia, ia3 = ia2 * ia;
+  return {r * ia, ia, -r * ia2, 0.0, -ia2, 2.0 * r * ia3, 0.0, 2.0 * ia3, -6.0 * r * ia3 * ia};
+}
+
+GainRates gain_rates(const Gain& g, double rd, double ad, double rdd, double add) {
+  GainRates out;
+  out.d1 = g.dr * rd + g.da * ad;
+  out.d2 = g.dr * rdd + g.da * add + g.drr * rd * rd + 2.0 * g.dra * rd * ad + g.daa * ad * ad;
+  out.j1 << g.drr * rd + g.dra * ad, g.dra * rd + g.daa * ad, g.dr, g.da, 0.0, 0.0;
+  out.j2 << g.drr * rdd + g.dra * add + 2.0 * g.drra * rd * ad + g.draa * ad * ad,
+      g.dra * rdd + g.daa * add + g.drra * rd * rd + 2.0 * g.draa * rd * ad + g.daaa * ad * ad,
+      2.0 * (g.drr * rd + g.dra * ad), 2.0 * (g.dra * rd + g.daa * ad), g.dr, g.da;
+  return out;
+}
+
+DvsHead state_at(const traj::Trajectory& dvs, std::int64_t t_ns) {
+  if (dvs.dim() != 5) throw std::invalid_argument("state_at: a DVS trajectory has 5 dimensions");
+  const double t = dvs.local_time(t_ns);
+  DvsHead s;
+  for (int k = 0; k < 3; ++k) s.col(k) = dvs.derivative(t, k);
+  return s;
+}
+
+Eigen::Vector3d slot_position(const Vector5d& sigma, const Eigen::Vector3d& p_ic, double r0) {
+  const double r = sigma(kR) / r0, alpha = sigma(kAlpha);
+  return sigma.head<3>() + Eigen::Vector3d(alpha * r, r / alpha, 1.0).cwiseProduct(p_ic);
+}
+
+Eigen::Matrix<double, 3, 5> slot_jacobian(const Vector5d& sigma, const Eigen::Vector3d& p_ic, double r0) {
+  const Gain gx = gain_x(sigma(kR), sigma(kAlpha)), gy = gain_y(sigma(kR), sigma(kAlpha));
+  Eigen::Matrix<double, 3, 5> J = Eigen::Matrix<double, 3, 5>::Zero();
+  J.leftCols<3>().setIdentity();
+  J(0, kR) = gx.dr * p_ic.x() / r0;
+  J(0, kAlpha) = gx.da * p_ic.x() / r0;
+  J(1, kR) = gy.dr * p_ic.y() / r0;
+  J(1, kAlpha) = gy.da * p_ic.y() / r0;
+  return J;
+}
+
+Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Vector5d& sigma) {
+  Eigen::Matrix3Xd p(3, formation.slots.size());
+  for (std::size_t i = 0; i < formation.slots.size(); ++i)
+    p.col(i) = slot_position(sigma, formation.slots[i].offset, formation.r0);
+  return p;
+}
+
+Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs,
+                                std::int64_t t_ns) {
+  return slot_positions(formation, Vector5d(dvs.position(dvs.local_time(t_ns))));
+}
+
+double scale_for_width(const formation::Formation& formation, double width) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const formation::Slot& slot : formation.slots) {
+    lo = std::min(lo, slot.offset.y());
+    hi = std::max(hi, slot.offset.y());
+  }
+  if (!(hi > lo)) throw std::invalid_argument("scale_for_width: the formation has no extent across y");
+  return width * formation.r0 / (hi - lo);
+}
+
+std::vector<std::pair<int, int>> neighbour_pairs(const formation::Formation& formation) {
+  // Stretching by at most kMaxStretch shrinks any offset difference by at most that factor.
+  const double reach = kMaxStretch * formation.l_min;
+  std::vector<std::pair<int, int>> pairs;
+  const int n = static_cast<int>(formation.slots.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const Eigen::Vector3d d = formation.slots[i].offset - formation.slots[j].offset;
+      if (d.head<2>().norm() <= reach) pairs.emplace_back(i, j);
+    }
+  return pairs;
+}
+
+double slot_spacing(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs,
+                    double r, double alpha) {
+  const Eigen::Vector3d gain(alpha * r / formation.r0, r / (alpha * formation.r0), 1.0);
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& [i, j] : pairs)
+    d = std::min(d, (formation.slots[i].offset - formation.slots[j].offset).cwiseProduct(gain).norm());
+  return d;
+}
+
+}  // namespace dg::guidance

@@ -1,0 +1,72 @@
+#pragma once
+// The deformable virtual structure (DVS) state and where it puts the slots [paper III-B, DESIGN §5.2].
+//   sigma = (p_W, r, alpha): centroid p_W, scale r (circumscribed radius, m), affine stretch alpha.
+// A slot with undeformed offset p_ic (at the reference scale r0) sits at
+//   p_i = p_W + diag(a, b, 1) p_ic,   a = alpha r / r0,  b = r / (alpha r0),
+// so scaling and stretch act on x and y only and the layer heights (downwash) never change.
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+#include "formation/paas.hpp"
+#include "traj/trajectory.hpp"
+
+namespace dg::guidance {
+
+using Vector5d = Eigen::Matrix<double, 5, 1>;
+using DvsHead = Eigen::Matrix<double, 5, 3>;  // columns sigma, sigma', sigma'' (a MINCO head/tail)
+inline constexpr int kR = 3, kAlpha = 4;      // indices of r and alpha in sigma
+
+inline Vector5d make_sigma(const Eigen::Vector3d& p_W, double r, double alpha) {
+  Vector5d s;
+  s << p_W, r, alpha;
+  return s;
+}
+
+// One xy gain g(r, alpha) of the deformation (a or b above, with r0 = 1) and its partial derivatives
+// up to third order, which the contour-point velocity and acceleration and their gradients need.
+struct Gain {
+  double value;
+  double dr, da;            // first partials
+  double drr, dra, daa;     // second
+  double drra, draa, daaa;  // third (d^3/dr^3 vanishes for both gains)
+};
+Gain gain_x(double r, double alpha);  // alpha r
+Gain gain_y(double r, double alpha);  // r / alpha
+
+// The gain's first and second time derivatives along (r, alpha)(t), and their partials w.r.t.
+// (r, alpha, r', alpha', r'', alpha''): contour points move with p_W' + g' c and p_W'' + g'' c.
+struct GainRates {
+  double d1, d2;
+  Eigen::Matrix<double, 6, 1> j1, j2;
+};
+GainRates gain_rates(const Gain& g, double r_dot, double alpha_dot, double r_ddot, double alpha_ddot);
+
+// sigma, sigma', sigma'' at the absolute time t_ns (clamped to the trajectory's span).
+DvsHead state_at(const traj::Trajectory& dvs, std::int64_t t_ns);
+
+// p_i for the slot offset p_ic.
+Eigen::Vector3d slot_position(const Vector5d& sigma, const Eigen::Vector3d& p_ic, double r0);
+// d p_i / d sigma (3 x 5).
+Eigen::Matrix<double, 3, 5> slot_jacobian(const Vector5d& sigma, const Eigen::Vector3d& p_ic, double r0);
+// All slots of the formation (in slot order), 3 x n.
+Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Vector5d& sigma);
+// All slots at the absolute time t_ns on a 5-D DVS trajectory (clamped to its time span).
+Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs,
+                                std::int64_t t_ns);
+
+// The scale r at which the undeformed formation spans `width` across y (a scenario's start width).
+double scale_for_width(const formation::Formation& formation, double width);
+
+// Index pairs (i < j) whose xy offsets are at most kMaxStretch * l_min apart: for any stretch in
+// [1/kMaxStretch, kMaxStretch] a farther pair stays farther apart than the undeformed nearest
+// distance, and a Lloyd layout has near neighbours in every direction that get closer first, so
+// the spacing checks need only these O(n) pairs.
+inline constexpr double kMaxStretch = 2.5;
+std::vector<std::pair<int, int>> neighbour_pairs(const formation::Formation& formation);
+// Smallest 3-D distance over the given slot pairs at scale r and stretch alpha; +inf without pairs.
+double slot_spacing(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs,
+                    double r, double alpha);
+
+}  // namespace dg::guidance

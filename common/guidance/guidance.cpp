@@ -1,0 +1,175 @@
+#include "guidance/guidance.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "traj/minco.hpp"
+
+namespace dg::guidance {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double slot_clearance(const formation::Formation& formation, const Vector5d& sigma, const Environment& env) {
+  const Eigen::Matrix3Xd slots = slot_positions(formation, sigma);
+  double d = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < slots.cols(); ++i) d = std::min(d, env.distance(slots.col(i)));
+  return d;
+}
+
+DvsHead rest_at(const Vector5d& sigma) {
+  DvsHead s = DvsHead::Zero();
+  s.col(0) = sigma;
+  return s;
+}
+
+}  // namespace
+
+PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& formation, const Environment* env,
+                     double dt, double span) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  PlanCheck c{inf, inf, 0.0, 0.0};
+  const int n_slots = static_cast<int>(formation.slots.size());
+  const double end = std::min(span, dvs.duration());
+  const int steps = std::max(1, static_cast<int>(std::ceil(end / dt)));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = end * k / steps;
+    const Vector5d sigma = dvs.position(t), vel = dvs.velocity(t), acc = dvs.acceleration(t);
+    const Eigen::Matrix3Xd slots = slot_positions(formation, sigma);
+    for (int i = 0; i < n_slots; ++i) {
+      if (env) c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
+      for (int j = i + 1; j < n_slots; ++j) c.min_spacing = std::min(c.min_spacing, (slots.col(i) - slots.col(j)).norm());
+    }
+    // The extremes over the contour lie on its equator (z does not scale); sample it finely.
+    const GainRates rx = gain_rates(gain_x(sigma(kR), sigma(kAlpha)), vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
+    const GainRates ry = gain_rates(gain_y(sigma(kR), sigma(kAlpha)), vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
+    for (int b = 0; b < 72; ++b) {
+      const double phi = 2.0 * M_PI * b / 72;
+      const Eigen::Vector3d dir(std::cos(phi), std::sin(phi), 0.0);
+      c.max_speed = std::max(c.max_speed, (vel.head<3>() + Eigen::Vector3d(rx.d1 * dir.x(), ry.d1 * dir.y(), 0)).norm());
+      c.max_acc = std::max(c.max_acc, (acc.head<3>() + Eigen::Vector3d(rx.d2 * dir.x(), ry.d2 * dir.y(), 0)).norm());
+    }
+  }
+  return c;
+}
+
+traj::Trajectory hold_trajectory(const DvsHead& state, double a_max, std::int64_t t0_ns) {
+  const double a = a_max > 0.0 && std::isfinite(a_max) ? a_max : 1.0;
+  const double T = std::max(1.0, 3.0 * state.col(1).head<3>().norm() / a);
+  // Coming to rest from v within T under a quintic covers about v T / 2.
+  traj::Minco minco(state, rest_at(state.col(0) + 0.5 * T * state.col(1)), 1);
+  minco.set_parameters(Eigen::MatrixXd(5, 0), Eigen::VectorXd::Constant(1, T));
+  return minco.trajectory(t0_ns);
+}
+
+Guidance::Guidance(GuidanceParams params) : params_(std::move(params)), search_(params_.search) {}
+
+DvsPlan Guidance::plan(const GuidanceInput& in) {
+  DvsPlan out;
+  if (in.assignment) out.assignment_seq = in.assignment->seq;
+  auto hold = [&](const std::string& reason) {
+    spdlog::warn("guidance: {}; holding position", reason);
+    out.status = PlanStatus::Hold;
+    out.reason = reason;
+    if (in.state.allFinite()) out.trajectory = hold_trajectory(in.state, in.a_max, in.start_ns);
+    last_.reset();
+    return out;
+  };
+  if (!in.state.allFinite() || !(in.state(kR, 0) > 0.0) || !(in.state(kAlpha, 0) > 0.0))
+    return hold("DVS state is non-finite or has r, alpha <= 0");
+  if (!in.assignment) return hold("no assignment yet");
+  const formation::Assignment& a = *in.assignment;
+  if (a.slots.empty() || !(a.r > 0.0) || !(a.r0 > 0.0) || !(a.l_s >= 0.0)) return hold("empty or degenerate formation");
+  if (!in.goal.allFinite()) return hold("non-finite goal");
+  if (!(in.v_max > 0.0) || !(in.a_max > 0.0)) return hold("v_max and a_max must be > 0");
+  const double clearance = params_.r_agent + params_.margin;
+  if (in.env && in.env->distance(in.goal) < clearance) return hold("goal is inside or too close to an obstacle");
+  if (last_ && last_->assignment_seq != a.seq) last_.reset();
+  if (!last_) search_.reset();
+
+  const auto start = Clock::now();
+  // PAAS puts the undeformed formation at l_s up to rounding.
+  const std::optional<Primitive> primitive =
+      search_.search(in.state.col(0).head<3>(), in.goal, a, a.l_s * (1.0 - 1e-9), clearance, in.env);
+  out.diagnostics.search_ms = ms_since(start);
+  out.diagnostics.search = search_.stats();
+  if (!primitive) return hold("no primitive passes the spacing and obstacle checks");
+  try {
+    DvsPlan planned = optimize(in, *primitive);
+    planned.diagnostics.search_ms = out.diagnostics.search_ms;
+    planned.diagnostics.search = out.diagnostics.search;
+    // A DVS already closer than the clearance (in a gap) must not get closer still.
+    const PlanCheck& c = *planned.diagnostics.check;
+    if (in.env && c.min_clearance < std::min(clearance, slot_clearance(a, in.state.col(0), *in.env))) {
+      out.diagnostics = planned.diagnostics;
+      return hold("optimized DVS comes within " + std::to_string(c.min_clearance) + " m of an obstacle");
+    }
+    last_ = planned;
+    return planned;
+  } catch (const std::exception& e) {  // a numerically singular MINCO system
+    return hold(std::string("DVS optimization failed: ") + e.what());
+  }
+}
+
+DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive) {
+  const formation::Assignment& a = *in.assignment;
+  const Vector5d from = in.state.col(0);
+  const Vector5d to = primitive.to_goal ? make_sigma(in.goal, a.r, 1.0) : make_sigma(primitive.end, primitive.r, primitive.alpha);
+  const double length = (to.head<3>() - from.head<3>()).norm();
+  const int M = std::clamp(static_cast<int>(std::ceil(length / params_.piece_length)), 2, 8);
+
+  DvsPlan out;
+  out.status = PlanStatus::Ok;
+  out.assignment_seq = a.seq;
+  out.primitive = primitive;
+  // Waypoints on the primitive in its shape; durations from a cruise at half the speed limit.
+  Eigen::MatrixXd q(5, M - 1);
+  for (int k = 1; k < M; ++k)
+    q.col(k - 1) = make_sigma(from.head<3>() + (to.head<3>() - from.head<3>()) * k / M, primitive.r, primitive.alpha);
+  Eigen::VectorXd T = Eigen::VectorXd::Constant(M, std::max(0.3, length / M / (0.5 * in.v_max)));
+  // Warm start: the rest of the last plan, resampled onto M pieces, when it followed the same primitive.
+  if (last_ && last_->primitive && last_->primitive->yaw == primitive.yaw && last_->primitive->pitch == primitive.pitch &&
+      last_->primitive->variant == primitive.variant) {
+    const traj::Trajectory& prev = last_->trajectory;
+    const double t0 = prev.local_time(in.start_ns), remaining = prev.duration() - t0;
+    if (t0 >= 0.0 && remaining > 0.1 * M) {
+      for (int k = 1; k < M; ++k) q.col(k - 1) = prev.position(t0 + remaining * k / M);
+      T.setConstant(remaining / M);
+      out.diagnostics.warm_start = true;
+    }
+  }
+
+  DvsLimits limits;
+  const double speed = 1.0 - params_.speed_slack;
+  limits.v_max = speed * in.v_max;
+  limits.a_max = speed * in.a_max;
+  limits.r_min = 0.9 * std::min(from(kR), primitive.r);
+  // Not above the assignment's r even when the DVS is larger (after a leave): a larger DVS costs
+  // nothing in free space, so without the bound the receding horizon would put off shrinking forever.
+  limits.r_max = 1.02 * a.r;
+  limits.alpha_min = std::min(from(kAlpha), 1.0 / kMaxStretch);
+  limits.alpha_max = std::max(from(kAlpha), kMaxStretch);
+  limits.l_s = a.l_s * (1.0 + params_.spacing_slack);
+  limits.clearance = params_.r_agent + params_.margin + params_.optimizer_slack;
+
+  const auto start = Clock::now();
+  DvsSolution solution = optimize_dvs(in.state, rest_at(to), q, T, limits, a, in.env, params_.optimizer, in.start_ns);
+  out.diagnostics.optimize_ms = ms_since(start);
+  out.diagnostics.lbfgs = solution.result.status;
+  out.diagnostics.iterations = solution.result.iterations;
+  out.trajectory = std::move(solution.trajectory);
+  out.diagnostics.check = check_plan(out.trajectory, a, in.env, params_.check_dt);
+  return out;
+}
+
+}  // namespace dg::guidance

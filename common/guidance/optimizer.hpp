@@ -1,0 +1,82 @@
+#pragma once
+// DVS trajectory optimization [paper III-C, DESIGN §5.3]: MINCO s = 3 in sigma = (p_W, r, alpha),
+// piece durations through the smooth positive map, solved by L-BFGS. Cost:
+//   sum_d w_d * integral(sigma_d''')^2 + w_T * T
+//   + sampled penalties: contour-point speed and acceleration <= v_max, a_max (paper eq. 11-13),
+//     r and alpha within bounds, deformed slot spacing >= l_s, slot clearance >= the given value.
+// Per-dimension jerk weights are implemented by optimizing the scaled state sqrt(w_d) sigma_d,
+// whose plain MINCO energy is the weighted one; the penalties undo the scaling.
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "formation/paas.hpp"
+#include "guidance/dvs.hpp"
+#include "guidance/environment.hpp"
+#include "traj/lbfgs.hpp"
+#include "traj/objective.hpp"
+#include "traj/trajectory.hpp"
+
+namespace dg::guidance {
+
+// The inequality constraints, in the values the penalties enforce (callers add their own slack).
+struct DvsLimits {
+  double v_max = 2.0, a_max = 7.0;     // contour points
+  double r_min = 0.0, r_max = 1e9;     // scale bounds
+  double alpha_min = 1.0 / kMaxStretch, alpha_max = kMaxStretch;
+  double l_s = 0.0;                    // slot spacing (0: unchecked)
+  double clearance = 0.0;              // slot distance to obstacles (used only with an environment)
+};
+
+struct OptimizerParams {
+  Vector5d w_energy = (Vector5d() << 1.0, 1.0, 1.0, 4.0, 4.0).finished();  // jerk weight per dimension
+  double w_time = 20.0;                                                    // w_T
+  int samples_per_piece = 10;
+  int n_theta = 2, n_phi = 8;  // contour sphere sampling (polar rings from the equator, azimuths)
+  double w_dynamics = 1e4, w_bounds = 1e6, w_spacing = 1e6, w_clearance = 1e5;
+  traj::LbfgsParams lbfgs = [] {
+    traj::LbfgsParams p;
+    p.max_iterations = 200;
+    p.delta = 1e-5;
+    return p;
+  }();
+};
+
+// The problem, with [q, tau] as decision vector exactly like traj::MincoObjective (q in sigma units).
+class DvsObjective {
+ public:
+  // head, tail: sigma and its first two derivatives. The formation and the environment must outlive
+  // the objective; env may be null (free space). Throws std::invalid_argument on bad sizes/values.
+  DvsObjective(const DvsHead& head, const DvsHead& tail, int pieces, const DvsLimits& limits,
+               const formation::Formation& formation, const Environment* env, const OptimizerParams& params = {});
+
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) { return minco_(x, g); }
+  Eigen::Index size() const { return minco_.size(); }
+  Eigen::VectorXd pack(const Eigen::MatrixXd& q, const Eigen::VectorXd& T) const;
+  traj::Trajectory trajectory(const Eigen::VectorXd& x, std::int64_t t0_ns);
+  const traj::MincoObjective::Parts& parts() const { return minco_.parts(); }
+
+  struct Context;  // the penalty's data, shared with the term held by the MINCO objective
+
+ private:
+  Vector5d scale_;  // sqrt(w_energy)
+  std::shared_ptr<const Context> context_;
+  traj::MincoObjective minco_;
+};
+
+struct DvsSolution {
+  traj::Trajectory trajectory;  // 5-D, sigma units
+  traj::LbfgsResult result;
+};
+
+// Minimizes from the initial waypoints q0 (5 x (M-1)) and durations T0 (M); the trajectory is
+// stamped t0_ns.
+DvsSolution optimize_dvs(const DvsHead& head, const DvsHead& tail, const Eigen::MatrixXd& q0,
+                         const Eigen::VectorXd& T0, const DvsLimits& limits,
+                         const formation::Formation& formation, const Environment* env,
+                         const OptimizerParams& params, std::int64_t t0_ns);
+
+}  // namespace dg::guidance

@@ -1,0 +1,169 @@
+#include "guidance/search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "guidance/dvs.hpp"
+
+namespace dg::guidance {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Variant {
+  double r, alpha;
+};
+
+// Sample points of the unit body ellipsoid for c_o: the centre and two shells of 3 x 8 points.
+const std::vector<Eigen::Vector3d>& unit_body_samples() {
+  static const std::vector<Eigen::Vector3d> points = [] {
+    std::vector<Eigen::Vector3d> p{Eigen::Vector3d::Zero()};
+    for (double rho : {0.5, 1.0})
+      for (double theta : {-0.25 * M_PI, 0.0, 0.25 * M_PI})
+        for (int b = 0; b < 8; ++b) {
+          const double phi = 2.0 * M_PI * b / 8;
+          p.emplace_back(rho * std::cos(theta) * std::cos(phi), rho * std::cos(theta) * std::sin(phi),
+                         rho * std::sin(theta));
+        }
+    return p;
+  }();
+  return points;
+}
+
+bool same_primitive(const Primitive& a, const Primitive& b) {
+  return a.yaw == b.yaw && a.pitch == b.pitch && a.variant == b.variant;
+}
+
+}  // namespace
+
+double tightest_scale(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs,
+                      double alpha, double l_s, double r_hi) {
+  if (slot_spacing(formation, pairs, r_hi, alpha) < l_s) return r_hi;
+  double lo = 0.0, hi = r_hi;  // spacing grows with r: bisect on the feasible side
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (slot_spacing(formation, pairs, mid, alpha) >= l_s ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, const Eigen::Vector3d& goal,
+                                                 const formation::Formation& formation, double l_s,
+                                                 double clearance, const Environment* env) {
+  stats_ = {};
+  const double goal_distance = (goal - p_W).norm();
+  const double length = std::min(params_.horizon + params_.horizon_per_r * formation.r, goal_distance);
+  const Eigen::Vector3d goal_dir = goal_distance > 1e-9 ? Eigen::Vector3d((goal - p_W) / goal_distance)
+                                                        : Eigen::Vector3d::UnitX();
+  const double yaw0 = std::atan2(goal_dir.y(), goal_dir.x()), pitch0 = std::asin(std::clamp(goal_dir.z(), -1.0, 1.0));
+
+  const std::vector<std::pair<int, int>> pairs = neighbour_pairs(formation);
+  std::vector<Variant> variants;
+  for (double alpha : params_.alphas) {
+    for (double k : params_.scales) variants.push_back({k * formation.r, alpha});
+    variants.push_back({tightest_scale(formation, pairs, alpha, (1.0 + params_.spacing_slack) * l_s, formation.r), alpha});
+  }
+  double z_half = 0.5 * l_s;  // the body's vertical half-extent: z never scales
+  for (const formation::Slot& slot : formation.slots) z_half = std::max(z_half, std::abs(slot.offset.z()) + 0.5 * l_s);
+
+  auto slot_gain = [&](const Variant& v) {
+    return Eigen::Vector3d(v.alpha * v.r / formation.r0, v.r / (v.alpha * formation.r0), 1.0);
+  };
+  auto occupied_fraction = [&](const Variant& v, const Eigen::Vector3d& end) {
+    if (!env) return 0.0;
+    const Eigen::Vector3d axes(v.alpha * v.r, v.r / v.alpha, z_half);
+    const int n = std::max(2, static_cast<int>(std::ceil(length / 0.75))) + 1;
+    int hits = 0;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d c = p_W + (end - p_W) * (static_cast<double>(k) / (n - 1));
+      for (const Eigen::Vector3d& u : unit_body_samples()) hits += env->occupied(c + axes.cwiseProduct(u));
+    }
+    return static_cast<double>(hits) / (n * unit_body_samples().size());
+  };
+  // Smallest slot distance to obstacles for the DVS at `centre` with the given gains.
+  auto slot_distance = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& gain) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const formation::Slot& slot : formation.slots) d = std::min(d, env->distance(centre + gain.cwiseProduct(slot.offset)));
+    return d;
+  };
+  // Slots keep clearance + clearance_slack along the primitive, or at least what they have at its
+  // start when that is less (the optimizer flies closer than the search asks, and a DVS in a gap
+  // must still find a way out), never less than the clearance. The slots move rigidly, so with every
+  // slot d - threshold beyond the threshold the next d - threshold of travel is safe (the distance is
+  // 1-Lipschitz): sphere tracing.
+  auto valid = [&](const Primitive& c) {
+    if (!env) return true;
+    const Eigen::Vector3d gain = slot_gain({c.r, c.alpha});
+    const double start = slot_distance(p_W, gain);
+    if (start < clearance) return false;
+    const double threshold = std::min(clearance + params_.clearance_slack, start);
+    for (double t = std::min(length, params_.step);; t = std::min(length, t + params_.step)) {
+      const double d = slot_distance(p_W + t * c.direction, gain) - threshold;
+      if (d < 0.0) return false;
+      if (t >= length) break;
+      t += d;
+    }
+    // A primitive to the goal ends in the undeformed formation there.
+    return !c.to_goal || slot_distance(c.end, slot_gain({formation.r, 1.0})) >= threshold;
+  };
+
+  // Candidates carry the cost without c_o; c_o (the expensive part) is added only to valid ones, in
+  // order of the partial cost, until a partial cost exceeds the cheapest complete one.
+  std::vector<Primitive> candidates;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const Variant& var = variants[v];
+    if (slot_spacing(formation, pairs, var.r, var.alpha) < l_s) {
+      ++stats_.rejected_spacing;
+      continue;
+    }
+    const double c_r = std::pow((var.r - formation.r) / formation.r, 2), c_a = std::pow(var.alpha - 1.0, 2);
+    for (std::size_t j = 0; j < params_.pitch_deg.size(); ++j)
+      for (std::size_t i = 0; i < params_.yaw_deg.size(); ++i) {
+        const double yaw = yaw0 + params_.yaw_deg[i] * kDeg;
+        const double pitch = std::clamp(pitch0 + params_.pitch_deg[j] * kDeg, -0.5 * M_PI, 0.5 * M_PI);
+        Primitive c;
+        c.yaw = static_cast<int>(i);
+        c.pitch = static_cast<int>(j);
+        c.variant = static_cast<int>(v);
+        c.direction = Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+        c.to_goal = params_.yaw_deg[i] == 0.0 && params_.pitch_deg[j] == 0.0 && length == goal_distance;
+        c.end = c.to_goal ? goal : Eigen::Vector3d(p_W + length * c.direction);
+        c.r = var.r;
+        c.alpha = var.alpha;
+        c.cost = params_.w_r * c_r + params_.w_alpha * c_a + params_.w_e * (1.0 - c.direction.dot(goal_dir));
+        candidates.push_back(c);
+      }
+  }
+  stats_.candidates = static_cast<int>(candidates.size());
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Primitive& a, const Primitive& b) { return a.cost < b.cost; });
+  auto complete = [&](Primitive c) {
+    c.cost += params_.w_o * occupied_fraction({c.r, c.alpha}, c.end);
+    return c;
+  };
+  std::optional<Primitive> best;
+  for (const Primitive& c : candidates) {
+    if (best && c.cost >= best->cost) break;
+    if (!valid(c)) {
+      ++stats_.rejected_collision;
+      continue;
+    }
+    const Primitive scored = complete(c);
+    if (!best || scored.cost < best->cost) best = scored;
+  }
+  if (best && last_ && !same_primitive(*best, *last_)) {
+    const auto kept = std::find_if(candidates.begin(), candidates.end(),
+                                   [&](const Primitive& c) { return same_primitive(c, *last_); });
+    if (kept != candidates.end()) {
+      const Primitive previous = complete(*kept);
+      if (previous.cost <= best->cost * (1.0 + params_.hysteresis) + params_.hysteresis_floor && valid(previous))
+        best = previous;
+    }
+  }
+  last_ = best;
+  return best;
+}
+
+}  // namespace dg::guidance

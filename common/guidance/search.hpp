@@ -1,0 +1,77 @@
+#pragma once
+// DVS primitive path search [paper III-B, DESIGN §5.2]. Straight primitives from the centroid along
+// directions around the goal direction (yaw and pitch offsets), each with (r, alpha) variants held
+// constant along it. Score S = 1 / (w_r c_r + w_a c_a + w_o c_o + w_e c_e) with
+//   c_r = ((r - r_a) / r_a)^2   (r_a: the assignment's scale; relative, so weights are unit-free)
+//   c_a = (alpha - 1)^2
+//   c_o = occupied fraction of the deformed body ellipsoid sampled along the primitive
+//   c_e = 1 - cos(goal direction, primitive direction)   ([decision]: the paper's cosine rewards pointing away)
+// A variant is rejected when its deformed slots break l_s, or when a slot comes closer than the
+// clearance (+ clearance_slack, see search.cpp) to an obstacle anywhere along the primitive.
+// Hysteresis: the previous choice is kept while it stays valid and costs at most
+// best (1 + hysteresis) + hysteresis_floor (the floor matters where the best costs about 0).
+#include <Eigen/Core>
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "formation/paas.hpp"
+#include "guidance/environment.hpp"
+
+namespace dg::guidance {
+
+struct SearchParams {
+  std::vector<double> yaw_deg = {0, -4, 4, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50};
+  std::vector<double> pitch_deg = {0, -12, 12};
+  std::vector<double> scales = {1.0, 0.85, 0.7};  // r / r_a; the tightest spacing-safe r is added per alpha
+  // alpha > 1 narrows the formation across y (x gain alpha s, y gain s / alpha), alpha < 1 along x.
+  std::vector<double> alphas = {1.0, 1.2, 1.45, 1.75, 2.1, 2.5, 0.85, 0.7, 0.55, 0.4};
+  double horizon = 8.0;  // m, plus horizon_per_r * r: a large DVS needs longer to reshape
+  double horizon_per_r = 1.0;
+  double step = 0.02;    // least advance of the slot check along a primitive, m: a dip below the
+                         // clearance shallower than step / 2 can slip between two checks
+  double w_r = 1.0, w_alpha = 2.0, w_o = 10.0, w_e = 4.0;
+  double hysteresis = 0.15, hysteresis_floor = 0.02;  // keep the last if cost <= best (1 + h) + floor
+  double clearance_slack = 0.08;  // m the search adds to the slot clearance where it can
+  double spacing_slack = 0.05;  // the tightest scale variant keeps (1 + this) l_s, capped at r_a
+};
+
+struct Primitive {
+  int yaw = 0, pitch = 0, variant = 0;  // indices into the library (the identity used by hysteresis)
+  Eigen::Vector3d direction, end;
+  double r = 0.0, alpha = 1.0;
+  double cost = 0.0;      // 1 / S
+  bool to_goal = false;   // ends at the goal
+};
+
+struct SearchStats {
+  int candidates = 0, rejected_spacing = 0, rejected_collision = 0;
+};
+
+class PrimitiveSearch {
+ public:
+  explicit PrimitiveSearch(SearchParams params = {}) : params_(std::move(params)) {}
+
+  // Best valid primitive from p_W towards the goal for the formation at its scale r_a = formation.r,
+  // keeping slots l_s apart and `clearance` from obstacles; env null = free space. Empty when no
+  // variant passes.
+  std::optional<Primitive> search(const Eigen::Vector3d& p_W, const Eigen::Vector3d& goal,
+                                  const formation::Formation& formation, double l_s, double clearance,
+                                  const Environment* env);
+  void reset() { last_.reset(); }  // forget the hysteresis (e.g. new assignment)
+  const SearchStats& stats() const { return stats_; }
+  const SearchParams& params() const { return params_; }
+
+ private:
+  SearchParams params_;
+  std::optional<Primitive> last_;
+  SearchStats stats_;
+};
+
+// The smallest r (<= r_hi) at which the slots at stretch alpha keep every listed pair >= l_s apart;
+// r_hi if even r_hi does not.
+double tightest_scale(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs,
+                      double alpha, double l_s, double r_hi);
+
+}  // namespace dg::guidance

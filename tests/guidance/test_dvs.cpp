@@ -1,0 +1,119 @@
+// The DVS geometry and the optimizer's objective: gradients exact against finite differences.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "formation/paas.hpp"
+#include "guidance/dvs.hpp"
+#include "guidance/environment.hpp"
+#include "guidance/optimizer.hpp"
+#include "sim/world.hpp"
+
+namespace dg::guidance {
+namespace {
+
+template <class F>
+Eigen::VectorXd numeric_gradient(F&& f, Eigen::VectorXd x, double h) {
+  Eigen::VectorXd g(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double xi = x(i);
+    auto at = [&](double dx) {
+      x(i) = xi + dx;
+      return f(x);
+    };
+    g(i) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
+    x(i) = xi;
+  }
+  return g;
+}
+
+formation::Assignment hexagon() {
+  std::vector<int> ids;
+  std::vector<Eigen::Vector3d> at;
+  for (int i = 0; i < 7; ++i) {
+    ids.push_back(i);
+    at.emplace_back(0.5 * i, 0.0, 1.5);
+  }
+  return formation::solve_paas(formation::builtin_shape("hexagon"), ids, at);
+}
+
+TEST(Dvs, SlotPositionMatchesFormationAndJacobianIsExact) {
+  const formation::Assignment a = hexagon();
+  const Vector5d sigma = make_sigma({1.0, -2.0, 1.5}, 1.3, 0.7);
+  for (const formation::Slot& slot : a.slots) {
+    const Eigen::Vector3d expected = formation::slot_world(a, slot, formation::DvsState{sigma.head<3>(), 1.3, 0.7});
+    EXPECT_LT((slot_position(sigma, slot.offset, a.r0) - expected).norm(), 1e-12);
+    const Eigen::Matrix<double, 3, 5> J = slot_jacobian(sigma, slot.offset, a.r0);
+    for (int d = 0; d < 5; ++d) {
+      const Vector5d h = 1e-6 * Vector5d::Unit(d);
+      const Eigen::Vector3d fd =
+          (slot_position(sigma + h, slot.offset, a.r0) - slot_position(sigma - h, slot.offset, a.r0)) / 2e-6;
+      EXPECT_LT((J.col(d) - fd).norm(), 1e-8) << "dimension " << d;
+    }
+  }
+}
+
+TEST(Dvs, WidthScaleAndSpacing) {
+  const formation::Assignment a = hexagon();
+  const double r = scale_for_width(a, 3.5);
+  const Eigen::Matrix3Xd p = slot_positions(a, make_sigma(Eigen::Vector3d::Zero(), r, 1.0));
+  EXPECT_NEAR(p.row(1).maxCoeff() - p.row(1).minCoeff(), 3.5, 1e-9);
+  // At the assignment's own scale the neighbour pairs see exactly the PAAS spacing.
+  EXPECT_NEAR(slot_spacing(a, neighbour_pairs(a), a.r, 1.0), formation::min_spacing(a), 1e-9);
+}
+
+// Every penalty active: contour speed and acceleration above the limits, a stretch and scale that
+// break the spacing and the bounds, and slots inside the gap wall.
+TEST(DvsObjective, GradientMatchesFiniteDifferences) {
+  const formation::Assignment a = hexagon();
+  sim::World world(Eigen::AlignedBox3d(Eigen::Vector3d(-20, -10, 0), Eigen::Vector3d(20, 10, 4)));
+  world.add(sim::GapWall{0.0, 1.2, 0.4, 0.0});
+  const WorldEnvironment env(world);
+  DvsHead head = DvsHead::Zero(), tail = DvsHead::Zero();
+  head.col(0) = make_sigma({-1.5, 0.1, 1.5}, a.r, 1.0);
+  head.col(1) = make_sigma({3.0, 0.5, 0.0}, 0.8, -1.0);
+  head.col(2) = make_sigma({2.0, 0.0, 1.0}, 0.5, 0.5);
+  tail.col(0) = make_sigma({1.5, -0.1, 1.6}, 0.8 * a.r, 0.45);
+  DvsLimits limits;
+  limits.v_max = 1.5;
+  limits.a_max = 2.0;
+  limits.r_min = 0.9 * a.r;
+  limits.r_max = 1.1 * a.r;
+  limits.alpha_min = 0.6;
+  limits.alpha_max = 1.5;
+  limits.l_s = a.l_s;
+  limits.clearance = 0.3;
+  OptimizerParams params;
+  params.w_energy << 1.0, 1.0, 1.0, 4.0, 9.0;
+  params.samples_per_piece = 6;
+  const int M = 3;
+  DvsObjective f(head, tail, M, limits, a, &env, params);
+  Eigen::MatrixXd q(5, M - 1);
+  q.col(0) = make_sigma({-0.5, 0.05, 1.5}, 0.7 * a.r, 0.5);
+  q.col(1) = make_sigma({0.3, 0.0, 1.55}, 0.75 * a.r, 2.0);
+  const Eigen::VectorXd x = f.pack(q, Eigen::Vector3d(0.6, 0.5, 0.7));
+  Eigen::VectorXd g(x.size()), scratch(x.size());
+  const double cost = f(x, g);
+  ASSERT_TRUE(std::isfinite(cost));
+  EXPECT_GT(f.parts().penalty, 1.0);  // the penalties really are active
+  const Eigen::VectorXd fd = numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
+  EXPECT_LT((g - fd).norm() / fd.norm(), 1e-5) << "analytic " << g.transpose() << "\nnumeric  " << fd.transpose();
+}
+
+TEST(DvsObjective, TrajectoryIsInSigmaUnitsAndMeetsBoundaryStates) {
+  const formation::Assignment a = hexagon();
+  DvsHead head = DvsHead::Zero(), tail = DvsHead::Zero();
+  head.col(0) = make_sigma({0, 0, 1.5}, a.r, 1.0);
+  head.col(1) = make_sigma({1, 0, 0}, 0.1, 0.0);
+  tail.col(0) = make_sigma({5, 1, 1.5}, 0.8 * a.r, 0.6);
+  OptimizerParams params;
+  params.w_energy << 1.0, 1.0, 1.0, 25.0, 16.0;
+  DvsObjective f(head, tail, 3, DvsLimits{}, a, nullptr, params);
+  const traj::Trajectory t = f.trajectory(f.pack(Eigen::MatrixXd::Zero(5, 2), Eigen::Vector3d(1, 1, 1)), 42);
+  EXPECT_EQ(t.t0_ns(), 42);
+  EXPECT_LT((state_at(t, 42) - head).norm(), 1e-9);
+  EXPECT_LT((t.position(t.duration()) - tail.col(0)).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace dg::guidance

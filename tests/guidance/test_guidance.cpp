@@ -1,0 +1,227 @@
+// The guidance cycle in closed loop: plan at 5 Hz, fly the first 0.2 s of each plan, replan from the
+// state reached, and check what the agents would fly (DESIGN §8 quantities) at every sampled time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "formation/paas.hpp"
+#include "guidance/guidance.hpp"
+#include "sim/world.hpp"
+
+namespace dg::guidance {
+namespace {
+
+constexpr std::int64_t kCycleNs = 200'000'000;  // 5 Hz
+constexpr double kCycle = 0.2, kVmax = 2.0, kAmax = 7.0, kInf = std::numeric_limits<double>::infinity();
+
+formation::Assignment paas(const std::string& shape, int n) {
+  std::vector<int> ids;
+  std::vector<Eigen::Vector3d> at;
+  for (int i = 0; i < n; ++i) {
+    ids.push_back(i);
+    at.emplace_back(-7.0, 0.3 * i, 1.5);
+  }
+  return formation::solve_paas(formation::builtin_shape(shape), ids, at);
+}
+
+sim::World gap_world(double width, double center_y) {
+  sim::World world(Eigen::AlignedBox3d(Eigen::Vector3d(-20, -10, 0), Eigen::Vector3d(20, 10, 4)));
+  world.add(sim::GapWall{0.0, width, 0.4, center_y});
+  return world;
+}
+
+struct Flight {
+  int cycles = 0, holds = 0;
+  int flickers = 0;  // the target of two cycles ago chosen again after a different one
+  PlanCheck flown{kInf, kInf, 0.0, 0.0};  // over everything flown
+  double min_alpha = kInf, max_alpha = 0.0, max_offset = 0.0;  // offset: centroid from the start-goal line
+  DvsHead state;                                               // where the flight ended
+};
+
+// Closed loop from `start` at rest until the centroid rests within 5 cm of the goal.
+Flight fly(Guidance& guidance, const formation::Assignment& a, const Vector5d& start, const Eigen::Vector3d& goal,
+           const Environment* env, int max_cycles) {
+  Flight f;
+  GuidanceInput in;
+  in.assignment = &a;
+  in.goal = goal;
+  in.v_max = kVmax;
+  in.a_max = kAmax;
+  in.env = env;
+  in.state = DvsHead::Zero();
+  in.state.col(0) = start;
+  const Eigen::Vector3d line = (goal - start.head<3>()).normalized();
+  // What a plan aims at: the primitive's direction and shape, or the goal (any variant reaching it
+  // ends there undeformed).
+  struct Target {
+    bool set = false;
+    int yaw = 0, pitch = 0;
+    double r = 0.0, alpha = 1.0;
+    bool operator==(const Target& o) const {
+      return set && o.set && yaw == o.yaw && pitch == o.pitch && r == o.r && alpha == o.alpha;
+    }
+  };
+  Target last, before_last;
+  auto target = [&](const DvsPlan& plan) {
+    if (!plan.primitive) return Target{};
+    const Primitive& p = *plan.primitive;
+    return p.to_goal ? Target{true, 0, 0, a.r, 1.0} : Target{true, p.yaw, p.pitch, p.r, p.alpha};
+  };
+  for (; f.cycles < max_cycles; ++f.cycles) {
+    in.start_ns = f.cycles * kCycleNs;
+    const DvsPlan plan = guidance.plan(in);
+    f.holds += plan.status != PlanStatus::Ok;
+    const Target now = target(plan);
+    f.flickers += now == before_last && !(now == last);
+    before_last = last;
+    last = now;
+    const PlanCheck c = check_plan(plan.trajectory, a, env, 0.01, kCycle);
+    f.flown = {std::min(f.flown.min_clearance, c.min_clearance), std::min(f.flown.min_spacing, c.min_spacing),
+               std::max(f.flown.max_speed, c.max_speed), std::max(f.flown.max_acc, c.max_acc)};
+    for (int k = 0; k <= 20; ++k) {
+      const Eigen::VectorXd s = plan.trajectory.position(kCycle * k / 20);
+      f.min_alpha = std::min(f.min_alpha, s(kAlpha));
+      f.max_alpha = std::max(f.max_alpha, s(kAlpha));
+      const Eigen::Vector3d d = s.head<3>() - start.head<3>();
+      f.max_offset = std::max(f.max_offset, (d - d.dot(line) * line).norm());
+    }
+    in.state = state_at(plan.trajectory, in.start_ns + kCycleNs);
+    if ((in.state.col(0).head<3>() - goal).norm() < 0.05 && in.state.col(1).norm() < 0.05) break;
+  }
+  f.state = in.state;
+  return f;
+}
+
+// Gap benchmark of issue 6: diamond4 3.5 m wide, 7 m before a gap wall, goal 7 m past it.
+void expect_through_gap(double width, double center_y) {
+  const sim::World world = gap_world(width, center_y);
+  const WorldEnvironment env(world);
+  formation::Assignment a = paas("diamond4", 4);
+  a.r = scale_for_width(a, 3.5);
+  Guidance guidance;
+  const Eigen::Vector3d goal(7.0, center_y, 1.5);
+  const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &env, 120);
+  const double clearance = guidance.params().r_agent + guidance.params().margin;
+  EXPECT_EQ(f.holds, 0);
+  EXPECT_EQ(f.flickers, 0);
+  EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05) << "did not reach the goal in " << f.cycles << " cycles";
+  EXPECT_GE(f.flown.min_clearance, clearance);
+  EXPECT_GE(f.flown.min_spacing, a.l_s);
+  EXPECT_LE(f.flown.max_speed, 1.02 * kVmax);
+  EXPECT_LE(f.flown.max_acc, 1.02 * kAmax);
+  EXPECT_NEAR(f.state(kAlpha, 0), 1.0, 0.01);  // undeformed again at the goal
+  EXPECT_NEAR(f.state(kR, 0), a.r, 0.01 * a.r);
+}
+
+TEST(GuidanceGap, Width3_2) { expect_through_gap(3.2, 0.0); }
+TEST(GuidanceGap, Width2_8) { expect_through_gap(2.8, 0.0); }
+TEST(GuidanceGap, Width2_4) { expect_through_gap(2.4, 0.0); }
+TEST(GuidanceGap, Width2_0) { expect_through_gap(2.0, 0.0); }
+TEST(GuidanceGap, Width1_6) { expect_through_gap(1.6, 0.0); }
+TEST(GuidanceGap, OffsetLeft) { expect_through_gap(2.4, 1.5); }
+TEST(GuidanceGap, OffsetRight) { expect_through_gap(2.0, -1.0); }
+
+TEST(GuidanceFreeSpace, FliesStraightUndeformed) {
+  const formation::Assignment a = paas("hexagon", 7);
+  Guidance guidance;
+  const Eigen::Vector3d goal(6.0, 3.0, 2.0);
+  const Flight f = fly(guidance, a, make_sigma({-4.0, 0.0, 1.5}, a.r, 1.0), goal, nullptr, 80);
+  EXPECT_EQ(f.holds, 0);
+  EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05);
+  EXPECT_LT(f.max_offset, 0.05);
+  // The optimizer keeps spacing_slack (2 %) above l_s, which a percent of stretch can trade for.
+  EXPECT_GT(f.min_alpha, 0.98);
+  EXPECT_LT(f.max_alpha, 1.02);
+  EXPECT_LE(f.flown.max_speed, 1.02 * kVmax);
+  EXPECT_GE(f.flown.min_spacing, a.l_s * (1.0 - 1e-3));
+}
+
+// After a join or a leave the scale moves from the old r to the new one without a jump: continuous
+// with the state flown, at a rate the contour-point speed limit allows, without a large overshoot.
+void expect_scale_follows(int before, int after) {
+  const formation::Assignment old_a = paas("hexagon", before), new_a = paas("hexagon", after);
+  ASSERT_GT(std::abs(old_a.r - new_a.r), 0.05) << "the test needs counts with different scales";
+  Guidance guidance;
+  GuidanceInput in;
+  in.assignment = &new_a;
+  in.goal = Eigen::Vector3d(20.0, 0.0, 1.5);
+  in.state = DvsHead::Zero();
+  in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, old_a.r, 1.0);
+  in.state.col(1).x() = 1.5;  // in flight
+  const DvsPlan plan = guidance.plan(in);
+  ASSERT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
+  EXPECT_EQ(plan.assignment_seq, new_a.seq);
+  const traj::Trajectory& t = plan.trajectory;
+  EXPECT_NEAR(t.position(0.0)(kR), old_a.r, 1e-9);  // continuous with the state flown
+  EXPECT_NEAR(t.velocity(0.0)(kR), 0.0, 1e-9);
+  const double lo = std::min(old_a.r, new_a.r), hi = std::max(old_a.r, new_a.r);
+  double r_min = lo, r_max = hi, rate = 0.0;
+  for (int k = 0; k <= 200; ++k) {
+    const double s = t.duration() * k / 200;
+    r_min = std::min(r_min, t.position(s)(kR));
+    r_max = std::max(r_max, t.position(s)(kR));
+    rate = std::max(rate, std::abs(t.velocity(s)(kR)));
+  }
+  EXPECT_GT(r_min, lo - 0.25 * (hi - lo));
+  EXPECT_LT(r_max, hi + 0.25 * (hi - lo));
+  EXPECT_LT(rate, kVmax);
+  // Within two seconds of flight the scale has settled on the new r (no obstacle asks otherwise).
+  const Flight f = fly(guidance, new_a, make_sigma({0.0, 0.0, 1.5}, old_a.r, 1.0), Eigen::Vector3d(6, 0, 1.5),
+                       nullptr, 10);
+  EXPECT_NEAR(f.state(kR, 0), new_a.r, 0.02 * new_a.r);
+}
+
+TEST(GuidanceScale, FollowsJoin) { expect_scale_follows(7, 12); }
+TEST(GuidanceScale, FollowsLeave) { expect_scale_follows(7, 4); }
+
+// Bad input: a Hold plan with a reason, braking to rest where the DVS is, never a throw.
+void expect_hold(Guidance& guidance, const GuidanceInput& in, const std::string& why) {
+  DvsPlan plan;
+  ASSERT_NO_THROW(plan = guidance.plan(in));
+  EXPECT_EQ(plan.status, PlanStatus::Hold);
+  EXPECT_NE(plan.reason.find(why), std::string::npos) << plan.reason;
+  ASSERT_FALSE(plan.trajectory.empty());
+  const traj::Trajectory& t = plan.trajectory;
+  EXPECT_LT((state_at(t, in.start_ns) - in.state).norm(), 1e-9);
+  EXPECT_LT(t.velocity(t.duration()).norm(), 1e-9);
+  EXPECT_LT((t.position(t.duration()).head<3>() - in.state.col(0).head<3>()).norm(), 1.0);
+}
+
+TEST(GuidanceBadInput, HoldsPosition) {
+  const sim::World world = gap_world(2.0, 0.0);
+  const WorldEnvironment env(world);
+  formation::Assignment a = paas("diamond4", 4);
+  Guidance guidance;
+  GuidanceInput in;
+  in.start_ns = 123;
+  in.state = DvsHead::Zero();
+  in.state.col(0) = make_sigma({-5.0, 0.0, 1.5}, a.r, 1.0);
+  in.state.col(1).x() = 1.0;
+  in.goal = Eigen::Vector3d(5.0, 0.0, 1.5);
+  in.env = &env;
+  expect_hold(guidance, in, "no assignment");
+
+  formation::Assignment empty = a;
+  empty.slots.clear();
+  in.assignment = &empty;
+  expect_hold(guidance, in, "empty");
+
+  in.assignment = &a;
+  in.goal = Eigen::Vector3d(0.0, 3.0, 1.5);  // inside the wall
+  expect_hold(guidance, in, "goal");
+
+  in.goal = Eigen::Vector3d(5.0, 0.0, 1.5);
+  in.v_max = -1.0;
+  expect_hold(guidance, in, "v_max");
+
+  in.v_max = kVmax;
+  in.state(0, 0) = std::nan("");
+  DvsPlan plan;
+  ASSERT_NO_THROW(plan = guidance.plan(in));
+  EXPECT_EQ(plan.status, PlanStatus::Hold);
+  EXPECT_TRUE(plan.trajectory.empty());  // no position to hold: nothing to send
+}
+
+}  // namespace
+}  // namespace dg::guidance
