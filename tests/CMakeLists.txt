@@ -1,4 +1,5 @@
 add_subdirectory(dds)
+add_subdirectory(msgs)
 add_subdirectory(traj)
 add_subdirectory(formation)
 add_subdirectory(sim)

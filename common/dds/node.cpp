@@ -139,6 +139,17 @@ std::string profile_path(const std::string& profile) {
   throw std::runtime_error("QoS profile '" + profile + "' not found (tried " + list + ")");
 }
 
+void load_profile(const std::string& profile) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const std::string path = profile_path(profile);
+  std::lock_guard<std::mutex> lock(g_xml_mutex);
+  if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("cannot load QoS profile file " + path);
+  fdds::DomainParticipantQos pqos;
+  if (factory->get_participant_qos_from_profile("dg_" + profile, pqos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(path + ": no <participant profile_name=\"dg_" + profile + "\">");
+}
+
 struct ParticipantCore {
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher = nullptr;
@@ -181,15 +192,9 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
   if (core_->domain < 0 || core_->domain > 232) throw std::runtime_error("DDS domain must be in [0, 232]");
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  const std::string path = profile_path(core_->profile);
-  {
-    std::lock_guard<std::mutex> lock(g_xml_mutex);
-    if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("cannot load QoS profile file " + path);
-  }
+  load_profile(core_->profile);
   fdds::DomainParticipantQos pqos;
-  if (factory->get_participant_qos_from_profile("dg_" + core_->profile, pqos) != ReturnCode_t::RETCODE_OK)
-    throw std::runtime_error(path + ": no <participant profile_name=\"dg_" + core_->profile + "\">");
+  factory->get_participant_qos_from_profile("dg_" + core_->profile, pqos);
   pqos.name(options.name);
   // Flow controllers cannot be given in XML on Fast DDS 2.9: the map writer's limiter lives here.
   auto limiter = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();

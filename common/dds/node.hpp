@@ -32,6 +32,9 @@ struct NodeOptions {
 // The XML file of a profile: $DG_QOS_DIR/<profile>.xml, else the source tree's deploy/qos, else
 // /usr/share/deformguide/qos. Throws std::runtime_error naming what was tried.
 std::string profile_path(const std::string& profile);
+// Loads the profile's XML and checks it defines <participant profile_name="dg_PROFILE">; throws
+// std::runtime_error naming the file otherwise. Creates nothing, so it is safe for any profile.
+void load_profile(const std::string& profile);
 
 struct ParticipantCore;
 template <class M>

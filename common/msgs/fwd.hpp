@@ -3,6 +3,7 @@
 // messages around need not include the generated code.
 namespace dg::msg {
 class Header;
+class Vec3;
 class Odometry;
 class PointCloud;
 class AgentTrajectory;

@@ -1,4 +1,4 @@
-// dg-ctl: the command line for people and scripts — join, leave, goal, echo (DESIGN §2).
+// dg-ctl: the command line for people and scripts — join, leave, goal, shape, echo (DESIGN §2).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -6,10 +6,13 @@
 #include <chrono>
 #include <thread>
 
+#include "FormationShape.h"
 #include "MissionGoal.h"
 #include "SwarmEvent.h"
 #include "ctl/echo.hpp"
 #include "dds/node.hpp"
+#include "formation/shape.hpp"
+#include "msgs/convert.hpp"
 #include "util/clock.hpp"
 #include "util/process.hpp"
 
@@ -86,6 +89,12 @@ int main(int argc, char** argv) {
   goal->add_option("--v-max", v_max, "speed limit, m/s")->capture_default_str()->check(CLI::PositiveNumber);
   goal->add_option("--a-max", a_max, "acceleration limit, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
 
+  std::string shape_file;
+  double d_z = formation::kDefaultLayerSpacing;
+  auto* shape = app.add_subcommand("shape", "set the desired formation shape (dg-paas repartitions)");
+  shape->add_option("shape", shape_file, "built-in name or YAML shape file")->required();
+  shape->add_option("--d-z", d_z, "layer spacing for sliced solids, m")->capture_default_str();
+
   std::string topic;
   int count = 0;
   double timeout_s = 0;
@@ -124,6 +133,11 @@ int main(int argc, char** argv) {
       }
       e.reason(reason);
       return deliver(dds::Topic::SwarmEvent, e, wait_s);
+    }
+    if (*shape) {
+      msg::FormationShape m;
+      msgs::to_msg(formation::load_shape(shape_file, d_z), m);
+      return deliver(dds::Topic::FormationShape, m, wait_s);
     }
     if (*goal) {
       msg::MissionGoal g;

@@ -180,3 +180,16 @@ TEST_F(Transport, ReaderDropsAndCountsInvalidSamples) {
   EXPECT_EQ(reader->accepted(), 1u);
   EXPECT_EQ(delivered.load(), 1);
 }
+
+TEST(Profiles, EveryShippedProfileLoads) {
+  for (const char* profile : {"local", "lan", "5g"}) EXPECT_NO_THROW(dds::load_profile(profile)) << profile;
+}
+
+TEST(Profiles, UnknownProfileNamesWhatWasTried) {
+  try {
+    dds::load_profile("nope");
+    FAIL() << "an unknown profile must throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.xml"), std::string::npos) << e.what();
+  }
+}
