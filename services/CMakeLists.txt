@@ -1,4 +1,8 @@
 add_subdirectory(bench)
 add_subdirectory(ctl)
+add_subdirectory(paas)
+add_subdirectory(mapper)
+add_subdirectory(sim)
+add_subdirectory(guidance)
 add_subdirectory(skeleton)
 add_subdirectory(paas-solve)

@@ -7,8 +7,5 @@ function(dg_skeleton name sender role issue)
 endfunction()
 
 dg_skeleton(dg-agent 0 "per-drone MINCO planner" "the planner comes with issue 7")
-dg_skeleton(dg-guidance dg::msg::SENDER_GUIDANCE "DVS path search and optimization" "guidance comes with issue 6")
 dg_skeleton(dg-record dg::msg::SENDER_RECORD "recorder of every topic" "recording comes with issue 10")
 dg_skeleton(dg-launch dg::msg::SENDER_LAUNCH "starts and supervises a scenario's processes" "the launcher comes with issue 9")
-dg_skeleton(dg-sim dg::msg::SENDER_SIM "emulated world, vehicles and LiDAR" "the simulator comes with issue 5")
-dg_skeleton(dg-mapper dg::msg::SENDER_MAPPER "OctoMap aggregation of forwarded clouds" "the mapper comes with issue 5")

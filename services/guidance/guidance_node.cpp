@@ -1,0 +1,154 @@
+#include "guidance/guidance_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "AgentTrajectory.h"
+#include "DvsTrajectory.h"
+#include "FormationAssignment.h"
+#include "MissionGoal.h"
+#include "OccupancyMap.h"
+#include "SwarmEvent.h"
+#include "dds/node.hpp"
+#include "map/occupancy_map.hpp"
+#include "msgs/convert.hpp"
+#include "util/process.hpp"
+
+namespace dg::guidance_node {
+
+namespace {
+
+// Everything the DDS threads deliver; the planning loop copies what it needs under the lock.
+struct Inbox {
+  std::mutex mutex;
+  std::optional<formation::Assignment> assignment;
+  std::optional<msg::MissionGoal> goal;
+  std::shared_ptr<const map::OccupancyMap> map;
+  std::map<int, traj::Trajectory> trajectories;  // agent id -> latest
+  std::map<int, Eigen::Vector3d> joined_at;      // agent id -> JOIN position (before it has a plan)
+  std::optional<traj::Trajectory> resumed;       // a DVS of an earlier dg-guidance (transient local)
+};
+
+// Where the formation is before there is a DVS: the centroid of the assigned agents and the scale
+// that best fits their spread (least squares over x and y), undeformed.
+std::optional<guidance::DvsHead> initial_state(const formation::Assignment& a, const std::map<int, Eigen::Vector3d>& at) {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;  // (position, offset)
+  for (const auto& s : a.slots)
+    if (auto it = at.find(s.agent); it != at.end()) pairs.emplace_back(it->second, s.offset);
+  if (pairs.empty()) return std::nullopt;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero(), d = Eigen::Vector3d::Zero();
+  for (const auto& [p, o] : pairs) {
+    c += p;
+    d += o;
+  }
+  c /= static_cast<double>(pairs.size());
+  d /= static_cast<double>(pairs.size());
+  double num = 0, den = 0;
+  for (const auto& [p, o] : pairs) {
+    num += (p - c).head<2>().dot((o - d).head<2>());
+    den += (o - d).head<2>().squaredNorm();
+  }
+  const double s = (den > 1e-12 && num > 0) ? num / den : a.r / a.r0;
+  guidance::DvsHead head = guidance::DvsHead::Zero();
+  head.col(0) = guidance::make_sigma(c - Eigen::Vector3d(s * d.x(), s * d.y(), d.z()), s * a.r0, 1.0);
+  return head;
+}
+
+}  // namespace
+
+int run(const Options& options) {
+  guidance::Guidance planner(options.params);
+  dds::Participant node(dds::NodeOptions("dg-guidance", msg::SENDER_GUIDANCE));
+  Inbox in;
+  auto out = node.writer<msg::DvsTrajectory>(dds::Topic::Dvs);
+  auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
+                                                           [&](const msg::FormationAssignment& m) {
+                                                             std::lock_guard<std::mutex> lock(in.mutex);
+                                                             in.assignment = msgs::from_msg(m);
+                                                           });
+  auto goals = node.reader<msg::MissionGoal>(dds::Topic::MissionGoal, [&](const msg::MissionGoal& m) {
+    std::lock_guard<std::mutex> lock(in.mutex);
+    in.goal = m;
+  });
+  auto maps = node.reader<msg::OccupancyMap>(dds::Topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
+    try {
+      auto decoded = std::make_shared<const map::OccupancyMap>(map::OccupancyMap::decode(
+          m.octree(), Eigen::AlignedBox3d(msgs::from_vec3(m.min()), msgs::from_vec3(m.max())), m.resolution()));
+      std::lock_guard<std::mutex> lock(in.mutex);
+      in.map = std::move(decoded);
+    } catch (const map::MapDecodeError& e) {
+      spdlog::warn("map from sender {} not decoded, keeping the last one: {}", m.header().sender(), e.what());
+    }
+  });
+  auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+    std::lock_guard<std::mutex> lock(in.mutex);
+    in.trajectories.insert_or_assign(m.agent(), msgs::from_msg(m));
+  });
+  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+    std::lock_guard<std::mutex> lock(in.mutex);
+    for (std::size_t i = 0; i < m.positions().size(); ++i) in.joined_at[m.agents()[i]] = msgs::from_vec3(m.positions()[i]);
+  });
+  // After a restart the last DVS of the previous dg-guidance arrives here (transient local) and the
+  // new plan continues from it, so the agents see no jump.
+  auto previous = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+    std::lock_guard<std::mutex> lock(in.mutex);
+    if (m.header().sender() == msg::SENDER_GUIDANCE && !in.resumed) in.resumed = msgs::from_msg(m);
+  });
+  spdlog::info("planning at {} Hz on domain {} ({})", options.rate_hz, node.domain(), node.profile());
+
+  std::optional<traj::Trajectory> last;
+  bool waiting_logged = false;
+  const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(1.0 / options.rate_hz));
+  while (util::sleep_while_running(period)) {
+    const std::int64_t start_ns = node.clock().now_ns() + static_cast<std::int64_t>(1e9 * options.lead_s);
+    guidance::GuidanceInput input;
+    std::optional<formation::Assignment> assignment;
+    std::shared_ptr<const map::OccupancyMap> map;
+    std::map<int, Eigen::Vector3d> positions;
+    {
+      std::lock_guard<std::mutex> lock(in.mutex);
+      if (!in.assignment || !in.goal) {
+        if (!waiting_logged) spdlog::info("waiting for an assignment and a goal");
+        waiting_logged = true;
+        continue;
+      }
+      assignment = in.assignment;
+      map = in.map;
+      input.goal = msgs::from_vec3(in.goal->position());
+      input.v_max = in.goal->v_max();
+      input.a_max = in.goal->a_max();
+      if (!last && in.resumed) last = in.resumed;
+      positions = in.joined_at;
+      for (const auto& [id, t] : in.trajectories) positions[id] = t.position(t.local_time(start_ns));
+    }
+    if (last) {
+      input.state = guidance::state_at(*last, start_ns);
+    } else if (auto head = initial_state(*assignment, positions)) {
+      input.state = *head;
+    } else {
+      continue;  // no agent of the assignment has a known position yet
+    }
+    input.start_ns = start_ns;
+    input.assignment = &*assignment;
+    std::optional<guidance::MapEnvironment> env;
+    if (map) env.emplace(*map);
+    input.env = env ? &*env : nullptr;  // no map yet: free space
+
+    const auto plan = planner.plan(input);
+    if (plan.status != guidance::PlanStatus::Ok) spdlog::warn("holding: {}", plan.reason);
+    if (plan.trajectory.empty()) continue;
+    msg::DvsTrajectory m;
+    msgs::to_msg(plan.trajectory, plan.assignment_seq, m);
+    out->write(m);
+    last = plan.trajectory;
+  }
+  spdlog::info("dropped invalid samples: assignments {}, goals {}, maps {}, trajectories {}, events {}",
+               assignments->dropped(), goals->dropped(), maps->dropped(), trajectories->dropped(), events->dropped());
+  return 0;
+}
+
+}  // namespace dg::guidance_node

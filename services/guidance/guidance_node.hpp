@@ -1,0 +1,16 @@
+#pragma once
+// dg-guidance's DDS adapter around guidance::Guidance (DESIGN §2, §5.2-5.3): map, assignment, goal
+// and agent trajectories in; a DVS trajectory out at 5 Hz.
+#include "guidance/guidance.hpp"
+
+namespace dg::guidance_node {
+
+struct Options {
+  guidance::GuidanceParams params;
+  double rate_hz = 5.0;
+  double lead_s = 0.1;  // a plan starts this far in the future: compute time + link delay
+};
+
+int run(const Options& options);
+
+}  // namespace dg::guidance_node

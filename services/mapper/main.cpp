@@ -1,0 +1,24 @@
+// dg-mapper: aggregates the outline agents' FoV clouds into the swarm's OctoMap (paper II-C).
+#include <CLI/CLI.hpp>
+
+#include "mapper/mapper_node.hpp"
+#include "util/process.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dg-mapper: OctoMap from dg/swarm/cloud, published on dg/map/occupancy"};
+  dg::util::ProcessOptions process;
+  dg::util::add_process_options(app, process);
+  dg::mapper::Options options;
+  std::vector<double> bounds{-20, -10, 0, 20, 10, 4};
+  app.add_option("--bounds", bounds, "mapped box xmin,ymin,zmin,xmax,ymax,zmax, m")
+      ->delimiter(',')
+      ->expected(6)
+      ->capture_default_str();
+  app.add_option("--resolution", options.map.resolution, "leaf size, m")->capture_default_str();
+  app.add_option("--max-range", options.map.max_range, "longest ray inserted, m")->capture_default_str();
+  app.add_option("--rate", options.rate_hz, "map publications per second")->capture_default_str()->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  options.map.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(bounds[0], bounds[1], bounds[2]),
+                                           Eigen::Vector3d(bounds[3], bounds[4], bounds[5]));
+  return dg::util::run_main("dg-mapper", process, [&] { return dg::mapper::run(options); });
+}

@@ -1,0 +1,16 @@
+#pragma once
+// dg-mapper's DDS adapter around map::Mapper: forwarded FoV clouds in (dg/swarm/cloud), the
+// swarm's OctoMap out (dg/map/occupancy) at a fixed rate (DESIGN §2, §5.5).
+#include "map/mapper.hpp"
+
+namespace dg::mapper {
+
+struct Options {
+  map::MapperParams map;
+  double rate_hz = 2.0;       // map publications per second
+  std::size_t max_queue = 64;  // clouds waiting for insertion; the oldest is dropped beyond it
+};
+
+int run(const Options& options);
+
+}  // namespace dg::mapper

@@ -1,0 +1,95 @@
+#include "sim/sim_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <mutex>
+#include <optional>
+
+#include "AgentTrajectory.h"
+#include "Odometry.h"
+#include "PointCloud.h"
+#include "SwarmEvent.h"
+#include "dds/node.hpp"
+#include "msgs/convert.hpp"
+#include "sim/world.hpp"
+#include "util/process.hpp"
+#include "util/yaml.hpp"
+
+namespace dg::sim_node {
+
+namespace {
+
+struct Drone {
+  Eigen::Vector3d hover;                 // where it joined
+  std::optional<traj::Trajectory> plan;  // latest trajectory, flown with ideal tracking
+  sim::Lidar lidar;
+  std::int64_t next_scan_ns = 0;
+};
+
+// Position, velocity, acceleration at mission time t: the plan's, or hovering.
+std::array<Eigen::Vector3d, 3> state(const Drone& d, std::int64_t t_ns) {
+  if (!d.plan) return {d.hover, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  const double t = d.plan->local_time(t_ns);
+  return {d.plan->position(t), d.plan->velocity(t), d.plan->acceleration(t)};
+}
+
+}  // namespace
+
+int run(const Options& options) {
+  const auto world = sim::World::from_yaml(util::Yaml::load_file(options.scenario)["world"]);
+  dds::Participant node(dds::NodeOptions("dg-sim", msg::SENDER_SIM));
+  std::mutex mutex;
+  std::map<int, Drone> drones;
+  std::uint64_t seed = options.lidar.seed;
+
+  auto odom_out = node.writer<msg::Odometry>(dds::Topic::Odometry);
+  auto scan_out = node.writer<msg::PointCloud>(dds::Topic::Scan);
+  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (std::size_t i = 0; i < m.agents().size(); ++i) {
+      const int id = m.agents()[i];
+      if (m.kind() == msg::LEAVE) {
+        drones.erase(id);
+      } else if (!drones.count(id)) {
+        sim::LidarParams lidar = options.lidar;
+        lidar.seed = seed++;  // independent noise per drone, reproducible per join order
+        drones.emplace(id, Drone{msgs::from_vec3(m.positions()[i]), std::nullopt, sim::Lidar(lidar), 0});
+      }
+    }
+  });
+  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = drones.find(m.agent()); it != drones.end()) it->second.plan = msgs::from_msg(m);
+  });
+  spdlog::info("world {} with {} boxes and {} cylinders; drones enter by JOIN events", options.scenario,
+               world.boxes().size(), world.cylinders().size());
+
+  const auto odom_period = std::chrono::duration<double>(1.0 / options.odom_hz);
+  const auto scan_period_ns = static_cast<std::int64_t>(1e9 / options.lidar.rate_hz);
+  while (util::sleep_while_running(std::chrono::duration_cast<std::chrono::nanoseconds>(odom_period))) {
+    std::lock_guard<std::mutex> lock(mutex);
+    const std::int64_t now = node.clock().now_ns();
+    for (auto& [id, drone] : drones) {
+      const auto [p, v, a] = state(drone, now);
+      msg::Odometry odom;
+      odom.agent(id);
+      odom.position(msgs::to_vec3(p));
+      odom.velocity(msgs::to_vec3(v));
+      odom.acceleration(msgs::to_vec3(a));
+      odom.yaw(0.0);
+      odom_out->write(odom);
+      if (now < drone.next_scan_ns) continue;
+      drone.next_scan_ns = now + scan_period_ns;
+      const auto scan = drone.lidar.scan(world, p, Eigen::Quaterniond::Identity());
+      msg::PointCloud cloud;
+      msgs::to_msg(id, msgs::Cloud{scan.origin, scan.points}, cloud);
+      scan_out->write(cloud);
+    }
+  }
+  spdlog::info("events: {} applied, {} dropped; trajectories: {} accepted, {} dropped", events->accepted(),
+               events->dropped(), plans->accepted(), plans->dropped());
+  return 0;
+}
+
+}  // namespace dg::sim_node

@@ -1,0 +1,82 @@
+// dg-guidance as a separate process: given an assignment, a goal and where the agents are, it
+// publishes at about 5 Hz a DVS trajectory built for that assignment, starting where the formation
+// is and heading for the goal.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "DvsTrajectory.h"
+#include "FormationAssignment.h"
+#include "MissionGoal.h"
+#include "SwarmEvent.h"
+#include "dds/node.hpp"
+#include "formation/paas.hpp"
+#include "msgs/convert.hpp"
+#include "support/child.hpp"
+
+using namespace dg;
+using namespace std::chrono_literals;
+
+TEST(GuidanceService, PlansTheDvsFromTheFormationTowardTheGoal) {
+  test::private_domain(80);
+  test::Child guidance("dg-guidance", {"--log-level", "warn"});
+  ASSERT_TRUE(guidance.started());
+  dds::Participant node(dds::NodeOptions("test-guidance", msg::SENDER_TEST));
+  std::mutex mutex;
+  std::vector<msg::DvsTrajectory> plans;
+  auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    plans.push_back(m);
+  });
+  auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto assignments = node.writer<msg::FormationAssignment>(dds::Topic::FormationAssignment);
+  auto goals = node.writer<msg::MissionGoal>(dds::Topic::MissionGoal);
+  ASSERT_TRUE(goals->wait_for_readers(1, 20s));
+
+  // Seven drones hovering in a hexagon around (-5, 0, 1.5), and the goal 10 m ahead.
+  const std::vector<int> ids{0, 1, 2, 3, 4, 5, 6};
+  std::vector<Eigen::Vector3d> at;
+  for (int i = 0; i < 7; ++i)
+    at.push_back(i == 0 ? Eigen::Vector3d(-5, 0, 1.5)
+                        : Eigen::Vector3d(-5 + 1.5 * std::cos(i), 1.5 * std::sin(i), 1.5));
+  auto a = formation::solve_paas(formation::builtin_shape("hexagon"), ids, at, {{-5, 0, 1.5}, std::nullopt, 1.0});
+  a.seq = 7;
+  msg::SwarmEvent join;
+  msgs::to_msg(formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, ids, at}, join);
+  msg::FormationAssignment am;
+  msgs::to_msg(a, am);
+  msg::MissionGoal goal;
+  goal.position(msgs::to_vec3({5, 0, 1.5}));
+  goal.v_max(2.0);
+  goal.a_max(7.0);
+  ASSERT_TRUE(events->write(join));
+  ASSERT_TRUE(assignments->write(am));
+  ASSERT_TRUE(goals->write(goal));
+
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (std::chrono::steady_clock::now() < end) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (plans.size() >= 5) break;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_GE(plans.size(), 5u) << "no steady stream of DVS plans";
+  const auto first = msgs::from_msg(plans.front());
+  EXPECT_EQ(plans.front().assignment_seq(), 7u);
+  const Eigen::VectorXd s0 = first.position(0.0);
+  EXPECT_NEAR(s0(0), -5.0, 0.2);  // starts at the formation's centroid ...
+  EXPECT_NEAR(s0(1), 0.0, 0.2);
+  EXPECT_NEAR(s0(4), 1.0, 1e-6);  // ... undeformed
+  const Eigen::VectorXd s_end = first.position(first.duration());
+  EXPECT_GT(s_end(0), s0(0) + 1.0);  // and moves toward the goal
+  // Consecutive plans start in the future and continue one another (no jump for the agents).
+  const auto later = msgs::from_msg(plans.back());
+  EXPECT_GT(later.t0_ns(), first.t0_ns());
+  const Eigen::VectorXd on_first = first.position(first.local_time(later.t0_ns()));
+  EXPECT_LT((later.position(0.0).head<3>() - on_first.head<3>()).norm(), 0.05);
+}
