@@ -10,6 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "output.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -162,12 +164,5 @@ int bench_guidance(int argc, char** argv) {
                                  {"max_acc", c.flown.max_acc}});
     }
   out["targets"] = {{"median_ms_max", {{"20", 20.0}, {"100", 50.0}}}, {"met", all_met}};
-  if (!json_path.empty()) {
-    std::ofstream file(json_path);
-    if (!(file << out.dump(2) << "\n")) {
-      std::fprintf(stderr, "dg-bench guidance: cannot write %s\n", json_path.c_str());
-      return 1;
-    }
-  }
-  return 0;
+  return write_json(json_path, out, "guidance");
 }

@@ -10,6 +10,8 @@
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "output.hpp"
 #include <string>
 #include <vector>
 
@@ -270,12 +272,5 @@ int bench_map(int argc, char** argv) {
         {"cloud_points_mean_500", m500.mean_points},
         {"cloud_points_mean_2000", m2000.mean_points},
         {"map_bytes", m500.map_bytes}}}};
-  if (!json_path.empty()) {
-    std::ofstream file(json_path);
-    if (!(file << out.dump(2) << "\n")) {
-      std::fprintf(stderr, "dg-bench map: cannot write %s\n", json_path.c_str());
-      return 1;
-    }
-  }
-  return 0;
+  return write_json(json_path, out, "map");
 }

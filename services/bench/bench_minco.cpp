@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "output.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -147,12 +149,5 @@ int bench_minco(int argc, char** argv) {
                     {"per_piece_growth", growth},
                     {"per_piece_growth_max", kTargetGrowth},
                     {"growth_met", growth <= kTargetGrowth}};
-  if (!json_path.empty()) {
-    std::ofstream file(json_path);
-    if (!(file << out.dump(2) << "\n")) {
-      std::fprintf(stderr, "dg-bench minco: cannot write %s\n", json_path.c_str());
-      return 1;
-    }
-  }
-  return 0;
+  return write_json(json_path, out, "minco");
 }

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "output.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -155,13 +157,10 @@ int bench_paas(int argc, char** argv) {
   std::printf("quality (inside, min spacing >= l_s, energy within 1%% of converged) on every case: %s\n",
               quality ? "met" : "MISSED");
 
-  if (!json_path.empty()) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const Case& c : cases)
-      out.push_back({{"shape", c.shape}, {"n", c.n}, {"mean_ms", c.mean_ms}, {"max_ms", c.max_ms},
-                     {"min_spacing", c.min_spacing}, {"l_s", c.l_s}, {"inside", c.inside}, {"energy", c.energy},
-                     {"energy_converged", c.energy_converged}, {"r", c.r}});
-    std::ofstream(json_path) << out.dump(2) << "\n";
-  }
-  return 0;
+  nlohmann::json out = nlohmann::json::array();
+  for (const Case& c : cases)
+    out.push_back({{"shape", c.shape}, {"n", c.n}, {"mean_ms", c.mean_ms}, {"max_ms", c.max_ms},
+                   {"min_spacing", c.min_spacing}, {"l_s", c.l_s}, {"inside", c.inside}, {"energy", c.energy},
+                   {"energy_converged", c.energy_converged}, {"r", c.r}});
+  return write_json(json_path, out, "paas");
 }

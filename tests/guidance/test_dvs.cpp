@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "../traj/support.hpp"
 #include "formation/paas.hpp"
 #include "guidance/dvs.hpp"
 #include "guidance/environment.hpp"
@@ -11,21 +12,6 @@
 
 namespace dg::guidance {
 namespace {
-
-template <class F>
-Eigen::VectorXd numeric_gradient(F&& f, Eigen::VectorXd x, double h) {
-  Eigen::VectorXd g(x.size());
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double xi = x(i);
-    auto at = [&](double dx) {
-      x(i) = xi + dx;
-      return f(x);
-    };
-    g(i) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
-    x(i) = xi;
-  }
-  return g;
-}
 
 formation::Assignment hexagon() {
   std::vector<int> ids;
@@ -96,7 +82,7 @@ TEST(DvsObjective, GradientMatchesFiniteDifferences) {
   const double cost = f(x, g);
   ASSERT_TRUE(std::isfinite(cost));
   EXPECT_GT(f.parts().penalty, 1.0);  // the penalties really are active
-  const Eigen::VectorXd fd = numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
+  const Eigen::VectorXd fd = traj::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
   EXPECT_LT((g - fd).norm() / fd.norm(), 1e-5) << "analytic " << g.transpose() << "\nnumeric  " << fd.transpose();
 }
 
