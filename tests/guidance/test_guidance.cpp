@@ -7,6 +7,9 @@
 
 #include "formation/paas.hpp"
 #include "guidance/guidance.hpp"
+#include "map/mapper.hpp"
+#include "map/occupancy_map.hpp"
+#include "sim/lidar.hpp"
 #include "sim/world.hpp"
 
 namespace dg::guidance {
@@ -39,9 +42,11 @@ struct Flight {
   DvsHead state;                                               // where the flight ended
 };
 
-// Closed loop from `start` at rest until the centroid rests within 5 cm of the goal.
+// Closed loop from `start` at rest until the centroid rests within 5 cm of the goal. Plans see
+// `env`; what is flown is checked against `truth` (default: env itself).
 Flight fly(Guidance& guidance, const formation::Assignment& a, const Vector5d& start, const Eigen::Vector3d& goal,
-           const Environment* env, int max_cycles) {
+           const Environment* env, int max_cycles, const Environment* truth = nullptr) {
+  if (!truth) truth = env;
   Flight f;
   GuidanceInput in;
   in.assignment = &a;
@@ -76,7 +81,7 @@ Flight fly(Guidance& guidance, const formation::Assignment& a, const Vector5d& s
     f.flickers += now == before_last && !(now == last);
     before_last = last;
     last = now;
-    const PlanCheck c = check_plan(plan.trajectory, a, env, 0.01, kCycle);
+    const PlanCheck c = check_plan(plan.trajectory, a, truth, 0.01, kCycle);
     f.flown = {std::min(f.flown.min_clearance, c.min_clearance), std::min(f.flown.min_spacing, c.min_spacing),
                std::max(f.flown.max_speed, c.max_speed), std::max(f.flown.max_acc, c.max_acc)};
     for (int k = 0; k <= 20; ++k) {
@@ -112,6 +117,32 @@ void expect_through_gap(double width, double center_y) {
   EXPECT_LE(f.flown.max_acc, 1.02 * kAmax);
   EXPECT_NEAR(f.state(kAlpha, 0), 1.0, 0.01);  // undeformed again at the goal
   EXPECT_NEAR(f.state(kR, 0), a.r, 0.01 * a.r);
+}
+
+// As dg-guidance runs it: on the swarm map decoded from an OctoMap of LiDAR scans taken on the
+// approach, not on the ground truth. The map's 0.2 m cells blur the wall by up to a cell, so the
+// check against the real wall is that no slot comes within r_a of it.
+TEST(GuidanceGap, ThroughTheDecodedSwarmMap) {
+  const sim::World world = gap_world(2.4, 0.0);
+  map::Mapper mapper(map::MapperParams{world.bounds()});
+  sim::Lidar lidar(sim::LidarParams{});
+  for (int k = 0; k < 40; ++k) {
+    const auto scan = lidar.scan(world, Eigen::Vector3d(-7.0 + 0.15 * k, 0.3 * std::sin(k), 1.5),
+                                 Eigen::Quaterniond::Identity());
+    ASSERT_EQ(mapper.insert(scan.origin, scan.points), map::CloudStatus::accepted);
+  }
+  const auto decoded = map::OccupancyMap::decode(mapper.serialize(), world.bounds(), mapper.params().resolution);
+  const MapEnvironment mapped(decoded);
+  const WorldEnvironment truth(world);
+  formation::Assignment a = paas("diamond4", 4);
+  a.r = scale_for_width(a, 3.5);
+  Guidance guidance;
+  const Eigen::Vector3d goal(7.0, 0.0, 1.5);
+  const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &mapped, 120, &truth);
+  EXPECT_EQ(f.holds, 0);
+  EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05) << "did not reach the goal in " << f.cycles << " cycles";
+  EXPECT_GE(f.flown.min_clearance, guidance.params().r_agent);
+  EXPECT_GE(f.flown.min_spacing, a.l_s);
 }
 
 TEST(GuidanceGap, Width3_2) { expect_through_gap(3.2, 0.0); }
