@@ -28,7 +28,10 @@ namespace dg::map {
 struct LocalMapParams {
   Eigen::Vector3d size{10.0, 10.0, 4.0};  // window, m, centred on the latest sensor origin
   double resolution = 0.1;                // m
-  double max_distance = 5.0;              // distance field clamp, m; also its value outside the window
+  // Distance field clamp, m, and its value outside the window. The planner's clearance penalties act
+  // within about a metre of obstacles; 3 m keeps room for larger margins and makes the EDT skip far
+  // lines (dg-bench map: update 10.2 ms at a 5 m clamp, 7.9 ms at 3 m).
+  double max_distance = 3.0;
   std::size_t max_points = kMaxCloudPoints;
   // Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]);
   // occupied above 0.
