@@ -1,4 +1,4 @@
-// dg-ctl: the command line for people and scripts — join, leave, goal, shape, echo (DESIGN §2).
+// dg-ctl: the command line for people and scripts — join, leave, goal, shape, start, echo (DESIGN §2).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -13,6 +13,7 @@
 #include "dds/node.hpp"
 #include "formation/shape.hpp"
 #include "msgs/convert.hpp"
+#include "scenario/scenario.hpp"
 #include "util/clock.hpp"
 #include "util/process.hpp"
 
@@ -46,6 +47,58 @@ int deliver(dds::Topic topic, M& sample, double wait_s) {
 unsigned long long new_event_id() {
   const auto t = static_cast<unsigned long long>(util::MissionClock::wall_ns());
   return (t & ~0xFFFFull) | (static_cast<unsigned long long>(getpid()) & 0xFFFFull);
+}
+
+// Plays a scenario: its formation shape, the JOIN of the initial agents at their start positions,
+// the goal, then every event at its mission time. The writers stay up until the time limit (or a
+// signal) so that a service started late still gets every event (transient local).
+int play(const std::string& file, double wait_s) {
+  const auto sc = scenario::load_scenario(file);
+  dds::Participant node({"dg-ctl", msg::SENDER_CTL});
+  auto shapes = node.writer<msg::FormationShape>(dds::Topic::FormationShape);
+  auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto goals = node.writer<msg::MissionGoal>(dds::Topic::MissionGoal);
+  const auto wait = std::chrono::milliseconds(static_cast<long>(1000 * wait_s));
+  if (!events->wait_for_readers(1, wait) || !shapes->wait_for_readers(1, wait)) {
+    spdlog::error("no reader of dg/swarm/event and dg/formation/shape within {} s (is dg-paas running?)", wait_s);
+    return 1;
+  }
+  // The shape first, acknowledged: dg-paas ignores a JOIN that arrives before it has a shape.
+  msg::FormationShape shape;
+  msgs::to_msg(sc.shape, shape);
+  if (!shapes->write(shape) || !shapes->wait_for_acks(wait)) {
+    spdlog::error("dg/formation/shape not acknowledged within {} s", wait_s);
+    return 1;
+  }
+  const unsigned long long base = new_event_id() & ~0xFFFFull;  // ids unique to this run
+  formation::SwarmEvent start{base, formation::SwarmEvent::Kind::Join, {}, sc.start};
+  for (int i = 0; i < sc.agents.count; ++i) start.agents.push_back(i);
+  msg::SwarmEvent m;
+  msgs::to_msg(start, m);
+  m.reason("scenario start");
+  events->write(m);
+  msg::MissionGoal goal;
+  goal.position(msgs::to_vec3(sc.goal));
+  goal.v_max(sc.agents.v_max);
+  goal.a_max(sc.agents.a_max);
+  goals->write(goal);
+  spdlog::info("{}: {} agents started, goal ({:.1f}, {:.1f}, {:.1f}), {} events to play", sc.name, sc.agents.count,
+               sc.goal.x(), sc.goal.y(), sc.goal.z(), sc.events.size());
+  const std::int64_t t0 = node.clock().now_ns();
+  const auto at = [&](double t) { return t0 + static_cast<std::int64_t>(1e9 * t); };
+  for (const auto& e : sc.events) {
+    while (util::running() && node.clock().now_ns() < at(e.t)) util::sleep_while_running(std::chrono::milliseconds(10));
+    if (!util::running()) return 0;
+    formation::SwarmEvent ev = e.event;
+    ev.id = base + e.event.id;
+    msgs::to_msg(ev, m);
+    m.reason("scenario");
+    events->write(m);
+    spdlog::info("t = {:.2f} s: {} {} agent(s)", e.t, ev.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave",
+                 ev.agents.size());
+  }
+  while (util::running() && node.clock().now_ns() < at(sc.time_limit)) util::sleep_while_running(std::chrono::milliseconds(50));
+  return 0;
 }
 
 msg::Vec3 vec3(const std::vector<double>& v) {
@@ -95,6 +148,10 @@ int main(int argc, char** argv) {
   shape->add_option("shape", shape_file, "built-in name or YAML shape file")->required();
   shape->add_option("--d-z", d_z, "layer spacing for sliced solids, m")->capture_default_str();
 
+  std::string scenario_file;
+  auto* start = app.add_subcommand("start", "play a scenario: start JOIN, goal, then its events on time");
+  start->add_option("scenario", scenario_file, "scenario YAML")->required();
+
   std::string topic;
   int count = 0;
   double timeout_s = 0;
@@ -113,6 +170,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*echo) return ctl::echo(topic, count, timeout_s);
+    if (*start) return play(scenario_file, wait_s);
     if (*join || *leave) {
       msg::SwarmEvent e;
       e.event_id(new_event_id());

@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 
 #include "mapper/mapper_node.hpp"
+#include "sim/world.hpp"
+#include "util/yaml.hpp"
 #include "util/process.hpp"
 
 int main(int argc, char** argv) {
@@ -14,11 +16,17 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(6)
       ->capture_default_str();
+  std::string scenario;
+  app.add_option("--scenario", scenario, "take the bounds from this scenario's world (instead of --bounds)");
   app.add_option("--resolution", options.map.resolution, "leaf size, m")->capture_default_str();
   app.add_option("--max-range", options.map.max_range, "longest ray inserted, m")->capture_default_str();
   app.add_option("--rate", options.rate_hz, "map publications per second")->capture_default_str()->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   options.map.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(bounds[0], bounds[1], bounds[2]),
                                            Eigen::Vector3d(bounds[3], bounds[4], bounds[5]));
-  return dg::util::run_main("dg-mapper", process, [&] { return dg::mapper::run(options); });
+  return dg::util::run_main("dg-mapper", process, [&] {
+    if (!scenario.empty())
+      options.map.bounds = dg::sim::World::from_yaml(dg::util::Yaml::load_file(scenario)["world"]).bounds();
+    return dg::mapper::run(options);
+  });
 }

@@ -1,0 +1,36 @@
+// dg-agent: the per-drone trajectory planner (paper III-D); one process may host several drones.
+#include <CLI/CLI.hpp>
+
+#include "agent/agent_node.hpp"
+#include "util/process.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dg-agent: plans and publishes dg/agent/trajectory for each hosted drone at 5 Hz"};
+  dg::util::ProcessOptions process;
+  dg::util::add_process_options(app, process);
+  dg::agent::Options options;
+  int id = -1;
+  std::string range;
+  auto* one = app.add_option("--id", id, "the drone this process plans for");
+  auto* many = app.add_option("--ids", range, "A-B: host drones A..B in this process")->excludes(one);
+  one->excludes(many);
+  app.add_option("--r-agent", options.planner.r_a, "drone radius r_a, m")->capture_default_str();
+  app.add_option("--v-max", options.planner.v_max, "speed limit, m/s")->capture_default_str();
+  app.add_option("--a-max", options.planner.a_max, "acceleration limit, m/s^2")->capture_default_str();
+  app.add_option("--rate", options.rate_hz, "replans per second")->capture_default_str()->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  if (id >= 0) {
+    options.ids = {id};
+  } else if (!range.empty()) {
+    int a = 0, b = -1;
+    if (std::sscanf(range.c_str(), "%d-%d", &a, &b) != 2 || a < 0 || b < a) {
+      std::fprintf(stderr, "dg-agent: --ids takes A-B with 0 <= A <= B\n");
+      return 2;
+    }
+    for (int i = a; i <= b; ++i) options.ids.push_back(i);
+  } else {
+    std::fprintf(stderr, "dg-agent: give --id N or --ids A-B\n");
+    return 2;
+  }
+  return dg::util::run_main("dg-agent", process, [&] { return dg::agent::run(options); });
+}
