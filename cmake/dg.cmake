@@ -1,7 +1,8 @@
-# dg_add_test(NAME SOURCES a.cpp ... LIBS lib ... LABELS label ...)
-# One GoogleTest binary; every TEST becomes its own ctest entry carrying the labels.
+# dg_add_test(NAME SOURCES a.cpp ... LIBS lib ... LABELS label)
+# One GoogleTest binary; every TEST becomes its own ctest entry carrying the label. One label only:
+# gtest_discover_tests splits a list into separate property arguments.
 function(dg_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "LABELS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
