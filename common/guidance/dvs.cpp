@@ -60,6 +60,28 @@ Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const tra
   return slot_positions(formation, Vector5d(dvs.position(dvs.local_time(t_ns))));
 }
 
+std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const std::map<int, Eigen::Vector3d>& positions) {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;  // (position, offset p_ic)
+  for (const auto& slot : formation.slots)
+    if (auto it = positions.find(slot.agent); it != positions.end()) pairs.emplace_back(it->second, slot.offset);
+  if (pairs.empty()) return std::nullopt;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero(), d = Eigen::Vector3d::Zero();  // centroids
+  for (const auto& [p, o] : pairs) {
+    c += p;
+    d += o;
+  }
+  c /= double(pairs.size());
+  d /= double(pairs.size());
+  // p - c = s (o - d) in xy: s = sum (p - c).(o - d) / sum |o - d|^2.
+  double num = 0.0, den = 0.0;
+  for (const auto& [p, o] : pairs) {
+    num += (p - c).head<2>().dot((o - d).head<2>());
+    den += (o - d).head<2>().squaredNorm();
+  }
+  const double s = (den > 1e-12 && num > 0.0) ? num / den : formation.r / formation.r0;
+  return make_sigma(c - Eigen::Vector3d(s * d.x(), s * d.y(), d.z()), s * formation.r0, 1.0);
+}
+
 double scale_for_width(const formation::Formation& formation, double width) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const formation::Slot& slot : formation.slots) {

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <vector>
 
 #include "formation/paas.hpp"
@@ -55,6 +57,12 @@ Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Vec
 // All slots at the absolute time t_ns on a 5-D DVS trajectory (clamped to its time span).
 Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs,
                                 std::int64_t t_ns);
+
+// Where the formation is before there is a DVS: sigma (p_W, r, alpha = 1) whose undeformed slots
+// best fit the agents' positions (agent id -> position) in least squares over x and y; z from the
+// mean offset. Empty if no assigned agent has a position; r falls back to the formation's own when
+// the positions carry no spread.
+std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const std::map<int, Eigen::Vector3d>& positions);
 
 // The scale r at which the undeformed formation spans `width` across y (a scenario's start width).
 double scale_for_width(const formation::Formation& formation, double width);

@@ -33,31 +33,6 @@ struct Inbox {
   std::optional<traj::Trajectory> resumed;       // a DVS of an earlier dg-guidance (transient local)
 };
 
-// Where the formation is before there is a DVS: the centroid of the assigned agents and the scale
-// that best fits their spread (least squares over x and y), undeformed.
-std::optional<guidance::DvsHead> initial_state(const formation::Assignment& a, const std::map<int, Eigen::Vector3d>& at) {
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;  // (position, offset)
-  for (const auto& s : a.slots)
-    if (auto it = at.find(s.agent); it != at.end()) pairs.emplace_back(it->second, s.offset);
-  if (pairs.empty()) return std::nullopt;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero(), d = Eigen::Vector3d::Zero();
-  for (const auto& [p, o] : pairs) {
-    c += p;
-    d += o;
-  }
-  c /= static_cast<double>(pairs.size());
-  d /= static_cast<double>(pairs.size());
-  double num = 0, den = 0;
-  for (const auto& [p, o] : pairs) {
-    num += (p - c).head<2>().dot((o - d).head<2>());
-    den += (o - d).head<2>().squaredNorm();
-  }
-  const double s = (den > 1e-12 && num > 0) ? num / den : a.r / a.r0;
-  guidance::DvsHead head = guidance::DvsHead::Zero();
-  head.col(0) = guidance::make_sigma(c - Eigen::Vector3d(s * d.x(), s * d.y(), d.z()), s * a.r0, 1.0);
-  return head;
-}
-
 }  // namespace
 
 int run(const Options& options) {
@@ -127,8 +102,9 @@ int run(const Options& options) {
     }
     if (last) {
       input.state = guidance::state_at(*last, start_ns);
-    } else if (auto head = initial_state(*assignment, positions)) {
-      input.state = *head;
+    } else if (auto sigma = guidance::fit_sigma(*assignment, positions)) {
+      input.state = guidance::DvsHead::Zero();
+      input.state.col(0) = *sigma;
     } else {
       continue;  // no agent of the assignment has a known position yet
     }

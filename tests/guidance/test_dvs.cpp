@@ -103,3 +103,21 @@ TEST(DvsObjective, TrajectoryIsInSigmaUnitsAndMeetsBoundaryStates) {
 
 }  // namespace
 }  // namespace dg::guidance
+
+namespace dg::guidance {
+// Agents flying the slots of a known DVS state give that state back.
+TEST(FitSigma, RecoversCentroidAndScaleFromSlotPositions) {
+  std::vector<int> ids{0, 1, 2, 3, 4, 5, 6};
+  std::vector<Eigen::Vector3d> at;
+  for (int i = 0; i < 7; ++i) at.emplace_back(0.3 * i, 0.0, 1.5);
+  const formation::Assignment a = formation::solve_paas(formation::builtin_shape("hexagon"), ids, at);
+  const Vector5d truth = make_sigma({-4.0, 2.0, 1.5}, 1.7 * a.r, 1.0);
+  const Eigen::Matrix3Xd slots = slot_positions(a, truth);
+  std::map<int, Eigen::Vector3d> positions;
+  for (std::size_t i = 0; i < a.slots.size(); ++i) positions[a.slots[i].agent] = slots.col(Eigen::Index(i));
+  const auto fit = fit_sigma(a, positions);
+  ASSERT_TRUE(fit);
+  EXPECT_LT((*fit - truth).norm(), 1e-9);
+  EXPECT_FALSE(fit_sigma(a, {}));
+}
+}  // namespace dg::guidance
