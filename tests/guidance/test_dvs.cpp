@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "../traj/support.hpp"
+#include "support/gradient.hpp"
 #include "formation/paas.hpp"
 #include "guidance/dvs.hpp"
 #include "guidance/environment.hpp"
@@ -82,7 +82,7 @@ TEST(DvsObjective, GradientMatchesFiniteDifferences) {
   const double cost = f(x, g);
   ASSERT_TRUE(std::isfinite(cost));
   EXPECT_GT(f.parts().penalty, 1.0);  // the penalties really are active
-  const Eigen::VectorXd fd = traj::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
+  const Eigen::VectorXd fd = dg::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
   EXPECT_LT((g - fd).norm() / fd.norm(), 1e-5) << "analytic " << g.transpose() << "\nnumeric  " << fd.transpose();
 }
 

@@ -1,4 +1,3 @@
 dg_add_test(test_paas_service SOURCES test_paas_service.cpp LIBS dg_dds dg_msgconv LABELS formation)
-target_include_directories(test_paas_service PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(test_paas_service PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 add_dependencies(test_paas_service dg-paas)

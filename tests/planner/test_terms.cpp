@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../traj/support.hpp"
+#include "support/gradient.hpp"
 #include "support.hpp"
 #include "traj/objective.hpp"
 
@@ -62,10 +63,10 @@ TEST(PlannerTerms, GradientsMatchFiniteDifferences) {
     f(x, g);
     EXPECT_GT(f.parts().penalty, 0.1 * f.parts().energy) << name << ": the term must be active for the check to mean much";
     const Eigen::VectorXd numeric =
-        traj::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x);
+        dg::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x);
     const Eigen::Index nq = 3 * (M - 1);
-    EXPECT_LE(traj::test::relative_error(g.head(nq), numeric.head(nq)), 1e-6) << name << ": waypoints";
-    EXPECT_LE(traj::test::relative_error(g.tail(M), numeric.tail(M)), 1e-6) << name << ": durations";
+    EXPECT_LE(dg::test::relative_error(g.head(nq), numeric.head(nq)), 1e-6) << name << ": waypoints";
+    EXPECT_LE(dg::test::relative_error(g.tail(M), numeric.tail(M)), 1e-6) << name << ": durations";
   }
 }
 

@@ -1,9 +1,10 @@
 #pragma once
-// Shared by the traj tests: random MINCO problems and finite-difference gradients.
+// Shared by the traj tests: random MINCO problems (and the shared finite-difference helpers).
 #include <Eigen/Core>
 
-#include <algorithm>
 #include <random>
+
+#include "support/gradient.hpp"
 
 namespace dg::traj::test {
 
@@ -23,25 +24,7 @@ inline Problem random_problem(int D, int M, std::mt19937& rng, double t_min = 0.
   return p;
 }
 
-// Fourth-order central differences of f at x with step h: truncation O(h^4), so h = 1e-4 resolves
-// gradients to ~1e-10 relative on smooth costs.
-template <class F>
-Eigen::VectorXd numeric_gradient(F&& f, Eigen::VectorXd x, double h = 1e-4) {
-  Eigen::VectorXd g(x.size());
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double xi = x(i);
-    auto at = [&](double dx) {
-      x(i) = xi + dx;
-      return f(x);
-    };
-    g(i) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
-    x(i) = xi;
-  }
-  return g;
-}
-
-inline double relative_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return (a - b).norm() / std::max({a.norm(), b.norm(), 1e-300});
-}
+using dg::test::numeric_gradient;
+using dg::test::relative_error;
 
 }  // namespace dg::traj::test
