@@ -4,7 +4,6 @@
 
 #include <map>
 #include <mutex>
-#include <optional>
 
 #include "AgentTrajectory.h"
 #include "Odometry.h"
@@ -20,24 +19,22 @@ namespace dg::sim_node {
 
 namespace {
 
+// Keeps a drone's vehicle noise apart from its LiDAR noise, which is seeded from the same counter.
+constexpr std::uint64_t kVehicleSeedStream = 0x9E3779B97F4A7C15;
+
 struct Drone {
-  Eigen::Vector3d hover;                 // where it joined
-  std::optional<traj::Trajectory> plan;  // latest trajectory, flown with ideal tracking
+  sim::Vehicle vehicle;  // flies the latest trajectory
   sim::Lidar lidar;
   std::int64_t next_scan_ns = 0;
 };
-
-// Position, velocity, acceleration at mission time t: the plan's, or hovering.
-std::array<Eigen::Vector3d, 3> state(const Drone& d, std::int64_t t_ns) {
-  if (!d.plan) return {d.hover, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  const double t = d.plan->local_time(t_ns);
-  return {d.plan->position(t), d.plan->velocity(t), d.plan->acceleration(t)};
-}
 
 }  // namespace
 
 int run(const Options& options) {
   const auto world = sim::World::from_yaml(util::Yaml::load_file(options.scenario)["world"]);
+  // Bad parameters fail here rather than in the first JOIN's callback.
+  sim::Lidar{options.lidar};
+  sim::Vehicle{Eigen::Vector3d::Zero(), 0, options.vehicle};
   dds::Participant node(dds::NodeOptions("dg-sim", msg::SENDER_SIM));
   std::mutex mutex;
   std::map<int, Drone> drones;
@@ -52,15 +49,19 @@ int run(const Options& options) {
       if (m.kind() == msg::LEAVE) {
         drones.erase(id);
       } else if (!drones.count(id)) {
+        // Independent noise per drone, reproducible per join order.
         sim::LidarParams lidar = options.lidar;
-        lidar.seed = seed++;  // independent noise per drone, reproducible per join order
-        drones.emplace(id, Drone{msgs::from_vec3(m.positions()[i]), std::nullopt, sim::Lidar(lidar), 0});
+        sim::VehicleParams vehicle = options.vehicle;
+        lidar.seed = seed;
+        vehicle.seed = seed++ ^ kVehicleSeedStream;
+        drones.emplace(id, Drone{sim::Vehicle(msgs::from_vec3(m.positions()[i]), node.clock().now_ns(), vehicle),
+                                 sim::Lidar(lidar), 0});
       }
     }
   });
   auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (auto it = drones.find(m.agent()); it != drones.end()) it->second.plan = msgs::from_msg(m);
+    if (auto it = drones.find(m.agent()); it != drones.end()) it->second.vehicle.set_plan(msgs::from_msg(m));
   });
   spdlog::info("world {} with {} boxes and {} cylinders; drones enter by JOIN events", options.scenario,
                world.boxes().size(), world.cylinders().size());
@@ -71,17 +72,18 @@ int run(const Options& options) {
     std::lock_guard<std::mutex> lock(mutex);
     const std::int64_t now = node.clock().now_ns();
     for (auto& [id, drone] : drones) {
-      const auto [p, v, a] = state(drone, now);
+      drone.vehicle.advance(now);
+      const sim::VehicleState& x = drone.vehicle.state();
       msg::Odometry odom;
       odom.agent(id);
-      odom.position(msgs::to_vec3(p));
-      odom.velocity(msgs::to_vec3(v));
-      odom.acceleration(msgs::to_vec3(a));
+      odom.position(msgs::to_vec3(x.p));
+      odom.velocity(msgs::to_vec3(x.v));
+      odom.acceleration(msgs::to_vec3(x.a));
       odom.yaw(0.0);
       odom_out->write(odom);
       if (now < drone.next_scan_ns) continue;
       drone.next_scan_ns = now + scan_period_ns;
-      const auto scan = drone.lidar.scan(world, p, Eigen::Quaterniond::Identity());
+      const auto scan = drone.lidar.scan(world, x.p, Eigen::Quaterniond::Identity());
       msg::PointCloud cloud;
       msgs::to_msg(id, msgs::Cloud{scan.origin, scan.points}, cloud);
       scan_out->write(cloud);

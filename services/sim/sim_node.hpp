@@ -1,17 +1,19 @@
 #pragma once
 // dg-sim's DDS adapter: the emulated world, one vehicle and one LiDAR per drone (DESIGN §2).
 // Drones enter with a JOIN event (hovering at its position) and leave with a LEAVE. A drone flies
-// its latest dg/agent/trajectory with ideal tracking (its state is the trajectory's at mission time
-// now); the second-order tracking model comes with the agent planner (issue 7).
+// its latest dg/agent/trajectory through a sim::Vehicle: ideal tracking (its state is the
+// trajectory's at mission time now) or the second-order model with lag and acceleration noise.
 #include <string>
 
 #include "sim/lidar.hpp"
+#include "sim/vehicle.hpp"
 
 namespace dg::sim_node {
 
 struct Options {
   std::string scenario;  // YAML file whose `world:` section is simulated
   sim::LidarParams lidar;
+  sim::VehicleParams vehicle;  // its seed is set per drone
   double odom_hz = 50.0;
 };
 

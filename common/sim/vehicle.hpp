@@ -1,0 +1,101 @@
+#pragma once
+// Simulated drone flying its latest plan (DESIGN §2). Two tracking models:
+//   Ideal        the state is the reference at the current time, exactly: a perfect vehicle. It
+//                ignores the SecondOrder parameters (they are still checked).
+//   SecondOrder  a position/velocity loop with acceleration feed-forward, as a multirotor's
+//                cascaded controller behaves to first approximation, following the reference `lag`
+//                seconds late and shaken by white acceleration noise (gusts, thrust ripple).
+//
+// The reference is the latest plan that has started: a plan received before its t0 takes over at
+// t0, and until then the plans received before it (or the hover point) still apply. Past a plan's
+// end its final state is held.
+//
+// Integration runs on a fixed grid of `step` in integer mission nanoseconds shared by every
+// vehicle (the multiples of step), so the state at a time does not depend on how advance() calls
+// chunk the flight, and long flights accumulate no rounding in time. The state between grid points
+// is a fractional step from the last one, which meets the next grid point exactly.
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "traj/trajectory.hpp"
+
+namespace dg::sim {
+
+struct VehicleParams {
+  enum class Model { Ideal, SecondOrder };
+  Model model = Model::Ideal;
+  // SecondOrder: p'' = a_ref(t - lag) + omega^2 (p_ref(t - lag) - p) + 2 zeta omega (v_ref(t - lag) - v) + w.
+  // Integrated with semi-implicit Euler (v += h p'', then p += h v): with noise the scheme is
+  // Euler–Maruyama whatever the deterministic order, so RK4 would buy nothing; at omega * step =
+  // 0.01 its error is far below the model's own; and like the continuous loop it tracks a
+  // constant-velocity reference with zero steady-state error (to the lagged reference). It is stable for
+  // omega step (omega step + 4 zeta) < 4, which the constructor checks.
+  double omega = 5.0;  // rad/s, natural frequency of the loop
+  double zeta = 0.9;   // damping ratio
+  double lag = 0.04;   // s: the reference reaches the vehicle this late (attitude loop, link)
+  // w is white noise of density accel_noise per axis, in m/s^2/sqrt(Hz): each step of h seconds
+  // applies a constant acceleration drawn from N(0, accel_noise^2 / h), so the velocity performs a
+  // random walk gaining accel_noise^2 m^2/s^2 of variance per second whatever the step. At hover the
+  // stationary position error has per-axis variance accel_noise^2 / (4 zeta omega^3).
+  double accel_noise = 0.0;
+  double step = 0.002;  // s
+  std::uint64_t seed = 1;  // noise
+};
+
+struct VehicleState {
+  // a: for SecondOrder the loop's commanded acceleration without the noise w, which being white has
+  // no value at an instant (a sample would scale with 1 / sqrt(step)).
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+};
+
+class Vehicle {
+ public:
+  // Starts hovering at `hover` (at rest) at mission time t_ns. Throws std::invalid_argument on bad
+  // params: non-finite values, hover included; omega, zeta or step <= 0; lag or accel_noise < 0;
+  // step or lag not representable in nanoseconds; an unstable step for omega and zeta (see above).
+  Vehicle(const Eigen::Vector3d& hover, std::int64_t t_ns, VehicleParams params = {});
+
+  // Latest plan (3-D, absolute t0_ns, see traj/trajectory.hpp). Before a plan's t0 the reference is
+  // the previous plan (or the hover point); past its end the plan's final state is held (Trajectory
+  // clamps). Throws std::invalid_argument unless the trajectory is 3-D and non-empty.
+  void set_plan(traj::Trajectory plan);
+  // Advances to mission time t_ns >= time_ns() (earlier: no-op). Ideal: state = reference at t_ns
+  // exactly. Calling it at time_ns() again refreshes the state for a plan set since.
+  void advance(std::int64_t t_ns);
+
+  const VehicleState& state() const { return state_; }
+  std::int64_t time_ns() const { return time_ns_; }
+
+ private:
+  VehicleState reference(std::int64_t t_ns) const;
+  // The SecondOrder loop's acceleration without noise at position p, velocity v, time t_ns.
+  Eigen::Vector3d command(const Eigen::Vector3d& p, const Eigen::Vector3d& v, std::int64_t t_ns) const;
+  // Semi-implicit Euler from the integrator state over dt_ns, with the current noise sample.
+  VehicleState integrate(std::int64_t dt_ns) const;
+  std::int64_t next_grid_ns(std::int64_t t_ns) const;
+  void draw_noise();
+  void drop_finished_plans();
+
+  VehicleParams params_;
+  std::int64_t step_ns_, lag_ns_;
+  Eigen::Vector3d hover_;
+  // Plans by increasing t0; the reference at t is the last with t0 <= t. A plan starting no later
+  // than a previously received one replaces it, since it covers all of its times.
+  std::vector<traj::Trajectory> plans_;
+
+  // SecondOrder integrator: p, v at x_ns_ (the start time or a grid point) and the noise
+  // acceleration for the step from there to the next grid point.
+  VehicleState x_;
+  std::int64_t x_ns_;
+  Eigen::Vector3d noise_ = Eigen::Vector3d::Zero();
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_;
+
+  VehicleState state_;  // at time_ns_
+  std::int64_t time_ns_;
+};
+
+}  // namespace dg::sim
