@@ -230,7 +230,7 @@ void Paas::set_shape(Shape shape) {
   shape_ = std::move(shape);
 }
 
-const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, const DvsState& dvs) {
+const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, const std::optional<DvsState>& given_dvs) {
   if (agents_.empty()) throw FormationError("no agents to assign");
   std::vector<int> ids;
   std::vector<Vector3d> current;
@@ -238,6 +238,12 @@ const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, cons
     const auto given = positions.find(id);
     ids.push_back(id);
     current.push_back(given == positions.end() ? last : given->second);
+  }
+  DvsState dvs;
+  if (given_dvs) {
+    dvs = *given_dvs;
+  } else {
+    for (const Vector3d& p : current) dvs.p_W += p / static_cast<double>(current.size());
   }
   Assignment next = solve_paas(shape_, ids, current, dvs, params_);  // throws before any change
   next.seq = assignment_ ? assignment_->seq + 1 : 1;

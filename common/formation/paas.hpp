@@ -122,9 +122,10 @@ class Paas {
   // A new assignment (seq + 1) for the current agents. `positions` gives current positions (e.g.
   // from trajectories); an agent not listed keeps its last known one (its join position at first);
   // ids that are not current agents are ignored. Throws FormationError, changing nothing, on a
-  // non-finite position, no agents or fewer agents than layers.
+  // non-finite position, no agents or fewer agents than layers. Slots are placed by `dvs`; without
+  // one (no DVS flies yet) at the agents' centroid, undeformed at the new scale.
   const Assignment& recompute(const std::map<int, Eigen::Vector3d>& positions = {},
-                              const DvsState& dvs = {});
+                              const std::optional<DvsState>& dvs = std::nullopt);
 
   const std::optional<Assignment>& assignment() const { return assignment_; }
   std::vector<int> agents() const;  // sorted ids

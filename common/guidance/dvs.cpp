@@ -114,4 +114,14 @@ double slot_spacing(const formation::Formation& formation, const std::vector<std
   return d;
 }
 
+std::optional<DvsHead> plan_start(const traj::Trajectory* last, const formation::Formation& formation,
+                                  const std::map<int, Eigen::Vector3d>& positions, std::int64_t t_ns) {
+  if (last) return state_at(*last, t_ns);
+  const auto sigma = fit_sigma(formation, positions);
+  if (!sigma) return std::nullopt;
+  DvsHead head = DvsHead::Zero();
+  head.col(0) = *sigma;
+  return head;
+}
+
 }  // namespace dg::guidance

@@ -64,6 +64,11 @@ Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const tra
 // the positions carry no spread.
 std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const std::map<int, Eigen::Vector3d>& positions);
 
+// Where the next plan starts: the last plan's state at t_ns (so the agents see no jump), or before
+// any plan the formation fitted to the agents' positions at rest. Empty while no position is known.
+std::optional<DvsHead> plan_start(const traj::Trajectory* last, const formation::Formation& formation,
+                                  const std::map<int, Eigen::Vector3d>& positions, std::int64_t t_ns);
+
 // The scale r at which the undeformed formation spans `width` across y (a scenario's start width).
 double scale_for_width(const formation::Formation& formation, double width);
 

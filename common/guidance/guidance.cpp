@@ -103,14 +103,21 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
       search_.search(in.state.col(0).head<3>(), in.goal, a, a.l_s * (1.0 - 1e-9), clearance, in.env);
   out.diagnostics.search_ms = ms_since(start);
   out.diagnostics.search = search_.stats();
-  if (!primitive) return hold("no primitive passes the spacing and obstacle checks");
+  if (!primitive) {
+    const SearchStats& st = out.diagnostics.search;
+    return hold("no primitive passes the spacing and obstacle checks (" + std::to_string(st.candidates) +
+                " candidates: " + std::to_string(st.rejected_collision) + " hit obstacles, " +
+                std::to_string(st.rejected_sidestep) + " cannot step around them; " +
+                std::to_string(st.rejected_spacing) + " variants break l_s)");
+  }
   try {
     DvsPlan planned = optimize(in, *primitive);
     planned.diagnostics.search_ms = out.diagnostics.search_ms;
     planned.diagnostics.search = out.diagnostics.search;
     // A DVS already closer than the clearance (in a gap) must not get closer still.
     const PlanCheck& c = *planned.diagnostics.check;
-    if (in.env && c.min_clearance < std::min(clearance, slot_clearance(a, in.state.col(0), *in.env))) {
+    if (in.env && !primitive->sidestep &&
+        c.min_clearance < std::min(clearance, slot_clearance(a, in.state.col(0), *in.env))) {
       out.diagnostics = planned.diagnostics;
       return hold("optimized DVS comes within " + std::to_string(c.min_clearance) + " m of an obstacle");
     }
@@ -163,7 +170,10 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive) 
   limits.clearance = params_.r_agent + params_.margin + params_.optimizer_slack;
 
   const auto start = Clock::now();
-  DvsSolution solution = optimize_dvs(in.state, rest_at(to), q, T, limits, a, in.env, params_.optimizer, in.start_ns);
+  // A second-tier primitive passes obstacles between the slots: the agents keep clear of them, and
+  // a slot clearance term would only bend the DVS around every tree.
+  const Environment* env = primitive.sidestep ? nullptr : in.env;
+  DvsSolution solution = optimize_dvs(in.state, rest_at(to), q, T, limits, a, env, params_.optimizer, in.start_ns);
   out.diagnostics.optimize_ms = ms_since(start);
   out.diagnostics.lbfgs = solution.result.status;
   out.diagnostics.iterations = solution.result.iterations;

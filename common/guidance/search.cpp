@@ -108,6 +108,40 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
     // A primitive to the goal ends in the undeformed formation there.
     return !c.to_goal || slot_distance(c.end, slot_gain({formation.r, 1.0})) >= threshold;
   };
+  // The second tier (see search.hpp), sampled at fixed steps: a blocked slot needs a free side step.
+  auto can_step_aside = [&](const Eigen::Matrix3Xd& slots, Eigen::Index i, const Eigen::Vector3d& side) {
+    for (double e = 0.1; e <= params_.sidestep + 1e-9; e += 0.1)
+      for (double sign : {1.0, -1.0}) {
+        const Eigen::Vector3d q = slots.col(i) + sign * e * side;
+        if (env->distance(q) < clearance) continue;
+        bool spaced = true;
+        for (Eigen::Index j = 0; j < slots.cols() && spaced; ++j)
+          spaced = j == i || (q - slots.col(j)).norm() >= params_.sidestep_spacing * l_s;
+        if (spaced) return true;
+      }
+    return false;
+  };
+  auto valid_sidestep = [&](const Primitive& c) {
+    if (!env) return true;
+    const Eigen::Vector3d flat(c.direction.x(), c.direction.y(), 0.0);
+    const Eigen::Vector3d side = flat.norm() > 1e-6 ? Eigen::Vector3d(-flat.y(), flat.x(), 0.0).normalized()
+                                                    : Eigen::Vector3d::UnitY();
+    const int n = static_cast<int>(formation.slots.size());
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.sidestep_sample)));
+    for (int k = 0; k <= steps; ++k) {
+      const bool end = k == steps && c.to_goal;
+      const Eigen::Vector3d centre = end ? c.end : Eigen::Vector3d(p_W + length * k / steps * c.direction);
+      const Eigen::Vector3d gain = end ? slot_gain({formation.r, 1.0}) : slot_gain({c.r, c.alpha});
+      Eigen::Matrix3Xd slots(3, n);
+      for (int i = 0; i < n; ++i) slots.col(i) = centre + gain.cwiseProduct(formation.slots[i].offset);
+      int blocked = 0;
+      for (int i = 0; i < n; ++i) {
+        if (env->distance(slots.col(i)) >= clearance) continue;
+        if (++blocked > params_.max_sidestep_fraction * n || !can_step_aside(slots, i, side)) return false;
+      }
+    }
+    return true;
+  };
 
   // Candidates carry the cost without c_o; c_o (the expensive part) is added only to valid ones, in
   // order of the partial cost, until a partial cost exceeds the cheapest complete one.
@@ -143,25 +177,32 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
     c.cost += params_.w_o * occupied_fraction({c.r, c.alpha}, c.end);
     return c;
   };
-  std::optional<Primitive> best;
-  for (const Primitive& c : candidates) {
-    if (best && c.cost >= best->cost) break;
-    if (!valid(c)) {
-      ++stats_.rejected_collision;
-      continue;
+  auto pick = [&](auto&& is_valid, int& rejected, bool sidestep) {
+    std::optional<Primitive> best;
+    for (const Primitive& c : candidates) {
+      if (best && c.cost >= best->cost) break;
+      if (!is_valid(c)) {
+        ++rejected;
+        continue;
+      }
+      Primitive scored = complete(c);
+      scored.sidestep = sidestep;
+      if (!best || scored.cost < best->cost) best = scored;
     }
-    const Primitive scored = complete(c);
-    if (!best || scored.cost < best->cost) best = scored;
-  }
-  if (best && last_ && !same_primitive(*best, *last_)) {
-    const auto kept = std::find_if(candidates.begin(), candidates.end(),
-                                   [&](const Primitive& c) { return same_primitive(c, *last_); });
-    if (kept != candidates.end()) {
-      const Primitive previous = complete(*kept);
-      if (previous.cost <= best->cost * (1.0 + params_.hysteresis) + params_.hysteresis_floor && valid(previous))
-        best = previous;
+    if (best && last_ && last_->sidestep == sidestep && !same_primitive(*best, *last_)) {
+      const auto kept = std::find_if(candidates.begin(), candidates.end(),
+                                     [&](const Primitive& c) { return same_primitive(c, *last_); });
+      if (kept != candidates.end()) {
+        Primitive previous = complete(*kept);
+        previous.sidestep = sidestep;
+        if (previous.cost <= best->cost * (1.0 + params_.hysteresis) + params_.hysteresis_floor && is_valid(previous))
+          best = previous;
+      }
     }
-  }
+    return best;
+  };
+  std::optional<Primitive> best = pick(valid, stats_.rejected_collision, false);
+  if (!best) best = pick(valid_sidestep, stats_.rejected_sidestep, true);
   last_ = best;
   return best;
 }

@@ -8,6 +8,13 @@
 //   c_e = 1 - cos(goal direction, primitive direction)   ([decision]: the paper's cosine rewards pointing away)
 // A variant is rejected when its deformed slots break l_s, or when a slot comes closer than the
 // clearance (+ clearance_slack, see search.cpp) to an obstacle anywhere along the primitive.
+// Only when no variant keeps every slot clear (obstacles inside the formation, e.g. a forest whose
+// trees stand closer than the formation is wide) a second tier accepts variants whose blocked slots
+// an agent can step around: [decision] as in the paper, where c_o merely scores obstacles inside
+// the body, but bounded — at any time at most max_sidestep_fraction of the slots are blocked and
+// each has a free point at most `sidestep` m to its side (across the direction of travel) that
+// keeps sidestep_spacing l_s from every other slot. A wall or a gap too narrow for the formation
+// offers no such point, so that case still holds the swarm rather than squeezing it.
 // Hysteresis: the previous choice is kept while it stays valid and costs at most
 // best (1 + hysteresis) + hysteresis_floor (the floor matters where the best costs about 0).
 #include <Eigen/Core>
@@ -35,6 +42,10 @@ struct SearchParams {
   double hysteresis = 0.15, hysteresis_floor = 0.02;  // keep the last if cost <= best (1 + h) + floor
   double clearance_slack = 0.08;  // m the search adds to the slot clearance where it can
   double spacing_slack = 0.05;  // the tightest scale variant keeps (1 + this) l_s, capped at r_a
+  double sidestep = 1.0;        // m, second tier (see above)
+  double max_sidestep_fraction = 0.34;
+  double sidestep_spacing = 0.0;
+  double sidestep_sample = 0.2;    // m between the second tier's checks along a primitive
 };
 
 struct Primitive {
@@ -43,10 +54,11 @@ struct Primitive {
   double r = 0.0, alpha = 1.0;
   double cost = 0.0;      // 1 / S
   bool to_goal = false;   // ends at the goal
+  bool sidestep = false;  // second tier: some slots meet obstacles the agents step around
 };
 
 struct SearchStats {
-  int candidates = 0, rejected_spacing = 0, rejected_collision = 0;
+  int candidates = 0, rejected_spacing = 0, rejected_collision = 0, rejected_sidestep = 0;
 };
 
 class PrimitiveSearch {

@@ -28,7 +28,6 @@ LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
   grid_.origin = min_cell_.cast<double>() * p.resolution;
   cells_.assign(std::size_t(grid_.cells()), Cell{kUnknown, 0});
   occupied_.assign(cells_.size(), 0);
-  field_.compute(grid_, occupied_, p.max_distance);
 }
 
 CloudStatus LocalMap::insert(const Eigen::Vector3d& origin, const Points& points) {
@@ -36,8 +35,13 @@ CloudStatus LocalMap::insert(const Eigen::Vector3d& origin, const Points& points
   if (status != CloudStatus::accepted) return status;
   recentre(origin);
   integrate(origin, points);
-  field_.compute(grid_, occupied_, params_.max_distance);
   return status;
+}
+
+const DistanceField& LocalMap::field() const {
+  if (field_stale_) field_.compute(grid_, occupied_, params_.max_distance);
+  field_stale_ = false;
+  return field_;
 }
 
 Occupancy LocalMap::occupancy(const Eigen::Vector3d& p) const {
@@ -50,6 +54,7 @@ Occupancy LocalMap::occupancy(const Eigen::Vector3d& p) const {
 void LocalMap::recentre(const Eigen::Vector3d& origin) {
   const Eigen::Vector3i min_cell = floor_cell(origin / grid_.resolution) - grid_.size / 2;
   if (min_cell == min_cell_) return;
+  field_stale_ = true;
   const Eigen::Vector3i shift = min_cell - min_cell_;  // old index = new index + shift
   const Eigen::Vector3i& n = grid_.size;
   const int x0 = std::max(0, -shift.x()), x1 = std::min(n.x(), n.x() - shift.x());
@@ -79,7 +84,9 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
 void LocalMap::update(long cell, float delta) {
   float& v = cells_[std::size_t(cell)].log_odds;
   v = std::clamp((v == kUnknown ? 0.f : v) + delta, params_.clamp_min, params_.clamp_max);
-  occupied_[std::size_t(cell)] = v > 0.f;
+  const bool occupied = v > 0.f;
+  field_stale_ = field_stale_ || occupied != bool(occupied_[std::size_t(cell)]);
+  occupied_[std::size_t(cell)] = occupied;
 }
 
 void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {

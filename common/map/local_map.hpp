@@ -45,18 +45,20 @@ class LocalMap {
  public:
   explicit LocalMap(const LocalMapParams& params = {});  // throws std::invalid_argument
 
-  // Recentres on `origin`, integrates the scan and recomputes the distance field. A rejected scan
-  // (see CloudStats) changes nothing.
+  // Recentres on `origin` and integrates the scan. A rejected scan (see CloudStats) changes nothing.
   CloudStatus insert(const Eigen::Vector3d& origin, const Points& points);
 
   Occupancy occupancy(const Eigen::Vector3d& p) const;  // unknown outside the window
   // Signed distance to the nearest occupied cell, m; d/dp into *gradient when given.
   double distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const {
-    return field_.distance(p, gradient);
+    return field().distance(p, gradient);
   }
 
   const GridGeometry& grid() const { return grid_; }
-  const DistanceField& field() const { return field_; }
+  // Brought up to date on the first query after the window moved or a cell changed state, so a
+  // planner replanning at 5 Hz pays one EDT per replan whatever the scan rate, and none while
+  // nothing changes. Not thread-safe, like the rest of the map.
+  const DistanceField& field() const;
   const CloudStats& stats() const { return stats_; }
   const LocalMapParams& params() const { return params_; }
 
@@ -80,7 +82,8 @@ class LocalMap {
   std::vector<long> hits_;
   std::vector<std::pair<float, std::uint32_t>> order_;  // (azimuth, point) of the scan's rays
   std::uint32_t scan_ = 0;
-  DistanceField field_;
+  mutable DistanceField field_;
+  mutable bool field_stale_ = true;
   CloudStats stats_;
 };
 

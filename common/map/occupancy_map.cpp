@@ -104,8 +104,12 @@ OccupancyMap OccupancyMap::decode(const std::vector<std::uint8_t>& bytes, const 
   check_nodes(bytes, header);
 
   octomap::OcTree tree(header.resolution);
-  std::istringstream in(std::string(bytes.begin(), bytes.end()), std::ios::binary);
-  if (!tree.readBinary(in)) fail("OctoMap could not read the tree");
+  // The node stream only: the header is parsed above, and OctoMap's own header reader prints a
+  // debug line to stderr on every call in Debian's build.
+  std::istringstream in(std::string(bytes.begin() + static_cast<long>(header.data), bytes.end()), std::ios::binary);
+  if (header.size > 0 && !tree.readBinaryData(in)) fail("OctoMap could not read the tree");
+  if (static_cast<long>(tree.size()) != header.size)
+    fail("the tree has " + std::to_string(tree.size()) + " nodes, its header says " + std::to_string(header.size));
 
   const double res = tree.getResolution();
   octomap::OcTreeKey lo, hi;

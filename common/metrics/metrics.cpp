@@ -20,7 +20,8 @@ nlohmann::json number(const std::optional<double>& v) {
 }  // namespace
 
 MetricsRecorder::MetricsRecorder(sim::World world, double r_agent)
-    : world_(std::move(world)), r_agent_(r_agent), min_obstacle_(kInf), min_agent_(kInf) {
+    : world_(std::move(world)), r_agent_(r_agent), min_obstacle_(kInf), min_agent_(kInf), sample_obstacle_(kInf),
+      sample_agent_(kInf) {
   if (!(r_agent > 0.0) || !std::isfinite(r_agent))
     throw std::invalid_argument("MetricsRecorder: agent radius must be > 0");
 }
@@ -36,10 +37,11 @@ void MetricsRecorder::add_sample(double t, const std::map<int, Eigen::Vector3d>&
     if (!p.allFinite()) throw std::invalid_argument("MetricsRecorder: non-finite position of agent " + std::to_string(id));
   last_t_ = t;
 
+  sample_obstacle_ = sample_agent_ = kInf;
   std::set<int> in_obstacle;
   for (const auto& [id, p] : positions) {
     const double d = world_.distance(p);
-    min_obstacle_ = std::min(min_obstacle_, d);
+    sample_obstacle_ = std::min(sample_obstacle_, d);
     if (d < r_agent_) {
       in_obstacle.insert(id);
       if (!in_obstacle_.count(id)) ++counts_.obstacle;
@@ -51,7 +53,7 @@ void MetricsRecorder::add_sample(double t, const std::map<int, Eigen::Vector3d>&
   for (auto a = positions.begin(); a != positions.end(); ++a) {
     for (auto b = std::next(a); b != positions.end(); ++b) {
       const double d = (a->second - b->second).norm();
-      min_agent_ = std::min(min_agent_, d);
+      sample_agent_ = std::min(sample_agent_, d);
       if (d < 2.0 * r_agent_) {
         const std::pair<int, int> pair{a->first, b->first};  // map order: a < b
         in_contact.insert(pair);
@@ -60,6 +62,8 @@ void MetricsRecorder::add_sample(double t, const std::map<int, Eigen::Vector3d>&
     }
   }
   in_contact_ = std::move(in_contact);
+  min_obstacle_ = std::min(min_obstacle_, sample_obstacle_);
+  min_agent_ = std::min(min_agent_, sample_agent_);
 }
 
 FormationFit formation_error(const std::vector<Eigen::Vector3d>& p,
@@ -143,9 +147,12 @@ std::map<std::string, ComputeStats> ComputeRecorder::stats() const {
   for (const auto& [name, v] : samples_) {
     std::vector<double> sorted = v;
     std::sort(sorted.begin(), sorted.end());
-    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(sorted.size())));
+    const auto percentile = [&](double q) {
+      const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
+      return sorted[std::max<std::size_t>(rank, 1) - 1];
+    };
     out[name] = {std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(sorted.size()),
-                 sorted[std::max<std::size_t>(rank, 1) - 1], sorted.back()};
+                 percentile(0.5), percentile(0.99), sorted.back()};
   }
   return out;
 }
@@ -163,7 +170,7 @@ nlohmann::json to_json(const Summary& s) {
   for (const ScaleSample& x : s.scale) scale.push_back({{"t", x.t}, {"r", x.r}, {"alpha", x.alpha}});
   nlohmann::json compute = nlohmann::json::object();
   for (const auto& [name, c] : s.compute)
-    compute[name] = {{"mean_ms", c.mean_ms}, {"p99_ms", c.p99_ms}, {"max_ms", c.max_ms}};
+    compute[name] = {{"mean_ms", c.mean_ms}, {"median_ms", c.median_ms}, {"p99_ms", c.p99_ms}, {"max_ms", c.max_ms}};
   return {{"success", s.success},
           {"collisions", {{"obstacle", s.collisions.obstacle}, {"agent", s.collisions.agent}}},
           {"min_obstacle_clearance", number(s.min_obstacle_clearance)},

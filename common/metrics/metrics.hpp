@@ -49,6 +49,9 @@ class MetricsRecorder {
   const CollisionCounts& collisions() const { return counts_; }
   double min_obstacle_clearance() const { return min_obstacle_; }
   double min_agent_distance() const { return min_agent_; }
+  // The same two minima over the last sample only (+inf when it had nothing to measure).
+  double sample_obstacle_clearance() const { return sample_obstacle_; }
+  double sample_agent_distance() const { return sample_agent_; }
   std::optional<double> last_time() const { return last_t_; }
 
  private:
@@ -58,6 +61,7 @@ class MetricsRecorder {
   CollisionCounts counts_;
   double min_obstacle_;
   double min_agent_;
+  double sample_obstacle_, sample_agent_;
   std::set<int> in_obstacle_;                 // agents in an obstacle episode
   std::set<std::pair<int, int>> in_contact_;  // pairs (a < b) in an agent episode
 };
@@ -113,9 +117,9 @@ class RecoveryTimer {
 };
 
 struct ComputeStats {
-  double mean_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
+  double mean_ms = 0.0, median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
 };
-// Per component, per cycle wall time. p99 is the nearest-rank percentile.
+// Per component, per cycle wall time. Median and p99 are nearest-rank percentiles.
 class ComputeRecorder {
  public:
   void add(const std::string& component, double ms);

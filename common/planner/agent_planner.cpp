@@ -38,21 +38,33 @@ AgentPlanner::AgentPlanner(const PlannerParams& params) : params_(params) {
           "check_dt > 0, limit_tolerance >= 1, keep_margin >= 0");
 }
 
-bool AgentPlanner::safe(const Clearance& c) const {
+Clearance AgentPlanner::start_clearance(const PlanInput& input) const {
+  Clearance c;
+  if (input.distance) c.obstacle = input.distance(input.start.p, nullptr);
+  for (const traj::Trajectory& other : input.others)
+    if (!other.empty())
+      c.agents = std::min(c.agents, swarm_distance(input.start.p - motion(other, other.local_time(input.t0_ns)).p,
+                                                   params_.downwash));
+  return c;
+}
+
+bool AgentPlanner::safe(const Clearance& c, const Clearance& start) const {
   const PlannerParams& p = params_;
-  return c.obstacle >= p.r_a && c.agents >= 2.0 * p.r_a && c.speed <= p.limit_tolerance * p.v_max &&
+  constexpr double kRounding = 1e-6;  // m: the plan's first sample is the start state up to rounding
+  return c.obstacle >= std::min(p.r_a, start.obstacle - kRounding) &&
+         c.agents >= std::min(2.0 * p.r_a, start.agents - kRounding) && c.speed <= p.limit_tolerance * p.v_max &&
          c.accel <= p.limit_tolerance * p.a_max;
 }
 
-bool AgentPlanner::keepable(const PlanInput& input, Clearance& c) const {
+bool AgentPlanner::keepable(const PlanInput& input, const Clearance& start, Clearance& c) const {
   if (last_.empty()) return false;
   c = measure(last_, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
   const double end = last_.duration();
   const bool at_rest = last_.velocity(end).norm() < 1e-6 && last_.acceleration(end).norm() < 1e-6;
-  return safe(c) && (at_rest || end - last_.local_time(input.t0_ns) >= params_.keep_margin);
+  return safe(c, start) && (at_rest || end - last_.local_time(input.t0_ns) >= params_.keep_margin);
 }
 
-traj::Trajectory AgentPlanner::solve(const PlanInput& input, PlanResult& result) const {
+traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, PlanResult& result) const {
   const PlannerParams& p = params_;
   const int M = p.pieces;
   const double step = p.horizon / M;
@@ -72,10 +84,14 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, PlanResult& result)
 
   Eigen::MatrixXd q(3, M - 1);
   const double warm = last_.empty() ? 0.0 : last_.local_time(input.t0_ns);
+  const Eigen::Vector3d ahead(end.p.x() - input.start.p.x(), end.p.y() - input.start.p.y(), 0.0);
+  const Eigen::Vector3d side = ahead.norm() > 1e-6 ? Eigen::Vector3d(-ahead.y(), ahead.x(), 0.0).normalized()
+                                                   : Eigen::Vector3d::UnitY();
   for (int k = 1; k < M; ++k) {
     const double t = k * step;
     const bool reaches = !last_.empty() && warm + t <= last_.duration();
-    q.col(k - 1) = reaches ? Eigen::Vector3d(last_.position(warm + t)) : reachable(t).p;
+    q.col(k - 1) = (reaches ? Eigen::Vector3d(last_.position(warm + t)) : reachable(t).p) +
+                   detour * std::sin(M_PI * k / M) * side;
   }
 
   traj::SampledPenalty penalty(p.samples_per_piece, {traj::dynamic_limits(p.v_max, p.a_max, p.w_v, p.w_a),
@@ -104,20 +120,26 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
     if (!other.empty() && other.dim() != 3) throw std::invalid_argument("AgentPlanner::replan: other agents' trajectories must be 3-D");
 
   PlanResult result;
-  if (input.slot) {
-    traj::Trajectory candidate = solve(input, result);
-    result.solved = !candidate.empty();
-    if (result.solved) {
-      result.candidate = measure(candidate, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
-      if (safe(result.candidate)) {
-        result.status = PlanStatus::Ok;
-        result.clearance = result.candidate;
-        result.trajectory = std::move(candidate);
-      }
+  const Clearance start = start_clearance(input);
+  // A plan straight through an obstacle is a local minimum the penalties may not leave (an obstacle
+  // dead ahead pushes back, not aside): then start again from guesses bent to either side.
+  for (double detour : {0.0, params_.detour, -params_.detour}) {
+    if (!input.slot) break;
+    traj::Trajectory candidate = solve(input, detour, result);
+    result.solved = result.solved || !candidate.empty();
+    if (candidate.empty()) continue;
+    const Clearance c = measure(candidate, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+    if (detour == 0.0) result.candidate = c;
+    if (safe(c, start)) {
+      result.status = PlanStatus::Ok;
+      result.clearance = c;
+      result.trajectory = std::move(candidate);
+      break;
     }
+    if (c.obstacle >= std::min(params_.r_a, start.obstacle)) break;  // not an obstacle problem: no detour helps
   }
   if (result.trajectory.empty()) {
-    if (keepable(input, result.clearance)) {
+    if (keepable(input, start, result.clearance)) {
       result.status = PlanStatus::KeptPrevious;
       result.trajectory = last_;
     } else {

@@ -9,11 +9,12 @@
 // far behind its slot. T stays free: when the slot outruns the limits the plan stretches and J_f pulls
 // it back onto the slot's timeline.
 // Initial guess: the previous plan at the same absolute times where it reaches, else the slot (pulled
-// in the same way).
+// in the same way); when that plan hits an obstacle, the same guess bent `detour` m to either side.
 //
 // After the solve the plan is measured densely (planner/safety.hpp). It is returned only if it passes:
 // obstacle distance >= r_a, downwash distance to every other agent >= 2 r_a at the same absolute
-// times, |v|, |a| <= limit_tolerance x limits. Otherwise the previous plan is kept if it passes the
+// times (or, from a start already closer, no closer than the start), |v|, |a| <= limit_tolerance x
+// limits. Otherwise the previous plan is kept if it passes the
 // same check from t0 on and either ends at rest or still runs keep_margin seconds; else the agent
 // brakes to a hover along its current velocity; that is returned even if it fails the check too (its
 // clearance says so), as nothing safer is left. A lost DVS (no slot) takes the same fallback path, so
@@ -46,6 +47,7 @@ struct PlannerParams {
   double check_dt = 0.01;  // s between safety-check samples
   double limit_tolerance = 1.05;
   double keep_margin = 0.4;  // s a moving previous plan must still run to be kept instead of braking
+  double detour = 1.0;       // m: a plan that hits an obstacle is solved again from guesses bent this far aside
   traj::LbfgsParams lbfgs = [] {
     traj::LbfgsParams p;
     p.max_iterations = 200;
@@ -94,9 +96,13 @@ class AgentPlanner {
   const traj::Trajectory& last() const { return last_; }  // the last returned plan; empty before the first
 
  private:
-  bool safe(const Clearance& c) const;
-  bool keepable(const PlanInput& input, Clearance& c) const;
-  traj::Trajectory solve(const PlanInput& input, PlanResult& result) const;
+  // Of the start state alone. A plan from a state already closer than the limits (another agent
+  // changed its plan late) is safe when it gets no closer: otherwise no plan could ever pass again.
+  Clearance start_clearance(const PlanInput& input) const;
+  bool safe(const Clearance& c, const Clearance& start) const;
+  bool keepable(const PlanInput& input, const Clearance& start, Clearance& c) const;
+  // detour: the initial guess bent this far sideways (m, signed) in the middle of the horizon.
+  traj::Trajectory solve(const PlanInput& input, double detour, PlanResult& result) const;
 
   PlannerParams params_;
   traj::Trajectory last_;

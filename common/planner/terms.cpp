@@ -1,5 +1,6 @@
 #include "planner/terms.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,20 @@ Motion motion(const traj::Trajectory& traj, double t) {
     if (t > traj.duration()) m.p += (t - traj.duration()) * m.v;
   }
   return m;
+}
+
+double speed_bound(const traj::Trajectory& traj) {
+  // |v| <= sum_k k |c_k| s^(k-1) on [0, T_i], largest at s = T_i. Past the end the final velocity,
+  // before the start rest, both within the bound.
+  double bound = 0.0;
+  for (int i = 0; i < traj.pieces(); ++i) {
+    const auto c = traj.coeffs().middleRows<traj::kCoeffs>(traj::kCoeffs * i);
+    const double T = traj.durations()(i);
+    double v = 0.0, power = 1.0;
+    for (int k = 1; k < traj::kCoeffs; ++k, power *= T) v += k * c.row(k).norm() * power;
+    bound = std::max(bound, v);
+  }
+  return bound;
 }
 
 SlotFunction slot_of(traj::Trajectory traj) {
@@ -95,22 +110,35 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
   require_positive(clearance, "swarm_term: clearance");
   require_positive(weight, "swarm_term: weight");
   if (!(downwash >= 1.0) || !std::isfinite(downwash)) throw std::invalid_argument("swarm_term: downwash must be >= 1");
+  // A cheap exact skip, since most pairs of a formation never come near each other: each other
+  // agent's position is tabulated every kStep seconds of the plan's time, and an agent lies within
+  // speed_bound * kStep / 2 of the entry nearest in time. When the sample is farther than that plus
+  // the clearance horizontally (which the downwash metric never exceeds) the penalty is 0.
+  constexpr double kStep = 0.05, kWindow = 6.0;  // s
   struct Other {
     traj::Trajectory traj;
     double offset;  // the plan start t0_ns on this trajectory's clock, s
+    std::vector<Eigen::Vector2d> table;  // xy at plan time k kStep
+    double reach;                        // clearance + speed bound * kStep / 2
   };
   std::vector<Other> active;
   for (traj::Trajectory& traj : others) {
     if (traj.empty()) continue;
     require_3d(traj);
-    const double offset = traj.local_time(t0_ns);
-    active.push_back({std::move(traj), offset});
+    const double offset = traj.local_time(t0_ns), reach = clearance + 0.5 * kStep * speed_bound(traj);
+    Other o{std::move(traj), offset, {}, reach};
+    for (int k = 0; k * kStep <= kWindow; ++k) o.table.push_back(motion(o.traj, o.offset + k * kStep).p.head<2>());
+    active.push_back(std::move(o));
   }
   const Eigen::Vector3d E2(1.0, 1.0, 1.0 / (downwash * downwash));  // E^2
   const double c2 = clearance * clearance;
   return [active = std::move(active), E2, c2, weight](const traj::Sample& s, traj::SampleGrad& g) {
     double density = 0.0;
+    const long k = std::lround(s.t / kStep);
     for (const Other& other : active) {
+      if (k >= 0 && k < static_cast<long>(other.table.size()) &&
+          (s.p.head<2>() - other.table[std::size_t(k)]).squaredNorm() > other.reach * other.reach)
+        continue;
       const Motion o = motion(other.traj, other.offset + s.t);
       const Eigen::Vector3d d = s.p - o.p, E2d = E2.cwiseProduct(d);
       const traj::Penalty1D pen = traj::cubic_penalty(c2 - d.dot(E2d));

@@ -40,6 +40,9 @@ using DistanceFunction = std::function<double(const Eigen::Vector3d& p, Eigen::V
 // position. Throws std::invalid_argument unless traj is 3-D and non-empty.
 Motion motion(const traj::Trajectory& traj, double t);
 
+// An upper bound of |v| over the whole trajectory (and past its ends), from the coefficients.
+double speed_bound(const traj::Trajectory& traj);
+
 // A slot that is a 3-D trajectory with an absolute t0 (tests, or a slot path sampled by the caller).
 SlotFunction slot_of(traj::Trajectory traj);
 

@@ -17,15 +17,12 @@
 #include "msgs/convert.hpp"
 #include "util/process.hpp"
 
-namespace dg::agent {
+namespace dg::agent_node {
 
 namespace {
 
 struct Drone {
-  int id;
-  map::LocalMap map;
-  planner::AgentPlanner planner;
-  map::CloudRateLimiter limiter;
+  planner::Agent agent;
   std::optional<planner::State> odom;  // what the vehicle reports
   std::optional<msgs::Cloud> scan;     // latest, not yet inserted
   std::unique_ptr<dds::Writer<msg::AgentTrajectory>> out;
@@ -37,16 +34,10 @@ struct Inbox {
   std::optional<traj::Trajectory> dvs;
   std::int64_t dvs_received_ns = 0;
   std::map<int, traj::Trajectory> trajectories;  // every drone's latest, ours included
+  std::map<int, std::int64_t> heard_ns;          // when each last arrived
   std::map<int, planner::State> odom;
   std::map<int, msgs::Cloud> scans;
 };
-
-// Offset p_ic of this drone's slot, if it has one.
-std::optional<Eigen::Vector3d> slot_offset(const formation::Assignment& a, int id) {
-  for (const auto& s : a.slots)
-    if (s.agent == id) return s.offset;
-  return std::nullopt;
-}
 
 }  // namespace
 
@@ -56,8 +47,8 @@ int run(const Options& options) {
   std::set<int> hosted(options.ids.begin(), options.ids.end());
   std::vector<Drone> drones;
   for (int id : options.ids)
-    drones.push_back({id, map::LocalMap(options.map), planner::AgentPlanner(options.planner), map::CloudRateLimiter(),
-                      std::nullopt, std::nullopt, node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id)});
+    drones.push_back({planner::Agent(id, options.agent), std::nullopt, std::nullopt,
+                      node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id)});
   auto clouds = node.writer<msg::PointCloud>(dds::Topic::SwarmCloud);
   auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
                                                            [&](const msg::FormationAssignment& m) {
@@ -72,6 +63,7 @@ int run(const Options& options) {
   auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     in.trajectories.insert_or_assign(m.agent(), msgs::from_msg(m));
+    in.heard_ns[m.agent()] = node.clock().now_ns();
   });
   auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
     if (!hosted.count(m.agent())) return;
@@ -98,50 +90,32 @@ int run(const Options& options) {
       std::lock_guard<std::mutex> lock(in.mutex);
       assignment = in.assignment;
       if (in.dvs && now - in.dvs_received_ns < static_cast<std::int64_t>(1e9 * options.dvs_timeout_s)) dvs_now = in.dvs;
-      others = in.trajectories;
+      for (const auto& [id, t] : in.trajectories)
+        if (now - in.heard_ns[id] < static_cast<std::int64_t>(1e9 * options.stale_others_s)) others.emplace(id, t);
       for (auto& d : drones) {
-        if (auto it = in.odom.find(d.id); it != in.odom.end()) d.odom = it->second;
-        if (auto it = in.scans.find(d.id); it != in.scans.end()) d.scan = std::move(it->second), in.scans.erase(it);
+        if (auto it = in.odom.find(d.agent.id()); it != in.odom.end()) d.odom = it->second;
+        if (auto it = in.scans.find(d.agent.id()); it != in.scans.end()) d.scan = std::move(it->second), in.scans.erase(it);
       }
     }
     const std::set<int> outline = assignment ? formation::outline_agents(*assignment) : std::set<int>{};
     for (auto& d : drones) {
+      const int id = d.agent.id();
       if (!d.odom) continue;  // the vehicle has not reported yet: it has not joined
       if (d.scan) {
-        d.map.insert(d.scan->origin, d.scan->points);
-        const Eigen::Vector3d dir = d.odom->v.norm() > 0.2 ? d.odom->v : Eigen::Vector3d::UnitX();
-        if (outline.count(d.id)) {
-          msgs::Cloud fov{d.scan->origin, map::select_fov_cloud(d.scan->points, d.scan->origin, dir, options.fov)};
-          if (!fov.points.empty() && d.limiter.admit(now, fov.points.size())) {
-            msg::PointCloud m;
-            msgs::to_msg(d.id, fov, m);
-            clouds->write(m);
-          }
+        const auto fov = d.agent.sense(now, d.scan->origin, d.scan->points, d.odom->v, outline.count(id) > 0);
+        if (fov) {
+          msg::PointCloud m;
+          msgs::to_msg(id, msgs::Cloud{fov->origin, fov->points}, m);
+          clouds->write(m);
         }
         d.scan.reset();
       }
-      planner::PlanInput input;
-      input.t0_ns = t0;
-      // Replan from the state of the trajectory being flown, not from noisy odometry.
-      const traj::Trajectory& flying = d.planner.last();
-      if (flying.empty()) {
-        input.start = *d.odom;
-      } else {
-        const double t = flying.local_time(t0);
-        input.start = {flying.position(t), flying.velocity(t), flying.acceleration(t)};
-      }
-      const auto offset = assignment ? slot_offset(*assignment, d.id) : std::nullopt;
-      if (dvs_now && offset) input.slot = planner::dvs_slot(*dvs_now, *offset, assignment->r0);
-      for (const auto& [id, t] : others)
-        if (id != d.id && t.local_time(now) < t.duration() + options.stale_others_s) input.others.push_back(t);
-      // The field's zero level runs through occupied cell centres: the surface may be half a cell nearer.
-      const double blur = 0.5 * std::sqrt(3.0) * options.map.resolution;
-      input.distance = [&d, blur](const Eigen::Vector3d& p, Eigen::Vector3d* g) { return d.map.distance(p, g) - blur; };
-      const auto result = d.planner.replan(input);
-      if (result.status != planner::PlanStatus::Ok)
-        spdlog::debug("agent {}: {}", d.id, planner::to_string(result.status));
+      const auto result = d.agent.plan(t0, *d.odom, assignment ? &*assignment : nullptr,
+                                       dvs_now ? &*dvs_now : nullptr, others);
+      if (result.status != planner::PlanStatus::Ok) spdlog::debug("agent {}: {}", id, planner::to_string(result.status));
+      others[id] = result.trajectory;  // the drones hosted here see each other's newest plans
       msg::AgentTrajectory m;
-      msgs::to_msg(result.trajectory, d.id, m);
+      msgs::to_msg(result.trajectory, id, m);
       d.out->write(m);
     }
   }
@@ -150,4 +124,4 @@ int run(const Options& options) {
   return 0;
 }
 
-}  // namespace dg::agent
+}  // namespace dg::agent_node

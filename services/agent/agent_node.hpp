@@ -5,23 +5,19 @@
 // trajectories. Drones on the formation's outline forward their FoV clouds to dg-mapper.
 #include <vector>
 
-#include "map/cloud_filter.hpp"
-#include "map/local_map.hpp"
-#include "planner/agent_planner.hpp"
+#include "planner/agent.hpp"
 
-namespace dg::agent {
+namespace dg::agent_node {
 
 struct Options {
   std::vector<int> ids;  // drones hosted by this process
-  planner::PlannerParams planner;
-  map::LocalMapParams map;
-  map::FovParams fov;
+  planner::AgentParams agent;
   double rate_hz = 5.0;
-  double lead_s = 0.05;         // a plan starts this far ahead of now (compute time)
-  double dvs_timeout_s = 1.0;   // a DVS older than this (no new one) counts as lost: fly the plan, then brake
-  double stale_others_s = 1.0;  // other drones' plans that ended longer ago are ignored
+  double lead_s = 0.05;        // a plan starts this far ahead of now (compute time)
+  double dvs_timeout_s = 1.0;  // a DVS older than this (no new one) counts as lost: fly the plan, then brake
+  double stale_others_s = 1.0;  // a drone not heard from for this long is gone (it sends at 5 Hz)
 };
 
 int run(const Options& options);
 
-}  // namespace dg::agent
+}  // namespace dg::agent_node

@@ -8,15 +8,15 @@ int main(int argc, char** argv) {
   CLI::App app{"dg-agent: plans and publishes dg/agent/trajectory for each hosted drone at 5 Hz"};
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
-  dg::agent::Options options;
+  dg::agent_node::Options options;
   int id = -1;
   std::string range;
   auto* one = app.add_option("--id", id, "the drone this process plans for");
   auto* many = app.add_option("--ids", range, "A-B: host drones A..B in this process")->excludes(one);
   one->excludes(many);
-  app.add_option("--r-agent", options.planner.r_a, "drone radius r_a, m")->capture_default_str();
-  app.add_option("--v-max", options.planner.v_max, "speed limit, m/s")->capture_default_str();
-  app.add_option("--a-max", options.planner.a_max, "acceleration limit, m/s^2")->capture_default_str();
+  app.add_option("--r-agent", options.agent.planner.r_a, "drone radius r_a, m")->capture_default_str();
+  app.add_option("--v-max", options.agent.planner.v_max, "speed limit, m/s")->capture_default_str();
+  app.add_option("--a-max", options.agent.planner.a_max, "acceleration limit, m/s^2")->capture_default_str();
   app.add_option("--rate", options.rate_hz, "replans per second")->capture_default_str()->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   if (id >= 0) {
@@ -32,5 +32,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dg-agent: give --id N or --ids A-B\n");
     return 2;
   }
-  return dg::util::run_main("dg-agent", process, [&] { return dg::agent::run(options); });
+  return dg::util::run_main("dg-agent", process, [&] { return dg::agent_node::run(options); });
 }

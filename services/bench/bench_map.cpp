@@ -175,7 +175,10 @@ EsdfRun run_esdf(const dg::sim::World& world, double seconds) {
     const Vector3d pos(-15.0 + kSpeed * k * kScanPeriod, 0.0, 1.5);
     auto scan = lidar.scan(world, pos, Eigen::Quaterniond::Identity());
     scan.points.resize(std::min(scan.points.size(), dg::map::kMaxCloudPoints));
-    update.time([&] { map.insert(scan.origin, scan.points); });
+    update.time([&] {
+      map.insert(scan.origin, scan.points);
+      map.field();  // brought up to date lazily: the update a planner waits for
+    });
     run.mean_points += double(scan.points.size());
     const auto& g = map.grid();
     occupied.resize(std::size_t(g.cells()));

@@ -100,14 +100,9 @@ int run(const Options& options) {
       positions = in.joined_at;
       for (const auto& [id, t] : in.trajectories) positions[id] = t.position(t.local_time(start_ns));
     }
-    if (last) {
-      input.state = guidance::state_at(*last, start_ns);
-    } else if (auto sigma = guidance::fit_sigma(*assignment, positions)) {
-      input.state = guidance::DvsHead::Zero();
-      input.state.col(0) = *sigma;
-    } else {
-      continue;  // no agent of the assignment has a known position yet
-    }
+    const auto head = guidance::plan_start(last ? &*last : nullptr, *assignment, positions, start_ns);
+    if (!head) continue;  // no agent of the assignment has a known position yet
+    input.state = *head;
     input.start_ns = start_ns;
     input.assignment = &*assignment;
     std::optional<guidance::MapEnvironment> env;

@@ -66,19 +66,16 @@ int run(const Options& options) {
   while (util::sleep_while_running(std::chrono::milliseconds(20))) {
     std::deque<Input> inputs;
     std::map<int, Eigen::Vector3d> positions;
-    formation::DvsState state;
-    bool have_dvs = false;
+    std::optional<formation::DvsState> dvs_state;  // none yet: PAAS centres the slots on the swarm
     {
       std::lock_guard<std::mutex> lock(inbox.mutex);
       inputs.swap(inbox.inputs);
       if (inputs.empty()) continue;
       const std::int64_t now = node.clock().now_ns();
       for (const auto& [id, t] : inbox.trajectories) positions[id] = t.position(t.local_time(now));
-      have_dvs = inbox.dvs.has_value();
-      if (have_dvs) {
+      if (inbox.dvs) {
         const Eigen::VectorXd s = inbox.dvs->position(inbox.dvs->local_time(now));
-        state.p_W = s.head<3>();
-        state.alpha = s(4);
+        dvs_state = formation::DvsState{s.head<3>(), std::nullopt, s(4)};
       }
     }
     bool changed = false;
@@ -98,16 +95,8 @@ int run(const Options& options) {
       }
     }
     if (!changed || !paas || paas->agents().empty()) continue;
-    if (!have_dvs) {
-      // No DVS yet: place the slots at the swarm's centroid.
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      int n = 0;
-      for (int id : paas->agents())
-        if (auto it = positions.find(id); it != positions.end()) sum += it->second, ++n;
-      if (n > 0) state.p_W = sum / n;
-    }
     try {
-      const auto& a = paas->recompute(positions, state);
+      const auto& a = paas->recompute(positions, dvs_state);
       msg::FormationAssignment m;
       msgs::to_msg(a, m);
       out->write(m);

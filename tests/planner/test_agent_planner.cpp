@@ -176,9 +176,10 @@ TEST(AgentPlanner, UnsafeSolveKeepsPreviousThenBrakes) {
   EXPECT_LE(brake.trajectory.velocity(brake.trajectory.duration()).norm(), 1e-12);
   EXPECT_GE(brake.clearance.obstacle, kParams.r_a);
 
-  // A previous plan that an obstacle now blocks is not kept either.
+  // A previous plan that an obstacle now blocks is not kept either (the wall leaves no way around).
   PlanInput blocked = from_previous(0.9);
-  blocked.distance = test::boxes({{previous.position(2.0), Eigen::Vector3d(0.3, 0.3, 0.3)}});
+  blocked.distance = test::boxes({{Eigen::Vector3d(3.6, 0, 1.5), Eigen::Vector3d(0.4, 5.0, 3.0)},
+                                  {previous.position(2.0), Eigen::Vector3d(0.3, 0.3, 0.3)}});
   AgentPlanner again(kParams);
   ASSERT_EQ(again.replan({at(0.0), State{{0, 0, 1}, {1, 0, 0}, {0, 0, 0}}, slot, {}, wall}).status, PlanStatus::Ok);
   EXPECT_EQ(again.replan(blocked).status, PlanStatus::Braking);
@@ -230,6 +231,21 @@ TEST(AgentPlanner, RejectsBadInput) {
   const PlanResult r = planner.replan({at(0.0), State{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}}, broken, {}, {}});
   EXPECT_EQ(r.status, PlanStatus::Braking);
   EXPECT_FALSE(r.solved);
+}
+
+// A pillar dead ahead: the straight guess is a local minimum of the penalties (they push back, not
+// aside); the guesses bent sideways find the way around it.
+TEST(AgentPlanner, DetoursAroundAnObstacleDeadAhead) {
+  const DistanceFunction pillar = test::boxes({{Eigen::Vector3d(2.5, 0, 1.5), Eigen::Vector3d(0.3, 0.3, 3.0)}});
+  const SlotFunction slot = test::line_slot({0, 0, 1}, {1.5, 0, 0});
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {1.5, 0, 0}, {0, 0, 0}}, slot, {}, pillar};
+  PlannerParams straight = kParams;
+  straight.detour = 0.0;
+  ASSERT_NE(AgentPlanner(straight).replan(input).status, PlanStatus::Ok) << "the case needs no detour: not a test";
+  const PlanResult around = AgentPlanner(kParams).replan(input);
+  EXPECT_EQ(around.status, PlanStatus::Ok);
+  EXPECT_GE(around.clearance.obstacle, kParams.r_a);
+  EXPECT_GT(around.trajectory.position(around.trajectory.duration()).x(), 3.0) << "it passed the pillar";
 }
 
 }  // namespace

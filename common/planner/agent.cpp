@@ -1,0 +1,54 @@
+#include "planner/agent.hpp"
+
+#include <cmath>
+
+namespace dg::planner {
+
+Agent::Agent(int id, const AgentParams& params)
+    : id_(id), params_(params), map_(params.map), planner_(params.planner) {}
+
+std::optional<ForwardedCloud> Agent::sense(std::int64_t now_ns, const Eigen::Vector3d& origin,
+                                           const map::Points& points, const Eigen::Vector3d& velocity,
+                                           bool on_outline) {
+  map_.insert(origin, points);
+  if (!on_outline) return std::nullopt;
+  // Hovering has no direction of flight: look along +x, the missions' direction of travel.
+  const Eigen::Vector3d dir = velocity.norm() > 0.2 ? velocity : Eigen::Vector3d::UnitX();
+  ForwardedCloud fov{origin, map::select_fov_cloud(points, origin, dir, params_.fov)};
+  if (fov.points.empty() || !limiter_.admit(now_ns, fov.points.size())) return std::nullopt;
+  return fov;
+}
+
+PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,
+                       const formation::Assignment* assignment, const traj::Trajectory* dvs,
+                       const std::map<int, traj::Trajectory>& trajectories) {
+  PlanInput input;
+  input.t0_ns = t0_ns;
+  // Replan from the state of the trajectory being flown, not from noisy odometry.
+  const traj::Trajectory& flying = planner_.last();
+  if (flying.empty()) {
+    input.start = odom;
+  } else {
+    const double t = flying.local_time(t0_ns);
+    input.start = {flying.position(t), flying.velocity(t), flying.acceleration(t)};
+  }
+  if (assignment && dvs) {
+    for (const auto& s : assignment->slots)
+      if (s.agent == id_) input.slot = dvs_slot(*dvs, s.offset, assignment->r0);
+  }
+  for (const auto& [id, t] : trajectories)
+    if (id != id_ && !t.empty()) input.others.push_back(t);
+  // The field's zero level runs through occupied cell centres: the surface may be half a cell nearer.
+  const double blur = 0.5 * std::sqrt(3.0) * params_.map.resolution;
+  input.distance = [this, blur](const Eigen::Vector3d& p, Eigen::Vector3d* g) { return map_.distance(p, g) - blur; };
+  return planner_.replan(input);
+}
+
+bool Agent::conflicts(std::int64_t now_ns, const traj::Trajectory& other) const {
+  const traj::Trajectory& mine = planner_.last();
+  if (mine.empty() || other.empty()) return false;
+  const PlannerParams& p = params_.planner;
+  return measure(mine, now_ns, {}, {other}, p.downwash, p.check_dt).agents < 2.0 * p.r_a;
+}
+
+}  // namespace dg::planner

@@ -1,0 +1,63 @@
+#pragma once
+// One drone's planning stack [paper III-D, DESIGN §5.4-5.5], the same in dg-agent and the in-process
+// runner: its scans build a local map, its replans follow its slot on the DVS clear of obstacles and
+// of the other drones' broadcast plans, and on the formation's outline it forwards FoV clouds for the
+// swarm map. Transport-free: the caller delivers samples and sends what comes out.
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+
+#include "formation/paas.hpp"
+#include "map/cloud_filter.hpp"
+#include "map/local_map.hpp"
+#include "planner/agent_planner.hpp"
+
+namespace dg::planner {
+
+struct AgentParams {
+  PlannerParams planner;
+  map::LocalMapParams map;
+  map::FovParams fov;
+};
+
+// A forwarded cloud: world frame, with its sensor origin.
+struct ForwardedCloud {
+  Eigen::Vector3d origin;
+  map::Points points;
+};
+
+class Agent {
+ public:
+  Agent(int id, const AgentParams& params);
+
+  // A scan of its own LiDAR goes into the local map. On the outline the FoV cut along the direction
+  // of flight comes back for the swarm map when the rate limiter admits it.
+  std::optional<ForwardedCloud> sense(std::int64_t now_ns, const Eigen::Vector3d& origin, const map::Points& points,
+                                      const Eigen::Vector3d& velocity, bool on_outline);
+
+  // One replan of a plan starting at t0_ns, from the state of the plan being flown (`odom` before
+  // the first). No DVS or no slot in the assignment: the planner's fallback (fly the last plan,
+  // brake). `trajectories` are the latest plans of every drone still heard from (its own is
+  // skipped): a drone that keeps an old plan and hovers at its end is still there.
+  PlanResult plan(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
+                  const traj::Trajectory* dvs, const std::map<int, traj::Trajectory>& trajectories);
+
+  // Whether this drone's plan from now on comes closer than 2 r_a to `other`, another drone's newer
+  // plan: then it must replan at once rather than at its next cycle (as EGO-Swarm does on receipt),
+  // or a neighbour that brakes is rear-ended.
+  bool conflicts(std::int64_t now_ns, const traj::Trajectory& other) const;
+
+  int id() const { return id_; }
+  const map::LocalMap& local_map() const { return map_; }
+
+ private:
+  int id_;
+  AgentParams params_;
+  map::LocalMap map_;
+  AgentPlanner planner_;
+  map::CloudRateLimiter limiter_;
+};
+
+}  // namespace dg::planner

@@ -1,0 +1,315 @@
+#include "runner/mission.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <memory>
+
+#include "formation/outline.hpp"
+#include "map/mapper.hpp"
+#include "map/occupancy_map.hpp"
+#include "runner/recording.hpp"
+
+namespace dg::runner {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr std::int64_t kMs = 1'000'000;  // ns
+constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, DESIGN §8
+constexpr std::int64_t kScanPeriod = 100 * kMs, kPlanPeriod = 200 * kMs, kMapPeriod = 500 * kMs;
+constexpr std::int64_t kRecordPeriod = 50 * kMs;
+
+std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
+double to_s(std::int64_t ns) { return static_cast<double>(ns) / 1e9; }  // 8.6e9 ns reads 8.6, not 8.600000000000001
+
+// Independent, reproducible noise streams per drone whatever the join order (splitmix64).
+std::uint64_t stream_seed(std::uint64_t seed, int id, std::uint64_t salt) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(id) * 4 + salt + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+struct Drone {
+  sim::Vehicle vehicle;
+  sim::Lidar lidar;
+  planner::Agent agent;
+};
+
+class Mission {
+ public:
+  Mission(const scenario::Scenario& sc, const RunOptions& options)
+      : sc_(sc),
+        options_(options),
+        seed_(options.seed.value_or(sc.seed)),
+        paas_(sc.shape, sc.formation_params()),
+        guidance_(guidance_params()),
+        mapper_(map::MapperParams{sc.world.bounds(), options.map_resolution}),
+        recorder_(sc.world, sc.agents.radius),
+        flight_(sc.goal) {
+    if (!options.out_dir.empty()) recording_.emplace(options.out_dir);
+  }
+
+  metrics::Summary run() {
+    const auto wall0 = Clock::now();
+    formation::SwarmEvent start{0, formation::SwarmEvent::Kind::Join, {}, sc_.start};
+    for (int i = 0; i < sc_.agents.count; ++i) start.agents.push_back(i);
+    apply(start);
+    recompute();
+    std::size_t next_event = 0;
+    const std::int64_t end = to_ns(sc_.time_limit);
+    for (now_ = 0;; now_ += kTick) {
+      const std::int64_t now = now_;
+      bool changed = false;
+      for (; next_event < sc_.events.size() && to_ns(sc_.events[next_event].t) <= now; ++next_event) {
+        const auto& e = sc_.events[next_event];
+        const int before = static_cast<int>(drones_.size());
+        changed = apply(e.event) || changed;
+        recovery_.event(e.t, e.event.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", before,
+                        static_cast<int>(drones_.size()));
+      }
+      if (changed) recompute();
+      for (auto& [id, d] : drones_) d.vehicle.advance(now);
+      if (now % kScanPeriod == 0) sense(now);
+      if (now % kMapPeriod == 0) publish_map();
+      if (now % kPlanPeriod == 0) plan_dvs(now);
+      if (now % kPlanPeriod == kPlanPeriod / 2) plan_agents(now);
+      const double e_dist = measure(now);
+      if (options_.progress && now % 1'000'000'000 == 0)
+        options_.progress({to_s(now), sc_.time_limit, static_cast<int>(drones_.size()), e_dist, wall_since(wall0)});
+      if (now >= end || (next_event == sc_.events.size() && done(e_dist))) break;
+    }
+
+    metrics::Summary s;
+    s.collisions = recorder_.collisions();
+    s.min_obstacle_clearance = recorder_.min_obstacle_clearance();
+    s.min_agent_distance = recorder_.min_agent_distance();
+    s.t_f = flight_.t_f();
+    s.success = metrics::mission_success(s.collisions, flight_.t_goal(), sc_.time_limit);
+    s.recovery = recovery_.recoveries();
+    s.e_dist_final = e_dist_;
+    s.scale = scale_;
+    s.compute = compute_.stats();
+    s.sim_seconds = to_s(now_);
+    s.wall_seconds = wall_since(wall0);
+    if (recording_) recording_->summary(s);
+    return s;
+  }
+
+ private:
+  guidance::GuidanceParams guidance_params() const {
+    guidance::GuidanceParams p = options_.guidance;
+    p.r_agent = sc_.agents.radius;
+    return p;
+  }
+
+  static double wall_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+  template <class F>
+  auto timed(const char* component, F&& f) {
+    const auto t0 = Clock::now();
+    auto out = f();
+    compute_.add(component, 1e3 * wall_since(t0));
+    return out;
+  }
+
+  // The event reaches PAAS, the simulator (a joiner hovers at its position, a leaver is gone) and the
+  // agents at once. Returns whether the agent set changed.
+  bool apply(const formation::SwarmEvent& e) {
+    if (!paas_.apply(e)) return false;
+    if (recording_) recording_->event(to_s(now_), e);
+    for (std::size_t i = 0; i < e.agents.size(); ++i) {
+      const int id = e.agents[i];
+      if (e.kind == formation::SwarmEvent::Kind::Leave) {
+        drones_.erase(id);
+        trajectories_.erase(id);
+        continue;
+      }
+      sim::VehicleParams vehicle = options_.vehicle;
+      vehicle.seed = stream_seed(seed_, id, 0);
+      sim::LidarParams lidar = options_.lidar;
+      lidar.seed = stream_seed(seed_, id, 1);
+      planner::AgentParams agent = options_.agent;
+      agent.planner.r_a = sc_.agents.radius;
+      agent.planner.v_max = sc_.agents.v_max;
+      agent.planner.a_max = sc_.agents.a_max;
+      drones_.emplace(id, Drone{sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar), planner::Agent(id, agent)});
+    }
+    return true;
+  }
+
+  // As dg-paas: the slots placed on the DVS where it is now, or on the swarm before there is one.
+  void recompute() {
+    std::map<int, Eigen::Vector3d> positions;
+    for (const auto& [id, d] : drones_) positions[id] = d.vehicle.state().p;
+    std::optional<formation::DvsState> state;
+    if (dvs_) {
+      const Eigen::VectorXd s = dvs_->position(dvs_->local_time(now_));
+      state = formation::DvsState{s.head<3>(), std::nullopt, s(4)};
+    }
+    try {
+      timed("paas", [&] { return &paas_.recompute(positions, state); });
+      if (recording_) recording_->assignment(to_s(now_), *paas_.assignment());
+    } catch (const formation::FormationError& e) {
+      spdlog::error("no new assignment, the last one stays: {}", e.what());
+    }
+  }
+
+  void sense(std::int64_t now) {
+    const auto& a = paas_.assignment();
+    const std::set<int> outline = a ? formation::outline_agents(*a) : std::set<int>{};
+    for (auto& [id, d] : drones_) {
+      const sim::VehicleState& x = d.vehicle.state();
+      const auto scan = timed("lidar", [&] { return d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity()); });
+      const auto fov = timed("local_map", [&] { return d.agent.sense(now, scan.origin, scan.points, x.v, outline.count(id) > 0); });
+      if (fov) timed("mapper", [&] { return mapper_.insert(fov->origin, fov->points); });
+    }
+  }
+
+  // Through the bytes dg-mapper publishes, so dg-guidance's decoder is what the runner plans on.
+  void publish_map() {
+    if (mapper_.insertions() == 0) return;
+    map_ = timed("mapper", [&] {
+      return std::make_shared<const map::OccupancyMap>(
+          map::OccupancyMap::decode(mapper_.serialize(), sc_.world.bounds(), options_.map_resolution));
+    });
+  }
+
+  void plan_dvs(std::int64_t now) {
+    const auto& assignment = paas_.assignment();
+    if (!assignment) return;
+    const std::int64_t start_ns = now + to_ns(options_.guidance_lead_s);
+    std::map<int, Eigen::Vector3d> positions;
+    for (const auto& [id, d] : drones_) {
+      const auto t = trajectories_.find(id);
+      positions[id] = t == trajectories_.end() ? d.vehicle.state().p : Eigen::Vector3d(t->second.position(t->second.local_time(start_ns)));
+    }
+    const auto head = guidance::plan_start(dvs_ ? &*dvs_ : nullptr, *assignment, positions, start_ns);
+    if (!head) return;
+    std::optional<guidance::MapEnvironment> env;
+    if (map_) env.emplace(*map_);
+    guidance::GuidanceInput input;
+    input.start_ns = start_ns;
+    input.state = *head;
+    input.assignment = &*assignment;
+    input.goal = sc_.goal;
+    input.v_max = sc_.agents.v_max;
+    input.a_max = sc_.agents.a_max;
+    input.env = env ? &*env : nullptr;
+    const auto plan = timed("guidance", [&] { return guidance_.plan(input); });
+    if (plan.status != guidance::PlanStatus::Ok && plan.reason != last_hold_)
+      spdlog::warn("t = {:.2f} s: guidance holds: {}", to_s(now), plan.reason);
+    last_hold_ = plan.status == guidance::PlanStatus::Ok ? "" : plan.reason;
+    if (!plan.trajectory.empty()) dvs_ = plan.trajectory;
+  }
+
+  // One after the other, each against the latest plans of all the others: agents on a network
+  // replan at different instants (two at the very same one is a race that only dg-launch shows).
+  // A new plan that conflicts with another agent's current one makes that agent replan at once,
+  // as dg-agent does on receipt, at most kMaxReplans extra times per cycle.
+  void plan_agents(std::int64_t now) {
+    constexpr int kMaxReplans = 2;
+    const auto& assignment = paas_.assignment();
+    std::deque<int> queue;
+    std::map<int, int> replans;
+    for (const auto& [id, d] : drones_) queue.push_back(id);
+    while (!queue.empty()) {
+      const int id = queue.front();
+      queue.pop_front();
+      Drone& d = drones_.at(id);
+      const sim::VehicleState& x = d.vehicle.state();
+      const auto result = d.agent.plan(now + to_ns(options_.agent_lead_s), {x.p, x.v, x.a},
+                                       assignment ? &*assignment : nullptr, dvs_ ? &*dvs_ : nullptr, trajectories_);
+      compute_.add("agent", result.solve_ms);
+      if (result.status != planner::PlanStatus::Ok)
+        spdlog::debug("t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "
+                      "accel {:.2f})",
+                      to_s(now), id, planner::to_string(result.status), result.solved ? "rejected" : "none",
+                      result.candidate.obstacle, result.candidate.agents, result.candidate.speed, result.candidate.accel);
+      d.vehicle.set_plan(result.trajectory);
+      trajectories_[id] = result.trajectory;
+      for (auto& [other, o] : drones_)
+        if (other != id && replans[other] < kMaxReplans &&
+            std::find(queue.begin(), queue.end(), other) == queue.end() && o.agent.conflicts(now, result.trajectory)) {
+          ++replans[other];
+          queue.push_back(other);
+        }
+    }
+  }
+
+  // One 10 ms sample of DESIGN §8; returns e_dist against the current assignment.
+  double measure(std::int64_t now) {
+    const double t = to_s(now);
+    std::map<int, Eigen::Vector3d> positions;
+    for (const auto& [id, d] : drones_) positions[id] = d.vehicle.state().p;
+    recorder_.add_sample(t, positions);
+    std::vector<Eigen::Vector3d> p, offsets;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    if (const auto& a = paas_.assignment()) {
+      const double s = a->r / a->r0;
+      for (const auto& slot : a->slots) {
+        const auto it = positions.find(slot.agent);
+        if (it == positions.end()) continue;
+        p.push_back(it->second);
+        offsets.push_back(Eigen::Vector3d(s * slot.offset.x(), s * slot.offset.y(), slot.offset.z()));
+        centroid += it->second;
+      }
+    }
+    e_dist_ = p.empty() ? 0.0 : metrics::formation_error(p, offsets).error;
+    if (!p.empty()) flight_.add(t, centroid / static_cast<double>(p.size()), e_dist_);
+    recovery_.add(t, e_dist_);
+    at_goal_ = !p.empty() && (centroid / static_cast<double>(p.size()) - sc_.goal).norm() <= metrics::kGoalTolerance;
+    if (dvs_ && now % (2 * kRecordPeriod) == 0) {
+      const Eigen::VectorXd sigma = dvs_->position(dvs_->local_time(now));
+      scale_.push_back({t, sigma(3), sigma(4)});
+    }
+    if (recording_) {
+      recording_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());
+      if (now % kRecordPeriod == 0) {
+        for (const auto& [id, d] : drones_) recording_->state(t, id, d.vehicle.state().p, d.vehicle.state().v);
+        if (dvs_) recording_->dvs(t, dvs_->position(dvs_->local_time(now)));
+      }
+    }
+    return e_dist_;
+  }
+
+  bool done(double e_dist) const {
+    for (const auto& r : recovery_.recoveries())
+      if (!r.seconds) return false;
+    return at_goal_ && e_dist < metrics::kFormedError;
+  }
+
+  const scenario::Scenario& sc_;
+  const RunOptions& options_;
+  std::uint64_t seed_;
+  formation::Paas paas_;
+  guidance::Guidance guidance_;
+  map::Mapper mapper_;
+  std::shared_ptr<const map::OccupancyMap> map_;
+  std::map<int, Drone> drones_;
+  std::map<int, traj::Trajectory> trajectories_;  // every agent's latest plan
+  std::optional<traj::Trajectory> dvs_;
+  std::string last_hold_;
+  std::int64_t now_ = 0;  // mission clock, ns
+  double e_dist_ = 0.0;
+  bool at_goal_ = false;
+  metrics::MetricsRecorder recorder_;
+  metrics::FlightTimer flight_;
+  metrics::RecoveryTimer recovery_;
+  metrics::ComputeRecorder compute_;
+  std::vector<metrics::ScaleSample> scale_;
+  std::optional<Recording> recording_;
+};
+
+}  // namespace
+
+metrics::Summary run_mission(const scenario::Scenario& scenario, const RunOptions& options) {
+  return Mission(scenario, options).run();
+}
+
+}  // namespace dg::runner

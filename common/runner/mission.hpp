@@ -1,0 +1,54 @@
+#pragma once
+// The in-process runner behind `dg-run SCENARIO --inproc` (DESIGN §2, §6, §8): the simulator,
+// mapper, PAAS, guidance and every agent of the services, composed in one process on a lockstep
+// simulated clock, so a mission is deterministic (same scenario, options and seed: same metrics,
+// bit for bit, apart from the measured wall times) and runs as fast as the machine allows.
+//
+// It runs the same library code as the services with the same rates (LiDAR 10 Hz, agents and
+// guidance 5 Hz, swarm map 2 Hz) and hands every output to its consumers at once; transport delay
+// is what the multi-process emulation (dg-launch) is for. Guidance and agents plan half a period
+// apart, so an agent never follows a DVS older than 0.1 s. The metrics are sampled every 10 ms
+// along the flown states, the DESIGN §8 rate.
+//
+// The mission ends at the time limit, or earlier once every event has been applied and recovered
+// and the swarm is formed at the goal.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "guidance/guidance.hpp"
+#include "metrics/metrics.hpp"
+#include "planner/agent.hpp"
+#include "scenario/scenario.hpp"
+#include "sim/lidar.hpp"
+#include "sim/vehicle.hpp"
+
+namespace dg::runner {
+
+struct Progress {
+  double t = 0.0, time_limit = 0.0;  // mission seconds
+  int agents = 0;
+  double e_dist = 0.0;
+  double wall_seconds = 0.0;
+};
+
+struct RunOptions {
+  std::optional<std::uint64_t> seed;  // LiDAR and vehicle noise; default: the scenario's seed
+  sim::VehicleParams vehicle;         // ideal tracking by default
+  sim::LidarParams lidar;
+  // Radius, v_max and a_max are the scenario's; everything else as given here.
+  planner::AgentParams agent;
+  guidance::GuidanceParams guidance;
+  double map_resolution = 0.2;  // m, the swarm map's
+  double agent_lead_s = 0.05;     // a plan starts this far ahead of the cycle (as in dg-agent)
+  double guidance_lead_s = 0.1;   // as in dg-guidance
+  std::string out_dir;            // non-empty: keep the run there (runner/recording.hpp)
+  std::function<void(const Progress&)> progress;  // once per simulated second
+};
+
+// Throws std::runtime_error when the run folder cannot be written; a scenario is valid by
+// construction (scenario::load_scenario).
+metrics::Summary run_mission(const scenario::Scenario& scenario, const RunOptions& options = {});
+
+}  // namespace dg::runner

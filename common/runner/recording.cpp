@@ -1,0 +1,88 @@
+#include "runner/recording.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+namespace dg::runner {
+
+namespace {
+
+// Shortest text that reads back to the same double; nothing for a non-finite one.
+std::string field(double x) {
+  if (!std::isfinite(x)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+nlohmann::json vec(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+
+}  // namespace
+
+Recording::Recording(const std::string& dir) : dir_(dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create the run folder: " + ec.message());
+  states_ = open("states.csv", "t,agent,x,y,z,vx,vy,vz");
+  dvs_ = open("dvs.csv", "t,x,y,z,r,alpha");
+  safety_ = open("safety.csv", "t,e_dist,min_agent_distance,min_obstacle_clearance");
+  events_ = open("events.jsonl", nullptr);
+  assignments_ = open("assignments.jsonl", nullptr);
+}
+
+std::ofstream Recording::open(const std::string& name, const char* header) {
+  std::ofstream out(dir_ + "/" + name);
+  if (!out) throw std::runtime_error(dir_ + "/" + name + ": cannot write");
+  if (header) out << header << '\n';
+  return out;
+}
+
+void Recording::state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+  states_ << field(t) << ',' << agent;
+  for (int i = 0; i < 3; ++i) states_ << ',' << field(p(i));
+  for (int i = 0; i < 3; ++i) states_ << ',' << field(v(i));
+  states_ << '\n';
+}
+
+void Recording::dvs(double t, const Eigen::VectorXd& sigma) {
+  dvs_ << field(t);
+  for (Eigen::Index i = 0; i < sigma.size(); ++i) dvs_ << ',' << field(sigma(i));
+  dvs_ << '\n';
+}
+
+void Recording::safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance) {
+  safety_ << field(t) << ',' << field(e_dist) << ',' << field(min_agent_distance) << ','
+          << field(min_obstacle_clearance) << '\n';
+}
+
+void Recording::event(double t, const formation::SwarmEvent& e) {
+  nlohmann::json positions = nlohmann::json::array();
+  for (const auto& p : e.positions) positions.push_back(vec(p));
+  events_ << nlohmann::json{{"t", t},
+                            {"id", e.id},
+                            {"kind", e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave"},
+                            {"agents", e.agents},
+                            {"positions", positions}}
+                 .dump()
+          << '\n';
+}
+
+void Recording::assignment(double t, const formation::Assignment& a) {
+  nlohmann::json slots = nlohmann::json::array();
+  for (const auto& s : a.slots) slots.push_back({{"agent", s.agent}, {"offset", vec(s.offset)}});
+  assignments_ << nlohmann::json{{"t", t}, {"seq", a.seq}, {"r", a.r}, {"r0", a.r0}, {"l_s", a.l_s}, {"slots", slots}}
+                      .dump()
+               << '\n';
+}
+
+void Recording::summary(const metrics::Summary& summary) {
+  for (auto* s : {&states_, &dvs_, &safety_, &events_, &assignments_}) s->flush();
+  std::ofstream out(dir_ + "/metrics.json");
+  out << metrics::to_json(summary).dump(2) << '\n';
+  if (!out) throw std::runtime_error(dir_ + "/metrics.json: cannot write");
+}
+
+}  // namespace dg::runner

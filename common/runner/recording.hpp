@@ -1,0 +1,42 @@
+#pragma once
+// A run folder (dg-run --out DIR; dg-record writes the same): what flew, what was planned, what
+// happened, for the report and for anyone with a spreadsheet. Plain files, one per stream:
+//   states.csv        t,agent,x,y,z,vx,vy,vz           every flown state, 20 Hz
+//   dvs.csv           t,x,y,z,r,alpha                   the DVS at mission time t, 20 Hz
+//   safety.csv        t,e_dist,min_agent_distance,min_obstacle_clearance   per sample of the metrics
+//   events.jsonl      {"t","id","kind","agents","positions"}   one line per applied event
+//   assignments.jsonl {"t","seq","r","r0","l_s","slots":[{"agent","offset"}]}
+//   metrics.json      the summary (DESIGN §8), written last: a folder without it is an unfinished run
+// Times are mission seconds. Non-finite values are written as empty CSV fields / JSON null.
+#include <Eigen/Core>
+
+#include <fstream>
+#include <string>
+
+#include "formation/paas.hpp"
+#include "metrics/metrics.hpp"
+
+namespace dg::runner {
+
+class Recording {
+ public:
+  // Creates `dir` (and parents). Throws std::runtime_error naming the path when it cannot.
+  explicit Recording(const std::string& dir);
+
+  void state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d& v);
+  void dvs(double t, const Eigen::VectorXd& sigma);  // p_W, r, alpha
+  void safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance);
+  void event(double t, const formation::SwarmEvent& event);
+  void assignment(double t, const formation::Assignment& assignment);
+  void summary(const metrics::Summary& summary);  // flushes every stream
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::ofstream open(const std::string& name, const char* header);
+
+  std::string dir_;
+  std::ofstream states_, dvs_, safety_, events_, assignments_;
+};
+
+}  // namespace dg::runner

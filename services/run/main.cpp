@@ -1,0 +1,66 @@
+// dg-run: one scenario, every service in this process on a lockstep clock (DESIGN §2, §8).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "runner/mission.hpp"
+#include "util/process.hpp"
+#include "util/yaml.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dg-run: flies a scenario in one process, deterministically, and prints the metrics of DESIGN §8 as JSON"};
+  dg::util::ProcessOptions process;
+  dg::util::add_process_options(app, process);
+  std::string file, json, vehicle = "ideal";
+  bool inproc = false;
+  std::uint64_t seed = 0;
+  dg::runner::RunOptions options;
+  app.add_option("scenario", file, "scenario YAML (DESIGN §7.2)")->required();
+  app.add_flag("--inproc", inproc, "compose every service in this process (the only mode; dg-launch runs processes)")
+      ->required();
+  app.add_option("--json", json, "also write the metrics to this file");
+  app.add_option("--out", options.out_dir, "keep the run in this folder (states, DVS, events, assignments, metrics)");
+  auto* seed_opt = app.add_option("--seed", seed, "noise seed of the LiDARs and vehicles (default: the scenario's)");
+  app.add_option("--vehicle", vehicle, "ideal | second-order tracking of the planned trajectories")
+      ->check(CLI::IsMember({"ideal", "second-order"}))
+      ->capture_default_str();
+  app.add_option("--accel-noise", options.vehicle.accel_noise, "second-order: acceleration noise sigma, m/s^2")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (*seed_opt) options.seed = seed;
+  if (vehicle == "second-order") options.vehicle.model = dg::sim::VehicleParams::Model::SecondOrder;
+
+  const bool tty = isatty(STDERR_FILENO);
+  options.progress = [tty](const dg::runner::Progress& p) {
+    // A terminal gets one live line; a log gets a line every 10 simulated seconds.
+    if (tty)
+      std::fprintf(stderr, "\r  t %6.1f / %.0f s   agents %3d   e_dist %.3f   wall %6.1f s ", p.t, p.time_limit, p.agents,
+                   p.e_dist, p.wall_seconds);
+    else if (static_cast<long>(p.t) % 10 == 0)
+      std::fprintf(stderr, "t %.0f / %.0f s, agents %d, e_dist %.3f, wall %.1f s\n", p.t, p.time_limit, p.agents,
+                   p.e_dist, p.wall_seconds);
+  };
+  return dg::util::run_main("dg-run", process, [&] {
+    try {
+      const auto scenario = dg::scenario::load_scenario(file);
+      const auto summary = dg::runner::run_mission(scenario, options);
+      if (tty) std::fputc('\n', stderr);
+      const std::string text = dg::metrics::to_json(summary).dump(2);
+      std::cout << text << std::endl;
+      if (!json.empty() && !(std::ofstream(json) << text << '\n')) {
+        spdlog::error("cannot write {}", json);
+        return 2;
+      }
+      spdlog::info("{}: {} in {:.1f} s simulated, {:.1f} s wall", scenario.name, summary.success ? "success" : "FAILED",
+                   summary.sim_seconds, summary.wall_seconds);
+      return summary.success ? 0 : 1;
+    } catch (const dg::util::ConfigError& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+  });
+}
