@@ -111,7 +111,7 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
                 std::to_string(st.rejected_spacing) + " variants break l_s)");
   }
   try {
-    DvsPlan planned = optimize(in, *primitive);
+    DvsPlan planned = optimize(in, *primitive, speed_limit(in));
     planned.diagnostics.search_ms = out.diagnostics.search_ms;
     planned.diagnostics.search = out.diagnostics.search;
     // A DVS already closer than the clearance (in a gap) must not get closer still.
@@ -128,7 +128,19 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
   }
 }
 
-DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive) {
+double Guidance::speed_limit(const GuidanceInput& in) const {
+  if (!in.positions) return in.v_max;
+  const formation::Assignment& a = *in.assignment;
+  const Eigen::Matrix3Xd slots = slot_positions(a, in.state.col(0));
+  double lag = 0.0;
+  for (std::size_t i = 0; i < a.slots.size(); ++i)
+    if (const auto it = in.positions->find(a.slots[i].agent); it != in.positions->end())
+      lag = std::max(lag, (it->second - slots.col(static_cast<Eigen::Index>(i))).norm());
+  const double k = 1.0 - (lag - params_.wait_lag) / params_.wait_span;
+  return in.v_max * std::clamp(k, params_.wait_floor, 1.0);
+}
+
+DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, double v_max) {
   const formation::Assignment& a = *in.assignment;
   const Vector5d from = in.state.col(0);
   const Vector5d to = primitive.to_goal ? make_sigma(in.goal, a.r, 1.0) : make_sigma(primitive.end, primitive.r, primitive.alpha);
@@ -143,7 +155,7 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive) 
   Eigen::MatrixXd q(5, M - 1);
   for (int k = 1; k < M; ++k)
     q.col(k - 1) = make_sigma(from.head<3>() + (to.head<3>() - from.head<3>()) * k / M, primitive.r, primitive.alpha);
-  Eigen::VectorXd T = Eigen::VectorXd::Constant(M, std::max(0.3, length / M / (0.5 * in.v_max)));
+  Eigen::VectorXd T = Eigen::VectorXd::Constant(M, std::max(0.3, length / M / (0.5 * v_max)));
   // Warm start: the rest of the last plan, resampled onto M pieces, when it followed the same primitive.
   if (last_ && last_->primitive && last_->primitive->yaw == primitive.yaw && last_->primitive->pitch == primitive.pitch &&
       last_->primitive->variant == primitive.variant) {
@@ -158,7 +170,7 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive) 
 
   DvsLimits limits;
   const double speed = 1.0 - params_.speed_slack;
-  limits.v_max = speed * in.v_max;
+  limits.v_max = speed * v_max;
   limits.a_max = speed * in.a_max;
   limits.r_min = 0.9 * std::min(from(kR), primitive.r);
   // Not above the assignment's r even when the DVS is larger (after a leave): a larger DVS costs

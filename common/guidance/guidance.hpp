@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -35,6 +36,11 @@ struct GuidanceParams {
   double speed_slack = 0.03;     // the optimizer aims at (1 - this) v_max, a_max: sampling overshoots
   double piece_length = 1.5;     // m of path per MINCO piece
   double check_dt = 0.05;        // s between the checked samples of a plan
+  // Formation feedback (as in virtual structures since Lewis & Tan): the DVS slows down while its
+  // slowest member lags, so a drone held up by trees or a joiner far away is waited for instead of
+  // chasing a slot that runs off. Speed limit x1 up to wait_lag m of lag, falling linearly to
+  // wait_floor at wait_lag + wait_span.
+  double wait_lag = 1.0, wait_span = 2.0, wait_floor = 0.1;
 };
 
 struct GuidanceInput {
@@ -44,6 +50,9 @@ struct GuidanceInput {
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
   double v_max = 2.0, a_max = 7.0;
   const Environment* env = nullptr;  // null: free space (no map yet)
+  // Where the assigned agents are at start_ns (agent id -> position), for the formation feedback;
+  // null or missing agents: no waiting for them.
+  const std::map<int, Eigen::Vector3d>* positions = nullptr;
 };
 
 // What a plan does over its first `span` seconds (all of it by default), sampled about every dt
@@ -89,7 +98,8 @@ class Guidance {
   const GuidanceParams& params() const { return params_; }
 
  private:
-  DvsPlan optimize(const GuidanceInput& input, const Primitive& primitive);
+  DvsPlan optimize(const GuidanceInput& input, const Primitive& primitive, double v_max);
+  double speed_limit(const GuidanceInput& input) const;  // v_max after the formation feedback
 
   GuidanceParams params_;
   PrimitiveSearch search_;

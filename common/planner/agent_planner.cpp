@@ -123,7 +123,9 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
   const Clearance start = start_clearance(input);
   // A plan straight through an obstacle is a local minimum the penalties may not leave (an obstacle
   // dead ahead pushes back, not aside): then start again from guesses bent to either side.
-  for (double detour : {0.0, params_.detour, -params_.detour}) {
+  std::vector<double> detours{0.0};
+  detours.insert(detours.end(), params_.detours.begin(), params_.detours.end());
+  for (double detour : detours) {
     if (!input.slot) break;
     traj::Trajectory candidate = solve(input, detour, result);
     result.solved = result.solved || !candidate.empty();

@@ -9,7 +9,7 @@
 // far behind its slot. T stays free: when the slot outruns the limits the plan stretches and J_f pulls
 // it back onto the slot's timeline.
 // Initial guess: the previous plan at the same absolute times where it reaches, else the slot (pulled
-// in the same way); when that plan hits an obstacle, the same guess bent `detour` m to either side.
+// in the same way); when that plan hits an obstacle, the same guess bent sideways (`detours`).
 //
 // After the solve the plan is measured densely (planner/safety.hpp). It is returned only if it passes:
 // obstacle distance >= r_a, downwash distance to every other agent >= 2 r_a at the same absolute
@@ -47,7 +47,8 @@ struct PlannerParams {
   double check_dt = 0.01;  // s between safety-check samples
   double limit_tolerance = 1.05;
   double keep_margin = 0.4;  // s a moving previous plan must still run to be kept instead of braking
-  double detour = 1.0;       // m: a plan that hits an obstacle is solved again from guesses bent this far aside
+  // m: a plan that hits an obstacle is solved again from guesses bent this far aside, in this order
+  std::vector<double> detours = {1.0, -1.0, 2.0, -2.0};
   traj::LbfgsParams lbfgs = [] {
     traj::LbfgsParams p;
     p.max_iterations = 200;

@@ -201,6 +201,7 @@ class Mission {
     input.v_max = sc_.agents.v_max;
     input.a_max = sc_.agents.a_max;
     input.env = env ? &*env : nullptr;
+    input.positions = &positions;
     const auto plan = timed("guidance", [&] { return guidance_.plan(input); });
     if (plan.status != guidance::PlanStatus::Ok && plan.reason != last_hold_)
       spdlog::warn("t = {:.2f} s: guidance holds: {}", to_s(now), plan.reason);
@@ -223,6 +224,7 @@ class Mission {
       queue.pop_front();
       Drone& d = drones_.at(id);
       const sim::VehicleState& x = d.vehicle.state();
+      timed("local_map", [&] { return &d.agent.local_map().field(); });  // the EDT, apart from the replan
       const auto result = d.agent.plan(now + to_ns(options_.agent_lead_s), {x.p, x.v, x.a},
                                        assignment ? &*assignment : nullptr, dvs_ ? &*dvs_ : nullptr, trajectories_);
       compute_.add("agent", result.solve_ms);

@@ -14,12 +14,14 @@ int bench_minco(int argc, char** argv);
 int bench_map(int argc, char** argv);
 int bench_paas(int argc, char** argv);
 int bench_guidance(int argc, char** argv);
+int bench_missions(int argc, char** argv);
 
 static const std::vector<Bench> kBenches = {
     {"minco", "MINCO solve+gradient and L-BFGS timings (issue 4)", bench_minco},
     {"map", "local ESDF, OctoMap insert and mapper load (issue 5)", bench_map},
     {"paas", "PAAS partition+scale+assign timings and quality (issue 3)", bench_paas},
     {"guidance", "DVS search + optimization cycle time (issue 6)", bench_guidance},
+    {"missions", "every shipped scenario in the in-process runner (issue 7)", bench_missions},
 };
 
 static int usage(FILE* out) {

@@ -108,6 +108,7 @@ int run(const Options& options) {
     std::optional<guidance::MapEnvironment> env;
     if (map) env.emplace(*map);
     input.env = env ? &*env : nullptr;  // no map yet: free space
+    input.positions = &positions;
 
     const auto plan = planner.plan(input);
     if (plan.status != guidance::PlanStatus::Ok) spdlog::warn("holding: {}", plan.reason);

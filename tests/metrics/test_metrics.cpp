@@ -44,6 +44,18 @@ TEST(Collision, AgentPairJustInsideTwoRadiiCountsJustOutsideDoesNot) {
   EXPECT_TRUE(std::isinf(inside.min_obstacle_clearance()));  // no obstacles
 }
 
+TEST(Collision, SampleMinimaAreOfTheLastSampleOnly) {
+  MetricsRecorder rec(wall_world(), kRa);
+  rec.add_sample(0.00, {{0, Vector3d(0.5, 0, 2)}, {1, Vector3d(1.0, 0, 2)}});
+  rec.add_sample(0.01, {{0, Vector3d(2.0, 0, 2)}, {1, Vector3d(4.0, 0, 2)}});
+  EXPECT_NEAR(rec.sample_obstacle_clearance(), 2.0, 1e-12);
+  EXPECT_NEAR(rec.sample_agent_distance(), 2.0, 1e-12);
+  EXPECT_NEAR(rec.min_obstacle_clearance(), 0.5, 1e-12);  // the run's minima keep the first sample
+  EXPECT_NEAR(rec.min_agent_distance(), 0.5, 1e-12);
+  rec.add_sample(0.02, {{0, Vector3d(2.0, 0, 2)}});
+  EXPECT_TRUE(std::isinf(rec.sample_agent_distance())) << "one agent: nothing to measure";
+}
+
 TEST(Collision, EachEpisodeCountsOnceNotPerSample) {
   MetricsRecorder rec(wall_world(), kRa);
   // Agent 0 touches the wall for 5 samples, clears, touches again: two episodes. Agents 1 and 2

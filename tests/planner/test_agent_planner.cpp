@@ -240,7 +240,7 @@ TEST(AgentPlanner, DetoursAroundAnObstacleDeadAhead) {
   const SlotFunction slot = test::line_slot({0, 0, 1}, {1.5, 0, 0});
   const PlanInput input{at(0.0), State{{0, 0, 1}, {1.5, 0, 0}, {0, 0, 0}}, slot, {}, pillar};
   PlannerParams straight = kParams;
-  straight.detour = 0.0;
+  straight.detours.clear();
   ASSERT_NE(AgentPlanner(straight).replan(input).status, PlanStatus::Ok) << "the case needs no detour: not a test";
   const PlanResult around = AgentPlanner(kParams).replan(input);
   EXPECT_EQ(around.status, PlanStatus::Ok);

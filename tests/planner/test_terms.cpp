@@ -117,6 +117,22 @@ TEST(DvsSlot, PositionFollowsDeformationAndVelocityIsItsDerivative) {
   EXPECT_THROW(dvs_slot(dvs, p_ic, 0.0), std::invalid_argument);
 }
 
+TEST(PlannerTerms, SpeedBoundHoldsEverywhere) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int M = 1 + trial % 4;
+    Eigen::MatrixXd c(traj::kCoeffs * M, 3);
+    for (Eigen::Index i = 0; i < c.size(); ++i) c(i) = u(rng);
+    const traj::Trajectory t(0, Eigen::VectorXd::Constant(M, 0.7), c);
+    const double bound = speed_bound(t);
+    double sampled = 0.0;
+    for (double s = -0.5; s <= t.duration() + 0.5; s += 1e-3) sampled = std::max(sampled, motion(t, s).v.norm());
+    EXPECT_GE(bound, sampled);
+    EXPECT_LT(bound, 50.0 * sampled) << "a bound too loose skips nothing";
+  }
+}
+
 TEST(PlannerTerms, RejectsBadInput) {
   EXPECT_THROW(formation_term(SlotFunction(), 0, 1.0, 1.0), std::invalid_argument);
   EXPECT_THROW(formation_term(helix_slot(), 0, -1.0, 1.0), std::invalid_argument);

@@ -1,0 +1,88 @@
+// dg-bench missions: every shipped scenario flown by the in-process runner (issue 7), one row each,
+// with the issue's targets beside the numbers: success with no collision, recovery no slower than
+// the paper, the replan time of an agent (median, 20 agents: <= 5 ms), and for the large swarm the
+// ratio of simulated to wall time (faster than real time). The same runs as `dg-run --inproc`.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "output.hpp"
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "runner/mission.hpp"
+
+using namespace dg;
+
+namespace {
+
+// Paper V-A and V-D: seconds to recover after each event, in scenario order.
+const std::map<std::string, std::vector<double>> kPaperRecovery = {
+    {"pentagram80-join-leave", {6.0, 5.0, 7.0}}, {"triangle3-join", {3.0}}, {"diamond4-leave", {3.0}}};
+
+// "+1: 1.71 s" per event, in order.
+std::string recoveries(const metrics::Summary& s) {
+  std::string out;
+  for (const auto& r : s.recovery) {
+    char buf[48];
+    if (r.seconds)
+      std::snprintf(buf, sizeof buf, "%s%+d: %.2f s", out.empty() ? "" : ", ", r.n_after - r.n_before, *r.seconds);
+    else
+      std::snprintf(buf, sizeof buf, "%s%+d: never", out.empty() ? "" : ", ", r.n_after - r.n_before);
+    out += buf;
+  }
+  return out.empty() ? "-" : out;
+}
+
+bool recovery_met(const std::string& name, const metrics::Summary& s) {
+  const auto it = kPaperRecovery.find(name);
+  if (it == kPaperRecovery.end()) return true;
+  if (s.recovery.size() != it->second.size()) return false;
+  for (std::size_t i = 0; i < s.recovery.size(); ++i)
+    if (!s.recovery[i].seconds || *s.recovery[i].seconds > it->second[i]) return false;
+  return true;
+}
+
+}  // namespace
+
+int bench_missions(int argc, char** argv) {
+  CLI::App app{"dg-bench missions: the shipped scenarios in the in-process runner"};
+  std::string dir = "deploy/scenarios", json_path;
+  std::vector<std::string> names = {"triangle3-join", "diamond4-leave", "diamond4-gap1.7", "frustum12-two-gaps",
+                                    "forest-random", "heart20-join-leave", "pentagram80-join-leave"};
+  app.add_option("--dir", dir, "scenario folder")->capture_default_str();
+  app.add_option("--scenarios", names, "scenario names (files DIR/NAME.yaml)")->delimiter(',')->capture_default_str();
+  app.add_option("--json", json_path, "write the metrics of every run here");
+  CLI11_PARSE(app, argc, argv);
+
+  std::printf("%-24s %-7s %-9s %6s %7s %6s  %-38s %-8s %8s %8s\n", "scenario", "success", "collide", "clear",
+              "spacing", "t_f", "recovery per event", "vs paper", "agent md", "sim/wall");
+  nlohmann::json out = nlohmann::json::array();
+  bool all = true;
+  for (const std::string& name : names) {
+    const auto scenario = scenario::load_scenario(dir + "/" + name + ".yaml");
+    const auto s = runner::run_mission(scenario);
+    const double agent_median = s.compute.count("agent") ? s.compute.at("agent").median_ms : 0.0;
+    const bool ok = s.success && recovery_met(name, s);
+    all = all && ok;
+    char t_f[16] = "-";
+    if (s.t_f) std::snprintf(t_f, sizeof t_f, "%.2f", *s.t_f);
+    std::printf("%-24s %-7s %4d/%-4d %6.3f %7.3f %6s  %-38s %-8s %8.2f %8.2f\n", name.c_str(), s.success ? "yes" : "NO",
+                s.collisions.obstacle, s.collisions.agent, s.min_obstacle_clearance, s.min_agent_distance, t_f,
+                recoveries(s).c_str(), recovery_met(name, s) ? "met" : "NOT MET", agent_median,
+                s.sim_seconds / s.wall_seconds);
+    std::fflush(stdout);
+    nlohmann::json j = metrics::to_json(s);
+    j["scenario"] = name;
+    j["agents_max"] = static_cast<int>(scenario.agents_at(0).size());
+    out.push_back(j);
+  }
+  std::printf("\ncollide: obstacle/agent collisions. clear / spacing: min obstacle clearance / min agent distance (m;\n"
+              "collision below 0.2 / 0.4). vs paper: recovery no slower than the paper (pentagram 6.0/5.0/7.0 s, the\n"
+              "real-world join and leave 3 s). agent md: median agent replan, ms (target <= 5 with 20 agents).\n"
+              "sim/wall > 1: faster than real time. %s\n",
+              all ? "all scenarios met their targets" : "some scenarios did NOT meet their targets");
+  return write_json(json_path, out, "missions");
+}

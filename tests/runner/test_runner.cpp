@@ -1,0 +1,144 @@
+// The in-process runner on the short shipped missions, one per kind of event (join, leave, gap),
+// and what a user relies on: same inputs, same numbers; the run folder holds what flew.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "runner/mission.hpp"
+#include "scenario/scenario.hpp"
+
+namespace dg::runner {
+namespace {
+
+const std::string kScenarios = DG_SCENARIOS_DIR;
+
+metrics::Summary fly(const std::string& name, RunOptions options = {}) {
+  return run_mission(scenario::load_scenario(kScenarios + "/" + name + ".yaml"), options);
+}
+
+void expect_safe_success(const metrics::Summary& s, const char* name) {
+  EXPECT_TRUE(s.success) << name;
+  EXPECT_EQ(s.collisions.obstacle, 0) << name;
+  EXPECT_EQ(s.collisions.agent, 0) << name;
+  EXPECT_GE(s.min_agent_distance, 0.4) << name << ": 2 r_a";
+  EXPECT_LT(s.e_dist_final, metrics::kFormedError) << name << ": it ends in formation";
+  ASSERT_TRUE(s.t_f) << name;
+}
+
+// Paper V-D: a triangle of 3 joined by a fourth at t = 2 s, formed again within 3 s.
+TEST(Runner, JoinRecoversWithinThreeSeconds) {
+  const auto s = fly("triangle3-join");
+  expect_safe_success(s, "triangle3-join");
+  ASSERT_EQ(s.recovery.size(), 1u);
+  EXPECT_EQ(s.recovery[0].kind, "join");
+  EXPECT_EQ(s.recovery[0].n_before, 3);
+  EXPECT_EQ(s.recovery[0].n_after, 4);
+  ASSERT_TRUE(s.recovery[0].seconds);
+  EXPECT_LE(*s.recovery[0].seconds, 3.0);
+  EXPECT_GT(s.compute.at("agent").max_ms, 0.0);
+  EXPECT_GT(s.compute.at("guidance").max_ms, 0.0);
+}
+
+// Paper V-D: 4 drones, one leaves at t = 2.3 s.
+TEST(Runner, LeaveRecoversWithinThreeSeconds) {
+  const auto s = fly("diamond4-leave");
+  expect_safe_success(s, "diamond4-leave");
+  ASSERT_EQ(s.recovery.size(), 1u);
+  EXPECT_EQ(s.recovery[0].n_after, 3);
+  ASSERT_TRUE(s.recovery[0].seconds);
+  EXPECT_LE(*s.recovery[0].seconds, 3.0);
+}
+
+// Paper Fig. 1: 4 drones 3.5 m wide through a 1.7 m gap, on the swarm map of their own scans.
+TEST(Runner, GapIsPassedClearOfTheWall) {
+  const auto s = fly("diamond4-gap1.7");
+  expect_safe_success(s, "diamond4-gap1.7");
+  EXPECT_GE(s.min_obstacle_clearance, 0.2) << "r_a";
+  ASSERT_FALSE(s.scale.empty());
+}
+
+nlohmann::json without_wall_times(const metrics::Summary& s) {
+  nlohmann::json j = metrics::to_json(s);
+  j.erase("compute");
+  j.erase("wall_seconds");
+  return j;
+}
+
+TEST(Runner, SameInputsSameMetrics) {
+  RunOptions noisy;
+  noisy.vehicle.model = sim::VehicleParams::Model::SecondOrder;
+  noisy.vehicle.accel_noise = 0.2;
+  const auto a = fly("triangle3-join", noisy), b = fly("triangle3-join", noisy);
+  EXPECT_EQ(without_wall_times(a), without_wall_times(b));
+  noisy.seed = 12345;
+  EXPECT_NE(without_wall_times(fly("triangle3-join", noisy)), without_wall_times(a)) << "the seed drives the noise";
+}
+
+// The lagging, noisy vehicle still flies the mission safely.
+TEST(Runner, SecondOrderVehicleFliesTheMissionToo) {
+  RunOptions options;
+  options.vehicle.model = sim::VehicleParams::Model::SecondOrder;
+  options.vehicle.accel_noise = 0.2;
+  const auto s = fly("diamond4-leave", options);
+  expect_safe_success(s, "diamond4-leave, second order");
+  EXPECT_NE(s.min_agent_distance, fly("diamond4-leave").min_agent_distance) << "not the ideal flight";
+}
+
+std::size_t lines(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+TEST(Runner, RunFolderKeepsTheFlight) {
+  const auto dir = std::filesystem::temp_directory_path() / ("dg-run-test-" + std::to_string(getpid()));
+  RunOptions options;
+  options.out_dir = dir.string();
+  const auto s = fly("diamond4-leave", options);
+  for (const char* f : {"states.csv", "dvs.csv", "safety.csv", "events.jsonl", "assignments.jsonl", "metrics.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  std::ifstream metrics(dir / "metrics.json");
+  EXPECT_EQ(nlohmann::json::parse(metrics), metrics::to_json(s));
+  EXPECT_EQ(lines(dir / "events.jsonl"), 2u) << "the start and the leave";
+  EXPECT_EQ(lines(dir / "assignments.jsonl"), 2u);
+  // 100 Hz safety samples; 20 Hz states of 4 drones, then 3.
+  const auto ticks = static_cast<std::size_t>(std::llround(s.sim_seconds * 100)) + 1;
+  EXPECT_EQ(lines(dir / "safety.csv"), ticks + 1);
+  const std::size_t records = lines(dir / "states.csv") - 1;
+  EXPECT_GT(records, 3 * (ticks / 5));
+  EXPECT_LT(records, 4 * (ticks / 5 + 1) + 1);
+  std::filesystem::remove_all(dir);
+}
+
+// dg-run as a user meets it: a bad file is an error naming the file and the key, exit code 2.
+TEST(DgRun, BadScenarioNamesFileAndKey) {
+  const auto file = std::filesystem::temp_directory_path() / ("dg-run-bad-" + std::to_string(getpid()) + ".yaml");
+  std::ifstream good(kScenarios + "/diamond4-leave.yaml");
+  std::stringstream text;
+  text << good.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("radius: 0.2"), 11, "radius: -1");
+  std::ofstream(file) << yaml;
+  const std::string cmd = std::string(DG_RUN) + " " + file.string() + " --inproc 2>&1";
+  FILE* out = popen(cmd.c_str(), "r");
+  ASSERT_NE(out, nullptr);
+  std::string printed;
+  std::array<char, 256> buf;
+  while (fgets(buf.data(), buf.size(), out)) printed += buf.data();
+  const int status = pclose(out);
+  std::filesystem::remove(file);
+  EXPECT_EQ(WEXITSTATUS(status), 2) << printed;
+  EXPECT_NE(printed.find(file.string()), std::string::npos) << printed;
+  EXPECT_NE(printed.find("agents.radius"), std::string::npos) << printed;
+}
+
+}  // namespace
+}  // namespace dg::runner
