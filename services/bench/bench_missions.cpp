@@ -7,8 +7,11 @@
 
 #include "output.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,9 +39,10 @@ std::string recoveries(const metrics::Summary& s) {
   return out.empty() ? "-" : out;
 }
 
-bool recovery_met(const std::string& name, const metrics::Summary& s) {
+// Empty: the paper gives no number for this scenario.
+std::optional<bool> recovery_met(const std::string& name, const metrics::Summary& s) {
   const auto it = kPaperRecovery.find(name);
-  if (it == kPaperRecovery.end()) return true;
+  if (it == kPaperRecovery.end()) return std::nullopt;
   if (s.recovery.size() != it->second.size()) return false;
   for (std::size_t i = 0; i < s.recovery.size(); ++i)
     if (!s.recovery[i].seconds || *s.recovery[i].seconds > it->second[i]) return false;
@@ -56,6 +60,7 @@ int bench_missions(int argc, char** argv) {
   app.add_option("--scenarios", names, "scenario names (files DIR/NAME.yaml)")->delimiter(',')->capture_default_str();
   app.add_option("--json", json_path, "write the metrics of every run here");
   CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 
   std::printf("%-24s %-7s %-9s %6s %7s %6s  %-38s %-8s %8s %8s\n", "scenario", "success", "collide", "clear",
               "spacing", "t_f", "recovery per event", "vs paper", "agent md", "sim/wall");
@@ -65,13 +70,14 @@ int bench_missions(int argc, char** argv) {
     const auto scenario = scenario::load_scenario(dir + "/" + name + ".yaml");
     const auto s = runner::run_mission(scenario);
     const double agent_median = s.compute.count("agent") ? s.compute.at("agent").median_ms : 0.0;
-    const bool ok = s.success && recovery_met(name, s);
+    const auto paper = recovery_met(name, s);
+    const bool ok = s.success && paper.value_or(true);
     all = all && ok;
     char t_f[16] = "-";
     if (s.t_f) std::snprintf(t_f, sizeof t_f, "%.2f", *s.t_f);
     std::printf("%-24s %-7s %4d/%-4d %6.3f %7.3f %6s  %-38s %-8s %8.2f %8.2f\n", name.c_str(), s.success ? "yes" : "NO",
                 s.collisions.obstacle, s.collisions.agent, s.min_obstacle_clearance, s.min_agent_distance, t_f,
-                recoveries(s).c_str(), recovery_met(name, s) ? "met" : "NOT MET", agent_median,
+                recoveries(s).c_str(), paper ? (*paper ? "met" : "NOT MET") : "-", agent_median,
                 s.sim_seconds / s.wall_seconds);
     std::fflush(stdout);
     nlohmann::json j = metrics::to_json(s);

@@ -204,6 +204,35 @@ void expect_scale_follows(int before, int after) {
 }
 
 TEST(GuidanceScale, FollowsJoin) { expect_scale_follows(7, 12); }
+
+// Formation feedback: with every member on its slot the DVS flies at v_max; with one 5 m behind, it
+// waits (the speed limit falls to wait_floor, 10 %) instead of running away from it.
+TEST(GuidanceFeedback, WaitsForALaggingMember) {
+  const formation::Assignment a = paas("hexagon", 7);
+  auto top_speed = [&](double lag) {
+    GuidanceInput in;
+    in.assignment = &a;
+    in.goal = Eigen::Vector3d(40.0, 0.0, 1.5);
+    in.state = DvsHead::Zero();
+    in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.0);
+    const Eigen::Matrix3Xd slots = slot_positions(a, Vector5d(in.state.col(0)));
+    std::map<int, Eigen::Vector3d> positions;
+    for (std::size_t i = 0; i < a.slots.size(); ++i) positions[a.slots[i].agent] = slots.col(Eigen::Index(i));
+    positions[a.slots[0].agent].x() -= lag;
+    in.positions = &positions;
+    Guidance guidance;
+    const DvsPlan plan = guidance.plan(in);
+    EXPECT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
+    double v = 0.0;
+    for (int k = 0; k <= 200; ++k) v = std::max(v, plan.trajectory.velocity(plan.trajectory.duration() * k / 200).head<3>().norm());
+    return v;
+  };
+  const GuidanceParams p;
+  EXPECT_GT(top_speed(0.0), 0.9 * kVmax);
+  EXPECT_GT(top_speed(p.wait_lag), 0.9 * kVmax) << "a small lag is no reason to slow down";
+  // The limit is a sampled penalty, soft at a tenth of v_max: the DVS creeps at most 15 %.
+  EXPECT_LT(top_speed(5.0), 0.15 * kVmax);
+}
 TEST(GuidanceScale, FollowsLeave) { expect_scale_follows(7, 4); }
 
 // Bad input: a Hold plan with a reason, braking to rest where the DVS is, never a throw.
