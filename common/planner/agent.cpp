@@ -44,11 +44,14 @@ PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,
   return planner_.replan(input);
 }
 
-bool Agent::conflicts(std::int64_t now_ns, const traj::Trajectory& other) const {
-  const traj::Trajectory& mine = planner_.last();
+bool plans_conflict(const traj::Trajectory& mine, const traj::Trajectory& other, std::int64_t now_ns,
+                    const PlannerParams& p) {
   if (mine.empty() || other.empty()) return false;
-  const PlannerParams& p = params_.planner;
   return measure(mine, now_ns, {}, {other}, p.downwash, p.check_dt).agents < 2.0 * p.r_a;
+}
+
+bool Agent::conflicts(std::int64_t now_ns, const traj::Trajectory& other) const {
+  return plans_conflict(planner_.last(), other, now_ns, params_.planner);
 }
 
 }  // namespace dg::planner

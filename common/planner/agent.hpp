@@ -28,6 +28,12 @@ struct ForwardedCloud {
   map::Points points;
 };
 
+// Whether `mine` comes closer than 2 r_a (downwash metric) to `other`, another drone's newer plan,
+// from now on: then the drone must replan at once rather than at its next cycle (as EGO-Swarm does
+// on receipt), or a neighbour that brakes is rear-ended. False if either is empty.
+bool plans_conflict(const traj::Trajectory& mine, const traj::Trajectory& other, std::int64_t now_ns,
+                    const PlannerParams& params);
+
 class Agent {
  public:
   Agent(int id, const AgentParams& params);
@@ -44,9 +50,7 @@ class Agent {
   PlanResult plan(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
                   const traj::Trajectory* dvs, const std::map<int, traj::Trajectory>& trajectories);
 
-  // Whether this drone's plan from now on comes closer than 2 r_a to `other`, another drone's newer
-  // plan: then it must replan at once rather than at its next cycle (as EGO-Swarm does on receipt),
-  // or a neighbour that brakes is rear-ended.
+  // plans_conflict(its current plan, other): see below.
   bool conflicts(std::int64_t now_ns, const traj::Trajectory& other) const;
 
   int id() const { return id_; }

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -35,6 +36,8 @@ struct Inbox {
   std::int64_t dvs_received_ns = 0;
   std::map<int, traj::Trajectory> trajectories;  // every drone's latest, ours included
   std::map<int, std::int64_t> heard_ns;          // when each last arrived
+  std::map<int, traj::Trajectory> published;     // the hosted drones' last plans
+  std::set<int> conflicted;                      // hosted drones whose plan a newer one crosses
   std::map<int, planner::State> odom;
   std::map<int, msgs::Cloud> scans;
 };
@@ -61,9 +64,14 @@ int run(const Options& options) {
     in.dvs_received_ns = node.clock().now_ns();
   });
   auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+    auto plan = msgs::from_msg(m);
+    const std::int64_t now = node.clock().now_ns();
     std::lock_guard<std::mutex> lock(in.mutex);
-    in.trajectories.insert_or_assign(m.agent(), msgs::from_msg(m));
-    in.heard_ns[m.agent()] = node.clock().now_ns();
+    if (!hosted.count(m.agent()))
+      for (const auto& [id, mine] : in.published)
+        if (planner::plans_conflict(mine, plan, now, options.agent.planner)) in.conflicted.insert(id);
+    in.trajectories.insert_or_assign(m.agent(), std::move(plan));
+    in.heard_ns[m.agent()] = now;
   });
   auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
     if (!hosted.count(m.agent())) return;
@@ -79,15 +87,23 @@ int run(const Options& options) {
   spdlog::info("hosting {} drone(s) from id {} on domain {} ({})", drones.size(), options.ids.front(), node.domain(),
                node.profile());
 
-  const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(1.0 / options.rate_hz));
-  while (util::sleep_while_running(period)) {
+  // Every period all hosted drones replan; in between, within 10 ms, those whose plan a newer plan
+  // of another process crosses.
+  const auto period = static_cast<std::int64_t>(1e9 / options.rate_hz);
+  std::int64_t next_cycle = node.clock().now_ns() + period;
+  while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     const std::int64_t now = node.clock().now_ns();
     const std::int64_t t0 = now + static_cast<std::int64_t>(1e9 * options.lead_s);
+    const bool cycle = now >= next_cycle;
+    if (cycle) next_cycle = std::max(next_cycle + period, now);
+    std::set<int> conflicted;
     std::optional<formation::Assignment> assignment;
     std::optional<traj::Trajectory> dvs_now;
     std::map<int, traj::Trajectory> others;
     {
       std::lock_guard<std::mutex> lock(in.mutex);
+      conflicted.swap(in.conflicted);
+      if (!cycle && conflicted.empty()) continue;
       assignment = in.assignment;
       if (in.dvs && now - in.dvs_received_ns < static_cast<std::int64_t>(1e9 * options.dvs_timeout_s)) dvs_now = in.dvs;
       for (const auto& [id, t] : in.trajectories)
@@ -101,6 +117,7 @@ int run(const Options& options) {
     for (auto& d : drones) {
       const int id = d.agent.id();
       if (!d.odom) continue;  // the vehicle has not reported yet: it has not joined
+      if (!cycle && !conflicted.count(id)) continue;
       if (d.scan) {
         const auto fov = d.agent.sense(now, d.scan->origin, d.scan->points, d.odom->v, outline.count(id) > 0);
         if (fov) {
@@ -114,6 +131,10 @@ int run(const Options& options) {
                                        dvs_now ? &*dvs_now : nullptr, others);
       if (result.status != planner::PlanStatus::Ok) spdlog::debug("agent {}: {}", id, planner::to_string(result.status));
       others[id] = result.trajectory;  // the drones hosted here see each other's newest plans
+      {
+        std::lock_guard<std::mutex> lock(in.mutex);
+        in.published[id] = result.trajectory;
+      }
       msg::AgentTrajectory m;
       msgs::to_msg(result.trajectory, id, m);
       d.out->write(m);
