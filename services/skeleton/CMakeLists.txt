@@ -6,5 +6,5 @@ function(dg_skeleton name sender role issue)
     DG_SERVICE_ROLE="${role}" DG_SERVICE_ISSUE="${issue}")
 endfunction()
 
-dg_skeleton(dg-record dg::msg::SENDER_RECORD "recorder of every topic" "recording comes with issue 10")
+
 dg_skeleton(dg-launch dg::msg::SENDER_LAUNCH "starts and supervises a scenario's processes" "the launcher comes with issue 9")

@@ -7,7 +7,8 @@ dg_add_test(test_guidance_service SOURCES test_guidance_service.cpp LIBS dg_dds 
 target_compile_definitions(test_guidance_service PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 add_dependencies(test_guidance_service dg-guidance)
 
-dg_add_test(test_mission SOURCES test_mission.cpp LIBS dg_dds dg_msgconv dg_metrics dg_scenario LABELS mission)
+dg_add_test(test_mission SOURCES test_mission.cpp LIBS dg_dds dg_msgconv dg_metrics dg_scenario
+  nlohmann_json::nlohmann_json LABELS mission)
 target_compile_definitions(test_mission PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   DG_SCENARIOS="${PROJECT_SOURCE_DIR}/deploy/scenarios")
-add_dependencies(test_mission dg-sim dg-mapper dg-paas dg-guidance dg-agent dg-ctl)
+add_dependencies(test_mission dg-sim dg-mapper dg-paas dg-guidance dg-agent dg-ctl dg-record)

@@ -1,10 +1,13 @@
 // The whole system as separate processes over DDS, on a shipped scenario: dg-sim, dg-mapper,
 // dg-paas, dg-guidance, dg-agent and `dg-ctl start`. Four drones 3.5 m wide fly through a 1.7 m gap
 // to the goal. What they flew (the latest plan at every instant, sampled at 100 Hz) must have no
-// collision with the ground-truth wall or with each other (DESIGN §8).
+// collision with the ground-truth wall or with each other (DESIGN §8). dg-record, listening beside
+// them, must write the run folder with the same verdict from the odometry it heard.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -13,6 +16,7 @@
 #include "dds/node.hpp"
 #include "metrics/metrics.hpp"
 #include "msgs/convert.hpp"
+#include <nlohmann/json.hpp>
 #include "scenario/scenario.hpp"
 #include "support/child.hpp"
 
@@ -31,7 +35,9 @@ TEST(Mission, Diamond4ThroughTheGap17MultiProcess) {
     flown[m.agent()].push_back(msgs::from_msg(m));
   });
   const std::string log = "warn";
-  test::Child sim("dg-sim", {file, "--log-level", log});
+  const auto run_dir = std::filesystem::temp_directory_path() / ("dg-mission-" + std::to_string(getpid()));
+  test::Child record("dg-record", {"--out", run_dir.string(), "--scenario", file, "--log-level", log});
+  test::Child sim("dg-sim", {file, "--odom-rate", "100", "--log-level", log});
   test::Child mapper("dg-mapper", {"--scenario", file, "--log-level", log});
   test::Child paas("dg-paas", {"--log-level", log});
   test::Child guidance("dg-guidance", {"--log-level", log});
@@ -52,8 +58,22 @@ TEST(Mission, Diamond4ThroughTheGap17MultiProcess) {
   };
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(sc.time_limit);
   while (!at_goal() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(100ms);
-  for (test::Child* c : {&ctl, &agents, &guidance, &paas, &mapper, &sim}) EXPECT_TRUE(c->stop());
+  std::this_thread::sleep_for(3s);  // the drones fly out the plans that end at the goal
+  for (test::Child* c : {&ctl, &agents, &guidance, &paas, &mapper, &sim, &record}) EXPECT_TRUE(c->stop());
   ASSERT_TRUE(at_goal()) << "the formation did not reach the goal within " << sc.time_limit << " s";
+
+  std::ifstream metrics_file(run_dir / "metrics.json");
+  ASSERT_TRUE(metrics_file) << "dg-record wrote no metrics.json";
+  const auto recorded = nlohmann::json::parse(metrics_file);
+  EXPECT_TRUE(recorded["success"].get<bool>()) << recorded.dump();
+  std::printf("dg-record: success %d, t_f %s s, min obstacle clearance %s m, min agent distance %s m\n",
+              recorded["success"].get<bool>(), recorded["t_f"].dump().c_str(),
+              recorded["min_obstacle_clearance"].dump().c_str(), recorded["min_agent_distance"].dump().c_str());
+  EXPECT_EQ(recorded["collisions"]["obstacle"], 0);
+  EXPECT_EQ(recorded["collisions"]["agent"], 0);
+  EXPECT_GT(std::filesystem::file_size(run_dir / "states.csv"), 1000u);
+  EXPECT_GT(std::filesystem::file_size(run_dir / "dvs.csv"), 1000u);
+  std::filesystem::remove_all(run_dir);
 
   // What each drone flew: at time t, its latest plan that had started by t.
   std::lock_guard<std::mutex> lock(mutex);

@@ -1,0 +1,80 @@
+#include "runner/meter.hpp"
+
+#include <cmath>
+
+namespace dg::runner {
+
+namespace {
+constexpr long kRecordEvery = 5;  // samples: states and DVS at 20 Hz
+constexpr long kScaleEvery = 10;  // samples: the summary's r(t), alpha(t) at 10 Hz
+}  // namespace
+
+MissionMeter::MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, Recording* recording)
+    : recorder_(std::move(world), r_agent), flight_(goal), recording_(recording), goal_(std::move(goal)) {}
+
+void MissionMeter::assignment(double t, const formation::Assignment& a) {
+  assignment_ = a;
+  if (recording_) recording_->assignment(t, a);
+}
+
+void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before, int n_after, bool recovered) {
+  if (recovered) recovery_.event(t, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", n_before, n_after);
+  if (recording_) recording_->event(t, e);
+}
+
+double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, const std::optional<Eigen::VectorXd>& sigma) {
+  std::map<int, Eigen::Vector3d> positions;
+  for (const auto& [id, d] : drones) positions[id] = d.p;
+  recorder_.add_sample(t, positions);
+  // e_dist against the offsets at the assignment's own scale r (metrics.hpp says why).
+  std::vector<Eigen::Vector3d> p, offsets;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  if (assignment_) {
+    const double s = assignment_->r / assignment_->r0;
+    for (const auto& slot : assignment_->slots) {
+      const auto it = positions.find(slot.agent);
+      if (it == positions.end()) continue;
+      p.push_back(it->second);
+      offsets.emplace_back(s * slot.offset.x(), s * slot.offset.y(), slot.offset.z());
+      centroid += it->second;
+    }
+  }
+  e_dist_ = p.empty() ? 0.0 : metrics::formation_error(p, offsets).error;
+  if (!p.empty()) {
+    centroid /= static_cast<double>(p.size());
+    flight_.add(t, centroid, e_dist_);
+  }
+  recovery_.add(t, e_dist_);
+  at_goal_ = !p.empty() && (centroid - goal_).norm() <= metrics::kGoalTolerance;
+  if (sigma && samples_ % kScaleEvery == 0) scale_.push_back({t, (*sigma)(3), (*sigma)(4)});
+  if (recording_) {
+    recording_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());
+    if (samples_ % kRecordEvery == 0) {
+      for (const auto& [id, d] : drones) recording_->state(t, id, d.p, d.v);
+      if (sigma) recording_->dvs(t, *sigma);
+    }
+  }
+  ++samples_;
+  return e_dist_;
+}
+
+bool MissionMeter::done() const {
+  for (const auto& r : recovery_.recoveries())
+    if (!r.seconds) return false;
+  return at_goal_ && e_dist_ < metrics::kFormedError;
+}
+
+metrics::Summary MissionMeter::summary(double time_limit) const {
+  metrics::Summary s;
+  s.collisions = recorder_.collisions();
+  s.min_obstacle_clearance = recorder_.min_obstacle_clearance();
+  s.min_agent_distance = recorder_.min_agent_distance();
+  s.t_f = flight_.t_f();
+  s.success = metrics::mission_success(s.collisions, flight_.t_goal(), time_limit);
+  s.recovery = recovery_.recoveries();
+  s.e_dist_final = e_dist_;
+  s.scale = scale_;
+  return s;
+}
+
+}  // namespace dg::runner

@@ -1,0 +1,56 @@
+#pragma once
+// The measurements of DESIGN §8 over one mission, whatever flies it: the in-process runner feeds
+// its simulated states, dg-record the odometry it hears over DDS. Either way the same summary comes
+// out (the JSON of dg-run), and with a Recording the same run folder.
+//
+// Feed, in time order: the assignments and the events as they happen, and a sample every 10 ms
+// (metrics::kMaxSamplePeriod) with every flying drone's state and the DVS at that time.
+#include <Eigen/Core>
+
+#include <map>
+#include <optional>
+
+#include "formation/paas.hpp"
+#include "metrics/metrics.hpp"
+#include "runner/recording.hpp"
+#include "sim/world.hpp"
+
+namespace dg::runner {
+
+struct DroneState {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
+};
+
+class MissionMeter {
+ public:
+  // recording may be null; it must outlive the meter.
+  MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, Recording* recording = nullptr);
+
+  void assignment(double t, const formation::Assignment& assignment);
+  // recovered: false for the mission's start JOIN, which starts no recovery timer.
+  void event(double t, const formation::SwarmEvent& event, int n_before, int n_after, bool recovered = true);
+  // sigma: the DVS (p_W, r, alpha) at t, if there is one. Returns e_dist against the assignment.
+  double sample(double t, const std::map<int, DroneState>& drones, const std::optional<Eigen::VectorXd>& sigma);
+
+  double e_dist() const { return e_dist_; }
+  // Every event recovered and the swarm formed at the goal: a mission can end here.
+  bool done() const;
+
+  // success, collisions, clearances, t_f, recoveries, e_dist_final, scale; compute and times are the
+  // caller's.
+  metrics::Summary summary(double time_limit) const;
+
+ private:
+  metrics::MetricsRecorder recorder_;
+  metrics::FlightTimer flight_;
+  metrics::RecoveryTimer recovery_;
+  std::optional<formation::Assignment> assignment_;
+  std::vector<metrics::ScaleSample> scale_;
+  Recording* recording_;
+  Eigen::Vector3d goal_;
+  double e_dist_ = 0.0;
+  bool at_goal_ = false;
+  long samples_ = 0;
+};
+
+}  // namespace dg::runner

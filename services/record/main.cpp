@@ -1,0 +1,16 @@
+// dg-record: the run folder of a multi-process mission, the same as `dg-run --out` (DESIGN §2, §8).
+#include <CLI/CLI.hpp>
+
+#include "record/record_node.hpp"
+#include "util/process.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"dg-record: writes the drones' states, the DVS, assignments, events and the mission metrics to a folder"};
+  dg::util::ProcessOptions process;
+  dg::util::add_process_options(app, process);
+  dg::record::Options options;
+  app.add_option("--out", options.out, "run folder (created)")->required();
+  app.add_option("--scenario", options.scenario, "scenario YAML: world, radius, goal and time limit for metrics.json");
+  CLI11_PARSE(app, argc, argv);
+  return dg::util::run_main("dg-record", process, [&] { return dg::record::run(options); });
+}

@@ -1,0 +1,114 @@
+#include "record/record_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+
+#include "DvsTrajectory.h"
+#include "FormationAssignment.h"
+#include "Odometry.h"
+#include "SwarmEvent.h"
+#include "dds/node.hpp"
+#include "msgs/convert.hpp"
+#include "runner/meter.hpp"
+#include "scenario/scenario.hpp"
+#include "util/process.hpp"
+
+namespace dg::record {
+
+namespace {
+
+// What the DDS threads hand over; the 100 Hz loop applies it in mission time order.
+struct Inbox {
+  std::mutex mutex;
+  std::optional<std::int64_t> t0_ns;  // the first JOIN
+  std::map<int, runner::DroneState> drones;
+  std::set<int> present;
+  std::optional<traj::Trajectory> dvs;
+  std::vector<std::pair<std::int64_t, formation::Assignment>> assignments;
+  std::vector<std::pair<std::int64_t, formation::SwarmEvent>> events;
+};
+
+}  // namespace
+
+int run(const Options& options) {
+  std::optional<scenario::Scenario> sc;
+  if (!options.scenario.empty()) sc = scenario::load_scenario(options.scenario);
+  runner::Recording recording(options.out);
+  // Without a scenario the meter still keeps the folder; its collision check then sees no obstacles.
+  runner::MissionMeter meter(sc ? sc->world : sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e6),
+                                                                              Eigen::Vector3d::Constant(1e6))),
+                             sc ? sc->agents.radius : 0.2, sc ? sc->goal : Eigen::Vector3d::Zero(), &recording);
+
+  dds::Participant node(dds::NodeOptions("dg-record", msg::SENDER_RECORD));
+  Inbox in;
+  auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+    std::lock_guard<std::mutex> lock(in.mutex);
+    if (in.present.count(m.agent())) in.drones[m.agent()] = {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())};
+  });
+  auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+    auto t = msgs::from_msg(m);
+    std::lock_guard<std::mutex> lock(in.mutex);
+    in.dvs = std::move(t);
+  });
+  auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
+                                                           [&](const msg::FormationAssignment& m) {
+                                                             auto a = msgs::from_msg(m);
+                                                             std::lock_guard<std::mutex> lock(in.mutex);
+                                                             in.assignments.emplace_back(node.clock().now_ns(), std::move(a));
+                                                           });
+  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+    auto e = msgs::from_msg(m);
+    const std::int64_t now = node.clock().now_ns();
+    std::lock_guard<std::mutex> lock(in.mutex);
+    if (!in.t0_ns && e.kind == formation::SwarmEvent::Kind::Join) in.t0_ns = now;
+    in.events.emplace_back(now, std::move(e));
+  });
+  spdlog::info("recording into {} on domain {} ({}){}", options.out, node.domain(), node.profile(),
+               sc ? ", metrics for " + sc->name : "");
+
+  std::int64_t tick = 0;  // 10 ms samples since t0
+  bool first_event = true;
+  while (util::sleep_while_running(std::chrono::milliseconds(10))) {
+    std::lock_guard<std::mutex> lock(in.mutex);
+    if (!in.t0_ns) continue;
+    const auto t_of = [&](std::int64_t ns) { return static_cast<double>(ns - *in.t0_ns) / 1e9; };
+    // Sample by sample on mission time (the loop may wake late), each after what happened before it.
+    for (const std::int64_t now = node.clock().now_ns(); *in.t0_ns + tick * 10'000'000 <= now; ++tick) {
+      const std::int64_t t_ns = *in.t0_ns + tick * 10'000'000;
+      std::size_t e = 0, a = 0;
+      for (; e < in.events.size() && in.events[e].first <= t_ns; ++e) {
+        const auto& [ns, event] = in.events[e];
+        const int before = static_cast<int>(in.present.size());
+        for (int id : event.agents) {
+          if (event.kind == formation::SwarmEvent::Kind::Join) {
+            in.present.insert(id);
+          } else {
+            in.present.erase(id);
+            in.drones.erase(id);
+          }
+        }
+        meter.event(t_of(ns), event, before, static_cast<int>(in.present.size()), !first_event);
+        first_event = false;
+      }
+      in.events.erase(in.events.begin(), in.events.begin() + static_cast<long>(e));
+      for (; a < in.assignments.size() && in.assignments[a].first <= t_ns; ++a)
+        meter.assignment(t_of(in.assignments[a].first), in.assignments[a].second);
+      in.assignments.erase(in.assignments.begin(), in.assignments.begin() + static_cast<long>(a));
+      std::optional<Eigen::VectorXd> sigma;
+      if (in.dvs) sigma = in.dvs->position(in.dvs->local_time(t_ns));
+      meter.sample(t_of(t_ns), in.drones, sigma);
+    }
+  }
+  metrics::Summary s = meter.summary(sc ? sc->time_limit : 0.0);
+  s.sim_seconds = 1e-2 * static_cast<double>(tick);
+  if (sc) recording.summary(s);
+  spdlog::info("recorded {:.1f} s of mission; dropped invalid samples: odometry {}, dvs {}, assignments {}, events {}",
+               s.sim_seconds, odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped());
+  return 0;
+}
+
+}  // namespace dg::record

@@ -1,0 +1,21 @@
+#pragma once
+// dg-record's DDS adapter (DESIGN §2, §8): hears the drones' odometry, the DVS, the assignments and
+// the swarm events, and writes the run folder of runner/recording.hpp — the same files as
+// `dg-run --out` — with the same metrics (runner/meter.hpp) when it knows the scenario.
+//
+// Mission time 0 is the first JOIN heard (dg-ctl start plays the scenario's start first). The
+// metrics are sampled every 10 ms of mission time from the latest odometry of each drone, held
+// between messages: run dg-sim with --odom-rate 100 for the full DESIGN §8 rate. Compute times are
+// each service's own and are not in this summary.
+#include <string>
+
+namespace dg::record {
+
+struct Options {
+  std::string out;       // run folder
+  std::string scenario;  // world, radius, goal and time limit for the metrics; empty: no metrics.json
+};
+
+int run(const Options& options);
+
+}  // namespace dg::record
