@@ -38,13 +38,16 @@ DvsHead rest_at(const Vector5d& sigma) {
 PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& formation, const Environment* env,
                      double dt, double span) {
   constexpr double inf = std::numeric_limits<double>::infinity();
-  PlanCheck c{inf, inf, 0.0, 0.0};
+  PlanCheck c{inf, inf, 0.0, 0.0, inf, inf};
   const int n_slots = static_cast<int>(formation.slots.size());
   const double end = std::min(span, dvs.duration());
   const int steps = std::max(1, static_cast<int>(std::ceil(end / dt)));
   for (int k = 0; k <= steps; ++k) {
     const double t = end * k / steps;
     const Vector5d sigma = dvs.position(t), vel = dvs.velocity(t), acc = dvs.acceleration(t);
+    c.min_r = std::min(c.min_r, sigma(kR));
+    c.min_alpha = std::min(c.min_alpha, sigma(kAlpha));
+    if (!(sigma(kR) > 0.0) || !(sigma(kAlpha) > 0.0)) continue;  // no slots to speak of
     const Eigen::Matrix3Xd slots = slot_positions(formation, sigma);
     for (int i = 0; i < n_slots; ++i) {
       if (env) c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
@@ -66,13 +69,16 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
 traj::Trajectory hold_trajectory(const DvsHead& state, double a_max, std::int64_t t0_ns) {
   const double a = a_max > 0.0 && std::isfinite(a_max) ? a_max : 1.0;
   const double T = std::max(1.0, 3.0 * state.col(1).head<3>().norm() / a);
-  // Coming to rest from v within T under a quintic covers about v T / 2.
-  traj::Minco minco(state, rest_at(state.col(0) + 0.5 * T * state.col(1)), 1);
+  // Coming to rest from v within T under a quintic covers about v T / 2; r and alpha stop where
+  // they are, so a hold never drives the scale through zero.
+  Vector5d end = state.col(0) + 0.5 * T * state.col(1);
+  end.tail<2>() = state.col(0).tail<2>();
+  traj::Minco minco(state, rest_at(end), 1);
   minco.set_parameters(Eigen::MatrixXd(5, 0), Eigen::VectorXd::Constant(1, T));
   return minco.trajectory(t0_ns);
 }
 
-Guidance::Guidance(GuidanceParams params) : params_(std::move(params)), search_(params_.search) {}
+Guidance::Guidance(GuidanceParams params) : params_(std::move(params)), search_(params_.search, params_.deform) {}
 
 DvsPlan Guidance::plan(const GuidanceInput& in) {
   DvsPlan out;
@@ -116,6 +122,12 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
     planned.diagnostics.search = out.diagnostics.search;
     // A DVS already closer than the clearance (in a gap) must not get closer still.
     const PlanCheck& c = *planned.diagnostics.check;
+    // The optimizer bounds r >= 0.9 min(r now, primitive r) and alpha >= 1 / kMaxStretch by penalties;
+    // far below them (through zero, seen once in the gap benchmark) the plan is numerically broken.
+    if (c.min_r < 0.25 * std::min(in.state(kR, 0), primitive->r) || c.min_alpha < 0.25 / kMaxStretch) {
+      out.diagnostics = planned.diagnostics;
+      return hold("optimized DVS collapses (r " + std::to_string(c.min_r) + " m, alpha " + std::to_string(c.min_alpha) + ")");
+    }
     if (in.env && !primitive->sidestep &&
         c.min_clearance < std::min(clearance, slot_clearance(a, in.state.col(0), *in.env))) {
       out.diagnostics = planned.diagnostics;
@@ -172,12 +184,15 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   const double speed = 1.0 - params_.speed_slack;
   limits.v_max = speed * v_max;
   limits.a_max = speed * in.a_max;
-  limits.r_min = 0.9 * std::min(from(kR), primitive.r);
+  // A fixed degree of freedom is bound to its value, so a DVS that starts elsewhere (at the swarm's
+  // own scale, or after a leave) is brought there as fast as the contour limits allow.
+  const Deformation& deform = params_.deform;
+  limits.r_min = deform.scale ? 0.9 * std::min(from(kR), primitive.r) : a.r;
   // Not above the assignment's r even when the DVS is larger (after a leave): a larger DVS costs
   // nothing in free space, so without the bound the receding horizon would put off shrinking forever.
-  limits.r_max = 1.02 * a.r;
-  limits.alpha_min = std::min(from(kAlpha), 1.0 / kMaxStretch);
-  limits.alpha_max = std::max(from(kAlpha), kMaxStretch);
+  limits.r_max = deform.scale ? 1.02 * a.r : a.r;
+  limits.alpha_min = deform.affine ? std::min(from(kAlpha), 1.0 / kMaxStretch) : 1.0;
+  limits.alpha_max = deform.affine ? std::max(from(kAlpha), kMaxStretch) : 1.0;
   limits.l_s = a.l_s * (1.0 + params_.spacing_slack);
   limits.clearance = params_.r_agent + params_.margin + params_.optimizer_slack;
 

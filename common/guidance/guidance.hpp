@@ -28,6 +28,7 @@ namespace dg::guidance {
 
 struct GuidanceParams {
   SearchParams search;
+  Deformation deform;  // all on: DVS; off: the gap benchmark's baselines (search.hpp)
   OptimizerParams optimizer;
   double r_agent = 0.2;          // r_a
   double margin = 0.1;           // slots keep r_a + margin from obstacles
@@ -62,6 +63,7 @@ struct PlanCheck {
   double min_spacing;    // between any two slots
   double max_speed;      // contour points
   double max_acc;
+  double min_r, min_alpha;  // of the DVS itself
 };
 PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& formation, const Environment* env,
                      double dt, double span = std::numeric_limits<double>::infinity());

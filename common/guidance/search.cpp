@@ -61,9 +61,11 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
 
   const std::vector<std::pair<int, int>> pairs = neighbour_pairs(formation);
   std::vector<Variant> variants;
-  for (double alpha : params_.alphas) {
-    for (double k : params_.scales) variants.push_back({k * formation.r, alpha});
-    variants.push_back({tightest_scale(formation, pairs, alpha, (1.0 + params_.spacing_slack) * l_s, formation.r), alpha});
+  const std::vector<double> undeformed{1.0};
+  for (double alpha : deform_.affine ? params_.alphas : undeformed) {
+    for (double k : deform_.scale ? params_.scales : undeformed) variants.push_back({k * formation.r, alpha});
+    if (deform_.scale)
+      variants.push_back({tightest_scale(formation, pairs, alpha, (1.0 + params_.spacing_slack) * l_s, formation.r), alpha});
   }
   double z_half = 0.5 * l_s;  // the body's vertical half-extent: z never scales
   for (const formation::Slot& slot : formation.slots) z_half = std::max(z_half, std::abs(slot.offset.z()) + 0.5 * l_s);

@@ -48,6 +48,15 @@ struct SearchParams {
   double sidestep_sample = 0.2;    // m between the second tier's checks along a primitive
 };
 
+// Which degrees of freedom of the DVS may deform (GuidanceParams::deform). Switching them off gives
+// the comparison methods of the gap benchmark on the same pipeline: without `affine` the DVS only
+// scales (alpha = 1), without both it is a rigid virtual structure (r = the assignment's, alpha = 1).
+// The search then offers only the allowed variants and the optimizer keeps the fixed ones fixed.
+struct Deformation {
+  bool scale = true;   // r may differ from the assignment's (the scales list and the tightest variant)
+  bool affine = true;  // alpha may differ from 1 (the alphas list)
+};
+
 struct Primitive {
   int yaw = 0, pitch = 0, variant = 0;  // indices into the library (the identity used by hysteresis)
   Eigen::Vector3d direction, end;
@@ -63,7 +72,8 @@ struct SearchStats {
 
 class PrimitiveSearch {
  public:
-  explicit PrimitiveSearch(SearchParams params = {}) : params_(std::move(params)) {}
+  explicit PrimitiveSearch(SearchParams params = {}, Deformation deform = {})
+      : params_(std::move(params)), deform_(deform) {}
 
   // Best valid primitive from p_W towards the goal for the formation at its scale r_a = formation.r,
   // keeping slots l_s apart and `clearance` from obstacles; env null = free space. Empty when no
@@ -77,6 +87,7 @@ class PrimitiveSearch {
 
  private:
   SearchParams params_;
+  Deformation deform_;
   std::optional<Primitive> last_;
   SearchStats stats_;
 };

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "planner/laplacian.hpp"
+
 namespace dg::planner {
 
 Agent::Agent(int id, const AgentParams& params)
@@ -19,9 +21,8 @@ std::optional<ForwardedCloud> Agent::sense(std::int64_t now_ns, const Eigen::Vec
   return fov;
 }
 
-PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,
-                       const formation::Assignment* assignment, const traj::Trajectory* dvs,
-                       const std::map<int, traj::Trajectory>& trajectories) {
+PlanInput Agent::common_input(std::int64_t t0_ns, const State& odom,
+                              const std::map<int, traj::Trajectory>& trajectories) const {
   PlanInput input;
   input.t0_ns = t0_ns;
   // Replan from the state of the trajectory being flown, not from noisy odometry.
@@ -32,15 +33,53 @@ PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,
     const double t = flying.local_time(t0_ns);
     input.start = {flying.position(t), flying.velocity(t), flying.acceleration(t)};
   }
-  if (assignment && dvs) {
-    for (const auto& s : assignment->slots)
-      if (s.agent == id_) input.slot = dvs_slot(*dvs, s.offset, assignment->r0);
-  }
   for (const auto& [id, t] : trajectories)
     if (id != id_ && !t.empty()) input.others.push_back(t);
   // The field's zero level runs through occupied cell centres: the surface may be half a cell nearer.
   const double blur = 0.5 * std::sqrt(3.0) * params_.map.resolution;
   input.distance = [this, blur](const Eigen::Vector3d& p, Eigen::Vector3d* g) { return map_.distance(p, g) - blur; };
+  return input;
+}
+
+PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,
+                       const formation::Assignment* assignment, const traj::Trajectory* dvs,
+                       const std::map<int, traj::Trajectory>& trajectories) {
+  PlanInput input = common_input(t0_ns, odom, trajectories);
+  if (assignment && dvs) {
+    for (const auto& s : assignment->slots)
+      if (s.agent == id_) input.slot = dvs_slot(*dvs, s.offset, assignment->r0);
+  }
+  return planner_.replan(input);
+}
+
+PlanResult Agent::plan_to_goal(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
+                               const Eigen::Vector3d& goal, const std::map<int, traj::Trajectory>& trajectories) {
+  PlanInput input = common_input(t0_ns, odom, trajectories);
+  if (assignment) {
+    const double s = assignment->r / assignment->r0;
+    std::vector<Eigen::Vector3d> offsets;  // of the members, in id order (assign() sorts the slots so)
+    std::vector<traj::Trajectory> others;
+    int self = -1;
+    bool all_heard = true;
+    for (const auto& slot : assignment->slots) {
+      if (slot.agent < 0) continue;
+      const Eigen::Vector3d offset(s * slot.offset.x(), s * slot.offset.y(), slot.offset.z());
+      if (slot.agent == id_) {
+        self = static_cast<int>(offsets.size());
+        input.slot = [target = Eigen::Vector3d(goal + offset)](std::int64_t, double) {
+          return Motion{target, Eigen::Vector3d::Zero()};
+        };
+      } else if (const auto it = trajectories.find(slot.agent); it != trajectories.end() && !it->second.empty()) {
+        others.push_back(it->second);
+      } else {
+        all_heard = false;
+      }
+      offsets.push_back(offset);
+    }
+    if (self >= 0 && all_heard && offsets.size() >= 2)
+      input.extra.push_back(laplacian_formation_term(std::move(others), normalized_laplacian(offsets), self, t0_ns,
+                                                     params_.w_laplacian));
+  }
   return planner_.replan(input);
 }
 

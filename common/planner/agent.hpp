@@ -20,6 +20,7 @@ struct AgentParams {
   PlannerParams planner;
   map::LocalMapParams map;
   map::FovParams fov;
+  double w_laplacian = 1e3;  // plan_to_goal only: weight of the SF baseline's formation cost
 };
 
 // A forwarded cloud: world frame, with its sensor origin.
@@ -50,6 +51,17 @@ class Agent {
   PlanResult plan(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
                   const traj::Trajectory* dvs, const std::map<int, traj::Trajectory>& trajectories);
 
+  // The SF baseline of the gap benchmark (Quan et al., ICRA 2022) instead of the DVS: the same
+  // replan toward a fixed point, this drone's slot offset (at the assignment's scale r) added to
+  // the swarm goal, with the graph-Laplacian formation cost (planner/laplacian.hpp, weight
+  // w_laplacian) against the others' broadcast plans, the desired shape being the assignment's
+  // offsets in agent-id order. [decision] A fixed point, not a reference moving at some speed: SF
+  // has no time-parameterised reference, and one moving in formation would be a virtual structure.
+  // The cost is left out until every member of the assignment has broadcast a plan (it needs them
+  // all); no slot for this drone: the planner's fallback, as in plan().
+  PlanResult plan_to_goal(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
+                          const Eigen::Vector3d& goal, const std::map<int, traj::Trajectory>& trajectories);
+
   // plans_conflict(its current plan, other): see below.
   bool conflicts(std::int64_t now_ns, const traj::Trajectory& other) const;
 
@@ -57,6 +69,9 @@ class Agent {
   const map::LocalMap& local_map() const { return map_; }
 
  private:
+  // What both kinds of replan share: the start state, the others' plans and the own distance field.
+  PlanInput common_input(std::int64_t t0_ns, const State& odom, const std::map<int, traj::Trajectory>& trajectories) const;
+
   int id_;
   AgentParams params_;
   map::LocalMap map_;

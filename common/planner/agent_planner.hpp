@@ -65,6 +65,9 @@ struct PlanInput {
   // is extrapolated at its final velocity, so the caller drops plans too stale to trust.
   std::vector<traj::Trajectory> others;
   DistanceFunction distance;             // own local map; empty in free space
+  // Further penalties of the solve, read as the agent's own terms (seconds since t0_ns): e.g. the
+  // SF baseline's Laplacian formation cost (planner/laplacian.hpp). Not part of the safety check.
+  std::vector<traj::PenaltyTerm> extra;
 };
 
 enum class PlanStatus {

@@ -12,6 +12,7 @@
 #include "formation/outline.hpp"
 #include "map/mapper.hpp"
 #include "map/occupancy_map.hpp"
+#include "runner/meter.hpp"
 #include "runner/recording.hpp"
 
 namespace dg::runner {
@@ -22,7 +23,6 @@ using Clock = std::chrono::steady_clock;
 constexpr std::int64_t kMs = 1'000'000;  // ns
 constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, DESIGN §8
 constexpr std::int64_t kScanPeriod = 100 * kMs, kPlanPeriod = 200 * kMs, kMapPeriod = 500 * kMs;
-constexpr std::int64_t kRecordPeriod = 50 * kMs;
 
 std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
 double to_s(std::int64_t ns) { return static_cast<double>(ns) / 1e9; }  // 8.6e9 ns reads 8.6, not 8.600000000000001
@@ -50,16 +50,14 @@ class Mission {
         paas_(sc.shape, sc.formation_params()),
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), options.map_resolution}),
-        recorder_(sc.world, sc.agents.radius),
-        flight_(sc.goal) {
-    if (!options.out_dir.empty()) recording_.emplace(options.out_dir);
-  }
+        recording_(options.out_dir.empty() ? std::nullopt : std::make_optional<Recording>(options.out_dir)),
+        meter_(sc.world, sc.agents.radius, sc.goal, recording_ ? &*recording_ : nullptr) {}
 
   metrics::Summary run() {
     const auto wall0 = Clock::now();
     formation::SwarmEvent start{0, formation::SwarmEvent::Kind::Join, {}, sc_.start};
     for (int i = 0; i < sc_.agents.count; ++i) start.agents.push_back(i);
-    apply(start);
+    apply(start, false);
     recompute();
     std::size_t next_event = 0;
     const std::int64_t end = to_ns(sc_.time_limit);
@@ -67,11 +65,7 @@ class Mission {
       const std::int64_t now = now_;
       bool changed = false;
       for (; next_event < sc_.events.size() && to_ns(sc_.events[next_event].t) <= now; ++next_event) {
-        const auto& e = sc_.events[next_event];
-        const int before = static_cast<int>(drones_.size());
-        changed = apply(e.event) || changed;
-        recovery_.event(e.t, e.event.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", before,
-                        static_cast<int>(drones_.size()));
+        changed = apply(sc_.events[next_event].event, true) || changed;
       }
       if (changed) recompute();
       for (auto& [id, d] : drones_) d.vehicle.advance(now);
@@ -82,18 +76,10 @@ class Mission {
       const double e_dist = measure(now);
       if (options_.progress && now % 1'000'000'000 == 0)
         options_.progress({to_s(now), sc_.time_limit, static_cast<int>(drones_.size()), e_dist, wall_since(wall0)});
-      if (now >= end || (next_event == sc_.events.size() && done(e_dist))) break;
+      if (now >= end || (next_event == sc_.events.size() && meter_.done())) break;
     }
 
-    metrics::Summary s;
-    s.collisions = recorder_.collisions();
-    s.min_obstacle_clearance = recorder_.min_obstacle_clearance();
-    s.min_agent_distance = recorder_.min_agent_distance();
-    s.t_f = flight_.t_f();
-    s.success = metrics::mission_success(s.collisions, flight_.t_goal(), sc_.time_limit);
-    s.recovery = recovery_.recoveries();
-    s.e_dist_final = e_dist_;
-    s.scale = scale_;
+    metrics::Summary s = meter_.summary(sc_.time_limit);
     s.compute = compute_.stats();
     s.sim_seconds = to_s(now_);
     s.wall_seconds = wall_since(wall0);
@@ -119,10 +105,10 @@ class Mission {
   }
 
   // The event reaches PAAS, the simulator (a joiner hovers at its position, a leaver is gone) and the
-  // agents at once. Returns whether the agent set changed.
-  bool apply(const formation::SwarmEvent& e) {
+  // agents at once. Returns whether the agent set changed. `recovered`: it starts a recovery timer.
+  bool apply(const formation::SwarmEvent& e, bool recovered) {
+    const int before = static_cast<int>(drones_.size());
     if (!paas_.apply(e)) return false;
-    if (recording_) recording_->event(to_s(now_), e);
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
       const int id = e.agents[i];
       if (e.kind == formation::SwarmEvent::Kind::Leave) {
@@ -140,6 +126,7 @@ class Mission {
       agent.planner.a_max = sc_.agents.a_max;
       drones_.emplace(id, Drone{sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar), planner::Agent(id, agent)});
     }
+    meter_.event(to_s(now_), e, before, static_cast<int>(drones_.size()), recovered);
     return true;
   }
 
@@ -154,7 +141,7 @@ class Mission {
     }
     try {
       timed("paas", [&] { return &paas_.recompute(positions, state); });
-      if (recording_) recording_->assignment(to_s(now_), *paas_.assignment());
+      meter_.assignment(to_s(now_), *paas_.assignment());
     } catch (const formation::FormationError& e) {
       spdlog::error("no new assignment, the last one stays: {}", e.what());
     }
@@ -182,7 +169,7 @@ class Mission {
 
   void plan_dvs(std::int64_t now) {
     const auto& assignment = paas_.assignment();
-    if (!assignment) return;
+    if (!assignment || options_.formation != FormationMethod::Dvs) return;
     const std::int64_t start_ns = now + to_ns(options_.guidance_lead_s);
     std::map<int, Eigen::Vector3d> positions;
     for (const auto& [id, d] : drones_) {
@@ -225,8 +212,11 @@ class Mission {
       Drone& d = drones_.at(id);
       const sim::VehicleState& x = d.vehicle.state();
       timed("local_map", [&] { return &d.agent.local_map().field(); });  // the EDT, apart from the replan
-      const auto result = d.agent.plan(now + to_ns(options_.agent_lead_s), {x.p, x.v, x.a},
-                                       assignment ? &*assignment : nullptr, dvs_ ? &*dvs_ : nullptr, trajectories_);
+      const std::int64_t t0 = now + to_ns(options_.agent_lead_s);
+      const formation::Assignment* a = assignment ? &*assignment : nullptr;
+      const auto result = options_.formation == FormationMethod::Dvs
+                              ? d.agent.plan(t0, {x.p, x.v, x.a}, a, dvs_ ? &*dvs_ : nullptr, trajectories_)
+                              : d.agent.plan_to_goal(t0, {x.p, x.v, x.a}, a, sc_.goal, trajectories_);
       compute_.add("agent", result.solve_ms);
       if (result.status != planner::PlanStatus::Ok)
         spdlog::debug("t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "
@@ -246,44 +236,11 @@ class Mission {
 
   // One 10 ms sample of DESIGN §8; returns e_dist against the current assignment.
   double measure(std::int64_t now) {
-    const double t = to_s(now);
-    std::map<int, Eigen::Vector3d> positions;
-    for (const auto& [id, d] : drones_) positions[id] = d.vehicle.state().p;
-    recorder_.add_sample(t, positions);
-    std::vector<Eigen::Vector3d> p, offsets;
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    if (const auto& a = paas_.assignment()) {
-      const double s = a->r / a->r0;
-      for (const auto& slot : a->slots) {
-        const auto it = positions.find(slot.agent);
-        if (it == positions.end()) continue;
-        p.push_back(it->second);
-        offsets.push_back(Eigen::Vector3d(s * slot.offset.x(), s * slot.offset.y(), slot.offset.z()));
-        centroid += it->second;
-      }
-    }
-    e_dist_ = p.empty() ? 0.0 : metrics::formation_error(p, offsets).error;
-    if (!p.empty()) flight_.add(t, centroid / static_cast<double>(p.size()), e_dist_);
-    recovery_.add(t, e_dist_);
-    at_goal_ = !p.empty() && (centroid / static_cast<double>(p.size()) - sc_.goal).norm() <= metrics::kGoalTolerance;
-    if (dvs_ && now % (2 * kRecordPeriod) == 0) {
-      const Eigen::VectorXd sigma = dvs_->position(dvs_->local_time(now));
-      scale_.push_back({t, sigma(3), sigma(4)});
-    }
-    if (recording_) {
-      recording_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());
-      if (now % kRecordPeriod == 0) {
-        for (const auto& [id, d] : drones_) recording_->state(t, id, d.vehicle.state().p, d.vehicle.state().v);
-        if (dvs_) recording_->dvs(t, dvs_->position(dvs_->local_time(now)));
-      }
-    }
-    return e_dist_;
-  }
-
-  bool done(double e_dist) const {
-    for (const auto& r : recovery_.recoveries())
-      if (!r.seconds) return false;
-    return at_goal_ && e_dist < metrics::kFormedError;
+    std::map<int, DroneState> states;
+    for (const auto& [id, d] : drones_) states[id] = {d.vehicle.state().p, d.vehicle.state().v};
+    std::optional<Eigen::VectorXd> sigma;
+    if (dvs_) sigma = dvs_->position(dvs_->local_time(now));
+    return meter_.sample(to_s(now), states, sigma);
   }
 
   const scenario::Scenario& sc_;
@@ -298,14 +255,9 @@ class Mission {
   std::optional<traj::Trajectory> dvs_;
   std::string last_hold_;
   std::int64_t now_ = 0;  // mission clock, ns
-  double e_dist_ = 0.0;
-  bool at_goal_ = false;
-  metrics::MetricsRecorder recorder_;
-  metrics::FlightTimer flight_;
-  metrics::RecoveryTimer recovery_;
-  metrics::ComputeRecorder compute_;
-  std::vector<metrics::ScaleSample> scale_;
   std::optional<Recording> recording_;
+  MissionMeter meter_;
+  metrics::ComputeRecorder compute_;
 };
 
 }  // namespace

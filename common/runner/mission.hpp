@@ -33,13 +33,19 @@ struct Progress {
   double wall_seconds = 0.0;
 };
 
+// What keeps the swarm in formation. Laplacian is the SF baseline of the gap benchmark (Quan et
+// al., ICRA 2022): no guidance runs and every agent plans with Agent::plan_to_goal toward its slot
+// offset at the goal.
+enum class FormationMethod { Dvs, Laplacian };
+
 struct RunOptions {
   std::optional<std::uint64_t> seed;  // LiDAR and vehicle noise; default: the scenario's seed
   sim::VehicleParams vehicle;         // ideal tracking by default
   sim::LidarParams lidar;
   // Radius, v_max and a_max are the scenario's; everything else as given here.
   planner::AgentParams agent;
-  guidance::GuidanceParams guidance;
+  guidance::GuidanceParams guidance;  // Dvs only
+  FormationMethod formation = FormationMethod::Dvs;
   double map_resolution = 0.2;  // m, the swarm map's
   double agent_lead_s = 0.05;     // a plan starts this far ahead of the cycle (as in dg-agent)
   double guidance_lead_s = 0.1;   // as in dg-guidance

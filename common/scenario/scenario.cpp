@@ -8,6 +8,7 @@
 #include <numeric>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace dg::scenario {
 namespace {
@@ -102,20 +103,11 @@ std::vector<Eigen::Vector3d> start_positions(const util::Yaml& y, const AgentSpe
   } catch (const std::exception& e) {
     shape_key.fail(e.what());
   }
-  double y_lo = INFINITY, y_hi = -INFINITY;
-  for (const auto& s : f.slots) {
-    y_lo = std::min(y_lo, s.offset.y());
-    y_hi = std::max(y_hi, s.offset.y());
+  try {
+    return formation_positions(f, center, width);
+  } catch (const std::invalid_argument& e) {
+    y["width"].fail(e.what());
   }
-  const bool flat_in_y = !(y_hi - y_lo > 1e-9 * f.r0);
-  if (flat_in_y && agents.count > 1)
-    y["width"].fail("the start formation of " + std::to_string(agents.count) +
-                    " agents has no extent across y to scale");
-  const double k = flat_in_y ? 0.0 : width / (y_hi - y_lo);
-  std::vector<Eigen::Vector3d> start;
-  for (const auto& s : f.slots)
-    start.push_back(center + Eigen::Vector3d(k * s.offset.x(), k * s.offset.y(), s.offset.z()));
-  return start;
 }
 
 void check_start(const util::Yaml& start_key, const sim::World& world,
@@ -200,6 +192,24 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
 }
 
 }  // namespace
+
+std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& formation,
+                                                 const Eigen::Vector3d& center, double width) {
+  double y_lo = INFINITY, y_hi = -INFINITY;
+  for (const auto& s : formation.slots) {
+    y_lo = std::min(y_lo, s.offset.y());
+    y_hi = std::max(y_hi, s.offset.y());
+  }
+  const bool flat_in_y = !(y_hi - y_lo > 1e-9 * formation.r0);
+  if (flat_in_y && formation.slots.size() > 1)
+    throw std::invalid_argument("the start formation of " + std::to_string(formation.slots.size()) +
+                                " agents has no extent across y to scale");
+  const double k = flat_in_y ? 0.0 : width / (y_hi - y_lo);
+  std::vector<Eigen::Vector3d> positions;
+  for (const auto& s : formation.slots)
+    positions.push_back(center + Eigen::Vector3d(k * s.offset.x(), k * s.offset.y(), s.offset.z()));
+  return positions;
+}
 
 formation::FormationParams Scenario::formation_params() const { return params_for(agents.radius, h); }
 

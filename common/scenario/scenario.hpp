@@ -65,6 +65,12 @@ struct Scenario {
   std::vector<int> agents_at(double t) const;
 };
 
+// The start rule above for a formation made elsewhere: agent i at slot i's offset, scaled in x and y
+// so the y-extent is `width`, around `center`. Throws std::invalid_argument when several slots have
+// no extent across y to scale.
+std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& formation,
+                                                 const Eigen::Vector3d& center, double width);
+
 // Throws util::ConfigError naming the file, the key and the reason.
 Scenario load_scenario(const std::string& path);
 // `doc` is the whole scenario document; relative shape paths are taken from `base_dir`.

@@ -37,7 +37,7 @@ sim::World gap_world(double width, double center_y) {
 struct Flight {
   int cycles = 0, holds = 0;
   int flickers = 0;  // the target of two cycles ago chosen again after a different one
-  PlanCheck flown{kInf, kInf, 0.0, 0.0};  // over everything flown
+  PlanCheck flown{kInf, kInf, 0.0, 0.0, kInf, kInf};  // over everything flown
   double min_alpha = kInf, max_alpha = 0.0, max_offset = 0.0;  // offset: centroid from the start-goal line
   DvsHead state;                                               // where the flight ended
 };
@@ -83,7 +83,8 @@ Flight fly(Guidance& guidance, const formation::Assignment& a, const Vector5d& s
     last = now;
     const PlanCheck c = check_plan(plan.trajectory, a, truth, 0.01, kCycle);
     f.flown = {std::min(f.flown.min_clearance, c.min_clearance), std::min(f.flown.min_spacing, c.min_spacing),
-               std::max(f.flown.max_speed, c.max_speed), std::max(f.flown.max_acc, c.max_acc)};
+               std::max(f.flown.max_speed, c.max_speed), std::max(f.flown.max_acc, c.max_acc),
+               std::min(f.flown.min_r, c.min_r), std::min(f.flown.min_alpha, c.min_alpha)};
     for (int k = 0; k <= 20; ++k) {
       const Eigen::VectorXd s = plan.trajectory.position(kCycle * k / 20);
       f.min_alpha = std::min(f.min_alpha, s(kAlpha));
@@ -246,6 +247,23 @@ void expect_hold(Guidance& guidance, const GuidanceInput& in, const std::string&
   EXPECT_LT((state_at(t, in.start_ns) - in.state).norm(), 1e-9);
   EXPECT_LT(t.velocity(t.duration()).norm(), 1e-9);
   EXPECT_LT((t.position(t.duration()).head<3>() - in.state.col(0).head<3>()).norm(), 1.0);
+}
+
+// A hold brakes the centroid but stops r and alpha where they are: a scale shrinking fast at the
+// moment of the hold must not be carried through zero (which left the DVS unusable for good).
+TEST(GuidanceHold, StopsTheScaleWhereItIs) {
+  DvsHead state = DvsHead::Zero();
+  state.col(0) = make_sigma({0.0, 0.0, 1.5}, 0.5, 1.2);
+  state.col(1) << 1.5, 0.0, 0.0, -2.0, -0.5;
+  const traj::Trajectory hold = hold_trajectory(state, kAmax, 0);
+  for (int k = 0; k <= 400; ++k) {
+    const Vector5d s = hold.position(hold.duration() * k / 400);
+    EXPECT_GT(s(kR), 0.0);
+    EXPECT_GT(s(kAlpha), 0.0);
+  }
+  EXPECT_NEAR(hold.position(hold.duration())(kR), 0.5, 1e-9);
+  EXPECT_NEAR(hold.position(hold.duration())(kAlpha), 1.2, 1e-9);
+  EXPECT_LT(hold.velocity(hold.duration()).norm(), 1e-9);
 }
 
 TEST(GuidanceBadInput, HoldsPosition) {

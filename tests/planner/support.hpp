@@ -82,7 +82,7 @@ inline void fly(std::vector<Agent>& agents, const DistanceFunction& distance, do
   for (double t = from; t < to - 1e-9; t += period) {
     const std::int64_t now = at(t);
     for (std::size_t i = 0; i < agents.size(); ++i) {
-      PlanInput input{now, agents[i].state(now), agents[i].slot, {}, distance};
+      PlanInput input{now, agents[i].state(now), agents[i].slot, {}, distance, {}};
       for (std::size_t j = 0; j < agents.size(); ++j)
         if (j != i && !agents[j].flown.empty()) input.others.push_back(agents[j].flown.back());
       const PlanResult r = agents[i].planner.replan(input);

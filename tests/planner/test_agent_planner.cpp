@@ -152,13 +152,13 @@ TEST(AgentPlanner, UnsafeSolveKeepsPreviousThenBrakes) {
   const DistanceFunction wall = test::boxes({{Eigen::Vector3d(3.6, 0, 1.5), Eigen::Vector3d(0.4, 5.0, 3.0)}});
   const SlotFunction slot = test::line_slot({0, 0, 1}, {1, 0, 0});
   AgentPlanner planner(kParams);
-  const PlanResult first = planner.replan({at(0.0), State{{0, 0, 1}, {1, 0, 0}, {0, 0, 0}}, slot, {}, wall});
+  const PlanResult first = planner.replan({at(0.0), State{{0, 0, 1}, {1, 0, 0}, {0, 0, 0}}, slot, {}, wall, {}});
   ASSERT_EQ(first.status, PlanStatus::Ok);
   const traj::Trajectory& previous = first.trajectory;
 
   auto from_previous = [&](double t) {
     const double s = previous.local_time(at(t));
-    return PlanInput{at(t), State{previous.position(s), previous.velocity(s), previous.acceleration(s)}, slot, {}, wall};
+    return PlanInput{at(t), State{previous.position(s), previous.velocity(s), previous.acceleration(s)}, slot, {}, wall, {}};
   };
   const PlanResult kept = planner.replan(from_previous(0.9));
   EXPECT_EQ(kept.status, PlanStatus::KeptPrevious);
@@ -181,7 +181,7 @@ TEST(AgentPlanner, UnsafeSolveKeepsPreviousThenBrakes) {
   blocked.distance = test::boxes({{Eigen::Vector3d(3.6, 0, 1.5), Eigen::Vector3d(0.4, 5.0, 3.0)},
                                   {previous.position(2.0), Eigen::Vector3d(0.3, 0.3, 0.3)}});
   AgentPlanner again(kParams);
-  ASSERT_EQ(again.replan({at(0.0), State{{0, 0, 1}, {1, 0, 0}, {0, 0, 0}}, slot, {}, wall}).status, PlanStatus::Ok);
+  ASSERT_EQ(again.replan({at(0.0), State{{0, 0, 1}, {1, 0, 0}, {0, 0, 0}}, slot, {}, wall, {}}).status, PlanStatus::Ok);
   EXPECT_EQ(again.replan(blocked).status, PlanStatus::Braking);
 
   // With no plan to keep, an unsafe first solve brakes at once.
@@ -223,12 +223,12 @@ TEST(AgentPlanner, RejectsBadInput) {
   EXPECT_THROW(AgentPlanner{bad}, std::invalid_argument);
   AgentPlanner planner(kParams);
   const SlotFunction slot = test::line_slot({0, 0, 1}, {1, 0, 0});
-  EXPECT_THROW(planner.replan({at(0.0), State{Eigen::Vector3d::Constant(NAN), {}, {}}, slot, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(planner.replan({at(0.0), State{Eigen::Vector3d::Constant(NAN), {}, {}}, slot, {}, {}, {}}), std::invalid_argument);
   const traj::Trajectory planar(0, Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Zero(6, 2));
-  EXPECT_THROW(planner.replan({at(0.0), State{}, slot, {planar}, {}}), std::invalid_argument);
+  EXPECT_THROW(planner.replan({at(0.0), State{}, slot, {planar}, {}, {}}), std::invalid_argument);
   // A slot that yields NaN is a bad DVS message, not a crash: the agent brakes.
   const SlotFunction broken = [](std::int64_t, double) { return Motion{Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Zero()}; };
-  const PlanResult r = planner.replan({at(0.0), State{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}}, broken, {}, {}});
+  const PlanResult r = planner.replan({at(0.0), State{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}}, broken, {}, {}, {}});
   EXPECT_EQ(r.status, PlanStatus::Braking);
   EXPECT_FALSE(r.solved);
 }
@@ -238,7 +238,7 @@ TEST(AgentPlanner, RejectsBadInput) {
 TEST(AgentPlanner, DetoursAroundAnObstacleDeadAhead) {
   const DistanceFunction pillar = test::boxes({{Eigen::Vector3d(2.5, 0, 1.5), Eigen::Vector3d(0.3, 0.3, 3.0)}});
   const SlotFunction slot = test::line_slot({0, 0, 1}, {1.5, 0, 0});
-  const PlanInput input{at(0.0), State{{0, 0, 1}, {1.5, 0, 0}, {0, 0, 0}}, slot, {}, pillar};
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {1.5, 0, 0}, {0, 0, 0}}, slot, {}, pillar, {}};
   PlannerParams straight = kParams;
   straight.detours.clear();
   ASSERT_NE(AgentPlanner(straight).replan(input).status, PlanStatus::Ok) << "the case needs no detour: not a test";

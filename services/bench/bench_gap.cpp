@@ -1,0 +1,117 @@
+// dg-bench gap: the narrow-gap benchmark (paper Table III, issue 8; gap.hpp), the paper's layout of
+// one row per gap width with r_s and t_f per method, then the worst clearance and spacing, and the
+// issue's targets beside the numbers.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "gap.hpp"
+#include "output.hpp"
+
+using namespace dg;
+
+namespace {
+
+// "100  7.41±0.03" (r_s %, t_f mean ± std over the successful trials); "-" without a t_f.
+std::string rate_and_time(const gapbench::Cell& c) {
+  char buf[32];
+  if (c.timed)
+    std::snprintf(buf, sizeof buf, "%3.0f %5.2f±%.2f", 100.0 * c.success_rate(), c.t_f_mean, c.t_f_std);
+  else
+    std::snprintf(buf, sizeof buf, "%3.0f %10s", 100.0 * c.success_rate(), "-");
+  return buf;
+}
+
+// The issue's targets that apply to this cell: empty when none does.
+std::string target(const gapbench::Cell& c) {
+  constexpr double kTf = 7.6;  // s; the kinematic limit is 7.29 s, the paper reports 7.39-7.48 s
+  constexpr double kEps = 1e-9;
+  if (c.method == gapbench::Method::Dg && c.width >= 1.6 - kEps) {
+    const bool met = c.successes == c.trials && c.timed == c.successes && c.t_f_mean <= kTf + kEps;
+    return std::string("dg 100 %, t_f <= 7.6 s: ") + (met ? "met" : "NOT MET");
+  }
+  if (c.method == gapbench::Method::Dg && std::abs(c.width - 1.4) < kEps)
+    return std::string("dg >= 90 %: ") + (c.success_rate() >= 0.9 ? "met" : "NOT MET");
+  if (c.method == gapbench::Method::Vrb && std::abs(c.width - 3.2) < kEps)
+    return std::string("vrb 100 %: ") + (c.successes == c.trials ? "met" : "NOT MET");
+  return {};
+}
+
+}  // namespace
+
+int bench_gap(int argc, char** argv) {
+  CLI::App app{"dg-bench gap: success rate and flight time through narrow gaps (paper Table III)"};
+  gapbench::GapSetup setup;
+  std::vector<std::string> methods = {"dg", "vrb", "scale", "sf"};
+  std::string json_path;
+  app.add_option("--widths", setup.widths, "gap widths, m")->delimiter(',')->capture_default_str();
+  app.add_option("--trials", setup.trials, "trials per width and method")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--methods", methods, "dg, vrb (rigid), scale (alpha = 1), sf (Laplacian, no guidance)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"dg", "vrb", "scale", "sf"}))
+      ->capture_default_str();
+  app.add_option("--formation", setup.formation, "diamond4 (4 agents) or hexagon (7)")
+      ->check(CLI::IsMember({"diamond4", "hexagon"}))
+      ->capture_default_str();
+  app.add_option("--json", json_path, "write one record per width and method here");
+  app.add_option("--jobs", setup.jobs, "missions flown at once, one thread each")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--seed", setup.seed, "seed of the trials (jitter, gap offset, wall thickness, sensor noise)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  setup.methods.clear();
+  for (const std::string& m : methods) setup.methods.push_back(*gapbench::parse_method(m));
+  spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
+
+  const bool tty = isatty(STDERR_FILENO);
+  const auto cells = gapbench::run_gap(setup, [tty](int done, int total) {
+    if (tty) std::fprintf(stderr, "\r%d/%d missions", done, total);
+  });
+  if (tty) std::fprintf(stderr, "\n");
+
+  const std::size_t n_methods = setup.methods.size();
+  std::printf("%s, %d trials per cell: r_s %% and t_f s (mean±std over the successes)\n%-6s", setup.formation.c_str(),
+              setup.trials, "width");
+  for (const auto m : setup.methods) std::printf(" | %-15s", gapbench::to_string(m));
+  std::printf("\n");
+  for (std::size_t row = 0; row < cells.size(); row += n_methods) {
+    std::printf("%-6.2f", cells[row].width);
+    for (std::size_t k = 0; k < n_methods; ++k) std::printf(" | %-15s", rate_and_time(cells[row + k]).c_str());
+    std::printf("\n");
+  }
+
+  std::printf("\nworst over all trials: obstacle clearance / agent distance, m (collision below 0.2 / 0.4)\n%-6s",
+              "width");
+  for (const auto m : setup.methods) std::printf(" | %-13s", gapbench::to_string(m));
+  std::printf("\n");
+  for (std::size_t row = 0; row < cells.size(); row += n_methods) {
+    std::printf("%-6.2f", cells[row].width);
+    for (std::size_t k = 0; k < n_methods; ++k)
+      std::printf(" | %5.2f / %5.2f", cells[row + k].min_clearance, cells[row + k].min_agent_distance);
+    std::printf("\n");
+  }
+
+  std::printf("\ntargets (issue 8):\n");
+  bool all = true;
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : cells) {
+    if (const std::string t = target(c); !t.empty()) {
+      std::printf("  %.2f m  %s\n", c.width, t.c_str());
+      all = all && t.find("NOT MET") == std::string::npos;
+    }
+    auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+    out.push_back({{"method", gapbench::to_string(c.method)}, {"formation", setup.formation}, {"width", c.width},
+                   {"trials", c.trials}, {"success_rate", c.success_rate()},
+                   {"t_f_mean", c.timed ? number(c.t_f_mean) : nlohmann::json()},
+                   {"t_f_std", c.timed ? number(c.t_f_std) : nlohmann::json()},
+                   {"min_clearance", number(c.min_clearance)}, {"min_agent_distance", number(c.min_agent_distance)}});
+  }
+  std::printf("%s\n", all ? "every target that applies is met" : "some targets are NOT MET");
+  return write_json(json_path, out, "gap");
+}
