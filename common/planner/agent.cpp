@@ -56,14 +56,13 @@ PlanResult Agent::plan_to_goal(std::int64_t t0_ns, const State& odom, const form
                                const Eigen::Vector3d& goal, const std::map<int, traj::Trajectory>& trajectories) {
   PlanInput input = common_input(t0_ns, odom, trajectories);
   if (assignment) {
-    const double s = assignment->r / assignment->r0;
     std::vector<Eigen::Vector3d> offsets;  // of the members, in id order (assign() sorts the slots so)
     std::vector<traj::Trajectory> others;
     int self = -1;
     bool all_heard = true;
     for (const auto& slot : assignment->slots) {
       if (slot.agent < 0) continue;
-      const Eigen::Vector3d offset(s * slot.offset.x(), s * slot.offset.y(), slot.offset.z());
+      const Eigen::Vector3d offset = formation::slot_world(*assignment, slot, {});  // at the assignment's r
       if (slot.agent == id_) {
         self = static_cast<int>(offsets.size());
         input.slot = [target = Eigen::Vector3d(goal + offset)](std::int64_t, double) {

@@ -17,8 +17,8 @@ void MissionMeter::assignment(double t, const formation::Assignment& a) {
   if (recording_) recording_->assignment(t, a);
 }
 
-void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before, int n_after, bool recovered) {
-  if (recovered) recovery_.event(t, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", n_before, n_after);
+void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before, int n_after, bool starts_recovery) {
+  if (starts_recovery) recovery_.event(t, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", n_before, n_after);
   if (recording_) recording_->event(t, e);
 }
 
@@ -30,12 +30,11 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, c
   std::vector<Eigen::Vector3d> p, offsets;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   if (assignment_) {
-    const double s = assignment_->r / assignment_->r0;
     for (const auto& slot : assignment_->slots) {
       const auto it = positions.find(slot.agent);
       if (it == positions.end()) continue;
       p.push_back(it->second);
-      offsets.emplace_back(s * slot.offset.x(), s * slot.offset.y(), slot.offset.z());
+      offsets.push_back(formation::slot_world(*assignment_, slot, {}));
       centroid += it->second;
     }
   }

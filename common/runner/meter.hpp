@@ -27,8 +27,8 @@ class MissionMeter {
   MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, Recording* recording = nullptr);
 
   void assignment(double t, const formation::Assignment& assignment);
-  // recovered: false for the mission's start JOIN, which starts no recovery timer.
-  void event(double t, const formation::SwarmEvent& event, int n_before, int n_after, bool recovered = true);
+  // starts_recovery: false for the mission's start JOIN, which is no join into a formation.
+  void event(double t, const formation::SwarmEvent& event, int n_before, int n_after, bool starts_recovery = true);
   // sigma: the DVS (p_W, r, alpha) at t, if there is one. Returns e_dist against the assignment.
   double sample(double t, const std::map<int, DroneState>& drones, const std::optional<Eigen::VectorXd>& sigma);
 

@@ -14,6 +14,7 @@
 #include "map/occupancy_map.hpp"
 #include "runner/meter.hpp"
 #include "runner/recording.hpp"
+#include "util/seed.hpp"
 
 namespace dg::runner {
 
@@ -26,14 +27,6 @@ constexpr std::int64_t kScanPeriod = 100 * kMs, kPlanPeriod = 200 * kMs, kMapPer
 
 std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
 double to_s(std::int64_t ns) { return static_cast<double>(ns) / 1e9; }  // 8.6e9 ns reads 8.6, not 8.600000000000001
-
-// Independent, reproducible noise streams per drone whatever the join order (splitmix64).
-std::uint64_t stream_seed(std::uint64_t seed, int id, std::uint64_t salt) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(id) * 4 + salt + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 struct Drone {
   sim::Vehicle vehicle;
@@ -105,8 +98,8 @@ class Mission {
   }
 
   // The event reaches PAAS, the simulator (a joiner hovers at its position, a leaver is gone) and the
-  // agents at once. Returns whether the agent set changed. `recovered`: it starts a recovery timer.
-  bool apply(const formation::SwarmEvent& e, bool recovered) {
+  // agents at once. Returns whether the agent set changed.
+  bool apply(const formation::SwarmEvent& e, bool starts_recovery) {
     const int before = static_cast<int>(drones_.size());
     if (!paas_.apply(e)) return false;
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
@@ -117,16 +110,16 @@ class Mission {
         continue;
       }
       sim::VehicleParams vehicle = options_.vehicle;
-      vehicle.seed = stream_seed(seed_, id, 0);
+      vehicle.seed = util::stream_seed(seed_, id, util::kVehicleStream);
       sim::LidarParams lidar = options_.lidar;
-      lidar.seed = stream_seed(seed_, id, 1);
+      lidar.seed = util::stream_seed(seed_, id, util::kLidarStream);
       planner::AgentParams agent = options_.agent;
       agent.planner.r_a = sc_.agents.radius;
       agent.planner.v_max = sc_.agents.v_max;
       agent.planner.a_max = sc_.agents.a_max;
       drones_.emplace(id, Drone{sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar), planner::Agent(id, agent)});
     }
-    meter_.event(to_s(now_), e, before, static_cast<int>(drones_.size()), recovered);
+    meter_.event(to_s(now_), e, before, static_cast<int>(drones_.size()), starts_recovery);
     return true;
   }
 

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "formation/paas.hpp"
+#include "util/seed.hpp"
 
 namespace dg::gapbench {
 
@@ -24,17 +25,11 @@ constexpr double kJitter = 0.2, kGapOffset = 0.3, kThicknessMin = 0.3, kThicknes
 
 const std::map<std::string, int> kAgents = {{"diamond4", 4}, {"hexagon", 7}};
 
-std::uint64_t splitmix(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 // The width enters in mm so that 1.6 from a command line and 1.6 from code give one trial.
 std::uint64_t trial_seed(std::uint64_t seed, double width, int trial) {
-  return splitmix(splitmix(splitmix(seed) ^ static_cast<std::uint64_t>(std::llround(1e3 * width))) ^
-                  static_cast<std::uint64_t>(trial));
+  using util::splitmix64;
+  return splitmix64(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(std::llround(1e3 * width))) ^
+                    static_cast<std::uint64_t>(trial));
 }
 
 }  // namespace
@@ -65,20 +60,15 @@ scenario::Scenario gap_scenario(const std::string& formation, double width, std:
   const double thickness = uniform(kThicknessMin, kThicknessMax);
   world.add(sim::GapWall{0.0, width, thickness, uniform(-kGapOffset, kGapOffset)});
 
-  formation::Shape shape = formation::load_shape(formation);
-  const scenario::AgentSpec agents{count->second, 0.2, 2.0, 7.0};
-  const double h = 1.5;
-  formation::FormationParams params;
-  params.r_agent = agents.radius;
-  params.h = h;
-  std::vector<Eigen::Vector3d> start = scenario::formation_positions(
-      formation::make_formation(shape, agents.count, params), Eigen::Vector3d(-kRunUp, 0.0, kHeight), kStartWidth);
-  for (Eigen::Vector3d& p : start) p += Eigen::Vector3d(uniform(-kJitter, kJitter), uniform(-kJitter, kJitter), 0.0);
-
   char name[64];
   std::snprintf(name, sizeof name, "%s-gap%.2f-trial%d", formation.c_str(), width, trial);
-  return scenario::Scenario{name, "", seed_of_trial, 1.0, agents, std::move(start), std::move(shape), h,
-                            std::move(world), Eigen::Vector3d(kRunUp, 0.0, kHeight), {}, 30.0};
+  scenario::Scenario sc{name, "", seed_of_trial, 1.0, scenario::AgentSpec{count->second, 0.2, 2.0, 7.0}, {},
+                        formation::load_shape(formation), 1.5, std::move(world), Eigen::Vector3d(kRunUp, 0.0, kHeight),
+                        {}, 30.0};
+  sc.start = scenario::formation_positions(formation::make_formation(sc.shape, sc.agents.count, sc.formation_params()),
+                                           Eigen::Vector3d(-kRunUp, 0.0, kHeight), kStartWidth);
+  for (Eigen::Vector3d& p : sc.start) p += Eigen::Vector3d(uniform(-kJitter, kJitter), uniform(-kJitter, kJitter), 0.0);
+  return sc;
 }
 
 runner::RunOptions method_options(Method method) {

@@ -13,14 +13,12 @@
 #include "msgs/convert.hpp"
 #include "sim/world.hpp"
 #include "util/process.hpp"
+#include "util/seed.hpp"
 #include "util/yaml.hpp"
 
 namespace dg::sim_node {
 
 namespace {
-
-// Keeps a drone's vehicle noise apart from its LiDAR noise, which is seeded from the same counter.
-constexpr std::uint64_t kVehicleSeedStream = 0x9E3779B97F4A7C15;
 
 struct Drone {
   sim::Vehicle vehicle;  // flies the latest trajectory
@@ -38,7 +36,6 @@ int run(const Options& options) {
   dds::Participant node(dds::NodeOptions("dg-sim", msg::SENDER_SIM));
   std::mutex mutex;
   std::map<int, Drone> drones;
-  std::uint64_t seed = options.lidar.seed;
 
   auto odom_out = node.writer<msg::Odometry>(dds::Topic::Odometry);
   auto scan_out = node.writer<msg::PointCloud>(dds::Topic::Scan);
@@ -49,11 +46,11 @@ int run(const Options& options) {
       if (m.kind() == msg::LEAVE) {
         drones.erase(id);
       } else if (!drones.count(id)) {
-        // Independent noise per drone, reproducible per join order.
+        // Independent noise per drone, seeded as in dg-run: the same whatever the join order.
         sim::LidarParams lidar = options.lidar;
         sim::VehicleParams vehicle = options.vehicle;
-        lidar.seed = seed;
-        vehicle.seed = seed++ ^ kVehicleSeedStream;
+        lidar.seed = util::stream_seed(options.lidar.seed, id, util::kLidarStream);
+        vehicle.seed = util::stream_seed(options.lidar.seed, id, util::kVehicleStream);
         drones.emplace(id, Drone{sim::Vehicle(msgs::from_vec3(m.positions()[i]), node.clock().now_ns(), vehicle),
                                  sim::Lidar(lidar), 0});
       }

@@ -1,0 +1,22 @@
+#pragma once
+// Seeds for independent, reproducible random streams (per drone, per trial) derived from one seed:
+// splitmix64 (Steele, Lea & Flood 2014), whose outputs of nearby inputs are uncorrelated.
+#include <cstdint>
+
+namespace dg::util {
+
+inline std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+// The seed of drone `id`'s stream `salt` (0: vehicle, 1: LiDAR, …) under `seed`: the same whatever
+// order the drones join in. splitmix64 at the (4 id + salt)-th point of its sequence from `seed`.
+inline std::uint64_t stream_seed(std::uint64_t seed, int id, std::uint64_t salt) {
+  return splitmix64(seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(id) * 4 + salt));
+}
+inline constexpr std::uint64_t kVehicleStream = 0, kLidarStream = 1;
+
+}  // namespace dg::util
