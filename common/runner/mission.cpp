@@ -14,6 +14,7 @@
 #include "map/occupancy_map.hpp"
 #include "runner/meter.hpp"
 #include "runner/recording.hpp"
+#include "util/parallel.hpp"
 #include "util/seed.hpp"
 
 namespace dg::runner {
@@ -44,7 +45,10 @@ class Mission {
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), options.map_resolution}),
         recording_(options.out_dir.empty() ? std::nullopt : std::make_optional<Recording>(options.out_dir)),
-        meter_(sc.world, sc.agents.radius, sc.goal, recording_ ? &*recording_ : nullptr) {}
+        meter_(sc.world, sc.agents.radius, sc.goal, recording_ ? &*recording_ : nullptr),
+        pool_(options.threads) {
+    if (recording_) recording_->world(sc.world, sc.goal, sc.agents.radius);
+  }
 
   metrics::Summary run() {
     const auto wall0 = Clock::now();
@@ -88,12 +92,13 @@ class Mission {
   }
 
   static double wall_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+  static double ms_since(Clock::time_point t0) { return 1e3 * wall_since(t0); }
 
   template <class F>
   auto timed(const char* component, F&& f) {
     const auto t0 = Clock::now();
     auto out = f();
-    compute_.add(component, 1e3 * wall_since(t0));
+    compute_.add(component, ms_since(t0));
     return out;
   }
 
@@ -140,14 +145,31 @@ class Mission {
     }
   }
 
+  // Drones scan side by side (each has its own LiDAR and map); the swarm map takes the forwarded
+  // clouds afterwards in id order, as one dg-mapper would, so the map does not depend on threads.
   void sense(std::int64_t now) {
     const auto& a = paas_.assignment();
     const std::set<int> outline = a ? formation::outline_agents(*a) : std::set<int>{};
-    for (auto& [id, d] : drones_) {
+    struct Sensed {
+      std::optional<planner::ForwardedCloud> fov;
+      double lidar_ms = 0.0, map_ms = 0.0;
+    };
+    const std::vector<Drone*> drones = drone_list();
+    std::vector<Sensed> out(drones.size());
+    pool_.for_each(drones.size(), [&](std::size_t k) {
+      Drone& d = *drones[k];
       const sim::VehicleState& x = d.vehicle.state();
-      const auto scan = timed("lidar", [&] { return d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity()); });
-      const auto fov = timed("local_map", [&] { return d.agent.sense(now, scan.origin, scan.points, x.v, outline.count(id) > 0); });
-      if (fov) timed("mapper", [&] { return mapper_.insert(fov->origin, fov->points); });
+      auto t0 = Clock::now();
+      const sim::Scan scan = d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity());
+      out[k].lidar_ms = ms_since(t0);
+      t0 = Clock::now();
+      out[k].fov = d.agent.sense(now, scan.origin, scan.points, x.v, outline.count(d.agent.id()) > 0);
+      out[k].map_ms = ms_since(t0);
+    });
+    for (const Sensed& s : out) {
+      compute_.add("lidar", s.lidar_ms);
+      compute_.add("local_map", s.map_ms);
+      if (s.fov) timed("mapper", [&] { return mapper_.insert(s.fov->origin, s.fov->points); });
     }
   }
 
@@ -189,42 +211,72 @@ class Mission {
     if (!plan.trajectory.empty()) dvs_ = plan.trajectory;
   }
 
-  // One after the other, each against the latest plans of all the others: agents on a network
-  // replan at different instants (two at the very same one is a race that only dg-launch shows).
-  // A new plan that conflicts with another agent's current one makes that agent replan at once,
-  // as dg-agent does on receipt, at most kMaxReplans extra times per cycle.
+  // As agents on a network do, all drones replan at once, each against the others' plans of the
+  // cycle before, side by side on the pool's threads. A new plan that conflicts with another new
+  // one then makes the later drone in id order replan against it (dg-agent does so on receipt),
+  // one after the other, at most kMaxReplans extra times per drone and cycle.
   void plan_agents(std::int64_t now) {
     constexpr int kMaxReplans = 2;
-    const auto& assignment = paas_.assignment();
-    std::deque<int> queue;
-    std::map<int, int> replans;
-    for (const auto& [id, d] : drones_) queue.push_back(id);
-    while (!queue.empty()) {
-      const int id = queue.front();
-      queue.pop_front();
-      Drone& d = drones_.at(id);
-      const sim::VehicleState& x = d.vehicle.state();
-      timed("local_map", [&] { return &d.agent.local_map().field(); });  // the EDT, apart from the replan
-      const std::int64_t t0 = now + to_ns(options_.agent_lead_s);
-      const formation::Assignment* a = assignment ? &*assignment : nullptr;
-      const auto result = options_.formation == FormationMethod::Dvs
-                              ? d.agent.plan(t0, {x.p, x.v, x.a}, a, dvs_ ? &*dvs_ : nullptr, trajectories_)
-                              : d.agent.plan_to_goal(t0, {x.p, x.v, x.a}, a, sc_.goal, trajectories_);
-      compute_.add("agent", result.solve_ms);
-      if (result.status != planner::PlanStatus::Ok)
-        spdlog::debug("t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "
-                      "accel {:.2f})",
-                      to_s(now), id, planner::to_string(result.status), result.solved ? "rejected" : "none",
-                      result.candidate.obstacle, result.candidate.agents, result.candidate.speed, result.candidate.accel);
-      d.vehicle.set_plan(result.trajectory);
-      trajectories_[id] = result.trajectory;
-      for (auto& [other, o] : drones_)
-        if (other != id && replans[other] < kMaxReplans &&
-            std::find(queue.begin(), queue.end(), other) == queue.end() && o.agent.conflicts(now, result.trajectory)) {
-          ++replans[other];
-          queue.push_back(other);
-        }
+    const std::vector<Drone*> drones = drone_list();
+    std::vector<planner::PlanResult> results(drones.size());
+    std::vector<double> edt_ms(drones.size());
+    pool_.for_each(drones.size(), [&](std::size_t k) {
+      const auto t0 = Clock::now();
+      drones[k]->agent.local_map().field();  // the EDT, timed apart from the replan
+      edt_ms[k] = ms_since(t0);
+      results[k] = replan(now, *drones[k]);
+    });
+    for (std::size_t k = 0; k < drones.size(); ++k) {
+      compute_.add("edt", edt_ms[k]);
+      adopt(now, *drones[k], std::move(results[k]));
     }
+    std::vector<char> conflicted(drones.size(), 0);
+    pool_.for_each(drones.size(), [&](std::size_t k) {
+      for (std::size_t j = 0; j < k && !conflicted[k]; ++j)
+        conflicted[k] = drones[k]->agent.conflicts(now, trajectories_.at(drones[j]->agent.id()));
+    });
+    std::deque<Drone*> queue;
+    for (std::size_t k = 0; k < drones.size(); ++k)
+      if (conflicted[k]) queue.push_back(drones[k]);
+    std::map<int, int> replans;
+    while (!queue.empty()) {
+      Drone& d = *queue.front();
+      queue.pop_front();
+      ++replans[d.agent.id()];
+      adopt(now, d, replan(now, d));
+      const traj::Trajectory& plan = trajectories_.at(d.agent.id());
+      for (Drone* o : drones)
+        if (o != &d && replans[o->agent.id()] < kMaxReplans && std::find(queue.begin(), queue.end(), o) == queue.end() &&
+            o->agent.conflicts(now, plan))
+          queue.push_back(o);
+    }
+  }
+
+  planner::PlanResult replan(std::int64_t now, Drone& d) const {
+    const sim::VehicleState& x = d.vehicle.state();
+    const std::int64_t t0 = now + to_ns(options_.agent_lead_s);
+    const auto& assignment = paas_.assignment();
+    const formation::Assignment* a = assignment ? &*assignment : nullptr;
+    return options_.formation == FormationMethod::Dvs
+               ? d.agent.plan(t0, {x.p, x.v, x.a}, a, dvs_ ? &*dvs_ : nullptr, trajectories_)
+               : d.agent.plan_to_goal(t0, {x.p, x.v, x.a}, a, sc_.goal, trajectories_);
+  }
+
+  void adopt(std::int64_t now, Drone& d, planner::PlanResult result) {
+    compute_.add("agent", result.solve_ms);
+    if (result.status != planner::PlanStatus::Ok)
+      spdlog::debug("t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "
+                    "accel {:.2f})",
+                    to_s(now), d.agent.id(), planner::to_string(result.status), result.solved ? "rejected" : "none",
+                    result.candidate.obstacle, result.candidate.agents, result.candidate.speed, result.candidate.accel);
+    d.vehicle.set_plan(result.trajectory);
+    trajectories_[d.agent.id()] = std::move(result.trajectory);
+  }
+
+  std::vector<Drone*> drone_list() {
+    std::vector<Drone*> out;
+    for (auto& [id, d] : drones_) out.push_back(&d);
+    return out;
   }
 
   // One 10 ms sample of DESIGN §8; returns e_dist against the current assignment.
@@ -251,6 +303,7 @@ class Mission {
   std::optional<Recording> recording_;
   MissionMeter meter_;
   metrics::ComputeRecorder compute_;
+  util::WorkerPool pool_;
 };
 
 }  // namespace

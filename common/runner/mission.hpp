@@ -50,6 +50,9 @@ struct RunOptions {
   double agent_lead_s = 0.05;     // a plan starts this far ahead of the cycle (as in dg-agent)
   double guidance_lead_s = 0.1;   // as in dg-guidance
   std::string out_dir;            // non-empty: keep the run there (runner/recording.hpp)
+  // Drones sense and plan side by side on this many threads (<= 0: one per core). The metrics do
+  // not depend on it.
+  int threads = 0;
   std::function<void(const Progress&)> progress;  // once per simulated second
 };
 

@@ -6,6 +6,8 @@
 //   safety.csv        t,e_dist,min_agent_distance,min_obstacle_clearance   per sample of the metrics
 //   events.jsonl      {"t","id","kind","agents","positions"}   one line per applied event
 //   assignments.jsonl {"t","seq","r","r0","l_s","slots":[{"agent","offset"}]}
+//   world.json        {"bounds":{"min","max"},"boxes":[{"min","max"}],"cylinders":[{"center","radius","z"}],
+//                      "goal","agent_radius"}   the obstacles as flown (gap walls and forests expanded)
 //   metrics.json      the summary (DESIGN §8), written last: a folder without it is an unfinished run
 // Times are mission seconds. Non-finite values are written as empty CSV fields / JSON null.
 #include <Eigen/Core>
@@ -15,6 +17,7 @@
 
 #include "formation/paas.hpp"
 #include "metrics/metrics.hpp"
+#include "sim/world.hpp"
 
 namespace dg::runner {
 
@@ -23,6 +26,8 @@ class Recording {
   // Creates `dir` (and parents). Throws std::runtime_error naming the path when it cannot.
   explicit Recording(const std::string& dir);
 
+  // What the report draws and measures against; written at once, whole.
+  void world(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius);
   void state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d& v);
   void dvs(double t, const Eigen::VectorXd& sigma);  // p_W, r, alpha
   void safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance);

@@ -1,8 +1,6 @@
 # The gap benchmark's trials and aggregation, shared by `dg-bench gap` and its ctest (tests/bench).
 dg_add_library(dg_gapbench SOURCES gap.cpp PUBLIC_LIBS dg_runner dg_scenario)
 target_include_directories(dg_gapbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-find_package(Threads REQUIRED)
-target_link_libraries(dg_gapbench PRIVATE Threads::Threads)
 
 add_executable(dg-bench main.cpp bench_minco.cpp bench_paas.cpp bench_map.cpp bench_guidance.cpp bench_missions.cpp bench_gap.cpp)
 target_link_libraries(dg-bench PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -5,8 +5,6 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -14,6 +12,7 @@
 
 #include "gap.hpp"
 #include "output.hpp"
+#include "util/progress.hpp"
 
 using namespace dg;
 
@@ -69,11 +68,11 @@ int bench_gap(int argc, char** argv) {
   for (const std::string& m : methods) setup.methods.push_back(*gapbench::parse_method(m));
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 
-  const bool tty = isatty(STDERR_FILENO);
-  const auto cells = gapbench::run_gap(setup, [tty](int done, int total) {
-    if (tty) std::fprintf(stderr, "\r%d/%d missions", done, total);
+  util::ProgressBar bar("gap");
+  const auto cells = gapbench::run_gap(setup, [&bar](int done, int total) {
+    bar.update(done, total, std::to_string(done) + "/" + std::to_string(total) + " missions");
   });
-  if (tty) std::fprintf(stderr, "\n");
+  bar.finish();
 
   const std::size_t n_methods = setup.methods.size();
   std::printf("%s, %d trials per cell: r_s %% and t_f s (mean±std over the successes)\n%-6s", setup.formation.c_str(),

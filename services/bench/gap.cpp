@@ -1,7 +1,6 @@
 #include "gap.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -9,9 +8,9 @@
 #include <mutex>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 #include "formation/paas.hpp"
+#include "util/parallel.hpp"
 #include "util/seed.hpp"
 
 namespace dg::gapbench {
@@ -73,6 +72,7 @@ scenario::Scenario gap_scenario(const std::string& formation, double width, std:
 
 runner::RunOptions method_options(Method method) {
   runner::RunOptions o;
+  o.threads = 1;  // the trials run side by side instead
   switch (method) {
     case Method::Dg: break;
     case Method::Scale: o.guidance.deform.affine = false; break;
@@ -93,23 +93,16 @@ std::vector<Cell> run_gap(const GapSetup& setup, const std::function<void(int, i
       for (std::size_t m = 0; m < setup.methods.size(); ++m) jobs.push_back({w, m, t});
 
   std::vector<metrics::Summary> results(jobs.size());
-  std::atomic<std::size_t> next{0};
   std::mutex progress_mutex;
   int done = 0;
-  auto work = [&] {
-    for (std::size_t i; (i = next++) < jobs.size();) {
-      const Job& job = jobs[i];
-      const auto sc = gap_scenario(setup.formation, setup.widths[job.width], setup.seed, job.trial);
-      results[i] = runner::run_mission(sc, method_options(setup.methods[job.method]));
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      ++done;
-      if (progress) progress(done, static_cast<int>(jobs.size()));
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int k = 1; k < std::max(1, setup.jobs); ++k) threads.emplace_back(work);
-  work();
-  for (std::thread& t : threads) t.join();
+  util::WorkerPool(setup.jobs).for_each(jobs.size(), [&](std::size_t i) {
+    const Job& job = jobs[i];
+    const auto sc = gap_scenario(setup.formation, setup.widths[job.width], setup.seed, job.trial);
+    results[i] = runner::run_mission(sc, method_options(setup.methods[job.method]));
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (progress) progress(done, static_cast<int>(jobs.size()));
+  });
 
   std::vector<Cell> cells;
   for (std::size_t w = 0; w < setup.widths.size(); ++w)

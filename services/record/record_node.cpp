@@ -38,6 +38,7 @@ int run(const Options& options) {
   std::optional<scenario::Scenario> sc;
   if (!options.scenario.empty()) sc = scenario::load_scenario(options.scenario);
   runner::Recording recording(options.out);
+  if (sc) recording.world(sc->world, sc->goal, sc->agents.radius);
   // Without a scenario the meter still keeps the folder; its collision check then sees no obstacles.
   runner::MissionMeter meter(sc ? sc->world : sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e6),
                                                                               Eigen::Vector3d::Constant(1e6))),

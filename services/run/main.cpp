@@ -1,7 +1,6 @@
 // dg-run: one scenario, every service in this process on a lockstep clock (DESIGN §2, §8).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -9,6 +8,7 @@
 
 #include "runner/mission.hpp"
 #include "util/process.hpp"
+#include "util/progress.hpp"
 #include "util/yaml.hpp"
 
 int main(int argc, char** argv) {
@@ -30,25 +30,25 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--accel-noise", options.vehicle.accel_noise, "second-order: acceleration noise sigma, m/s^2")
       ->capture_default_str();
+  app.add_option("--threads", options.threads, "drones sense and plan on this many threads (0: one per core)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (*seed_opt) options.seed = seed;
   if (vehicle == "second-order") options.vehicle.model = dg::sim::VehicleParams::Model::SecondOrder;
 
-  const bool tty = isatty(STDERR_FILENO);
-  options.progress = [tty](const dg::runner::Progress& p) {
-    // A terminal gets one live line; a log gets a line every 10 simulated seconds.
-    if (tty)
-      std::fprintf(stderr, "\r  t %6.1f / %.0f s   agents %3d   e_dist %.3f   wall %6.1f s ", p.t, p.time_limit, p.agents,
-                   p.e_dist, p.wall_seconds);
-    else if (static_cast<long>(p.t) % 10 == 0)
-      std::fprintf(stderr, "t %.0f / %.0f s, agents %d, e_dist %.3f, wall %.1f s\n", p.t, p.time_limit, p.agents,
-                   p.e_dist, p.wall_seconds);
-  };
   return dg::util::run_main("dg-run", process, [&] {
     try {
       const auto scenario = dg::scenario::load_scenario(file);
+      dg::util::ProgressBar bar(scenario.name);
+      if (bar.drawing())
+        options.progress = [&bar](const dg::runner::Progress& p) {
+          char detail[96];
+          std::snprintf(detail, sizeof detail, "t %.0f/%.0f s  agents %d  e_dist %.3f  wall %.0f s", p.t,
+                        p.time_limit, p.agents, p.e_dist, p.wall_seconds);
+          bar.update(p.t, p.time_limit, detail);
+        };
       const auto summary = dg::runner::run_mission(scenario, options);
-      if (tty) std::fputc('\n', stderr);
+      bar.finish();
       const std::string text = dg::metrics::to_json(summary).dump(2);
       std::cout << text << std::endl;
       if (!json.empty() && !(std::ofstream(json) << text << '\n')) {

@@ -1,5 +1,6 @@
 // The in-process runner on the short shipped missions, one per kind of event (join, leave, gap),
-// and what a user relies on: same inputs, same numbers; the run folder holds what flew.
+// and what a user relies on: same inputs, same numbers (whatever the threads); the run folder holds
+// what flew.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -75,7 +76,10 @@ TEST(Runner, SameInputsSameMetrics) {
   RunOptions noisy;
   noisy.vehicle.model = sim::VehicleParams::Model::SecondOrder;
   noisy.vehicle.accel_noise = 0.2;
-  const auto a = fly("triangle3-join", noisy), b = fly("triangle3-join", noisy);
+  noisy.threads = 1;
+  const auto a = fly("triangle3-join", noisy);
+  noisy.threads = 3;  // drones sense and plan side by side: the same numbers
+  const auto b = fly("triangle3-join", noisy);
   EXPECT_EQ(without_wall_times(a), without_wall_times(b));
   noisy.seed = 12345;
   EXPECT_NE(without_wall_times(fly("triangle3-join", noisy)), without_wall_times(a)) << "the seed drives the noise";
@@ -103,10 +107,16 @@ TEST(Runner, RunFolderKeepsTheFlight) {
   RunOptions options;
   options.out_dir = dir.string();
   const auto s = fly("diamond4-leave", options);
-  for (const char* f : {"states.csv", "dvs.csv", "safety.csv", "events.jsonl", "assignments.jsonl", "metrics.json"})
+  for (const char* f :
+       {"states.csv", "dvs.csv", "safety.csv", "events.jsonl", "assignments.jsonl", "world.json", "metrics.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   std::ifstream metrics(dir / "metrics.json");
   EXPECT_EQ(nlohmann::json::parse(metrics), metrics::to_json(s));
+  std::ifstream world(dir / "world.json");
+  const auto w = nlohmann::json::parse(world);
+  EXPECT_EQ(w["agent_radius"], 0.2);
+  EXPECT_EQ(w["goal"].size(), 3u);
+  EXPECT_TRUE(w["boxes"].is_array() && w["cylinders"].is_array());
   EXPECT_EQ(lines(dir / "events.jsonl"), 2u) << "the start and the leave";
   EXPECT_EQ(lines(dir / "assignments.jsonl"), 2u);
   // 100 Hz safety samples; 20 Hz states of 4 drones, then 3.

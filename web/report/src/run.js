@@ -1,0 +1,107 @@
+// The page of one run: summary, top view, snapshots at each event, the safety and formation series
+// against their limits, the DVS, compute time per component, and the 3-D replay.
+import { agentColor } from "./colors.js";
+import { el, fmt, section, table } from "./dom.js";
+import { barChart, linePlot } from "./plots.js";
+import { replay } from "./replay.js";
+import { topView } from "./topview.js";
+import { endTime } from "./tracks.js";
+
+const SNAPSHOT_AFTER = 3;  // s after an event that never recovered (the paper's recovery budget)
+
+function summary(parent, data) {
+  const m = data.metrics;
+  const th = data.thresholds;
+  const ok = (good) => el("span", { class: good ? "ok" : "bad" }, good ? "ok" : "VIOLATED");
+  const rows = [
+    ["success", el("span", { class: m.success ? "ok" : "bad" }, m.success ? "yes" : "NO")],
+    ["collisions (obstacle / agent)", `${m.collisions.obstacle} / ${m.collisions.agent}`],
+    ["flight time t_f", m.t_f === null ? "not formed at the goal" : `${fmt(m.t_f, 2)} s`],
+    ["final formation error e_dist", fmt(m.e_dist_final, 4)],
+    [`min obstacle clearance (limit ${th.obstacle_clearance} m)`,
+      el("span", {}, `${fmt(m.min_obstacle_clearance)} m `, m.min_obstacle_clearance === null ? "" : ok(m.min_obstacle_clearance >= th.obstacle_clearance))],
+    [`min agent distance (limit ${th.agent_distance} m)`,
+      el("span", {}, `${fmt(m.min_agent_distance)} m `, m.min_agent_distance === null ? "" : ok(m.min_agent_distance >= th.agent_distance))],
+    ["drones", String(data.agents.length)],
+    ["simulated / wall time", `${fmt(m.sim_seconds, 1)} s / ${fmt(m.wall_seconds, 1)} s`],
+  ];
+  parent.append(table(["", ""], rows));
+  if (m.recovery.length)
+    parent.append(
+      el("h3", {}, "Recovery after each event"),
+      table(["t [s]", "event", "drones", "recovered after [s]"],
+        m.recovery.map((r) => [fmt(r.t, 2), r.kind, `${r.n_before} → ${r.n_after}`, r.seconds === null ? "never" : fmt(r.seconds, 2)])),
+    );
+}
+
+function legend(data) {
+  return el("p", { class: "legend" }, ...data.agents.map((a) => el("span", { style: `color:${agentColor(a.id)}` }, `● ${a.id} `)));
+}
+
+// The time an event's formation had settled: its recovery, else a few seconds on.
+function settled(data, e) {
+  const r = data.metrics.recovery.find((x) => Math.abs(x.t - e.t) < 1e-6 && x.kind === e.kind);
+  const tEnd = endTime(data);
+  if (r && r.seconds !== null) return { t: Math.min(tEnd, e.t + r.seconds), what: `recovered, +${r.seconds.toFixed(2)} s` };
+  return { t: Math.min(tEnd, e.t + SNAPSHOT_AFTER), what: `+${SNAPSHOT_AFTER} s` };
+}
+
+function snapshots(parent, data) {
+  const width = Math.max(300, Math.floor(((parent.clientWidth || 1000) - 40) / 2));  // two a row
+  data.events.forEach((e, i) => {
+    const row = el("div", { class: "snapshots" });
+    parent.append(el("h3", {}, `${e.t === 0 ? "start" : e.kind} of ${e.agents.join(", ")} at ${e.t.toFixed(2)} s`), row);
+    topView(row, `snapshot-${i}-at`, data, { t: e.t, width, caption: `t = ${e.t.toFixed(2)} s` });
+    const after = settled(data, e);
+    topView(row, `snapshot-${i}-after`, data, { t: after.t, width, caption: `t = ${after.t.toFixed(2)} s (${after.what})` });
+  });
+  const tEnd = endTime(data);
+  const row = el("div", { class: "snapshots" });
+  parent.append(el("h3", {}, "end"), row);
+  topView(row, "snapshot-end", data, { t: tEnd, width, caption: `t = ${tEnd.toFixed(2)} s` });
+}
+
+const hasData = (values) => values.some((v) => v !== null && Number.isFinite(v));
+
+export function renderRun(app, data) {
+  const m = data.metrics;
+  const th = data.thresholds;
+  const marks = data.events.filter((e) => e.t > 0).map((e) => ({ x: e.t, label: `${e.kind} ${e.agents.join(",")}` }));
+  app.append(el("h1", {}, `Run ${data.title} `, el("span", { class: m.success ? "ok" : "bad" }, m.success ? "success" : "FAILED")));
+
+  summary(section(app, "Summary", "metrics.json of the run (DESIGN §8)"), data);
+
+  const top = section(app, "Top view", "Flown paths (hollow circle: start, dot: end), obstacles in grey, the goal (+) with its 0.5 m tolerance; + joins, × leaves.");
+  top.append(legend(data));
+  topView(top, "topview", data);
+
+  snapshots(section(app, "Snapshots at each event", "Positions to scale (radius r_a) at the event and once the formation recovered; the paths so far are faded."), data);
+
+  const s = data.safety;
+  const series = section(app, "Formation and safety over time", "Each sample bucket keeps its worst value: max e_dist, min distances. Dashed black: collision limits; grey: events.");
+  linePlot(series, "e_dist", s.t, [{ label: "e_dist", values: s.e_dist, color: "#1f77b4" }], { yLabel: "e_dist", yFrom0: true, marks });
+  linePlot(series, "agent_distance", s.t, [{ label: "min agent distance [m]", values: s.min_agent_distance, color: "#ff7f0e" }],
+    { yLabel: "m", yFrom0: true, marks, limits: [{ value: th.agent_distance, label: `collision below ${th.agent_distance} m (2 r_a)` }] });
+  if (hasData(s.min_obstacle_clearance))
+    linePlot(series, "obstacle_clearance", s.t, [{ label: "min obstacle clearance [m]", values: s.min_obstacle_clearance, color: "#2ca02c" }],
+      { yLabel: "m", yFrom0: true, marks, limits: [{ value: th.obstacle_clearance, label: `collision below ${th.obstacle_clearance} m (r_a)` }] });
+  else series.append(el("p", { class: "note" }, "No obstacle clearance: the world has no obstacles."));
+
+  const dvs = section(app, "Distributed virtual structure", "Scale r(t) and affine deformation α(t) of the DVS that guidance plans.");
+  linePlot(dvs, "dvs_r", data.dvs.t, [{ label: "r", values: data.dvs.r, color: "#9467bd" }], { yLabel: "r", yFrom0: true, marks });
+  linePlot(dvs, "dvs_alpha", data.dvs.t, [{ label: "α", values: data.dvs.alpha, color: "#d62728" }], { yLabel: "α", marks });
+
+  const names = Object.keys(m.compute);
+  const compute = section(app, "Compute time per component", "Wall time per cycle on this machine.");
+  if (names.length) {
+    barChart(compute, "compute", names, [
+      { label: "mean", color: "#1f77b4", values: names.map((n) => m.compute[n].mean_ms) },
+      { label: "p99", color: "#ff7f0e", values: names.map((n) => m.compute[n].p99_ms) },
+      { label: "max", color: "#d62728", values: names.map((n) => m.compute[n].max_ms) },
+    ], "ms");
+    compute.append(table(["component", "mean ms", "median ms", "p99 ms", "max ms"],
+      names.map((n) => [n, fmt(m.compute[n].mean_ms), fmt(m.compute[n].median_ms), fmt(m.compute[n].p99_ms), fmt(m.compute[n].max_ms)])));
+  } else compute.append(el("p", { class: "note" }, "No compute times in this run (dg-record does not have them)."));
+
+  replay(section(app, "3-D replay", "Drag to orbit, scroll to zoom; the slider sets the time."), data);
+}
