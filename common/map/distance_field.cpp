@@ -10,13 +10,14 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr int kMaxAxis = 4096;
+constexpr int kTile = 16;  // lines transformed together, see envelopes()
 
 // Scratch of the 1-D transforms for lines of up to n cells.
 struct Scratch {
-  explicit Scratch(int n) : f(n), fv(n), h(n), z(n + 1), half_inv(n), v(n) {
+  explicit Scratch(int n) : f(n), fv(n), tile(kTile * std::size_t(n)), h(n), z(n + 1), half_inv(n), v(n) {
     for (int m = 1; m < n; ++m) half_inv[m] = 0.5 / m;
   }
-  std::vector<float> f, fv;
+  std::vector<float> f, fv, tile;
   std::vector<double> h, z, half_inv;
   std::vector<int> v;
 };
@@ -26,7 +27,8 @@ struct Scratch {
 // (Felzenszwalb–Huttenlocher, O(n)); entries at or above `far` stay at or above it. The stack is
 // in double: a parabola intersection lies at least 1 / 2n from any integer it is not equal to,
 // which float's 24 bits cannot resolve on lines of thousands of cells.
-void envelope(float* d, long s, int n, float far, Scratch& w) {
+// Returns whether the line had an entry below `far` (else it is left as it was).
+bool envelope(float* d, long s, int n, float far, Scratch& w) {
   const double* __restrict half_inv = w.half_inv.data();
   double* __restrict h = w.h.data();
   double* __restrict z = w.z.data();
@@ -34,7 +36,7 @@ void envelope(float* d, long s, int n, float far, Scratch& w) {
   int* __restrict v = w.v.data();
   int q = 0;
   while (q < n && d[q * s] >= far) ++q;
-  if (q == n) return;  // no site: at or above `far` throughout already
+  if (q == n) return false;  // no site: at or above `far` throughout already
   // Stack of the parabolas of the envelope: root v, h = f + v², fv = f, and z the left end of
   // the interval where it is lowest (-inf for the first, which also ends the pops below).
   int k = 0;
@@ -61,6 +63,7 @@ void envelope(float* d, long s, int n, float far, Scratch& w) {
     const float dq = float(q - v[j]);
     d[q * s] = dq * dq + fv[j];
   }
+  return true;
 }
 
 // The same minimum by a search around each cell, stopped once (q - p)² exceeds the best value
@@ -120,6 +123,24 @@ std::vector<int> row_counts(const GridGeometry& g, const std::vector<std::uint8_
   return count;
 }
 
+// envelope() on the `lines` lines d[k], d[k + s], … (k = 0 … lines - 1) of n cells, a tile of
+// kTile neighbouring lines at a time: copied out, each then transformed contiguously, copied back.
+// Gathering kTile adjacent floats per cell reads whole cache lines, where walking one line with a
+// stride of a plane (z) would miss the cache at every cell.
+void envelopes(float* d, int lines, long s, int n, float far, Scratch& w) {
+  float* tile = w.tile.data();
+  for (int k0 = 0; k0 < lines; k0 += kTile) {
+    const int m = std::min(kTile, lines - k0);
+    for (int q = 0; q < n; ++q)
+      for (int b = 0; b < m; ++b) tile[b * n + q] = d[k0 + b + q * s];
+    bool changed = false;
+    for (int b = 0; b < m; ++b) changed = envelope(&tile[b * n], 1, n, far, w) || changed;
+    if (!changed) continue;
+    for (int q = 0; q < n; ++q)
+      for (int b = 0; b < m; ++b) d[k0 + b + q * s] = tile[b * n + q];
+  }
+}
+
 // Squared distance to the nearest occupied centre, exact below `far` (cells²): an entry beyond it
 // cannot root a parabola that matters, and skipping those makes lines far from everything cheap.
 void outside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied,
@@ -127,9 +148,11 @@ void outside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupie
   const int nx = g.size.x(), ny = g.size.y(), nz = g.size.z();
   const std::size_t plane = std::size_t(nx) * ny;
   x_pass(g, occupied, true, count, d);
-  for (int z = 0; z < nz; ++z)
-    for (int x = 0; x < nx; ++x) envelope(&d[x + plane * z], nx, ny, far, w);
-  for (std::size_t xy = 0; xy < plane; ++xy) envelope(&d[xy], long(plane), nz, far, w);
+  for (int z = 0; z < nz; ++z) {
+    const auto rows = count.begin() + std::ptrdiff_t(ny) * z;
+    if (std::any_of(rows, rows + ny, [](int c) { return c > 0; })) envelopes(&d[plane * z], nx, nx, ny, far, w);
+  }
+  envelopes(d.data(), int(plane), long(plane), nz, far, w);
 }
 
 // Whether some occupied cell has all its face neighbours in the grid occupied.
@@ -158,12 +181,10 @@ bool has_interior(const GridGeometry& g, const std::vector<std::uint8_t>& occupi
 // from range data hold surfaces a cell or two thick, so usually every occupied cell has a free face
 // neighbour, which makes its distance exactly 1. Otherwise the separable transform, by bounded
 // searches, skipping lines along y or z without an occupied cell (they are 0 throughout).
-void inside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied,
+// Returns false, leaving d as it was, when there is no interior: then every distance is 1.
+bool inside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied,
                 const std::vector<int>& count, Scratch& w, std::vector<float>& d) {
-  if (!has_interior(g, occupied, count)) {
-    d.assign(occupied.size(), 1.f);
-    return;
-  }
+  if (!has_interior(g, occupied, count)) return false;
   const int nx = g.size.x(), ny = g.size.y(), nz = g.size.z();
   const std::size_t plane = std::size_t(nx) * ny;
   x_pass(g, occupied, false, count, d);
@@ -183,6 +204,7 @@ void inside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied
       if (line_y[x + std::size_t(nx) * z]) nearby(&d[x + plane * z], nx, ny, w);
   for (std::size_t xy = 0; xy < plane; ++xy)
     if (line_z[xy]) nearby(&d[xy], long(plane), nz, w);
+  return true;
 }
 
 }  // namespace
@@ -200,7 +222,7 @@ void DistanceField::compute(const GridGeometry& grid, const std::vector<std::uin
   Scratch w(std::max(grid.size.y(), grid.size.z()));
   const double cap_cells = max_distance / grid.resolution;
   outside_edt(grid, occupied, count, float(cap_cells * cap_cells) + 1.f, w, outside_);
-  inside_edt(grid, occupied, count, w, inside_);
+  const bool interior = inside_edt(grid, occupied, count, w, inside_);
 
   // Squared distances are integers: res * sqrt from a table, up to past the clamp or 2^16.
   const float res = float(grid.resolution), cap = float(max_distance);
@@ -210,7 +232,7 @@ void DistanceField::compute(const GridGeometry& grid, const std::vector<std::uin
   const auto root = [&](float sq) { return sq < table ? root_[int(sq)] : res * std::sqrt(sq); };
   value_.resize(occupied.size());
   for (std::size_t i = 0; i < value_.size(); ++i)
-    value_[i] = occupied[i] ? -std::min(root(inside_[i]) - res, cap) : std::min(root(outside_[i]), cap);
+    value_[i] = occupied[i] ? -std::min(interior ? root(inside_[i]) - res : 0.f, cap) : std::min(root(outside_[i]), cap);
 }
 
 double DistanceField::distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {

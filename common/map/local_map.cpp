@@ -11,6 +11,8 @@ namespace {
 constexpr float kUnknown = -std::numeric_limits<float>::infinity();
 constexpr double kMaxCells = double(1 << 26);
 
+int mod(int a, int n) { return (a % n + n) % n; }
+
 }  // namespace
 
 LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
@@ -26,8 +28,16 @@ LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
   grid_.size = cells.cast<int>();
   min_cell_ = -grid_.size / 2;
   grid_.origin = min_cell_.cast<double>() * p.resolution;
+  for (int a = 0; a < 3; ++a) offset_[a] = mod(min_cell_[a], grid_.size[a]);
   cells_.assign(std::size_t(grid_.cells()), Cell{kUnknown, 0});
   occupied_.assign(cells_.size(), 0);
+}
+
+Eigen::Vector3i LocalMap::ring(const Eigen::Vector3i& c) const {
+  Eigen::Vector3i r = c + offset_;
+  for (int a = 0; a < 3; ++a)
+    if (r[a] >= grid_.size[a]) r[a] -= grid_.size[a];
+  return r;
 }
 
 CloudStatus LocalMap::insert(const Eigen::Vector3d& origin, const Points& points) {
@@ -39,7 +49,19 @@ CloudStatus LocalMap::insert(const Eigen::Vector3d& origin, const Points& points
 }
 
 const DistanceField& LocalMap::field() const {
-  if (field_stale_) field_.compute(grid_, occupied_, params_.max_distance);
+  if (!field_stale_) return field_;
+  // Unrolled into window order, a row at a time: a row is at most two runs of slots.
+  const Eigen::Vector3i& n = grid_.size;
+  window_occupied_.resize(occupied_.size());
+  for (int z = 0; z < n.z(); ++z)
+    for (int y = 0; y < n.y(); ++y) {
+      const std::uint8_t* row = &occupied_[std::size_t(slot({0, y, z}) - offset_.x())];
+      std::uint8_t* out = &window_occupied_[std::size_t(grid_.index({0, y, z}))];
+      const int split = n.x() - offset_.x();  // window x where the slots wrap to 0
+      std::copy(row + offset_.x(), row + n.x(), out);
+      std::copy(row, row + offset_.x(), out + split);
+    }
+  field_.compute(grid_, window_occupied_, params_.max_distance);
   field_stale_ = false;
   return field_;
 }
@@ -47,7 +69,7 @@ const DistanceField& LocalMap::field() const {
 Occupancy LocalMap::occupancy(const Eigen::Vector3d& p) const {
   const Eigen::Vector3i c = grid_.cell(p);
   if (!grid_.contains(c)) return Occupancy::unknown;
-  const float v = cells_[std::size_t(grid_.index(c))].log_odds;
+  const float v = cells_[std::size_t(slot(c))].log_odds;
   return v == kUnknown ? Occupancy::unknown : v > 0.f ? Occupancy::occupied : Occupancy::free;
 }
 
@@ -55,38 +77,41 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
   const Eigen::Vector3i min_cell = floor_cell(origin / grid_.resolution) - grid_.size / 2;
   if (min_cell == min_cell_) return;
   field_stale_ = true;
-  const Eigen::Vector3i shift = min_cell - min_cell_;  // old index = new index + shift
   const Eigen::Vector3i& n = grid_.size;
-  const int x0 = std::max(0, -shift.x()), x1 = std::min(n.x(), n.x() - shift.x());
-  // Row by row: the part still in the window is copied, the rest filled, each cell written once.
-  const auto move = [&](auto& cells, auto& scratch, auto fill) {
-    scratch.resize(cells.size());
-    for (int z = 0; z < n.z(); ++z)
-      for (int y = 0; y < n.y(); ++y) {
-        auto* row = &scratch[std::size_t(grid_.index({0, y, z}))];
-        const Eigen::Vector3i old(x0 + shift.x(), y + shift.y(), z + shift.z());
-        if (x0 >= x1 || !grid_.contains(old)) {
-          std::fill(row, row + n.x(), fill);
-          continue;
-        }
-        std::fill(row, row + x0, fill);
-        std::copy_n(&cells[std::size_t(grid_.index(old))], x1 - x0, row + x0);
-        std::fill(row + x1, row + n.x(), fill);
-      }
-    cells.swap(scratch);
-  };
-  move(cells_, shifted_, Cell{kUnknown, 0});
-  move(occupied_, shifted_occupied_, std::uint8_t(0));
+  const Eigen::Vector3i shift = min_cell - min_cell_;
   min_cell_ = min_cell;
+  for (int a = 0; a < 3; ++a) offset_[a] = mod(min_cell_[a], n[a]);
   grid_.origin = min_cell.cast<double>() * grid_.resolution;
+  if ((shift.array().abs() >= n.array()).any()) {
+    std::fill(cells_.begin(), cells_.end(), Cell{kUnknown, 0});
+    std::fill(occupied_.begin(), occupied_.end(), std::uint8_t(0));
+    return;
+  }
+  // The slabs of window cells that were not in the old window, axis by axis (their slots held cells
+  // that just left); cells in two slabs are reset twice.
+  for (int a = 0; a < 3; ++a) {
+    const int from = shift[a] > 0 ? n[a] - shift[a] : 0, to = shift[a] > 0 ? n[a] : -shift[a];
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (int k = from; k < to; ++k)
+      for (int j = 0; j < n[b]; ++j)
+        for (int i = 0; i < n[c]; ++i) {
+          Eigen::Vector3i cell;
+          cell[a] = k;
+          cell[b] = j;
+          cell[c] = i;
+          const std::size_t s = std::size_t(slot(cell));
+          cells_[s] = Cell{kUnknown, 0};
+          occupied_[s] = 0;
+        }
+  }
 }
 
-void LocalMap::update(long cell, float delta) {
-  float& v = cells_[std::size_t(cell)].log_odds;
+void LocalMap::update(long slot, float delta) {
+  float& v = cells_[std::size_t(slot)].log_odds;
   v = std::clamp((v == kUnknown ? 0.f : v) + delta, params_.clamp_min, params_.clamp_max);
   const bool occupied = v > 0.f;
-  field_stale_ = field_stale_ || occupied != bool(occupied_[std::size_t(cell)]);
-  occupied_[std::size_t(cell)] = occupied;
+  field_stale_ = field_stale_ || occupied != bool(occupied_[std::size_t(slot)]);
+  occupied_[std::size_t(slot)] = occupied;
 }
 
 void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
@@ -95,8 +120,8 @@ void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
   for (const auto& p : points) {
     const Eigen::Vector3i c = grid_.cell(p.cast<double>());
     if (!grid_.contains(c)) continue;
-    std::uint32_t& mark = cells_[std::size_t(grid_.index(c))].mark;
-    if (mark != 2 * scan_ + 1) hits_.push_back(grid_.index(c));
+    std::uint32_t& mark = cells_[std::size_t(slot(c))].mark;
+    if (mark != 2 * scan_ + 1) hits_.push_back(slot(c));
     mark = 2 * scan_ + 1;
   }
   const Eigen::AlignedBox3d box = grid_.box();
@@ -127,15 +152,19 @@ void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
     }
     const Eigen::Vector3d du = t1 * d / grid_.resolution;
     const Eigen::Vector3i end = floor_cell(u0 + du).cwiseMax(0).cwiseMin(last);
-    // Amanatides–Woo traversal over cell indices. Each axis takes exactly |end - start| steps
-    // toward `end`, so the walk arrives there whatever the rounding of t.
-    long i = grid_.index(start), step[3];
-    int left[3];
+    // Amanatides–Woo traversal over slots. Each axis takes exactly |end - start| steps toward
+    // `end`, so the walk arrives there whatever the rounding of t; `wrap` is the slot at which a
+    // step along the axis goes around the ring.
+    const Eigen::Vector3i r0 = ring(start);
+    long i = grid_.index(r0), step[3];
+    int left[3], r[3], wrap[3];
     double t_next[3], t_delta[3];
     for (int a = 0; a < 3; ++a) {
       const int n = end[a] - start[a];
       left[a] = std::abs(n);
       step[a] = n > 0 ? stride[a] : -stride[a];
+      r[a] = r0[a];
+      wrap[a] = n > 0 ? grid_.size[a] - 1 : 0;
       t_delta[a] = 1.0 / std::abs(du[a]);
       t_next[a] = n ? (start[a] + (n > 0) - u0[a]) / du[a] : 0.0;
     }
@@ -144,7 +173,13 @@ void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
       int a = -1;
       for (int b = 0; b < 3; ++b)
         if (left[b] && (a < 0 || t_next[b] < t_next[a])) a = b;
-      i += step[a];
+      if (r[a] == wrap[a]) {
+        i -= step[a] * (grid_.size[a] - 1);
+        r[a] = grid_.size[a] - 1 - wrap[a];
+      } else {
+        i += step[a];
+        r[a] += step[a] > 0 ? 1 : -1;
+      }
       t_next[a] += t_delta[a];
       --left[a];
     }

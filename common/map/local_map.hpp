@@ -65,7 +65,12 @@ class LocalMap {
  private:
   void recentre(const Eigen::Vector3d& origin);
   void integrate(const Eigen::Vector3d& origin, const Points& points);
-  void update(long cell, float delta);
+  void update(long slot, float delta);
+  // The cells live in a ring buffer over global cells (as in Fast-Planner's local map): a window
+  // cell c (0 <= c < size) is stored at slot (min_cell_ + c) mod size per axis, so moving the
+  // window only resets the slabs that enter it instead of copying the whole grid every scan.
+  Eigen::Vector3i ring(const Eigen::Vector3i& c) const;
+  long slot(const Eigen::Vector3i& c) const { return grid_.index(ring(c)); }
 
   LocalMapParams params_;
   GridGeometry grid_;
@@ -75,10 +80,10 @@ class LocalMap {
     float log_odds;      // kUnknown where never observed
     std::uint32_t mark;  // 2 * scan + 1 if that scan hit the cell, 2 * scan if it missed it
   };
-  std::vector<Cell> cells_;
-  std::vector<std::uint8_t> occupied_;  // log_odds > 0: the distance field's input
-  std::vector<Cell> shifted_;           // scratch for recentre
-  std::vector<std::uint8_t> shifted_occupied_;
+  std::vector<Cell> cells_;              // by slot
+  std::vector<std::uint8_t> occupied_;   // log_odds > 0, by slot
+  Eigen::Vector3i offset_;               // min_cell_ mod size: the slot of window cell 0
+  mutable std::vector<std::uint8_t> window_occupied_;  // in window order: the distance field's input
   std::vector<long> hits_;
   std::vector<std::pair<float, std::uint32_t>> order_;  // (azimuth, point) of the scan's rays
   std::uint32_t scan_ = 0;

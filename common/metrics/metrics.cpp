@@ -152,7 +152,7 @@ std::map<std::string, ComputeStats> ComputeRecorder::stats() const {
       return sorted[std::max<std::size_t>(rank, 1) - 1];
     };
     out[name] = {std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(sorted.size()),
-                 percentile(0.5), percentile(0.99), sorted.back()};
+                 percentile(0.5), percentile(0.99), sorted.back(), sorted.size()};
   }
   return out;
 }
@@ -170,7 +170,8 @@ nlohmann::json to_json(const Summary& s) {
   for (const ScaleSample& x : s.scale) scale.push_back({{"t", x.t}, {"r", x.r}, {"alpha", x.alpha}});
   nlohmann::json compute = nlohmann::json::object();
   for (const auto& [name, c] : s.compute)
-    compute[name] = {{"mean_ms", c.mean_ms}, {"median_ms", c.median_ms}, {"p99_ms", c.p99_ms}, {"max_ms", c.max_ms}};
+    compute[name] = {{"mean_ms", c.mean_ms}, {"median_ms", c.median_ms}, {"p99_ms", c.p99_ms}, {"max_ms", c.max_ms},
+                     {"calls", c.calls}};
   return {{"success", s.success},
           {"collisions", {{"obstacle", s.collisions.obstacle}, {"agent", s.collisions.agent}}},
           {"min_obstacle_clearance", number(s.min_obstacle_clearance)},

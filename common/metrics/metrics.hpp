@@ -118,6 +118,7 @@ class RecoveryTimer {
 
 struct ComputeStats {
   double mean_ms = 0.0, median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
+  std::size_t calls = 0;  // with mean_ms, where a run's wall time went
 };
 // Per component, per cycle wall time. Median and p99 are nearest-rank percentiles.
 class ComputeRecorder {

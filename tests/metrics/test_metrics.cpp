@@ -249,7 +249,7 @@ TEST(Recovery, MeasuredFromEachEventUntilFormed) {
   EXPECT_FALSE(r[2].seconds);
 }
 
-TEST(Compute, MeanNearestRankMedianP99AndMax) {
+TEST(Compute, MeanNearestRankMedianP99MaxAndCalls) {
   ComputeRecorder rec;
   for (int i = 100; i >= 1; --i) rec.add("dvs", i);
   rec.add("paas", 4.0);
@@ -260,6 +260,8 @@ TEST(Compute, MeanNearestRankMedianP99AndMax) {
   EXPECT_DOUBLE_EQ(stats.at("dvs").p99_ms, 99.0);
   EXPECT_DOUBLE_EQ(stats.at("dvs").max_ms, 100.0);
   EXPECT_DOUBLE_EQ(stats.at("paas").p99_ms, 4.0);
+  EXPECT_EQ(stats.at("dvs").calls, 100u);
+  EXPECT_EQ(stats.at("paas").calls, 1u);
   EXPECT_THROW(rec.add("dvs", -1.0), std::invalid_argument);
 }
 
@@ -280,7 +282,7 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   s.recovery = {{5.0, "join", 7, 8, 1.25}, {9.0, "leave", 8, 6, std::nullopt}};
   s.e_dist_final = 0.01;
   s.scale = {{0.0, 1.2, 1.0}};
-  s.compute = {{"paas", {1.0, 1.5, 2.0, 3.0}}};
+  s.compute = {{"paas", {1.0, 1.5, 2.0, 3.0, 4}}};
   s.sim_seconds = 20;
   s.wall_seconds = 21;
   const nlohmann::json j = to_json(s);
@@ -295,7 +297,7 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   EXPECT_EQ(j["recovery"][0], (nlohmann::json{{"t", 5.0}, {"kind", "join"}, {"n_before", 7}, {"n_after", 8}, {"seconds", 1.25}}));
   EXPECT_TRUE(j["recovery"][1]["seconds"].is_null());
   EXPECT_EQ(j["scale"][0], (nlohmann::json{{"t", 0.0}, {"r", 1.2}, {"alpha", 1.0}}));
-  EXPECT_EQ(j["compute"]["paas"], (nlohmann::json{{"mean_ms", 1.0}, {"median_ms", 1.5}, {"p99_ms", 2.0}, {"max_ms", 3.0}}));
+  EXPECT_EQ(j["compute"]["paas"], (nlohmann::json{{"mean_ms", 1.0}, {"median_ms", 1.5}, {"p99_ms", 2.0}, {"max_ms", 3.0}, {"calls", 4}}));
   EXPECT_EQ(j["success"], true);
 }
 
