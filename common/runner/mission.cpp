@@ -8,6 +8,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <mutex>
 
 #include "formation/outline.hpp"
 #include "map/mapper.hpp"
@@ -66,9 +67,7 @@ class Mission {
       }
       if (changed) recompute();
       for (auto& [id, d] : drones_) d.vehicle.advance(now);
-      if (now % kScanPeriod == 0) sense(now);
-      if (now % kMapPeriod == 0) publish_map();
-      if (now % kPlanPeriod == 0) plan_dvs(now);
+      sense_and_guide(now, now % kScanPeriod == 0, now % kMapPeriod == 0, now % kPlanPeriod == 0);
       if (now % kPlanPeriod == kPlanPeriod / 2) plan_agents(now);
       const double e_dist = measure(now);
       if (options_.progress && now % 1'000'000'000 == 0)
@@ -94,12 +93,17 @@ class Mission {
   static double wall_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
   static double ms_since(Clock::time_point t0) { return 1e3 * wall_since(t0); }
 
+  // Safe on the pool's threads: the statistics do not depend on the order of the samples.
   template <class F>
   auto timed(const char* component, F&& f) {
     const auto t0 = Clock::now();
     auto out = f();
-    compute_.add(component, ms_since(t0));
+    record(component, ms_since(t0));
     return out;
+  }
+  void record(const std::string& component, double ms) {
+    const std::lock_guard<std::mutex> lock(compute_mutex_);
+    compute_.add(component, ms);
   }
 
   // The event reaches PAAS, the simulator (a joiner hovers at its position, a leaver is gone) and the
@@ -145,41 +149,39 @@ class Mission {
     }
   }
 
-  // Drones scan side by side (each has its own LiDAR and map); the swarm map takes the forwarded
-  // clouds afterwards in id order, as one dg-mapper would, so the map does not depend on threads.
-  void sense(std::int64_t now) {
+  // Side by side on the pool: the drones' scans (each has its own LiDAR and map) and the swarm
+  // map's publication, which thus holds the clouds up to the scans before. The swarm map then
+  // takes the new forwarded clouds in id order, as one dg-mapper would, so nothing depends on the
+  // threads; the guidance plans last, on the map just published.
+  void sense_and_guide(std::int64_t now, bool scan, bool publish, bool guide) {
+    std::vector<std::function<void()>> tasks;
+    std::shared_ptr<const map::OccupancyMap> published;
+    if (publish && mapper_.insertions() > 0)
+      tasks.emplace_back([&] {
+        // Through the bytes dg-mapper publishes, so dg-guidance's decoder is what the runner plans on.
+        published = timed("mapper", [&] {
+          return std::make_shared<const map::OccupancyMap>(
+              map::OccupancyMap::decode(mapper_.serialize(), sc_.world.bounds(), options_.map_resolution));
+        });
+      });
+    const std::vector<Drone*> drones = scan ? drone_list() : std::vector<Drone*>{};
+    std::vector<std::optional<planner::ForwardedCloud>> fov(drones.size());
     const auto& a = paas_.assignment();
-    const std::set<int> outline = a ? formation::outline_agents(*a) : std::set<int>{};
-    struct Sensed {
-      std::optional<planner::ForwardedCloud> fov;
-      double lidar_ms = 0.0, map_ms = 0.0;
-    };
-    const std::vector<Drone*> drones = drone_list();
-    std::vector<Sensed> out(drones.size());
-    pool_.for_each(drones.size(), [&](std::size_t k) {
-      Drone& d = *drones[k];
-      const sim::VehicleState& x = d.vehicle.state();
-      auto t0 = Clock::now();
-      const sim::Scan scan = d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity());
-      out[k].lidar_ms = ms_since(t0);
-      t0 = Clock::now();
-      out[k].fov = d.agent.sense(now, scan.origin, scan.points, x.v, outline.count(d.agent.id()) > 0);
-      out[k].map_ms = ms_since(t0);
-    });
-    for (const Sensed& s : out) {
-      compute_.add("lidar", s.lidar_ms);
-      compute_.add("local_map", s.map_ms);
-      if (s.fov) timed("mapper", [&] { return mapper_.insert(s.fov->origin, s.fov->points); });
-    }
-  }
-
-  // Through the bytes dg-mapper publishes, so dg-guidance's decoder is what the runner plans on.
-  void publish_map() {
-    if (mapper_.insertions() == 0) return;
-    map_ = timed("mapper", [&] {
-      return std::make_shared<const map::OccupancyMap>(
-          map::OccupancyMap::decode(mapper_.serialize(), sc_.world.bounds(), options_.map_resolution));
-    });
+    const std::set<int> outline = a && scan ? formation::outline_agents(*a) : std::set<int>{};
+    for (std::size_t k = 0; k < drones.size(); ++k)
+      tasks.emplace_back([&, k] {
+        Drone& d = *drones[k];
+        const sim::VehicleState& x = d.vehicle.state();
+        const auto points = timed("lidar", [&] { return d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity()); });
+        fov[k] = timed("local_map", [&] {
+          return d.agent.sense(now, points.origin, points.points, x.v, outline.count(d.agent.id()) > 0);
+        });
+      });
+    pool_.for_each(tasks.size(), [&](std::size_t k) { tasks[k](); });
+    if (published) map_ = std::move(published);
+    for (const auto& cloud : fov)
+      if (cloud) timed("mapper", [&] { return mapper_.insert(cloud->origin, cloud->points); });
+    if (guide) plan_dvs(now);
   }
 
   void plan_dvs(std::int64_t now) {
@@ -211,44 +213,33 @@ class Mission {
     if (!plan.trajectory.empty()) dvs_ = plan.trajectory;
   }
 
-  // As agents on a network do, all drones replan at once, each against the others' plans of the
-  // cycle before, side by side on the pool's threads. A new plan that conflicts with another new
-  // one then makes the later drone in id order replan against it (dg-agent does so on receipt),
-  // one after the other, at most kMaxReplans extra times per drone and cycle.
+  // One after the other in id order, each against the latest plans of all the others: agents on a
+  // network replan at different instants (two at the very same one is a race that only dg-launch
+  // shows). [decision] Not side by side against the cycle before's plans: measured with
+  // `dg-bench missions`, that was 2x faster on 2 cores but the agents, planning against plans
+  // 0.2 s old, recovered slower (heart20 +4: 10.8 s against 6.6 s) and once collided. Only the
+  // EDTs, which need no plan, are computed side by side first. A new plan that conflicts with
+  // another agent's current one makes that agent replan at once, as dg-agent does on receipt, at
+  // most kMaxReplans extra times per cycle.
   void plan_agents(std::int64_t now) {
     constexpr int kMaxReplans = 2;
     const std::vector<Drone*> drones = drone_list();
-    std::vector<planner::PlanResult> results(drones.size());
-    std::vector<double> edt_ms(drones.size());
     pool_.for_each(drones.size(), [&](std::size_t k) {
-      const auto t0 = Clock::now();
-      drones[k]->agent.local_map().field();  // the EDT, timed apart from the replan
-      edt_ms[k] = ms_since(t0);
-      results[k] = replan(now, *drones[k]);
+      timed("edt", [&] { return &drones[k]->agent.local_map().field(); });  // apart from the replan
     });
-    for (std::size_t k = 0; k < drones.size(); ++k) {
-      compute_.add("edt", edt_ms[k]);
-      adopt(now, *drones[k], std::move(results[k]));
-    }
-    std::vector<char> conflicted(drones.size(), 0);
-    pool_.for_each(drones.size(), [&](std::size_t k) {
-      for (std::size_t j = 0; j < k && !conflicted[k]; ++j)
-        conflicted[k] = drones[k]->agent.conflicts(now, trajectories_.at(drones[j]->agent.id()));
-    });
-    std::deque<Drone*> queue;
-    for (std::size_t k = 0; k < drones.size(); ++k)
-      if (conflicted[k]) queue.push_back(drones[k]);
-    std::map<int, int> replans;
+    std::deque<Drone*> queue(drones.begin(), drones.end());
+    std::map<const Drone*, int> replans;
     while (!queue.empty()) {
       Drone& d = *queue.front();
       queue.pop_front();
-      ++replans[d.agent.id()];
       adopt(now, d, replan(now, d));
       const traj::Trajectory& plan = trajectories_.at(d.agent.id());
       for (Drone* o : drones)
-        if (o != &d && replans[o->agent.id()] < kMaxReplans && std::find(queue.begin(), queue.end(), o) == queue.end() &&
-            o->agent.conflicts(now, plan))
+        if (o != &d && replans[o] < kMaxReplans && std::find(queue.begin(), queue.end(), o) == queue.end() &&
+            o->agent.conflicts(now, plan)) {
+          ++replans[o];
           queue.push_back(o);
+        }
     }
   }
 
@@ -263,7 +254,7 @@ class Mission {
   }
 
   void adopt(std::int64_t now, Drone& d, planner::PlanResult result) {
-    compute_.add("agent", result.solve_ms);
+    record("agent", result.solve_ms);
     if (result.status != planner::PlanStatus::Ok)
       spdlog::debug("t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "
                     "accel {:.2f})",
@@ -303,6 +294,7 @@ class Mission {
   std::optional<Recording> recording_;
   MissionMeter meter_;
   metrics::ComputeRecorder compute_;
+  std::mutex compute_mutex_;
   util::WorkerPool pool_;
 };
 
