@@ -89,6 +89,9 @@ void topic_qos(Topic t, Q& q) {
   switch (t) {
     case Topic::Odometry:
     case Topic::Scan:
+    // Measured as the project's clouds travel: a lost cloud is superseded, never retransmitted.
+    case Topic::LatencyPing:
+    case Topic::LatencyPong:
       q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
       break;
     case Topic::SwarmCloud:
@@ -158,6 +161,7 @@ struct ParticipantCore {
   std::string profile;
   int domain = 0;
   int sender = 0;
+  bool default_endpoint_qos = false;
   std::mutex mutex;
   std::map<Topic, fdds::Topic*> topic_handles;
 
@@ -187,6 +191,7 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
     : core_(std::make_shared<ParticipantCore>()) {
   core_->clock = clock;
   core_->sender = options.sender;
+  core_->default_endpoint_qos = options.default_endpoint_qos;
   core_->profile = options.profile.empty() ? env_or("DG_PROFILE", "local") : options.profile;
   core_->domain = options.domain >= 0 ? options.domain : std::stoi(env_or("DG_DOMAIN", "0"));
   if (core_->domain < 0 || core_->domain > 232) throw std::runtime_error("DDS domain must be in [0, 232]");
@@ -270,9 +275,11 @@ template <class M>
 std::unique_ptr<Writer<M>> Participant::writer(Topic t, std::optional<int> sender) {
   fdds::Topic* topic = core_->topic(t, fdds::TypeSupport(new typename PubSub<M>::type()));
   fdds::DataWriterQos qos = core_->publisher->get_default_datawriter_qos();
-  core_->publisher->get_datawriter_qos_from_profile("dg_writer_" + core_->profile, qos);  // optional
-  topic_qos(t, qos);
-  if (t == Topic::OccupancyMap) {
+  if (!core_->default_endpoint_qos) {
+    core_->publisher->get_datawriter_qos_from_profile("dg_writer_" + core_->profile, qos);  // optional
+    topic_qos(t, qos);
+  }
+  if (t == Topic::OccupancyMap && !core_->default_endpoint_qos) {
     qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
     qos.publish_mode().flow_controller_name = kMapFlowController;
   }
@@ -358,8 +365,10 @@ template <class M>
 std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const M&)> on_sample) {
   fdds::Topic* topic = core_->topic(t, fdds::TypeSupport(new typename PubSub<M>::type()));
   fdds::DataReaderQos qos = core_->subscriber->get_default_datareader_qos();
-  core_->subscriber->get_datareader_qos_from_profile("dg_reader_" + core_->profile, qos);  // optional
-  topic_qos(t, qos);
+  if (!core_->default_endpoint_qos) {
+    core_->subscriber->get_datareader_qos_from_profile("dg_reader_" + core_->profile, qos);  // optional
+    topic_qos(t, qos);
+  }
   auto impl = std::make_unique<typename Reader<M>::Impl>();
   impl->core = core_;
   impl->topic = t;

@@ -27,6 +27,9 @@ struct NodeOptions {
   int sender = 0;       // header.sender of every sample written: agent id or msg::SENDER_*
   std::string profile;  // QoS profile local | lan | 5g; empty: $DG_PROFILE, else "local"
   int domain = -1;      // DDS domain; -1: $DG_DOMAIN, else 0
+  // Endpoints with Fast DDS's default QoS instead of the topic table's and the profile's endpoint
+  // settings (the participant keeps the profile's transports): dg-latency --qos default compares both.
+  bool default_endpoint_qos = false;
 };
 
 // The XML file of a profile: $DG_QOS_DIR/<profile>.xml, else the source tree's deploy/qos, else

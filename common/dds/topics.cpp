@@ -19,6 +19,8 @@ const std::vector<TopicInfo>& topics() {
        "reliable, transient local, keep last 1"},
       {Topic::Dvs, "dg/guidance/dvs", "dg::msg::DvsTrajectory", "reliable, transient local, keep last 1"},
       {Topic::MissionGoal, "dg/mission/goal", "dg::msg::MissionGoal", "reliable, transient local, keep last 1"},
+      {Topic::LatencyPing, "dg/latency/ping", "dg::msg::PointCloud", "best effort, keep last 1"},
+      {Topic::LatencyPong, "dg/latency/pong", "dg::msg::PointCloud", "best effort, keep last 1"},
   };
   return table;
 }

@@ -18,6 +18,8 @@ enum class Topic {
   FormationAssignment,  // dg/formation/assignment
   Dvs,                  // dg/guidance/dvs
   MissionGoal,          // dg/mission/goal
+  LatencyPing,          // dg/latency/ping (dg-latency only)
+  LatencyPong,          // dg/latency/pong (dg-latency only)
 };
 
 struct TopicInfo {

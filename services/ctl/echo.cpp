@@ -58,7 +58,9 @@ int echo(const std::string& name, int count, double timeout_s) {
   switch (*topic) {
     case dds::Topic::Odometry: return echo_typed<msg::Odometry>(*topic, count, timeout_s);
     case dds::Topic::Scan:
-    case dds::Topic::SwarmCloud: return echo_typed<msg::PointCloud>(*topic, count, timeout_s);
+    case dds::Topic::SwarmCloud:
+    case dds::Topic::LatencyPing:
+    case dds::Topic::LatencyPong: return echo_typed<msg::PointCloud>(*topic, count, timeout_s);
     case dds::Topic::AgentTrajectory: return echo_typed<msg::AgentTrajectory>(*topic, count, timeout_s);
     case dds::Topic::OccupancyMap: return echo_typed<msg::OccupancyMap>(*topic, count, timeout_s);
     case dds::Topic::SwarmEvent: return echo_typed<msg::SwarmEvent>(*topic, count, timeout_s);

@@ -1,0 +1,132 @@
+// dg-latency: point-cloud ping-pong over DDS, one-way latency per cloud size (issue 9; paper V-E).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "PointCloud.h"
+#include "latency/ping.hpp"
+#include "util/process.hpp"
+
+using namespace dg;
+
+namespace {
+
+// Sizes from "100,500,2000"; empty with a message in `error` when one is not a whole number in
+// [1, MAX_CLOUD_POINTS].
+std::vector<int> parse_points(const std::string& list, std::string& error) {
+  std::vector<int> out;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    long long v = 0;
+    try {
+      v = std::stoll(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || v < 1 || v > msg::MAX_CLOUD_POINTS) {
+      error = "--points: '" + item + "' is not a cloud size; each must be a whole number in [1, " +
+              std::to_string(msg::MAX_CLOUD_POINTS) + "] (MAX_CLOUD_POINTS of idl/PointCloud.idl)";
+      return {};
+    }
+    out.push_back(static_cast<int>(v));
+  }
+  if (out.empty()) error = "--points: give at least one cloud size, e.g. --points 100,2000";
+  return out;
+}
+
+bool write_file(const std::string& path, const std::string& text) {
+  std::ofstream file(path);
+  return static_cast<bool>(file << text);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dg-latency: one-way DDS latency of point clouds, ping-pong with an echo peer.\n"
+               "One-way = round trip / 2 on the pinger's clock. DDS domain and QoS profile come from\n"
+               "DG_DOMAIN and DG_PROFILE (default 0, local)."};
+  util::ProcessOptions process;
+  util::add_process_options(app, process);
+  latency::PingOptions options;
+  std::string points = "100,500,1000,2000", link = "none", qos = "tuned", json_path, svg_path;
+  bool echo = false, external_echo = false;
+  int parent_pid = 0;
+  app.add_option("--points", points, "cloud sizes, comma separated, each in [1, 2000]")->capture_default_str();
+  app.add_option("--samples", options.samples, "measured round trips per size")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--warmup", options.warmup, "round trips per size before those, not counted")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", options.timeout_s, "s; a pong later than this is a lost sample")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--link", link, "link emulation: none (5g-good, 5g-busy, degraded are not built yet)")
+      ->capture_default_str();
+  app.add_option("--qos", qos, "tuned: the topic table's QoS; default: Fast DDS's default endpoint QoS")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"tuned", "default"}));
+  app.add_option("--json", json_path, "write the rows as JSON to this file");
+  app.add_option("--svg", svg_path, "write a plot of latency against cloud size to this file");
+  app.add_flag("--echo", echo, "be the echo peer: return every ping as a pong until stopped");
+  app.add_flag("--external-echo", external_echo,
+               "do not start an echo peer; use the one already on the domain (e.g. on another host)");
+  app.add_option("--parent-pid", parent_pid, "echo: exit when this process is gone")->group("");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // every bad command line exits 2, as a bad --points does
+  }
+
+  if (echo) return util::run_main("dg-latency-echo", process, [&] { return latency::echo(qos == "default", parent_pid); });
+
+  std::string error;
+  options.points = parse_points(points, error);
+  if (link == "5g-good" || link == "5g-busy" || link == "degraded")
+    error = "--link " + link + ": link emulation is not built yet (it needs network namespaces and a userspace "
+            "NFQUEUE emulator); only --link none works";
+  else if (link != "none")
+    error = "--link " + link + ": unknown link profile; known: none, 5g-good, 5g-busy, degraded";
+  if (!error.empty()) {
+    std::fprintf(stderr, "dg-latency: %s\n", error.c_str());
+    return 2;
+  }
+  options.default_qos = qos == "default";
+  options.spawn_echo = !external_echo;
+  options.log_level = process.log_level;
+
+  return util::run_main("dg-latency", process, [&] {
+    const auto result = latency::ping(options);
+    if (!result) {
+      spdlog::warn("interrupted: no results written");
+      return 1;
+    }
+    const auto& rows = result->rows;
+    const std::string title = "dg-latency, profile " + result->profile + ", " + qos + " QoS, link " + link;
+    std::printf("%s; one-way latency = round trip / 2, ms; %d warm-up round trips per size not counted\n%s",
+                title.c_str(), options.warmup, latency::table(rows).c_str());
+    int code = 0;
+    for (const auto& r : rows) {
+      if (r.mismatched > 0) std::printf("%d points: %d stale or wrong-size pongs dropped\n", r.points, r.mismatched);
+      if (r.samples == 0) {
+        spdlog::error("{} points: no pong came back", r.points);
+        code = 1;
+      }
+    }
+    std::fflush(stdout);
+    if (!json_path.empty() && !write_file(json_path, latency::to_json(rows).dump(2) + "\n")) {
+      spdlog::error("cannot write {}", json_path);
+      code = 1;
+    }
+    if (!svg_path.empty() && !write_file(svg_path, latency::svg(rows, title))) {
+      spdlog::error("cannot write {}", svg_path);
+      code = 1;
+    }
+    return code;
+  });
+}

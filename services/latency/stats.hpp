@@ -1,0 +1,29 @@
+#pragma once
+// One row of dg-latency's result: the one-way latencies measured for one cloud size.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace dg::latency {
+
+struct Row {
+  int points = 0;
+  int samples = 0;     // round trips measured; the statistics are over these
+  int lost = 0;        // pings whose pong did not come back within the timeout
+  int mismatched = 0;  // pongs of another ping (a late one) or with the wrong size, dropped
+  // One-way latency, ms; NaN when no sample came back.
+  double avg_ms, min_ms, max_ms, p50_ms, p99_ms;
+};
+
+// Percentiles by nearest rank, so every reported value is one that was measured (p99 of 20
+// samples is their max).
+Row summarize(int points, std::vector<double> one_way_ms, int lost, int mismatched);
+
+// The list of {points, samples, avg_ms, min_ms, max_ms, p50_ms, p99_ms, lost, mismatched}; a NaN
+// statistic is null. Milliseconds rounded to the microsecond.
+nlohmann::ordered_json to_json(const std::vector<Row>& rows);
+std::string table(const std::vector<Row>& rows);
+// Latency against cloud size: the p50 line over the min–max band, p99 as markers.
+std::string svg(const std::vector<Row>& rows, const std::string& title);
+
+}  // namespace dg::latency

@@ -1,0 +1,217 @@
+// dg-latency as its users run it: a ping-pong between two processes on loopback (a domain of the
+// test's own), then nothing left behind — no echo process, no shared-memory segment.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "latency/stats.hpp"
+#include "support/child.hpp"
+
+using namespace dg;
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// dg-latency with stdout and stderr in files of the test's own.
+class Invocation {
+ public:
+  explicit Invocation(std::vector<std::string> args) {
+    const std::string exe = std::string(DG_BIN_DIR) + "/dg-latency";
+    const auto dir = std::filesystem::temp_directory_path() / ("dg-latency-test-" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    static int n = 0;
+    out_ = (dir / ("out" + std::to_string(++n))).string();
+    err_ = out_ + ".err";
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~Invocation() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  // Exit code, or -1 if it had to be killed after `timeout`.
+  int wait(std::chrono::milliseconds timeout = 20s) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    int status = 0;
+    while (waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > end) return -1;
+      std::this_thread::sleep_for(10ms);
+    }
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  void signal(int sig) const { kill(pid_, sig); }
+  std::string out() const { return slurp(out_); }
+  std::string err() const { return slurp(err_); }
+  // The echo child's pid from the log, 0 until it was started.
+  pid_t echo_pid() const {
+    std::smatch m;
+    const std::string e = err();
+    return std::regex_search(e, m, std::regex("echo peer started as a separate process, pid (\\d+)"))
+               ? static_cast<pid_t>(std::stoi(m[1]))
+               : 0;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  std::string out_, err_;
+};
+
+bool gone(pid_t pid) { return kill(pid, 0) == -1 && errno == ESRCH; }
+
+// Fast DDS's shared-memory files; the participant segments carry a random name, so "ours" are
+// the ones that appeared during the run.
+std::set<std::string> shm_files() {
+  std::set<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm"))
+    if (e.path().filename().string().rfind("fastrtps_", 0) == 0) out.insert(e.path().filename().string());
+  return out;
+}
+
+// Whether a live process has /dev/shm/NAME open or mapped: a DDS test running beside this one
+// (ctest -j) owns such files; a stale one is held by nobody.
+bool in_use(const std::string& name) {
+  const std::string path = "/dev/shm/" + name;
+  std::error_code ec;
+  for (const auto& proc : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string pid = proc.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    for (const auto& fd : std::filesystem::directory_iterator(proc.path() / "fd", ec))
+      if (std::filesystem::read_symlink(fd.path(), ec).string() == path) return true;
+    std::ifstream maps(proc.path() / "maps");
+    for (std::string line; std::getline(maps, line);)
+      if (line.size() >= path.size() && line.compare(line.size() - path.size(), path.size(), path) == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(LatencyStats, NearestRankPercentilesAreMeasuredValues) {
+  std::vector<double> v;
+  for (int i = 20; i >= 1; --i) v.push_back(i);
+  const auto r = latency::summarize(500, v, 1, 2);
+  EXPECT_EQ(r.samples, 20);
+  EXPECT_EQ(r.lost, 1);
+  EXPECT_EQ(r.mismatched, 2);
+  EXPECT_DOUBLE_EQ(r.min_ms, 1);
+  EXPECT_DOUBLE_EQ(r.max_ms, 20);
+  EXPECT_DOUBLE_EQ(r.avg_ms, 10.5);
+  EXPECT_DOUBLE_EQ(r.p50_ms, 10);  // rank ceil(0.5 * 20) = 10
+  EXPECT_DOUBLE_EQ(r.p99_ms, 20);  // rank ceil(0.99 * 20) = 20: the max
+}
+
+TEST(LatencyStats, NoSampleGivesNullsInJsonAndDashesInTheTable) {
+  const auto r = latency::summarize(100, {}, 5, 0);
+  EXPECT_TRUE(std::isnan(r.p50_ms));
+  const auto j = latency::to_json({r});
+  EXPECT_TRUE(j[0]["p50_ms"].is_null());
+  EXPECT_EQ(j[0]["lost"], 5);
+  EXPECT_NE(latency::table({r}).find("       -"), std::string::npos);
+}
+
+TEST(LatencyStats, SvgHasTheBandTheMedianLineAndAMarkerPerSize) {
+  const auto svg = latency::svg({latency::summarize(100, {0.1, 0.2}, 0, 0), latency::summarize(2000, {0.3, 0.5}, 0, 0)},
+                                "a <title>");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("<polygon"), std::string::npos);
+  EXPECT_NE(svg.find("<polyline"), std::string::npos);
+  EXPECT_NE(svg.find("a &lt;title&gt;"), std::string::npos);
+  std::size_t markers = 0;
+  for (auto at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++markers;
+  EXPECT_EQ(markers, 3u);  // two sizes and the legend's
+}
+
+TEST(LatencyTool, LoopbackPingPongMeasuresEverySizeAndLeavesNothingBehind) {
+  test::private_domain(60);
+  const auto shm_before = shm_files();
+  const std::string json_path = std::filesystem::temp_directory_path() / ("dg-latency-" + std::to_string(getpid()) + ".json");
+  Invocation run({"--points", "100,2000", "--samples", "10", "--json", json_path});
+  ASSERT_EQ(run.wait(), 0) << run.err();
+  const pid_t echo = run.echo_pid();
+  ASSERT_GT(echo, 0) << run.err();
+  EXPECT_TRUE(gone(echo)) << "echo peer " << echo << " still there";
+  EXPECT_NE(run.out().find("round trip / 2"), std::string::npos) << run.out();
+
+  const json rows = json::parse(slurp(json_path));
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["points"], 100);
+  EXPECT_EQ(rows[1]["points"], 2000);
+  for (const auto& r : rows) {
+    EXPECT_EQ(r["samples"], 10) << r;
+    EXPECT_EQ(r["lost"], 0) << r;
+    const double mn = r["min_ms"], p50 = r["p50_ms"], p99 = r["p99_ms"], mx = r["max_ms"], avg = r["avg_ms"];
+    EXPECT_GT(mn, 0) << r;
+    EXPECT_LE(mn, p50) << r;
+    EXPECT_LE(p50, p99) << r;
+    EXPECT_LE(p99, mx) << r;
+    EXPECT_LE(mn, avg) << r;
+    EXPECT_LE(avg, mx) << r;
+  }
+  std::filesystem::remove(json_path);
+
+  std::vector<std::string> left;
+  for (const auto& f : shm_files())
+    if (!shm_before.count(f) && !in_use(f)) left.push_back(f);
+  EXPECT_TRUE(left.empty()) << "shared memory left in /dev/shm: " << testing::PrintToString(left);
+}
+
+TEST(LatencyTool, SigtermStopsThePingerAndItsEcho) {
+  test::private_domain(70);
+  Invocation run({"--points", "100", "--samples", "1000000"});
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (run.echo_pid() == 0 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(20ms);
+  const pid_t echo = run.echo_pid();
+  ASSERT_GT(echo, 0) << run.err();
+  std::this_thread::sleep_for(1500ms);  // discovery done, pings flowing
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.wait(5s), 1) << run.err();  // interrupted: no results
+  EXPECT_NE(run.err().find("interrupted"), std::string::npos) << run.err();
+  EXPECT_TRUE(gone(echo));
+}
+
+TEST(LatencyTool, LinkEmulationIsRefusedUntilItExists) {
+  Invocation run({"--link", "5g-busy"});
+  EXPECT_EQ(run.wait(), 2);
+  EXPECT_NE(run.err().find("link emulation is not built yet"), std::string::npos) << run.err();
+}
+
+TEST(LatencyTool, BadCloudSizesExitWith2) {
+  for (const char* bad : {"0", "-5", "2001", "100,abc", "1e3", ""}) {
+    Invocation run({"--points=" + std::string(bad)});
+    EXPECT_EQ(run.wait(), 2) << bad;
+    EXPECT_NE(run.err().find("--points"), std::string::npos) << bad << ": " << run.err();
+  }
+}
