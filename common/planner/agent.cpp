@@ -85,7 +85,7 @@ PlanResult Agent::plan_to_goal(std::int64_t t0_ns, const State& odom, const form
 bool plans_conflict(const traj::Trajectory& mine, const traj::Trajectory& other, std::int64_t now_ns,
                     const PlannerParams& p) {
   if (mine.empty() || other.empty()) return false;
-  return measure(mine, now_ns, {}, {other}, p.downwash, p.check_dt).agents < 2.0 * p.r_a;
+  return closer_than(mine, now_ns, other, 2.0 * p.r_a, p.downwash, p.check_dt);
 }
 
 bool Agent::conflicts(std::int64_t now_ns, const traj::Trajectory& other) const {

@@ -3,29 +3,108 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace dg::planner {
 
+namespace {
+
+// The sample times of measure(): every dt from max(from, t0) to the end of the plan, and the end.
+struct Samples {
+  Samples(const traj::Trajectory& plan, std::int64_t from_ns, double dt_)
+      : begin(std::clamp(plan.local_time(from_ns), 0.0, plan.duration())),
+        end(plan.duration()),
+        dt(dt_),
+        last(static_cast<int>(std::ceil((end - begin) / dt))) {}
+  double t(int k) const { return std::min(begin + k * dt, end); }
+  double begin, end, dt;
+  int last;  // samples 0 … last
+};
+
+// Sum of the position jumps between consecutive pieces: none in a MINCO plan, but a received plan
+// is not trusted to be continuous.
+double jumps(const traj::Trajectory& x) {
+  double sum = 0.0;
+  for (int i = 0; i + 1 < x.pieces(); ++i) {
+    const auto c = x.coeffs().middleRows<traj::kCoeffs>(traj::kCoeffs * i);
+    sum += (c.transpose() * traj::basis(x.durations()(i), 0) - x.coeffs().row(traj::kCoeffs * (i + 1)).transpose()).norm();
+  }
+  return sum;
+}
+
+// Visits the pair's swarm distances at the samples, a block of kBlock at a time: first the middle
+// one, then — unless skip(middle, slack) says no sample of the block can matter — every sample.
+// swarm_distance is 1-Lipschitz in the relative position, which within a block moves at most
+// `slack` from the middle (the speed bounds of both times half a block, plus any jumps). Stops
+// when visit returns true; returns whether it did.
+template <class Skip, class Visit>
+bool visit_pair(const traj::Trajectory& plan, const std::vector<Eigen::Vector3d>& positions, const Samples& samples,
+                const traj::Trajectory& other, double downwash, Skip&& skip, Visit&& visit) {
+  constexpr int kBlock = 10;
+  const double offset = other.local_time(plan.t0_ns());
+  const auto distance = [&](int k) {
+    return swarm_distance(positions[std::size_t(k)] - motion(other, offset + samples.t(k)).p, downwash);
+  };
+  const double slack =
+      (speed_bound(plan) + speed_bound(other)) * (kBlock / 2) * samples.dt + jumps(plan) + jumps(other);
+  for (int first = 0; first <= samples.last; first += kBlock) {
+    const int last = std::min(first + kBlock - 1, samples.last);
+    const int middle = std::min(first + kBlock / 2, last);
+    const double d = distance(middle);
+    if (visit(d)) return true;
+    if (skip(d, slack)) continue;
+    for (int k = first; k <= last; ++k)
+      if (k != middle && visit(distance(k))) return true;
+  }
+  return false;
+}
+
+std::vector<Eigen::Vector3d> positions(const traj::Trajectory& plan, const Samples& samples) {
+  std::vector<Eigen::Vector3d> out(std::size_t(samples.last) + 1);
+  for (int k = 0; k <= samples.last; ++k) out[std::size_t(k)] = plan.position(samples.t(k));
+  return out;
+}
+
+void require_plan(const traj::Trajectory& plan, double dt, const char* who) {
+  if (plan.empty() || plan.dim() != 3) throw std::invalid_argument(std::string(who) + ": expected a non-empty 3-D plan");
+  if (!(dt > 0.0)) throw std::invalid_argument(std::string(who) + ": dt must be positive");
+}
+
+}  // namespace
+
 Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const DistanceFunction& distance,
                   const std::vector<traj::Trajectory>& others, double downwash, double dt) {
-  if (plan.empty() || plan.dim() != 3) throw std::invalid_argument("measure: expected a non-empty 3-D plan");
-  if (!(dt > 0.0)) throw std::invalid_argument("measure: dt must be positive");
-  const double begin = std::clamp(plan.local_time(from_ns), 0.0, plan.duration()), end = plan.duration();
-  const int n = static_cast<int>(std::ceil((end - begin) / dt));
+  require_plan(plan, dt, "measure");
+  const Samples samples(plan, from_ns, dt);
+  const std::vector<Eigen::Vector3d> p = positions(plan, samples);
   Clearance c;
-  for (int k = 0; k <= n; ++k) {
-    const double t = std::min(begin + k * dt, end);
-    const Eigen::Vector3d p = plan.position(t);
+  for (int k = 0; k <= samples.last; ++k) {
+    const double t = samples.t(k);
     c.speed = std::max(c.speed, plan.velocity(t).norm());
     c.accel = std::max(c.accel, plan.acceleration(t).norm());
-    if (distance) c.obstacle = std::min(c.obstacle, distance(p, nullptr));
-    for (const traj::Trajectory& other : others) {
-      if (other.empty()) continue;
-      const double t_other = other.local_time(plan.t0_ns()) + t;
-      c.agents = std::min(c.agents, swarm_distance(p - motion(other, t_other).p, downwash));
-    }
+    if (distance) c.obstacle = std::min(c.obstacle, distance(p[std::size_t(k)], nullptr));
   }
+  // A block that cannot come below the closest distance found so far is left out: the same minimum.
+  for (const traj::Trajectory& other : others)
+    if (!other.empty())
+      visit_pair(
+          plan, p, samples, other, downwash, [&](double d, double slack) { return d - slack >= c.agents; },
+          [&](double d) {
+            c.agents = std::min(c.agents, d);
+            return false;
+          });
   return c;
+}
+
+bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj::Trajectory& other, double threshold,
+                 double downwash, double dt) {
+  require_plan(plan, dt, "closer_than");
+  if (other.empty()) return false;
+  const Samples samples(plan, from_ns, dt);
+  return visit_pair(
+      plan, positions(plan, samples), samples, other, downwash,
+      [&](double d, double slack) { return d - slack >= threshold; }, [&](double d) { return d < threshold; });
 }
 
 traj::Trajectory brake_trajectory(const State& state, double a_max, std::int64_t t0_ns) {

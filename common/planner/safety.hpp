@@ -25,6 +25,12 @@ struct Clearance {
 Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const DistanceFunction& distance,
                   const std::vector<traj::Trajectory>& others, double downwash, double dt);
 
+// Whether, at the samples of measure(), plan comes closer than `threshold` (swarm_distance) to
+// other — the same answer as measure(…).agents < threshold, found with a tenth of the evaluations
+// where the two stay apart (see safety.cpp). False if other is empty.
+bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj::Trajectory& other, double threshold,
+                 double downwash, double dt);
+
 // Constant deceleration a_max along the current velocity down to hover, then a 1 s hover piece so
 // that evaluating past the end holds v = a = 0. The start acceleration is not matched: braking is
 // the fallback when no smooth plan is safe. Throws std::invalid_argument on a non-finite state or

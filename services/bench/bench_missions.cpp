@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "runner/mission.hpp"
+#include "util/progress.hpp"
 
 using namespace dg;
 
@@ -68,7 +69,14 @@ int bench_missions(int argc, char** argv) {
   bool all = true;
   for (const std::string& name : names) {
     const auto scenario = scenario::load_scenario(dir + "/" + name + ".yaml");
-    const auto s = runner::run_mission(scenario);
+    runner::RunOptions options;
+    util::ProgressBar bar(name);
+    if (bar.drawing())
+      options.progress = [&bar](const runner::Progress& p) {
+        bar.update(p.t, p.time_limit, std::to_string(p.agents) + " agents");
+      };
+    const auto s = runner::run_mission(scenario, options);
+    bar.finish();
     const double agent_median = s.compute.count("agent") ? s.compute.at("agent").median_ms : 0.0;
     const auto paper = recovery_met(name, s);
     const bool ok = s.success && paper.value_or(true);

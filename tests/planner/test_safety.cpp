@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
 #include "support.hpp"
 
 namespace dg::planner {
@@ -62,6 +67,51 @@ TEST(Measure, WorstObstacleAndAgentDistanceAtTheSameTimes) {
   EXPECT_EQ(ended.speed, 1.0) << "an ended plan is measured at its held final state";
   EXPECT_THROW(measure(traj::Trajectory(), 0, {}, {}, 2.0, 0.01), std::invalid_argument);
   EXPECT_THROW(measure(ours, 0, {}, {}, 2.0, 0.0), std::invalid_argument);
+}
+
+// The shortcuts of measure() and of the conflict check must never change their answers: on random pairs of 5-piece quintic
+// plans passing near each other at random times, continuous or (as a bad received plan could be)
+// not, measure() finds the brute-force minimum and closer_than agrees with it at every threshold, including those within a sample of
+// the true minimum.
+TEST(CloserThan, MeasureAndCloserThanMatchBruteForceOnRandomPlans) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  bool continuous = false;
+  const auto random_plan = [&](std::int64_t t0) {
+    Eigen::VectorXd durations = (Eigen::VectorXd::Random(5).array() * 0.2 + 0.6).matrix();
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(6 * 5, 3);
+    for (int i = 0; i < 5; ++i) {
+      c.row(6 * i) = continuous && i > 0
+                         ? (c.middleRows<6>(6 * (i - 1)).transpose() * traj::basis(durations(i - 1), 0)).transpose()
+                         : Eigen::RowVector3d(u(rng), u(rng), 2.0 + 0.3 * u(rng));
+      c.row(6 * i + 1) = 2.0 * Eigen::Vector3d(u(rng), u(rng), 0.2 * u(rng)).transpose();
+      c.row(6 * i + 2) = Eigen::Vector3d(u(rng), u(rng), u(rng)).transpose();
+    }
+    return traj::Trajectory(t0, durations, c);
+  };
+  int conflicts = 0, checks = 0;
+  for (int pair = 0; pair < 400; ++pair) {
+    continuous = pair % 2 == 0;
+    const traj::Trajectory a = random_plan(at(10.0)), b = random_plan(at(10.0 + 0.5 * u(rng)));
+    const std::int64_t from = at(10.0 + u(rng));
+    // By brute force over the samples of measure(): every 0.01 s from `from` to a's end, and the end.
+    const double begin = std::clamp(a.local_time(from), 0.0, a.duration());
+    double closest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= int(std::ceil((a.duration() - begin) / 0.01)); ++k) {
+      const double t = std::min(begin + k * 0.01, a.duration());
+      closest = std::min(closest, swarm_distance(a.position(t) - motion(b, b.local_time(a.t0_ns()) + t).p, 2.0));
+    }
+    EXPECT_EQ(measure(a, from, {}, {b}, 2.0, 0.01).agents, closest) << "pair " << pair;
+    for (const double threshold : {0.2, 0.4, 0.8, 1.6, closest, std::nextafter(closest, 10.0)}) {
+      const bool expected = closest < threshold;
+      EXPECT_EQ(closer_than(a, from, b, threshold, 2.0, 0.01), expected) << "pair " << pair << ", threshold " << threshold;
+      conflicts += expected;
+      ++checks;
+    }
+  }
+  EXPECT_GT(conflicts, checks / 10) << "the pairs do come close";
+  EXPECT_LT(conflicts, checks * 9 / 10) << "and stay apart too";
+  EXPECT_FALSE(closer_than(random_plan(at(10.0)), at(10.0), traj::Trajectory(), 1.0, 2.0, 0.01));
 }
 
 }  // namespace
