@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -113,8 +114,10 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
   // A cheap exact skip, since most pairs of a formation never come near each other: each other
   // agent's position is tabulated every kStep seconds of the plan's time, and an agent lies within
   // speed_bound * kStep / 2 of the entry nearest in time. When the sample is farther than that plus
-  // the clearance horizontally (which the downwash metric never exceeds) the penalty is 0.
+  // the clearance horizontally (which the downwash metric never exceeds) the penalty is 0. Entries
+  // are filled when first needed: a plan samples well under the window.
   constexpr double kStep = 0.05, kWindow = 6.0;  // s
+  const Eigen::Vector2d kUnfilled = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   struct Other {
     traj::Trajectory traj;
     double offset;  // the plan start t0_ns on this trajectory's clock, s
@@ -126,19 +129,20 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
     if (traj.empty()) continue;
     require_3d(traj);
     const double offset = traj.local_time(t0_ns), reach = clearance + 0.5 * kStep * speed_bound(traj);
-    Other o{std::move(traj), offset, {}, reach};
-    for (int k = 0; k * kStep <= kWindow; ++k) o.table.push_back(motion(o.traj, o.offset + k * kStep).p.head<2>());
-    active.push_back(std::move(o));
+    const auto entries = static_cast<std::size_t>(kWindow / kStep) + 1;
+    active.push_back({std::move(traj), offset, std::vector<Eigen::Vector2d>(entries, kUnfilled), reach});
   }
   const Eigen::Vector3d E2(1.0, 1.0, 1.0 / (downwash * downwash));  // E^2
   const double c2 = clearance * clearance;
-  return [active = std::move(active), E2, c2, weight](const traj::Sample& s, traj::SampleGrad& g) {
+  return [active = std::move(active), E2, c2, weight](const traj::Sample& s, traj::SampleGrad& g) mutable {
     double density = 0.0;
     const long k = std::lround(s.t / kStep);
-    for (const Other& other : active) {
-      if (k >= 0 && k < static_cast<long>(other.table.size()) &&
-          (s.p.head<2>() - other.table[std::size_t(k)]).squaredNorm() > other.reach * other.reach)
-        continue;
+    for (Other& other : active) {
+      if (k >= 0 && k < static_cast<long>(other.table.size())) {
+        Eigen::Vector2d& entry = other.table[std::size_t(k)];
+        if (std::isnan(entry.x())) entry = motion(other.traj, other.offset + k * kStep).p.head<2>();
+        if ((s.p.head<2>() - entry).squaredNorm() > other.reach * other.reach) continue;
+      }
       const Motion o = motion(other.traj, other.offset + s.t);
       const Eigen::Vector3d d = s.p - o.p, E2d = E2.cwiseProduct(d);
       const traj::Penalty1D pen = traj::cubic_penalty(c2 - d.dot(E2d));

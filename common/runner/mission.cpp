@@ -150,9 +150,10 @@ class Mission {
   }
 
   // Side by side on the pool: the drones' scans (each has its own LiDAR and map) and the swarm
-  // map's publication, which thus holds the clouds up to the scans before. The swarm map then
-  // takes the new forwarded clouds in id order, as one dg-mapper would, so nothing depends on the
-  // threads; the guidance plans last, on the map just published.
+  // map's publication, which thus holds the clouds up to the scans before. Then, again side by
+  // side, the swarm map takes the new forwarded clouds in id order, as one dg-mapper would, while
+  // the guidance plans on the map just published (a decoded copy, which the inserts do not touch).
+  // Nothing depends on the threads.
   void sense_and_guide(std::int64_t now, bool scan, bool publish, bool guide) {
     std::vector<std::function<void()>> tasks;
     std::shared_ptr<const map::OccupancyMap> published;
@@ -179,9 +180,13 @@ class Mission {
       });
     pool_.for_each(tasks.size(), [&](std::size_t k) { tasks[k](); });
     if (published) map_ = std::move(published);
-    for (const auto& cloud : fov)
-      if (cloud) timed("mapper", [&] { return mapper_.insert(cloud->origin, cloud->points); });
-    if (guide) plan_dvs(now);
+    tasks.clear();
+    tasks.emplace_back([&] {
+      for (const auto& cloud : fov)
+        if (cloud) timed("mapper", [&] { return mapper_.insert(cloud->origin, cloud->points); });
+    });
+    if (guide) tasks.emplace_back([&] { plan_dvs(now); });
+    pool_.for_each(tasks.size(), [&](std::size_t k) { tasks[k](); });
   }
 
   void plan_dvs(std::int64_t now) {
