@@ -8,7 +8,9 @@
 namespace dg::map {
 namespace {
 
-constexpr float kUnknown = -std::numeric_limits<float>::infinity();
+constexpr std::int16_t kUnknown = std::numeric_limits<std::int16_t>::min();
+constexpr float kLogOddsScale = 1024.f;  // log-odds steps of 0.001, far below any update
+constexpr std::uint16_t kScans = 1 << 15;  // scan numbers that fit a mark
 constexpr double kMaxCells = double(1 << 26);
 
 int mod(int a, int n) { return (a % n + n) % n; }
@@ -24,13 +26,20 @@ LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
     throw std::invalid_argument("local map: the window needs 2 to 4096 cells per axis, 2^26 in all");
   if (!(p.hit > 0.f) || !(p.miss < 0.f) || !(p.clamp_min < 0.f) || !(p.clamp_max > 0.f))
     throw std::invalid_argument("local map: need hit > 0, miss < 0, clamp_min < 0 < clamp_max");
+  for (const float x : {p.hit, p.miss, p.clamp_min, p.clamp_max})
+    if (!(std::abs(x) * kLogOddsScale >= 1.f && std::abs(x) < 30.f))
+      throw std::invalid_argument("local map: log-odds parameters must lie within 0.001 to 30 in magnitude");
+  const auto q = [](float x) { return std::int16_t(std::lround(x * kLogOddsScale)); };
+  hit_ = q(p.hit);
+  miss_ = q(p.miss);
+  clamp_min_ = q(p.clamp_min);
+  clamp_max_ = q(p.clamp_max);
   grid_.resolution = p.resolution;
   grid_.size = cells.cast<int>();
   min_cell_ = -grid_.size / 2;
   grid_.origin = min_cell_.cast<double>() * p.resolution;
   for (int a = 0; a < 3; ++a) offset_[a] = mod(min_cell_[a], grid_.size[a]);
   cells_.assign(std::size_t(grid_.cells()), Cell{kUnknown, 0});
-  occupied_.assign(cells_.size(), 0);
 }
 
 Eigen::Vector3i LocalMap::ring(const Eigen::Vector3i& c) const {
@@ -52,14 +61,15 @@ const DistanceField& LocalMap::field() const {
   if (!field_stale_) return field_;
   // Unrolled into window order, a row at a time: a row is at most two runs of slots.
   const Eigen::Vector3i& n = grid_.size;
-  window_occupied_.resize(occupied_.size());
+  window_occupied_.resize(cells_.size());
+  const auto occupied = [](const Cell& c) { return std::uint8_t(c.log_odds > 0); };
   for (int z = 0; z < n.z(); ++z)
     for (int y = 0; y < n.y(); ++y) {
-      const std::uint8_t* row = &occupied_[std::size_t(slot({0, y, z}) - offset_.x())];
+      const Cell* row = &cells_[std::size_t(slot({0, y, z}) - offset_.x())];
       std::uint8_t* out = &window_occupied_[std::size_t(grid_.index({0, y, z}))];
       const int split = n.x() - offset_.x();  // window x where the slots wrap to 0
-      std::copy(row + offset_.x(), row + n.x(), out);
-      std::copy(row, row + offset_.x(), out + split);
+      std::transform(row + offset_.x(), row + n.x(), out, occupied);
+      std::transform(row, row + offset_.x(), out + split, occupied);
     }
   field_.compute(grid_, window_occupied_, params_.max_distance);
   field_stale_ = false;
@@ -69,8 +79,8 @@ const DistanceField& LocalMap::field() const {
 Occupancy LocalMap::occupancy(const Eigen::Vector3d& p) const {
   const Eigen::Vector3i c = grid_.cell(p);
   if (!grid_.contains(c)) return Occupancy::unknown;
-  const float v = cells_[std::size_t(slot(c))].log_odds;
-  return v == kUnknown ? Occupancy::unknown : v > 0.f ? Occupancy::occupied : Occupancy::free;
+  const std::int16_t v = cells_[std::size_t(slot(c))].log_odds;
+  return v == kUnknown ? Occupancy::unknown : v > 0 ? Occupancy::occupied : Occupancy::free;
 }
 
 void LocalMap::recentre(const Eigen::Vector3d& origin) {
@@ -84,7 +94,6 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
   grid_.origin = min_cell.cast<double>() * grid_.resolution;
   if ((shift.array().abs() >= n.array()).any()) {
     std::fill(cells_.begin(), cells_.end(), Cell{kUnknown, 0});
-    std::fill(occupied_.begin(), occupied_.end(), std::uint8_t(0));
     return;
   }
   // The slabs of window cells that were not in the old window, axis by axis (their slots held cells
@@ -99,30 +108,30 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
           cell[a] = k;
           cell[b] = j;
           cell[c] = i;
-          const std::size_t s = std::size_t(slot(cell));
-          cells_[s] = Cell{kUnknown, 0};
-          occupied_[s] = 0;
+          cells_[std::size_t(slot(cell))] = Cell{kUnknown, 0};
         }
   }
 }
 
-void LocalMap::update(long slot, float delta) {
-  float& v = cells_[std::size_t(slot)].log_odds;
-  v = std::clamp((v == kUnknown ? 0.f : v) + delta, params_.clamp_min, params_.clamp_max);
-  const bool occupied = v > 0.f;
-  field_stale_ = field_stale_ || occupied != bool(occupied_[std::size_t(slot)]);
-  occupied_[std::size_t(slot)] = occupied;
+void LocalMap::update(long slot, std::int16_t delta) {
+  std::int16_t& v = cells_[std::size_t(slot)].log_odds;
+  const int was = v == kUnknown ? 0 : v;
+  v = std::int16_t(std::clamp(was + delta, int(clamp_min_), int(clamp_max_)));
+  field_stale_ = field_stale_ || (v > 0) != (was > 0);
 }
 
 void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
-  ++scan_;
+  if (++scan_ == kScans) {  // every hour at 10 Hz: no old mark may read as this scan's
+    scan_ = 1;
+    for (Cell& c : cells_) c.mark = 0;
+  }
   hits_.clear();
   for (const auto& p : points) {
     const Eigen::Vector3i c = grid_.cell(p.cast<double>());
     if (!grid_.contains(c)) continue;
-    std::uint32_t& mark = cells_[std::size_t(slot(c))].mark;
+    std::uint16_t& mark = cells_[std::size_t(slot(c))].mark;
     if (mark != 2 * scan_ + 1) hits_.push_back(slot(c));
-    mark = 2 * scan_ + 1;
+    mark = std::uint16_t(2 * scan_ + 1);
   }
   const Eigen::AlignedBox3d box = grid_.box();
   const Eigen::Vector3i last = grid_.size - Eigen::Vector3i::Ones();
@@ -130,10 +139,10 @@ void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
   const Eigen::Vector3i start = floor_cell(u0).cwiseMax(0).cwiseMin(last);
   const long stride[3] = {1, grid_.size.x(), long(grid_.size.x()) * grid_.size.y()};
   const auto miss = [&](long i) {
-    std::uint32_t& mark = cells_[std::size_t(i)].mark;
+    std::uint16_t& mark = cells_[std::size_t(i)].mark;
     if (mark >> 1 == scan_) return;  // hit, or already missed, in this scan
-    mark = 2 * scan_;
-    update(i, params_.miss);
+    mark = std::uint16_t(2 * scan_);
+    update(i, miss_);
   };
   // Rays in azimuth order: neighbours walk through the same cells while they are still cached.
   order_.resize(points.size());
@@ -185,7 +194,7 @@ void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
     }
     miss(i);  // the end cell: a no-op when the point is a hit in it
   }
-  for (const long i : hits_) update(i, params_.hit);
+  for (const long i : hits_) update(i, hit_);
 }
 
 }  // namespace dg::map

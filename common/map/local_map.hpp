@@ -65,7 +65,7 @@ class LocalMap {
  private:
   void recentre(const Eigen::Vector3d& origin);
   void integrate(const Eigen::Vector3d& origin, const Points& points);
-  void update(long slot, float delta);
+  void update(long slot, std::int16_t delta);
   // The cells live in a ring buffer over global cells (as in Fast-Planner's local map): a window
   // cell c (0 <= c < size) is stored at slot (min_cell_ + c) mod size per axis, so moving the
   // window only resets the slabs that enter it instead of copying the whole grid every scan.
@@ -75,18 +75,19 @@ class LocalMap {
   LocalMapParams params_;
   GridGeometry grid_;
   Eigen::Vector3i min_cell_;  // window corner in global cells (multiples of the resolution)
-  // Together in one array: a ray step touches one cache line, not three.
+  // Four bytes a cell, in one array: a ray step touches one cache line, and a window of 400 000
+  // cells stays small enough to be cached while a scan is integrated.
   struct Cell {
-    float log_odds;      // kUnknown where never observed
-    std::uint32_t mark;  // 2 * scan + 1 if that scan hit the cell, 2 * scan if it missed it
+    std::int16_t log_odds;  // in 1/kLogOddsScale, kUnknown where never observed
+    std::uint16_t mark;     // 2 * scan + 1 if that scan hit the cell, 2 * scan if it missed it
   };
+  std::int16_t hit_, miss_, clamp_min_, clamp_max_;  // the parameters in 1/kLogOddsScale
   std::vector<Cell> cells_;              // by slot
-  std::vector<std::uint8_t> occupied_;   // log_odds > 0, by slot
   Eigen::Vector3i offset_;               // min_cell_ mod size: the slot of window cell 0
   mutable std::vector<std::uint8_t> window_occupied_;  // in window order: the distance field's input
   std::vector<long> hits_;
   std::vector<std::pair<float, std::uint32_t>> order_;  // (azimuth, point) of the scan's rays
-  std::uint32_t scan_ = 0;
+  std::uint16_t scan_ = 0;  // 1 … 2^15 - 1, then the marks are reset
   mutable DistanceField field_;
   mutable bool field_stale_ = true;
   CloudStats stats_;
