@@ -155,4 +155,14 @@ Occupancy OccupancyMap::occupancy(const Eigen::Vector3d& p) const {
   return grid_.contains(c) ? cells_[std::size_t(grid_.index(c))] : Occupancy::unknown;
 }
 
+std::vector<Eigen::Vector3d> OccupancyMap::occupied_centres() const {
+  std::vector<Eigen::Vector3d> out;
+  std::size_t i = 0;
+  for (int z = 0; z < grid_.size.z(); ++z)
+    for (int y = 0; y < grid_.size.y(); ++y)
+      for (int x = 0; x < grid_.size.x(); ++x, ++i)
+        if (cells_[i] == Occupancy::occupied) out.push_back(grid_.center({x, y, z}));
+  return out;
+}
+
 }  // namespace dg::map

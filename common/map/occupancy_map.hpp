@@ -31,6 +31,8 @@ class OccupancyMap {
 
   Occupancy occupancy(const Eigen::Vector3d& p) const;  // unknown outside the bounds
   bool occupied(const Eigen::Vector3d& p) const { return occupancy(p) == Occupancy::occupied; }
+  // The map as a recording or a viewer shows it: one point per occupied voxel, x fastest, then y, z.
+  std::vector<Eigen::Vector3d> occupied_centres() const;
   // Signed distance to the nearest occupied voxel, m; d/dp into *gradient when given.
   double distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const {
     return field_.distance(p, gradient);

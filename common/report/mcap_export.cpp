@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
@@ -132,6 +133,38 @@ void path_messages(const Run& run, std::uint16_t channel, std::vector<Message>& 
   for (auto& [k, entities] : seconds) out.push_back({channel, to_ns(std::min(k + 1.0, end)), scene(entities).dump()});
 }
 
+std::string base64(const std::string& bytes) {
+  static const char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+      v = v << 8 | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 63] : '=';
+  }
+  return out;
+}
+
+// Packed little-endian float32 x, y, z: the layout every point cloud reader understands.
+json point_cloud(std::uint64_t ns, const MapRecord& m) {
+  constexpr int kFloat32 = 7;
+  std::string data;
+  data.reserve(12 * m.points.size());
+  for (const auto& p : m.points)
+    for (double c : p) {
+      const float f = static_cast<float>(c);
+      std::uint32_t bits;
+      std::memcpy(&bits, &f, 4);
+      for (int b = 0; b < 4; ++b) data += static_cast<char>((bits >> (8 * b)) & 0xff);
+    }
+  json fields = json::array();
+  for (int a = 0; a < 3; ++a) fields.push_back({{"name", std::string(1, char('x' + a))}, {"offset", 4 * a}, {"type", kFloat32}});
+  return {{"timestamp", stamp(ns)}, {"frame_id", "world"}, {"pose", pose(0, 0, 0)},
+          {"point_stride", 12},     {"fields", fields},     {"data", base64(data)}};
+}
+
 json object_schema(const std::string& title, const json& properties) {
   json required = json::array();
   for (const auto& [k, v] : properties.items()) required.push_back(k);
@@ -144,11 +177,11 @@ const json kVector = object_schema("deformguide.Vector3", {{"x", kNumber}, {"y",
 
 }  // namespace
 
-void write_mcap(const Run& run, const std::string& scene_update_schema, const std::string& path) {
+void write_mcap(const Run& run, const FoxgloveSchemas& schemas, const std::string& path) {
   std::ofstream file(path, std::ios::binary);
   if (!file) throw std::runtime_error(path + ": cannot write");
   McapWriter mcap(file, "deformguide dg-report", 256 << 10);  // several chunks even for a short run: readers seek by chunk
-  const auto scene_schema = mcap.add_schema("foxglove.SceneUpdate", "jsonschema", scene_update_schema);
+  const auto scene_schema = mcap.add_schema("foxglove.SceneUpdate", "jsonschema", schemas.scene_update);
   const auto dvs_schema = mcap.add_schema(
       "deformguide.Dvs", "jsonschema",
       object_schema("deformguide.Dvs", {{"t", kNumber}, {"position", kVector}, {"r", kNumber}, {"alpha", kNumber}}).dump());
@@ -199,6 +232,11 @@ void write_mcap(const Run& run, const std::string& scene_update_schema, const st
     messages.push_back({events, to_ns(e.t),
                         json{{"t", e.t}, {"id", e.id}, {"kind", e.kind}, {"agents", e.agents}, {"positions", positions}}
                             .dump()});
+  }
+  if (!run.maps.empty()) {
+    const auto cloud_schema = mcap.add_schema("foxglove.PointCloud", "jsonschema", schemas.point_cloud);
+    const auto map = mcap.add_channel(cloud_schema, "/map", "json");
+    for (const auto& m : run.maps) messages.push_back({map, to_ns(m.t), point_cloud(to_ns(m.t), m).dump()});
   }
   std::stable_sort(messages.begin(), messages.end(), [](const Message& a, const Message& b) { return a.t_ns < b.t_ns; });
   for (const auto& m : messages) mcap.write(m.channel, m.t_ns, m.data);

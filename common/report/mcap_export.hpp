@@ -10,15 +10,20 @@
 //   /safety  deformguide.Safety   e_dist, minimum agent distance and obstacle clearance (null when
 //                                  there is nothing to measure) and the two collision limits
 //   /events  deformguide.Event    every join and leave
-// The run folder holds no LiDAR points, so there is no foxglove.PointCloud channel.
+//   /map     foxglove.PointCloud  every swarm map of map.jsonl: its occupied voxel centres (float32
+//                                  x, y, z); no channel for a folder without maps
 #include <string>
 
 #include "report/run_folder.hpp"
 
 namespace dg::report {
 
-// scene_update_schema: Foxglove's JSON schema of foxglove.SceneUpdate (read_asset). Throws
-// std::runtime_error when `path` cannot be written.
-void write_mcap(const Run& run, const std::string& scene_update_schema, const std::string& path);
+// Foxglove's JSON schemas of the channels above (read_asset: foxglove/NAME.json).
+struct FoxgloveSchemas {
+  std::string scene_update, point_cloud;
+};
+
+// Throws std::runtime_error when `path` cannot be written.
+void write_mcap(const Run& run, const FoxgloveSchemas& schemas, const std::string& path);
 
 }  // namespace dg::report

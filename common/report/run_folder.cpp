@@ -159,6 +159,23 @@ std::vector<AssignmentRecord> read_assignments(const std::string& path) {
   return out;
 }
 
+std::vector<MapRecord> read_maps(const std::string& path) {
+  std::vector<MapRecord> out;
+  if (!std::filesystem::exists(path)) return out;
+  for_each_jsonl(path, [&](const nlohmann::json& j, const std::string& where) {
+    MapRecord m;
+    m.t = number(j, "t", where);
+    m.resolution = number(j, "resolution", where);
+    if (!(m.resolution > 0)) fail(where, "key 'resolution' must be > 0");
+    const auto& points = key(j, "points", where);
+    if (!points.is_array()) fail(where, "key 'points' must be an array of [x, y, z]");
+    m.points.reserve(points.size());
+    for (const auto& p : points) m.points.push_back(as_vec3(p, "each of 'points'", where));
+    out.push_back(std::move(m));
+  });
+  return out;
+}
+
 World read_world(const std::string& path) {
   const auto j = parse_json(read_file(path), path);
   World w;
@@ -248,6 +265,7 @@ Run read_run(const std::string& dir) {
   run.safety = read_series(path_in(dir, "safety.csv"), {"e_dist", "min_agent_distance", "min_obstacle_clearance"});
   run.events = read_events(path_in(dir, "events.jsonl"));
   run.assignments = read_assignments(path_in(dir, "assignments.jsonl"));
+  run.maps = read_maps(path_in(dir, "map.jsonl"));
   return run;
 }
 

@@ -62,6 +62,13 @@ struct AssignmentRecord {
   double r = 0.0;
 };
 
+// One swarm map the recorder saw (map.jsonl): its occupied voxel centres.
+struct MapRecord {
+  double t = 0.0;
+  double resolution = 0.0;
+  std::vector<Vec3> points;
+};
+
 struct Run {
   std::string dir;
   World world;
@@ -70,6 +77,7 @@ struct Run {
   Series safety;  // e_dist, min_agent_distance, min_obstacle_clearance
   std::vector<Event> events;
   std::vector<AssignmentRecord> assignments;
+  std::vector<MapRecord> maps;  // empty for a folder recorded before map.jsonl existed
   nlohmann::json metrics;  // checked: the keys the report shows are there with the right types
 };
 

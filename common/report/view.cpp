@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <set>
 
 namespace dg::report {
 
@@ -35,6 +36,20 @@ nlohmann::json world_json(const World& w) {
           {"cylinders", cylinders},
           {"goal", vec(w.goal)},
           {"agent_radius", w.agent_radius}};
+}
+
+// The last swarm map seen from above: one cell per column of occupied voxels. The lowest layer is
+// left out: it is the ground wherever a LiDAR looked and would cover the obstacles' footprints.
+nlohmann::json map_json(const Run& run) {
+  if (run.maps.empty()) return nullptr;
+  const MapRecord& m = run.maps.back();
+  std::set<std::pair<long, long>> columns;
+  for (const auto& p : m.points)
+    if (p[2] > run.world.bounds_min[2] + m.resolution)
+      columns.emplace(std::lround(std::floor(p[0] / m.resolution)), std::lround(std::floor(p[1] / m.resolution)));
+  nlohmann::json cells = nlohmann::json::array();
+  for (const auto& [i, j] : columns) cells.push_back({mm((i + 0.5) * m.resolution), mm((j + 0.5) * m.resolution)});
+  return {{"t", m.t}, {"resolution", m.resolution}, {"cells", cells}};
 }
 
 nlohmann::json tracks_json(const std::map<int, Track>& agents) {
@@ -99,6 +114,7 @@ nlohmann::json run_view(const Run& run, const std::string& title) {
           {"title", title},
           {"metrics", run.metrics},
           {"world", world_json(run.world)},
+          {"map", map_json(run)},
           // DESIGN §8: a collision is a centre closer than r_a to an obstacle, or 2 r_a to another agent.
           {"thresholds", {{"obstacle_clearance", r}, {"agent_distance", 2 * r}}},
           {"agents", tracks_json(run.agents)},

@@ -179,7 +179,10 @@ class Mission {
         });
       });
     pool_.for_each(tasks.size(), [&](std::size_t k) { tasks[k](); });
-    if (published) map_ = std::move(published);
+    if (published) {
+      map_ = std::move(published);
+      if (recording_) recording_->map(to_s(now), *map_);
+    }
     tasks.clear();
     tasks.emplace_back([&] {
       for (const auto& cloud : fov)

@@ -31,6 +31,7 @@ Recording::Recording(const std::string& dir) : dir_(dir) {
   safety_ = open("safety.csv", "t,e_dist,min_agent_distance,min_obstacle_clearance");
   events_ = open("events.jsonl", nullptr);
   assignments_ = open("assignments.jsonl", nullptr);
+  map_ = open("map.jsonl", nullptr);
 }
 
 std::ofstream Recording::open(const std::string& name, const char* header) {
@@ -92,8 +93,16 @@ void Recording::assignment(double t, const formation::Assignment& a) {
                << '\n';
 }
 
+void Recording::map(double t, const map::OccupancyMap& m) {
+  // A few thousand voxels twice a second: mm keeps the lines short and is far below a voxel.
+  const auto mm = [](double x) { return std::round(1e3 * x) / 1e3; };
+  nlohmann::json points = nlohmann::json::array();
+  for (const auto& p : m.occupied_centres()) points.push_back({mm(p.x()), mm(p.y()), mm(p.z())});
+  map_ << nlohmann::json{{"t", t}, {"resolution", m.grid().resolution}, {"points", points}}.dump() << '\n';
+}
+
 void Recording::summary(const metrics::Summary& summary) {
-  for (auto* s : {&states_, &dvs_, &safety_, &events_, &assignments_}) s->flush();
+  for (auto* s : {&states_, &dvs_, &safety_, &events_, &assignments_, &map_}) s->flush();
   std::ofstream out(dir_ + "/metrics.json");
   out << metrics::to_json(summary).dump(2) << '\n';
   if (!out) throw std::runtime_error(dir_ + "/metrics.json: cannot write");

@@ -8,6 +8,9 @@
 //   assignments.jsonl {"t","seq","r","r0","l_s","slots":[{"agent","offset"}]}
 //   world.json        {"bounds":{"min","max"},"boxes":[{"min","max"}],"cylinders":[{"center","radius","z"}],
 //                      "goal","agent_radius"}   the obstacles as flown (gap walls and forests expanded)
+//   map.jsonl         {"t","resolution","points":[[x,y,z]]}   one line per swarm map the recorder sees
+//                      (2 Hz in dg-run): the centres of its occupied voxels, rounded to mm, so a
+//                      replay shows what the guidance planned on, not only the obstacles as they are
 //   metrics.json      the summary (DESIGN §8), written last: a folder without it is an unfinished run
 // Times are mission seconds. Non-finite values are written as empty CSV fields / JSON null.
 #include <Eigen/Core>
@@ -16,6 +19,7 @@
 #include <string>
 
 #include "formation/paas.hpp"
+#include "map/occupancy_map.hpp"
 #include "metrics/metrics.hpp"
 #include "sim/world.hpp"
 
@@ -33,6 +37,7 @@ class Recording {
   void safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance);
   void event(double t, const formation::SwarmEvent& event);
   void assignment(double t, const formation::Assignment& assignment);
+  void map(double t, const map::OccupancyMap& m);
   void summary(const metrics::Summary& summary);  // flushes every stream
 
   const std::string& dir() const { return dir_; }
@@ -41,7 +46,7 @@ class Recording {
   std::ofstream open(const std::string& name, const char* header);
 
   std::string dir_;
-  std::ofstream states_, dvs_, safety_, events_, assignments_;
+  std::ofstream states_, dvs_, safety_, events_, assignments_, map_;
 };
 
 }  // namespace dg::runner

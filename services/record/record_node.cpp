@@ -9,9 +9,11 @@
 
 #include "DvsTrajectory.h"
 #include "FormationAssignment.h"
+#include "OccupancyMap.h"
 #include "Odometry.h"
 #include "SwarmEvent.h"
 #include "dds/node.hpp"
+#include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
 #include "runner/meter.hpp"
 #include "scenario/scenario.hpp"
@@ -30,6 +32,7 @@ struct Inbox {
   std::optional<traj::Trajectory> dvs;
   std::vector<std::pair<std::int64_t, formation::Assignment>> assignments;
   std::vector<std::pair<std::int64_t, formation::SwarmEvent>> events;
+  std::vector<std::pair<std::int64_t, msg::OccupancyMap>> maps;  // decoded by the loop, not on the DDS thread
 };
 
 }  // namespace
@@ -68,15 +71,24 @@ int run(const Options& options) {
     if (!in.t0_ns && e.kind == formation::SwarmEvent::Kind::Join) in.t0_ns = now;
     in.events.emplace_back(now, std::move(e));
   });
+  auto maps = node.reader<msg::OccupancyMap>(dds::Topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
+    const std::int64_t now = node.clock().now_ns();
+    std::lock_guard<std::mutex> lock(in.mutex);
+    // Each map is the whole map so far: before the mission starts only the latest one matters.
+    if (!in.t0_ns) in.maps.clear();
+    in.maps.emplace_back(now, m);
+  });
+  std::uint64_t undecoded_maps = 0;
   spdlog::info("recording into {} on domain {} ({}){}", options.out, node.domain(), node.profile(),
                sc ? ", metrics for " + sc->name : "");
 
   std::int64_t tick = 0;  // 10 ms samples since t0
   bool first_event = true;
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
-    std::lock_guard<std::mutex> lock(in.mutex);
+    std::unique_lock<std::mutex> lock(in.mutex);
     if (!in.t0_ns) continue;
     const auto t_of = [&](std::int64_t ns) { return static_cast<double>(ns - *in.t0_ns) / 1e9; };
+    std::vector<std::pair<double, msg::OccupancyMap>> due_maps;
     // Sample by sample on mission time (the loop may wake late), each after what happened before it.
     for (const std::int64_t now = node.clock().now_ns(); *in.t0_ns + tick * 10'000'000 <= now; ++tick) {
       const std::int64_t t_ns = *in.t0_ns + tick * 10'000'000;
@@ -99,16 +111,34 @@ int run(const Options& options) {
       for (; a < in.assignments.size() && in.assignments[a].first <= t_ns; ++a)
         meter.assignment(t_of(in.assignments[a].first), in.assignments[a].second);
       in.assignments.erase(in.assignments.begin(), in.assignments.begin() + static_cast<long>(a));
+      std::size_t m = 0;
+      for (; m < in.maps.size() && in.maps[m].first <= t_ns; ++m)
+        due_maps.emplace_back(t_of(in.maps[m].first), std::move(in.maps[m].second));
+      in.maps.erase(in.maps.begin(), in.maps.begin() + static_cast<long>(m));
       std::optional<Eigen::VectorXd> sigma;
       if (in.dvs) sigma = in.dvs->position(in.dvs->local_time(t_ns));
       meter.sample(t_of(t_ns), in.drones, sigma);
+    }
+    // Decoding takes milliseconds: the DDS threads need not wait for it.
+    lock.unlock();
+    for (const auto& [t, m] : due_maps) {
+      try {
+        recording.map(t, map::OccupancyMap::decode(
+                             m.octree(), Eigen::AlignedBox3d(msgs::from_vec3(m.min()), msgs::from_vec3(m.max())),
+                             m.resolution()));
+      } catch (const map::MapDecodeError& e) {
+        ++undecoded_maps;
+        spdlog::warn("t = {:.2f} s: map from sender {} not recorded: {}", t, m.header().sender(), e.what());
+      }
     }
   }
   metrics::Summary s = meter.summary(sc ? sc->time_limit : 0.0);
   s.sim_seconds = 1e-2 * static_cast<double>(tick);
   if (sc) recording.summary(s);
-  spdlog::info("recorded {:.1f} s of mission; dropped invalid samples: odometry {}, dvs {}, assignments {}, events {}",
-               s.sim_seconds, odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped());
+  spdlog::info("recorded {:.1f} s of mission; dropped invalid samples: odometry {}, dvs {}, assignments {}, events {}, "
+               "maps {} (and {} not decoded)",
+               s.sim_seconds, odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped(), maps->dropped(),
+               undecoded_maps);
   return 0;
 }
 

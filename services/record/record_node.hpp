@@ -1,6 +1,6 @@
 #pragma once
-// dg-record's DDS adapter (DESIGN §2, §8): hears the drones' odometry, the DVS, the assignments and
-// the swarm events, and writes the run folder of runner/recording.hpp — the same files as
+// dg-record's DDS adapter (DESIGN §2, §8): hears the drones' odometry, the DVS, the assignments, the
+// swarm events and the swarm map, and writes the run folder of runner/recording.hpp — the same files as
 // `dg-run --out` — with the same metrics (runner/meter.hpp) when it knows the scenario.
 //
 // Mission time 0 is the first JOIN heard (dg-ctl start plays the scenario's start first). The

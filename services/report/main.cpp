@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   std::string input, out;
   bool mcap = false, bench = false;
   app.add_option("input", input, "run folder, or with --bench a benchmark JSON file")->required();
-  app.add_flag("--mcap", mcap, "also write RUN_DIR/run.mcap (Foxglove scene, DVS, safety, events)");
+  app.add_flag("--mcap", mcap, "also write RUN_DIR/run.mcap (Foxglove scene, swarm map, DVS, safety, events)");
   app.add_flag("--bench", bench, "INPUT is the JSON of dg-bench gap|paas --json or dg-latency --json");
   app.add_option("-o,--out", out, "the HTML file (default RUN_DIR/report.html, or FILE.html beside FILE.json)");
   app.callback([&] {
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
       spdlog::info("wrote {}", html);
       if (mcap) {
         const std::string file = (fs::path(input) / "run.mcap").string();
-        write_mcap(run, read_asset("foxglove/SceneUpdate.json"), file);
+        write_mcap(run, {read_asset("foxglove/SceneUpdate.json"), read_asset("foxglove/PointCloud.json")}, file);
         spdlog::info("wrote {}", file);
       }
       return 0;

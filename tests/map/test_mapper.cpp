@@ -135,6 +135,25 @@ TEST(Mapper, SerializationRoundTripKeepsEveryVoxel) {
   EXPECT_EQ(mapper.insertions(), mapper.stats().accepted);
 }
 
+TEST(OccupancyMap, OccupiedCentresAreEveryOccupiedVoxelOnce) {
+  const OccupancyMap map = round_trip(fly(gap_world(), Flight{}));
+  const auto& g = map.grid();
+  long occupied = 0;
+  for (int z = 0; z < g.size.z(); ++z)
+    for (int y = 0; y < g.size.y(); ++y)
+      for (int x = 0; x < g.size.x(); ++x) occupied += map.occupancy(g.center({x, y, z})) == Occupancy::occupied;
+  const auto centres = map.occupied_centres();
+  ASSERT_GT(occupied, 100);
+  ASSERT_EQ(long(centres.size()), occupied);
+  long last = -1;
+  for (const auto& c : centres) {
+    EXPECT_TRUE(map.occupied(c)) << c.transpose();
+    EXPECT_LT((g.center(g.cell(c)) - c).norm(), 1e-9) << "a voxel's centre: " << c.transpose();
+    EXPECT_GT(g.index(g.cell(c)), last) << "each voxel once, in grid order";
+    last = g.index(g.cell(c));
+  }
+}
+
 TEST(Mapper, StreamIsOctoMapsWriteBinaryConstOfTheSameInsertions) {
   // The reference: OctoMap itself, bounded the same way, fed the same clouds.
   octomap::OcTree reference(0.2);

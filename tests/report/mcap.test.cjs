@@ -31,6 +31,7 @@ function csv(name) {
 const states = csv("states.csv"), dvs = csv("dvs.csv"), safety = csv("safety.csv");
 const events = fs.readFileSync(path.join(dir, "events.jsonl"), "utf8").trim().split("\n");
 const world = JSON.parse(fs.readFileSync(path.join(dir, "world.json"), "utf8"));
+const maps = fs.readFileSync(path.join(dir, "map.jsonl"), "utf8").trim().split("\n").map((l) => JSON.parse(l));
 
 // What a JSON schema of these files asks: types, required keys, no unknown keys (a misspelt field
 // would be silently ignored by Foxglove), enums, consts and bounds.
@@ -72,7 +73,7 @@ async function indexed() {
 test("the indexed reader finds every channel with its schema", async () => {
   const { reader } = await indexed();
   const channels = [...reader.channelsById.values()];
-  assert.deepEqual(channels.map((c) => c.topic).sort(), ["/drones", "/dvs", "/events", "/paths", "/safety", "/world"]);
+  assert.deepEqual(channels.map((c) => c.topic).sort(), ["/drones", "/dvs", "/events", "/map", "/paths", "/safety", "/world"]);
   for (const c of channels) {
     assert.equal(c.messageEncoding, "json", c.topic);
     const schema = reader.schemasById.get(c.schemaId);
@@ -80,6 +81,10 @@ test("the indexed reader finds every channel with its schema", async () => {
     if (["/world", "/drones", "/paths"].includes(c.topic)) {
       assert.equal(schema.name, "foxglove.SceneUpdate", c.topic);
       assert.deepEqual(JSON.parse(new TextDecoder().decode(schema.data)), foxglove.SceneUpdate, "Foxglove's schema, whole");
+    }
+    if (c.topic === "/map") {
+      assert.equal(schema.name, "foxglove.PointCloud");
+      assert.deepEqual(JSON.parse(new TextDecoder().decode(schema.data)), foxglove.PointCloud, "Foxglove's schema, whole");
     }
   }
 });
@@ -93,6 +98,7 @@ test("every message is there, in time order, and valid against its schema", asyn
   assert.equal(count("/dvs"), dvs.length);
   assert.equal(count("/safety"), safety.length);
   assert.equal(count("/events"), events.length);
+  assert.equal(count("/map"), maps.length, "one point cloud per map.jsonl line");
   assert.ok(count("/paths") >= Math.floor(Math.max(...states.map((s) => s.t))), "a path message per second");
   assert.equal(reader.statistics.messageCount, BigInt(messages.length));
   for (const [id, n] of reader.statistics.channelMessageCounts) assert.equal(n, BigInt(messages.filter((m) => m.channelId === id).length));
@@ -133,6 +139,28 @@ test("the messages carry the run folder's values", async () => {
   assert.deepEqual([d[5].position.x, d[5].r, d[5].alpha], [dvs[5].x, dvs[5].r, dvs[5].alpha]);
   assert.equal(on("/safety")[0].agent_distance_limit, 2 * world.agent_radius);
   assert.deepEqual(on("/events").map((e) => e.kind), events.map((l) => JSON.parse(l).kind));
+});
+
+test("the map's point clouds hold map.jsonl's voxels", async () => {
+  assert.ok(world.cylinders.length > 0 && maps.at(-1).points.length > 0, "triangle3-join's cylinders are mapped");
+  const { reader, messages } = await indexed();
+  const clouds = messages.filter((m) => reader.channelsById.get(m.channelId).topic === "/map");
+  clouds.forEach((m, i) => {
+    const cloud = JSON.parse(new TextDecoder().decode(m.data));
+    assert.equal(m.logTime, BigInt(Math.round(maps[i].t * 1e9)));
+    assert.equal(cloud.frame_id, "world", "the scene's frame");
+    assert.deepEqual(cloud.fields.map((f) => [f.name, f.offset, f.type]), [["x", 0, 7], ["y", 4, 7], ["z", 8, 7]]);
+    assert.equal(cloud.point_stride, 12);
+    const data = Buffer.from(cloud.data, "base64");
+    assert.equal(data.length, 12 * maps[i].points.length, `map ${i}: a point per voxel`);
+    maps[i].points.forEach((p, k) =>
+      p.forEach((v, a) => assert.ok(Math.abs(data.readFloatLE(12 * k + 4 * a) - v) < 1e-5, `map ${i} point ${k}`)));
+  });
+  // The cylinders' voxels are there: some point within a voxel of each cylinder's surface.
+  const last = maps.at(-1);
+  for (const c of world.cylinders)
+    assert.ok(last.points.some(([x, y]) => Math.abs(Math.hypot(x - c.center[0], y - c.center[1]) - c.radius) < 1.5 * last.resolution),
+      `cylinder at ${c.center}`);
 });
 
 test("the stream reader walks every record with its CRCs checked", () => {

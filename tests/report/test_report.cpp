@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "map/mapper.hpp"
 #include "report/html.hpp"
 #include "report/mcap_writer.hpp"
 #include "report/run_folder.hpp"
@@ -30,11 +31,22 @@ fs::path fresh_dir(const std::string& name) {
   return dir;
 }
 
+const Eigen::AlignedBox3d kBounds(Eigen::Vector3d(-5, -4, 0), Eigen::Vector3d(5, 4, 3));
+
+// A swarm map that has seen the cylinder's -x face from the start.
+map::OccupancyMap small_map() {
+  map::Mapper mapper(map::MapperParams{kBounds, 0.2});
+  map::Points cloud;
+  for (float z = 0.5f; z < 2.5f; z += 0.1f) cloud.emplace_back(0.71f, 2.0f, z);
+  mapper.insert(Eigen::Vector3d(-4, 0, 1.5), cloud);
+  return map::OccupancyMap::decode(mapper.serialize(), kBounds, 0.2);
+}
+
 // A finished run folder of two drones, one joining at t = 1 s, written by the recorder itself.
 fs::path write_run(const std::string& name) {
   const fs::path dir = fresh_dir(name);
   runner::Recording rec(dir.string());
-  sim::World world(Eigen::AlignedBox3d(Eigen::Vector3d(-5, -4, 0), Eigen::Vector3d(5, 4, 3)));
+  sim::World world(kBounds);
   world.add(sim::Cylinder{{1, 2}, 0.3, 0, 3});
   world.add(sim::Box{{2, -1, 0}, {3, 1, 2}});
   rec.world(world, Eigen::Vector3d(4, 0, 1.5), 0.2);
@@ -44,6 +56,9 @@ fs::path write_run(const std::string& name) {
   a.seq = 1;
   a.r = 0.8;
   rec.assignment(0.0, a);
+  const map::OccupancyMap m = small_map();
+  rec.map(0.5, m);
+  rec.map(1.0, m);
   for (int k = 0; k <= 40; ++k) {
     const double t = 0.05 * k;
     rec.state(t, 0, Eigen::Vector3d(-4 + t, 0, 1.5), Eigen::Vector3d(1, 0, 0));
@@ -86,6 +101,34 @@ TEST(RunFolder, ReadsWhatTheRecordingWrites) {
   EXPECT_EQ(run.events[1].agents, std::vector<int>{1});
   ASSERT_EQ(run.assignments.size(), 1u);
   EXPECT_DOUBLE_EQ(run.assignments[0].r, 0.8);
+  ASSERT_EQ(run.maps.size(), 2u);
+  EXPECT_DOUBLE_EQ(run.maps[1].t, 1.0);
+  EXPECT_DOUBLE_EQ(run.maps[1].resolution, 0.2);
+  const auto centres = small_map().occupied_centres();
+  ASSERT_GT(centres.size(), 5u);
+  ASSERT_EQ(run.maps[1].points.size(), centres.size());
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(run.maps[1].points[i][a], centres[i](a), 5e-4) << "to the mm";
+}
+
+TEST(RunFolder, MissingMapIsAnOlderFolder) {
+  const auto dir = write_run("no-map");
+  fs::remove(dir / "map.jsonl");
+  EXPECT_EQ(error_of(dir.string()), "");
+  EXPECT_TRUE(read_run(dir.string()).maps.empty());
+}
+
+TEST(RunFolder, BadMapLineNamesTheLine) {
+  const auto dir = write_run("bad-map");
+  std::ofstream(dir / "map.jsonl", std::ios::app) << R"({"t": 2, "resolution": 0.2, "points": [[1, 2, 1], [1, 2]]})"
+                                                  << "\n";
+  EXPECT_NE(error_of(dir.string()).find("map.jsonl:3: each of 'points' must be [x, y, z]"), std::string::npos)
+      << error_of(dir.string());
+  write(dir / "map.jsonl", R"({"t": 0, "resolution": 0, "points": []})");
+  EXPECT_NE(error_of(dir.string()).find("map.jsonl:1: key 'resolution' must be > 0"), std::string::npos)
+      << error_of(dir.string());
+  write(dir / "map.jsonl", "{\"t\": 0, \"resolution\": 0.2, \"points\": [[1, 2, 1]\n");
+  EXPECT_NE(error_of(dir.string()).find("map.jsonl:1: not valid JSON"), std::string::npos) << error_of(dir.string());
 }
 
 TEST(RunFolder, ViewThinsTracksToTenHertzAndKeepsTheWorstSafety) {
@@ -95,6 +138,18 @@ TEST(RunFolder, ViewThinsTracksToTenHertzAndKeepsTheWorstSafety) {
   EXPECT_DOUBLE_EQ(view["thresholds"]["agent_distance"].get<double>(), 0.4);
   EXPECT_EQ(view["safety"]["min_agent_distance"][0].dump(), "null") << "what the page reads for 'nothing to measure'";
   EXPECT_EQ(view["safety"]["t"].size(), 41u) << "few samples are kept whole";
+}
+
+TEST(RunFolder, ViewShowsTheLastMapFromAbove) {
+  const auto dir = write_run("view-map");
+  const auto view = run_view(read_run(dir.string()), "view-map");
+  ASSERT_FALSE(view["map"]["cells"].empty());
+  for (const auto& c : view["map"]["cells"]) {
+    EXPECT_NEAR(c[0].get<double>(), 0.7, 0.2) << "the cylinder's face seen from -x";
+    EXPECT_NEAR(c[1].get<double>(), 2.0, 0.2);
+  }
+  fs::remove(dir / "map.jsonl");
+  EXPECT_TRUE(run_view(read_run(dir.string()), "view-map")["map"].is_null());
 }
 
 TEST(RunFolder, MissingMetricsIsAnUnfinishedRun) {

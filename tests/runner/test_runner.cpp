@@ -108,7 +108,8 @@ TEST(Runner, RunFolderKeepsTheFlight) {
   options.out_dir = dir.string();
   const auto s = fly("diamond4-leave", options);
   for (const char* f :
-       {"states.csv", "dvs.csv", "safety.csv", "events.jsonl", "assignments.jsonl", "world.json", "metrics.json"})
+       {"states.csv", "dvs.csv", "safety.csv", "events.jsonl", "assignments.jsonl", "map.jsonl", "world.json",
+        "metrics.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   std::ifstream metrics(dir / "metrics.json");
   EXPECT_EQ(nlohmann::json::parse(metrics), metrics::to_json(s));

@@ -73,6 +73,14 @@ TEST(Mission, Diamond4ThroughTheGap17MultiProcess) {
   EXPECT_EQ(recorded["collisions"]["agent"], 0);
   EXPECT_GT(std::filesystem::file_size(run_dir / "states.csv"), 1000u);
   EXPECT_GT(std::filesystem::file_size(run_dir / "dvs.csv"), 1000u);
+  // The swarm map as dg-record heard and decoded it: the gap wall is in the last one.
+  std::ifstream maps(run_dir / "map.jsonl");
+  std::string line, last_map;
+  while (std::getline(maps, line)) last_map = line;
+  EXPECT_FALSE(last_map.empty()) << "dg-record wrote no map";
+  if (!last_map.empty()) {
+    EXPECT_GT(nlohmann::json::parse(last_map)["points"].size(), 100u);
+  }
   std::filesystem::remove_all(run_dir);
 
   // What each drone flew: at time t, its latest plan that had started by t.

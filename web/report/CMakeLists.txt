@@ -25,9 +25,10 @@ add_custom_command(OUTPUT ${share}/report.js
   DEPENDS ${viewer_sources} ${web}/npm-ci.stamp
   COMMENT "esbuild report.js")
 
-add_custom_command(OUTPUT ${share}/foxglove/SceneUpdate.json
+add_custom_command(OUTPUT ${share}/foxglove/SceneUpdate.json ${share}/foxglove/PointCloud.json
   COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${web}/node_modules ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/schemas.cjs ${share}
   DEPENDS schemas.cjs ${web}/npm-ci.stamp
   COMMENT "Foxglove schemas")
 
-add_custom_target(dg_report_web ALL DEPENDS ${share}/report.js ${share}/foxglove/SceneUpdate.json)
+add_custom_target(dg_report_web ALL DEPENDS ${share}/report.js ${share}/foxglove/SceneUpdate.json
+  ${share}/foxglove/PointCloud.json)

@@ -6,4 +6,4 @@ const schemas = require("@foxglove/schemas/jsonschema");
 
 const out = path.join(process.argv[2], "foxglove");
 fs.mkdirSync(out, { recursive: true });
-for (const name of ["SceneUpdate"]) fs.writeFileSync(path.join(out, `${name}.json`), JSON.stringify(schemas[name]));
+for (const name of ["SceneUpdate", "PointCloud"]) fs.writeFileSync(path.join(out, `${name}.json`), JSON.stringify(schemas[name]));

@@ -1,6 +1,7 @@
 // The top view (x right, y up, equal scale): the mission box with a 1 m grid, obstacles, the goal,
 // and the flown paths. With a time t it is a snapshot: the paths so far and each drone at t drawn
-// to scale; without, the whole flight with starts, ends and the events marked.
+// to scale; without, the whole flight with starts, ends and the events marked, over the last swarm
+// map (faint: what the guidance saw of the obstacles).
 import { agentColor, GOAL, OBSTACLE } from "./colors.js";
 import { positionAt, samplesUntil } from "./tracks.js";
 
@@ -55,6 +56,14 @@ export function topView(parent, name, data, { t = null, width = null, caption = 
   ctx.strokeStyle = "#888";
   ctx.strokeRect(X(x0), Y(y1), (x1 - x0) * s, (y1 - y0) * s);
 
+  // The whole flight only: the last map would put later obstacles into a snapshot.
+  if (t === null && data.map) {
+    const h = data.map.resolution * s;
+    ctx.fillStyle = OBSTACLE;
+    ctx.globalAlpha = 0.35;
+    for (const [cx, cy] of data.map.cells) ctx.fillRect(X(cx) - h / 2, Y(cy) - h / 2, h, h);
+    ctx.globalAlpha = 1;
+  }
   ctx.fillStyle = OBSTACLE;
   for (const b of world.boxes) ctx.fillRect(X(b.min[0]), Y(b.max[1]), (b.max[0] - b.min[0]) * s, (b.max[1] - b.min[1]) * s);
   for (const c of world.cylinders) {
