@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -225,30 +227,52 @@ class Mission {
   // network replan at different instants (two at the very same one is a race that only dg-launch
   // shows). [decision] Not side by side against the cycle before's plans: measured with
   // `dg-bench missions`, that was 2x faster on 2 cores but the agents, planning against plans
-  // 0.2 s old, recovered slower (heart20 +4: 10.8 s against 6.6 s) and once collided. Only the
-  // EDTs, which need no plan, are computed side by side first. A new plan that conflicts with
-  // another agent's current one makes that agent replan at once, as dg-agent does on receipt, at
-  // most kMaxReplans extra times per cycle.
+  // 0.2 s old, recovered slower (heart20 +4: 10.8 s against 6.6 s) and once collided. The EDTs,
+  // which need no plan, are computed on the other threads meanwhile, in id order, and a replan
+  // waits only for its own drone's. A new plan that conflicts with another agent's current one
+  // makes that agent replan at once, as dg-agent does on receipt, at most kMaxReplans extra times
+  // per cycle.
   void plan_agents(std::int64_t now) {
     constexpr int kMaxReplans = 2;
     const std::vector<Drone*> drones = drone_list();
-    pool_.for_each(drones.size(), [&](std::size_t k) {
-      timed("edt", [&] { return &drones[k]->agent.local_map().field(); });  // apart from the replan
-    });
-    std::deque<Drone*> queue(drones.begin(), drones.end());
-    std::map<const Drone*, int> replans;
-    while (!queue.empty()) {
-      Drone& d = *queue.front();
-      queue.pop_front();
-      adopt(now, d, replan(now, d));
-      const traj::Trajectory& plan = trajectories_.at(d.agent.id());
-      for (Drone* o : drones)
-        if (o != &d && replans[o] < kMaxReplans && std::find(queue.begin(), queue.end(), o) == queue.end() &&
-            o->agent.conflicts(now, plan)) {
-          ++replans[o];
-          queue.push_back(o);
+    std::mutex mutex;
+    std::condition_variable edt_done;
+    std::vector<char> ready(drones.size(), 0);
+    std::atomic<std::size_t> next_edt{0};
+    const auto edts = [&] {
+      for (std::size_t k; (k = next_edt++) < drones.size();) {
+        timed("edt", [&] { return &drones[k]->agent.local_map().field(); });  // apart from the replan
+        const std::lock_guard<std::mutex> lock(mutex);
+        ready[k] = 1;
+        edt_done.notify_all();
+      }
+    };
+    const auto replans = [&] {
+      std::deque<std::size_t> queue;
+      for (std::size_t k = 0; k < drones.size(); ++k) queue.push_back(k);
+      std::vector<int> extra(drones.size(), 0);
+      while (!queue.empty()) {
+        const std::size_t k = queue.front();
+        queue.pop_front();
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          edt_done.wait(lock, [&] { return ready[k] != 0; });
         }
-    }
+        Drone& d = *drones[k];
+        adopt(now, d, replan(now, d));
+        const traj::Trajectory& plan = trajectories_.at(d.agent.id());
+        for (std::size_t o = 0; o < drones.size(); ++o)
+          if (o != k && extra[o] < kMaxReplans && std::find(queue.begin(), queue.end(), o) == queue.end() &&
+              drones[o]->agent.conflicts(now, plan)) {
+            ++extra[o];
+            queue.push_back(o);
+          }
+      }
+    };
+    // The EDT tasks come first: on one thread they all run before the replans, which wait for them.
+    std::vector<std::function<void()>> tasks(std::size_t(std::max(1, pool_.threads() - 1)), edts);
+    tasks.emplace_back(replans);
+    pool_.for_each(tasks.size(), [&](std::size_t i) { tasks[i](); });
   }
 
   planner::PlanResult replan(std::int64_t now, Drone& d) const {
