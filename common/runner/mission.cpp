@@ -180,7 +180,7 @@ class Mission {
           return d.agent.sense(now, points.origin, points.points, x.v, outline.count(d.agent.id()) > 0);
         });
       });
-    pool_.for_each(tasks.size(), [&](std::size_t k) { tasks[k](); });
+    pool_.run(tasks);
     if (published) {
       map_ = std::move(published);
       if (recording_) recording_->map(to_s(now), *map_);
@@ -191,7 +191,7 @@ class Mission {
         if (cloud) timed("mapper", [&] { return mapper_.insert(cloud->origin, cloud->points); });
     });
     if (guide) tasks.emplace_back([&] { plan_dvs(now); });
-    pool_.for_each(tasks.size(), [&](std::size_t k) { tasks[k](); });
+    pool_.run(tasks);
   }
 
   void plan_dvs(std::int64_t now) {
@@ -272,7 +272,7 @@ class Mission {
     // The EDT tasks come first: on one thread they all run before the replans, which wait for them.
     std::vector<std::function<void()>> tasks(std::size_t(std::max(1, pool_.threads() - 1)), edts);
     tasks.emplace_back(replans);
-    pool_.for_each(tasks.size(), [&](std::size_t i) { tasks[i](); });
+    pool_.run(tasks);
   }
 
   planner::PlanResult replan(std::int64_t now, Drone& d) const {

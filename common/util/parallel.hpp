@@ -25,6 +25,12 @@ class WorkerPool {
   // thrown is rethrown here, after the other iterations have finished.
   void for_each(std::size_t n, const std::function<void(std::size_t)>& f);
 
+  // Every task once, side by side. They are taken in order, so on one thread they run one after
+  // the other in order (the runner relies on it: its replans wait for the EDT tasks before them).
+  void run(const std::vector<std::function<void()>>& tasks) {
+    for_each(tasks.size(), [&](std::size_t i) { tasks[i](); });
+  }
+
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
 
  private:

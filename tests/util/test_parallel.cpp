@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -37,6 +38,15 @@ TEST(WorkerPool, WorkersTakePartWhenTheCallerIsBusy) {
     if (inside.load() == 2) ++both;
   });
   EXPECT_EQ(both.load(), 2) << "the two iterations ran at the same time";
+}
+
+TEST(WorkerPool, OnOneThreadTasksRunInOrder) {
+  WorkerPool pool(1);
+  std::vector<int> order;
+  std::vector<std::function<void()>> tasks;
+  for (int i = 0; i < 5; ++i) tasks.emplace_back([&order, i] { order.push_back(i); });
+  pool.run(tasks);
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2, 3, 4}));
 }
 
 TEST(WorkerPool, AnExceptionReachesTheCallerAfterTheOtherIterations) {
