@@ -142,17 +142,18 @@ void ComputeRecorder::add(const std::string& component, double ms) {
   samples_[component].push_back(ms);
 }
 
+double nearest_rank(const std::vector<double>& sorted, double q) {
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
+  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
+}
+
 std::map<std::string, ComputeStats> ComputeRecorder::stats() const {
   std::map<std::string, ComputeStats> out;
   for (const auto& [name, v] : samples_) {
     std::vector<double> sorted = v;
     std::sort(sorted.begin(), sorted.end());
-    const auto percentile = [&](double q) {
-      const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
-      return sorted[std::max<std::size_t>(rank, 1) - 1];
-    };
     out[name] = {std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(sorted.size()),
-                 percentile(0.5), percentile(0.99), sorted.back(), sorted.size()};
+                 nearest_rank(sorted, 0.5), nearest_rank(sorted, 0.99), sorted.back(), sorted.size()};
   }
   return out;
 }

@@ -116,6 +116,9 @@ class RecoveryTimer {
   std::vector<Recovery> recoveries_;
 };
 
+// The nearest-rank q-quantile (0 < q <= 1) of ascending, non-empty samples: always a measured value.
+double nearest_rank(const std::vector<double>& sorted, double q);
+
 struct ComputeStats {
   double mean_ms = 0.0, median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
   std::size_t calls = 0;  // with mean_ms, where a run's wall time went

@@ -38,13 +38,15 @@ double jumps(const traj::Trajectory& x) {
 // swarm_distance is 1-Lipschitz in the relative position, which within a block moves at most
 // `slack` from the middle (the speed bounds of both times half a block, plus any jumps). Stops
 // when visit returns true; returns whether it did.
-template <class Skip, class Visit>
-bool visit_pair(const traj::Trajectory& plan, const std::vector<Eigen::Vector3d>& positions, const Samples& samples,
+// `position(k)` is the plan's position at sample k: cached by measure(), which needs them all, and
+// evaluated only where visited by closer_than().
+template <class Position, class Skip, class Visit>
+bool visit_pair(const traj::Trajectory& plan, Position&& position, const Samples& samples,
                 const traj::Trajectory& other, double downwash, Skip&& skip, Visit&& visit) {
   constexpr int kBlock = 10;
   const double offset = other.local_time(plan.t0_ns());
   const auto distance = [&](int k) {
-    return swarm_distance(positions[std::size_t(k)] - motion(other, offset + samples.t(k)).p, downwash);
+    return swarm_distance(position(k) - motion(other, offset + samples.t(k)).p, downwash);
   };
   const double slack =
       (speed_bound(plan) + speed_bound(other)) * (kBlock / 2) * samples.dt + jumps(plan) + jumps(other);
@@ -60,12 +62,6 @@ bool visit_pair(const traj::Trajectory& plan, const std::vector<Eigen::Vector3d>
   return false;
 }
 
-std::vector<Eigen::Vector3d> positions(const traj::Trajectory& plan, const Samples& samples) {
-  std::vector<Eigen::Vector3d> out(std::size_t(samples.last) + 1);
-  for (int k = 0; k <= samples.last; ++k) out[std::size_t(k)] = plan.position(samples.t(k));
-  return out;
-}
-
 void require_plan(const traj::Trajectory& plan, double dt, const char* who) {
   if (plan.empty() || plan.dim() != 3) throw std::invalid_argument(std::string(who) + ": expected a non-empty 3-D plan");
   if (!(dt > 0.0)) throw std::invalid_argument(std::string(who) + ": dt must be positive");
@@ -77,10 +73,11 @@ Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const Dist
                   const std::vector<traj::Trajectory>& others, double downwash, double dt) {
   require_plan(plan, dt, "measure");
   const Samples samples(plan, from_ns, dt);
-  const std::vector<Eigen::Vector3d> p = positions(plan, samples);
+  std::vector<Eigen::Vector3d> p(std::size_t(samples.last) + 1);
   Clearance c;
   for (int k = 0; k <= samples.last; ++k) {
     const double t = samples.t(k);
+    p[std::size_t(k)] = plan.position(t);
     c.speed = std::max(c.speed, plan.velocity(t).norm());
     c.accel = std::max(c.accel, plan.acceleration(t).norm());
     if (distance) c.obstacle = std::min(c.obstacle, distance(p[std::size_t(k)], nullptr));
@@ -89,7 +86,8 @@ Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const Dist
   for (const traj::Trajectory& other : others)
     if (!other.empty())
       visit_pair(
-          plan, p, samples, other, downwash, [&](double d, double slack) { return d - slack >= c.agents; },
+          plan, [&](int k) { return p[std::size_t(k)]; }, samples, other, downwash,
+          [&](double d, double slack) { return d - slack >= c.agents; },
           [&](double d) {
             c.agents = std::min(c.agents, d);
             return false;
@@ -103,7 +101,7 @@ bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj:
   if (other.empty()) return false;
   const Samples samples(plan, from_ns, dt);
   return visit_pair(
-      plan, positions(plan, samples), samples, other, downwash,
+      plan, [&](int k) { return Eigen::Vector3d(plan.position(samples.t(k))); }, samples, other, downwash,
       [&](double d, double slack) { return d - slack >= threshold; }, [&](double d) { return d < threshold; });
 }
 

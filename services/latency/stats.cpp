@@ -6,16 +6,13 @@
 #include <limits>
 #include <numeric>
 
+#include "metrics/metrics.hpp"
+
 namespace dg::latency {
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double nearest_rank(const std::vector<double>& sorted, double p) {
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(sorted.size())));
-  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
-}
 
 nlohmann::ordered_json ms(double v) {
   if (std::isnan(v)) return nullptr;
@@ -57,8 +54,8 @@ Row summarize(int points, std::vector<double> one_way_ms, int lost, int mismatch
   r.avg_ms = std::accumulate(one_way_ms.begin(), one_way_ms.end(), 0.0) / static_cast<double>(one_way_ms.size());
   r.min_ms = one_way_ms.front();
   r.max_ms = one_way_ms.back();
-  r.p50_ms = nearest_rank(one_way_ms, 50);
-  r.p99_ms = nearest_rank(one_way_ms, 99);
+  r.p50_ms = metrics::nearest_rank(one_way_ms, 0.5);
+  r.p99_ms = metrics::nearest_rank(one_way_ms, 0.99);
   return r;
 }
 
