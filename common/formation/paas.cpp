@@ -87,6 +87,7 @@ Formation make_formation(const Shape& shape, int n, const FormationParams& param
   if (!positive(params.r_agent)) throw FormationError("agent radius r_a must be > 0");
   if (!(params.h >= 1) || !std::isfinite(params.h)) throw FormationError("safety factor h must be >= 1");
   if (!positive(params.r0)) throw FormationError("reference scale r0 must be > 0");
+  if (!(params.width >= 0.0) || !std::isfinite(params.width)) throw FormationError("desired width must be >= 0");
   const auto& layers = shape.layers();
   std::vector<double> areas;
   for (const ShapeLayer& layer : layers) areas.push_back(area(layer.region));
@@ -113,7 +114,23 @@ Formation make_formation(const Shape& shape, int n, const FormationParams& param
     throw FormationError("shape '" + shape.name() + "': two slots coincide in xy on layers closer than l_s = " +
                          std::to_string(f.l_s) + " m; no scale separates them (increase d_z)");
   f.r = f.r0 * f.l_s / f.l_min;
+  if (params.width > 0.0 && y_extent(f) > 0.0) f.r = std::max(f.r, scale_for_width(f, params.width));
   return f;
+}
+
+double y_extent(const Formation& formation) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Slot& slot : formation.slots) {
+    lo = std::min(lo, slot.offset.y());
+    hi = std::max(hi, slot.offset.y());
+  }
+  return hi > lo ? hi - lo : 0.0;
+}
+
+double scale_for_width(const Formation& formation, double width) {
+  const double extent = y_extent(formation);
+  if (!(extent > 0.0)) throw std::invalid_argument("scale_for_width: the formation has no extent across y");
+  return width * formation.r0 / extent;
 }
 
 double converged_energy(const Shape& shape, int n, const FormationParams& params) {
@@ -225,9 +242,12 @@ bool Paas::apply(const SwarmEvent& event) {
   return true;
 }
 
-void Paas::set_shape(Shape shape) {
-  spdlog::info("paas: shape '{}' -> '{}' ({} layers)", shape_.name(), shape.name(), shape.layers().size());
+void Paas::set_shape(Shape shape, double width) {
+  if (!(width >= 0.0) || !std::isfinite(width)) throw FormationError("desired width must be >= 0");
+  spdlog::info("paas: shape '{}' -> '{}' ({} layers, width {} m)", shape_.name(), shape.name(), shape.layers().size(),
+               width);
   shape_ = std::move(shape);
+  params_.width = width;
 }
 
 const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, const std::optional<DvsState>& given_dvs) {

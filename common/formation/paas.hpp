@@ -31,6 +31,9 @@ struct FormationParams {
   double r_agent = 0.2;  // r_a: agent radius [m]
   double h = 1.5;        // safety factor h ≥ 1 of l_s = 2·h·r_a
   double r0 = 1.0;       // reference scale of the offsets p_ic (any value > 0; r is independent of it)
+  // Desired y-extent of the slot centres [m]; 0: the smallest safe scale. The scale is never below
+  // the safe one, so a width too small for the count is widened (a real swarm keeps its spacing).
+  double width = 0.0;
   LloydParams lloyd;
 };
 
@@ -76,6 +79,12 @@ std::vector<int> allocate_layers(const std::vector<double>& areas, int n);
 // Partition + scale: depends only on the shape, n and params (never on agent positions).
 Formation make_formation(const Shape& shape, int n, const FormationParams& params = {});
 
+// The y-extent of the slot offsets at scale r0 (0 for one slot or a line along x).
+double y_extent(const Formation& formation);
+// The scale r at which the undeformed formation spans `width` across y. Throws std::invalid_argument
+// when the slots have no extent across y.
+double scale_for_width(const Formation& formation, double width);
+
 // Reference of the "energy within 1 %" quality target: the CVT energy of the same Lloyd runs as
 // make_formation (same seeds) taken to full convergence (tolerance 0).
 double converged_energy(const Shape& shape, int n, const FormationParams& params = {});
@@ -117,7 +126,8 @@ class Paas {
   // present joiners, unknown leavers and repeated event ids change nothing and are logged; a
   // malformed event (NaN position, size mismatch, negative or repeated id) is rejected whole.
   bool apply(const SwarmEvent& event);
-  void set_shape(Shape shape);  // takes effect at the next recompute()
+  // Takes effect at the next recompute(); width as in FormationParams.
+  void set_shape(Shape shape, double width);
 
   // A new assignment (seq + 1) for the current agents. `positions` gives current positions (e.g.
   // from trajectories); an agent not listed keeps its last known one (its join position at first);

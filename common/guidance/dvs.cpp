@@ -82,16 +82,6 @@ std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const s
   return make_sigma(c - Eigen::Vector3d(s * d.x(), s * d.y(), d.z()), s * formation.r0, 1.0);
 }
 
-double scale_for_width(const formation::Formation& formation, double width) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const formation::Slot& slot : formation.slots) {
-    lo = std::min(lo, slot.offset.y());
-    hi = std::max(hi, slot.offset.y());
-  }
-  if (!(hi > lo)) throw std::invalid_argument("scale_for_width: the formation has no extent across y");
-  return width * formation.r0 / (hi - lo);
-}
-
 std::vector<std::pair<int, int>> neighbour_pairs(const formation::Formation& formation) {
   // Stretching by at most kMaxStretch shrinks any offset difference by at most that factor.
   const double reach = kMaxStretch * formation.l_min;

@@ -69,9 +69,6 @@ std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const s
 std::optional<DvsHead> plan_start(const traj::Trajectory* last, const formation::Formation& formation,
                                   const std::map<int, Eigen::Vector3d>& positions, std::int64_t t_ns);
 
-// The scale r at which the undeformed formation spans `width` across y (a scenario's start width).
-double scale_for_width(const formation::Formation& formation, double width);
-
 // Index pairs (i < j) whose xy offsets are at most kMaxStretch * l_min apart: for any stretch in
 // [1/kMaxStretch, kMaxStretch] a farther pair stays farther apart than the undeformed nearest
 // distance, and a Lloyd layout has near neighbours in every direction that get closer first, so

@@ -70,7 +70,7 @@ json to_json(const msg::FormationShape& m) {
     for (const auto& h : l.holes()) holes.push_back(ring(h));
     layers.push_back({{"z", l.z()}, {"polygon", ring(l.outer())}, {"holes", holes}});
   }
-  return {{"header", header(m.header())}, {"name", m.name().to_string()}, {"layers", layers}};
+  return {{"header", header(m.header())}, {"name", m.name().to_string()}, {"layers", layers}, {"width", m.width()}};
 }
 
 json to_json(const msg::FormationAssignment& m) {

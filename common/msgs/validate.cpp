@@ -140,6 +140,8 @@ std::string validate(const msg::FormationShape& m) {
   c.header(m.header());
   c.require(!m.layers().empty(), "no layers");
   c.require(m.layers().size() <= 32, "more than 32 layers");
+  c.finite(m.width(), "width");
+  c.require(!(m.width() < 0.0), "negative width");
   auto ring = [&c](const msg::Ring& r, const std::string& name) {
     c.require(r.points().size() >= 3 && r.points().size() <= 1024, name + " needs 3 to 1024 points");
     for (std::size_t i = 0; c.ok() && i < r.points().size(); ++i) {

@@ -195,23 +195,22 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
 
 std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& formation,
                                                  const Eigen::Vector3d& center, double width) {
-  double y_lo = INFINITY, y_hi = -INFINITY;
-  for (const auto& s : formation.slots) {
-    y_lo = std::min(y_lo, s.offset.y());
-    y_hi = std::max(y_hi, s.offset.y());
-  }
-  const bool flat_in_y = !(y_hi - y_lo > 1e-9 * formation.r0);
-  if (flat_in_y && formation.slots.size() > 1)
+  const double extent = formation::y_extent(formation);
+  if (!(extent > 1e-9 * formation.r0) && formation.slots.size() > 1)
     throw std::invalid_argument("the start formation of " + std::to_string(formation.slots.size()) +
                                 " agents has no extent across y to scale");
-  const double k = flat_in_y ? 0.0 : width / (y_hi - y_lo);
+  const double k = extent > 1e-9 * formation.r0 ? width / extent : 0.0;
   std::vector<Eigen::Vector3d> positions;
   for (const auto& s : formation.slots)
     positions.push_back(center + Eigen::Vector3d(k * s.offset.x(), k * s.offset.y(), s.offset.z()));
   return positions;
 }
 
-formation::FormationParams Scenario::formation_params() const { return params_for(agents.radius, h); }
+formation::FormationParams Scenario::formation_params() const {
+  formation::FormationParams p = params_for(agents.radius, h);
+  p.width = width;
+  return p;
+}
 
 std::vector<int> Scenario::agents_at(double t) const {
   std::set<int> present;
@@ -242,7 +241,7 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
   const AgentSpec agents = parse_agents(agents_key);
 
   const util::Yaml form = doc["formation"];
-  form.only_keys({"shape", "shape_file", "h"});
+  form.only_keys({"shape", "shape_file", "h", "width"});
   if (form.has("shape") == form.has("shape_file")) form.fail("needs exactly one of 'shape' or 'shape_file'");
   const util::Yaml shape_key = form.has("shape") ? form["shape"] : form["shape_file"];
   const std::string shape_name = shape_key.as<std::string>();
@@ -251,6 +250,7 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
   formation::Shape shape = shape_at(shape_key, shape_name, base_dir);
   const double h = form.get<double>("h", formation::FormationParams().h);
   if (!(h >= 1.0)) form["h"].fail("the safety factor must be >= 1");
+  const double width = form.has("width") ? positive(form["width"]) : 0.0;
 
   const util::Yaml limits = doc["limits"];
   limits.only_keys({"time"});
@@ -276,7 +276,7 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
 
   return Scenario{name,       doc.file(),     static_cast<std::uint64_t>(seed),
                   time_scale, agents,         std::move(start),
-                  std::move(shape), h,        std::move(world),
+                  std::move(shape), h,        width, std::move(world),
                   goal,       std::move(events), time_limit};
 }
 

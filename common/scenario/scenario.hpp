@@ -54,6 +54,7 @@ struct Scenario {
   std::vector<Eigen::Vector3d> start;  // start[i]: agent i, at rest
   formation::Shape shape;              // the desired formation
   double h = 1.5;                      // safety factor of l_s = 2·h·r_a
+  double width = 0.0;                  // desired y-extent [m]; 0: PAAS's smallest safe scale
   sim::World world;
   Eigen::Vector3d goal;
   std::vector<TimedEvent> events;  // sorted by t

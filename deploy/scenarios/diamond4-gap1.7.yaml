@@ -5,7 +5,7 @@ name: diamond4-gap1.7
 seed: 1
 time_scale: 1.0
 agents: {count: 4, radius: 0.2, v_max: 2.0, a_max: 7.0, start: {center: [-7, 0, 1.5], formation: diamond4, width: 3.5}}
-formation: {shape: diamond4, h: 1.5}
+formation: {shape: diamond4, h: 1.5, width: 3.5}   # the paper keeps it 3.5 m wide outside the gap
 world:
   bounds: [[-10, -5, 0], [10, 5, 3]]
   obstacles:

@@ -68,11 +68,11 @@ Scenario scenario_for(int n) {
   Scenario s{formation::solve_paas(formation::builtin_shape(n == 4 ? "diamond4" : "hexagon"), ids, at), kGap,
              kDistance};
   formation::Assignment& a = s.assignment;
-  const double paas_width = a.r / guidance::scale_for_width(a, 1.0);  // y-extent at the PAAS r
+  const double paas_width = a.r / formation::scale_for_width(a, 1.0);  // y-extent at the PAAS r
   if (n <= 7) {
-    a.r = std::max(a.r, guidance::scale_for_width(a, kWidth));
+    a.r = std::max(a.r, formation::scale_for_width(a, kWidth));
   } else {
-    a.r = guidance::scale_for_width(a, 1.5 * paas_width);
+    a.r = formation::scale_for_width(a, 1.5 * paas_width);
     s.gap = paas_width + kGapMargin;
     s.distance = 2.0 * paas_width;
   }

@@ -17,7 +17,7 @@ namespace dg::gapbench {
 
 namespace {
 
-constexpr double kStartWidth = 3.5;   // m, the formation's y-extent at the start
+constexpr double kStartWidth = 3.5;   // m, the formation's y-extent, desired and at the start
 constexpr double kRunUp = 7.0;        // m from the gap to the start and to the goal centroid
 constexpr double kHeight = 1.5;       // m, start and goal
 constexpr double kJitter = 0.2, kGapOffset = 0.3, kThicknessMin = 0.3, kThicknessMax = 0.6;
@@ -62,7 +62,7 @@ scenario::Scenario gap_scenario(const std::string& formation, double width, std:
   char name[64];
   std::snprintf(name, sizeof name, "%s-gap%.2f-trial%d", formation.c_str(), width, trial);
   scenario::Scenario sc{name, "", seed_of_trial, 1.0, scenario::AgentSpec{count->second, 0.2, 2.0, 7.0}, {},
-                        formation::load_shape(formation), 1.5, std::move(world), Eigen::Vector3d(kRunUp, 0.0, kHeight),
+                        formation::load_shape(formation), 1.5, kStartWidth, std::move(world), Eigen::Vector3d(kRunUp, 0.0, kHeight),
                         {}, 30.0};
   sc.start = scenario::formation_positions(formation::make_formation(sc.shape, sc.agents.count, sc.formation_params()),
                                            Eigen::Vector3d(-kRunUp, 0.0, kHeight), kStartWidth);

@@ -66,6 +66,7 @@ int play(const std::string& file, double wait_s) {
   // The shape first, acknowledged: dg-paas ignores a JOIN that arrives before it has a shape.
   msg::FormationShape shape;
   msgs::to_msg(sc.shape, shape);
+  shape.width(sc.width);
   if (!shapes->write(shape) || !shapes->wait_for_acks(wait)) {
     spdlog::error("dg/formation/shape not acknowledged within {} s", wait_s);
     return 1;
@@ -147,6 +148,10 @@ int main(int argc, char** argv) {
   auto* shape = app.add_subcommand("shape", "set the desired formation shape (dg-paas repartitions)");
   shape->add_option("shape", shape_file, "built-in name or YAML shape file")->required();
   shape->add_option("--d-z", d_z, "layer spacing for sliced solids, m")->capture_default_str();
+  double width = 0.0;
+  shape->add_option("--width", width, "desired y-extent of the formation, m (0: the smallest safe scale)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
 
   std::string scenario_file;
   auto* start = app.add_subcommand("start", "play a scenario: start JOIN, goal, then its events on time");
@@ -195,6 +200,7 @@ int main(int argc, char** argv) {
     if (*shape) {
       msg::FormationShape m;
       msgs::to_msg(formation::load_shape(shape_file, d_z), m);
+      m.width(width);
       return deliver(dds::Topic::FormationShape, m, wait_s);
     }
     if (*goal) {

@@ -21,7 +21,11 @@ namespace dg::paas {
 namespace {
 
 // What the DDS threads hand to the main loop, in arrival order: events must be applied in order.
-using Input = std::variant<formation::SwarmEvent, formation::Shape>;
+struct ShapeInput {
+  formation::Shape shape;
+  double width;  // FormationShape.width
+};
+using Input = std::variant<formation::SwarmEvent, ShapeInput>;
 
 struct Inbox {
   std::mutex mutex;
@@ -47,7 +51,7 @@ int run(const Options& options) {
     try {
       auto shape = msgs::from_msg(m);
       std::lock_guard<std::mutex> lock(inbox.mutex);
-      inbox.inputs.emplace_back(std::move(shape));
+      inbox.inputs.emplace_back(ShapeInput{std::move(shape), m.width()});
     } catch (const formation::FormationError& e) {
       spdlog::warn("ignored shape '{}' from sender {}: {}", m.name().to_string(), m.header().sender(), e.what());
     }
@@ -80,12 +84,10 @@ int run(const Options& options) {
     }
     bool changed = false;
     for (auto& input : inputs) {
-      if (auto* shape = std::get_if<formation::Shape>(&input)) {
-        spdlog::info("shape is now '{}' ({} layers)", shape->name(), shape->layers().size());
-        if (paas)
-          paas->set_shape(std::move(*shape));
-        else
-          paas.emplace(std::move(*shape), options.params);
+      if (auto* in = std::get_if<ShapeInput>(&input)) {
+        spdlog::info("shape is now '{}' ({} layers, width {} m)", in->shape.name(), in->shape.layers().size(), in->width);
+        if (!paas) paas.emplace(in->shape, options.params);
+        paas->set_shape(std::move(in->shape), in->width);
         changed = true;
       } else if (paas) {
         changed = paas->apply(std::get<formation::SwarmEvent>(input)) || changed;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 
@@ -130,7 +131,7 @@ TEST(Paas, ShapeChangeTakesEffectAtTheNextRecompute) {
   for (int i = 0; i < 12; ++i) join.agents.push_back(i);
   paas.apply(join);
   EXPECT_EQ(paas.recompute().layers.size(), 1u);
-  paas.set_shape(builtin_shape("frustum"));
+  paas.set_shape(builtin_shape("frustum"), 0.0);
   const Assignment& a = paas.recompute();
   EXPECT_EQ(a.seq, 2u);
   ASSERT_EQ(a.layers.size(), 2u);
@@ -154,6 +155,31 @@ TEST(Paas, SameInputsSameBits) {
     EXPECT_EQ(a.slots[i].agent, b.slots[i].agent);
     EXPECT_EQ(std::memcmp(a.slots[i].offset.data(), b.slots[i].offset.data(), 3 * sizeof(double)), 0);
   }
+}
+
+// The gap benchmark flies the diamond 3.5 m wide (the paper's), far wider than its safe spacing;
+// a width too narrow for the count never packs the drones closer than l_s.
+TEST(Paas, DesiredWidthSetsTheScaleButNeverBelowTheSafeOne) {
+  const Shape diamond = builtin_shape("diamond4");
+  const Formation safe = make_formation(diamond, 4);
+  FormationParams wide;
+  wide.width = 3.5;
+  const Formation f = make_formation(diamond, 4, wide);
+  EXPECT_NEAR(f.r / f.r0 * y_extent(f), 3.5, 1e-9);
+  EXPECT_GT(f.r, 1.5 * safe.r);
+  FormationParams narrow;
+  narrow.width = 0.1;
+  EXPECT_EQ(make_formation(diamond, 4, narrow).r, safe.r);
+  FormationParams bad;
+  bad.width = -1.0;
+  EXPECT_THROW(make_formation(diamond, 4, bad), FormationError);
+
+  Paas paas(diamond);
+  paas.apply({1, Kind::Join, {0, 1, 2, 3}, {Vector3d(0, 0, 1), Vector3d(1, 0, 1), Vector3d(0, 1, 1), Vector3d(1, 1, 1)}});
+  EXPECT_EQ(paas.recompute().r, safe.r);
+  paas.set_shape(diamond, 3.5);
+  EXPECT_EQ(paas.recompute().r, f.r);
+  EXPECT_THROW(paas.set_shape(diamond, std::nan("")), FormationError);
 }
 
 TEST(Paas, AssignHandlesMoreSlotsOrMoreAgents) {

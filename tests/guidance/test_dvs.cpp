@@ -41,7 +41,7 @@ TEST(Dvs, SlotPositionMatchesFormationAndJacobianIsExact) {
 
 TEST(Dvs, WidthScaleAndSpacing) {
   const formation::Assignment a = hexagon();
-  const double r = scale_for_width(a, 3.5);
+  const double r = formation::scale_for_width(a, 3.5);
   const Eigen::Matrix3Xd p = slot_positions(a, make_sigma(Eigen::Vector3d::Zero(), r, 1.0));
   EXPECT_NEAR(p.row(1).maxCoeff() - p.row(1).minCoeff(), 3.5, 1e-9);
   // At the assignment's own scale the neighbour pairs see exactly the PAAS spacing.

@@ -104,7 +104,7 @@ void expect_through_gap(double width, double center_y) {
   const sim::World world = gap_world(width, center_y);
   const WorldEnvironment env(world);
   formation::Assignment a = paas("diamond4", 4);
-  a.r = scale_for_width(a, 3.5);
+  a.r = formation::scale_for_width(a, 3.5);
   Guidance guidance;
   const Eigen::Vector3d goal(7.0, center_y, 1.5);
   const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &env, 120);
@@ -136,7 +136,7 @@ TEST(GuidanceGap, ThroughTheDecodedSwarmMap) {
   const MapEnvironment mapped(decoded);
   const WorldEnvironment truth(world);
   formation::Assignment a = paas("diamond4", 4);
-  a.r = scale_for_width(a, 3.5);
+  a.r = formation::scale_for_width(a, 3.5);
   Guidance guidance;
   const Eigen::Vector3d goal(7.0, 0.0, 1.5);
   const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &mapped, 120, &truth);

@@ -2,6 +2,7 @@
 // evaluates to the same states as the original at the same absolute times.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "AgentTrajectory.h"
@@ -68,6 +69,11 @@ TEST(Convert, ShapeAssignmentAndEventRoundTrip) {
   ms.header().seq(1);
   msgs::to_msg(shape, ms);
   EXPECT_EQ(msgs::validate(ms), "");
+  ms.width(-1.0);
+  EXPECT_NE(msgs::validate(ms), "") << "a negative width is refused";
+  ms.width(std::nan(""));
+  EXPECT_NE(msgs::validate(ms), "") << "a non-finite width is refused";
+  ms.width(3.5);
   const auto shape_back = msgs::from_msg(ms);
   ASSERT_EQ(shape_back.layers().size(), shape.layers().size());
   for (std::size_t l = 0; l < shape.layers().size(); ++l) {

@@ -136,6 +136,7 @@ TEST(ScenarioErrors, NameFileKeyAndReason) {
                       "formation");
   EXPECT_CONFIG_ERROR(replaced(kBase, "{shape: hexagon, h: 1.5}", "{shape: shapes/ring.yaml}"), "formation.shape");
   EXPECT_CONFIG_ERROR(replaced(kBase, "h: 1.5", "h: 0.5"), "formation.h");
+  EXPECT_CONFIG_ERROR(replaced(kBase, "h: 1.5", "h: 1.5, width: -2"), "formation.width");
   EXPECT_CONFIG_ERROR(replaced(kBase, "time: 60", "time: 10"), "events[0].t");  // leave at 12 > limit
   EXPECT_CONFIG_ERROR(replaced(kBase, "limits: {time: 60}", ""), "limits");
 }
@@ -232,6 +233,7 @@ TEST(ShippedScenarios, MatchThePaperExperiments) {
   double y_lo = 1e9, y_hi = -1e9;
   for (const Vector3d& p : gap.start) y_lo = std::min(y_lo, p.y()), y_hi = std::max(y_hi, p.y());
   EXPECT_NEAR(y_hi - y_lo, 3.5, 1e-9);
+  EXPECT_EQ(gap.formation_params().width, 3.5);  // and it stays that wide outside the gap
   EXPECT_GT(gap.world.distance(Vector3d(0, 0, 1.5)), 0.8);  // the opening is 1.7 m wide
   EXPECT_LT(gap.world.distance(Vector3d(0, 0.9, 1.5)), 0.0);
 }
