@@ -116,11 +116,28 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
                 std::to_string(st.rejected_sidestep) + " cannot step around them; " +
                 std::to_string(st.rejected_spacing) + " variants break l_s)");
   }
+  // A DVS already closer than the clearance (in a gap) must not get closer still.
+  const double allowed = in.env ? std::min(clearance, slot_clearance(a, in.state.col(0), *in.env)) : 0.0;
   try {
-    DvsPlan planned = optimize(in, *primitive, speed_limit(in));
+    // The time weight sets how hard the plan pushes against the speed limit; while the formation
+    // waits for a member it must not push against the lowered one.
+    const double v_max = speed_limit(in);
+    OptimizerParams optimizer = params_.optimizer;
+    optimizer.w_time *= (v_max / in.v_max) * (v_max / in.v_max);
+    DvsPlan planned = optimize(in, *primitive, v_max, optimizer, true);
+    // The penalties are sampled, so a plan can graze a wall corner between samples. Once more from
+    // cold, sampled twice as densely with a stiffer clearance: the warm start would repeat the graze.
+    const auto grazes = [&](const DvsPlan& p) {
+      return in.env && !primitive->sidestep && p.diagnostics.check->min_clearance < allowed;
+    };
+    if (grazes(planned)) {
+      OptimizerParams strict = optimizer;
+      strict.samples_per_piece *= 2;
+      strict.w_clearance *= 10.0;
+      planned = optimize(in, *primitive, v_max, strict, false);
+    }
     planned.diagnostics.search_ms = out.diagnostics.search_ms;
     planned.diagnostics.search = out.diagnostics.search;
-    // A DVS already closer than the clearance (in a gap) must not get closer still.
     const PlanCheck& c = *planned.diagnostics.check;
     // The optimizer bounds r >= 0.9 min(r now, primitive r) and alpha >= 1 / kMaxStretch by penalties;
     // far below them (through zero, seen once in the gap benchmark) the plan is numerically broken.
@@ -128,8 +145,7 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
       out.diagnostics = planned.diagnostics;
       return hold("optimized DVS collapses (r " + std::to_string(c.min_r) + " m, alpha " + std::to_string(c.min_alpha) + ")");
     }
-    if (in.env && !primitive->sidestep &&
-        c.min_clearance < std::min(clearance, slot_clearance(a, in.state.col(0), *in.env))) {
+    if (grazes(planned)) {
       out.diagnostics = planned.diagnostics;
       return hold("optimized DVS comes within " + std::to_string(c.min_clearance) + " m of an obstacle");
     }
@@ -152,7 +168,8 @@ double Guidance::speed_limit(const GuidanceInput& in) const {
   return in.v_max * std::clamp(k, params_.wait_floor, 1.0);
 }
 
-DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, double v_max) {
+DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, double v_max,
+                           const OptimizerParams& optimizer, bool warm) {
   const formation::Assignment& a = *in.assignment;
   const Vector5d from = in.state.col(0);
   const Vector5d to = primitive.to_goal ? make_sigma(in.goal, a.r, 1.0) : make_sigma(primitive.end, primitive.r, primitive.alpha);
@@ -169,7 +186,7 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
     q.col(k - 1) = make_sigma(from.head<3>() + (to.head<3>() - from.head<3>()) * k / M, primitive.r, primitive.alpha);
   Eigen::VectorXd T = Eigen::VectorXd::Constant(M, std::max(0.3, length / M / (0.5 * v_max)));
   // Warm start: the rest of the last plan, resampled onto M pieces, when it followed the same primitive.
-  if (last_ && last_->primitive && last_->primitive->yaw == primitive.yaw && last_->primitive->pitch == primitive.pitch &&
+  if (warm && last_ && last_->primitive && last_->primitive->yaw == primitive.yaw && last_->primitive->pitch == primitive.pitch &&
       last_->primitive->variant == primitive.variant) {
     const traj::Trajectory& prev = last_->trajectory;
     const double t0 = prev.local_time(in.start_ns), remaining = prev.duration() - t0;
@@ -190,7 +207,7 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   limits.r_min = deform.scale ? 0.9 * std::min(from(kR), primitive.r) : a.r;
   // Not above the assignment's r even when the DVS is larger (after a leave): a larger DVS costs
   // nothing in free space, so without the bound the receding horizon would put off shrinking forever.
-  limits.r_max = deform.scale ? 1.02 * a.r : a.r;
+  limits.r_max = deform.scale ? 1.005 * a.r : a.r;
   limits.alpha_min = deform.affine ? std::min(from(kAlpha), 1.0 / kMaxStretch) : 1.0;
   limits.alpha_max = deform.affine ? std::max(from(kAlpha), kMaxStretch) : 1.0;
   limits.l_s = a.l_s * (1.0 + params_.spacing_slack);
@@ -200,7 +217,11 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   // A second-tier primitive passes obstacles between the slots: the agents keep clear of them, and
   // a slot clearance term would only bend the DVS around every tree.
   const Environment* env = primitive.sidestep ? nullptr : in.env;
-  DvsSolution solution = optimize_dvs(in.state, rest_at(to), q, T, limits, a, env, params_.optimizer, in.start_ns);
+  // The bounds are penalties: for a baseline's fixed degree of freedom, stiff enough that the time
+  // weight cannot buy speed by bending it.
+  OptimizerParams bounded = optimizer;
+  if (!deform.scale || !deform.affine) bounded.w_bounds *= 100.0;
+  DvsSolution solution = optimize_dvs(in.state, rest_at(to), q, T, limits, a, env, bounded, in.start_ns);
   out.diagnostics.optimize_ms = ms_since(start);
   out.diagnostics.lbfgs = solution.result.status;
   out.diagnostics.iterations = solution.result.iterations;

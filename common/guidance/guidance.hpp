@@ -34,7 +34,7 @@ struct GuidanceParams {
   double margin = 0.1;           // slots keep r_a + margin from obstacles
   double optimizer_slack = 0.04; // m of clearance the optimizer adds (the search: search.clearance_slack)
   double spacing_slack = 0.02;   // relative spacing the optimizer adds to l_s
-  double speed_slack = 0.03;     // the optimizer aims at (1 - this) v_max, a_max: sampling overshoots
+  double speed_slack = 0.01;     // the optimizer aims at (1 - this) v_max, a_max: sampling overshoots
   double piece_length = 1.5;     // m of path per MINCO piece
   double check_dt = 0.05;        // s between the checked samples of a plan
   // Formation feedback (as in virtual structures since Lewis & Tan): the DVS slows down while its
@@ -100,7 +100,8 @@ class Guidance {
   const GuidanceParams& params() const { return params_; }
 
  private:
-  DvsPlan optimize(const GuidanceInput& input, const Primitive& primitive, double v_max);
+  DvsPlan optimize(const GuidanceInput& input, const Primitive& primitive, double v_max,
+                   const OptimizerParams& optimizer, bool warm);
   double speed_limit(const GuidanceInput& input) const;  // v_max after the formation feedback
 
   GuidanceParams params_;

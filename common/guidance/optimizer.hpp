@@ -33,10 +33,10 @@ struct DvsLimits {
 
 struct OptimizerParams {
   Vector5d w_energy = (Vector5d() << 1.0, 1.0, 1.0, 4.0, 4.0).finished();  // jerk weight per dimension
-  double w_time = 20.0;                                                    // w_T
+  double w_time = 300.0;                                                   // w_T
   int samples_per_piece = 10;
   int n_theta = 2, n_phi = 8;  // contour sphere sampling (polar rings from the equator, azimuths)
-  double w_dynamics = 1e4, w_bounds = 1e6, w_spacing = 1e6, w_clearance = 1e5;
+  double w_dynamics = 1e5, w_bounds = 1e6, w_spacing = 1e6, w_clearance = 1e5;
   traj::LbfgsParams lbfgs = [] {
     traj::LbfgsParams p;
     p.max_iterations = 200;

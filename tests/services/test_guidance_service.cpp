@@ -74,9 +74,11 @@ TEST(GuidanceService, PlansTheDvsFromTheFormationTowardTheGoal) {
   EXPECT_NEAR(s0(4), 1.0, 1e-6);  // ... undeformed
   const Eigen::VectorXd s_end = first.position(first.duration());
   EXPECT_GT(s_end(0), s0(0) + 1.0);  // and moves toward the goal
-  // Consecutive plans start in the future and continue one another (no jump for the agents).
-  const auto later = msgs::from_msg(plans.back());
-  EXPECT_GT(later.t0_ns(), first.t0_ns());
-  const Eigen::VectorXd on_first = first.position(first.local_time(later.t0_ns()));
-  EXPECT_LT((later.position(0.0).head<3>() - on_first.head<3>()).norm(), 0.05);
+  // Each plan starts in the future, on the plan before it: the agents see no jump at a handover.
+  for (std::size_t k = 1; k < plans.size(); ++k) {
+    const auto before = msgs::from_msg(plans[k - 1]), next = msgs::from_msg(plans[k]);
+    EXPECT_GT(next.t0_ns(), before.t0_ns());
+    const Eigen::VectorXd on_before = before.position(before.local_time(next.t0_ns()));
+    EXPECT_LT((next.position(0.0) - on_before).norm(), 1e-3) << "plan " << k;
+  }
 }
