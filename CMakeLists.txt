@@ -29,6 +29,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)  # libnetfilter_queue (dg-netem) has no CMake package
 
 include(CTest)
 include(GoogleTest)

@@ -1,0 +1,203 @@
+#include "emulator.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <libnetfilter_queue/libnetfilter_queue.h>
+#include <linux/netfilter.h>
+#include <poll.h>
+#include <spawn.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <stdexcept>
+#include <vector>
+
+#include "util/process.hpp"
+
+extern char** environ;
+
+namespace dg::netem {
+
+namespace {
+
+// Runs a command (found on PATH) with its output discarded; its exit code, or -1.
+int run(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  const int err = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (err != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::vector<std::string> rule(const char* action, const std::string& dev, int queue) {
+  return {"iptables", "-w", "5",           action,      "OUTPUT", "-o", dev, "-j", "NFQUEUE", "--queue-num",
+          std::to_string(queue), "--queue-bypass"};
+}
+
+struct Held {
+  std::uint32_t id;
+  std::int64_t release_ns;
+};
+
+struct Queue {
+  explicit Queue(Link l) : link(std::move(l)) {}
+  Link link;
+  nfq_q_handle* handle = nullptr;
+  std::deque<Held> held;  // in release order: the link never reorders
+  bool stopping = false;  // accept whatever still arrives
+  std::uint64_t passed = 0, dropped = 0;
+
+  void verdict(std::uint32_t id, bool accept) {
+    nfq_set_verdict(handle, id, accept ? NF_ACCEPT : NF_DROP, 0, nullptr);
+    ++(accept ? passed : dropped);
+  }
+  void release_due(std::int64_t now) {
+    while (!held.empty() && held.front().release_ns <= now) {
+      verdict(held.front().id, true);
+      held.pop_front();
+    }
+  }
+};
+
+int on_packet(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void* data) {
+  auto& q = *static_cast<Queue*>(data);
+  const std::uint32_t id = ntohl(nfq_get_msg_packet_hdr(nfa)->packet_id);
+  if (q.stopping) {
+    q.verdict(id, true);
+    return 0;
+  }
+  // Only the IPv4 header is copied to us; its total length is the packet's size on the wire.
+  unsigned char* payload = nullptr;
+  const int copied = nfq_get_payload(nfa, &payload);
+  std::size_t bytes = copied > 0 ? static_cast<std::size_t>(copied) : 0;
+  if (copied >= 4) bytes = (static_cast<std::size_t>(payload[2]) << 8) | payload[3];
+  const auto v = q.link.offer(now_ns(), bytes);
+  if (v.drop)
+    q.verdict(id, false);  // at once: holding a lost packet would only fill the kernel's queue
+  else
+    q.held.push_back({id, v.release_ns});
+  return 0;
+}
+
+// Hands every message waiting on the socket to on_packet; false on a socket error.
+bool drain(nfq_handle* h, int fd, std::vector<char>& buf) {
+  for (;;) {
+    const ssize_t n = recv(fd, buf.data(), buf.size(), MSG_DONTWAIT);
+    if (n > 0) {
+      nfq_handle_packet(h, buf.data(), static_cast<int>(n));
+      continue;
+    }
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) return true;
+    if (n < 0 && errno == ENOBUFS) {
+      // The kernel could not hand us a packet (our socket buffer was full) and dropped it: a loss
+      // the profile did not ask for, so say so.
+      spdlog::warn("netlink socket overrun: the kernel dropped packets");
+      continue;
+    }
+    spdlog::error("reading the queue: {}", n == 0 ? "closed" : std::strerror(errno));
+    return false;
+  }
+}
+
+}  // namespace
+
+bool tc_available(const std::string& dev, const LinkProfile& p) {
+  std::vector<std::string> args{"tc", "qdisc", "add", "dev", dev, "root", "netem", "delay", num(p.delay_ms) + "ms",
+                                num(p.jitter_ms) + "ms", "loss", num(p.loss * 100) + "%"};
+  if (p.rate_mbit > 0) args.insert(args.end(), {"rate", num(p.rate_mbit) + "mbit"});
+  return run(args) == 0;
+}
+
+int run_tc(const std::string& dev) {
+  std::printf("ready\n");
+  std::fflush(stdout);
+  while (util::sleep_while_running(std::chrono::milliseconds(100))) {
+  }
+  if (run({"tc", "qdisc", "del", "dev", dev, "root"}) != 0) {
+    spdlog::error("cannot remove the netem qdisc of {}", dev);
+    return 1;
+  }
+  return 0;
+}
+
+int run_nfqueue(const std::string& dev, int queue, Link link) {
+  Queue q(std::move(link));
+  nfq_handle* h = nfq_open();
+  if (!h) throw std::runtime_error(std::string("cannot open netfilter queue netlink: ") + std::strerror(errno));
+  q.handle = nfq_create_queue(h, static_cast<std::uint16_t>(queue), &on_packet, &q);
+  if (!q.handle) {
+    nfq_close(h);
+    throw std::runtime_error("cannot bind NFQUEUE " + std::to_string(queue) + " (another emulator on it?)");
+  }
+  nfq_set_mode(q.handle, NFQNL_COPY_PACKET, 4);
+  // Held packets count against the kernel's queue; netem's default limit is 1000, ours is roomier so
+  // a second of 50 Mbit/s traffic fits.
+  nfq_set_queue_maxlen(q.handle, 10000);
+  const int fd = nfq_fd(h);
+  const int rcvbuf = 8 << 20;
+  setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf);
+
+  // Listening before the rule exists, so no packet meets an empty queue.
+  if (run(rule("-I", dev, queue)) != 0) {
+    nfq_destroy_queue(q.handle);
+    nfq_close(h);
+    throw std::runtime_error("iptables could not add the NFQUEUE rule on " + dev + " (is iptables installed?)");
+  }
+  std::printf("ready\n");
+  std::fflush(stdout);
+
+  std::vector<char> buf(1 << 16);
+  bool ok = true;
+  while (ok && util::running()) {
+    const std::int64_t now = now_ns();
+    q.release_due(now);
+    std::int64_t wait = 100'000'000;  // wake up now and then to notice a stop
+    if (!q.held.empty()) wait = std::min(wait, q.held.front().release_ns - now);
+    const timespec ts{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
+    pollfd p{fd, POLLIN, 0};
+    if (ppoll(&p, 1, &ts, nullptr) > 0) ok = drain(h, fd, buf);
+  }
+
+  // Packets in flight at the stop are delivered, not lost: no new ones are queued once the rule is
+  // gone, then those already queued or held are accepted.
+  const bool removed = run(rule("-D", dev, queue)) == 0;
+  q.stopping = true;
+  drain(h, fd, buf);
+  for (const auto& held : q.held) q.verdict(held.id, true);
+  q.held.clear();
+  nfq_destroy_queue(q.handle);
+  nfq_close(h);
+  spdlog::info("{} packets passed, {} dropped", q.passed, q.dropped);
+  if (!removed) spdlog::error("cannot remove the NFQUEUE rule on {}", dev);
+  return ok && removed ? 0 : 1;
+}
+
+}  // namespace dg::netem
