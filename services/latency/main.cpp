@@ -2,12 +2,18 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include <optional>
+
 #include "PointCloud.h"
+#include "latency/netns.hpp"
 #include "latency/ping.hpp"
+#include "netem/link.hpp"
 #include "util/process.hpp"
 
 using namespace dg;
@@ -15,7 +21,7 @@ using namespace dg;
 namespace {
 
 // Sizes from "100,500,2000"; empty with a message in `error` when one is not a whole number in
-// [1, MAX_CLOUD_POINTS].
+// [1, max_points()].
 std::vector<int> parse_points(const std::string& list, std::string& error) {
   std::vector<int> out;
   std::stringstream in(list);
@@ -28,9 +34,10 @@ std::vector<int> parse_points(const std::string& list, std::string& error) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size() || v < 1 || v > msg::MAX_CLOUD_POINTS) {
+    if (used == 0 || used != item.size() || v < 1 || v > latency::max_points()) {
       error = "--points: '" + item + "' is not a cloud size; each must be a whole number in [1, " +
-              std::to_string(msg::MAX_CLOUD_POINTS) + "] (MAX_CLOUD_POINTS of idl/PointCloud.idl)";
+              std::to_string(latency::max_points()) + "] (at most " + std::to_string(latency::kMaxParts) +
+              " samples of MAX_CLOUD_POINTS = " + std::to_string(msg::MAX_CLOUD_POINTS) + ", idl/PointCloud.idl)";
       return {};
     }
     out.push_back(static_cast<int>(v));
@@ -56,7 +63,9 @@ int main(int argc, char** argv) {
   std::string points = "100,500,1000,2000", link = "none", qos = "tuned", json_path, svg_path;
   bool echo = false, external_echo = false;
   int parent_pid = 0;
-  app.add_option("--points", points, "cloud sizes, comma separated, each in [1, 2000]")->capture_default_str();
+  app.add_option("--points", points,
+                 "cloud sizes, comma separated, each in [1, 20000]; above 2000 a cloud travels as several samples")
+      ->capture_default_str();
   app.add_option("--samples", options.samples, "measured round trips per size")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -66,7 +75,9 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", options.timeout_s, "s; a pong later than this is a lost sample")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--link", link, "link emulation: none (5g-good, 5g-busy, degraded are not built yet)")
+  app.add_option("--link", link,
+                 std::string("link profile: ") + netem::kProfileNames +
+                     "; other than none, pinger and echo run in network namespaces of their own (root)")
       ->capture_default_str();
   app.add_option("--qos", qos, "tuned: the topic table's QoS; default: Fast DDS's default endpoint QoS")
       ->capture_default_str()
@@ -87,11 +98,12 @@ int main(int argc, char** argv) {
 
   std::string error;
   options.points = parse_points(points, error);
-  if (link == "5g-good" || link == "5g-busy" || link == "degraded")
-    error = "--link " + link + ": link emulation is not built yet (it needs network namespaces and a userspace "
-            "NFQUEUE emulator); only --link none works";
-  else if (link != "none")
-    error = "--link " + link + ": unknown link profile; known: none, 5g-good, 5g-busy, degraded";
+  const auto profile = netem::find_profile(link);
+  const bool emulated = profile && link != "none";
+  if (!profile)
+    error = "--link " + link + ": unknown link profile; known: " + netem::kProfileNames;
+  else if (emulated && external_echo)
+    error = "--link " + link + " runs its own echo in a namespace; --external-echo needs --link none";
   if (!error.empty()) {
     std::fprintf(stderr, "dg-latency: %s\n", error.c_str());
     return 2;
@@ -100,7 +112,18 @@ int main(int argc, char** argv) {
   options.spawn_echo = !external_echo;
   options.log_level = process.log_level;
 
+  if (emulated) {
+    // Both peers on `lan`: multicast discovery, which is fine on our private bridge, and UDP over the
+    // namespace's only interface (local's shared memory and loopback would never cross the link).
+    setenv("DG_PROFILE", "lan", 1);
+  }
+
   return util::run_main("dg-latency", process, [&] {
+    std::optional<latency::Netns> netns;
+    if (emulated) {
+      netns.emplace(link);
+      options.echo_wrapper = netns->exec_in("d1");
+    }
     const auto result = latency::ping(options);
     if (!result) {
       spdlog::warn("interrupted: no results written");
@@ -110,6 +133,10 @@ int main(int argc, char** argv) {
     const std::string title = "dg-latency, profile " + result->profile + ", " + qos + " QoS, link " + link;
     std::printf("%s; one-way latency = round trip / 2, ms; %d warm-up round trips per size not counted\n%s",
                 title.c_str(), options.warmup, latency::table(rows).c_str());
+    if (emulated)
+      std::printf("link %s (%s), both directions; configured = delay + serialization at the rate, ms\n%s",
+                  link.c_str(), netem::describe(*profile).c_str(),
+                  latency::link_table(rows, profile->delay_ms, profile->rate_mbit).c_str());
     int code = 0;
     for (const auto& r : rows) {
       if (r.mismatched > 0) std::printf("%d points: %d stale or wrong-size pongs dropped\n", r.points, r.mismatched);
@@ -119,7 +146,15 @@ int main(int argc, char** argv) {
       }
     }
     std::fflush(stdout);
-    if (!json_path.empty() && !write_file(json_path, latency::to_json(rows).dump(2) + "\n")) {
+    auto json = latency::to_json(rows);
+    if (emulated)
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const double c = latency::configured_ms(profile->delay_ms, profile->rate_mbit, rows[i].points);
+        json[i]["link"] = link;
+        json[i]["configured_ms"] = std::round(c * 1000) / 1000;
+        json[i]["within_10pct"] = latency::within_10pct(rows[i], c);
+      }
+    if (!json_path.empty() && !write_file(json_path, json.dump(2) + "\n")) {
       spdlog::error("cannot write {}", json_path);
       code = 1;
     }

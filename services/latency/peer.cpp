@@ -23,10 +23,11 @@ std::string describe(int status) {
 }
 }  // namespace
 
-EchoPeer::EchoPeer(std::vector<std::string> args) {
+EchoPeer::EchoPeer(std::vector<std::string> args, const std::vector<std::string>& wrapper) {
   // /proc/self/exe, not argv[0]: the pinger may have been started through PATH or a relative path.
   const std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
   args.insert(args.begin(), exe);
+  args.insert(args.begin(), wrapper.begin(), wrapper.end());
   args.push_back("--parent-pid");
   args.push_back(std::to_string(getpid()));
   std::vector<char*> argv;
@@ -37,11 +38,11 @@ EchoPeer::EchoPeer(std::vector<std::string> args) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addclosefrom_np(&actions, 3);
-  const int err = posix_spawn(&pid_, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  const int err = posix_spawnp(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (err != 0) {
     pid_ = -1;
-    throw std::runtime_error("cannot start the echo peer " + exe + ": " + std::strerror(err));
+    throw std::runtime_error(std::string("cannot start the echo peer ") + argv[0] + ": " + std::strerror(err));
   }
 }
 

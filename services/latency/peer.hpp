@@ -11,8 +11,10 @@ namespace dg::latency {
 
 class EchoPeer {
  public:
-  // Spawns this executable with `args` (plus --parent-pid); throws std::runtime_error on failure.
-  explicit EchoPeer(std::vector<std::string> args);
+  // Spawns this executable with `args` (plus --parent-pid), behind `wrapper` when given (e.g.
+  // `ip netns exec NS`, which execs in place, so the PID is still the echo's); throws
+  // std::runtime_error on failure.
+  explicit EchoPeer(std::vector<std::string> args, const std::vector<std::string>& wrapper = {});
   ~EchoPeer();
   EchoPeer(const EchoPeer&) = delete;
   EchoPeer& operator=(const EchoPeer&) = delete;

@@ -4,6 +4,7 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -17,6 +18,8 @@
 
 namespace dg::latency {
 
+int max_points() { return kMaxParts * msg::MAX_CLOUD_POINTS; }
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -27,27 +30,35 @@ dds::NodeOptions node_options(const char* name, bool default_qos) {
   return o;
 }
 
-// Finite points on a 10 m cube; the values do not matter, only the size on the wire.
-msg::PointCloud make_cloud(int points) {
-  msg::PointCloud m;
-  m.agent(0);
-  m.points().resize(static_cast<std::size_t>(points));
-  for (int i = 0; i < points; ++i) {
-    m.points()[i].x(static_cast<float>(i % 100) * 0.1f);
-    m.points()[i].y(static_cast<float>((i / 100) % 100) * 0.1f);
-    m.points()[i].z(static_cast<float>(i / 10000) * 0.1f);
+// A cloud of `points` finite points on a 10 m cube (the values do not matter, only the size on the
+// wire), split into parts of at most MAX_CLOUD_POINTS; part k is instance (agent) k.
+std::vector<msg::PointCloud> make_cloud(int points) {
+  std::vector<msg::PointCloud> parts;
+  for (int first = 0; first < points; first += msg::MAX_CLOUD_POINTS) {
+    msg::PointCloud& m = parts.emplace_back();
+    m.agent(static_cast<int>(parts.size()) - 1);
+    m.points().resize(static_cast<std::size_t>(std::min(points - first, msg::MAX_CLOUD_POINTS)));
+    for (std::size_t j = 0; j < m.points().size(); ++j) {
+      const int i = first + static_cast<int>(j);
+      m.points()[j].x(static_cast<float>(i % 100) * 0.1f);
+      m.points()[j].y(static_cast<float>((i / 100) % 100) * 0.1f);
+      m.points()[j].z(static_cast<float>(i / 10000) * 0.1f);
+    }
   }
-  return m;
+  return parts;
 }
 
-// The one ping in flight. The writer restamps the header of every sample it sends, so the echo
-// returns the payload untouched and the ping's number travels in origin.x (exact below 2^53).
+// The one ping (all parts of one cloud) in flight. The writer restamps the header of every sample
+// it sends, so the echo returns the payload untouched and the ping's number travels in origin.x
+// (exact below 2^53), the part's index in agent.
 struct Outstanding {
   std::mutex mutex;
   std::condition_variable arrived_cv;
   double seq = 0;
-  std::size_t points = 0;
-  bool arrived = false;
+  std::vector<std::size_t> part_points;  // expected size of each part
+  std::vector<bool> returned;
+  std::size_t missing = 0;  // parts not back yet
+  bool arrived = false;     // every part back
   Clock::time_point at;
   int mismatched = 0;
 };
@@ -60,10 +71,14 @@ std::optional<PingResult> ping(const PingOptions& options) {
   auto pongs = node.reader<msg::PointCloud>(dds::Topic::LatencyPong, [&](const msg::PointCloud& m) {
     const auto now = Clock::now();  // first, so the lock and the checks are not counted
     std::lock_guard<std::mutex> lock(out.mutex);
-    if (out.arrived || m.origin().x() != out.seq || m.points().size() != out.points) {
+    const auto part = static_cast<std::size_t>(m.agent());
+    if (m.origin().x() != out.seq || part >= out.part_points.size() || out.returned[part] ||
+        m.points().size() != out.part_points[part]) {
       ++out.mismatched;
       return;
     }
+    out.returned[part] = true;
+    if (--out.missing > 0) return;
     out.arrived = true;
     out.at = now;
     out.arrived_cv.notify_one();
@@ -73,7 +88,8 @@ std::optional<PingResult> ping(const PingOptions& options) {
   std::optional<EchoPeer> peer;
   if (options.spawn_echo) {
     peer.emplace(std::vector<std::string>{"--echo", "--qos", options.default_qos ? "default" : "tuned",
-                                          "--log-level", options.log_level});
+                                          "--log-level", options.log_level},
+                 options.echo_wrapper);
     spdlog::info("echo peer started as a separate process, pid {}", peer->pid());
   }
   const auto check_peer = [&] {
@@ -97,7 +113,7 @@ std::optional<PingResult> ping(const PingOptions& options) {
   double seq = 0;
   PingResult result{{}, node.profile()};
   for (int points : options.points) {
-    msg::PointCloud cloud = make_cloud(points);
+    std::vector<msg::PointCloud> cloud = make_cloud(points);
     std::vector<double> one_way_ms;
     int lost = 0;
     int mismatched_before = 0;
@@ -107,15 +123,21 @@ std::optional<PingResult> ping(const PingOptions& options) {
     }
     for (int k = 0; k < options.warmup + options.samples; ++k) {
       if (!util::running()) return std::nullopt;
-      cloud.origin().x(++seq);
+      ++seq;
       std::unique_lock<std::mutex> lock(out.mutex);
       out.seq = seq;
-      out.points = cloud.points().size();
+      out.part_points.clear();
+      for (auto& part : cloud) {
+        part.origin().x(seq);
+        out.part_points.push_back(part.points().size());
+      }
+      out.returned.assign(cloud.size(), false);
+      out.missing = cloud.size();
       out.arrived = false;
       lock.unlock();
       const auto sent = Clock::now();
       // A best-effort write that is refused never leaves; its timeout below counts it as lost.
-      pings->write(cloud);
+      for (auto& part : cloud) pings->write(part);
       lock.lock();
       const bool arrived = out.arrived_cv.wait_until(lock, sent + timeout, [&] { return out.arrived; });
       const auto at = out.at;

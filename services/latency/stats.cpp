@@ -88,6 +88,31 @@ std::string table(const std::vector<Row>& rows) {
   return out;
 }
 
+double configured_ms(double delay_ms, double rate_mbit, int points) {
+  if (rate_mbit <= 0) return delay_ms;
+  const double bytes = 12.0 * points + 130.0;  // a cloud split in parts has ~130 B more a part: noise
+  return delay_ms + bytes * 8e-3 / rate_mbit;
+}
+
+bool within_10pct(const Row& r, double configured) {
+  return r.samples > 0 && std::abs(r.avg_ms - configured) <= 0.1 * configured;
+}
+
+std::string link_table(const std::vector<Row>& rows, double delay_ms, double rate_mbit) {
+  std::string out = "points  configured     avg     p50    diff  within 10 %\n";
+  for (const auto& r : rows) {
+    const double c = configured_ms(delay_ms, rate_mbit, r.points);
+    char line[160];
+    if (r.samples == 0)
+      std::snprintf(line, sizeof line, "%6d  %10.3f       -       -       -  no\n", r.points, c);
+    else
+      std::snprintf(line, sizeof line, "%6d  %10.3f %7.3f %7.3f %+6.1f %%  %s\n", r.points, c, r.avg_ms, r.p50_ms,
+                    100.0 * (r.avg_ms - c) / c, within_10pct(r, c) ? "yes" : "no");
+    out += line;
+  }
+  return out;
+}
+
 std::string svg(const std::vector<Row>& rows, const std::string& title) {
   constexpr double W = 640, H = 400, L = 64, R = 20, T = 40, B = 48;
   std::vector<const Row*> shown;

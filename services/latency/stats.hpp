@@ -23,6 +23,14 @@ Row summarize(int points, std::vector<double> one_way_ms, int lost, int mismatch
 // statistic is null. Milliseconds rounded to the microsecond.
 nlohmann::ordered_json to_json(const std::vector<Row>& rows);
 std::string table(const std::vector<Row>& rows);
+// What a link profile configures for a cloud of `points` one way: its delay plus the serialization
+// of the cloud's bytes at `rate_mbit` (0: unlimited), 12 B a point and ~130 B of headers.
+double configured_ms(double delay_ms, double rate_mbit, int points);
+// Whether a row's mean is within 10 % of configured_ms; false without samples.
+bool within_10pct(const Row& r, double configured);
+// Measured against configured, one line a size.
+std::string link_table(const std::vector<Row>& rows, double delay_ms, double rate_mbit);
+
 // Latency against cloud size: the p50 line over the min–max band, p99 as markers.
 std::string svg(const std::vector<Row>& rows, const std::string& title);
 

@@ -142,6 +142,19 @@ TEST(LatencyStats, NoSampleGivesNullsInJsonAndDashesInTheTable) {
   EXPECT_NE(latency::table({r}).find("       -"), std::string::npos);
 }
 
+TEST(LatencyStats, ConfiguredLatencyIsTheDelayPlusSerializationAtTheRate) {
+  EXPECT_DOUBLE_EQ(latency::configured_ms(10, 0, 5000), 10);
+  // 5000 points: 60 130 B at 50 Mbit/s take 9.62 ms.
+  EXPECT_NEAR(latency::configured_ms(25, 50, 5000), 25 + 60130 * 8 / 50e3, 1e-9);
+  const auto near = latency::summarize(100, {10.5, 10.9}, 0, 0), far = latency::summarize(100, {11.5}, 0, 0);
+  EXPECT_TRUE(latency::within_10pct(near, 10));
+  EXPECT_FALSE(latency::within_10pct(far, 10));
+  EXPECT_FALSE(latency::within_10pct(latency::summarize(100, {}, 3, 0), 10));
+  const auto t = latency::link_table({near, far}, 10, 0);
+  EXPECT_NE(t.find("+7.0 %  yes"), std::string::npos) << t;
+  EXPECT_NE(t.find("+15.0 %  no"), std::string::npos) << t;
+}
+
 TEST(LatencyStats, SvgHasTheBandTheMedianLineAndAMarkerPerSize) {
   const auto svg = latency::svg({latency::summarize(100, {0.1, 0.2}, 0, 0), latency::summarize(2000, {0.3, 0.5}, 0, 0)},
                                 "a <title>");
@@ -202,14 +215,30 @@ TEST(LatencyTool, SigtermStopsThePingerAndItsEcho) {
   EXPECT_TRUE(gone(echo));
 }
 
-TEST(LatencyTool, LinkEmulationIsRefusedUntilItExists) {
-  Invocation run({"--link", "5g-busy"});
-  EXPECT_EQ(run.wait(), 2);
-  EXPECT_NE(run.err().find("link emulation is not built yet"), std::string::npos) << run.err();
+TEST(LatencyTool, UnknownLinksAndAnExternalEchoOverALinkExitWith2) {
+  Invocation unknown({"--link", "5g"});
+  EXPECT_EQ(unknown.wait(), 2);
+  EXPECT_NE(unknown.err().find("unknown link profile; known: none, 5g-good"), std::string::npos) << unknown.err();
+  Invocation external({"--link", "5g-busy", "--external-echo"});
+  EXPECT_EQ(external.wait(), 2);
+  EXPECT_NE(external.err().find("--external-echo needs --link none"), std::string::npos) << external.err();
+}
+
+TEST(LatencyTool, CloudsAboveTheSampleCapTravelInPartsAndComeBackWhole) {
+  test::private_domain(80);
+  const std::string json_path = std::filesystem::temp_directory_path() / ("dg-latency-parts-" + std::to_string(getpid()) + ".json");
+  Invocation run({"--points", "5000", "--samples", "5", "--json", json_path});
+  ASSERT_EQ(run.wait(), 0) << run.err();
+  const json rows = json::parse(slurp(json_path));
+  std::filesystem::remove(json_path);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["points"], 5000);
+  EXPECT_EQ(rows[0]["samples"], 5) << rows;
+  EXPECT_EQ(rows[0]["mismatched"], 0) << rows;  // every part of a cloud was matched to it
 }
 
 TEST(LatencyTool, BadCloudSizesExitWith2) {
-  for (const char* bad : {"0", "-5", "2001", "100,abc", "1e3", ""}) {
+  for (const char* bad : {"0", "-5", "20001", "100,abc", "1e3", ""}) {
     Invocation run({"--points=" + std::string(bad)});
     EXPECT_EQ(run.wait(), 2) << bad;
     EXPECT_NE(run.err().find("--points"), std::string::npos) << bad << ": " << run.err();

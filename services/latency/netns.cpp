@@ -1,0 +1,91 @@
+#include "latency/netns.hpp"
+
+#include <fcntl.h>
+#include <sched.h>
+#include <spawn.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace dg::latency {
+
+namespace {
+
+// $DG_NETNS, else the source tree's, else the installed one.
+std::string script_path() {
+  const char* env = std::getenv("DG_NETNS");
+  if (env && *env) return env;
+  for (const char* p : {DG_SOURCE_NETNS, "/usr/share/deformguide/netem/dg-netns"})
+    if (std::filesystem::exists(p)) return p;
+  throw std::runtime_error(std::string("deploy/netem/dg-netns not found (tried ") + DG_SOURCE_NETNS +
+                           ", /usr/share/deformguide/netem/dg-netns; set DG_NETNS)");
+}
+
+// The script with its stdout discarded (the names it prints are known) and its stderr ours.
+int run_script(const std::string& script, std::vector<std::string> args) {
+  args.insert(args.begin(), script);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addclosefrom_np(&fa, 3);
+  pid_t pid = -1;
+  const int err = posix_spawn(&pid, script.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (err != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+Netns::Netns(const std::string& profile) : script_(script_path()), prefix_("dgl" + std::to_string(getpid())) {
+  // dg-netem from the same build as this binary.
+  setenv("DG_BIN_DIR", std::filesystem::read_symlink("/proc/self/exe").parent_path().c_str(), 1);
+  const int code = run_script(script_, {"up", prefix_, "--drones", "1", "--profile", profile, "--owner",
+                                        std::to_string(getpid())});
+  if (code != 0)
+    throw std::runtime_error(script_ + " up " + prefix_ + " failed (exit code " + std::to_string(code) +
+                             "); --link needs root, iproute2 and iptables");
+  original_ns_ = open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
+  const std::string gs = "/run/netns/" + prefix_ + "-gs";
+  const int gs_fd = open(gs.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool entered = original_ns_ >= 0 && gs_fd >= 0 && setns(gs_fd, CLONE_NEWNET) == 0;
+  const std::string why = std::strerror(errno);
+  if (gs_fd >= 0) close(gs_fd);
+  if (!entered) {
+    leave();
+    throw std::runtime_error("cannot enter " + gs + ": " + why);
+  }
+  spdlog::info("link {}: namespaces {}-gs (pinger) and {}-d1 (echo)", profile, prefix_, prefix_);
+}
+
+Netns::~Netns() { leave(); }
+
+void Netns::leave() {
+  // Back first: `down` stops every process whose namespace is one of ours.
+  if (original_ns_ >= 0) {
+    if (setns(original_ns_, CLONE_NEWNET) != 0) spdlog::error("cannot return to the original network namespace");
+    close(original_ns_);
+    original_ns_ = -1;
+  }
+  if (run_script(script_, {"down", prefix_}) != 0) spdlog::error("{} down {} failed", script_, prefix_);
+}
+
+std::vector<std::string> Netns::exec_in(const std::string& host) const {
+  return {"ip", "netns", "exec", prefix_ + "-" + host};
+}
+
+}  // namespace dg::latency
