@@ -95,19 +95,19 @@ double configured_ms(double delay_ms, double rate_mbit, int points) {
 }
 
 bool within_10pct(const Row& r, double configured) {
-  return r.samples > 0 && std::abs(r.avg_ms - configured) <= 0.1 * configured;
+  return r.samples > 0 && std::abs(r.p50_ms - configured) <= 0.1 * configured;
 }
 
 std::string link_table(const std::vector<Row>& rows, double delay_ms, double rate_mbit) {
-  std::string out = "points  configured     avg     p50    diff  within 10 %\n";
+  std::string out = "points  configured     p50     avg  p50 diff  within 10 %\n";
   for (const auto& r : rows) {
     const double c = configured_ms(delay_ms, rate_mbit, r.points);
     char line[160];
     if (r.samples == 0)
       std::snprintf(line, sizeof line, "%6d  %10.3f       -       -       -  no\n", r.points, c);
     else
-      std::snprintf(line, sizeof line, "%6d  %10.3f %7.3f %7.3f %+6.1f %%  %s\n", r.points, c, r.avg_ms, r.p50_ms,
-                    100.0 * (r.avg_ms - c) / c, within_10pct(r, c) ? "yes" : "no");
+      std::snprintf(line, sizeof line, "%6d  %10.3f %7.3f %7.3f  %+6.1f %%  %s\n", r.points, c, r.p50_ms, r.avg_ms,
+                    100.0 * (r.p50_ms - c) / c, within_10pct(r, c) ? "yes" : "no");
     out += line;
   }
   return out;

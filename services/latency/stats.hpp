@@ -26,7 +26,8 @@ std::string table(const std::vector<Row>& rows);
 // What a link profile configures for a cloud of `points` one way: its delay plus the serialization
 // of the cloud's bytes at `rate_mbit` (0: unlimited), 12 B a point and ~130 B of headers.
 double configured_ms(double delay_ms, double rate_mbit, int points);
-// Whether a row's mean is within 10 % of configured_ms; false without samples.
+// Whether a row's median is within 10 % of configured_ms; false without samples. The median, not
+// the mean: on a shared host one descheduled round trip moves a mean of 20 by milliseconds.
 bool within_10pct(const Row& r, double configured);
 // Measured against configured, one line a size.
 std::string link_table(const std::vector<Row>& rows, double delay_ms, double rate_mbit);

@@ -146,12 +146,13 @@ TEST(LatencyStats, ConfiguredLatencyIsTheDelayPlusSerializationAtTheRate) {
   EXPECT_DOUBLE_EQ(latency::configured_ms(10, 0, 5000), 10);
   // 5000 points: 60 130 B at 50 Mbit/s take 9.62 ms.
   EXPECT_NEAR(latency::configured_ms(25, 50, 5000), 25 + 60130 * 8 / 50e3, 1e-9);
-  const auto near = latency::summarize(100, {10.5, 10.9}, 0, 0), far = latency::summarize(100, {11.5}, 0, 0);
+  // The median decides: one descheduled round trip (30 ms) does not.
+  const auto near = latency::summarize(100, {10.5, 10.7, 30}, 0, 0), far = latency::summarize(100, {11.5}, 0, 0);
   EXPECT_TRUE(latency::within_10pct(near, 10));
   EXPECT_FALSE(latency::within_10pct(far, 10));
   EXPECT_FALSE(latency::within_10pct(latency::summarize(100, {}, 3, 0), 10));
   const auto t = latency::link_table({near, far}, 10, 0);
-  EXPECT_NE(t.find("+7.0 %  yes"), std::string::npos) << t;
+  EXPECT_NE(t.find("+7.0 %  yes"), std::string::npos) << t;  // p50 10.7
   EXPECT_NE(t.find("+15.0 %  no"), std::string::npos) << t;
 }
 
