@@ -77,7 +77,8 @@ int run(const Options& options) {
 
   std::optional<traj::Trajectory> last;
   bool waiting_logged = false;
-  const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(1.0 / options.rate_hz));
+  // The rate is per mission second: at time scale k < 1 the loop waits 1/k times longer in wall time.
+  const std::chrono::nanoseconds period(node.clock().to_wall_ns(static_cast<std::int64_t>(1e9 / options.rate_hz)));
   while (util::sleep_while_running(period)) {
     const std::int64_t start_ns = node.clock().now_ns() + static_cast<std::int64_t>(1e9 * options.lead_s);
     guidance::GuidanceInput input;

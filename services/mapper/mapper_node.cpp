@@ -32,7 +32,8 @@ int run(const Options& options) {
                b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z(), options.map.resolution,
                options.rate_hz);
 
-  const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
+  // The rate is per mission second: at time scale k < 1 the maps come 1/k times further apart in wall time.
+  const std::chrono::nanoseconds period(node.clock().to_wall_ns(static_cast<std::int64_t>(1e9 / options.rate_hz)));
   auto next_publish = std::chrono::steady_clock::now() + period;
   while (util::running()) {
     std::deque<msgs::Cloud> batch;
@@ -42,7 +43,7 @@ int run(const Options& options) {
     }
     for (const auto& c : batch) mapper.insert(c.origin, c.points);
     if (std::chrono::steady_clock::now() >= next_publish && mapper.insertions() > 0) {
-      next_publish += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+      next_publish += period;
       msg::OccupancyMap m;
       m.min(msgs::to_vec3(b.min()));
       m.max(msgs::to_vec3(b.max()));

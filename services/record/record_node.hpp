@@ -7,6 +7,10 @@
 // metrics are sampled every 10 ms of mission time from the latest odometry of each drone, held
 // between messages: run dg-sim with --odom-rate 100 for the full DESIGN §8 rate. Compute times are
 // each service's own and are not in this summary.
+//
+// With a scenario, dg-record also writes DIR/done.json {"t": mission seconds} at the first sample
+// where dg-run --inproc would stop the mission: every scenario event heard and recovered, and the
+// swarm formed at the goal (runner::MissionMeter::done). dg-launch ends the run on it.
 #include <string>
 
 namespace dg::record {

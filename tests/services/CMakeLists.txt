@@ -7,8 +7,8 @@ dg_add_test(test_guidance_service SOURCES test_guidance_service.cpp LIBS dg_dds 
 target_compile_definitions(test_guidance_service PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 add_dependencies(test_guidance_service dg-guidance)
 
-dg_add_test(test_mission SOURCES test_mission.cpp LIBS dg_dds dg_msgconv dg_metrics dg_scenario
-  nlohmann_json::nlohmann_json LABELS mission)
-target_compile_definitions(test_mission PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+dg_add_test(test_launch SOURCES test_launch.cpp LIBS dg_dds dg_msgconv dg_metrics dg_scenario dg_util
+  nlohmann_json::nlohmann_json LABELS launch)
+target_compile_definitions(test_launch PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   DG_SCENARIOS="${PROJECT_SOURCE_DIR}/deploy/scenarios")
-add_dependencies(test_mission dg-sim dg-mapper dg-paas dg-guidance dg-agent dg-ctl dg-record)
+add_dependencies(test_launch dg-launch)

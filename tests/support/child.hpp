@@ -2,12 +2,16 @@
 // A service started by a test: spawned with the test's environment (so the same DG_DOMAIN and
 // DG_PROFILE), stopped by its PID with SIGTERM, and required to exit 0 — a clean shutdown is part
 // of what every service test checks.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <chrono>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -22,28 +26,58 @@ inline void private_domain(int salt) {
 
 class Child {
  public:
-  Child(const std::string& binary, std::vector<std::string> args) {
+  // log: a file for the child's stdout and stderr; empty: the test's own.
+  Child(const std::string& binary, std::vector<std::string> args, const std::string& log = "") {
     const std::string exe = std::string(DG_BIN_DIR) + "/" + binary;
     std::vector<char*> argv{const_cast<char*>(exe.c_str())};
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, exe.c_str(), nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    if (!log.empty()) {
+      posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    }
+    if (posix_spawn(&pid_, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
   }
   ~Child() { stop(); }
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
+  void signal(int sig) const {
+    if (pid_ > 0) kill(pid_, sig);
+  }
   // SIGTERM and wait; true if it exited with status 0.
   bool stop() {
     if (pid_ <= 0) return clean_;
     kill(pid_, SIGTERM);
     int status = 0;
     waitpid(pid_, &status, 0);
-    pid_ = -1;
-    clean_ = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    ended(status);
     return clean_;
+  }
+  // The exit code (-1 after a signal) if it ends within `timeout`, else nothing (still running).
+  std::optional<int> wait(std::chrono::milliseconds timeout) {
+    if (pid_ <= 0) return code_;
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    int status = 0;
+    while (waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > end) return std::nullopt;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ended(status);
+    return code_;
   }
 
  private:
+  void ended(int status) {
+    pid_ = -1;
+    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    clean_ = code_ == 0;
+  }
+
   pid_t pid_ = -1;
+  int code_ = -1;
   bool clean_ = false;
 };
 

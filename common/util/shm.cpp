@@ -1,0 +1,48 @@
+#include "util/shm.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+namespace dg::util {
+
+namespace fs = std::filesystem;
+
+std::set<std::string> dds_shm_files() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("fastrtps_", 0) == 0 || name.rfind("fast_datasharing_", 0) == 0 ||
+        name.rfind("sem.fastrtps_", 0) == 0)
+      out.insert(name);
+  }
+  return out;
+}
+
+bool shm_in_use(const std::string& name) {
+  const std::string path = "/dev/shm/" + name;
+  std::error_code ec;
+  for (const auto& proc : fs::directory_iterator("/proc", ec)) {
+    const std::string pid = proc.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code fd_ec;
+    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec))
+      if (fs::read_symlink(fd.path(), fd_ec).string() == path) return true;
+    std::ifstream maps(proc.path() / "maps");
+    for (std::string line; std::getline(maps, line);)
+      if (line.size() >= path.size() && line.compare(line.size() - path.size(), path.size(), path) == 0) return true;
+  }
+  return false;
+}
+
+std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before) {
+  std::set<std::string> removed;
+  for (const auto& name : dds_shm_files()) {
+    if (before.count(name) || shm_in_use(name)) continue;
+    std::error_code ec;
+    if (fs::remove("/dev/shm/" + name, ec)) removed.insert(name);
+  }
+  return removed;
+}
+
+}  // namespace dg::util

@@ -1,0 +1,17 @@
+#pragma once
+// Fast DDS's shared-memory files in /dev/shm (fastrtps_* segments and locks, fast_datasharing_*).
+// A process that is killed leaves its files behind; their names carry no owner, so "ours" are the
+// files that appeared while our processes ran and that no live process holds any more.
+#include <set>
+#include <string>
+
+namespace dg::util {
+
+// The names (without /dev/shm/) of Fast DDS's files there now.
+std::set<std::string> dds_shm_files();
+// Whether a live process has /dev/shm/NAME open or mapped.
+bool shm_in_use(const std::string& name);
+// Removes every Fast DDS file that is not in `before` and that nobody holds; returns the removed.
+std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before);
+
+}  // namespace dg::util

@@ -1,0 +1,287 @@
+// dg-launch: a scenario as the processes of DESIGN §2 — dg-record, dg-sim, dg-mapper, dg-paas,
+// dg-guidance, the dg-agent hosts and `dg-ctl start` — on one mission clock; supervised, stopped
+// cleanly, and a run folder like `dg-run --out`: metrics.json (the schema of dg-run --inproc),
+// processes.json and logs/<process>.log.
+#include <CLI/CLI.hpp>
+#include <netinet/in.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <set>
+#include <thread>
+
+#include "dds/node.hpp"
+#include "launch/supervisor.hpp"
+#include "metrics/metrics.hpp"
+#include "scenario/scenario.hpp"
+#include "util/clock.hpp"
+#include "util/process.hpp"
+#include "util/shm.hpp"
+#include "util/yaml.hpp"
+
+extern char** environ;
+
+using namespace dg;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Past this many drones, agents share processes: 32 processes of ~70 MB each and their DDS
+// discovery are what this class of machine carries.
+constexpr int kMaxAgentProcesses = 32;
+
+struct Options {
+  std::string scenario, profile = "local", out, link = "none";
+  int agents_per_host = 0;  // 0: auto
+  std::optional<double> time_scale;
+  std::optional<int> domain;
+  util::ProcessOptions process;
+};
+
+// The first domain from a pid-derived start whose first participant's discovery port (RTPS:
+// 7400 + 250 d + 10) is free on loopback; tests use 100..219, so this stays in 1..99.
+int free_domain() {
+  for (int i = 0; i < 99; ++i) {
+    const int d = 1 + (static_cast<int>(getpid()) + i) % 99;
+    const int s = socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(7400 + 250 * d + 10));
+    const bool free = bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    close(s);
+    if (free) return d;
+  }
+  throw std::runtime_error("no free DDS domain in 1..99 (give --domain)");
+}
+
+// Every id the scenario ever flies, cut into hosts of up to `per_host` consecutive ids.
+std::vector<std::pair<int, int>> agent_hosts(const scenario::Scenario& sc, int per_host) {
+  std::set<int> ids;
+  for (int i = 0; i < sc.agents.count; ++i) ids.insert(i);
+  for (const auto& e : sc.events)
+    if (e.event.kind == formation::SwarmEvent::Kind::Join) ids.insert(e.event.agents.begin(), e.event.agents.end());
+  if (per_host <= 0) per_host = (static_cast<int>(ids.size()) + kMaxAgentProcesses - 1) / kMaxAgentProcesses;
+  std::vector<std::pair<int, int>> hosts;
+  for (int id : ids) {
+    if (!hosts.empty() && hosts.back().second == id - 1 && hosts.back().second - hosts.back().first + 1 < per_host)
+      hosts.back().second = id;
+    else
+      hosts.emplace_back(id, id);
+  }
+  return hosts;
+}
+
+std::string stamp() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
+  return buf;
+}
+
+// The children's environment: ours, with the domain, the profile and the one mission clock.
+std::vector<std::string> child_env(const std::string& profile, int domain, double time_scale) {
+  const std::vector<std::string> ours = {"DG_PROFILE=", "DG_DOMAIN=", "DG_MISSION_T0_NS=", "DG_MISSION_WALL0_NS=",
+                                         "DG_TIME_SCALE="};
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv = *e;
+    if (std::none_of(ours.begin(), ours.end(), [&](const std::string& key) { return kv.rfind(key, 0) == 0; }))
+      env.push_back(kv);
+  }
+  const std::int64_t now = util::MissionClock::wall_ns();
+  env.push_back("DG_PROFILE=" + profile);
+  env.push_back("DG_DOMAIN=" + std::to_string(domain));
+  env.push_back("DG_MISSION_T0_NS=" + std::to_string(now));
+  env.push_back("DG_MISSION_WALL0_NS=" + std::to_string(now));
+  env.push_back("DG_TIME_SCALE=" + std::to_string(time_scale));
+  return env;
+}
+
+void write_json(const fs::path& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  if (!out) spdlog::error("cannot write {}", path.string());
+}
+
+// Runs the mission; returns the exit code.
+int run(const Options& o) {
+  if (o.link != "none") {
+    spdlog::error("--link {}: link emulation is not available yet; only --link none", o.link);
+    return 2;
+  }
+  const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
+  std::optional<scenario::Scenario> loaded;
+  try {
+    loaded = scenario::load_scenario(o.scenario);
+    dds::load_profile(o.profile);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  const scenario::Scenario& sc = *loaded;
+  for (const char* name : {"dg-record", "dg-sim", "dg-mapper", "dg-paas", "dg-guidance", "dg-agent", "dg-ctl"})
+    if (access((bin / name).c_str(), X_OK) != 0) {
+      spdlog::error("{} not found (or not executable) beside dg-launch", (bin / name).string());
+      return 2;
+    }
+  const double k = o.time_scale.value_or(sc.time_scale);
+  const fs::path dir = o.out.empty() ? fs::path("run") / (sc.name + "-" + stamp()) : fs::path(o.out);
+  std::error_code ec;
+  fs::create_directories(dir / "logs", ec);
+  if (ec) {
+    spdlog::error("--out {}: {}", dir.string(), ec.message());
+    return 2;
+  }
+  int domain = 0;
+  if (o.domain) {
+    domain = *o.domain;
+  } else if (const char* d = std::getenv("DG_DOMAIN"); d && *d) {
+    domain = std::atoi(d);
+  } else {
+    domain = free_domain();
+  }
+  const std::string file = fs::absolute(o.scenario).string(), out = fs::absolute(dir).string();
+  const auto hosts = agent_hosts(sc, o.agents_per_host);
+  const auto num = [](double x) { return std::to_string(x); };
+
+  const auto shm_before = util::dds_shm_files();
+  launch::Supervisor sup(child_env(o.profile, domain, k), out + "/logs");
+  const auto processes_json = [&] { write_json(dir / "processes.json", sup.to_json()); };
+  // The order of the issue: the recorder first so it hears everything, dg-ctl last.
+  const auto start = [&](const std::string& name, const char* exe, std::vector<std::string> args) {
+    args.insert(args.begin(), {(bin / exe).string(), "--log-level", o.process.log_level});
+    sup.start(name, args);
+  };
+  start("dg-record", "dg-record", {"--out", out, "--scenario", file});
+  start("dg-sim", "dg-sim", {file, "--odom-rate", "100"});
+  start("dg-mapper", "dg-mapper", {"--scenario", file});
+  start("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
+  start("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius)});
+  const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
+                                           "--a-max", num(sc.agents.a_max)};
+  for (const auto& [a, b] : hosts) {
+    const std::string range = std::to_string(a) + (a == b ? "" : "-" + std::to_string(b));
+    std::vector<std::string> args = {a == b ? "--id" : "--ids", range};
+    args.insert(args.end(), limits.begin(), limits.end());
+    start("dg-agent-" + range, "dg-agent", args);
+  }
+  start("dg-ctl", "dg-ctl", {"start", file});
+  const auto wall0 = std::chrono::steady_clock::now();
+  processes_json();  // the PIDs, for whoever watches the run
+  spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}), time scale {}; run folder {}", sc.name,
+               sup.processes().size(), hosts.size(), domain, o.profile, k, out);
+
+  // Until dg-ctl reaches the time limit, dg-record says the mission is done, a process fails or a
+  // signal arrives.
+  bool failed = false;
+  std::string end;
+  while (end.empty()) {
+    if (!util::running()) {
+      end = "interrupted";
+      failed = true;
+    } else if (fs::exists(dir / "done.json")) {
+      end = "done";
+    }
+    for (std::size_t i : sup.reap()) {
+      const auto& p = sup.processes()[i];
+      if (p.name == "dg-ctl" && p.exit->clean()) {
+        end = "time limit";
+        continue;
+      }
+      spdlog::error("{} (pid {}) ended unexpectedly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
+      end = "a process failed";
+      failed = true;
+    }
+    if (end.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  // Everyone but dg-record first, so that it hears the end; then dg-record, which writes metrics.json.
+  const auto stop_begin = std::chrono::steady_clock::now();
+  std::vector<std::size_t> services;
+  for (std::size_t i = 1; i < sup.processes().size(); ++i) services.push_back(i);
+  sup.stop(services, stop_begin + std::chrono::milliseconds(2000));
+  sup.stop({0}, std::max(stop_begin + std::chrono::milliseconds(2500),
+                         std::chrono::steady_clock::now() + std::chrono::milliseconds(300)));
+  for (const auto& p : sup.processes())
+    if (!p.exit->clean() && !(p.name == "dg-ctl" && end == "time limit")) {
+      if (end != "a process failed") spdlog::error("{} (pid {}) did not stop cleanly: {}", p.name, p.pid, p.exit->describe());
+      failed = true;
+    }
+  const auto removed = util::remove_stale_dds_shm(shm_before);
+  if (!removed.empty()) spdlog::info("removed {} stale Fast DDS shared-memory file(s)", removed.size());
+  processes_json();
+
+  nlohmann::json m = metrics::to_json(metrics::Summary{});  // the schema, should dg-record have written nothing
+  if (std::ifstream in(dir / "metrics.json"); in) {
+    m = nlohmann::json::parse(in, nullptr, false);
+  } else {
+    spdlog::error("dg-record wrote no metrics.json");
+    failed = true;
+  }
+  if (m.is_discarded()) {
+    spdlog::error("{}: not valid JSON", (dir / "metrics.json").string());
+    m = metrics::to_json(metrics::Summary{});
+    failed = true;
+  }
+  if (failed) m["success"] = false;
+  m["wall_seconds"] = wall_seconds;
+  write_json(dir / "metrics.json", m);
+
+  const bool success = m["success"].get<bool>();
+  const auto f = [](const nlohmann::json& v) { return v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : "-"; };
+  std::string recoveries;
+  for (const auto& r : m["recovery"])
+    recoveries += fmt::format(" {} {}->{} {} s;", r["kind"].get<std::string>(), r["n_before"].get<int>(),
+                              r["n_after"].get<int>(), f(r["seconds"]));
+  spdlog::info("{}: {} ({}): collisions obstacle {} agent {}, min clearance {} m, min agent distance {} m, t_f {} s, "
+               "recovery{} {:.1f} s wall; run folder {}",
+               sc.name, success ? "success" : "FAILED", end, m["collisions"]["obstacle"].dump(),
+               m["collisions"]["agent"].dump(), f(m["min_obstacle_clearance"]), f(m["min_agent_distance"]), f(m["t_f"]),
+               recoveries.empty() ? " none;" : recoveries, wall_seconds, out);
+  return success ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dg-launch: flies a scenario as separate processes over DDS (dg-record, dg-sim, dg-mapper, dg-paas, "
+               "dg-guidance, dg-agent hosts, dg-ctl start), supervises them and writes a run folder.\n"
+               "Exit code: 0 success, 1 mission failed or a process failed, 2 bad input."};
+  Options o;
+  util::add_process_options(app, o.process);
+  app.add_option("scenario", o.scenario, "scenario YAML (DESIGN §7.2)")->required();
+  app.add_option("--profile", o.profile, "QoS profile of every process")
+      ->check(CLI::IsMember({"local", "lan", "5g"}))
+      ->capture_default_str();
+  app.add_option("--link", o.link, "link emulation: none (the profiles 5g-good, 5g-busy, degraded are to come)")
+      ->capture_default_str();
+  app.add_option("--out", o.out, "run folder (default run/<scenario>-<date>-<time>)");
+  app.add_option("--agents-per-host", o.agents_per_host,
+                 "drones per dg-agent process (default: 1, or as many as keep the processes at 32)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--time-scale", o.time_scale, "mission seconds per wall second, in (0, 1] (default: the scenario's)")
+      ->check(CLI::Range(1e-3, 1.0));
+  app.add_option("--domain", o.domain, "DDS domain (default: $DG_DOMAIN, else a free one in 1..99)")
+      ->check(CLI::Range(0, 232));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    util::init_process("dg-launch", o.process);
+    return run(o);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

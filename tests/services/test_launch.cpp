@@ -1,0 +1,229 @@
+// dg-launch flies a shipped scenario as separate processes over DDS: dg-record, dg-sim, dg-mapper,
+// dg-paas, dg-guidance, a dg-agent per drone and `dg-ctl start`. Four drones 3.5 m wide fly through a
+// 1.7 m gap to the goal. What they flew (the latest plan at every instant, sampled at 100 Hz) must
+// have no collision with the ground-truth wall or with each other (DESIGN §8), and the run folder
+// must say the same. A signal stops every process and leaves no shared memory; a killed service
+// fails the run; bad input is refused with exit code 2.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "AgentTrajectory.h"
+#include "dds/node.hpp"
+#include "metrics/metrics.hpp"
+#include "msgs/convert.hpp"
+#include <nlohmann/json.hpp>
+#include "scenario/scenario.hpp"
+#include "support/child.hpp"
+#include "util/shm.hpp"
+
+using namespace dg;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const std::string kDiamond = std::string(DG_SCENARIOS) + "/diamond4-gap1.7.yaml";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool gone(pid_t pid) { return kill(pid, 0) == -1 && errno == ESRCH; }
+
+// A run folder of the test's own, removed afterwards.
+struct RunDir {
+  explicit RunDir(const std::string& tag)
+      : path(fs::temp_directory_path() / ("dg-launch-" + tag + "-" + std::to_string(getpid()))) {
+    fs::remove_all(path);
+  }
+  ~RunDir() {
+    fs::remove_all(path);
+    fs::remove(log());
+  }
+  std::string log() const { return path.string() + ".log"; }
+  fs::path path;
+};
+
+// processes.json once dg-launch has written it (right after starting everything).
+json wait_for_processes(const RunDir& dir, std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    const json j = json::parse(slurp(dir.path / "processes.json"), nullptr, false);
+    if (j.is_array() && !j.empty()) return j;
+    std::this_thread::sleep_for(50ms);
+  }
+  return json::array();
+}
+
+// The shared-memory files that appeared since `before` and that no live process holds.
+std::vector<std::string> stale_shm(const std::set<std::string>& before) {
+  std::vector<std::string> left;
+  for (const auto& f : util::dds_shm_files())
+    if (!before.count(f) && !util::shm_in_use(f)) left.push_back(f);
+  return left;
+}
+
+}  // namespace
+
+TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
+  const auto sc = scenario::load_scenario(kDiamond);
+  test::private_domain(100);
+  dds::Participant node(dds::NodeOptions("test-launch", msg::SENDER_TEST));
+  std::mutex mutex;
+  std::map<int, std::vector<traj::Trajectory>> flown;  // agent -> every plan, in arrival order
+  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    flown[m.agent()].push_back(msgs::from_msg(m));
+  });
+  RunDir dir("mission");
+  test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string()}, dir.log());
+  const auto code = launch.wait(std::chrono::seconds(static_cast<int>(sc.time_limit) + 30));
+  ASSERT_TRUE(code) << "dg-launch still running after the time limit:\n" << slurp(dir.log());
+  EXPECT_EQ(*code, 0) << slurp(dir.log());
+
+  const json recorded = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  ASSERT_TRUE(recorded.is_object()) << "no metrics.json:\n" << slurp(dir.log());
+  EXPECT_TRUE(recorded["success"].get<bool>()) << recorded.dump();
+  std::printf("dg-record: success %d, t_f %s s, min obstacle clearance %s m, min agent distance %s m, wall %s s\n",
+              recorded["success"].get<bool>(), recorded["t_f"].dump().c_str(),
+              recorded["min_obstacle_clearance"].dump().c_str(), recorded["min_agent_distance"].dump().c_str(),
+              recorded["wall_seconds"].dump().c_str());
+  EXPECT_EQ(recorded["collisions"]["obstacle"], 0);
+  EXPECT_EQ(recorded["collisions"]["agent"], 0);
+  EXPECT_GT(fs::file_size(dir.path / "states.csv"), 1000u);
+  EXPECT_GT(fs::file_size(dir.path / "dvs.csv"), 1000u);
+  EXPECT_TRUE(fs::exists(dir.path / "done.json")) << "the mission ended on the time limit, not at the goal";
+  // The swarm map as dg-record heard and decoded it: the gap wall is in the last one.
+  std::ifstream maps(dir.path / "map.jsonl");
+  std::string line, last_map;
+  while (std::getline(maps, line)) last_map = line;
+  ASSERT_FALSE(last_map.empty()) << "dg-record wrote no map";
+  EXPECT_GT(json::parse(last_map)["points"].size(), 100u);
+
+  // Every process: started, stopped cleanly, gone, with its log.
+  const json processes = json::parse(slurp(dir.path / "processes.json"), nullptr, false);
+  ASSERT_TRUE(processes.is_array());
+  std::set<std::string> names;
+  for (const auto& p : processes) {
+    names.insert(p["name"].get<std::string>());
+    EXPECT_EQ(p["exit"]["code"], 0) << p;
+    EXPECT_GT(p["max_rss_mb"].get<double>(), 1.0) << p;
+    EXPECT_TRUE(gone(p["pid"].get<pid_t>())) << p;
+    EXPECT_TRUE(fs::exists(p["log"].get<std::string>())) << p;
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"dg-record", "dg-sim", "dg-mapper", "dg-paas", "dg-guidance", "dg-agent-0",
+                                          "dg-agent-1", "dg-agent-2", "dg-agent-3", "dg-ctl"}));
+
+  // What each drone flew: at time t, its latest plan that had started by t.
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(flown.size(), 4u);
+  std::int64_t t_begin = INT64_MAX, t_end = 0;
+  for (const auto& [id, list] : flown) {
+    t_begin = std::min(t_begin, list.front().t0_ns());
+    t_end = std::max(t_end, list.back().t0_ns());
+  }
+  metrics::MetricsRecorder recorder(sc.world, sc.agents.radius);
+  for (std::int64_t t = t_begin; t <= t_end; t += 10'000'000) {
+    std::map<int, Eigen::Vector3d> positions;
+    for (const auto& [id, list] : flown) {
+      const traj::Trajectory* current = nullptr;
+      for (const auto& plan : list)
+        if (plan.t0_ns() <= t) current = &plan;
+      if (current) positions[id] = current->position(current->local_time(t));
+    }
+    recorder.add_sample(1e-9 * static_cast<double>(t - t_begin), positions);
+  }
+  EXPECT_EQ(recorder.collisions().obstacle, 0);
+  EXPECT_EQ(recorder.collisions().agent, 0);
+  EXPECT_GE(recorder.min_obstacle_clearance(), sc.agents.radius);
+  EXPECT_GE(recorder.min_agent_distance(), 2 * sc.agents.radius);
+  std::printf("flown %.1f s: min obstacle clearance %.3f m, min agent distance %.3f m\n", 1e-9 * (t_end - t_begin),
+              recorder.min_obstacle_clearance(), recorder.min_agent_distance());
+}
+
+TEST(Launch, SigintStopsEveryProcessWithinThreeSecondsAndLeavesNoSharedMemory) {
+  test::private_domain(30);
+  const auto shm_before = util::dds_shm_files();
+  RunDir dir("sigint");
+  test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string()}, dir.log());
+  const json processes = wait_for_processes(dir, 10s);
+  ASSERT_FALSE(processes.empty()) << slurp(dir.log());
+  std::this_thread::sleep_for(4s);  // mid-mission: discovery done, drones flying
+  launch.signal(SIGINT);
+  const auto code = launch.wait(3s);
+  ASSERT_TRUE(code) << "dg-launch still running 3 s after SIGINT:\n" << slurp(dir.log());
+  EXPECT_EQ(*code, 1) << slurp(dir.log());  // an interrupted mission is no success
+  for (const auto& p : processes) EXPECT_TRUE(gone(p["pid"].get<pid_t>())) << p;
+  const auto left = stale_shm(shm_before);
+  EXPECT_TRUE(left.empty()) << "shared memory left in /dev/shm: " << testing::PrintToString(left);
+  const json metrics = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  ASSERT_TRUE(metrics.is_object()) << slurp(dir.log());
+  EXPECT_FALSE(metrics["success"].get<bool>());
+}
+
+TEST(Launch, AKilledServiceIsReportedAndFailsTheRun) {
+  test::private_domain(50);
+  const auto shm_before = util::dds_shm_files();
+  RunDir dir("crash");
+  test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string()}, dir.log());
+  const json processes = wait_for_processes(dir, 10s);
+  pid_t guidance = -1;
+  for (const auto& p : processes)
+    if (p["name"] == "dg-guidance") guidance = p["pid"].get<pid_t>();
+  ASSERT_GT(guidance, 0) << processes;
+  std::this_thread::sleep_for(3s);
+  kill(guidance, SIGKILL);
+  const auto code = launch.wait(5s);
+  ASSERT_TRUE(code) << slurp(dir.log());
+  EXPECT_EQ(*code, 1);
+  const std::string log = slurp(dir.log());
+  EXPECT_NE(log.find("dg-guidance (pid " + std::to_string(guidance) + ") ended unexpectedly: signal 9"),
+            std::string::npos)
+      << log;
+  const json metrics = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  ASSERT_TRUE(metrics.is_object()) << log;
+  EXPECT_FALSE(metrics["success"].get<bool>());
+  EXPECT_TRUE(metrics.contains("collisions") && metrics.contains("t_f")) << metrics;  // dg-run's schema
+  for (const auto& p : json::parse(slurp(dir.path / "processes.json"))) {
+    EXPECT_TRUE(gone(p["pid"].get<pid_t>())) << p;
+    if (p["name"] == "dg-guidance") {
+      EXPECT_EQ(p["exit"]["signal"], SIGKILL) << p;
+    }
+  }
+  const auto left = stale_shm(shm_before);
+  EXPECT_TRUE(left.empty()) << "shared memory left in /dev/shm: " << testing::PrintToString(left);
+}
+
+TEST(Launch, BadInputIsRefusedWithExitCode2AndAReason) {
+  test::private_domain(70);
+  RunDir dir("bad");
+  const auto run = [&](std::vector<std::string> args) {
+    test::Child launch("dg-launch", std::move(args), dir.log());
+    const auto code = launch.wait(10s);
+    return std::make_pair(code.value_or(-100), slurp(dir.log()));
+  };
+  auto [code, log] = run({"/nonexistent/mission.yaml", "--out", dir.path.string()});
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(log.find("/nonexistent/mission.yaml"), std::string::npos) << log;
+  std::tie(code, log) = run({kDiamond, "--link", "5g-good", "--out", dir.path.string()});
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(log.find("--link 5g-good"), std::string::npos) << log;
+  std::tie(code, log) = run({kDiamond, "--time-scale", "2"});
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(log.find("--time-scale"), std::string::npos) << log;
+  std::tie(code, log) = run({kDiamond, "--no-such-option"});
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(log.find("--no-such-option"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir.path / "processes.json")) << "bad input started processes";
+}
