@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 namespace dg::util {
 
@@ -35,9 +36,26 @@ bool shm_in_use(const std::string& name) {
   return false;
 }
 
-std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before) {
+namespace {
+// The port of fastrtps_port<N>, fastrtps_port<N>_el, sem.fastrtps_port<N>_mutex; -1 for other files.
+int port_of(const std::string& name) {
+  const std::string tag = "fastrtps_port";
+  const auto at = name.find(tag);
+  if (at == std::string::npos) return -1;
+  try {
+    return std::stoi(name.substr(at + tag.size()));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+}  // namespace
+
+std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain) {
+  const int first_port = 7400 + 250 * domain;
   std::set<std::string> removed;
   for (const auto& name : dds_shm_files()) {
+    const int port = port_of(name);
+    if (port >= 0 && (port < first_port || port >= first_port + 250)) continue;
     if (before.count(name) || shm_in_use(name)) continue;
     std::error_code ec;
     if (fs::remove("/dev/shm/" + name, ec)) removed.insert(name);

@@ -1,7 +1,8 @@
 #pragma once
 // Fast DDS's shared-memory files in /dev/shm (fastrtps_* segments and locks, fast_datasharing_*).
 // A process that is killed leaves its files behind; their names carry no owner, so "ours" are the
-// files that appeared while our processes ran and that no live process holds any more.
+// files that appeared while our processes ran and that no live process holds any more. The port
+// files do name their port, hence their domain (RTPS: ports 7400 + 250 d ... + 249).
 #include <set>
 #include <string>
 
@@ -11,7 +12,8 @@ namespace dg::util {
 std::set<std::string> dds_shm_files();
 // Whether a live process has /dev/shm/NAME open or mapped.
 bool shm_in_use(const std::string& name);
-// Removes every Fast DDS file that is not in `before` and that nobody holds; returns the removed.
-std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before);
+// Removes every Fast DDS file that is not in `before` and that nobody holds, leaving the port files
+// (fastrtps_port<N>…) of other DDS domains than `domain` alone; returns the removed.
+std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain);
 
 }  // namespace dg::util

@@ -215,8 +215,9 @@ int run(const Options& o) {
       if (end != "a process failed") spdlog::error("{} (pid {}) did not stop cleanly: {}", p.name, p.pid, p.exit->describe());
       failed = true;
     }
-  const auto removed = util::remove_stale_dds_shm(shm_before);
-  if (!removed.empty()) spdlog::info("removed {} stale Fast DDS shared-memory file(s)", removed.size());
+  const auto removed = util::remove_stale_dds_shm(shm_before, domain);
+  if (!removed.empty())
+    spdlog::info("removed {} stale Fast DDS shared-memory file(s): {}", removed.size(), fmt::join(removed, " "));
   processes_json();
 
   nlohmann::json m = metrics::to_json(metrics::Summary{});  // the schema, should dg-record have written nothing
