@@ -67,6 +67,7 @@ DG_PUBSUB(MissionGoal)
 #undef DG_PUBSUB
 
 constexpr const char* kMapFlowController = "dg_map_limiter";
+constexpr int kMaxInstances = 1000;  // drones in one mission; every id fits (scenario ids are small)
 
 std::string env_or(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
@@ -81,6 +82,11 @@ template <class Q>
 void topic_qos(Topic t, Q& q) {
   q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = 1;
+  // Instances are drones (the keyed topics), the latest sample of each. Fast DDS's default of 10
+  // instances made every writer and reader silently drop the odometry, scans and plans of an 11th.
+  q.resource_limits().max_instances = kMaxInstances;
+  q.resource_limits().max_samples_per_instance = 1;
+  q.resource_limits().max_samples = kMaxInstances;
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   // Bounded types up to 4 MiB: allocate what a sample needs, not its bound.

@@ -62,7 +62,7 @@ const Process& Supervisor::start(const std::string& name, const std::vector<std:
   close(fd);
   if (pid < 0) throw std::runtime_error(name + ": fork: " + std::strerror(fork_errno));
   setpgid(pid, pid);  // also here, so that a signal to the group right after start reaches it
-  processes_.push_back({name, pid, log, std::nullopt, 0.0});
+  processes_.push_back({name, pid, log, std::nullopt, 0.0, 0.0});
   return processes_.back();
 }
 
@@ -78,6 +78,8 @@ bool Supervisor::reap_one(std::size_t i, bool block) {
   if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
   p.exit = e;
   p.max_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  p.cpu_seconds = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   return true;
 }
 
@@ -113,7 +115,8 @@ nlohmann::json Supervisor::to_json() const {
   for (const auto& p : processes_) {
     nlohmann::json exit = nullptr;
     if (p.exit) exit = {{"code", p.exit->code}, {"signal", p.exit->signal}};
-    out.push_back({{"name", p.name}, {"pid", p.pid}, {"exit", exit}, {"max_rss_mb", p.max_rss_mb}, {"log", p.log}});
+    out.push_back({{"name", p.name}, {"pid", p.pid}, {"exit", exit}, {"max_rss_mb", p.max_rss_mb},
+                   {"cpu_seconds", p.cpu_seconds}, {"log", p.log}});
   }
   return out;
 }

@@ -29,6 +29,7 @@ struct Process {
   std::string log;
   std::optional<ExitStatus> exit;  // set once reaped
   double max_rss_mb = 0.0;         // from wait4's rusage, once reaped
+  double cpu_seconds = 0.0;        // user + system, likewise
 };
 
 class Supervisor {
@@ -51,7 +52,7 @@ class Supervisor {
   void stop(const std::vector<std::size_t>& indices, std::chrono::steady_clock::time_point deadline);
 
   const std::vector<Process>& processes() const { return processes_; }
-  // [{name, pid, exit: {code, signal} or null, max_rss_mb, log}]
+  // [{name, pid, exit: {code, signal} or null, max_rss_mb, cpu_seconds, log}]
   nlohmann::json to_json() const;
 
  private:

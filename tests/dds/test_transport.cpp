@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "dds/node.hpp"
@@ -94,6 +95,22 @@ TEST_F(Transport, ReliableTrajectoryReachesALiveReader) {
   const auto lines = echo.finish();
   ASSERT_EQ(lines.size(), 1u);
   EXPECT_EQ(lines[0], msgs::to_json(sample));
+}
+
+// A swarm is more than Fast DDS's default of 10 instances: every drone's plan must arrive.
+TEST_F(Transport, ReliableTrajectoriesOfThirtyDronesAllArrive) {
+  constexpr int kDrones = 30;
+  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory);
+  Echo echo("dg/agent/trajectory", kDrones);
+  ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
+  for (int id = 0; id < kDrones; ++id) {
+    auto sample = t::agent_trajectory(id);
+    sample.agent(id);
+    EXPECT_TRUE(writer->write(sample)) << "drone " << id;
+  }
+  std::set<int> ids;
+  for (const auto& line : echo.finish()) ids.insert(line["agent"].get<int>());
+  EXPECT_EQ(ids.size(), static_cast<std::size_t>(kDrones));
 }
 
 // Best effort may lose the first samples while the reader's side settles; keep sending until the
