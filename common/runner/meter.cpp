@@ -14,11 +14,15 @@ MissionMeter::MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goa
 
 void MissionMeter::assignment(double t, const formation::Assignment& a) {
   assignment_ = a;
+  awaiting_assignment_ = false;
   if (recording_) recording_->assignment(t, a);
 }
 
 void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before, int n_after, bool starts_recovery) {
-  if (starts_recovery) recovery_.event(t, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", n_before, n_after);
+  if (starts_recovery) {
+    recovery_.event(t, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", n_before, n_after);
+    awaiting_assignment_ = true;
+  }
   if (recording_) recording_->event(t, e);
 }
 
@@ -43,7 +47,7 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, c
     centroid /= static_cast<double>(p.size());
     flight_.add(t, centroid, e_dist_);
   }
-  recovery_.add(t, e_dist_);
+  if (!awaiting_assignment_) recovery_.add(t, e_dist_);
   at_goal_ = !p.empty() && (centroid - goal_).norm() <= metrics::kGoalTolerance;
   if (sigma && samples_ % kScaleEvery == 0) scale_.push_back({t, (*sigma)(3), (*sigma)(4)});
   if (recording_) {

@@ -5,6 +5,10 @@
 //
 // Feed, in time order: the assignments and the events as they happen, and a sample every 10 ms
 // (metrics::kMaxSamplePeriod) with every flying drone's state and the DVS at that time.
+//
+// A recovery is measured against the assignment made after its event: until that arrives (over
+// DDS, dg-record hears the event before dg-paas's answer) the old one would call the swarm formed
+// at once — without the joiners, or without the drones that left.
 #include <Eigen/Core>
 
 #include <map>
@@ -50,6 +54,7 @@ class MissionMeter {
   Eigen::Vector3d goal_;
   double e_dist_ = 0.0;
   bool at_goal_ = false;
+  bool awaiting_assignment_ = false;  // an event happened, its assignment has not come yet
   long samples_ = 0;
 };
 

@@ -181,6 +181,7 @@ int run(const Options& o) {
   // Until dg-ctl reaches the time limit, dg-record says the mission is done, a process fails or a
   // signal arrives.
   bool failed = false;
+  std::set<std::size_t> crashed;  // ended on their own during the mission
   std::string end;
   while (end.empty()) {
     if (!util::running()) {
@@ -196,6 +197,7 @@ int run(const Options& o) {
         continue;
       }
       spdlog::error("{} (pid {}) ended unexpectedly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
+      crashed.insert(i);
       end = "a process failed";
       failed = true;
     }
@@ -203,18 +205,24 @@ int run(const Options& o) {
   }
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  // Everyone but dg-record first, so that it hears the end; then dg-record, which writes metrics.json.
+  // dg-ctl and dg-record first: dg-record writes metrics.json while every service is still up, and
+  // is not among those that see dozens of participants leave at once — there Fast DDS 2.9 now and
+  // then aborts (assertion in PDP::check_remote_participant_liveliness).
   const auto stop_begin = std::chrono::steady_clock::now();
-  std::vector<std::size_t> services;
-  for (std::size_t i = 1; i < sup.processes().size(); ++i) services.push_back(i);
-  sup.stop(services, stop_begin + std::chrono::milliseconds(2000));
-  sup.stop({0}, std::max(stop_begin + std::chrono::milliseconds(2500),
-                         std::chrono::steady_clock::now() + std::chrono::milliseconds(300)));
-  for (const auto& p : sup.processes())
-    if (!p.exit->clean() && !(p.name == "dg-ctl" && end == "time limit")) {
-      if (end != "a process failed") spdlog::error("{} (pid {}) did not stop cleanly: {}", p.name, p.pid, p.exit->describe());
-      failed = true;
-    }
+  std::vector<std::size_t> first, rest;
+  for (std::size_t i = 0; i < sup.processes().size(); ++i) {
+    const auto& name = sup.processes()[i].name;
+    (name == "dg-record" || name == "dg-ctl" ? first : rest).push_back(i);
+  }
+  sup.stop(first, stop_begin + std::chrono::milliseconds(1500));
+  sup.stop(rest, std::max(stop_begin + std::chrono::milliseconds(2500),
+                          std::chrono::steady_clock::now() + std::chrono::milliseconds(300)));
+  // The mission is over by now: an unclean stop is reported, and the verdict stays dg-record's.
+  for (std::size_t i = 0; i < sup.processes().size(); ++i) {
+    const auto& p = sup.processes()[i];
+    if (!p.exit->clean() && !crashed.count(i))
+      spdlog::warn("{} (pid {}) did not stop cleanly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
+  }
   const auto removed = util::remove_stale_dds_shm(shm_before, domain);
   if (!removed.empty())
     spdlog::info("removed {} stale Fast DDS shared-memory file(s): {}", removed.size(), fmt::join(removed, " "));

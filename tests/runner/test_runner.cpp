@@ -9,9 +9,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
+#include "formation/shape.hpp"
+#include "runner/meter.hpp"
 #include "runner/mission.hpp"
 #include "scenario/scenario.hpp"
 
@@ -127,6 +130,38 @@ TEST(Runner, RunFolderKeepsTheFlight) {
   EXPECT_GT(records, 3 * (ticks / 5));
   EXPECT_LT(records, 4 * (ticks / 5 + 1) + 1);
   std::filesystem::remove_all(dir);
+}
+
+// Over DDS dg-record hears a join before dg-paas's new assignment: the recovery is measured from
+// the event against that new assignment, not declared at once against the old one (which has no
+// place for the joiner and so sees the old swarm formed).
+TEST(MissionMeter, RecoveryWaitsForTheAssignmentThatFollowsTheEvent) {
+  const auto shape = formation::builtin_shape("diamond4");
+  const auto at_slots = [](const formation::Assignment& a) {
+    std::map<int, DroneState> drones;
+    for (const auto& slot : a.slots) drones[slot.agent].p = formation::slot_world(a, slot, {});
+    return drones;
+  };
+  const auto three = formation::assign(formation::make_formation(shape, 3), {0, 1, 2},
+                                       {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}});
+  const auto four = formation::assign(formation::make_formation(shape, 4), {0, 1, 2, 3},
+                                      {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}});
+  MissionMeter meter(sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50))),
+                     0.2, Eigen::Vector3d(40, 0, 1));
+  auto joined = at_slots(three);
+  joined[3].p = {20, 20, 1};
+  meter.assignment(0.0, three);
+  for (int k = 0; k <= 250; ++k) {  // 10 ms samples
+    const double t = k / 100.0;
+    if (k == 100) meter.event(t, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{20, 20, 1}}}, 3, 4);
+    if (k == 200) meter.assignment(t, four);
+    // Until 2.5 s the joiner hovers far away: formed by the old count, not by the new one.
+    meter.sample(t, k < 100 ? at_slots(three) : k < 250 ? joined : at_slots(four), std::nullopt);
+  }
+  const auto s = meter.summary(60);
+  ASSERT_EQ(s.recovery.size(), 1u);
+  ASSERT_TRUE(s.recovery[0].seconds);
+  EXPECT_NEAR(*s.recovery[0].seconds, 1.5, 1e-9);
 }
 
 // dg-run as a user meets it: a bad file is an error naming the file and the key, exit code 2.
