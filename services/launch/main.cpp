@@ -32,9 +32,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Past this many drones, agents share processes: 32 processes of ~70 MB each and their DDS
-// discovery are what this class of machine carries.
-constexpr int kMaxAgentProcesses = 32;
+// Past this many drones, agents share processes. Every agent process receives every drone's
+// odometry, scans and plans: on 2 cores heart20 (30 ids) took 191 CPU-s in 30 agent processes
+// against 86 CPU-s in 6 hosts of 5, and only the latter kept up at time scale 0.5.
+constexpr int kMaxAgentProcesses = 6;
 
 struct Options {
   std::string scenario, profile = "local", out, link = "none";
@@ -214,7 +215,7 @@ int run(const Options& o) {
     const auto& name = sup.processes()[i].name;
     (name == "dg-record" || name == "dg-ctl" ? first : rest).push_back(i);
   }
-  sup.stop(first, stop_begin + std::chrono::milliseconds(1500));
+  sup.stop(first, stop_begin + std::chrono::milliseconds(2000));
   sup.stop(rest, std::max(stop_begin + std::chrono::milliseconds(2500),
                           std::chrono::steady_clock::now() + std::chrono::milliseconds(300)));
   // The mission is over by now: an unclean stop is reported, and the verdict stays dg-record's.
@@ -274,7 +275,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--out", o.out, "run folder (default run/<scenario>-<date>-<time>)");
   app.add_option("--agents-per-host", o.agents_per_host,
-                 "drones per dg-agent process (default: 1, or as many as keep the processes at 32)")
+                 "drones per dg-agent process (default: 1, or as many as keep the agent processes at 6)")
       ->check(CLI::PositiveNumber);
   app.add_option("--time-scale", o.time_scale, "mission seconds per wall second, in (0, 1] (default: the scenario's)")
       ->check(CLI::Range(1e-3, 1.0));

@@ -92,8 +92,10 @@ int run(const Options& options) {
     if (!in.t0_ns) continue;
     const auto t_of = [&](std::int64_t ns) { return static_cast<double>(ns - *in.t0_ns) / 1e9; };
     std::vector<std::pair<double, msg::OccupancyMap>> due_maps;
-    // Sample by sample on mission time (the loop may wake late), each after what happened before it.
-    for (const std::int64_t now = node.clock().now_ns(); *in.t0_ns + tick * 10'000'000 <= now; ++tick) {
+    // Sample by sample on mission time (the loop may wake late), each after what happened before it;
+    // behind on a starved machine, a stop still ends here and writes what was measured.
+    for (const std::int64_t now = node.clock().now_ns(); *in.t0_ns + tick * 10'000'000 <= now && util::running();
+         ++tick) {
       const std::int64_t t_ns = *in.t0_ns + tick * 10'000'000;
       std::size_t e = 0, a = 0;
       for (; e < in.events.size() && in.events[e].first <= t_ns; ++e) {
