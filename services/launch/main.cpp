@@ -140,6 +140,8 @@ int run(const Options& o) {
     spdlog::error("--out {}: {}", dir.string(), ec.message());
     return 2;
   }
+  // An earlier run's verdict in a reused folder must not end this one.
+  for (const char* old : {"done.json", "metrics.json", "processes.json"}) fs::remove(dir / old, ec);
   int domain = 0;
   if (o.domain) {
     domain = *o.domain;
