@@ -20,20 +20,23 @@ std::set<std::string> dds_shm_files() {
   return out;
 }
 
-bool shm_in_use(const std::string& name) {
-  const std::string path = "/dev/shm/" + name;
+std::set<std::string> shm_held() {
+  const std::string dir = "/dev/shm/";
+  std::set<std::string> held;
+  const auto add = [&](const std::string& path) {
+    if (path.compare(0, dir.size(), dir) == 0) held.insert(path.substr(dir.size()));
+  };
   std::error_code ec;
   for (const auto& proc : fs::directory_iterator("/proc", ec)) {
     const std::string pid = proc.path().filename().string();
     if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
     std::error_code fd_ec;
-    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec))
-      if (fs::read_symlink(fd.path(), fd_ec).string() == path) return true;
+    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec)) add(fs::read_symlink(fd.path(), fd_ec).string());
     std::ifstream maps(proc.path() / "maps");
     for (std::string line; std::getline(maps, line);)
-      if (line.size() >= path.size() && line.compare(line.size() - path.size(), path.size(), path) == 0) return true;
+      if (const auto at = line.find(dir); at != std::string::npos) add(line.substr(at));
   }
-  return false;
+  return held;
 }
 
 namespace {
@@ -50,13 +53,21 @@ int port_of(const std::string& name) {
 }
 }  // namespace
 
-std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain) {
+std::set<std::string> stale_dds_shm(const std::set<std::string>& before, int domain) {
   const int first_port = 7400 + 250 * domain;
-  std::set<std::string> removed;
+  const auto held = shm_held();
+  std::set<std::string> stale;
   for (const auto& name : dds_shm_files()) {
     const int port = port_of(name);
     if (port >= 0 && (port < first_port || port >= first_port + 250)) continue;
-    if (before.count(name) || shm_in_use(name)) continue;
+    if (!before.count(name) && !held.count(name)) stale.insert(name);
+  }
+  return stale;
+}
+
+std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain) {
+  std::set<std::string> removed;
+  for (const auto& name : stale_dds_shm(before, domain)) {
     std::error_code ec;
     if (fs::remove("/dev/shm/" + name, ec)) removed.insert(name);
   }

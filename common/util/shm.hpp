@@ -10,10 +10,12 @@ namespace dg::util {
 
 // The names (without /dev/shm/) of Fast DDS's files there now.
 std::set<std::string> dds_shm_files();
-// Whether a live process has /dev/shm/NAME open or mapped.
-bool shm_in_use(const std::string& name);
-// Removes every Fast DDS file that is not in `before` and that nobody holds, leaving the port files
-// (fastrtps_port<N>…) of other DDS domains than `domain` alone; returns the removed.
+// The names of the files in /dev/shm that a live process has open or mapped (one pass over /proc).
+std::set<std::string> shm_held();
+// The stale files of a run on `domain`: every Fast DDS file that is not in `before` and that nobody
+// holds, except the port files (fastrtps_port<N>…) of other domains.
+std::set<std::string> stale_dds_shm(const std::set<std::string>& before, int domain);
+// Removes them; returns the removed.
 std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain);
 
 }  // namespace dg::util

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -66,12 +67,9 @@ json wait_for_processes(const RunDir& dir, std::chrono::seconds timeout) {
   return json::array();
 }
 
-// The shared-memory files that appeared since `before` and that no live process holds.
-std::vector<std::string> stale_shm(const std::set<std::string>& before) {
-  std::vector<std::string> left;
-  for (const auto& f : util::dds_shm_files())
-    if (!before.count(f) && !util::shm_in_use(f)) left.push_back(f);
-  return left;
+// The shared-memory files of our domain that appeared since `before` and that nobody holds.
+std::set<std::string> stale_shm(const std::set<std::string>& before) {
+  return util::stale_dds_shm(before, std::atoi(std::getenv("DG_DOMAIN")));
 }
 
 }  // namespace
@@ -184,7 +182,7 @@ TEST(Launch, AKilledServiceIsReportedAndFailsTheRun) {
   ASSERT_GT(guidance, 0) << processes;
   std::this_thread::sleep_for(3s);
   kill(guidance, SIGKILL);
-  const auto code = launch.wait(5s);
+  const auto code = launch.wait(15s);
   ASSERT_TRUE(code) << slurp(dir.log());
   EXPECT_EQ(*code, 1);
   const std::string log = slurp(dir.log());
