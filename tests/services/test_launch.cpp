@@ -72,11 +72,19 @@ std::set<std::string> stale_shm(const std::set<std::string>& before) {
   return util::stale_dds_shm(before, std::atoi(std::getenv("DG_DOMAIN")));
 }
 
+// Removes, when it goes, what the test's own participant kept held past dg-launch's clean-up: the
+// port files of the children it talked to.
+struct ShmCleanup {
+  ~ShmCleanup() { util::remove_stale_dds_shm(before, std::atoi(std::getenv("DG_DOMAIN"))); }
+  std::set<std::string> before = util::dds_shm_files();
+};
+
 }  // namespace
 
 TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
   const auto sc = scenario::load_scenario(kDiamond);
   test::private_domain(100);
+  const ShmCleanup cleanup;  // declared before the participant: runs after it is gone
   dds::Participant node(dds::NodeOptions("test-launch", msg::SENDER_TEST));
   std::mutex mutex;
   std::map<int, std::vector<traj::Trajectory>> flown;  // agent -> every plan, in arrival order
