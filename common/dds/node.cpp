@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -307,6 +308,8 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
   std::mutex lost_mutex;
   std::function<void(int)> on_lost;
   std::map<fdds::InstanceHandle_t, int> instance_keys;  // listener thread only
+  std::mutex writers_mutex;  // liveliness changes come from Fast DDS's event thread
+  std::map<fdds::InstanceHandle_t, std::set<int>> writer_keys;  // the keys each writer wrote
   std::atomic<std::uint64_t> accepted{0};
   std::atomic<std::uint64_t> dropped{0};
 
@@ -323,7 +326,11 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
                          sample.header().sender(), why, n);
           continue;
         }
-        if constexpr (PubSub<M>::keyed_by_agent) instance_keys[si.instance_handle] = sample.agent();
+        if constexpr (PubSub<M>::keyed_by_agent) {
+          instance_keys[si.instance_handle] = sample.agent();
+          const std::lock_guard<std::mutex> lock(writers_mutex);
+          writer_keys[si.publication_handle].insert(sample.agent());
+        }
         ++accepted;
         on_sample(sample);
       } else if constexpr (PubSub<M>::keyed_by_agent) {
@@ -333,6 +340,26 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
         std::lock_guard<std::mutex> lock(lost_mutex);
         if (on_lost) on_lost(it->second);
       }
+    }
+  }
+
+  // A killed process never disposes its instances, and Fast DDS 2.9 changes no instance state when
+  // a writer's liveliness lapses (only when its participant's lease, seconds later, ends): the keys
+  // that writer wrote are lost when its liveliness is.
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
+    if constexpr (PubSub<M>::keyed_by_agent) {
+      if (status.not_alive_count_change <= 0) return;
+      std::set<int> keys;
+      {
+        const std::lock_guard<std::mutex> lock(writers_mutex);
+        const auto it = writer_keys.find(status.last_publication_handle);
+        if (it == writer_keys.end()) return;
+        keys = std::move(it->second);
+        writer_keys.erase(it);
+      }
+      std::lock_guard<std::mutex> lock(lost_mutex);
+      if (on_lost)
+        for (int key : keys) on_lost(key);
     }
   }
 
@@ -380,7 +407,8 @@ std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const
   impl->topic = t;
   impl->on_sample = std::move(on_sample);
   // The listener must be in place before the first sample (transient local data arrives at once).
-  impl->reader = core_->subscriber->create_datareader(topic, qos, impl.get(), fdds::StatusMask::data_available());
+  impl->reader = core_->subscriber->create_datareader(
+      topic, qos, impl.get(), fdds::StatusMask::data_available() << fdds::StatusMask::liveliness_changed());
   if (!impl->reader) throw std::runtime_error(std::string("cannot create reader on ") + info(t).name);
   return std::make_unique<Reader<M>>(std::move(impl));
 }

@@ -47,4 +47,8 @@ std::int64_t MissionClock::to_wall_ns(std::int64_t mission_ns) const {
   return static_cast<std::int64_t>(std::llround(static_cast<double>(mission_ns) / scale_));
 }
 
+std::uint64_t unique_event_id(std::uint64_t low) {
+  return (static_cast<std::uint64_t>(MissionClock::wall_ns()) & ~0xFFFFull) | (low & 0xFFFFull);
+}
+
 }  // namespace dg::util

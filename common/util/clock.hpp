@@ -30,4 +30,8 @@ class MissionClock {
   double scale_ = 1.0;
 };
 
+// An event id unique across processes and runs: wall time in ns with `low` in the 16 low bits (a pid,
+// an agent id), so two processes issuing events in the same microsecond still differ.
+std::uint64_t unique_event_id(std::uint64_t low);
+
 }  // namespace dg::util

@@ -43,11 +43,7 @@ int deliver(dds::Topic topic, M& sample, double wait_s) {
   return 0;
 }
 
-// Unique across dg-ctl invocations: wall time with the pid in the low bits.
-unsigned long long new_event_id() {
-  const auto t = static_cast<unsigned long long>(util::MissionClock::wall_ns());
-  return (t & ~0xFFFFull) | (static_cast<unsigned long long>(getpid()) & 0xFFFFull);
-}
+unsigned long long new_event_id() { return util::unique_event_id(static_cast<std::uint64_t>(getpid())); }
 
 // Plays a scenario: its formation shape, the JOIN of the initial agents at their start positions,
 // the goal, then every event at its mission time. The writers stay up until the time limit (or a

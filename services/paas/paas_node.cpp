@@ -2,10 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <deque>
 #include <map>
 #include <mutex>
 #include <variant>
+#include <vector>
 
 #include "AgentTrajectory.h"
 #include "DvsTrajectory.h"
@@ -14,6 +16,7 @@
 #include "SwarmEvent.h"
 #include "dds/node.hpp"
 #include "msgs/convert.hpp"
+#include "util/clock.hpp"
 #include "util/process.hpp"
 
 namespace dg::paas {
@@ -30,6 +33,7 @@ using Input = std::variant<formation::SwarmEvent, ShapeInput>;
 struct Inbox {
   std::mutex mutex;
   std::deque<Input> inputs;
+  std::vector<int> silent;  // agents whose planner lost liveliness, to be announced as leaving
   std::map<int, traj::Trajectory> trajectories;  // agent id -> latest
   std::optional<traj::Trajectory> dvs;
 };
@@ -60,6 +64,15 @@ int run(const Options& options) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.trajectories.insert_or_assign(m.agent(), msgs::from_msg(m));
   });
+  // A drone whose planner died (liveliness lost: no trajectory writer for 1 s) leaves the formation,
+  // so the others close its slot instead of flying around a hole. The LEAVE goes out on the event
+  // topic, and is applied when it comes back, like any other, so dg-record and the log see it.
+  auto leaves = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  trajectories->on_instance_lost([&](int agent) {
+    std::lock_guard<std::mutex> lock(inbox.mutex);
+    inbox.silent.push_back(agent);
+    inbox.trajectories.erase(agent);
+  });
   auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.dvs = msgs::from_msg(m);
@@ -71,9 +84,25 @@ int run(const Options& options) {
     std::deque<Input> inputs;
     std::map<int, Eigen::Vector3d> positions;
     std::optional<formation::DvsState> dvs_state;  // none yet: PAAS centres the slots on the swarm
+    std::vector<int> silent;
     {
       std::lock_guard<std::mutex> lock(inbox.mutex);
       inputs.swap(inbox.inputs);
+      silent.swap(inbox.silent);
+    }
+    for (int agent : silent) {
+      const std::vector<int> current = paas ? paas->agents() : std::vector<int>{};
+      if (!std::binary_search(current.begin(), current.end(), agent)) continue;  // gone already
+      spdlog::warn("agent {} lost liveliness: announcing its LEAVE", agent);
+      msg::SwarmEvent e;
+      e.event_id(util::unique_event_id(static_cast<std::uint64_t>(agent)));
+      e.kind(msg::LEAVE);
+      e.agents().push_back(agent);
+      e.reason("liveliness lost");
+      leaves->write(e);
+    }
+    {
+      std::lock_guard<std::mutex> lock(inbox.mutex);
       if (inputs.empty()) continue;
       const std::int64_t now = node.clock().now_ns();
       for (const auto& [id, t] : inbox.trajectories) positions[id] = t.position(t.local_time(now));
