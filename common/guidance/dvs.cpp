@@ -105,12 +105,20 @@ double slot_spacing(const formation::Formation& formation, const std::vector<std
 }
 
 std::optional<DvsHead> plan_start(const traj::Trajectory* last, const formation::Formation& formation,
-                                  const std::map<int, Eigen::Vector3d>& positions, std::int64_t t_ns) {
+                                  const std::map<int, Eigen::Vector3d>& positions, std::int64_t t_ns,
+                                  const std::map<int, Eigen::Vector3d>& velocities) {
   if (last) return state_at(*last, t_ns);
   const auto sigma = fit_sigma(formation, positions);
   if (!sigma) return std::nullopt;
   DvsHead head = DvsHead::Zero();
   head.col(0) = *sigma;
+  int moving = 0;
+  for (const auto& slot : formation.slots)
+    if (const auto it = velocities.find(slot.agent); it != velocities.end()) {
+      head.col(1).head<3>() += it->second;
+      ++moving;
+    }
+  if (moving > 0) head.col(1).head<3>() /= moving;
   return head;
 }
 

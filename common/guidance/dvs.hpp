@@ -64,10 +64,13 @@ Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const tra
 // the positions carry no spread.
 std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const std::map<int, Eigen::Vector3d>& positions);
 
-// Where the next plan starts: the last plan's state at t_ns (so the agents see no jump), or before
-// any plan the formation fitted to the agents' positions at rest. Empty while no position is known.
+// Where the next plan starts: the last plan's state at t_ns (so the agents see no jump), or without
+// one the formation fitted to the agents' positions, moving at the mean of their `velocities` (at
+// rest when none are given: a mission's start; in flight: a restarted dg-guidance picks the
+// formation up where the agents fly it). Empty while no position is known.
 std::optional<DvsHead> plan_start(const traj::Trajectory* last, const formation::Formation& formation,
-                                  const std::map<int, Eigen::Vector3d>& positions, std::int64_t t_ns);
+                                  const std::map<int, Eigen::Vector3d>& positions, std::int64_t t_ns,
+                                  const std::map<int, Eigen::Vector3d>& velocities = {});
 
 // Index pairs (i < j) whose xy offsets are at most kMaxStretch * l_min apart: for any stretch in
 // [1/kMaxStretch, kMaxStretch] a farther pair stays farther apart than the undeformed nearest

@@ -67,8 +67,9 @@ int run(const Options& options) {
     std::lock_guard<std::mutex> lock(in.mutex);
     for (std::size_t i = 0; i < m.positions().size(); ++i) in.joined_at[m.agents()[i]] = msgs::from_vec3(m.positions()[i]);
   });
-  // After a restart the last DVS of the previous dg-guidance arrives here (transient local) and the
-  // new plan continues from it, so the agents see no jump.
+  // A DVS of another dg-guidance still running (a standby) arrives here (transient local) and the
+  // new plan continues from it. A crashed instance's DVS dies with its writer: then the plan starts
+  // from the formation the agents are flying (plan_start), not from rest.
   auto previous = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     if (m.header().sender() == msg::SENDER_GUIDANCE && !in.resumed) in.resumed = msgs::from_msg(m);
@@ -84,7 +85,7 @@ int run(const Options& options) {
     guidance::GuidanceInput input;
     std::optional<formation::Assignment> assignment;
     std::shared_ptr<const map::OccupancyMap> map;
-    std::map<int, Eigen::Vector3d> positions;
+    std::map<int, Eigen::Vector3d> positions, velocities;
     {
       std::lock_guard<std::mutex> lock(in.mutex);
       if (!in.assignment || !in.goal) {
@@ -99,9 +100,12 @@ int run(const Options& options) {
       input.a_max = in.goal->a_max();
       if (!last && in.resumed) last = in.resumed;
       positions = in.joined_at;
-      for (const auto& [id, t] : in.trajectories) positions[id] = t.position(t.local_time(start_ns));
+      for (const auto& [id, t] : in.trajectories) {
+        positions[id] = t.position(t.local_time(start_ns));
+        velocities[id] = t.velocity(t.local_time(start_ns));
+      }
     }
-    const auto head = guidance::plan_start(last ? &*last : nullptr, *assignment, positions, start_ns);
+    const auto head = guidance::plan_start(last ? &*last : nullptr, *assignment, positions, start_ns, velocities);
     if (!head) continue;  // no agent of the assignment has a known position yet
     input.state = *head;
     input.start_ns = start_ns;

@@ -48,6 +48,27 @@ TEST(Dvs, WidthScaleAndSpacing) {
   EXPECT_NEAR(slot_spacing(a, neighbour_pairs(a), a.r, 1.0), formation::min_spacing(a), 1e-9);
 }
 
+// A restarted dg-guidance has no plan of its own and the crashed one's died with its writer: it
+// must pick the formation up where the agents fly it, moving, or the DVS would brake under them.
+TEST(Dvs, PlanStartPicksUpTheFormationTheAgentsFly) {
+  const formation::Assignment a = hexagon();
+  const Vector5d flown = make_sigma(Eigen::Vector3d(3.0, -1.0, 1.5), 1.2 * a.r, 1.0);
+  const Eigen::Matrix3Xd p = slot_positions(a, flown);
+  const Eigen::Vector3d v(1.5, 0.2, 0.0);
+  std::map<int, Eigen::Vector3d> positions, velocities;
+  for (std::size_t i = 0; i < a.slots.size(); ++i) {
+    positions[a.slots[i].agent] = p.col(Eigen::Index(i));
+    velocities[a.slots[i].agent] = v;
+  }
+  const auto head = plan_start(nullptr, a, positions, 0, velocities);
+  ASSERT_TRUE(head);
+  EXPECT_LT((head->col(0) - flown).norm(), 1e-9);
+  EXPECT_LT((head->col(1).head<3>() - v).norm(), 1e-12);
+  EXPECT_EQ(head->col(2).norm(), 0.0);
+  EXPECT_EQ(plan_start(nullptr, a, positions, 0)->col(1).norm(), 0.0) << "at the start the swarm hovers";
+  EXPECT_FALSE(plan_start(nullptr, a, {}, 0, velocities)) << "no position, no start";
+}
+
 // Every penalty active: contour speed and acceleration above the limits, a stretch and scale that
 // break the spacing and the bounds, and slots inside the gap wall.
 TEST(DvsObjective, GradientMatchesFiniteDifferences) {
