@@ -202,6 +202,12 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
   core_->domain = options.domain >= 0 ? options.domain : std::stoi(env_or("DG_DOMAIN", "0"));
   if (core_->domain < 0 || core_->domain > 232) throw std::runtime_error("DDS domain must be in [0, 232]");
 
+  // Fast DDS makes a participant a discovery-server client only when ROS_DISCOVERY_SERVER is set;
+  // without it the 5g profile would fall back to multicast discovery, which carriers drop: the
+  // drones would start and never see each other.
+  if (core_->profile == "5g" && env_or("ROS_DISCOVERY_SERVER", "").empty())
+    throw std::runtime_error("profile 5g discovers through a discovery server: set ROS_DISCOVERY_SERVER=HOST:PORT");
+
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   load_profile(core_->profile);
   fdds::DomainParticipantQos pqos;

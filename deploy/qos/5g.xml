@@ -1,8 +1,10 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- deformguide QoS profile "5g": drones and a ground station over a cellular link. No multicast
      (carriers drop it): every participant is a client of a Fast DDS discovery server, whose address
-     comes from ROS_DISCOVERY_SERVER (e.g. "10.0.0.1:11811", set by dg-launch or the systemd units;
-     start the server with `fast-discovery-server -i 0 -l ADDRESS -p 11811`). Heartbeats every 50 ms
+     comes from ROS_DISCOVERY_SERVER (e.g. "10.0.0.1:11811"; the systemd units read it from
+     /etc/deformguide/deformguide.env; start the server with `fast-discovery-server -i 0 -l ADDRESS
+     -p 11811`, or dg-discovery.service). Fast DDS turns a participant into a client only when that
+     variable is set, so common/dds refuses this profile without it (else: multicast discovery). Heartbeats every 50 ms
      instead of 3 s so a lost sample is repaired within one round trip of a 25 ms link; 4 MiB socket
      buffers; UDP datagrams under a 1400 B path MTU so the carrier never fragments. -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
