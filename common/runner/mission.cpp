@@ -15,6 +15,7 @@
 #include "formation/outline.hpp"
 #include "map/mapper.hpp"
 #include "map/occupancy_map.hpp"
+#include "planner/replan_queue.hpp"
 #include "runner/meter.hpp"
 #include "runner/recording.hpp"
 #include "util/parallel.hpp"
@@ -230,10 +231,9 @@ class Mission {
   // 0.2 s old, recovered slower (heart20 +4: 10.8 s against 6.6 s) and once collided. The EDTs,
   // which need no plan, are computed on the other threads meanwhile, in id order, and a replan
   // waits only for its own drone's. A new plan that conflicts with another agent's current one
-  // makes that agent replan at once, as dg-agent does on receipt, at most kMaxReplans extra times
+  // makes that agent replan at once, as dg-agent does on receipt, at most planner::kMaxConflictReplans extra times
   // per cycle.
   void plan_agents(std::int64_t now) {
-    constexpr int kMaxReplans = 2;
     const std::vector<Drone*> drones = drone_list();
     std::mutex mutex;
     std::condition_variable edt_done;
@@ -262,7 +262,7 @@ class Mission {
         adopt(now, d, replan(now, d));
         const traj::Trajectory& plan = trajectories_.at(d.agent.id());
         for (std::size_t o = 0; o < drones.size(); ++o)
-          if (o != k && extra[o] < kMaxReplans && std::find(queue.begin(), queue.end(), o) == queue.end() &&
+          if (o != k && extra[o] < planner::kMaxConflictReplans && std::find(queue.begin(), queue.end(), o) == queue.end() &&
               drones[o]->agent.conflicts(now, plan)) {
             ++extra[o];
             queue.push_back(o);

@@ -15,6 +15,7 @@
 #include "PointCloud.h"
 #include "dds/node.hpp"
 #include "formation/outline.hpp"
+#include "planner/replan_queue.hpp"
 #include "msgs/convert.hpp"
 #include "util/process.hpp"
 
@@ -87,39 +88,48 @@ int run(const Options& options) {
   spdlog::info("hosting {} drone(s) from id {} on domain {} ({})", drones.size(), options.ids.front(), node.domain(),
                node.profile());
 
-  // Every period all hosted drones replan; in between, within 10 ms, those whose plan a newer plan
-  // of another process crosses.
+  // Every period all hosted drones replan, one at a time, each against the newest plans and from a
+  // start time taken just before its own replan: with one time for all, the last drones' plans
+  // started in the past, and dg-sim jumped into them (a brake from 2 m/s became a dead stop).
+  // In between, within 10 ms, and ahead of the rest of the cycle, the drones whose plan a newer
+  // plan crosses, from another process or from a drone hosted here (planner::ReplanQueue).
   const auto period = static_cast<std::int64_t>(1e9 / options.rate_hz);
   std::int64_t next_cycle = node.clock().now_ns() + period;
+  planner::ReplanQueue queue;
+  std::map<int, Drone*> by_id;
+  for (auto& d : drones) by_id[d.agent.id()] = &d;
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
-    const std::int64_t now = node.clock().now_ns();
-    const std::int64_t t0 = now + static_cast<std::int64_t>(1e9 * options.lead_s);
-    const bool cycle = now >= next_cycle;
-    if (cycle) next_cycle = std::max(next_cycle + period, now);
-    std::set<int> conflicted;
-    std::optional<formation::Assignment> assignment;
-    std::optional<traj::Trajectory> dvs_now;
-    std::map<int, traj::Trajectory> others;
-    {
-      std::lock_guard<std::mutex> lock(in.mutex);
-      conflicted.swap(in.conflicted);
-      if (!cycle && conflicted.empty()) continue;
-      assignment = in.assignment;
-      if (in.dvs && now - in.dvs_received_ns < static_cast<std::int64_t>(1e9 * options.dvs_timeout_s)) dvs_now = in.dvs;
-      for (const auto& [id, t] : in.trajectories)
-        if (now - in.heard_ns[id] < static_cast<std::int64_t>(1e9 * options.stale_others_s)) others.emplace(id, t);
-      for (auto& d : drones) {
-        if (auto it = in.odom.find(d.agent.id()); it != in.odom.end()) d.odom = it->second;
-        if (auto it = in.scans.find(d.agent.id()); it != in.scans.end()) d.scan = std::move(it->second), in.scans.erase(it);
-      }
+    if (const std::int64_t now = node.clock().now_ns(); now >= next_cycle) {
+      next_cycle = std::max(next_cycle + period, now);
+      queue.start_cycle(options.ids);
     }
-    const std::set<int> outline = assignment ? formation::outline_agents(*assignment) : std::set<int>{};
-    for (auto& d : drones) {
-      const int id = d.agent.id();
-      if (!d.odom) continue;  // the vehicle has not reported yet: it has not joined
-      if (!cycle && !conflicted.count(id)) continue;
+    for (;;) {
+      std::optional<formation::Assignment> assignment;
+      std::optional<traj::Trajectory> dvs_now;
+      std::map<int, traj::Trajectory> others;
+      std::optional<int> next;
+      std::int64_t now = 0;
+      {
+        std::lock_guard<std::mutex> lock(in.mutex);
+        for (int id : in.conflicted) queue.conflict(id);
+        in.conflicted.clear();
+        if (!(next = queue.next())) break;
+        now = node.clock().now_ns();
+        Drone& d = *by_id.at(*next);
+        if (auto it = in.odom.find(*next); it != in.odom.end()) d.odom = it->second;
+        if (!d.odom) continue;  // the vehicle has not reported yet: it has not joined
+        if (auto it = in.scans.find(*next); it != in.scans.end()) d.scan = std::move(it->second), in.scans.erase(it);
+        assignment = in.assignment;
+        if (in.dvs && now - in.dvs_received_ns < static_cast<std::int64_t>(1e9 * options.dvs_timeout_s)) dvs_now = in.dvs;
+        for (const auto& [id, t] : in.trajectories)
+          if (now - in.heard_ns[id] < static_cast<std::int64_t>(1e9 * options.stale_others_s)) others.emplace(id, t);
+        for (const auto& [id, t] : in.published) others.insert_or_assign(id, t);
+      }
+      Drone& d = *by_id.at(*next);
+      const int id = *next;
       if (d.scan) {
-        const auto fov = d.agent.sense(now, d.scan->origin, d.scan->points, d.odom->v, outline.count(id) > 0);
+        const bool on_outline = assignment && formation::outline_agents(*assignment).count(id) > 0;
+        const auto fov = d.agent.sense(now, d.scan->origin, d.scan->points, d.odom->v, on_outline);
         if (fov) {
           msg::PointCloud m;
           msgs::to_msg(id, msgs::Cloud{fov->origin, fov->points}, m);
@@ -127,13 +137,16 @@ int run(const Options& options) {
         }
         d.scan.reset();
       }
+      const std::int64_t t0 = node.clock().now_ns() + static_cast<std::int64_t>(1e9 * options.lead_s);
       const auto result = d.agent.plan(t0, *d.odom, assignment ? &*assignment : nullptr,
                                        dvs_now ? &*dvs_now : nullptr, others);
       if (result.status != planner::PlanStatus::Ok) spdlog::debug("agent {}: {}", id, planner::to_string(result.status));
-      others[id] = result.trajectory;  // the drones hosted here see each other's newest plans
       {
         std::lock_guard<std::mutex> lock(in.mutex);
         in.published[id] = result.trajectory;
+        for (const auto& [other, mine] : in.published)
+          if (other != id && planner::plans_conflict(mine, result.trajectory, t0, options.agent.planner))
+            queue.conflict(other);
       }
       msg::AgentTrajectory m;
       msgs::to_msg(result.trajectory, id, m);

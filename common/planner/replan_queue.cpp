@@ -1,0 +1,35 @@
+#include "planner/replan_queue.hpp"
+
+#include <algorithm>
+
+namespace dg::planner {
+
+void ReplanQueue::start_cycle(const std::vector<int>& ids) {
+  conflicted_.clear();
+  due_.assign(ids.begin(), ids.end());
+  extra_.clear();
+}
+
+void ReplanQueue::conflict(int id) {
+  if (std::find(conflicted_.begin(), conflicted_.end(), id) != conflicted_.end()) return;
+  if (const auto it = std::find(due_.begin(), due_.end(), id); it != due_.end()) {
+    due_.erase(it);  // its due replan, only sooner
+  } else if (extra_[id] < kMaxConflictReplans) {
+    ++extra_[id];
+  } else {
+    return;
+  }
+  conflicted_.push_back(id);
+}
+
+std::optional<int> ReplanQueue::next() {
+  for (auto* queue : {&conflicted_, &due_}) {
+    if (queue->empty()) continue;
+    const int id = queue->front();
+    queue->pop_front();
+    return id;
+  }
+  return std::nullopt;
+}
+
+}  // namespace dg::planner
