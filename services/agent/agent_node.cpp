@@ -15,8 +15,8 @@
 #include "PointCloud.h"
 #include "dds/node.hpp"
 #include "formation/outline.hpp"
-#include "planner/replan_queue.hpp"
 #include "msgs/convert.hpp"
+#include "planner/replan_queue.hpp"
 #include "util/process.hpp"
 
 namespace dg::agent_node {
@@ -123,7 +123,7 @@ int run(const Options& options) {
         if (in.dvs && now - in.dvs_received_ns < static_cast<std::int64_t>(1e9 * options.dvs_timeout_s)) dvs_now = in.dvs;
         for (const auto& [id, t] : in.trajectories)
           if (now - in.heard_ns[id] < static_cast<std::int64_t>(1e9 * options.stale_others_s)) others.emplace(id, t);
-        for (const auto& [id, t] : in.published) others.insert_or_assign(id, t);
+        for (const auto& [id, t] : in.published) others.insert_or_assign(id, t);  // newer than their echo
       }
       Drone& d = *by_id.at(*next);
       const int id = *next;
