@@ -4,6 +4,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -31,5 +32,10 @@ bool running();
 void request_stop();
 // Sleeps up to `d`, returning early (false) when a stop was requested.
 bool sleep_while_running(std::chrono::nanoseconds d);
+
+// Runs a command (args[0] found on PATH unless it has a slash) to its end, with stdout, and stderr
+// unless `keep_stderr`, sent to /dev/null and none of our other descriptors. Its exit code, or -1 when
+// it could not start or died of a signal.
+int run_command(std::vector<std::string> args, bool keep_stderr = false);
 
 }  // namespace dg::util

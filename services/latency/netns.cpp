@@ -2,9 +2,7 @@
 
 #include <fcntl.h>
 #include <sched.h>
-#include <spawn.h>
 #include <spdlog/spdlog.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,7 +11,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-extern char** environ;
+#include "util/process.hpp"
 
 namespace dg::latency {
 
@@ -29,33 +27,15 @@ std::string script_path() {
                            ", /usr/share/deformguide/netem/dg-netns; set DG_NETNS)");
 }
 
-// The script with its stdout discarded (the names it prints are known) and its stderr ours.
-int run_script(const std::string& script, std::vector<std::string> args) {
-  args.insert(args.begin(), script);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addclosefrom_np(&fa, 3);
-  pid_t pid = -1;
-  const int err = posix_spawn(&pid, script.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (err != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 }  // namespace
 
 Netns::Netns(const std::string& profile) : script_(script_path()), prefix_("dgl" + std::to_string(getpid())) {
   // dg-netem from the same build as this binary.
   setenv("DG_BIN_DIR", std::filesystem::read_symlink("/proc/self/exe").parent_path().c_str(), 1);
-  const int code = run_script(script_, {"up", prefix_, "--drones", "1", "--profile", profile, "--owner",
-                                        std::to_string(getpid())});
+  const int code = util::run_command({script_, "up", prefix_, "--drones", "1", "--profile", profile, "--owner",
+                                        std::to_string(getpid())},
+                                       true);
   if (code != 0)
     throw std::runtime_error(script_ + " up " + prefix_ + " failed (exit code " + std::to_string(code) +
                              "); --link needs root, iproute2 and iptables");
@@ -81,7 +61,7 @@ void Netns::leave() {
     close(original_ns_);
     original_ns_ = -1;
   }
-  if (run_script(script_, {"down", prefix_}) != 0) spdlog::error("{} down {} failed", script_, prefix_);
+  if (util::run_command({script_, "down", prefix_}, true) != 0) spdlog::error("{} down {} failed", script_, prefix_);
 }
 
 std::vector<std::string> Netns::exec_in(const std::string& host) const {

@@ -1,14 +1,11 @@
 #include "emulator.hpp"
 
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <libnetfilter_queue/libnetfilter_queue.h>
 #include <linux/netfilter.h>
 #include <poll.h>
-#include <spawn.h>
 #include <spdlog/spdlog.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -21,30 +18,11 @@
 
 #include "util/process.hpp"
 
-extern char** environ;
 
 namespace dg::netem {
 
 namespace {
 
-// Runs a command (found on PATH) with its output discarded; its exit code, or -1.
-int run(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  const int err = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (err != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 std::string num(double v) {
   char buf[32];
@@ -133,7 +111,7 @@ bool tc_available(const std::string& dev, const LinkProfile& p) {
   std::vector<std::string> args{"tc", "qdisc", "add", "dev", dev, "root", "netem", "delay", num(p.delay_ms) + "ms",
                                 num(p.jitter_ms) + "ms", "loss", num(p.loss * 100) + "%"};
   if (p.rate_mbit > 0) args.insert(args.end(), {"rate", num(p.rate_mbit) + "mbit"});
-  return run(args) == 0;
+  return util::run_command(args) == 0;
 }
 
 int run_tc(const std::string& dev) {
@@ -141,7 +119,7 @@ int run_tc(const std::string& dev) {
   std::fflush(stdout);
   while (util::sleep_while_running(std::chrono::milliseconds(100))) {
   }
-  if (run({"tc", "qdisc", "del", "dev", dev, "root"}) != 0) {
+  if (util::run_command({"tc", "qdisc", "del", "dev", dev, "root"}) != 0) {
     spdlog::error("cannot remove the netem qdisc of {}", dev);
     return 1;
   }
@@ -166,7 +144,7 @@ int run_nfqueue(const std::string& dev, int queue, Link link) {
   setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf);
 
   // Listening before the rule exists, so no packet meets an empty queue.
-  if (run(rule("-I", dev, queue)) != 0) {
+  if (util::run_command(rule("-I", dev, queue)) != 0) {
     nfq_destroy_queue(q.handle);
     nfq_close(h);
     throw std::runtime_error("iptables could not add the NFQUEUE rule on " + dev + " (is iptables installed?)");
@@ -188,7 +166,7 @@ int run_nfqueue(const std::string& dev, int queue, Link link) {
 
   // Packets in flight at the stop are delivered, not lost: no new ones are queued once the rule is
   // gone, then those already queued or held are accepted.
-  const bool removed = run(rule("-D", dev, queue)) == 0;
+  const bool removed = util::run_command(rule("-D", dev, queue)) == 0;
   q.stopping = true;
   drain(h, fd, buf);
   for (const auto& held : q.held) q.verdict(held.id, true);
