@@ -98,6 +98,8 @@ int run(const Options& options) {
   planner::ReplanQueue queue;
   std::map<int, Drone*> by_id;
   for (auto& d : drones) by_id[d.agent.id()] = &d;
+  std::optional<std::uint64_t> outline_seq;  // the assignment `outline` was computed for
+  std::set<int> outline;
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     if (const std::int64_t now = node.clock().now_ns(); now >= next_cycle) {
       next_cycle = std::max(next_cycle + period, now);
@@ -127,8 +129,12 @@ int run(const Options& options) {
       }
       Drone& d = *by_id.at(*next);
       const int id = *next;
+      if (assignment && assignment->seq != outline_seq) {
+        outline = formation::outline_agents(*assignment);
+        outline_seq = assignment->seq;
+      }
       if (d.scan) {
-        const bool on_outline = assignment && formation::outline_agents(*assignment).count(id) > 0;
+        const bool on_outline = assignment && outline.count(id) > 0;
         const auto fov = d.agent.sense(now, d.scan->origin, d.scan->points, d.odom->v, on_outline);
         if (fov) {
           msg::PointCloud m;

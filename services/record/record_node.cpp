@@ -126,7 +126,7 @@ int run(const Options& options) {
       meter.sample(t_of(t_ns), in.drones, sigma);
       // Where dg-run --inproc stops: every event of the scenario played, recovered, and the swarm
       // formed at the goal. dg-launch ends the mission on this file.
-      if (sc && !done_written && applied_events == sc->events.size() + 1 && meter.done()) {
+      if (sc && !done_written && applied_events >= sc->events.size() + 1 && meter.done()) {
         std::ofstream(options.out + "/done.json") << "{\"t\": " << t_of(t_ns) << "}\n";
         done_written = true;
         spdlog::info("t = {:.2f} s: mission done (every event recovered, formed at the goal)", t_of(t_ns));

@@ -21,6 +21,7 @@
 
 #include "latency/stats.hpp"
 #include "support/child.hpp"
+#include "util/shm.hpp"
 
 using namespace dg;
 using namespace std::chrono_literals;
@@ -91,32 +92,6 @@ class Invocation {
 
 bool gone(pid_t pid) { return kill(pid, 0) == -1 && errno == ESRCH; }
 
-// Fast DDS's shared-memory files; the participant segments carry a random name, so "ours" are
-// the ones that appeared during the run.
-std::set<std::string> shm_files() {
-  std::set<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator("/dev/shm"))
-    if (e.path().filename().string().rfind("fastrtps_", 0) == 0) out.insert(e.path().filename().string());
-  return out;
-}
-
-// Whether a live process has /dev/shm/NAME open or mapped: a DDS test running beside this one
-// (ctest -j) owns such files; a stale one is held by nobody.
-bool in_use(const std::string& name) {
-  const std::string path = "/dev/shm/" + name;
-  std::error_code ec;
-  for (const auto& proc : std::filesystem::directory_iterator("/proc", ec)) {
-    const std::string pid = proc.path().filename().string();
-    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    for (const auto& fd : std::filesystem::directory_iterator(proc.path() / "fd", ec))
-      if (std::filesystem::read_symlink(fd.path(), ec).string() == path) return true;
-    std::ifstream maps(proc.path() / "maps");
-    for (std::string line; std::getline(maps, line);)
-      if (line.size() >= path.size() && line.compare(line.size() - path.size(), path.size(), path) == 0) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 TEST(LatencyStats, NearestRankPercentilesAreMeasuredValues) {
@@ -170,7 +145,7 @@ TEST(LatencyStats, SvgHasTheBandTheMedianLineAndAMarkerPerSize) {
 
 TEST(LatencyTool, LoopbackPingPongMeasuresEverySizeAndLeavesNothingBehind) {
   test::private_domain(60);
-  const auto shm_before = shm_files();
+  const auto shm_before = util::dds_shm_files();
   const std::string json_path = std::filesystem::temp_directory_path() / ("dg-latency-" + std::to_string(getpid()) + ".json");
   Invocation run({"--points", "100,2000", "--samples", "10", "--json", json_path});
   ASSERT_EQ(run.wait(), 0) << run.err();
@@ -197,8 +172,9 @@ TEST(LatencyTool, LoopbackPingPongMeasuresEverySizeAndLeavesNothingBehind) {
   std::filesystem::remove(json_path);
 
   std::vector<std::string> left;
-  for (const auto& f : shm_files())
-    if (!shm_before.count(f) && !in_use(f)) left.push_back(f);
+  const auto held = util::shm_held();  // a DDS test running beside this one (ctest -j) holds its own
+  for (const auto& f : util::dds_shm_files())
+    if (!shm_before.count(f) && !held.count(f)) left.push_back(f);
   EXPECT_TRUE(left.empty()) << "shared memory left in /dev/shm: " << testing::PrintToString(left);
 }
 

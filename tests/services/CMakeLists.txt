@@ -10,7 +10,7 @@ add_dependencies(test_guidance_service dg-guidance)
 # One mission at a time: a killed service's shared memory is stale until its dg-launch cleans up,
 # and the shared-memory checks cannot tell whose it is.
 dg_add_test(test_launch SOURCES test_launch.cpp LIBS dg_dds dg_msgconv dg_metrics dg_scenario dg_util
-  nlohmann_json::nlohmann_json LABELS launch LOCK dg_launch)
+  nlohmann_json::nlohmann_json LABELS launch LOCK dds_shm)
 target_compile_definitions(test_launch PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   DG_SCENARIOS="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 add_dependencies(test_launch dg-launch)
