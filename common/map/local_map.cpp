@@ -8,7 +8,6 @@
 namespace dg::map {
 namespace {
 
-constexpr std::int16_t kUnknown = std::numeric_limits<std::int16_t>::min();
 constexpr float kLogOddsScale = 1024.f;  // log-odds steps of 0.001, far below any update
 constexpr std::uint16_t kScans = 1 << 15;  // scan numbers that fit a mark
 constexpr double kMaxCells = double(1 << 26);
@@ -38,15 +37,18 @@ LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
   grid_.size = cells.cast<int>();
   min_cell_ = -grid_.size / 2;
   grid_.origin = min_cell_.cast<double>() * p.resolution;
-  for (int a = 0; a < 3; ++a) offset_[a] = mod(min_cell_[a], grid_.size[a]);
+  set_ring();
   cells_.assign(std::size_t(grid_.cells()), Cell{kUnknown, 0});
 }
 
-Eigen::Vector3i LocalMap::ring(const Eigen::Vector3i& c) const {
-  Eigen::Vector3i r = c + offset_;
-  for (int a = 0; a < 3; ++a)
-    if (r[a] >= grid_.size[a]) r[a] -= grid_.size[a];
-  return r;
+void LocalMap::set_ring() {
+  const long stride[3] = {1, grid_.size.x(), long(grid_.size.x()) * grid_.size.y()};
+  for (int a = 0; a < 3; ++a) {
+    const int n = grid_.size[a];
+    offset_[a] = mod(min_cell_[a], n);
+    ring_[a].resize(std::size_t(n));
+    for (int c = 0; c < n; ++c) ring_[a][std::size_t(c)] = (c + offset_[a]) % n * stride[a];
+  }
 }
 
 CloudStatus LocalMap::insert(const Eigen::Vector3d& origin, const Points& points) {
@@ -90,7 +92,7 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
   const Eigen::Vector3i& n = grid_.size;
   const Eigen::Vector3i shift = min_cell - min_cell_;
   min_cell_ = min_cell;
-  for (int a = 0; a < 3; ++a) offset_[a] = mod(min_cell_[a], n[a]);
+  set_ring();
   grid_.origin = min_cell.cast<double>() * grid_.resolution;
   if ((shift.array().abs() >= n.array()).any()) {
     std::fill(cells_.begin(), cells_.end(), Cell{kUnknown, 0});
@@ -113,13 +115,6 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
   }
 }
 
-void LocalMap::update(long slot, std::int16_t delta) {
-  std::int16_t& v = cells_[std::size_t(slot)].log_odds;
-  const int was = v == kUnknown ? 0 : v;
-  v = std::int16_t(std::clamp(was + delta, int(clamp_min_), int(clamp_max_)));
-  field_stale_ = field_stale_ || (v > 0) != (was > 0);
-}
-
 void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
   if (++scan_ == kScans) {  // every hour at 10 Hz: no old mark may read as this scan's
     scan_ = 1;
@@ -137,7 +132,6 @@ void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
   const Eigen::Vector3i last = grid_.size - Eigen::Vector3i::Ones();
   const Eigen::Vector3d u0 = (origin - grid_.origin) / grid_.resolution;
   const Eigen::Vector3i start = floor_cell(u0).cwiseMax(0).cwiseMin(last);
-  const long stride[3] = {1, grid_.size.x(), long(grid_.size.x()) * grid_.size.y()};
   const auto miss = [&](long i) {
     std::uint16_t& mark = cells_[std::size_t(i)].mark;
     if (mark >> 1 == scan_) return;  // hit, or already missed, in this scan
@@ -151,6 +145,7 @@ void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
     order_[k] = {std::atan2(d.y(), d.x()), std::uint32_t(k)};
   }
   std::sort(order_.begin(), order_.end());
+  constexpr double kNever = std::numeric_limits<double>::infinity();
   for (const auto& ray : order_) {
     // Clip the ray to the window (the origin is inside it: the window is centred on it).
     const Eigen::Vector3d d = points[ray.second].cast<double>() - origin;
@@ -161,37 +156,32 @@ void LocalMap::integrate(const Eigen::Vector3d& origin, const Points& points) {
     }
     const Eigen::Vector3d du = t1 * d / grid_.resolution;
     const Eigen::Vector3i end = floor_cell(u0 + du).cwiseMax(0).cwiseMin(last);
-    // Amanatides–Woo traversal over slots. Each axis takes exactly |end - start| steps toward
-    // `end`, so the walk arrives there whatever the rounding of t; `wrap` is the slot at which a
-    // step along the axis goes around the ring.
-    const Eigen::Vector3i r0 = ring(start);
-    long i = grid_.index(r0), step[3];
-    int left[3], r[3], wrap[3];
-    double t_next[3], t_delta[3];
-    for (int a = 0; a < 3; ++a) {
-      const int n = end[a] - start[a];
-      left[a] = std::abs(n);
-      step[a] = n > 0 ? stride[a] : -stride[a];
-      r[a] = r0[a];
-      wrap[a] = n > 0 ? grid_.size[a] - 1 : 0;
-      t_delta[a] = 1.0 / std::abs(du[a]);
-      t_next[a] = n ? (start[a] + (n > 0) - u0[a]) / du[a] : 0.0;
+    // Amanatides–Woo traversal. Each axis takes exactly |end - start| steps toward `end`, so the
+    // walk arrives there whatever the rounding of t; an axis out of steps never comes next. In
+    // scalars, one per axis, so that the step stays in registers and needs no branch.
+    const Eigen::Vector3i n = end - start;
+    const auto first = [&](int a) { return n[a] ? (start[a] + (n[a] > 0) - u0[a]) / du[a] : kNever; };
+    double tx = first(0), ty = first(1), tz = first(2);
+    const double dtx = 1.0 / std::abs(du.x()), dty = 1.0 / std::abs(du.y()), dtz = 1.0 / std::abs(du.z());
+    int cx = start.x(), cy = start.y(), cz = start.z();
+    const int sx = n.x() > 0 ? 1 : -1, sy = n.y() > 0 ? 1 : -1, sz = n.z() > 0 ? 1 : -1;
+    int lx = std::abs(n.x()), ly = std::abs(n.y()), lz = std::abs(n.z());
+    const long *rx = ring_[0].data(), *ry = ring_[1].data(), *rz = ring_[2].data();
+    for (int steps = lx + ly + lz; steps > 0; --steps) {
+      miss(rx[cx] + ry[cy] + rz[cz]);
+      // The earliest crossing; ties go to the lower axis.
+      const bool bx = tx <= ty && tx <= tz, by = !bx && ty <= tz, bz = !bx && !by;
+      cx += bx ? sx : 0;
+      cy += by ? sy : 0;
+      cz += bz ? sz : 0;
+      lx -= bx;
+      ly -= by;
+      lz -= bz;
+      tx = !bx ? tx : lx ? tx + dtx : kNever;
+      ty = !by ? ty : ly ? ty + dty : kNever;
+      tz = !bz ? tz : lz ? tz + dtz : kNever;
     }
-    for (int steps = left[0] + left[1] + left[2]; steps > 0; --steps) {
-      miss(i);
-      int a = -1;
-      for (int b = 0; b < 3; ++b)
-        if (left[b] && (a < 0 || t_next[b] < t_next[a])) a = b;
-      if (r[a] == wrap[a]) {
-        i -= step[a] * (grid_.size[a] - 1);
-        r[a] = grid_.size[a] - 1 - wrap[a];
-      } else {
-        i += step[a];
-        r[a] += step[a] > 0 ? 1 : -1;
-      }
-      t_next[a] += t_delta[a];
-      --left[a];
-    }
+    const long i = rx[cx] + ry[cy] + rz[cz];
     miss(i);  // the end cell: a no-op when the point is a hit in it
   }
   for (const long i : hits_) update(i, hit_);

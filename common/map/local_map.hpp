@@ -15,7 +15,9 @@
 // sees 360° around. `occupancy()` still tells unknown from free for anyone who needs to know.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -65,12 +67,18 @@ class LocalMap {
  private:
   void recentre(const Eigen::Vector3d& origin);
   void integrate(const Eigen::Vector3d& origin, const Points& points);
-  void update(long slot, std::int16_t delta);
+  void update(long slot, std::int16_t delta) {
+    std::int16_t& v = cells_[std::size_t(slot)].log_odds;
+    const int was = v == kUnknown ? 0 : v;
+    v = std::int16_t(std::clamp(was + delta, int(clamp_min_), int(clamp_max_)));
+    field_stale_ = field_stale_ || (v > 0) != (was > 0);
+  }
   // The cells live in a ring buffer over global cells (as in Fast-Planner's local map): a window
   // cell c (0 <= c < size) is stored at slot (min_cell_ + c) mod size per axis, so moving the
   // window only resets the slabs that enter it instead of copying the whole grid every scan.
-  Eigen::Vector3i ring(const Eigen::Vector3i& c) const;
-  long slot(const Eigen::Vector3i& c) const { return grid_.index(ring(c)); }
+  // ring_[a][c] is that slot's index term along axis a, so a ray step is one table read.
+  long slot(const Eigen::Vector3i& c) const { return ring_[0][c.x()] + ring_[1][c.y()] + ring_[2][c.z()]; }
+  void set_ring();
 
   LocalMapParams params_;
   GridGeometry grid_;
@@ -81,9 +89,11 @@ class LocalMap {
     std::int16_t log_odds;  // in 1/kLogOddsScale, kUnknown where never observed
     std::uint16_t mark;     // 2 * scan + 1 if that scan hit the cell, 2 * scan if it missed it
   };
+  static constexpr std::int16_t kUnknown = std::numeric_limits<std::int16_t>::min();
   std::int16_t hit_, miss_, clamp_min_, clamp_max_;  // the parameters in 1/kLogOddsScale
   std::vector<Cell> cells_;              // by slot
   Eigen::Vector3i offset_;               // min_cell_ mod size: the slot of window cell 0
+  std::vector<long> ring_[3];
   mutable std::vector<std::uint8_t> window_occupied_;  // in window order: the distance field's input
   std::vector<long> hits_;
   std::vector<std::pair<float, std::uint32_t>> order_;  // (azimuth, point) of the scan's rays
