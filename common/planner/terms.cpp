@@ -111,39 +111,61 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
   require_positive(clearance, "swarm_term: clearance");
   require_positive(weight, "swarm_term: weight");
   if (!(downwash >= 1.0) || !std::isfinite(downwash)) throw std::invalid_argument("swarm_term: downwash must be >= 1");
-  // A cheap exact skip, since most pairs of a formation never come near each other: each other
-  // agent's position is tabulated every kStep seconds of the plan's time, and an agent lies within
-  // speed_bound * kStep / 2 of the entry nearest in time. When the sample is farther than that plus
-  // the clearance horizontally (which the downwash metric never exceeds) the penalty is 0. Entries
-  // are filled when first needed: a plan samples well under the window.
+  // A cheap exact skip, since most pairs of a formation never come near each other: every kStep
+  // seconds of the plan's time the others' horizontal positions are tabulated in a slice sorted by
+  // x, and an agent lies within speed_bound * kStep / 2 of its entry nearest in time. Only others
+  // whose entry lies within that plus the clearance of the sample horizontally (which the downwash
+  // metric never exceeds) can have a penalty; they are summed in their order, so the skip changes
+  // no bit of the result. Slices are filled when first needed: a plan samples well under the window.
   constexpr double kStep = 0.05, kWindow = 6.0;  // s
-  const Eigen::Vector2d kUnfilled = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   struct Other {
     traj::Trajectory traj;
     double offset;  // the plan start t0_ns on this trajectory's clock, s
-    std::vector<Eigen::Vector2d> table;  // xy at plan time k kStep
-    double reach;                        // clearance + speed bound * kStep / 2
+    double reach;   // clearance + speed bound * kStep / 2
+  };
+  struct Slice {
+    bool filled = false;
+    std::vector<Eigen::Vector2d> xy;                // of each other at plan time k kStep
+    std::vector<std::pair<double, int>> by_x;       // (x, other)
   };
   std::vector<Other> active;
+  double max_reach = 0.0;
   for (traj::Trajectory& traj : others) {
     if (traj.empty()) continue;
     require_3d(traj);
     const double offset = traj.local_time(t0_ns), reach = clearance + 0.5 * kStep * speed_bound(traj);
-    const auto entries = static_cast<std::size_t>(kWindow / kStep) + 1;
-    active.push_back({std::move(traj), offset, std::vector<Eigen::Vector2d>(entries, kUnfilled), reach});
+    max_reach = std::max(max_reach, reach);
+    active.push_back({std::move(traj), offset, reach});
   }
+  std::vector<Slice> slices(static_cast<std::size_t>(kWindow / kStep) + 1);
   const Eigen::Vector3d E2(1.0, 1.0, 1.0 / (downwash * downwash));  // E^2
   const double c2 = clearance * clearance;
-  return [active = std::move(active), E2, c2, weight](const traj::Sample& s, traj::SampleGrad& g) mutable {
-    double density = 0.0;
+  return [active = std::move(active), slices = std::move(slices), near = std::vector<int>(), max_reach, E2, c2,
+          weight](const traj::Sample& s, traj::SampleGrad& g) mutable {
+    near.clear();
     const long k = std::lround(s.t / kStep);
-    for (Other& other : active) {
-      if (k >= 0 && k < static_cast<long>(other.table.size())) {
-        Eigen::Vector2d& entry = other.table[std::size_t(k)];
-        if (std::isnan(entry.x())) entry = motion(other.traj, other.offset + k * kStep).p.head<2>();
-        if ((s.p.head<2>() - entry).squaredNorm() > other.reach * other.reach) continue;
+    if (k >= 0 && k < static_cast<long>(slices.size())) {
+      Slice& slice = slices[std::size_t(k)];
+      if (!slice.filled) {
+        for (std::size_t j = 0; j < active.size(); ++j) {
+          slice.xy.push_back(motion(active[j].traj, active[j].offset + k * kStep).p.head<2>());
+          slice.by_x.emplace_back(slice.xy.back().x(), static_cast<int>(j));
+        }
+        std::sort(slice.by_x.begin(), slice.by_x.end());
+        slice.filled = true;
       }
-      const Motion o = motion(other.traj, other.offset + s.t);
+      auto it = std::lower_bound(slice.by_x.begin(), slice.by_x.end(), std::make_pair(s.p.x() - max_reach, -1));
+      for (; it != slice.by_x.end() && it->first <= s.p.x() + max_reach; ++it) {
+        const double reach = active[std::size_t(it->second)].reach;
+        if ((s.p.head<2>() - slice.xy[std::size_t(it->second)]).squaredNorm() <= reach * reach) near.push_back(it->second);
+      }
+      std::sort(near.begin(), near.end());
+    } else {
+      for (std::size_t j = 0; j < active.size(); ++j) near.push_back(static_cast<int>(j));
+    }
+    double density = 0.0;
+    for (const int j : near) {
+      const Motion o = motion(active[std::size_t(j)].traj, active[std::size_t(j)].offset + s.t);
       const Eigen::Vector3d d = s.p - o.p, E2d = E2.cwiseProduct(d);
       const traj::Penalty1D pen = traj::cubic_penalty(c2 - d.dot(E2d));
       if (pen.value == 0.0) continue;
