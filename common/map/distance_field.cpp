@@ -235,6 +235,13 @@ void DistanceField::compute(const GridGeometry& grid, const std::vector<std::uin
     value_[i] = occupied[i] ? -std::min(interior ? root(inside_[i]) - res : 0.f, cap) : std::min(root(outside_[i]), cap);
 }
 
+void DistanceField::clear(const GridGeometry& grid, double max_distance) {
+  if (!(max_distance > 0.0)) throw std::invalid_argument("distance field: max_distance must be > 0");
+  grid_ = grid;
+  max_distance_ = max_distance;
+  value_.clear();
+}
+
 double DistanceField::distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
   if (gradient) gradient->setZero();
   if (value_.empty() || !grid_.box().contains(p)) return max_distance_;

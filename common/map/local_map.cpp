@@ -61,19 +61,23 @@ CloudStatus LocalMap::insert(const Eigen::Vector3d& origin, const Points& points
 
 const DistanceField& LocalMap::field() const {
   if (!field_stale_) return field_;
-  // Unrolled into window order, a row at a time: a row is at most two runs of slots.
-  const Eigen::Vector3i& n = grid_.size;
-  window_occupied_.resize(cells_.size());
-  const auto occupied = [](const Cell& c) { return std::uint8_t(c.log_odds > 0); };
-  for (int z = 0; z < n.z(); ++z)
-    for (int y = 0; y < n.y(); ++y) {
-      const Cell* row = &cells_[std::size_t(slot({0, y, z}) - offset_.x())];
-      std::uint8_t* out = &window_occupied_[std::size_t(grid_.index({0, y, z}))];
-      const int split = n.x() - offset_.x();  // window x where the slots wrap to 0
-      std::transform(row + offset_.x(), row + n.x(), out, occupied);
-      std::transform(row, row + offset_.x(), out + split, occupied);
-    }
-  field_.compute(grid_, window_occupied_, params_.max_distance);
+  if (occupied_ == 0) {
+    field_.clear(grid_, params_.max_distance);
+  } else {
+    // Unrolled into window order, a row at a time: a row is at most two runs of slots.
+    const Eigen::Vector3i& n = grid_.size;
+    window_occupied_.resize(cells_.size());
+    const auto occupied = [](const Cell& c) { return std::uint8_t(c.log_odds > 0); };
+    for (int z = 0; z < n.z(); ++z)
+      for (int y = 0; y < n.y(); ++y) {
+        const Cell* row = &cells_[std::size_t(slot({0, y, z}) - offset_.x())];
+        std::uint8_t* out = &window_occupied_[std::size_t(grid_.index({0, y, z}))];
+        const int split = n.x() - offset_.x();  // window x where the slots wrap to 0
+        std::transform(row + offset_.x(), row + n.x(), out, occupied);
+        std::transform(row, row + offset_.x(), out + split, occupied);
+      }
+    field_.compute(grid_, window_occupied_, params_.max_distance);
+  }
   field_stale_ = false;
   return field_;
 }
@@ -96,6 +100,7 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
   grid_.origin = min_cell.cast<double>() * grid_.resolution;
   if ((shift.array().abs() >= n.array()).any()) {
     std::fill(cells_.begin(), cells_.end(), Cell{kUnknown, 0});
+    occupied_ = 0;
     return;
   }
   // The slabs of window cells that were not in the old window, axis by axis (their slots held cells
@@ -110,7 +115,9 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
           cell[a] = k;
           cell[b] = j;
           cell[c] = i;
-          cells_[std::size_t(slot(cell))] = Cell{kUnknown, 0};
+          Cell& leaving = cells_[std::size_t(slot(cell))];
+          occupied_ -= leaving.log_odds > 0;
+          leaving = Cell{kUnknown, 0};
         }
   }
 }

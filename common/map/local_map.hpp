@@ -71,7 +71,9 @@ class LocalMap {
     std::int16_t& v = cells_[std::size_t(slot)].log_odds;
     const int was = v == kUnknown ? 0 : v;
     v = std::int16_t(std::clamp(was + delta, int(clamp_min_), int(clamp_max_)));
-    field_stale_ = field_stale_ || (v > 0) != (was > 0);
+    if ((v > 0) == (was > 0)) return;
+    occupied_ += v > 0 ? 1 : -1;
+    field_stale_ = true;
   }
   // The cells live in a ring buffer over global cells (as in Fast-Planner's local map): a window
   // cell c (0 <= c < size) is stored at slot (min_cell_ + c) mod size per axis, so moving the
@@ -94,6 +96,7 @@ class LocalMap {
   std::vector<Cell> cells_;              // by slot
   Eigen::Vector3i offset_;               // min_cell_ mod size: the slot of window cell 0
   std::vector<long> ring_[3];
+  long occupied_ = 0;  // cells in the window: none, and the field needs no EDT
   mutable std::vector<std::uint8_t> window_occupied_;  // in window order: the distance field's input
   std::vector<long> hits_;
   std::vector<std::pair<float, std::uint32_t>> order_;  // (azimuth, point) of the scan's rays

@@ -1,6 +1,8 @@
 #include "planner/agent.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "planner/laplacian.hpp"
 
@@ -12,7 +14,15 @@ Agent::Agent(int id, const AgentParams& params)
 std::optional<ForwardedCloud> Agent::sense(std::int64_t now_ns, const Eigen::Vector3d& origin,
                                            const map::Points& points, const Eigen::Vector3d& velocity,
                                            bool on_outline) {
-  map_.insert(origin, points);
+  if (params_.ground_z) {
+    const float ground = float(*params_.ground_z + params_.map.resolution);
+    scan_.clear();
+    // A non-finite point stays in, for the map to reject the scan as it rejects any such scan.
+    std::copy_if(points.begin(), points.end(), std::back_inserter(scan_), [ground](const auto& p) { return !(p.z() <= ground); });
+    map_.insert(origin, scan_);
+  } else {
+    map_.insert(origin, points);
+  }
   if (!on_outline) return std::nullopt;
   // Hovering has no direction of flight: look along +x, the missions' direction of travel.
   const Eigen::Vector3d dir = velocity.norm() > 0.2 ? velocity : Eigen::Vector3d::UnitX();
@@ -35,10 +45,16 @@ PlanInput Agent::common_input(std::int64_t t0_ns, const State& odom,
   }
   for (const auto& [id, t] : trajectories)
     if (id != id_ && !t.empty()) input.others.push_back(t);
-  // The field's zero level runs through occupied cell centres: the surface may be half a cell nearer.
-  const double blur = 0.5 * std::sqrt(3.0) * params_.map.resolution;
-  input.distance = [this, blur](const Eigen::Vector3d& p, Eigen::Vector3d* g) { return map_.distance(p, g) - blur; };
+  input.distance = [this](const Eigen::Vector3d& p, Eigen::Vector3d* g) { return obstacle_distance(p, g); };
   return input;
+}
+
+double Agent::obstacle_distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  // The field's zero level runs through occupied cell centres: the surface may be half a cell nearer.
+  const double d = map_.distance(p, gradient) - 0.5 * std::sqrt(3.0) * params_.map.resolution;
+  if (!params_.ground_z || p.z() - *params_.ground_z >= d) return d;
+  if (gradient) *gradient = Eigen::Vector3d::UnitZ();
+  return p.z() - *params_.ground_z;
 }
 
 PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,

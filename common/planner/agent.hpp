@@ -21,6 +21,13 @@ struct AgentParams {
   map::LocalMapParams map;
   map::FovParams fov;
   double w_laplacian = 1e3;  // plan_to_goal only: weight of the SF baseline's formation cost
+  // Height of a known flat ground (the mission box's floor), m. [decision] When given, returns
+  // within one map cell of it are the ground, not obstacles: they stay out of the local map and the
+  // distance the planner reads is the smaller of the map's and the height above this plane, as
+  // drones keep an altitude floor from their altimeter. Mapped, the ground put a plane of sites under
+  // every window and ground rays were most of each scan: in open space that was most of the
+  // map and EDT work (docs/benchmarks.md, "Agent maps in open space"). Unset: the ground is mapped.
+  std::optional<double> ground_z;
 };
 
 // A forwarded cloud: world frame, with its sensor origin.
@@ -65,6 +72,9 @@ class Agent {
   // plans_conflict(its current plan, other): see below.
   bool conflicts(std::int64_t now_ns, const traj::Trajectory& other) const;
 
+  // The obstacle distance its plans are optimized and checked against, m (d/dp into *gradient).
+  double obstacle_distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const;
+
   int id() const { return id_; }
   const map::LocalMap& local_map() const { return map_; }
 
@@ -77,6 +87,7 @@ class Agent {
   map::LocalMap map_;
   AgentPlanner planner_;
   map::CloudRateLimiter limiter_;
+  map::Points scan_;  // the last scan without its ground returns
 };
 
 }  // namespace dg::planner

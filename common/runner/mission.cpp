@@ -129,6 +129,7 @@ class Mission {
       agent.planner.r_a = sc_.agents.radius;
       agent.planner.v_max = sc_.agents.v_max;
       agent.planner.a_max = sc_.agents.a_max;
+      agent.ground_z = sc_.world.ground_z();
       drones_.emplace(id, Drone{sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar), planner::Agent(id, agent)});
     }
     meter_.event(to_s(now_), e, before, static_cast<int>(drones_.size()), starts_recovery);

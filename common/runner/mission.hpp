@@ -42,7 +42,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;  // LiDAR and vehicle noise; default: the scenario's seed
   sim::VehicleParams vehicle;         // ideal tracking by default
   sim::LidarParams lidar;
-  // Radius, v_max and a_max are the scenario's; everything else as given here.
+  // Radius, v_max, a_max and the ground height are the scenario's; everything else as given here.
   planner::AgentParams agent;
   guidance::GuidanceParams guidance;  // Dvs only
   FormationMethod formation = FormationMethod::Dvs;

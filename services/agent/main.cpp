@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--r-agent", options.agent.planner.r_a, "drone radius r_a, m")->capture_default_str();
   app.add_option("--v-max", options.agent.planner.v_max, "speed limit, m/s")->capture_default_str();
   app.add_option("--a-max", options.agent.planner.a_max, "acceleration limit, m/s^2")->capture_default_str();
+  app.add_option("--ground-z", options.agent.ground_z,
+                 "height of a known flat ground, m: its returns stay out of the local map and plans keep above it "
+                 "(default: the ground is mapped like any obstacle)");
   app.add_option("--rate", options.rate_hz, "replans per second")->capture_default_str()->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   if (id >= 0) {

@@ -168,7 +168,7 @@ int run(const Options& o) {
   start("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
   start("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius)});
   const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
-                                           "--a-max", num(sc.agents.a_max)};
+                                           "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z())};
   for (const auto& [a, b] : hosts) {
     const std::string range = std::to_string(a) + (a == b ? "" : "-" + std::to_string(b));
     std::vector<std::string> args = {a == b ? "--id" : "--ids", range};

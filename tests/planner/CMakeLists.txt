@@ -1,3 +1,3 @@
 dg_add_test(test_planner
-  SOURCES test_terms.cpp test_safety.cpp test_agent_planner.cpp test_laplacian.cpp test_replan_queue.cpp
-  LIBS dg_planner LABELS planner)
+  SOURCES test_terms.cpp test_safety.cpp test_agent_planner.cpp test_laplacian.cpp test_replan_queue.cpp test_agent.cpp
+  LIBS dg_planner dg_sim LABELS planner)
