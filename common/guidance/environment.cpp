@@ -18,10 +18,15 @@ double WorldEnvironment::distance(const Eigen::Vector3d& p, Eigen::Vector3d* gra
   return world_.distance(p);
 }
 
-bool MapEnvironment::occupied(const Eigen::Vector3d& p) const { return map_.occupied(p); }
+bool MapEnvironment::occupied(const Eigen::Vector3d& p) const {
+  return p.z() < map_.bounds().min().z() || map_.occupied(p);
+}
 
 double MapEnvironment::distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
-  return map_.distance(p, gradient);
+  const double d = map_.distance(p, gradient), height = p.z() - map_.bounds().min().z();
+  if (height >= d) return d;
+  if (gradient) *gradient = Eigen::Vector3d::UnitZ();
+  return height;
 }
 
 }  // namespace dg::guidance

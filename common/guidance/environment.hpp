@@ -32,6 +32,8 @@ class WorldEnvironment final : public Environment {
   const sim::World& world_;
 };
 
+// The decoded swarm map, and the mission box's floor as a ground plane: agents given the ground
+// (planner::AgentParams::ground_z) forward no ground returns, so the map need not hold it.
 class MapEnvironment final : public Environment {
  public:
   explicit MapEnvironment(const map::OccupancyMap& map) : map_(map) {}

@@ -144,9 +144,14 @@ OccupancyMap OccupancyMap::decode(const std::vector<std::uint8_t>& bytes, const 
         for (int x = first.x(); x <= last.x(); ++x)
           map.cells_[std::size_t(map.grid_.index({x, y, z}))] = state;
   }
+  map.bounds_ = bounds;
   std::vector<std::uint8_t> occupied(map.cells_.size());
-  for (std::size_t i = 0; i < occupied.size(); ++i) occupied[i] = map.cells_[i] == Occupancy::occupied;
-  map.field_.compute(map.grid_, occupied, max_distance);
+  bool any = false;
+  for (std::size_t i = 0; i < occupied.size(); ++i) any |= occupied[i] = map.cells_[i] == Occupancy::occupied;
+  if (any)
+    map.field_.compute(map.grid_, occupied, max_distance);
+  else
+    map.field_.clear(map.grid_, max_distance);
   return map;
 }
 

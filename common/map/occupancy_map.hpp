@@ -40,8 +40,10 @@ class OccupancyMap {
 
   const GridGeometry& grid() const { return grid_; }
   const DistanceField& field() const { return field_; }
+  const Eigen::AlignedBox3d& bounds() const { return bounds_; }  // the mission box; its floor is the ground
 
  private:
+  Eigen::AlignedBox3d bounds_;
   GridGeometry grid_;
   std::vector<Occupancy> cells_;
   DistanceField field_;

@@ -14,19 +14,19 @@ Agent::Agent(int id, const AgentParams& params)
 std::optional<ForwardedCloud> Agent::sense(std::int64_t now_ns, const Eigen::Vector3d& origin,
                                            const map::Points& points, const Eigen::Vector3d& velocity,
                                            bool on_outline) {
+  const map::Points* scan = &points;
   if (params_.ground_z) {
     const float ground = float(*params_.ground_z + params_.map.resolution);
     scan_.clear();
     // A non-finite point stays in, for the map to reject the scan as it rejects any such scan.
     std::copy_if(points.begin(), points.end(), std::back_inserter(scan_), [ground](const auto& p) { return !(p.z() <= ground); });
-    map_.insert(origin, scan_);
-  } else {
-    map_.insert(origin, points);
+    scan = &scan_;
   }
+  map_.insert(origin, *scan);
   if (!on_outline) return std::nullopt;
   // Hovering has no direction of flight: look along +x, the missions' direction of travel.
   const Eigen::Vector3d dir = velocity.norm() > 0.2 ? velocity : Eigen::Vector3d::UnitX();
-  ForwardedCloud fov{origin, map::select_fov_cloud(points, origin, dir, params_.fov)};
+  ForwardedCloud fov{origin, map::select_fov_cloud(*scan, origin, dir, params_.fov)};
   if (fov.points.empty() || !limiter_.admit(now_ns, fov.points.size())) return std::nullopt;
   return fov;
 }

@@ -22,11 +22,12 @@ struct AgentParams {
   map::FovParams fov;
   double w_laplacian = 1e3;  // plan_to_goal only: weight of the SF baseline's formation cost
   // Height of a known flat ground (the mission box's floor), m. [decision] When given, returns
-  // within one map cell of it are the ground, not obstacles: they stay out of the local map and the
-  // distance the planner reads is the smaller of the map's and the height above this plane, as
-  // drones keep an altitude floor from their altimeter. Mapped, the ground put a plane of sites under
-  // every window and ground rays were most of each scan: in open space that was most of the
-  // map and EDT work (docs/benchmarks.md, "Agent maps in open space"). Unset: the ground is mapped.
+  // within one map cell of it are the ground, not obstacles: they stay out of the local map and of
+  // the forwarded clouds, and the distance the planner reads is the smaller of the map's and the
+  // height above this plane, as drones keep an altitude floor from their altimeter (the guidance
+  // takes the swarm map's floor as a plane the same way). Mapped, the ground put a plane of sites
+  // under every window, and ground rays were most of each scan: in open space that was most of the
+  // map, EDT and swarm-map work (docs/benchmarks.md). Unset: the ground is mapped.
   std::optional<double> ground_z;
 };
 

@@ -70,8 +70,9 @@ class Mission {
       }
       if (changed) recompute();
       for (auto& [id, d] : drones_) d.vehicle.advance(now);
-      sense_and_guide(now, now % kScanPeriod == 0, now % kMapPeriod == 0, now % kPlanPeriod == 0);
-      if (now % kPlanPeriod == kPlanPeriod / 2) plan_agents(now);
+      const bool replan = now % kPlanPeriod == kPlanPeriod / 2;
+      sense_and_guide(now, now % kScanPeriod == 0, now % kMapPeriod == 0, now % kPlanPeriod == 0, replan);
+      if (replan) plan_agents(now);
       const double e_dist = measure(now);
       if (options_.progress && now % 1'000'000'000 == 0)
         options_.progress({to_s(now), sc_.time_limit, static_cast<int>(drones_.size()), e_dist, wall_since(wall0)});
@@ -156,21 +157,22 @@ class Mission {
   // Side by side on the pool: the drones' scans (each has its own LiDAR and map) and the swarm
   // map's publication, which thus holds the clouds up to the scans before. Then, again side by
   // side, the swarm map takes the new forwarded clouds in id order, as one dg-mapper would, while
-  // the guidance plans on the map just published (a decoded copy, which the inserts do not touch).
-  // Nothing depends on the threads.
-  void sense_and_guide(std::int64_t now, bool scan, bool publish, bool guide) {
+  // the guidance plans on the map just published (a decoded copy, which the inserts do not touch);
+  // when the agents replan next, the inserts go beside their replans instead. Nothing depends on
+  // the threads.
+  void sense_and_guide(std::int64_t now, bool scan, bool publish, bool guide, bool replan_next) {
     std::vector<std::function<void()>> tasks;
     std::shared_ptr<const map::OccupancyMap> published;
     if (publish && mapper_.insertions() > 0)
       tasks.emplace_back([&] {
         // Through the bytes dg-mapper publishes, so dg-guidance's decoder is what the runner plans on.
-        published = timed("mapper", [&] {
+        published = timed("map_publish", [&] {
           return std::make_shared<const map::OccupancyMap>(
               map::OccupancyMap::decode(mapper_.serialize(), sc_.world.bounds(), options_.map_resolution));
         });
       });
     const std::vector<Drone*> drones = scan ? drone_list() : std::vector<Drone*>{};
-    std::vector<std::optional<planner::ForwardedCloud>> fov(drones.size());
+    clouds_.assign(drones.size(), std::nullopt);
     const auto& a = paas_.assignment();
     const std::set<int> outline = a && scan ? formation::outline_agents(*a) : std::set<int>{};
     for (std::size_t k = 0; k < drones.size(); ++k)
@@ -178,7 +180,7 @@ class Mission {
         Drone& d = *drones[k];
         const sim::VehicleState& x = d.vehicle.state();
         const auto points = timed("lidar", [&] { return d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity()); });
-        fov[k] = timed("local_map", [&] {
+        clouds_[k] = timed("local_map", [&] {
           return d.agent.sense(now, points.origin, points.points, x.v, outline.count(d.agent.id()) > 0);
         });
       });
@@ -187,13 +189,16 @@ class Mission {
       map_ = std::move(published);
       if (recording_) recording_->map(to_s(now), *map_);
     }
-    tasks.clear();
-    tasks.emplace_back([&] {
-      for (const auto& cloud : fov)
-        if (cloud) timed("mapper", [&] { return mapper_.insert(cloud->origin, cloud->points); });
-    });
+    if (!guide && (replan_next || clouds_.empty())) return;
+    tasks = {[this] { insert_clouds(); }};
     if (guide) tasks.emplace_back([&] { plan_dvs(now); });
     pool_.run(tasks);
+  }
+
+  void insert_clouds() {
+    for (const auto& cloud : clouds_)
+      if (cloud) timed("mapper", [&] { return mapper_.insert(cloud->origin, cloud->points); });
+    clouds_.clear();
   }
 
   void plan_dvs(std::int64_t now) {
@@ -271,8 +276,10 @@ class Mission {
       }
     };
     // The EDT tasks come first: on one thread they all run before the replans, which wait for them.
+    // The swarm map's inserts, if the scans left any, take the first thread the EDTs free.
     std::vector<std::function<void()>> tasks(std::size_t(std::max(1, pool_.threads() - 1)), edts);
     tasks.emplace_back(replans);
+    tasks.emplace_back([this] { insert_clouds(); });
     pool_.run(tasks);
   }
 
@@ -319,6 +326,7 @@ class Mission {
   guidance::Guidance guidance_;
   map::Mapper mapper_;
   std::shared_ptr<const map::OccupancyMap> map_;
+  std::vector<std::optional<planner::ForwardedCloud>> clouds_;  // from the last scans, for the swarm map
   std::map<int, Drone> drones_;
   std::map<int, traj::Trajectory> trajectories_;  // every agent's latest plan
   std::optional<traj::Trajectory> dvs_;

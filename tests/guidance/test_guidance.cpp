@@ -146,6 +146,28 @@ TEST(GuidanceGap, ThroughTheDecodedSwarmMap) {
   EXPECT_GE(f.flown.min_spacing, a.l_s);
 }
 
+// Agents that know the ground forward no ground returns: the guidance still keeps the DVS off the
+// floor of the mission box, as a plane, whether or not the map holds obstacles.
+TEST(MapEnvironment, TheMissionBoxFloorIsAGroundPlane) {
+  const sim::World world = gap_world(2.4, 0.0);
+  map::Mapper mapper(map::MapperParams{world.bounds()});
+  ASSERT_EQ(mapper.insert({-7.0, 0.0, 1.5}, {Eigen::Vector3f(-3.0f, 0.0f, 3.5f)}), map::CloudStatus::accepted);
+  const auto decoded = map::OccupancyMap::decode(mapper.serialize(), world.bounds(), mapper.params().resolution);
+  const MapEnvironment env(decoded);
+  Eigen::Vector3d g;
+  EXPECT_NEAR(env.distance({-5.0, 2.0, 0.3}, &g), 0.3, 1e-12);
+  EXPECT_TRUE(g.isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(env.occupied({-5.0, 2.0, -0.05}));
+  EXPECT_FALSE(env.occupied({-5.0, 2.0, 0.5}));
+  // Near the mapped point, the map's distance.
+  EXPECT_LT(env.distance({-3.0, 0.0, 3.0}), 0.6);
+  // A map with nothing occupied reads its clamp, and the environment the height.
+  const auto none = map::OccupancyMap::decode(map::Mapper(map::MapperParams{world.bounds()}).serialize(), world.bounds(),
+                                              mapper.params().resolution);
+  EXPECT_EQ(none.distance({-6.0, 0.0, 1.5}), none.field().max_distance());
+  EXPECT_NEAR(MapEnvironment(none).distance({-6.0, 0.0, 1.5}), 1.5, 1e-12);
+}
+
 TEST(GuidanceGap, Width3_2) { expect_through_gap(3.2, 0.0); }
 TEST(GuidanceGap, Width2_8) { expect_through_gap(2.8, 0.0); }
 TEST(GuidanceGap, Width2_4) { expect_through_gap(2.4, 0.0); }
