@@ -104,18 +104,16 @@ void LocalMap::recentre(const Eigen::Vector3d& origin) {
     return;
   }
   // The slabs of window cells that were not in the old window, axis by axis (their slots held cells
-  // that just left); cells in two slabs are reset twice.
+  // that just left), walked in slot order along x; cells in two slabs are reset twice.
   for (int a = 0; a < 3; ++a) {
-    const int from = shift[a] > 0 ? n[a] - shift[a] : 0, to = shift[a] > 0 ? n[a] : -shift[a];
-    const int b = (a + 1) % 3, c = (a + 2) % 3;
-    for (int k = from; k < to; ++k)
-      for (int j = 0; j < n[b]; ++j)
-        for (int i = 0; i < n[c]; ++i) {
-          Eigen::Vector3i cell;
-          cell[a] = k;
-          cell[b] = j;
-          cell[c] = i;
-          Cell& leaving = cells_[std::size_t(slot(cell))];
+    if (!shift[a]) continue;
+    Eigen::Vector3i from = Eigen::Vector3i::Zero(), to = n;
+    from[a] = shift[a] > 0 ? n[a] - shift[a] : 0;
+    to[a] = shift[a] > 0 ? n[a] : -shift[a];
+    for (int z = from.z(); z < to.z(); ++z)
+      for (int y = from.y(); y < to.y(); ++y)
+        for (int x = from.x(); x < to.x(); ++x) {
+          Cell& leaving = cells_[std::size_t(slot({x, y, z}))];
           occupied_ -= leaving.log_odds > 0;
           leaving = Cell{kUnknown, 0};
         }
