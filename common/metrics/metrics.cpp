@@ -128,13 +128,19 @@ void FlightTimer::add(double t, const Eigen::Vector3d& centroid, double e_dist) 
 }
 
 void RecoveryTimer::event(double t, std::string kind, int n_before, int n_after) {
-  recoveries_.push_back({t, std::move(kind), n_before, n_after, std::nullopt});
+  recoveries_.push_back({t, std::move(kind), n_before, n_after, std::nullopt, std::nullopt});
 }
 
 void RecoveryTimer::add(double t, double e_dist) {
   if (!(e_dist < kFormedError)) return;
   for (Recovery& r : recoveries_)
     if (!r.seconds && t >= r.t) r.seconds = t - r.t;
+}
+
+void RecoveryTimer::add_scale(double t, double r, double r_target) {
+  if (!(std::abs(r / r_target - 1.0) <= kScaleTolerance)) return;
+  for (Recovery& rec : recoveries_)
+    if (!rec.scale_seconds && t >= rec.t) rec.scale_seconds = t - rec.t;
 }
 
 void ComputeRecorder::add(const std::string& component, double ms) {
@@ -166,7 +172,7 @@ nlohmann::json to_json(const Summary& s) {
   nlohmann::json recovery = nlohmann::json::array();
   for (const Recovery& r : s.recovery)
     recovery.push_back({{"t", r.t}, {"kind", r.kind}, {"n_before", r.n_before}, {"n_after", r.n_after},
-                        {"seconds", number(r.seconds)}});
+                        {"seconds", number(r.seconds)}, {"scale_seconds", number(r.scale_seconds)}});
   nlohmann::json scale = nlohmann::json::array();
   for (const ScaleSample& x : s.scale) scale.push_back({{"t", x.t}, {"r", x.r}, {"alpha", x.alpha}});
   nlohmann::json compute = nlohmann::json::object();

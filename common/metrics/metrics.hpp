@@ -30,6 +30,7 @@ namespace dg::metrics {
 
 inline constexpr double kMaxSamplePeriod = 0.01;  // [s]: 100 Hz
 inline constexpr double kFormedError = 0.05;      // e_dist below which the swarm is "in formation"
+inline constexpr double kScaleTolerance = 0.02;   // |r / r_PAAS - 1| within which the DVS has its scale
 inline constexpr double kGoalTolerance = 0.5;     // [m]: centroid distance that counts as at the goal
 
 struct CollisionCounts {
@@ -101,6 +102,10 @@ struct Recovery {
   std::string kind;  // "join" | "leave"
   int n_before = 0, n_after = 0;
   std::optional<double> seconds;  // empty: never recovered
+  // Until the DVS scale r first comes within kScaleTolerance of the new assignment's r. e_dist
+  // does not depend on scale, so a swarm can be in shape (recovered) at a scale still growing or
+  // shrinking toward PAAS's. Empty: never, or no DVS.
+  std::optional<double> scale_seconds;
 };
 
 // Recovery time: from an event until e_dist < kFormedError. The caller feeds e_dist against the
@@ -110,6 +115,8 @@ class RecoveryTimer {
  public:
   void event(double t, std::string kind, int n_before, int n_after);
   void add(double t, double e_dist);
+  // The DVS scale r at t against the current assignment's r_target, for scale_seconds.
+  void add_scale(double t, double r, double r_target);
   const std::vector<Recovery>& recoveries() const { return recoveries_; }
 
  private:

@@ -47,7 +47,10 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, c
     centroid /= static_cast<double>(p.size());
     flight_.add(t, centroid, e_dist_);
   }
-  if (!awaiting_assignment_) recovery_.add(t, e_dist_);
+  if (!awaiting_assignment_) {
+    recovery_.add(t, e_dist_);
+    if (sigma && assignment_) recovery_.add_scale(t, (*sigma)(3), assignment_->r);
+  }
   at_goal_ = !p.empty() && (centroid - goal_).norm() <= metrics::kGoalTolerance;
   if (sigma && samples_ % kScaleEvery == 0) scale_.push_back({t, (*sigma)(3), (*sigma)(4)});
   if (recording_) {

@@ -40,6 +40,17 @@ std::string recoveries(const metrics::Summary& s) {
   return out.empty() ? "-" : out;
 }
 
+// "7.20/3.10" per event: seconds until the DVS scale came within 2 % of PAAS's r.
+std::string scale_settling(const metrics::Summary& s) {
+  std::string out;
+  for (const auto& r : s.recovery) {
+    char buf[24];
+    std::snprintf(buf, sizeof buf, r.scale_seconds ? "%s%.2f" : "%snever", out.empty() ? "" : "/", r.scale_seconds.value_or(0.0));
+    out += buf;
+  }
+  return out.empty() ? "-" : out;
+}
+
 // Empty: the paper gives no number for this scenario.
 std::optional<bool> recovery_met(const std::string& name, const metrics::Summary& s) {
   const auto it = kPaperRecovery.find(name);
@@ -63,8 +74,8 @@ int bench_missions(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 
-  std::printf("%-24s %-7s %-9s %6s %7s %6s  %-38s %-8s %8s %8s\n", "scenario", "success", "collide", "clear",
-              "spacing", "t_f", "recovery per event", "vs paper", "agent md", "sim/wall");
+  std::printf("%-24s %-7s %-9s %6s %7s %6s  %-38s %-8s %-16s %8s %8s\n", "scenario", "success", "collide", "clear",
+              "spacing", "t_f", "recovery per event", "vs paper", "r within 2 %", "agent md", "sim/wall");
   nlohmann::json out = nlohmann::json::array();
   bool all = true;
   for (const std::string& name : names) {
@@ -83,9 +94,10 @@ int bench_missions(int argc, char** argv) {
     all = all && ok;
     char t_f[16] = "-";
     if (s.t_f) std::snprintf(t_f, sizeof t_f, "%.2f", *s.t_f);
-    std::printf("%-24s %-7s %4d/%-4d %6.3f %7.3f %6s  %-38s %-8s %8.2f %8.2f\n", name.c_str(), s.success ? "yes" : "NO",
-                s.collisions.obstacle, s.collisions.agent, s.min_obstacle_clearance, s.min_agent_distance, t_f,
-                recoveries(s).c_str(), paper ? (*paper ? "met" : "NOT MET") : "-", agent_median,
+    std::printf("%-24s %-7s %4d/%-4d %6.3f %7.3f %6s  %-38s %-8s %-16s %8.2f %8.2f\n", name.c_str(),
+                s.success ? "yes" : "NO", s.collisions.obstacle, s.collisions.agent, s.min_obstacle_clearance,
+                s.min_agent_distance, t_f, recoveries(s).c_str(), paper ? (*paper ? "met" : "NOT MET") : "-",
+                scale_settling(s).c_str(), agent_median,
                 s.sim_seconds / s.wall_seconds);
     std::fflush(stdout);
     nlohmann::json j = metrics::to_json(s);
@@ -95,7 +107,8 @@ int bench_missions(int argc, char** argv) {
   }
   std::printf("\ncollide: obstacle/agent collisions. clear / spacing: min obstacle clearance / min agent distance (m;\n"
               "collision below 0.2 / 0.4). vs paper: recovery no slower than the paper (pentagram 6.0/5.0/7.0 s, the\n"
-              "real-world join and leave 3 s). agent md: median agent replan, ms (target <= 5 with 20 agents).\n"
+              "real-world join and leave 3 s). r within 2 %%: s from each event until the DVS scale first came within\n"
+              "2 %% of PAAS's r. agent md: median agent replan, ms (target <= 5 with 20 agents).\n"
               "sim/wall > 1: faster than real time. %s\n",
               all ? "all scenarios met their targets" : "some scenarios did NOT meet their targets");
   return write_json(json_path, out, "missions");

@@ -249,6 +249,23 @@ TEST(Recovery, MeasuredFromEachEventUntilFormed) {
   EXPECT_FALSE(r[2].seconds);
 }
 
+TEST(Recovery, ScaleMeasuredUntilTheDvsFirstComesWithin2PercentOfPaas) {
+  RecoveryTimer timer;
+  timer.event(2.0, "join", 3, 4);
+  timer.add_scale(2.5, 1.2, 1.0);    // 20 % off
+  timer.event(3.0, "join", 4, 6);    // overtakes it: both now aim at the latest r
+  timer.add_scale(3.5, 1.3, 1.35);   // 3.7 % off
+  timer.add_scale(4.0, 1.33, 1.35);  // 1.5 % off: both have their scale
+  timer.event(6.0, "leave", 6, 5);
+  timer.add_scale(7.0, 1.35, 1.25);  // 8 % off, never closer
+  const auto& r = timer.recoveries();
+  ASSERT_TRUE(r[0].scale_seconds && r[1].scale_seconds);
+  EXPECT_DOUBLE_EQ(*r[0].scale_seconds, 2.0);
+  EXPECT_DOUBLE_EQ(*r[1].scale_seconds, 1.0);
+  EXPECT_FALSE(r[2].scale_seconds);
+  EXPECT_FALSE(r[0].seconds);  // e_dist is measured apart
+}
+
 TEST(Compute, MeanNearestRankMedianP99MaxAndCalls) {
   ComputeRecorder rec;
   for (int i = 100; i >= 1; --i) rec.add("dvs", i);
@@ -279,7 +296,7 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   s.collisions = {1, 2};
   s.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   s.min_agent_distance = 0.7;
-  s.recovery = {{5.0, "join", 7, 8, 1.25}, {9.0, "leave", 8, 6, std::nullopt}};
+  s.recovery = {{5.0, "join", 7, 8, 1.25, 3.5}, {9.0, "leave", 8, 6, std::nullopt, std::nullopt}};
   s.e_dist_final = 0.01;
   s.scale = {{0.0, 1.2, 1.0}};
   s.compute = {{"paas", {1.0, 1.5, 2.0, 3.0, 4}}};
@@ -294,8 +311,10 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   EXPECT_EQ(j["collisions"], (nlohmann::json{{"obstacle", 1}, {"agent", 2}}));
   EXPECT_TRUE(j["min_obstacle_clearance"].is_null());
   EXPECT_TRUE(j["t_f"].is_null());
-  EXPECT_EQ(j["recovery"][0], (nlohmann::json{{"t", 5.0}, {"kind", "join"}, {"n_before", 7}, {"n_after", 8}, {"seconds", 1.25}}));
+  EXPECT_EQ(j["recovery"][0], (nlohmann::json{{"t", 5.0}, {"kind", "join"}, {"n_before", 7}, {"n_after", 8},
+                                              {"seconds", 1.25}, {"scale_seconds", 3.5}}));
   EXPECT_TRUE(j["recovery"][1]["seconds"].is_null());
+  EXPECT_TRUE(j["recovery"][1]["scale_seconds"].is_null());
   EXPECT_EQ(j["scale"][0], (nlohmann::json{{"t", 0.0}, {"r", 1.2}, {"alpha", 1.0}}));
   EXPECT_EQ(j["compute"]["paas"], (nlohmann::json{{"mean_ms", 1.0}, {"median_ms", 1.5}, {"p99_ms", 2.0}, {"max_ms", 3.0}, {"calls", 4}}));
   EXPECT_EQ(j["success"], true);
