@@ -18,6 +18,7 @@
 #include "map/cloud_filter.hpp"
 #include "map/local_map.hpp"
 #include "map/mapper.hpp"
+#include "planner/agent.hpp"
 #include "sim/lidar.hpp"
 
 namespace {
@@ -196,6 +197,27 @@ EsdfRun run_esdf(const dg::sim::World& world, double seconds) {
   return run;
 }
 
+// One agent over open ground at 1.5 m, as in the pentagram: each 2000-ray scan into its local map
+// and the field brought up to date, with the ground mapped like an obstacle or taken as a plane
+// (planner::AgentParams::ground_z).
+Timing run_open_ground(double seconds, bool ground_plane) {
+  const dg::sim::World world(Eigen::AlignedBox3d(Vector3d(-20, -20, 0), Vector3d(40, 20, 5)));
+  dg::sim::Lidar lidar(dg::sim::LidarParams{});
+  dg::planner::AgentParams params;
+  if (ground_plane) params.ground_z = world.ground_z();
+  dg::planner::Agent agent(0, params);
+  Timer timer;
+  for (int k = 0; k * kScanPeriod < seconds; ++k) {
+    const Vector3d pos(-15.0 + kSpeed * k * kScanPeriod, 0.0, 1.5);
+    const auto scan = lidar.scan(world, pos, Eigen::Quaterniond::Identity());
+    timer.time([&] {
+      agent.sense(0, scan.origin, scan.points, {kSpeed, 0, 0}, false);
+      agent.local_map().field();
+    });
+  }
+  return timer.result();
+}
+
 const char* verdict(bool met) { return met ? "met" : "NOT MET"; }
 
 void row(const char* what, const Timing& t, const char* target, const char* met) {
@@ -231,6 +253,7 @@ int bench_map(int argc, char** argv) {
   fov.voxel = 0.1;
   const MapperRun m2000 = run_mapper(world, formation_clouds(world, seconds, 20000, fov), seconds);
 
+  const Timing ground_mapped = run_open_ground(seconds, false), ground_plane = run_open_ground(seconds, true);
   const bool esdf_met = esdf.update.cpu.mean <= kEsdfTargetMs;
   const bool insert_met = m500.insert.cpu.mean <= kInsert500TargetMs;
   const bool share_met = m500.cpu_share <= kCpuShareTarget;
@@ -240,6 +263,8 @@ int bench_map(int argc, char** argv) {
               "wall max", "target", "");
   row("local ESDF update, 2000-point scan", esdf.update, "<= 10", verdict(esdf_met));
   row("  of which the EDT", esdf.edt, "", "");
+  row("open ground: update, ground mapped", ground_mapped, "", "");
+  row("open ground: update, ground a plane", ground_plane, "", "");
   row("OctoMap insert, 500-point cloud", m500.insert, "<= 8", verdict(insert_met));
   row("OctoMap insert, 2000-point cloud", m2000.insert, "-", "");
   std::printf("%-38s %8.3f %44s   %-10s %s\n", "mapper CPU share, 10 agents (cores)", m500.cpu_share, "",
@@ -266,6 +291,8 @@ int bench_map(int argc, char** argv) {
         {"simulated_seconds", seconds},
         {"esdf_update", to_json(esdf.update)},
         {"edt", to_json(esdf.edt)},
+        {"open_ground_update_ground_mapped", to_json(ground_mapped)},
+        {"open_ground_update_ground_plane", to_json(ground_plane)},
         {"esdf_scans", esdf.scans},
         {"esdf_scan_points_mean", esdf.mean_points},
         {"octomap_insert_500", to_json(m500.insert)},
