@@ -60,6 +60,7 @@ int bench_gap(int argc, char** argv) {
       ->check(CLI::IsMember({"diamond4", "hexagon"}))
       ->capture_default_str();
   app.add_option("--json", json_path, "write one record per width and method here");
+  app.add_option("--out", setup.out_dir, "keep every mission's run folder in DIR/METHOD-SCENARIO (for dg-report)");
   app.add_option("--jobs", setup.jobs, "missions flown at once, one thread each")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--seed", setup.seed, "seed of the trials (jitter, gap offset, wall thickness, sensor noise)")
       ->capture_default_str();

@@ -98,7 +98,9 @@ std::vector<Cell> run_gap(const GapSetup& setup, const std::function<void(int, i
   util::WorkerPool(setup.jobs).for_each(jobs.size(), [&](std::size_t i) {
     const Job& job = jobs[i];
     const auto sc = gap_scenario(setup.formation, setup.widths[job.width], setup.seed, job.trial);
-    results[i] = runner::run_mission(sc, method_options(setup.methods[job.method]));
+    runner::RunOptions options = method_options(setup.methods[job.method]);
+    if (!setup.out_dir.empty()) options.out_dir = setup.out_dir + "/" + to_string(setup.methods[job.method]) + "-" + sc.name;
+    results[i] = runner::run_mission(sc, options);
     const std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
     if (progress) progress(done, static_cast<int>(jobs.size()));

@@ -39,6 +39,7 @@ struct GapSetup {
   std::vector<Method> methods = {Method::Dg, Method::Vrb, Method::Scale, Method::Sf};
   std::uint64_t seed = 1;
   int jobs = 1;  // threads, each running whole missions
+  std::string out_dir;  // non-empty: every mission's run folder (dg-run --out) in DIR/METHOD-SCENARIO
 };
 
 // One method at one width over all trials.
