@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -37,8 +39,26 @@ namespace {
 // against 86 CPU-s in 6 hosts of 5, and only the latter kept up at time scale 0.5.
 constexpr int kMaxAgentProcesses = 6;
 
+// --fault kill:NAME@T: process NAME gets SIGKILL at mission time T (s).
+struct Fault {
+  std::string process;
+  double t = 0.0;
+};
+
+// "kill:dg-agent-3@4.5"; nullopt when it is not of that form.
+std::optional<Fault> parse_fault(const std::string& text) {
+  const std::string kind = "kill:";
+  const auto at = text.rfind('@');
+  if (text.compare(0, kind.size(), kind) != 0 || at == std::string::npos || at <= kind.size()) return std::nullopt;
+  char* end = nullptr;
+  const double t = std::strtod(text.c_str() + at + 1, &end);
+  if (end == text.c_str() + at + 1 || *end != '\0' || !std::isfinite(t) || t < 0.0) return std::nullopt;
+  return Fault{text.substr(kind.size(), at - kind.size()), t};
+}
+
 struct Options {
   std::string scenario, profile = "local", out, link = "none";
+  std::vector<std::string> faults;
   int agents_per_host = 0;  // 0: auto
   std::optional<double> time_scale;
   std::optional<int> domain;
@@ -60,6 +80,11 @@ int free_domain() {
     if (free) return d;
   }
   throw std::runtime_error("no free DDS domain in 1..99 (give --domain)");
+}
+
+// "3" or "20-24": a host's ids as dg-agent takes them; its process is dg-agent-<range>.
+std::string id_range(const std::pair<int, int>& host) {
+  return std::to_string(host.first) + (host.first == host.second ? "" : "-" + std::to_string(host.second));
 }
 
 // Every id the scenario ever flies, cut into hosts of up to `per_host` consecutive ids.
@@ -154,6 +179,22 @@ int run(const Options& o) {
   const auto hosts = agent_hosts(sc, o.agents_per_host);
   const auto num = [](double x) { return std::to_string(x); };
 
+  std::vector<Fault> planned_faults;
+  for (const std::string& text : o.faults) {
+    const auto fault = parse_fault(text);
+    bool known = fault && (fault->process == "dg-sim" || fault->process == "dg-mapper" || fault->process == "dg-paas" ||
+                           fault->process == "dg-guidance");
+    for (const auto& host : hosts) known = known || (fault && fault->process == "dg-agent-" + id_range(host));
+    if (!known || fault->t >= sc.time_limit) {
+      spdlog::error("--fault {}: expected kill:NAME@T, NAME one of this run's dg-sim, dg-mapper, dg-paas, dg-guidance "
+                    "or dg-agent hosts, and 0 <= T < the time limit {} s",
+                    text, sc.time_limit);
+      return 2;
+    }
+    planned_faults.push_back(*fault);
+  }
+  std::sort(planned_faults.begin(), planned_faults.end(), [](const Fault& a, const Fault& b) { return a.t < b.t; });
+
   const auto shm_before = util::dds_shm_files();
   launch::Supervisor sup(child_env(o.profile, domain, k), out + "/logs");
   const auto processes_json = [&] { write_json(dir / "processes.json", sup.to_json()); };
@@ -169,14 +210,20 @@ int run(const Options& o) {
   start("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius)});
   const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
                                            "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z())};
-  for (const auto& [a, b] : hosts) {
-    const std::string range = std::to_string(a) + (a == b ? "" : "-" + std::to_string(b));
-    std::vector<std::string> args = {a == b ? "--id" : "--ids", range};
+  for (const auto& host : hosts) {
+    std::vector<std::string> args = {host.first == host.second ? "--id" : "--ids", id_range(host)};
     args.insert(args.end(), limits.begin(), limits.end());
-    start("dg-agent-" + range, "dg-agent", args);
+    start("dg-agent-" + id_range(host), "dg-agent", args);
   }
   start("dg-ctl", "dg-ctl", {"start", file});
   const auto wall0 = std::chrono::steady_clock::now();
+  std::vector<std::pair<Fault, std::size_t>> faults;  // with the process's index, in time order
+  for (const Fault& f : planned_faults) {
+    std::size_t i = 0;
+    while (sup.processes()[i].name != f.process) ++i;
+    faults.emplace_back(f, i);
+  }
+  std::set<std::size_t> faulted;  // killed on purpose: their end fails nothing
   processes_json();  // the PIDs, for whoever watches the run
   spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}), time scale {}; run folder {}", sc.name,
                sup.processes().size(), hosts.size(), domain, o.profile, k, out);
@@ -193,8 +240,16 @@ int run(const Options& o) {
     } else if (fs::exists(dir / "done.json")) {
       end = "done";
     }
+    const double mission_t = k * std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    for (; faulted.size() < faults.size() && faults[faulted.size()].first.t <= mission_t;) {
+      const auto& [fault, i] = faults[faulted.size()];
+      sup.kill(i);
+      faulted.insert(i);
+      spdlog::info("t = {:.2f} s: fault: killed {} (pid {})", mission_t, fault.process, sup.processes()[i].pid);
+    }
     for (std::size_t i : sup.reap()) {
       const auto& p = sup.processes()[i];
+      if (faulted.count(i)) continue;
       if (p.name == "dg-ctl" && p.exit->clean()) {
         end = "time limit";
         continue;
@@ -223,7 +278,7 @@ int run(const Options& o) {
   // The mission is over by now: an unclean stop is reported, and the verdict stays dg-record's.
   for (std::size_t i = 0; i < sup.processes().size(); ++i) {
     const auto& p = sup.processes()[i];
-    if (!p.exit->clean() && !crashed.count(i))
+    if (!p.exit->clean() && !crashed.count(i) && !faulted.count(i))
       spdlog::warn("{} (pid {}) did not stop cleanly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
   }
   const auto removed = util::remove_stale_dds_shm(shm_before, domain);
@@ -281,6 +336,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--time-scale", o.time_scale, "mission seconds per wall second, in (0, 1] (default: the scenario's)")
       ->check(CLI::Range(1e-3, 1.0));
+  app.add_option("--fault", o.faults,
+                 "kill:NAME@T: SIGKILL to process NAME (as in processes.json, e.g. dg-agent-3 or dg-mapper) at "
+                 "mission time T s; repeatable. The run is judged as usual: the drones that remain must succeed");
   app.add_option("--domain", o.domain, "DDS domain (default: $DG_DOMAIN, else a free one in 1..99)")
       ->check(CLI::Range(0, 232));
   try {

@@ -90,10 +90,14 @@ std::vector<std::size_t> Supervisor::reap() {
   return ended;
 }
 
+void Supervisor::kill(std::size_t i) {
+  if (!processes_.at(i).exit) ::kill(-processes_[i].pid, SIGKILL);
+}
+
 void Supervisor::stop(const std::vector<std::size_t>& indices, std::chrono::steady_clock::time_point deadline) {
   // The group is the child's own (setpgid above): whatever it started goes with it.
   for (std::size_t i : indices)
-    if (!processes_[i].exit) kill(-processes_[i].pid, SIGTERM);
+    if (!processes_[i].exit) ::kill(-processes_[i].pid, SIGTERM);
   for (;;) {
     bool all_ended = true;
     for (std::size_t i : indices) {
@@ -105,7 +109,7 @@ void Supervisor::stop(const std::vector<std::size_t>& indices, std::chrono::stea
   }
   for (std::size_t i : indices) {
     if (processes_[i].exit) continue;
-    kill(-processes_[i].pid, SIGKILL);
+    ::kill(-processes_[i].pid, SIGKILL);
     reap_one(i, true);
   }
 }

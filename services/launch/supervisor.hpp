@@ -47,6 +47,8 @@ class Supervisor {
   // Reaps, without blocking, every child that ended since the last call; returns their indices
   // into processes().
   std::vector<std::size_t> reap();
+  // SIGKILL to process i's group, if it still runs (a scripted fault: what a power cut does).
+  void kill(std::size_t i);
   // SIGTERM to every still running process of `indices`, waits until `deadline`, SIGKILLs the
   // survivors and reaps them.
   void stop(const std::vector<std::size_t>& indices, std::chrono::steady_clock::time_point deadline);

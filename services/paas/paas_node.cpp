@@ -33,8 +33,9 @@ using Input = std::variant<formation::SwarmEvent, ShapeInput>;
 struct Inbox {
   std::mutex mutex;
   std::deque<Input> inputs;
-  std::vector<int> silent;  // agents whose planner lost liveliness, to be announced as leaving
+  std::vector<int> silent;  // agents whose planner is gone, to be announced as leaving
   std::map<int, traj::Trajectory> trajectories;  // agent id -> latest
+  std::map<int, std::int64_t> heard_ns;          // agent id -> when its latest trajectory came
   std::optional<traj::Trajectory> dvs;
 };
 
@@ -63,15 +64,20 @@ int run(const Options& options) {
   auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.trajectories.insert_or_assign(m.agent(), msgs::from_msg(m));
+    inbox.heard_ns[m.agent()] = node.clock().now_ns();
   });
-  // A drone whose planner died (liveliness lost: no trajectory writer for 1 s) leaves the formation,
-  // so the others close its slot instead of flying around a hole. The LEAVE goes out on the event
-  // topic, and is applied when it comes back, like any other, so dg-record and the log see it.
+  // A drone whose planner died leaves the formation, so the others close its slot instead of flying
+  // around a hole: when its writer's liveliness lapses (1 s lease), or when nothing came from it for
+  // silent_s. [decision] Both: a planner killed beside other DDS processes was seen to lapse only
+  // when its participant's lease ended (3 s on `local`, in dg-launch), and the silence is the rule
+  // the agents themselves apply to each other. The LEAVE goes out on the event topic, and is applied
+  // when it comes back, like any other, so dg-record and the log see it.
   auto leaves = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
   trajectories->on_instance_lost([&](int agent) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.silent.push_back(agent);
     inbox.trajectories.erase(agent);
+    inbox.heard_ns.erase(agent);
   });
   auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
@@ -89,11 +95,22 @@ int run(const Options& options) {
       std::lock_guard<std::mutex> lock(inbox.mutex);
       inputs.swap(inbox.inputs);
       silent.swap(inbox.silent);
+      const std::int64_t now = node.clock().now_ns();
+      for (auto it = inbox.heard_ns.begin(); it != inbox.heard_ns.end();) {
+        if (now - it->second <= static_cast<std::int64_t>(1e9 * options.silent_s)) {
+          ++it;
+          continue;
+        }
+        silent.push_back(it->first);
+        inbox.trajectories.erase(it->first);
+        it = inbox.heard_ns.erase(it);
+      }
     }
     for (int agent : silent) {
       const std::vector<int> current = paas ? paas->agents() : std::vector<int>{};
       if (!std::binary_search(current.begin(), current.end(), agent)) continue;  // gone already
-      spdlog::warn("agent {} lost liveliness: announcing its LEAVE", agent);
+      spdlog::warn("agent {}: its planner is gone (liveliness lost, or silent for {} s): announcing its LEAVE", agent,
+                   options.silent_s);
       msg::SwarmEvent e;
       e.event_id(util::unique_event_id(static_cast<std::uint64_t>(agent)));
       e.kind(msg::LEAVE);

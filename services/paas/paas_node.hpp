@@ -11,6 +11,7 @@ struct Options {
   std::string shape;  // built-in name or YAML file; empty: wait for dg/formation/shape
   formation::FormationParams params;
   double d_z = formation::kDefaultLayerSpacing;
+  double silent_s = 1.0;  // a drone whose planner sent nothing for this long leaves, as the agents judge it
 };
 
 // Runs until a signal. Throws on a bad --shape or when DDS cannot start.

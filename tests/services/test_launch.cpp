@@ -3,7 +3,7 @@
 // 1.7 m gap to the goal. What they flew (the latest plan at every instant, sampled at 100 Hz) must
 // have no collision with the ground-truth wall or with each other (DESIGN §8), and the run folder
 // must say the same. A signal stops every process and leaves no shared memory; a killed service
-// fails the run; bad input is refused with exit code 2.
+// fails the run, unless it is a scripted fault; bad input is refused with exit code 2.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -211,6 +211,57 @@ TEST(Launch, AKilledServiceIsReportedAndFailsTheRun) {
   EXPECT_TRUE(left.empty()) << "shared memory left in /dev/shm: " << testing::PrintToString(left);
 }
 
+// The wall-clock time of the first log line containing `what` (spdlog's "[HH:MM:SS.mmm]"), in s.
+std::optional<double> logged_at(const std::string& log, const std::string& what) {
+  const auto at = log.find(what);
+  if (at == std::string::npos) return std::nullopt;
+  const auto line = log.rfind('\n', at);
+  int h = 0, m = 0;
+  double sec = 0.0;
+  if (std::sscanf(log.c_str() + (line == std::string::npos ? 0 : line + 1), "[%d:%d:%lf]", &h, &m, &sec) != 3)
+    return std::nullopt;
+  return 3600.0 * h + 60.0 * m + sec;
+}
+
+// Issue 9's scripted faults, in one mission through the gap: the swarm map's service dies once the
+// wall is mapped (the guidance goes on with the last map), then a drone's planner host is killed
+// (dg-paas announces its LEAVE within 1.5 s, the three others close up and fly on). The run still
+// succeeds with no collision.
+TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
+  test::private_domain(90);
+  const ShmCleanup cleanup;
+  RunDir dir("faults");
+  test::Child launch("dg-launch", {kDiamond, "--fault", "kill:dg-agent-3@4.5", "--fault", "kill:dg-mapper@2.5", "--out",
+                                   dir.path.string()},
+                     dir.log());
+  const auto code = launch.wait(60s);
+  ASSERT_TRUE(code) << slurp(dir.log());
+  const std::string log = slurp(dir.log());
+  EXPECT_EQ(*code, 0) << log;
+  const json metrics = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  ASSERT_TRUE(metrics.is_object()) << log;
+  EXPECT_TRUE(metrics["success"].get<bool>()) << metrics.dump();
+  EXPECT_EQ(metrics["collisions"]["obstacle"], 0);
+  EXPECT_EQ(metrics["collisions"]["agent"], 0);
+  ASSERT_EQ(metrics["recovery"].size(), 1u) << metrics.dump();
+  EXPECT_EQ(metrics["recovery"][0]["kind"], "leave");
+  EXPECT_EQ(metrics["recovery"][0]["n_after"], 3);
+  EXPECT_TRUE(metrics["recovery"][0]["seconds"].is_number()) << metrics.dump();
+  for (const auto& p : json::parse(slurp(dir.path / "processes.json"))) {
+    const bool faulted = p["name"] == "dg-agent-3" || p["name"] == "dg-mapper";
+    EXPECT_EQ(p["exit"]["signal"], faulted ? SIGKILL : 0) << p;
+    EXPECT_TRUE(gone(p["pid"].get<pid_t>())) << p;
+  }
+  const auto killed = logged_at(log, "fault: killed dg-agent-3");
+  const auto left = logged_at(slurp(dir.path / "logs" / "dg-paas.log"), "agent 3: its planner is gone");
+  ASSERT_TRUE(killed && left) << log;
+  std::printf("LEAVE announced %.2f s after kill -9; recovery %s s, t_f %s s\n", *left - *killed,
+              metrics["recovery"][0]["seconds"].dump().c_str(), metrics["t_f"].dump().c_str());
+  EXPECT_GT(*left - *killed, 0.5);  // the silence rule, not a reaction to something else
+  EXPECT_LT(*left - *killed, 1.5);
+  EXPECT_NE(log.find("fault: killed dg-mapper"), std::string::npos) << log;
+}
+
 TEST(Launch, BadInputIsRefusedWithExitCode2AndAReason) {
   test::private_domain(70);
   RunDir dir("bad");
@@ -228,6 +279,12 @@ TEST(Launch, BadInputIsRefusedWithExitCode2AndAReason) {
   std::tie(code, log) = run({kDiamond, "--time-scale", "2"});
   EXPECT_EQ(code, 2);
   EXPECT_NE(log.find("--time-scale"), std::string::npos) << log;
+  std::tie(code, log) = run({kDiamond, "--fault", "kill:dg-agent-9@3", "--out", dir.path.string()});
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(log.find("--fault kill:dg-agent-9@3"), std::string::npos) << log;
+  std::tie(code, log) = run({kDiamond, "--fault", "stop:dg-mapper", "--out", dir.path.string()});
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(log.find("--fault stop:dg-mapper"), std::string::npos) << log;
   std::tie(code, log) = run({kDiamond, "--no-such-option"});
   EXPECT_EQ(code, 2);
   EXPECT_NE(log.find("--no-such-option"), std::string::npos) << log;
