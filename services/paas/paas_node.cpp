@@ -68,9 +68,12 @@ int run(const Options& options) {
   });
   // A drone whose planner died leaves the formation, so the others close its slot instead of flying
   // around a hole: when its writer's liveliness lapses (1 s lease), or when nothing came from it for
-  // silent_s. [decision] Both: a planner killed beside other DDS processes was seen to lapse only
-  // when its participant's lease ended (3 s on `local`, in dg-launch), and the silence is the rule
-  // the agents themselves apply to each other. The LEAVE goes out on the event topic, and is applied
+  // silent_s. [decision] Both: under dg-launch a killed host's writers were reported only when its
+  // participant's lease ended (3 s on `local`), not at their 1 s liveliness lease (Fast DDS 2.9
+  // keeps one liveliness state per participant for several readers and writers: eProsima/Fast-DDS
+  // #4373, #4610, fixed in later releases); and the silence is the rule the agents apply to each
+  // other. The price is the agents' too: a host starved of CPU for 1 s of mission time is taken
+  // as gone. The LEAVE goes out on the event topic, and is applied
   // when it comes back, like any other, so dg-record and the log see it.
   auto leaves = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
   trajectories->on_instance_lost([&](int agent) {
