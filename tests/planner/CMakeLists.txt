@@ -1,3 +1,3 @@
 dg_add_test(test_planner
-  SOURCES test_terms.cpp test_safety.cpp test_agent_planner.cpp test_laplacian.cpp test_replan_queue.cpp
+  SOURCES test_terms.cpp test_safety.cpp test_agent_planner.cpp test_laplacian.cpp test_replan_queue.cpp test_global_path.cpp
   LIBS dg_planner LABELS planner)
