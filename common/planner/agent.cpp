@@ -53,7 +53,7 @@ PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,
 }
 
 PlanResult Agent::plan_to_goal(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
-                               const Eigen::Vector3d& goal, const std::map<int, traj::Trajectory>& trajectories) {
+                               const GlobalPath& path, const std::map<int, traj::Trajectory>& trajectories) {
   PlanInput input = common_input(t0_ns, odom, trajectories);
   if (assignment) {
     std::vector<Eigen::Vector3d> offsets;  // of the members, in id order (assign() sorts the slots so)
@@ -65,7 +65,7 @@ PlanResult Agent::plan_to_goal(std::int64_t t0_ns, const State& odom, const form
       const Eigen::Vector3d offset = formation::slot_world(*assignment, slot, {});  // at the assignment's r
       if (slot.agent == id_) {
         self = static_cast<int>(offsets.size());
-        input.slot = [target = Eigen::Vector3d(goal + offset)](std::int64_t, double) {
+        input.slot = [target = path.target(offset, input.start.p)](std::int64_t, double) {
           return Motion{target, Eigen::Vector3d::Zero()};
         };
       } else if (const auto it = trajectories.find(slot.agent); it != trajectories.end() && !it->second.empty()) {

@@ -13,6 +13,7 @@
 #include "map/cloud_filter.hpp"
 #include "map/local_map.hpp"
 #include "planner/agent_planner.hpp"
+#include "planner/global_path.hpp"
 
 namespace dg::planner {
 
@@ -52,15 +53,16 @@ class Agent {
                   const traj::Trajectory* dvs, const std::map<int, traj::Trajectory>& trajectories);
 
   // The SF baseline of the gap benchmark (Quan et al., ICRA 2022) instead of the DVS: the same
-  // replan toward a fixed point, this drone's slot offset (at the assignment's scale r) added to
-  // the swarm goal, with the graph-Laplacian formation cost (planner/laplacian.hpp, weight
-  // w_laplacian) against the others' broadcast plans, the desired shape being the assignment's
-  // offsets in agent-id order. [decision] A fixed point, not a reference moving at some speed: SF
-  // has no time-parameterised reference, and one moving in formation would be a virtual structure.
-  // The cost is left out until every member of the assignment has broadcast a plan (it needs them
-  // all); no slot for this drone: the planner's fallback, as in plan().
+  // replan toward a fixed point, this drone's target on the global path (GlobalPath::target of its
+  // slot offset at the assignment's scale r, seen from the plan's start), with the graph-Laplacian formation cost
+  // (planner/laplacian.hpp, weight w_laplacian) against the others' broadcast plans, the desired
+  // shape being the assignment's offsets in agent-id order. [decision] A fixed point per replan, not
+  // a reference moving at some speed: SF has no time-parameterised reference, and one moving in
+  // formation would be a virtual structure. The cost is left out until every member of the
+  // assignment has broadcast a plan (it needs them all); no slot for this drone: the planner's
+  // fallback, as in plan().
   PlanResult plan_to_goal(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
-                          const Eigen::Vector3d& goal, const std::map<int, traj::Trajectory>& trajectories);
+                          const GlobalPath& path, const std::map<int, traj::Trajectory>& trajectories);
 
   // plans_conflict(its current plan, other): see below.
   bool conflicts(std::int64_t now_ns, const traj::Trajectory& other) const;

@@ -2,8 +2,8 @@
 // The global reference of the SF baseline (Quan et al., ICRA 2022, "Distributed swarm trajectory
 // optimization for formation flight in dense environments"): a path of the formation's centre to the
 // goal from an A* search on the swarm map (map/path_search.hpp), and every drone's target along it
-// for Agent::plan_to_goal. Without it SF aims each drone at its slot at the goal, straight through a
-// wall, and stalls in front of it. SF has no virtual structure: the path only says where to go; the
+// for Agent::plan_to_goal. Aimed at its slot at the goal instead, a drone of a formation wider than a
+// gap flies straight at the wall and stalls in front of it. SF has no virtual structure: the path only says where to go; the
 // graph-Laplacian cost (planner/laplacian.hpp), which ignores scale, and the swarm clearance keep the
 // shape, so the formation may shrink through a gap but is never told to.
 //
@@ -13,7 +13,13 @@
 // reference point lies `lookahead` further on (the goal near the end). A drone's target is the
 // reference point plus its slot offset while the straight way from the drone to that point keeps
 // the clearance, else the reference point itself: in front of a gap the outer drones aim into it
-// and the formation closes up, past it they spread out again.
+// and the formation closes up, past it they spread out again. [decision] The slot or the reference
+// point, nothing between: a target pulled in only as far as needed (the point nearest the slot with
+// a clear way) passed every gap down to 1.2 m, faster than dg, as it is a deformation per drone,
+// which SF does not have. The plain rule's price: the outer two of a diamond share the reference
+// point in front of a gap, so their plans, which end at their targets, come too close at the end
+// and are refused (they fly on their previous ones), and a drone left behind at the edge of an
+// opening can stall there (docs/benchmarks.md).
 #include <Eigen/Core>
 
 #include <memory>

@@ -52,6 +52,11 @@ class Mission {
         meter_(sc.world, sc.agents.radius, sc.goal, recording_ ? &*recording_ : nullptr),
         pool_(options.threads) {
     if (recording_) recording_->world(sc.world, sc.goal, sc.agents.radius);
+    if (options.formation == FormationMethod::Laplacian) {
+      planner::GlobalPathParams p = options.global_path;
+      p.r_a = sc.agents.radius;
+      global_path_.emplace(p, sc.goal);
+    }
   }
 
   metrics::Summary run() {
@@ -191,19 +196,31 @@ class Mission {
       for (const auto& cloud : fov)
         if (cloud) timed("mapper", [&] { return mapper_.insert(cloud->origin, cloud->points); });
     });
-    if (guide) tasks.emplace_back([&] { plan_dvs(now); });
+    if (guide)
+      tasks.emplace_back([&] {
+        if (global_path_)
+          update_global_path(now);
+        else
+          plan_dvs(now);
+      });
     pool_.run(tasks);
+  }
+
+  // Where every drone will be at t_ns: on its plan, or where it is before it has one.
+  std::map<int, Eigen::Vector3d> positions_at(std::int64_t t_ns) const {
+    std::map<int, Eigen::Vector3d> positions;
+    for (const auto& [id, d] : drones_) {
+      const auto t = trajectories_.find(id);
+      positions[id] = t == trajectories_.end() ? d.vehicle.state().p : Eigen::Vector3d(t->second.position(t->second.local_time(t_ns)));
+    }
+    return positions;
   }
 
   void plan_dvs(std::int64_t now) {
     const auto& assignment = paas_.assignment();
-    if (!assignment || options_.formation != FormationMethod::Dvs) return;
+    if (!assignment) return;
     const std::int64_t start_ns = now + to_ns(options_.guidance_lead_s);
-    std::map<int, Eigen::Vector3d> positions;
-    for (const auto& [id, d] : drones_) {
-      const auto t = trajectories_.find(id);
-      positions[id] = t == trajectories_.end() ? d.vehicle.state().p : Eigen::Vector3d(t->second.position(t->second.local_time(start_ns)));
-    }
+    const std::map<int, Eigen::Vector3d> positions = positions_at(start_ns);
     const auto head = guidance::plan_start(dvs_ ? &*dvs_ : nullptr, *assignment, positions, start_ns);
     if (!head) return;
     std::optional<guidance::MapEnvironment> env;
@@ -222,6 +239,21 @@ class Mission {
       spdlog::warn("t = {:.2f} s: guidance holds: {}", to_s(now), plan.reason);
     last_hold_ = plan.status == guidance::PlanStatus::Ok ? "" : plan.reason;
     if (!plan.trajectory.empty()) dvs_ = plan.trajectory;
+  }
+
+  // The SF baseline's stand-in for the guidance, at its rate and on the same map: the global path
+  // from the formation's centre as it will be when the agents' next plans start.
+  void update_global_path(std::int64_t now) {
+    if (drones_.empty()) return;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const auto& [id, p] : positions_at(now + to_ns(options_.agent_lead_s) + kPlanPeriod / 2)) centre += p;
+    centre /= static_cast<double>(drones_.size());
+    // Aliasing: the field is the map's member, and the path keeps the whole map alive through it.
+    std::shared_ptr<const map::DistanceField> field = map_ ? std::shared_ptr<const map::DistanceField>(map_, &map_->field()) : nullptr;
+    const auto status = timed("global_path", [&] { return global_path_->update(std::move(field), centre); });
+    if (status == planner::GlobalPath::Update::NoPath && !path_lost_)
+      spdlog::warn("t = {:.2f} s: no global path to the goal on the swarm map, the last one stays", to_s(now));
+    path_lost_ = status == planner::GlobalPath::Update::NoPath;
   }
 
   // One after the other in id order, each against the latest plans of all the others: agents on a
@@ -282,7 +314,7 @@ class Mission {
     const formation::Assignment* a = assignment ? &*assignment : nullptr;
     return options_.formation == FormationMethod::Dvs
                ? d.agent.plan(t0, {x.p, x.v, x.a}, a, dvs_ ? &*dvs_ : nullptr, trajectories_)
-               : d.agent.plan_to_goal(t0, {x.p, x.v, x.a}, a, sc_.goal, trajectories_);
+               : d.agent.plan_to_goal(t0, {x.p, x.v, x.a}, a, *global_path_, trajectories_);
   }
 
   void adopt(std::int64_t now, Drone& d, planner::PlanResult result) {
@@ -322,6 +354,8 @@ class Mission {
   std::map<int, traj::Trajectory> trajectories_;  // every agent's latest plan
   std::optional<traj::Trajectory> dvs_;
   std::string last_hold_;
+  std::optional<planner::GlobalPath> global_path_;  // Laplacian only
+  bool path_lost_ = false;                          // the last update found no path
   std::int64_t now_ = 0;  // mission clock, ns
   std::optional<Recording> recording_;
   MissionMeter meter_;

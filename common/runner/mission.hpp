@@ -34,8 +34,9 @@ struct Progress {
 };
 
 // What keeps the swarm in formation. Laplacian is the SF baseline of the gap benchmark (Quan et
-// al., ICRA 2022): no guidance runs and every agent plans with Agent::plan_to_goal toward its slot
-// offset at the goal.
+// al., ICRA 2022): no DVS; at the guidance rate a global path of the formation's centre is kept on
+// the swarm map (planner::GlobalPath), and every agent plans with Agent::plan_to_goal toward its
+// target on it.
 enum class FormationMethod { Dvs, Laplacian };
 
 struct RunOptions {
@@ -45,6 +46,7 @@ struct RunOptions {
   // Radius, v_max and a_max are the scenario's; everything else as given here.
   planner::AgentParams agent;
   guidance::GuidanceParams guidance;  // Dvs only
+  planner::GlobalPathParams global_path;  // Laplacian only
   FormationMethod formation = FormationMethod::Dvs;
   double map_resolution = 0.2;  // m, the swarm map's
   double agent_lead_s = 0.05;     // a plan starts this far ahead of the cycle (as in dg-agent)

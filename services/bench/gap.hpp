@@ -23,7 +23,7 @@ enum class Method {
   Dg,     // the full system: DVS with scale and affine deformation
   Scale,  // DVS with alpha = 1
   Vrb,    // rigid virtual structure: r and alpha fixed
-  Sf,     // no guidance: the graph-Laplacian formation cost toward the goal (Agent::plan_to_goal)
+  Sf,     // no guidance: the graph-Laplacian formation cost along a global path (Agent::plan_to_goal)
 };
 const char* to_string(Method method);
 std::optional<Method> parse_method(const std::string& name);
