@@ -1,5 +1,5 @@
 // The gap benchmark (issue 8) reduced to what ctest can afford: the methods are what they claim to
-// be, the baselines are honest (sf forms up in free space, vrb passes the widest gap) and the full
+// be, the baselines are honest (sf forms up in free space, sf and vrb pass the widest gap) and the full
 // system passes down to 1.6 m.
 #include <gtest/gtest.h>
 
