@@ -11,7 +11,9 @@ struct Options {
   std::string shape;  // built-in name or YAML file; empty: wait for dg/formation/shape
   formation::FormationParams params;
   double d_z = formation::kDefaultLayerSpacing;
-  double silent_s = 1.0;  // a drone whose planner sent nothing for this long leaves, as the agents judge it
+  // A drone whose planner sent nothing for this long leaves. Twice the agents' own 1 s: for them a
+  // silent neighbour's plan is dropped until it speaks again, a LEAVE is for good.
+  double silent_s = 2.0;
 };
 
 // Runs until a signal. Throws on a bad --shape or when DDS cannot start.
