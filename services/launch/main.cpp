@@ -223,6 +223,7 @@ int run(const Options& o) {
     while (sup.processes()[i].name != f.process) ++i;
     faults.emplace_back(f, i);
   }
+  std::size_t fired = 0;          // faults done so far
   std::set<std::size_t> faulted;  // killed on purpose: their end fails nothing
   processes_json();  // the PIDs, for whoever watches the run
   spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}), time scale {}; run folder {}", sc.name,
@@ -241,8 +242,8 @@ int run(const Options& o) {
       end = "done";
     }
     const double mission_t = k * std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    for (; faulted.size() < faults.size() && faults[faulted.size()].first.t <= mission_t;) {
-      const auto& [fault, i] = faults[faulted.size()];
+    for (; fired < faults.size() && faults[fired].first.t <= mission_t; ++fired) {
+      const auto& [fault, i] = faults[fired];
       sup.kill(i);
       faulted.insert(i);
       spdlog::info("t = {:.2f} s: fault: killed {} (pid {})", mission_t, fault.process, sup.processes()[i].pid);
