@@ -8,10 +8,20 @@ set -euo pipefail
 bin="$1"
 tmp="$(mktemp -d)"
 pids=()
+shm_before="$(ls /dev/shm)"
 cleanup() {
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
   rm -rf "$tmp"
+  # fast-discovery-server runs on domain 0 with the default transports and leaves its shared
+  # memory on SIGTERM: remove what appeared during the test that nobody holds (its port files are
+  # domain 0's, 7410-7419, which no other test uses). Without fuser nothing is removed.
+  command -v fuser >/dev/null || return 0
+  for f in /dev/shm/fastrtps_port741* /dev/shm/sem.fastrtps_port741*_mutex /dev/shm/fastrtps_[0-9a-f]*; do
+    [ -e "$f" ] || continue
+    grep -qxF "$(basename "$f")" <<<"$shm_before" && continue
+    fuser -s "$f" 2>/dev/null || rm -f "$f"
+  done
 }
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; for f in "$tmp"/*.log; do echo "== $f"; tail -5 "$f"; done >&2; exit 1; }
