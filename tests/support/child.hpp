@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <optional>
@@ -18,9 +20,23 @@ extern char** environ;
 
 namespace dg::test {
 
-// A domain of the test's own (ctest runs DDS tests side by side), on loopback only.
+// A domain of the test's own (ctest runs DDS tests side by side), on loopback only: of 100..219,
+// the first from (pid + salt) whose lock file this process can take. The lock is held until the
+// process exits (the descriptor stays open), so two tests side by side never share a domain; a
+// domain from the pid alone did, now and then, and one test then heard the other's DVS.
 inline void private_domain(int salt) {
-  setenv("DG_DOMAIN", std::to_string(100 + (getpid() + salt) % 120).c_str(), 1);
+  int domain = 100 + (getpid() + salt) % 120;
+  for (int i = 0; i < 120; ++i) {
+    const int d = 100 + (getpid() + salt + i) % 120;
+    const std::string lock = "/tmp/dg-test-domain-" + std::to_string(d) + ".lock";
+    const int fd = open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      domain = d;
+      break;
+    }
+    if (fd >= 0) close(fd);
+  }
+  setenv("DG_DOMAIN", std::to_string(domain).c_str(), 1);
   setenv("DG_PROFILE", "local", 1);
 }
 
