@@ -23,10 +23,7 @@ bool MapEnvironment::occupied(const Eigen::Vector3d& p) const {
 }
 
 double MapEnvironment::distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
-  const double d = map_.distance(p, gradient), height = p.z() - map_.bounds().min().z();
-  if (height >= d) return d;
-  if (gradient) *gradient = Eigen::Vector3d::UnitZ();
-  return height;
+  return map::above_ground(map_.distance(p, gradient), p, map_.bounds().min().z(), gradient);
 }
 
 }  // namespace dg::guidance

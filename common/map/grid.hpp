@@ -16,6 +16,16 @@ inline Eigen::Vector3i floor_cell(const Eigen::Vector3d& u) {
   return c.cast<int>();
 }
 
+// A distance d to mapped obstacles at p, with a flat ground at height ground_z as one more
+// obstacle: the smaller of d and the height above it (d/dp = +z where the ground is nearer; the
+// caller's *gradient is d's otherwise). For maps that leave a known ground out.
+inline double above_ground(double d, const Eigen::Vector3d& p, double ground_z, Eigen::Vector3d* gradient) {
+  const double height = p.z() - ground_z;
+  if (height >= d) return d;
+  if (gradient) *gradient = Eigen::Vector3d::UnitZ();
+  return height;
+}
+
 struct GridGeometry {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // min corner, m
   double resolution = 0.1;                           // cell edge, m

@@ -52,9 +52,7 @@ PlanInput Agent::common_input(std::int64_t t0_ns, const State& odom,
 double Agent::obstacle_distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
   // The field's zero level runs through occupied cell centres: the surface may be half a cell nearer.
   const double d = map_.distance(p, gradient) - 0.5 * std::sqrt(3.0) * params_.map.resolution;
-  if (!params_.ground_z || p.z() - *params_.ground_z >= d) return d;
-  if (gradient) *gradient = Eigen::Vector3d::UnitZ();
-  return p.z() - *params_.ground_z;
+  return params_.ground_z ? map::above_ground(d, p, *params_.ground_z, gradient) : d;
 }
 
 PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,
