@@ -82,6 +82,32 @@ std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const s
   return make_sigma(c - Eigen::Vector3d(s * d.x(), s * d.y(), d.z()), s * formation.r0, 1.0);
 }
 
+std::vector<Eigen::Vector2d> hull_corners(const formation::Formation& formation) {
+  std::vector<Eigen::Vector2d> points;
+  for (const formation::Slot& slot : formation.slots) points.push_back(slot.offset.head<2>() / formation.r0);
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  // Andrew's monotone chain: lower hull left to right, then upper hull back.
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);  // the last point is the first
+  return hull;
+}
+
 std::vector<std::pair<int, int>> neighbour_pairs(const formation::Formation& formation) {
   // Stretching by at most kMaxStretch shrinks any offset difference by at most that factor.
   const double reach = kMaxStretch * formation.l_min;

@@ -72,6 +72,13 @@ std::optional<DvsHead> plan_start(const traj::Trajectory* last, const formation:
                                   const std::map<int, Eigen::Vector3d>& positions, std::int64_t t_ns,
                                   const std::map<int, Eigen::Vector3d>& velocities = {});
 
+// The xy corners of the slots' convex hull at unit scale (offset / r0), counter-clockwise. A slot
+// moves with p_W' + (g_x' c_x, g_y' c_y, 0) (likewise in acceleration), affine in its c, so the fastest
+// slot is always one of these corners: the speed and acceleration limits bound every agent's slot
+// exactly with a handful of points (paper eq. 11-13 samples the circumscribed sphere instead, which
+// for a formation whose slots sit well inside it doubles the speed charged to a shrink).
+std::vector<Eigen::Vector2d> hull_corners(const formation::Formation& formation);
+
 // Index pairs (i < j) whose xy offsets are at most kMaxStretch * l_min apart: for any stretch in
 // [1/kMaxStretch, kMaxStretch] a farther pair stays farther apart than the undeformed nearest
 // distance, and a Lloyd layout has near neighbours in every direction that get closer first, so

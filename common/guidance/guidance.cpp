@@ -42,6 +42,7 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
   const int n_slots = static_cast<int>(formation.slots.size());
   const double end = std::min(span, dvs.duration());
   const int steps = std::max(1, static_cast<int>(std::ceil(end / dt)));
+  const std::vector<Eigen::Vector2d> corners = hull_corners(formation);
   for (int k = 0; k <= steps; ++k) {
     const double t = end * k / steps;
     const Vector5d sigma = dvs.position(t), vel = dvs.velocity(t), acc = dvs.acceleration(t);
@@ -53,14 +54,11 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
       if (env) c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
       for (int j = i + 1; j < n_slots; ++j) c.min_spacing = std::min(c.min_spacing, (slots.col(i) - slots.col(j)).norm());
     }
-    // The extremes over the contour lie on its equator (z does not scale); sample it finely.
     const GainRates rx = gain_rates(gain_x(sigma(kR), sigma(kAlpha)), vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
     const GainRates ry = gain_rates(gain_y(sigma(kR), sigma(kAlpha)), vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
-    for (int b = 0; b < 72; ++b) {
-      const double phi = 2.0 * M_PI * b / 72;
-      const Eigen::Vector3d dir(std::cos(phi), std::sin(phi), 0.0);
-      c.max_speed = std::max(c.max_speed, (vel.head<3>() + Eigen::Vector3d(rx.d1 * dir.x(), ry.d1 * dir.y(), 0)).norm());
-      c.max_acc = std::max(c.max_acc, (acc.head<3>() + Eigen::Vector3d(rx.d2 * dir.x(), ry.d2 * dir.y(), 0)).norm());
+    for (const Eigen::Vector2d& corner : corners) {
+      c.max_speed = std::max(c.max_speed, (vel.head<3>() + Eigen::Vector3d(rx.d1 * corner.x(), ry.d1 * corner.y(), 0)).norm());
+      c.max_acc = std::max(c.max_acc, (acc.head<3>() + Eigen::Vector3d(rx.d2 * corner.x(), ry.d2 * corner.y(), 0)).norm());
     }
   }
   return c;

@@ -61,7 +61,7 @@ struct GuidanceInput {
 struct PlanCheck {
   double min_clearance;  // slot distance to obstacles
   double min_spacing;    // between any two slots
-  double max_speed;      // contour points
+  double max_speed;      // of the slots (their hull's corners)
   double max_acc;
   double min_r, min_alpha;  // of the DVS itself
 };

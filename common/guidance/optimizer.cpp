@@ -30,7 +30,7 @@ struct DvsObjective::Context {
   const formation::Formation* formation;
   const Environment* env;
   std::vector<std::pair<int, int>> pairs;
-  std::vector<Eigen::Vector2d> contour;  // xy of the unit contour points; z never scales, so it adds nothing
+  std::vector<Eigen::Vector2d> contour;  // hull_corners: the slots that can be fastest
 
   // Penalty density at one sample of the scaled trajectory and its partials (paper eq. 11-13 and
   // DESIGN §5.3).
@@ -45,7 +45,7 @@ double DvsObjective::Context::density(const traj::Sample& s, traj::SampleGrad& g
   const Gain gx = gain_x(r, alpha), gy = gain_y(r, alpha);
   double cost = 0.0;
 
-  // Contour points p_j = p_W + (g_x c_x, g_y c_y, z): velocity v_W + (g_x' c_x, g_y' c_y, 0), likewise
+  // Contour points (the hull's corners) p_j = p_W + (g_x c_x, g_y c_y, z): velocity v_W + (g_x' c_x, g_y' c_y, 0), likewise
   // acceleration. The partials w.r.t. the gains' rates are summed first and chained once.
   const GainRates rx = gain_rates(gx, vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
   const GainRates ry = gain_rates(gy, vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
@@ -110,23 +110,6 @@ double DvsObjective::Context::density(const traj::Sample& s, traj::SampleGrad& g
   return cost;
 }
 
-namespace {
-
-std::vector<Eigen::Vector2d> contour_points(int n_theta, int n_phi) {
-  if (n_theta < 1 || n_phi < 3) throw std::invalid_argument("DvsObjective: need n_theta >= 1 and n_phi >= 3");
-  // Rings from the equator up; the lower hemisphere mirrors them in z, which does not scale, so it
-  // has the same velocities. The pole (the centroid itself) closes the set.
-  std::vector<Eigen::Vector2d> points{Eigen::Vector2d::Zero()};
-  for (int a = 0; a < n_theta; ++a)
-    for (int b = 0; b < n_phi; ++b) {
-      const double theta = 0.5 * M_PI * a / n_theta, phi = 2.0 * M_PI * b / n_phi;
-      points.emplace_back(std::cos(theta) * std::cos(phi), std::cos(theta) * std::sin(phi));
-    }
-  return points;
-}
-
-}  // namespace
-
 DvsObjective::DvsObjective(const DvsHead& head, const DvsHead& tail, int pieces, const DvsLimits& limits,
                            const formation::Formation& formation, const Environment* env,
                            const OptimizerParams& params)
@@ -138,7 +121,7 @@ DvsObjective::DvsObjective(const DvsHead& head, const DvsHead& tail, int pieces,
         return std::make_shared<const Context>(Context{scale_, limits, params, &formation, env,
                                                        limits.l_s > 0.0 ? neighbour_pairs(formation)
                                                                         : std::vector<std::pair<int, int>>{},
-                                                       contour_points(params.n_theta, params.n_phi)});
+                                                       hull_corners(formation)});
       }()),
       minco_(scale_.asDiagonal() * head, scale_.asDiagonal() * tail, pieces, params.w_time,
              traj::SampledPenalty(params.samples_per_piece,

@@ -2,7 +2,8 @@
 // DVS trajectory optimization [paper III-C, DESIGN §5.3]: MINCO s = 3 in sigma = (p_W, r, alpha),
 // piece durations through the smooth positive map, solved by L-BFGS. Cost:
 //   sum_d w_d * integral(sigma_d''')^2 + w_T * T
-//   + sampled penalties: contour-point speed and acceleration <= v_max, a_max (paper eq. 11-13),
+//   + sampled penalties: slot speed and acceleration <= v_max, a_max at the slots' hull corners
+//     (paper eq. 11-13 takes the circumscribed sphere's contour points; dvs.hpp hull_corners),
 //     r and alpha within bounds, deformed slot spacing >= l_s, slot clearance >= the given value.
 // Per-dimension jerk weights are implemented by optimizing the scaled state sqrt(w_d) sigma_d,
 // whose plain MINCO energy is the weighted one; the penalties undo the scaling.
@@ -35,7 +36,6 @@ struct OptimizerParams {
   Vector5d w_energy = (Vector5d() << 1.0, 1.0, 1.0, 4.0, 4.0).finished();  // jerk weight per dimension
   double w_time = 300.0;                                                   // w_T
   int samples_per_piece = 10;
-  int n_theta = 2, n_phi = 8;  // contour sphere sampling (polar rings from the equator, azimuths)
   double w_dynamics = 1e5, w_bounds = 1e6, w_spacing = 1e6, w_clearance = 1e5;
   traj::LbfgsParams lbfgs = [] {
     traj::LbfgsParams p;

@@ -39,6 +39,33 @@ TEST(Dvs, SlotPositionMatchesFormationAndJacobianIsExact) {
   }
 }
 
+// The speed limit is charged at the hull's corners only: that must bound every slot's velocity for
+// any deformation rate, and the corners must be slots.
+TEST(Dvs, HullCornersBoundEverySlotsSpeed) {
+  const formation::Assignment a = hexagon();
+  const std::vector<Eigen::Vector2d> corners = hull_corners(a);
+  ASSERT_GE(corners.size(), 3u);
+  EXPECT_LT(corners.size(), a.slots.size());  // the centre slot is inside
+  for (const Eigen::Vector2d& c : corners) {
+    bool is_slot = false;
+    for (const formation::Slot& slot : a.slots) is_slot = is_slot || (slot.offset.head<2>() / a.r0 - c).norm() < 1e-12;
+    EXPECT_TRUE(is_slot);
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double r = 1.0 + 0.5 * (u(rng) + 1.0), alpha = 1.0 + 0.4 * u(rng);
+    const Eigen::Vector3d v_W(u(rng), u(rng), u(rng));
+    const GainRates rx = gain_rates(gain_x(r, alpha), u(rng), u(rng), 0.0, 0.0);
+    const GainRates ry = gain_rates(gain_y(r, alpha), u(rng), u(rng), 0.0, 0.0);
+    auto speed = [&](const Eigen::Vector2d& c) { return (v_W + Eigen::Vector3d(rx.d1 * c.x(), ry.d1 * c.y(), 0.0)).norm(); };
+    double corner_max = 0.0, slot_max = 0.0;
+    for (const Eigen::Vector2d& c : corners) corner_max = std::max(corner_max, speed(c));
+    for (const formation::Slot& slot : a.slots) slot_max = std::max(slot_max, speed(slot.offset.head<2>() / a.r0));
+    EXPECT_NEAR(corner_max, slot_max, 1e-12);
+  }
+}
+
 TEST(Dvs, WidthScaleAndSpacing) {
   const formation::Assignment a = hexagon();
   const double r = formation::scale_for_width(a, 3.5);
