@@ -198,7 +198,10 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
     : core_(std::make_shared<ParticipantCore>()) {
   core_->clock = clock;
   core_->sender = options.sender;
-  core_->default_endpoint_qos = options.default_endpoint_qos;
+  const std::string endpoint_qos = env_or("DG_ENDPOINT_QOS", "tuned");
+  if (endpoint_qos != "tuned" && endpoint_qos != "default")
+    throw std::runtime_error("DG_ENDPOINT_QOS=" + endpoint_qos + ": expected tuned or default");
+  core_->default_endpoint_qos = options.default_endpoint_qos || endpoint_qos == "default";
   core_->profile = options.profile.empty() ? env_or("DG_PROFILE", "local") : options.profile;
   core_->domain = options.domain >= 0 ? options.domain : std::stoi(env_or("DG_DOMAIN", "0"));
   if (core_->domain < 0 || core_->domain > 232) throw std::runtime_error("DDS domain must be in [0, 232]");
@@ -318,6 +321,8 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
   std::map<fdds::InstanceHandle_t, std::set<int>> writer_keys;  // the keys each writer wrote
   std::atomic<std::uint64_t> accepted{0};
   std::atomic<std::uint64_t> dropped{0};
+  mutable std::mutex delivery_mutex;
+  metrics::Delivery delivery;
 
   void on_data_available(fdds::DataReader* r) override {
     M sample;
@@ -338,6 +343,12 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
           writer_keys[si.publication_handle].insert(sample.agent());
         }
         ++accepted;
+        {
+          const util::MissionClock& clock = core->clock;
+          const double late_ms = 1e-6 * static_cast<double>(clock.to_wall_ns(clock.now_ns() - sample.header().stamp_ns()));
+          const std::lock_guard<std::mutex> lock(delivery_mutex);
+          delivery.add(sample.header().sender(), sample.header().seq(), late_ms, 1e-9 * static_cast<double>(util::MissionClock::wall_ns()));
+        }
         on_sample(sample);
       } else if constexpr (PubSub<M>::keyed_by_agent) {
         if (si.instance_state == fdds::ALIVE_INSTANCE_STATE) continue;
@@ -387,6 +398,11 @@ std::uint64_t Reader<M>::accepted() const {
 template <class M>
 std::uint64_t Reader<M>::dropped() const {
   return impl_->dropped.load();
+}
+template <class M>
+metrics::DeliveryStats Reader<M>::delivery() const {
+  const std::lock_guard<std::mutex> lock(impl_->delivery_mutex);
+  return impl_->delivery.stats();
 }
 template <class M>
 int Reader<M>::matched_writers() const {

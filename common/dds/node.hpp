@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "dds/topics.hpp"
+#include "metrics/delivery.hpp"
 #include "util/clock.hpp"
 
 namespace dg::dds {
@@ -29,6 +30,7 @@ struct NodeOptions {
   int domain = -1;      // DDS domain; -1: $DG_DOMAIN, else 0
   // Endpoints with Fast DDS's default QoS instead of the topic table's and the profile's endpoint
   // settings (the participant keeps the profile's transports): dg-latency --qos default compares both.
+  // Also on when $DG_ENDPOINT_QOS is `default` (dg-launch --qos default sets it for every process).
   bool default_endpoint_qos = false;
 };
 
@@ -93,6 +95,8 @@ class Reader {
   ~Reader();
   std::uint64_t accepted() const;  // valid samples handed to the callback
   std::uint64_t dropped() const;   // invalid samples rejected
+  // How the valid samples arrived: losses from each sender's seq, latency from its stamp.
+  metrics::DeliveryStats delivery() const;
   int matched_writers() const;
   // Keyed topics: called with the key (agent id) of an instance whose writer lost liveliness or was
   // disposed; used to detect a drone that went silent.

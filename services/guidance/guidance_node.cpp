@@ -125,6 +125,7 @@ int run(const Options& options) {
   }
   spdlog::info("dropped invalid samples: assignments {}, goals {}, maps {}, trajectories {}, events {}",
                assignments->dropped(), goals->dropped(), maps->dropped(), trajectories->dropped(), events->dropped());
+  if (!options.delivery_out.empty() && !metrics::write_delivery(options.delivery_out, trajectories->delivery())) return 1;
   return 0;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // dg-guidance's DDS adapter around guidance::Guidance (DESIGN §2, §5.2-5.3): map, assignment, goal
 // and agent trajectories in; a DVS trajectory out at 5 Hz.
+#include <string>
+
 #include "guidance/guidance.hpp"
 
 namespace dg::guidance_node {
@@ -9,6 +11,7 @@ struct Options {
   guidance::GuidanceParams params;
   double rate_hz = 5.0;
   double lead_s = 0.1;  // a plan starts this far in the future: compute time + link delay
+  std::string delivery_out;  // non-empty: how the agents' trajectories arrived (metrics/delivery.hpp), JSON at exit
 };
 
 int run(const Options& options);

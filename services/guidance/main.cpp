@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   dg::guidance_node::Options options;
   app.add_option("--r-agent", options.params.r_agent, "agent radius r_a, m")->capture_default_str();
   app.add_option("--margin", options.params.margin, "slot clearance beyond r_a, m")->capture_default_str();
+  app.add_option("--delivery", options.delivery_out,
+                 "at exit, write how the agents' trajectories arrived here (received, lost, latency, stalls; JSON) to this file");
   app.add_option("--rate", options.rate_hz, "plans per second")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--lead", options.lead_s, "a plan starts this many seconds ahead (compute + link delay)")
       ->capture_default_str();

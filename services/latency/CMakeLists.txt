@@ -2,8 +2,7 @@
 dg_add_library(dg_latency_stats SOURCES stats.cpp PUBLIC_LIBS nlohmann_json::nlohmann_json PRIVATE_LIBS dg_metrics)
 target_include_directories(dg_latency_stats PUBLIC ${PROJECT_SOURCE_DIR}/services)
 
-add_executable(dg-latency main.cpp ping.cpp peer.cpp netns.cpp)
-target_link_libraries(dg-latency PRIVATE dg_latency_stats dg_netem dg_dds CLI11::CLI11)
-target_compile_definitions(dg-latency PRIVATE DG_SOURCE_NETNS="${PROJECT_SOURCE_DIR}/deploy/netem/dg-netns")
+add_executable(dg-latency main.cpp ping.cpp peer.cpp)
+target_link_libraries(dg-latency PRIVATE dg_latency_stats dg_netem dg_netns dg_dds CLI11::CLI11)
 # --link starts dg-netem in the namespaces.
 add_dependencies(dg-latency dg-netem)

@@ -11,7 +11,7 @@
 #include <optional>
 
 #include "PointCloud.h"
-#include "latency/netns.hpp"
+#include "netem/netns.hpp"
 #include "latency/ping.hpp"
 #include "netem/link.hpp"
 #include "util/process.hpp"
@@ -119,9 +119,10 @@ int main(int argc, char** argv) {
   }
 
   return util::run_main("dg-latency", process, [&] {
-    std::optional<latency::Netns> netns;
+    std::optional<netem::Netns> netns;
     if (emulated) {
-      netns.emplace(link);
+      netns.emplace("dgl", link, 1);
+      netns->enter("gs");  // the pinger in the ground station, the echo in drone 1
       options.echo_wrapper = netns->exec_in("d1");
     }
     const auto result = latency::ping(options);

@@ -21,6 +21,8 @@
 #include "dds/node.hpp"
 #include "launch/supervisor.hpp"
 #include "metrics/metrics.hpp"
+#include "netem/link.hpp"
+#include "netem/netns.hpp"
 #include "scenario/scenario.hpp"
 #include "util/clock.hpp"
 #include "util/process.hpp"
@@ -57,7 +59,7 @@ std::optional<Fault> parse_fault(const std::string& text) {
 }
 
 struct Options {
-  std::string scenario, profile = "local", out, link = "none";
+  std::string scenario, profile = "local", out, link = "none", qos = "tuned";
   std::vector<std::string> faults;
   int agents_per_host = 0;  // 0: auto
   std::optional<double> time_scale;
@@ -111,10 +113,11 @@ std::string stamp() {
   return buf;
 }
 
-// The children's environment: ours, with the domain, the profile and the one mission clock.
-std::vector<std::string> child_env(const std::string& profile, int domain, double time_scale) {
-  const std::vector<std::string> ours = {"DG_PROFILE=", "DG_DOMAIN=", "DG_MISSION_T0_NS=", "DG_MISSION_WALL0_NS=",
-                                         "DG_TIME_SCALE="};
+// The children's environment: ours (ROS_DISCOVERY_SERVER as dg-launch set it), with the domain,
+// the profile and the one mission clock.
+std::vector<std::string> child_env(const std::string& profile, const std::string& qos, int domain, double time_scale) {
+  const std::vector<std::string> ours = {"DG_PROFILE=", "DG_ENDPOINT_QOS=", "DG_DOMAIN=", "DG_MISSION_T0_NS=",
+                                         "DG_MISSION_WALL0_NS=", "DG_TIME_SCALE="};
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e) {
     const std::string kv = *e;
@@ -123,6 +126,7 @@ std::vector<std::string> child_env(const std::string& profile, int domain, doubl
   }
   const std::int64_t now = util::MissionClock::wall_ns();
   env.push_back("DG_PROFILE=" + profile);
+  env.push_back("DG_ENDPOINT_QOS=" + qos);
   env.push_back("DG_DOMAIN=" + std::to_string(domain));
   env.push_back("DG_MISSION_T0_NS=" + std::to_string(now));
   env.push_back("DG_MISSION_WALL0_NS=" + std::to_string(now));
@@ -138,15 +142,28 @@ void write_json(const fs::path& path, const nlohmann::json& j) {
 
 // Runs the mission; returns the exit code.
 int run(const Options& o) {
-  if (o.link != "none") {
-    spdlog::error("--link {}: link emulation is not available yet; only --link none", o.link);
-    return 2;
+  // --link: the ground station's processes in one namespace, each agent host in one of its own,
+  // over the emulated link (DESIGN §9). local's shared memory would bypass the link, so local
+  // becomes lan (multicast discovery on our private bridge); 5g gets a discovery server on the
+  // ground station, as deployed.
+  const bool linked = o.link != "none";
+  std::string profile = o.profile;
+  if (linked) {
+    if (!netem::find_profile(o.link)) {
+      spdlog::error("--link {}: unknown link profile; known: {}", o.link, netem::kProfileNames);
+      return 2;
+    }
+    if (profile == "local") {
+      spdlog::info("--link {}: DDS profile lan instead of local (shared memory would not cross the link)", o.link);
+      profile = "lan";
+    }
+    if (profile == "5g") setenv("ROS_DISCOVERY_SERVER", (std::string(netem::Netns::kGroundStation) + ":11811").c_str(), 1);
   }
   const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
   std::optional<scenario::Scenario> loaded;
   try {
     loaded = scenario::load_scenario(o.scenario);
-    dds::load_profile(o.profile);
+    dds::load_profile(profile);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
@@ -195,25 +212,48 @@ int run(const Options& o) {
   }
   std::sort(planned_faults.begin(), planned_faults.end(), [](const Fault& a, const Fault& b) { return a.t < b.t; });
 
+  std::optional<netem::Netns> netns;  // outlives the supervisor: its processes stop first
+  if (linked) {
+    try {
+      netns.emplace("dgr", o.link, static_cast<int>(hosts.size()));
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return 1;
+    }
+  }
   const auto shm_before = util::dds_shm_files();
-  launch::Supervisor sup(child_env(o.profile, domain, k), out + "/logs");
+  launch::Supervisor sup(child_env(profile, o.qos, domain, k), out + "/logs");
   const auto processes_json = [&] { write_json(dir / "processes.json", sup.to_json()); };
   // The order of the issue: the recorder first so it hears everything, dg-ctl last.
-  const auto start = [&](const std::string& name, const char* exe, std::vector<std::string> args) {
-    args.insert(args.begin(), {(bin / exe).string(), "--log-level", o.process.log_level});
-    sup.start(name, args);
+  const auto launch_in = [&](const std::string& host, const std::string& name, std::vector<std::string> argv) {
+    if (netns) {
+      const auto in_host = netns->exec_in(host);
+      argv.insert(argv.begin(), in_host.begin(), in_host.end());
+    }
+    sup.start(name, argv);
   };
+  const auto start = [&](const std::string& name, const char* exe, std::vector<std::string> args,
+                         const std::string& host = "gs") {
+    args.insert(args.begin(), {(bin / exe).string(), "--log-level", o.process.log_level});
+    launch_in(host, name, args);
+  };
+  if (linked && profile == "5g")
+    launch_in("gs", "dg-discovery",
+              {"/usr/bin/fast-discovery-server", "-i", "0", "-l", netem::Netns::kGroundStation, "-p", "11811"});
   start("dg-record", "dg-record", {"--out", out, "--scenario", file});
   start("dg-sim", "dg-sim", {file, "--odom-rate", "100"});
-  start("dg-mapper", "dg-mapper", {"--scenario", file});
+  // The two services the drones' data crosses the link to tell how it arrived (metrics.json "network").
+  const std::string clouds_json = out + "/logs/dg-mapper.delivery.json", plans_json = out + "/logs/dg-guidance.delivery.json";
+  start("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", clouds_json});
   start("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
-  start("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius)});
+  start("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius), "--delivery", plans_json});
   const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
                                            "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z())};
-  for (const auto& host : hosts) {
+  for (std::size_t h = 0; h < hosts.size(); ++h) {
+    const auto& host = hosts[h];
     std::vector<std::string> args = {host.first == host.second ? "--id" : "--ids", id_range(host)};
     args.insert(args.end(), limits.begin(), limits.end());
-    start("dg-agent-" + id_range(host), "dg-agent", args);
+    start("dg-agent-" + id_range(host), "dg-agent", args, "d" + std::to_string(h + 1));
   }
   start("dg-ctl", "dg-ctl", {"start", file});
   const auto wall0 = std::chrono::steady_clock::now();
@@ -226,8 +266,8 @@ int run(const Options& o) {
   std::size_t fired = 0;          // faults done so far
   std::set<std::size_t> faulted;  // killed on purpose: their end fails nothing
   processes_json();  // the PIDs, for whoever watches the run
-  spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}), time scale {}; run folder {}", sc.name,
-               sup.processes().size(), hosts.size(), domain, o.profile, k, out);
+  spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}, link {}), time scale {}; run folder {}", sc.name,
+               sup.processes().size(), hosts.size(), domain, profile, o.link, k, out);
 
   // Until dg-ctl reaches the time limit, dg-record says the mission is done, a process fails or a
   // signal arrives.
@@ -301,6 +341,9 @@ int run(const Options& o) {
   }
   if (failed) m["success"] = false;
   m["wall_seconds"] = wall_seconds;
+  m["network"] = {{"profile", profile}, {"link", o.link}, {"qos", o.qos}};
+  for (const auto& [key, path] : {std::pair<const char*, std::string>{"trajectories", plans_json}, {"clouds", clouds_json}})
+    if (std::ifstream in(path); in) m["network"][key] = nlohmann::json::parse(in, nullptr, false);
   write_json(dir / "metrics.json", m);
 
   const bool success = m["success"].get<bool>();
@@ -329,7 +372,14 @@ int main(int argc, char** argv) {
   app.add_option("--profile", o.profile, "QoS profile of every process")
       ->check(CLI::IsMember({"local", "lan", "5g"}))
       ->capture_default_str();
-  app.add_option("--link", o.link, "link emulation: none (the profiles 5g-good, 5g-busy, degraded are to come)")
+  app.add_option("--link", o.link,
+                 std::string("link emulation (needs root): ") + netem::kProfileNames +
+                     ". Not none: dg-sim, dg-mapper, dg-paas, dg-guidance, dg-record and dg-ctl in a ground-station "
+                     "network namespace, each agent host in one of its own, over deploy/netem/dg-netns; profile local "
+                     "becomes lan, and 5g gets a discovery server on the ground station")
+      ->capture_default_str();
+  app.add_option("--qos", o.qos, "endpoint QoS of every process: tuned (the topic table's, DESIGN §4) or default (Fast DDS's)")
+      ->check(CLI::IsMember({"tuned", "default"}))
       ->capture_default_str();
   app.add_option("--out", o.out, "run folder (default run/<scenario>-<date>-<time>)");
   app.add_option("--agents-per-host", o.agents_per_host,

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   app.add_option("--resolution", options.map.resolution, "leaf size, m")->capture_default_str();
   app.add_option("--max-range", options.map.max_range, "longest ray inserted, m")->capture_default_str();
   app.add_option("--rate", options.rate_hz, "map publications per second")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--delivery", options.delivery_out,
+                 "at exit, write how the clouds arrived here (received, lost, latency, stalls; JSON) to this file");
   CLI11_PARSE(app, argc, argv);
   options.map.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(bounds[0], bounds[1], bounds[2]),
                                            Eigen::Vector3d(bounds[3], bounds[4], bounds[5]));

@@ -58,6 +58,7 @@ int run(const Options& options) {
   spdlog::info("clouds: {} inserted, {} rejected (non-finite {}, oversize {}), {} dropped by DDS validation, {} "
                "dropped behind",
                s.accepted, s.rejected(), s.non_finite, s.oversize, clouds->dropped(), overflow);
+  if (!options.delivery_out.empty() && !metrics::write_delivery(options.delivery_out, clouds->delivery())) return 1;
   return 0;
 }
 

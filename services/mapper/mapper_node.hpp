@@ -1,6 +1,8 @@
 #pragma once
 // dg-mapper's DDS adapter around map::Mapper: forwarded FoV clouds in (dg/swarm/cloud), the
 // swarm's OctoMap out (dg/map/occupancy) at a fixed rate (DESIGN §2, §5.5).
+#include <string>
+
 #include "map/mapper.hpp"
 
 namespace dg::mapper {
@@ -9,6 +11,7 @@ struct Options {
   map::MapperParams map;
   double rate_hz = 2.0;       // map publications per second
   std::size_t max_queue = 64;  // clouds waiting for insertion; the oldest is dropped beyond it
+  std::string delivery_out;    // non-empty: how the clouds arrived (metrics/delivery.hpp), JSON at exit
 };
 
 int run(const Options& options);

@@ -40,6 +40,17 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
+// What `command` prints on stdout.
+std::string output_of(const std::string& command) {
+  std::string out;
+  if (FILE* f = popen(command.c_str(), "r")) {
+    char buf[256];
+    while (std::fgets(buf, sizeof buf, f)) out += buf;
+    pclose(f);
+  }
+  return out;
+}
+
 bool gone(pid_t pid) { return kill(pid, 0) == -1 && errno == ESRCH; }
 
 // A run folder of the test's own, removed afterwards.
@@ -263,6 +274,44 @@ TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
   EXPECT_NE(log.find("fault: killed dg-mapper"), std::string::npos) << log;
 }
 
+// --link: the services in a ground-station namespace, each drone's host in one of its own, over the
+// emulated 5g-busy link (25 ± 10 ms, 1 % loss, 50 Mbit/s; deploy/netem). The drones still pass the
+// gap without a collision, their data demonstrably crossed the link (it arrives about 25 ms late,
+// where shared memory takes well under 1 ms), and no namespace is left behind.
+TEST(Launch, Diamond4ThroughTheGapOverThe5gBusyLink) {
+  test::private_domain(110);
+  const ShmCleanup cleanup;
+  RunDir dir("link");
+  test::Child launch("dg-launch", {kDiamond, "--link", "5g-busy", "--out", dir.path.string()}, dir.log());
+  const pid_t launcher = launch.pid();
+  const auto code = launch.wait(90s);
+  ASSERT_TRUE(code) << slurp(dir.log());
+  const std::string log = slurp(dir.log());
+  EXPECT_EQ(*code, 0) << log;
+  const json metrics = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  ASSERT_TRUE(metrics.is_object()) << log;
+  EXPECT_TRUE(metrics["success"].get<bool>()) << metrics.dump();
+  EXPECT_EQ(metrics["collisions"]["obstacle"], 0);
+  EXPECT_EQ(metrics["collisions"]["agent"], 0);
+  const json& net = metrics["network"];
+  EXPECT_EQ(net["link"], "5g-busy");
+  EXPECT_EQ(net["profile"], "lan") << "local's shared memory would bypass the link";
+  for (const char* topic : {"trajectories", "clouds"}) {
+    ASSERT_TRUE(net.contains(topic)) << net.dump();
+    EXPECT_GT(net[topic]["received"].get<int>(), 20) << topic << ": " << net.dump();
+    EXPECT_GT(net[topic]["latency_p50_ms"].get<double>(), 15.0) << topic << " did not cross the link: " << net.dump();
+    EXPECT_LT(net[topic]["latency_p50_ms"].get<double>(), 80.0) << topic << ": " << net.dump();
+  }
+  std::printf("over 5g-busy: t_f %s s; trajectories p50 %.1f ms, p99 %.1f ms, delivered %.3f; clouds p50 %.1f ms, "
+              "delivered %.3f\n",
+              metrics["t_f"].dump().c_str(), net["trajectories"]["latency_p50_ms"].get<double>(),
+              net["trajectories"]["latency_p99_ms"].get<double>(), net["trajectories"]["delivery_rate"].get<double>(),
+              net["clouds"]["latency_p50_ms"].get<double>(), net["clouds"]["delivery_rate"].get<double>());
+  for (const auto& p : json::parse(slurp(dir.path / "processes.json"))) EXPECT_TRUE(gone(p["pid"].get<pid_t>())) << p;
+  const std::string prefix = "dgr" + std::to_string(launcher) + "-";
+  EXPECT_EQ(output_of("ip netns list").find(prefix), std::string::npos) << "namespaces left behind";
+}
+
 TEST(Launch, BadInputIsRefusedWithExitCode2AndAReason) {
   test::private_domain(70);
   RunDir dir("bad");
@@ -274,9 +323,9 @@ TEST(Launch, BadInputIsRefusedWithExitCode2AndAReason) {
   auto [code, log] = run({"/nonexistent/mission.yaml", "--out", dir.path.string()});
   EXPECT_EQ(code, 2);
   EXPECT_NE(log.find("/nonexistent/mission.yaml"), std::string::npos) << log;
-  std::tie(code, log) = run({kDiamond, "--link", "5g-good", "--out", dir.path.string()});
+  std::tie(code, log) = run({kDiamond, "--link", "5g-awful", "--out", dir.path.string()});
   EXPECT_EQ(code, 2);
-  EXPECT_NE(log.find("--link 5g-good"), std::string::npos) << log;
+  EXPECT_NE(log.find("--link 5g-awful: unknown link profile"), std::string::npos) << log;
   std::tie(code, log) = run({kDiamond, "--time-scale", "2"});
   EXPECT_EQ(code, 2);
   EXPECT_NE(log.find("--time-scale"), std::string::npos) << log;

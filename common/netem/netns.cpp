@@ -1,4 +1,4 @@
-#include "latency/netns.hpp"
+#include "netem/netns.hpp"
 
 #include <fcntl.h>
 #include <sched.h>
@@ -13,7 +13,7 @@
 
 #include "util/process.hpp"
 
-namespace dg::latency {
+namespace dg::netem {
 
 namespace {
 
@@ -30,26 +30,27 @@ std::string script_path() {
 
 }  // namespace
 
-Netns::Netns(const std::string& profile) : script_(script_path()), prefix_("dgl" + std::to_string(getpid())) {
+Netns::Netns(const std::string& stem, const std::string& profile, int drones)
+    : script_(script_path()), prefix_(stem + std::to_string(getpid())) {
   // dg-netem from the same build as this binary.
   setenv("DG_BIN_DIR", std::filesystem::read_symlink("/proc/self/exe").parent_path().c_str(), 1);
-  const int code = util::run_command({script_, "up", prefix_, "--drones", "1", "--profile", profile, "--owner",
-                                        std::to_string(getpid())},
-                                       true);
+  const int code = util::run_command({script_, "up", prefix_, "--drones", std::to_string(drones), "--profile", profile,
+                                      "--owner", std::to_string(getpid())},
+                                     true);
   if (code != 0)
     throw std::runtime_error(script_ + " up " + prefix_ + " failed (exit code " + std::to_string(code) +
                              "); --link needs root, iproute2 and iptables");
-  original_ns_ = open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
-  const std::string gs = "/run/netns/" + prefix_ + "-gs";
-  const int gs_fd = open(gs.c_str(), O_RDONLY | O_CLOEXEC);
-  const bool entered = original_ns_ >= 0 && gs_fd >= 0 && setns(gs_fd, CLONE_NEWNET) == 0;
+  spdlog::info("link {}: namespaces {}-gs and {}-d1..d{}", profile, prefix_, prefix_, drones);
+}
+
+void Netns::enter(const std::string& host) {
+  if (original_ns_ < 0) original_ns_ = open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
+  const std::string path = "/run/netns/" + prefix_ + "-" + host;
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool entered = original_ns_ >= 0 && fd >= 0 && setns(fd, CLONE_NEWNET) == 0;
   const std::string why = std::strerror(errno);
-  if (gs_fd >= 0) close(gs_fd);
-  if (!entered) {
-    leave();
-    throw std::runtime_error("cannot enter " + gs + ": " + why);
-  }
-  spdlog::info("link {}: namespaces {}-gs (pinger) and {}-d1 (echo)", profile, prefix_, prefix_);
+  if (fd >= 0) close(fd);
+  if (!entered) throw std::runtime_error("cannot enter " + path + ": " + why);
 }
 
 Netns::~Netns() { leave(); }
@@ -65,7 +66,14 @@ void Netns::leave() {
 }
 
 std::vector<std::string> Netns::exec_in(const std::string& host) const {
-  return {"ip", "netns", "exec", prefix_ + "-" + host};
+  // A full path: supervisors exec without a PATH search.
+  std::string ip = "ip";
+  for (const char* dir : {"/usr/sbin", "/sbin", "/usr/bin", "/bin"})
+    if (access((std::string(dir) + "/ip").c_str(), X_OK) == 0) {
+      ip = std::string(dir) + "/ip";
+      break;
+    }
+  return {ip, "netns", "exec", prefix_ + "-" + host};
 }
 
-}  // namespace dg::latency
+}  // namespace dg::netem
