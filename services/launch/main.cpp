@@ -41,6 +41,8 @@ namespace {
 // against 86 CPU-s in 6 hosts of 5, and only the latter kept up at time scale 0.5.
 constexpr int kMaxAgentProcesses = 6;
 
+constexpr const char* kDiscoveryServer = "/usr/bin/fast-discovery-server";  // --link with profile 5g
+
 // --fault kill:NAME@T: process NAME gets SIGKILL at mission time T (s).
 struct Fault {
   std::string process;
@@ -157,7 +159,13 @@ int run(const Options& o) {
       spdlog::info("--link {}: DDS profile lan instead of local (shared memory would not cross the link)", o.link);
       profile = "lan";
     }
-    if (profile == "5g") setenv("ROS_DISCOVERY_SERVER", (std::string(netem::Netns::kGroundStation) + ":11811").c_str(), 1);
+    if (profile == "5g") {
+      if (access(kDiscoveryServer, X_OK) != 0) {
+        spdlog::error("--link with --profile 5g needs {} (Debian package fastdds-tools)", kDiscoveryServer);
+        return 2;
+      }
+      setenv("ROS_DISCOVERY_SERVER", (std::string(netem::Netns::kGroundStation) + ":11811").c_str(), 1);
+    }
   }
   const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
   std::optional<scenario::Scenario> loaded;
@@ -239,7 +247,7 @@ int run(const Options& o) {
   };
   if (linked && profile == "5g")
     launch_in("gs", "dg-discovery",
-              {"/usr/bin/fast-discovery-server", "-i", "0", "-l", netem::Netns::kGroundStation, "-p", "11811"});
+              {kDiscoveryServer, "-i", "0", "-l", netem::Netns::kGroundStation, "-p", "11811"});
   start("dg-record", "dg-record", {"--out", out, "--scenario", file});
   start("dg-sim", "dg-sim", {file, "--odom-rate", "100"});
   // The two services the drones' data crosses the link to tell how it arrived (metrics.json "network").
