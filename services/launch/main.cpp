@@ -330,7 +330,9 @@ int run(const Options& o) {
     if (!p.exit->clean() && !crashed.count(i) && !faulted.count(i))
       spdlog::warn("{} (pid {}) did not stop cleanly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
   }
-  const auto removed = util::remove_stale_dds_shm(shm_before, domain);
+  auto removed = util::remove_stale_dds_shm(shm_before, domain);
+  // The discovery server is a participant of domain 0, whatever the run's domain.
+  if (linked && profile == "5g") removed.merge(util::remove_stale_dds_shm(shm_before, 0));
   if (!removed.empty())
     spdlog::info("removed {} stale Fast DDS shared-memory file(s): {}", removed.size(), fmt::join(removed, " "));
   processes_json();
