@@ -90,6 +90,24 @@ struct ShmCleanup {
   std::set<std::string> before = util::dds_shm_files();
 };
 
+// Waits for a mission's dg-launch and checks what every mission run must show: exit code 0 and a
+// metrics.json with success and no collision. Returns the metrics (not an object when there are
+// none) and dg-launch's log.
+std::pair<json, std::string> finished_mission(test::Child& launch, const RunDir& dir, std::chrono::seconds timeout) {
+  const auto code = launch.wait(timeout);
+  const std::string log = slurp(dir.log());
+  EXPECT_TRUE(code) << "dg-launch still running:\n" << log;
+  EXPECT_EQ(code.value_or(-1), 0) << log;
+  const json metrics = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  EXPECT_TRUE(metrics.is_object()) << "no metrics.json:\n" << log;
+  if (metrics.is_object()) {
+    EXPECT_TRUE(metrics["success"].get<bool>()) << metrics.dump();
+    EXPECT_EQ(metrics["collisions"]["obstacle"], 0);
+    EXPECT_EQ(metrics["collisions"]["agent"], 0);
+  }
+  return {metrics, log};
+}
+
 }  // namespace
 
 TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
@@ -246,15 +264,8 @@ TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
   test::Child launch("dg-launch", {kDiamond, "--fault", "kill:dg-agent-3@4.5", "--fault", "kill:dg-mapper@2.5", "--out",
                                    dir.path.string()},
                      dir.log());
-  const auto code = launch.wait(60s);
-  ASSERT_TRUE(code) << slurp(dir.log());
-  const std::string log = slurp(dir.log());
-  EXPECT_EQ(*code, 0) << log;
-  const json metrics = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
-  ASSERT_TRUE(metrics.is_object()) << log;
-  EXPECT_TRUE(metrics["success"].get<bool>()) << metrics.dump();
-  EXPECT_EQ(metrics["collisions"]["obstacle"], 0);
-  EXPECT_EQ(metrics["collisions"]["agent"], 0);
+  const auto [metrics, log] = finished_mission(launch, dir, 60s);
+  ASSERT_TRUE(metrics.is_object());
   ASSERT_EQ(metrics["recovery"].size(), 1u) << metrics.dump();
   EXPECT_EQ(metrics["recovery"][0]["kind"], "leave");
   EXPECT_EQ(metrics["recovery"][0]["n_after"], 3);
@@ -284,15 +295,8 @@ TEST(Launch, Diamond4ThroughTheGapOverThe5gBusyLink) {
   RunDir dir("link");
   test::Child launch("dg-launch", {kDiamond, "--link", "5g-busy", "--out", dir.path.string()}, dir.log());
   const pid_t launcher = launch.pid();
-  const auto code = launch.wait(90s);
-  ASSERT_TRUE(code) << slurp(dir.log());
-  const std::string log = slurp(dir.log());
-  EXPECT_EQ(*code, 0) << log;
-  const json metrics = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
-  ASSERT_TRUE(metrics.is_object()) << log;
-  EXPECT_TRUE(metrics["success"].get<bool>()) << metrics.dump();
-  EXPECT_EQ(metrics["collisions"]["obstacle"], 0);
-  EXPECT_EQ(metrics["collisions"]["agent"], 0);
+  const auto [metrics, log] = finished_mission(launch, dir, 90s);
+  ASSERT_TRUE(metrics.is_object());
   const json& net = metrics["network"];
   EXPECT_EQ(net["link"], "5g-busy");
   EXPECT_EQ(net["profile"], "lan") << "local's shared memory would bypass the link";
