@@ -14,6 +14,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <set>
 #include <thread>
@@ -43,21 +44,25 @@ constexpr int kMaxAgentProcesses = 6;
 
 constexpr const char* kDiscoveryServer = "/usr/bin/fast-discovery-server";  // --link with profile 5g
 
-// --fault kill:NAME@T: process NAME gets SIGKILL at mission time T (s).
+// --fault kill:NAME@T: process NAME gets SIGKILL at mission time T (s); restart:NAME@T also
+// starts it again at once, with the same command line, as process NAME-restart.
 struct Fault {
   std::string process;
   double t = 0.0;
+  bool restart = false;
 };
 
-// "kill:dg-agent-3@4.5"; nullopt when it is not of that form.
+// "kill:dg-agent-3@4.5", "restart:dg-guidance@3"; nullopt when it is not of that form.
 std::optional<Fault> parse_fault(const std::string& text) {
-  const std::string kind = "kill:";
+  const auto colon = text.find(':');
   const auto at = text.rfind('@');
-  if (text.compare(0, kind.size(), kind) != 0 || at == std::string::npos || at <= kind.size()) return std::nullopt;
+  if (colon == std::string::npos || at == std::string::npos || at <= colon + 1) return std::nullopt;
+  const std::string kind = text.substr(0, colon);
+  if (kind != "kill" && kind != "restart") return std::nullopt;
   char* end = nullptr;
   const double t = std::strtod(text.c_str() + at + 1, &end);
   if (end == text.c_str() + at + 1 || *end != '\0' || !std::isfinite(t) || t < 0.0) return std::nullopt;
-  return Fault{text.substr(kind.size(), at - kind.size()), t};
+  return Fault{text.substr(colon + 1, at - colon - 1), t, kind == "restart"};
 }
 
 struct Options {
@@ -211,8 +216,8 @@ int run(const Options& o) {
                            fault->process == "dg-guidance");
     for (const auto& host : hosts) known = known || (fault && fault->process == "dg-agent-" + id_range(host));
     if (!known || fault->t >= sc.time_limit) {
-      spdlog::error("--fault {}: expected kill:NAME@T, NAME one of this run's dg-sim, dg-mapper, dg-paas, dg-guidance "
-                    "or dg-agent hosts, and 0 <= T < the time limit {} s",
+      spdlog::error("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's dg-sim, dg-mapper, "
+                    "dg-paas, dg-guidance or dg-agent hosts, and 0 <= T < the time limit {} s",
                     text, sc.time_limit);
       return 2;
     }
@@ -233,11 +238,13 @@ int run(const Options& o) {
   launch::Supervisor sup(child_env(profile, o.qos, domain, k), out + "/logs");
   const auto processes_json = [&] { write_json(dir / "processes.json", sup.to_json()); };
   // The order of the issue: the recorder first so it hears everything, dg-ctl last.
+  std::map<std::string, std::vector<std::string>> command_of;  // for restart faults
   const auto launch_in = [&](const std::string& host, const std::string& name, std::vector<std::string> argv) {
     if (netns) {
       const auto in_host = netns->exec_in(host);
       argv.insert(argv.begin(), in_host.begin(), in_host.end());
     }
+    command_of[name] = argv;
     sup.start(name, argv);
   };
   const auto start = [&](const std::string& name, const char* exe, std::vector<std::string> args,
@@ -295,6 +302,11 @@ int run(const Options& o) {
       sup.kill(i);
       faulted.insert(i);
       spdlog::info("t = {:.2f} s: fault: killed {} (pid {})", mission_t, fault.process, sup.processes()[i].pid);
+      if (fault.restart) {
+        const auto& again = sup.start(fault.process + "-restart", command_of.at(fault.process));
+        spdlog::info("t = {:.2f} s: fault: restarted {} as {} (pid {})", mission_t, fault.process, again.name, again.pid);
+        processes_json();
+      }
     }
     for (std::size_t i : sup.reap()) {
       const auto& p = sup.processes()[i];
@@ -399,7 +411,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-3, 1.0));
   app.add_option("--fault", o.faults,
                  "kill:NAME@T: SIGKILL to process NAME (as in processes.json, e.g. dg-agent-3 or dg-mapper) at "
-                 "mission time T s; repeatable. The run is judged as usual: the drones that remain must succeed");
+                 "mission time T s; restart:NAME@T: the same, then NAME started again at once as NAME-restart; "
+                 "repeatable. The run is judged as usual: the drones that remain must succeed");
   app.add_option("--domain", o.domain, "DDS domain (default: $DG_DOMAIN, else a free one in 1..99)")
       ->check(CLI::Range(0, 232));
   try {

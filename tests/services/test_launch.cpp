@@ -285,6 +285,28 @@ TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
   EXPECT_NE(log.find("fault: killed dg-mapper"), std::string::npos) << log;
 }
 
+// dg-guidance killed mid-approach and started again at once (--fault restart:): the drones fly
+// their last plans meanwhile, the new instance gets the assignment and goal from transient local
+// state and picks the formation up where the drones fly it, and the swarm still passes the gap.
+// Without a working restart the drones would brake a second after the last DVS and never arrive.
+TEST(Launch, GuidanceKilledAndRestartedMidMissionPicksTheFormationUp) {
+  test::private_domain(120);
+  const ShmCleanup cleanup;
+  RunDir dir("restart");
+  test::Child launch("dg-launch", {kDiamond, "--fault", "restart:dg-guidance@3", "--out", dir.path.string()}, dir.log());
+  const auto [metrics, log] = finished_mission(launch, dir, 60s);
+  ASSERT_TRUE(metrics.is_object());
+  EXPECT_TRUE(metrics["t_f"].is_number()) << metrics.dump();
+  std::map<std::string, json> by_name;
+  for (const auto& p : json::parse(slurp(dir.path / "processes.json"))) by_name[p["name"]] = p;
+  ASSERT_TRUE(by_name.count("dg-guidance") && by_name.count("dg-guidance-restart")) << slurp(dir.path / "processes.json");
+  EXPECT_EQ(by_name["dg-guidance"]["exit"]["signal"], SIGKILL);
+  EXPECT_EQ(by_name["dg-guidance-restart"]["exit"]["code"], 0);
+  EXPECT_NE(log.find("fault: restarted dg-guidance as dg-guidance-restart"), std::string::npos) << log;
+  std::printf("dg-guidance restarted at 3 s: t_f %s s, min clearance %s m\n", metrics["t_f"].dump().c_str(),
+              metrics["min_obstacle_clearance"].dump().c_str());
+}
+
 // --link: the services in a ground-station namespace, each drone's host in one of its own, over the
 // emulated 5g-busy link (25 ± 10 ms, 1 % loss, 50 Mbit/s; deploy/netem). The drones still pass the
 // gap without a collision, their data demonstrably crossed the link (it arrives about 25 ms late,
