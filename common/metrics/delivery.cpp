@@ -1,9 +1,6 @@
 #include "metrics/delivery.hpp"
 
-#include <spdlog/spdlog.h>
-
 #include <algorithm>
-#include <fstream>
 
 #include "metrics/metrics.hpp"
 
@@ -52,13 +49,6 @@ nlohmann::json to_json(const DeliveryStats& s) {
           {"delivery_rate", s.rate},         {"latency_p50_ms", s.latency_p50_ms},
           {"latency_p99_ms", s.latency_p99_ms}, {"latency_max_ms", s.latency_max_ms},
           {"stalls_over_1s", s.stalls},      {"longest_gap_s", s.longest_gap_s}};
-}
-
-bool write_delivery(const std::string& path, const DeliveryStats& s) {
-  std::ofstream out(path);
-  out << to_json(s).dump(2) << '\n';
-  if (!out) spdlog::error("cannot write the delivery statistics to {}", path);
-  return static_cast<bool>(out);
 }
 
 }  // namespace dg::metrics

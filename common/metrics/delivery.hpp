@@ -7,7 +7,6 @@
 // Samples older than a sender's newest (replays, reordering) count as received but move nothing.
 #include <cstdint>
 #include <map>
-#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -42,7 +41,5 @@ class Delivery {
 };
 
 nlohmann::json to_json(const DeliveryStats& s);
-// The JSON into `path`; false (and a logged error) if it cannot be written.
-bool write_delivery(const std::string& path, const DeliveryStats& s);
 
 }  // namespace dg::metrics

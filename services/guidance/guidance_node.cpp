@@ -16,6 +16,7 @@
 #include "dds/node.hpp"
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
+#include "util/file.hpp"
 #include "util/process.hpp"
 
 namespace dg::guidance_node {
@@ -125,7 +126,9 @@ int run(const Options& options) {
   }
   spdlog::info("dropped invalid samples: assignments {}, goals {}, maps {}, trajectories {}, events {}",
                assignments->dropped(), goals->dropped(), maps->dropped(), trajectories->dropped(), events->dropped());
-  if (!options.delivery_out.empty() && !metrics::write_delivery(options.delivery_out, trajectories->delivery())) return 1;
+  if (!options.delivery_out.empty() &&
+      !util::write_file(options.delivery_out, metrics::to_json(trajectories->delivery()).dump(2) + "\n"))
+    return 1;
   return 0;
 }
 

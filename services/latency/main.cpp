@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 #include <optional>
@@ -14,6 +13,7 @@
 #include "netem/netns.hpp"
 #include "latency/ping.hpp"
 #include "netem/link.hpp"
+#include "util/file.hpp"
 #include "util/process.hpp"
 
 using namespace dg;
@@ -44,11 +44,6 @@ std::vector<int> parse_points(const std::string& list, std::string& error) {
   }
   if (out.empty()) error = "--points: give at least one cloud size, e.g. --points 100,2000";
   return out;
-}
-
-bool write_file(const std::string& path, const std::string& text) {
-  std::ofstream file(path);
-  return static_cast<bool>(file << text);
 }
 
 }  // namespace
@@ -155,14 +150,8 @@ int main(int argc, char** argv) {
         json[i]["configured_ms"] = std::round(c * 1000) / 1000;
         json[i]["within_10pct"] = latency::within_10pct(rows[i], c);
       }
-    if (!json_path.empty() && !write_file(json_path, json.dump(2) + "\n")) {
-      spdlog::error("cannot write {}", json_path);
-      code = 1;
-    }
-    if (!svg_path.empty() && !write_file(svg_path, latency::svg(rows, title))) {
-      spdlog::error("cannot write {}", svg_path);
-      code = 1;
-    }
+    if (!json_path.empty() && !util::write_file(json_path, json.dump(2) + "\n")) code = 1;
+    if (!svg_path.empty() && !util::write_file(svg_path, latency::svg(rows, title))) code = 1;
     return code;
   });
 }

@@ -26,6 +26,7 @@
 #include "netem/netns.hpp"
 #include "scenario/scenario.hpp"
 #include "util/clock.hpp"
+#include "util/file.hpp"
 #include "util/process.hpp"
 #include "util/shm.hpp"
 #include "util/yaml.hpp"
@@ -141,11 +142,7 @@ std::vector<std::string> child_env(const std::string& profile, const std::string
   return env;
 }
 
-void write_json(const fs::path& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << '\n';
-  if (!out) spdlog::error("cannot write {}", path.string());
-}
+void write_json(const fs::path& path, const nlohmann::json& j) { util::write_file(path.string(), j.dump(2) + "\n"); }
 
 // Runs the mission; returns the exit code.
 int run(const Options& o) {
@@ -155,6 +152,7 @@ int run(const Options& o) {
   // ground station, as deployed.
   const bool linked = o.link != "none";
   std::string profile = o.profile;
+  const bool discovery_server = linked && profile == "5g";
   if (linked) {
     if (!netem::find_profile(o.link)) {
       spdlog::error("--link {}: unknown link profile; known: {}", o.link, netem::kProfileNames);
@@ -164,7 +162,7 @@ int run(const Options& o) {
       spdlog::info("--link {}: DDS profile lan instead of local (shared memory would not cross the link)", o.link);
       profile = "lan";
     }
-    if (profile == "5g") {
+    if (discovery_server) {
       if (access(kDiscoveryServer, X_OK) != 0) {
         spdlog::error("--link with --profile 5g needs {} (Debian package fastdds-tools)", kDiscoveryServer);
         return 2;
@@ -252,7 +250,7 @@ int run(const Options& o) {
     args.insert(args.begin(), {(bin / exe).string(), "--log-level", o.process.log_level});
     launch_in(host, name, args);
   };
-  if (linked && profile == "5g")
+  if (discovery_server)
     launch_in("gs", "dg-discovery",
               {kDiscoveryServer, "-i", "0", "-l", netem::Netns::kGroundStation, "-p", "11811"});
   start("dg-record", "dg-record", {"--out", out, "--scenario", file});
@@ -344,7 +342,7 @@ int run(const Options& o) {
   }
   auto removed = util::remove_stale_dds_shm(shm_before, domain);
   // The discovery server is a participant of domain 0, whatever the run's domain.
-  if (linked && profile == "5g") removed.merge(util::remove_stale_dds_shm(shm_before, 0));
+  if (discovery_server) removed.merge(util::remove_stale_dds_shm(shm_before, 0));
   if (!removed.empty())
     spdlog::info("removed {} stale Fast DDS shared-memory file(s): {}", removed.size(), fmt::join(removed, " "));
   processes_json();

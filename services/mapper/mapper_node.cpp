@@ -9,6 +9,7 @@
 #include "PointCloud.h"
 #include "dds/node.hpp"
 #include "msgs/convert.hpp"
+#include "util/file.hpp"
 #include "util/process.hpp"
 
 namespace dg::mapper {
@@ -58,7 +59,9 @@ int run(const Options& options) {
   spdlog::info("clouds: {} inserted, {} rejected (non-finite {}, oversize {}), {} dropped by DDS validation, {} "
                "dropped behind",
                s.accepted, s.rejected(), s.non_finite, s.oversize, clouds->dropped(), overflow);
-  if (!options.delivery_out.empty() && !metrics::write_delivery(options.delivery_out, clouds->delivery())) return 1;
+  if (!options.delivery_out.empty() &&
+      !util::write_file(options.delivery_out, metrics::to_json(clouds->delivery()).dump(2) + "\n"))
+    return 1;
   return 0;
 }
 
