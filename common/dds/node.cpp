@@ -240,14 +240,20 @@ const std::string& Participant::profile() const { return core_->profile; }
 int Participant::domain() const { return core_->domain; }
 
 // ---------------------------------------------------------------------------------------------
+// The partition of a drone's samples on a per-drone topic; readers of every drone use "*".
+std::string drone_partition(int id) { return "agent/" + std::to_string(id); }
+
 template <class M>
 struct Writer<M>::Impl {
   std::shared_ptr<ParticipantCore> core;
+  fdds::Publisher* publisher = nullptr;  // the participant's, or the drone's own (its partition)
   fdds::DataWriter* writer = nullptr;
+  Topic topic{};
   int sender = 0;
   std::uint64_t seq = 0;
   ~Impl() {
-    if (writer) core->publisher->delete_datawriter(writer);
+    if (writer) publisher->delete_datawriter(writer);
+    if (publisher != core->publisher) core->participant->delete_publisher(publisher);
   }
 };
 
@@ -258,6 +264,10 @@ Writer<M>::~Writer() = default;
 
 template <class M>
 bool Writer<M>::write(M& sample) {
+  if constexpr (PubSub<M>::keyed_by_agent)
+    if (info(impl_->topic).per_drone && sample.agent() != impl_->sender)
+      throw std::logic_error(std::string("drone ") + std::to_string(impl_->sender) + "'s writer on " +
+                             info(impl_->topic).name + " got a sample of drone " + std::to_string(sample.agent()));
   sample.header().sender(impl_->sender);
   sample.header().seq(++impl_->seq);
   sample.header().stamp_ns(impl_->core->clock.now_ns());
@@ -301,8 +311,17 @@ std::unique_ptr<Writer<M>> Participant::writer(Topic t, std::optional<int> sende
   }
   auto impl = std::make_unique<typename Writer<M>::Impl>();
   impl->core = core_;
+  impl->topic = t;
   impl->sender = sender.value_or(core_->sender);
-  impl->writer = core_->publisher->create_datawriter(topic, qos);
+  impl->publisher = core_->publisher;
+  if (info(t).per_drone) {
+    if (!sender) throw std::logic_error(std::string("a writer on ") + info(t).name + " speaks for one drone: give its id");
+    fdds::PublisherQos pub;
+    pub.partition().push_back(drone_partition(*sender).c_str());
+    impl->publisher = core_->participant->create_publisher(pub);
+    if (!impl->publisher) throw std::runtime_error(std::string("cannot create a publisher for ") + info(t).name);
+  }
+  impl->writer = impl->publisher->create_datawriter(topic, qos);
   if (!impl->writer) throw std::runtime_error(std::string("cannot create writer on ") + info(t).name);
   return std::make_unique<Writer<M>>(std::move(impl));
 }
@@ -311,6 +330,7 @@ std::unique_ptr<Writer<M>> Participant::writer(Topic t, std::optional<int> sende
 template <class M>
 struct Reader<M>::Impl : fdds::DataReaderListener {
   std::shared_ptr<ParticipantCore> core;
+  fdds::Subscriber* subscriber = nullptr;  // the participant's, or one for the drones' partitions
   fdds::DataReader* reader = nullptr;
   Topic topic{};
   std::function<void(const M&)> on_sample;
@@ -381,9 +401,11 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
   }
 
   ~Impl() override {
-    if (!reader) return;
-    reader->set_listener(nullptr);
-    core->subscriber->delete_datareader(reader);
+    if (reader) {
+      reader->set_listener(nullptr);
+      subscriber->delete_datareader(reader);
+    }
+    if (subscriber != core->subscriber) core->participant->delete_subscriber(subscriber);
   }
 };
 
@@ -417,7 +439,8 @@ void Reader<M>::on_instance_lost(std::function<void(int)> callback) {
 }
 
 template <class M>
-std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const M&)> on_sample) {
+std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const M&)> on_sample,
+                                               const std::vector<int>& drones) {
   fdds::Topic* topic = core_->topic(t, fdds::TypeSupport(new typename PubSub<M>::type()));
   fdds::DataReaderQos qos = core_->subscriber->get_default_datareader_qos();
   if (!core_->default_endpoint_qos) {
@@ -428,8 +451,18 @@ std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const
   impl->core = core_;
   impl->topic = t;
   impl->on_sample = std::move(on_sample);
+  impl->subscriber = core_->subscriber;
+  if (info(t).per_drone) {
+    fdds::SubscriberQos sub;
+    if (drones.empty()) sub.partition().push_back("*");
+    for (int id : drones) sub.partition().push_back(drone_partition(id).c_str());
+    impl->subscriber = core_->participant->create_subscriber(sub);
+    if (!impl->subscriber) throw std::runtime_error(std::string("cannot create a subscriber for ") + info(t).name);
+  } else if (!drones.empty()) {
+    throw std::logic_error(std::string(info(t).name) + " is not a per-drone topic");
+  }
   // The listener must be in place before the first sample (transient local data arrives at once).
-  impl->reader = core_->subscriber->create_datareader(
+  impl->reader = impl->subscriber->create_datareader(
       topic, qos, impl.get(), fdds::StatusMask::data_available() << fdds::StatusMask::liveliness_changed());
   if (!impl->reader) throw std::runtime_error(std::string("cannot create reader on ") + info(t).name);
   return std::make_unique<Reader<M>>(std::move(impl));
@@ -439,7 +472,8 @@ std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const
   template class Writer<msg::M>;                                                                       \
   template class Reader<msg::M>;                                                                       \
   template std::unique_ptr<Writer<msg::M>> Participant::writer<msg::M>(Topic, std::optional<int>);                         \
-  template std::unique_ptr<Reader<msg::M>> Participant::reader<msg::M>(Topic, std::function<void(const msg::M&)>);
+  template std::unique_ptr<Reader<msg::M>> Participant::reader<msg::M>(Topic, std::function<void(const msg::M&)>, \
+                                                                         const std::vector<int>&);
 DG_INSTANTIATE(Odometry)
 DG_INSTANTIATE(PointCloud)
 DG_INSTANTIATE(AgentTrajectory)

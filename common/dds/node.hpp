@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "dds/topics.hpp"
 #include "metrics/delivery.hpp"
@@ -55,11 +56,14 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  // `sender` overrides the participant's sender id (a process hosting several agents).
+  // `sender` overrides the participant's sender id (a process hosting several agents). On a
+  // per-drone topic (TopicInfo::per_drone) it is required and names the drone the writer speaks for.
   template <class M>
   std::unique_ptr<Writer<M>> writer(Topic topic, std::optional<int> sender = std::nullopt);
+  // `drones`: on a per-drone topic, the drones to hear (empty: all); elsewhere it must be empty.
   template <class M>
-  std::unique_ptr<Reader<M>> reader(Topic topic, std::function<void(const M&)> on_sample);
+  std::unique_ptr<Reader<M>> reader(Topic topic, std::function<void(const M&)> on_sample,
+                                    const std::vector<int>& drones = {});
 
   const util::MissionClock& clock() const;
   const std::string& profile() const;

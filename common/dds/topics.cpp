@@ -6,8 +6,8 @@ namespace dg::dds {
 
 const std::vector<TopicInfo>& topics() {
   static const std::vector<TopicInfo> table = {
-      {Topic::Odometry, "dg/agent/odom", "dg::msg::Odometry", "best effort, keep last 1"},
-      {Topic::Scan, "dg/agent/scan", "dg::msg::PointCloud", "best effort, keep last 1"},
+      {Topic::Odometry, "dg/agent/odom", "dg::msg::Odometry", "best effort, keep last 1, a partition per drone", true},
+      {Topic::Scan, "dg/agent/scan", "dg::msg::PointCloud", "best effort, keep last 1, a partition per drone", true},
       {Topic::AgentTrajectory, "dg/agent/trajectory", "dg::msg::AgentTrajectory",
        "reliable, keep last 1, deadline 0.5 s, liveliness automatic with 1 s lease"},
       {Topic::SwarmCloud, "dg/swarm/cloud", "dg::msg::PointCloud", "best effort, keep last 1, lifespan 0.3 s"},

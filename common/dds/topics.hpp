@@ -27,6 +27,9 @@ struct TopicInfo {
   const char* name;  // "dg/agent/odom"
   const char* type;  // IDL type name, "dg::msg::Odometry"
   const char* qos;   // for people: "best effort, keep last 1"
+  // A drone's odometry and scans concern only the process that flies it: they travel in a DDS
+  // partition per drone ("agent/<id>"), so no other host receives them.
+  bool per_drone = false;
 };
 
 const std::vector<TopicInfo>& topics();

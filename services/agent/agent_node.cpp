@@ -75,16 +75,14 @@ int run(const Options& options) {
     in.heard_ns[m.agent()] = now;
   });
   auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
-    if (!hosted.count(m.agent())) return;
     std::lock_guard<std::mutex> lock(in.mutex);
     in.odom[m.agent()] = {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity()), msgs::from_vec3(m.acceleration())};
-  });
+  }, options.ids);
   auto scans = node.reader<msg::PointCloud>(dds::Topic::Scan, [&](const msg::PointCloud& m) {
-    if (!hosted.count(m.agent())) return;
     auto cloud = msgs::from_msg(m);
     std::lock_guard<std::mutex> lock(in.mutex);
     in.scans[m.agent()] = std::move(cloud);
-  });
+  }, options.ids);
   spdlog::info("hosting {} drone(s) from id {} on domain {} ({})", drones.size(), options.ids.front(), node.domain(),
                node.profile());
 

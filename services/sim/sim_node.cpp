@@ -26,6 +26,12 @@ struct Drone {
   std::int64_t next_scan_ns = 0;
 };
 
+// A drone's own writers: odometry and scans travel in its partition (dds::TopicInfo::per_drone).
+struct Outputs {
+  std::unique_ptr<dds::Writer<msg::Odometry>> odom;
+  std::unique_ptr<dds::Writer<msg::PointCloud>> scan;
+};
+
 }  // namespace
 
 int run(const Options& options) {
@@ -37,8 +43,7 @@ int run(const Options& options) {
   std::mutex mutex;
   std::map<int, Drone> drones;
 
-  auto odom_out = node.writer<msg::Odometry>(dds::Topic::Odometry);
-  auto scan_out = node.writer<msg::PointCloud>(dds::Topic::Scan);
+  std::map<int, Outputs> outputs;  // main loop only: DDS entities are not made in a callback
   auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(mutex);
     for (std::size_t i = 0; i < m.agents().size(); ++i) {
@@ -66,9 +71,21 @@ int run(const Options& options) {
   const auto odom_period = std::chrono::duration<double>(1.0 / options.odom_hz);
   const auto scan_period_ns = static_cast<std::int64_t>(1e9 / options.lidar.rate_hz);
   while (util::sleep_while_running(std::chrono::duration_cast<std::chrono::nanoseconds>(odom_period))) {
+    std::vector<int> joined;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (const auto& [id, drone] : drones)
+        if (!outputs.count(id)) joined.push_back(id);
+    }
+    // Outside the lock: creating a writer waits for Fast DDS's threads, which may be waiting for
+    // the lock in a callback (the mission stopped at the first join).
+    for (int id : joined)
+      outputs[id] = {node.writer<msg::Odometry>(dds::Topic::Odometry, id), node.writer<msg::PointCloud>(dds::Topic::Scan, id)};
     std::lock_guard<std::mutex> lock(mutex);
     const std::int64_t now = node.clock().now_ns();
     for (auto& [id, drone] : drones) {
+      const auto out = outputs.find(id);
+      if (out == outputs.end()) continue;  // joined just now: next period
       drone.vehicle.advance(now);
       const sim::VehicleState& x = drone.vehicle.state();
       msg::Odometry odom;
@@ -77,13 +94,13 @@ int run(const Options& options) {
       odom.velocity(msgs::to_vec3(x.v));
       odom.acceleration(msgs::to_vec3(x.a));
       odom.yaw(0.0);
-      odom_out->write(odom);
+      out->second.odom->write(odom);
       if (now < drone.next_scan_ns) continue;
       drone.next_scan_ns = now + scan_period_ns;
       const auto scan = drone.lidar.scan(world, x.p, Eigen::Quaterniond::Identity());
       msg::PointCloud cloud;
       msgs::to_msg(id, msgs::Cloud{scan.origin, scan.points}, cloud);
-      scan_out->write(cloud);
+      out->second.scan->write(cloud);
     }
   }
   spdlog::info("events: {} applied, {} dropped; trajectories: {} accepted, {} dropped", events->accepted(),

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -117,7 +119,7 @@ TEST_F(Transport, ReliableTrajectoriesOfThirtyDronesAllArrive) {
 // child has what it asked for, as a sensor stream would.
 template <class M>
 void best_effort_stream(dds::Participant& node, dds::Topic topic, M sample) {
-  auto writer = node.writer<M>(topic);
+  auto writer = node.writer<M>(topic, dds::info(topic).per_drone ? std::optional<int>(sample.agent()) : std::nullopt);
   std::atomic<bool> done{false};
   std::thread sender([&] {
     while (!done) {
@@ -144,6 +146,43 @@ TEST_F(Transport, BestEffortSensorStreams) {
   best_effort_stream(node, dds::Topic::Odometry, t::odometry(1));
   best_effort_stream(node, dds::Topic::Scan, t::cloud(1, 2000));
   best_effort_stream(node, dds::Topic::SwarmCloud, t::cloud(2, 500));
+}
+
+// A host hears only its own drones' odometry (and scans): the others' never reach its process,
+// while a reader of every drone (dg-record) hears them all.
+TEST_F(Transport, PerDroneTopicReachesOnlyTheHostsOfThatDrone) {
+  dds::Participant host(dds::NodeOptions("test-host", msg::SENDER_TEST));
+  std::mutex mutex;
+  std::set<int> hosted_heard, all_heard;
+  auto hosted = host.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    hosted_heard.insert(m.agent());
+  }, {2, 5});
+  auto all = host.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    all_heard.insert(m.agent());
+  });
+  std::vector<std::unique_ptr<dds::Writer<msg::Odometry>>> writers;
+  for (int id = 1; id <= 5; ++id) writers.push_back(node.writer<msg::Odometry>(dds::Topic::Odometry, id));
+  for (int i = 0; i < 300; ++i) {
+    for (int id = 1; id <= 5; ++id) {
+      auto sample = t::odometry();
+      sample.agent(id);
+      writers[id - 1]->write(sample);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::lock_guard<std::mutex> lock(mutex);
+    if (all_heard.size() == 5 && hosted_heard.size() == 2) break;
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_EQ(all_heard, (std::set<int>{1, 2, 3, 4, 5}));
+  EXPECT_EQ(hosted_heard, (std::set<int>{2, 5}));
+  EXPECT_THROW(node.writer<msg::Odometry>(dds::Topic::Odometry), std::logic_error);
+  auto someone_else = t::odometry();
+  someone_else.agent(3);
+  EXPECT_THROW(writers[0]->write(someone_else), std::logic_error);  // drone 1's writer
+  EXPECT_THROW(host.reader<msg::MissionGoal>(dds::Topic::MissionGoal, [](const msg::MissionGoal&) {}, {1}),
+               std::logic_error);
 }
 
 TEST_F(Transport, KeepAllEventTopicLosesNoneOfTenThousandEvents) {

@@ -50,11 +50,11 @@ TEST(SimService, JoinedDroneGetsOdometryAndScansOfTheWorld) {
   auto odom_in = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(mutex);
     odom = m;
-  });
+  }, {4});
   auto scan_in = node.reader<msg::PointCloud>(dds::Topic::Scan, [&](const msg::PointCloud& m) {
     std::lock_guard<std::mutex> lock(mutex);
     scan = msgs::from_msg(m);
-  });
+  }, {4});
   auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
   ASSERT_TRUE(events->wait_for_readers(1, 20s));
   msg::SwarmEvent join;
