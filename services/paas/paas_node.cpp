@@ -72,9 +72,9 @@ int run(const Options& options) {
   // participant's lease ended (3 s on `local`), not at their 1 s liveliness lease (Fast DDS 2.9
   // keeps one liveliness state per participant for several readers and writers: eProsima/Fast-DDS
   // #4373, #4610, fixed in later releases). The price: a host starved of CPU (or stalled by a
-  // killed neighbour's shared memory) for silent_s of mission time is taken as gone; at the
-  // agents' 1 s that happened once in a loaded ctest run, to three healthy drones. The LEAVE goes out on the event topic, and is applied
-  // when it comes back, like any other, so dg-record and the log see it.
+  // killed neighbour's shared memory) for silent_s of mission time is taken as gone. The LEAVE goes
+  // out on the event topic, and is applied when it comes back, like any other, so dg-record and the
+  // log see it.
   auto leaves = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
   trajectories->on_instance_lost([&](int agent) {
     std::lock_guard<std::mutex> lock(inbox.mutex);

@@ -11,9 +11,10 @@ struct Options {
   std::string shape;  // built-in name or YAML file; empty: wait for dg/formation/shape
   formation::FormationParams params;
   double d_z = formation::kDefaultLayerSpacing;
-  // A drone whose planner sent nothing for this long leaves. Twice the agents' own 1 s: for them a
-  // silent neighbour's plan is dropped until it speaks again, a LEAVE is for good.
-  double silent_s = 2.0;
+  // A drone whose planner sent nothing for this long (mission s) leaves: six missed plans at 5 Hz,
+  // so the LEAVE goes out within the 1.5 s of issue 9 (1.07-1.25 s after a kill -9, 19 loaded runs).
+  // A LEAVE is for good: at 1 s a loaded ctest run once took three healthy drones as gone.
+  double silent_s = 1.25;
 };
 
 // Runs until a signal. Throws on a bad --shape or when DDS cannot start.

@@ -254,7 +254,7 @@ std::optional<double> logged_at(const std::string& log, const std::string& what)
 
 // Issue 9's scripted faults, in one mission through the gap: the swarm map's service dies once the
 // wall is mapped (the guidance goes on with the last map), then a drone's planner host is killed
-// (dg-paas announces its LEAVE after 2 s without its plans, since Fast DDS 2.9 reports its lost
+// (dg-paas announces its LEAVE after 1.25 s without its plans, since Fast DDS 2.9 reports its lost
 // liveliness only seconds later here; the three others close up and fly on). The run still
 // succeeds with no collision.
 TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
@@ -280,8 +280,11 @@ TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
   ASSERT_TRUE(killed && left) << log;
   std::printf("LEAVE announced %.2f s after kill -9; recovery %s s, t_f %s s\n", *left - *killed,
               metrics["recovery"][0]["seconds"].dump().c_str(), metrics["t_f"].dump().c_str());
-  EXPECT_GT(*left - *killed, 1.0);  // the silence rule, not a reaction to something else
-  EXPECT_LT(*left - *killed, 3.0);
+  // The silence rule (1.25 s after the last plan, which came up to 0.2 s before the kill), not a
+  // reaction to something else; issue 9 asks for 1.5 s, measured 1.07-1.25 s, and the bound leaves
+  // a loaded machine its margin.
+  EXPECT_GT(*left - *killed, 0.9);
+  EXPECT_LT(*left - *killed, 2.0);
   EXPECT_NE(log.find("fault: killed dg-mapper"), std::string::npos) << log;
 }
 
