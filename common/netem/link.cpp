@@ -40,14 +40,19 @@ Link::Link(LinkProfile profile, std::uint64_t seed)
     : profile_(std::move(profile)),
       rng_(seed),
       link_free_ns_(std::numeric_limits<std::int64_t>::min()),
-      last_release_ns_(std::numeric_limits<std::int64_t>::min()) {}
+      last_release_ns_(std::numeric_limits<std::int64_t>::min()),
+      last_offer_ns_(std::numeric_limits<std::int64_t>::min()) {}
 
 double Link::uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
 
 Link::Verdict Link::offer(std::int64_t now_ns, std::size_t bytes) {
   // Both draws always happen, so a packet's fate does not shift the stream of those after it.
   const bool lost = uniform() < profile_.loss;
-  const double delay_ms = profile_.delay_ms + profile_.jitter_ms * (2 * uniform() - 1);
+  const double draw_ms = profile_.delay_ms + profile_.jitter_ms * (2 * uniform() - 1);
+  if (last_offer_ns_ == std::numeric_limits<std::int64_t>::min() || now_ns - last_offer_ns_ >= kBurstGapNs)
+    burst_delay_ms_ = draw_ms;
+  last_offer_ns_ = now_ns;
+  const double delay_ms = burst_delay_ms_;
   // A lost packet never occupies the link, as with netem (it drops before queueing).
   if (lost) return {true, now_ns};
   std::int64_t sent = now_ns;

@@ -6,8 +6,11 @@
 // Order policy: a link never reorders. A packet is released no earlier than the one before it, so a
 // draw that would overtake its predecessor waits for it (netem reorders instead). DDS repairs or drops
 // out-of-order fragments; keeping order spares it that, and a cellular bearer delivers in order too.
-// The price: when packets follow each other closer than the jitter, their mean delay is a little
-// above the configured one.
+//
+// Jitter varies from burst to burst, not within one: a packet offered less than kBurstGapNs after
+// the previous one shares its delay, as packets queued together on a radio bearer are scheduled
+// together. With a draw per packet (netem's way) a message of n packets arrived with the largest of
+// n draws: a 5000-point cloud (3 samples, dozens of packets) took +24 % of 5g-good's 10 ms.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -32,6 +35,9 @@ std::string check(const LinkProfile& p);
 // "10 ± 3 ms, 0.1 % loss, 50 Mbit/s"
 std::string describe(const LinkProfile& p);
 
+// One 5G NR slot at 15 kHz subcarrier spacing.
+inline constexpr std::int64_t kBurstGapNs = 1'000'000;
+
 class Link {
  public:
   // The same profile, seed and packets give the same verdicts.
@@ -53,6 +59,8 @@ class Link {
   std::mt19937_64 rng_;
   std::int64_t link_free_ns_;    // when the previous packet has been serialized
   std::int64_t last_release_ns_;
+  std::int64_t last_offer_ns_;   // when the previous packet (lost or not) was offered
+  double burst_delay_ms_ = 0;    // the delay of the current burst
 };
 
 }  // namespace dg::netem

@@ -104,7 +104,8 @@ TEST(NetemLink, JitterNeverReordersPackets) {
   std::int64_t previous = 0;
   int held_back = 0;
   for (int i = 0; i < 5000; ++i) {
-    const std::int64_t now = i * kMs / 10;  // 0.1 ms apart, far closer than the 60 ms band
+    // Bursts of 5 packets 0.1 ms apart, a burst every 1.5 ms: far closer than the 60 ms band.
+    const std::int64_t now = (i / 5) * 3 * kMs / 2 + (i % 5) * kMs / 10;
     const auto v = link.offer(now, 100);
     ASSERT_GE(v.release_ns, previous) << "packet " << i << " overtook the one before it";
     ASSERT_GE(v.release_ns, now + 50 * kMs) << i;  // never earlier than the band allows
@@ -112,6 +113,27 @@ TEST(NetemLink, JitterNeverReordersPackets) {
     previous = v.release_ns;
   }
   EXPECT_GT(held_back, 0);  // the policy did act: some draws waited for their predecessor
+}
+
+// A message's packets, sent back to back, see one delay: the cloud arrives after the configured
+// delay plus serialization, not after the largest of its packets' draws.
+TEST(NetemLink, PacketsOfOneBurstShareOneDelay) {
+  Link link(custom(25, 10, 0, 50), 5);
+  std::vector<double> burst_delays;
+  for (int burst = 0; burst < 400; ++burst) {
+    const std::int64_t start = burst * 100 * kMs;
+    std::int64_t last = 0;
+    for (int i = 0; i < 20; ++i) last = link.offer(start + i * 10'000, 1250).release_ns;  // 10 µs apart
+    // 20 packets of 1250 B leave a 50 Mbit/s link 4 ms after the first was offered.
+    burst_delays.push_back(static_cast<double>(last - start - 4 * kMs) / kMs);
+  }
+  const auto [mn, mx] = std::minmax_element(burst_delays.begin(), burst_delays.end());
+  EXPECT_GT(*mn, 15.0);  // each burst within the band, spread over it
+  EXPECT_LT(*mn, 16.0);
+  EXPECT_LT(*mx, 35.0);
+  EXPECT_GT(*mx, 34.0);
+  std::sort(burst_delays.begin(), burst_delays.end());
+  EXPECT_NEAR(burst_delays[burst_delays.size() / 2], 25.0, 1.0);  // a draw per packet: about 34 ms
 }
 
 TEST(NetemLink, TheSameSeedGivesTheSameVerdicts) {
