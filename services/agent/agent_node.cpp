@@ -13,6 +13,7 @@
 #include "FormationAssignment.h"
 #include "Odometry.h"
 #include "PointCloud.h"
+#include "SwarmEvent.h"
 #include "dds/node.hpp"
 #include "formation/outline.hpp"
 #include "msgs/convert.hpp"
@@ -41,6 +42,12 @@ struct Inbox {
   std::set<int> conflicted;                      // hosted drones whose plan a newer one crosses
   std::map<int, planner::State> odom;
   std::map<int, msgs::Cloud> scans;
+  // Drones that left (LEAVE after their last JOIN): as in the in-process runner they are gone, so
+  // their plans are no obstacle to anyone, and a hosted one plans no more. Before, a leaver's host
+  // went on publishing its last plan and the others flew around that ghost (heart20's leave
+  // recoveries took 2-15 s multi-process against 1-1.7 s in process, and drones got stuck).
+  std::set<int> left;
+  std::set<int> rejoined;  // hosted drones back after a LEAVE: they start afresh
 };
 
 }  // namespace
@@ -64,10 +71,26 @@ int run(const Options& options) {
     in.dvs = msgs::from_msg(m);
     in.dvs_received_ns = node.clock().now_ns();
   });
+  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+    std::lock_guard<std::mutex> lock(in.mutex);
+    for (const int id : m.agents()) {
+      if (m.kind() == msg::JOIN) {
+        if (in.left.erase(id) && hosted.count(id)) in.rejoined.insert(id);
+        continue;
+      }
+      in.left.insert(id);
+      in.trajectories.erase(id);
+      in.heard_ns.erase(id);
+      in.published.erase(id);
+      in.odom.erase(id);
+      in.scans.erase(id);
+    }
+  });
   auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     auto plan = msgs::from_msg(m);
     const std::int64_t now = node.clock().now_ns();
     std::lock_guard<std::mutex> lock(in.mutex);
+    if (in.left.count(m.agent())) return;  // still in flight when its LEAVE came
     if (!hosted.count(m.agent()))
       for (const auto& [id, mine] : in.published)
         if (planner::plans_conflict(mine, plan, now, options.agent.planner)) in.conflicted.insert(id);
@@ -76,11 +99,13 @@ int run(const Options& options) {
   });
   auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
+    if (in.left.count(m.agent())) return;  // a rejoin starts from the vehicle's new odometry
     in.odom[m.agent()] = {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity()), msgs::from_vec3(m.acceleration())};
   }, options.ids);
   auto scans = node.reader<msg::PointCloud>(dds::Topic::Scan, [&](const msg::PointCloud& m) {
     auto cloud = msgs::from_msg(m);
     std::lock_guard<std::mutex> lock(in.mutex);
+    if (in.left.count(m.agent())) return;
     in.scans[m.agent()] = std::move(cloud);
   }, options.ids);
   spdlog::info("hosting {} drone(s) from id {} on domain {} ({})", drones.size(), options.ids.front(), node.domain(),
@@ -116,6 +141,8 @@ int run(const Options& options) {
         if (!(next = queue.next())) break;
         now = node.clock().now_ns();
         Drone& d = *by_id.at(*next);
+        if (in.rejoined.erase(*next)) d = Drone{planner::Agent(*next, options.agent), std::nullopt, std::nullopt, std::move(d.out)};
+        if (in.left.count(*next)) continue;
         if (auto it = in.odom.find(*next); it != in.odom.end()) d.odom = it->second;
         if (!d.odom) continue;  // the vehicle has not reported yet: it has not joined
         if (auto it = in.scans.find(*next); it != in.scans.end()) d.scan = std::move(it->second), in.scans.erase(it);
@@ -157,8 +184,9 @@ int run(const Options& options) {
       d.out->write(m);
     }
   }
-  spdlog::info("dropped invalid samples: assignments {}, dvs {}, trajectories {}, odometry {}, scans {}",
-               assignments->dropped(), dvs->dropped(), trajectories->dropped(), odom->dropped(), scans->dropped());
+  spdlog::info("dropped invalid samples: assignments {}, dvs {}, trajectories {}, odometry {}, scans {}, events {}",
+               assignments->dropped(), dvs->dropped(), trajectories->dropped(), odom->dropped(), scans->dropped(),
+               events->dropped());
   return 0;
 }
 

@@ -21,6 +21,11 @@ int main(int argc, char** argv) {
                  "height of a known flat ground, m: its returns stay out of the local map and plans keep above it "
                  "(default: the ground is mapped like any obstacle)");
   app.add_option("--rate", options.rate_hz, "replans per second")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--lead", options.lead_s,
+                 "s (mission time) a plan starts ahead of now: its solve and its way to the other drones and "
+                 "the vehicle must fit in it")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   if (id >= 0) {
     options.ids = {id};
