@@ -27,6 +27,10 @@ void to_msg(const formation::Shape& s, msg::FormationShape& m);
 formation::Assignment from_msg(const msg::FormationAssignment& m);
 void to_msg(const formation::Assignment& a, msg::FormationAssignment& m);
 
+// SwarmEvent.reason of a LEAVE that dg-paas inferred from a drone's silence: the drone may still
+// fly (its host stalled), so unlike a commanded LEAVE it stays an obstacle while its plans come.
+inline constexpr const char* kReasonPlannerLost = "liveliness lost";
+
 formation::SwarmEvent from_msg(const msg::SwarmEvent& m);
 void to_msg(const formation::SwarmEvent& e, msg::SwarmEvent& m);
 

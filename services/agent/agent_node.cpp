@@ -42,10 +42,12 @@ struct Inbox {
   std::set<int> conflicted;                      // hosted drones whose plan a newer one crosses
   std::map<int, planner::State> odom;
   std::map<int, msgs::Cloud> scans;
-  // Drones that left (LEAVE after their last JOIN): as in the in-process runner they are gone, so
-  // their plans are no obstacle to anyone, and a hosted one plans no more. Before, a leaver's host
-  // went on publishing its last plan and the others flew around that ghost (heart20's leave
-  // recoveries took 2-15 s multi-process against 1-1.7 s in process, and drones got stuck).
+  // Drones that left on command (a LEAVE after their last JOIN, not one dg-paas inferred from their
+  // silence): as in the in-process runner they are gone, so their plans are no obstacle to anyone,
+  // and a hosted one plans no more. Before, a leaver's host went on publishing its last plan and
+  // the others flew around that ghost (heart20's leave recoveries took 2-15 s multi-process against
+  // 1-1.7 s in process, and drones got stuck). A drone taken as gone for its silence may still fly:
+  // its plans count while they come (a stalled host under 5g-busy was taken as gone and resumed).
   std::set<int> left;
   std::set<int> rejoined;  // hosted drones back after a LEAVE: they start afresh
 };
@@ -78,6 +80,7 @@ int run(const Options& options) {
         if (in.left.erase(id) && hosted.count(id)) in.rejoined.insert(id);
         continue;
       }
+      if (m.reason().to_string() == msgs::kReasonPlannerLost) continue;
       in.left.insert(id);
       in.trajectories.erase(id);
       in.heard_ns.erase(id);

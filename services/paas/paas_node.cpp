@@ -118,7 +118,7 @@ int run(const Options& options) {
       e.event_id(util::unique_event_id(static_cast<std::uint64_t>(agent)));
       e.kind(msg::LEAVE);
       e.agents().push_back(agent);
-      e.reason("liveliness lost");
+      e.reason(msgs::kReasonPlannerLost);
       leaves->write(e);
     }
     {
