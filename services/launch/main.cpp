@@ -260,8 +260,14 @@ int run(const Options& o) {
   start("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", clouds_json});
   start("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
   start("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius), "--delivery", plans_json});
+  // Over a link a plan must reach the other drones and dg-sim before it departs from the last one:
+  // 50 ms of solve, plus the worst one-way delay and one repair (a heartbeat of at most 100 ms and
+  // a round trip), in wall time, so times k in mission time.
+  const auto link = netem::find_profile(o.link);
+  const double lead = 0.05 + k * 1e-3 * (3 * (link->delay_ms + link->jitter_ms) + (linked ? 100 : 0));
   const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
-                                           "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z())};
+                                           "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z()),
+                                           "--lead", num(lead)};
   for (std::size_t h = 0; h < hosts.size(); ++h) {
     const auto& host = hosts[h];
     std::vector<std::string> args = {host.first == host.second ? "--id" : "--ids", id_range(host)};
