@@ -185,6 +185,37 @@ TEST_F(Transport, PerDroneTopicReachesOnlyTheHostsOfThatDrone) {
                std::logic_error);
 }
 
+// Two missions on neighbouring domains stay apart: with the initial peers reaching past a domain's
+// 250 ports, a mission on domain d was heard on d + 1 (local.xml).
+TEST_F(Transport, TheNextDomainDoesNotHearThisOne) {
+  dds::NodeOptions next("test-next-domain", msg::SENDER_TEST);
+  next.domain = node.domain() + 1;
+  dds::Participant neighbour(next);
+  std::atomic<int> heard{0};
+  auto reader = neighbour.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+    if (m.agent() == 777) ++heard;
+  });
+  dds::Participant same(dds::NodeOptions("test-same-domain", msg::SENDER_TEST));
+  std::atomic<int> heard_here{0};
+  auto here = same.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+    if (m.agent() == 777) ++heard_here;
+  });
+  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory);
+  for (int i = 0; i < 150 && heard_here == 0; ++i) {
+    auto sample = t::agent_trajectory(1);
+    sample.agent(777);
+    writer->write(sample);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GT(heard_here.load(), 0) << "the same domain must hear it";
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the next domain's discovery had its chance
+  auto sample = t::agent_trajectory(1);
+  sample.agent(777);
+  writer->write(sample);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(heard.load(), 0) << "domain " << next.domain << " heard domain " << node.domain();
+}
+
 TEST_F(Transport, KeepAllEventTopicLosesNoneOfTenThousandEvents) {
   constexpr int kEvents = 10000;
   auto writer = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
