@@ -2,7 +2,7 @@
 # -12 at 35.31 s. The joiners hover beside the route where the swarm passes around then.
 name: pentagram80-join-leave
 seed: 5
-time_scale: 1.0
+time_scale: 0.4   # emulation: the 100 drones' hosts keep up at 0.4 on 2 cores, not at 0.5 (docs/benchmarks.md)
 agents: {count: 80, radius: 0.2, v_max: 2.0, a_max: 7.0, start: {center: [-30, 0, 2.0], formation: pentagram, width: 12.0}}
 formation: {shape: pentagram, h: 1.5}
 world:
