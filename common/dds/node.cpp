@@ -132,6 +132,9 @@ void topic_qos(Topic t, Q& q) {
 
 std::mutex g_xml_mutex;
 
+// The partition of a drone's samples on a per-drone topic; readers of every drone use "*".
+std::string drone_partition(int id) { return "agent/" + std::to_string(id); }
+
 }  // namespace
 
 std::string profile_path(const std::string& profile) {
@@ -240,15 +243,12 @@ const std::string& Participant::profile() const { return core_->profile; }
 int Participant::domain() const { return core_->domain; }
 
 // ---------------------------------------------------------------------------------------------
-// The partition of a drone's samples on a per-drone topic; readers of every drone use "*".
-std::string drone_partition(int id) { return "agent/" + std::to_string(id); }
-
 template <class M>
 struct Writer<M>::Impl {
   std::shared_ptr<ParticipantCore> core;
   fdds::Publisher* publisher = nullptr;  // the participant's, or the drone's own (its partition)
   fdds::DataWriter* writer = nullptr;
-  Topic topic{};
+  const TopicInfo* topic = nullptr;  // its row of the table, looked up once
   int sender = 0;
   std::uint64_t seq = 0;
   ~Impl() {
@@ -265,9 +265,9 @@ Writer<M>::~Writer() = default;
 template <class M>
 bool Writer<M>::write(M& sample) {
   if constexpr (PubSub<M>::keyed_by_agent)
-    if (info(impl_->topic).per_drone && sample.agent() != impl_->sender)
+    if (impl_->topic->per_drone && sample.agent() != impl_->sender)
       throw std::logic_error(std::string("drone ") + std::to_string(impl_->sender) + "'s writer on " +
-                             info(impl_->topic).name + " got a sample of drone " + std::to_string(sample.agent()));
+                             impl_->topic->name + " got a sample of drone " + std::to_string(sample.agent()));
   sample.header().sender(impl_->sender);
   sample.header().seq(++impl_->seq);
   sample.header().stamp_ns(impl_->core->clock.now_ns());
@@ -311,7 +311,7 @@ std::unique_ptr<Writer<M>> Participant::writer(Topic t, std::optional<int> sende
   }
   auto impl = std::make_unique<typename Writer<M>::Impl>();
   impl->core = core_;
-  impl->topic = t;
+  impl->topic = &info(t);
   impl->sender = sender.value_or(core_->sender);
   impl->publisher = core_->publisher;
   if (info(t).per_drone) {

@@ -15,6 +15,7 @@
 #include "dds/node.hpp"
 #include "msgs/convert.hpp"
 #include "support/child.hpp"
+#include "support/eventually.hpp"
 
 using namespace dg;
 using namespace std::chrono_literals;
@@ -30,15 +31,6 @@ struct Heard {
     return plans[id];
   }
 };
-
-bool eventually(const std::function<bool()>& pred, std::chrono::milliseconds timeout = 20s) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
-}
 
 msg::SwarmEvent event(std::uint64_t id, formation::SwarmEvent::Kind kind, std::vector<int> agents,
                       std::vector<Eigen::Vector3d> at = {}) {
@@ -87,7 +79,8 @@ TEST(AgentService, ADroneThatLeftIsPlannedNoMoreAndStartsAfreshWhenItRejoins) {
     vehicles.join();
   };
 
-  ASSERT_TRUE(eventually([&] { return heard.count(1) >= 3 && heard.count(2) >= 3; })) << "no plans from dg-agent";
+  ASSERT_TRUE(test::eventually([&] { return heard.count(1) >= 3 && heard.count(2) >= 3; }, 20s))
+      << "no plans from dg-agent";
   auto leave = event(1, formation::SwarmEvent::Kind::Leave, {2});
   ASSERT_TRUE(events->write(leave));
   std::this_thread::sleep_for(500ms);  // a plan of drone 2 may still have been on its way
@@ -103,7 +96,7 @@ TEST(AgentService, ADroneThatLeftIsPlannedNoMoreAndStartsAfreshWhenItRejoins) {
   std::this_thread::sleep_for(200ms);  // the vehicle reports from where it rejoins before the JOIN
   auto join = event(2, formation::SwarmEvent::Kind::Join, {2}, {{4, -2, 1.0}});
   ASSERT_TRUE(events->write(join));
-  EXPECT_TRUE(eventually([&] { return heard.count(2) >= after_leave + 3; }, 10s)) << "drone 2 rejoined, no plans";
+  EXPECT_TRUE(test::eventually([&] { return heard.count(2) >= after_leave + 3; }, 10s)) << "drone 2 rejoined, no plans";
   {
     std::lock_guard<std::mutex> lock(heard.mutex);
     EXPECT_LT((heard.last_start[2] - Eigen::Vector3d(4, -2, 1.0)).norm(), 0.05)

@@ -20,6 +20,7 @@
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
 #include "support/child.hpp"
+#include "support/eventually.hpp"
 #include "util/yaml.hpp"
 
 using namespace dg;
@@ -27,17 +28,8 @@ using namespace std::chrono_literals;
 
 namespace {
 const std::string kWorld = std::string(DG_TEST_DATA) + "/gap_world.yaml";
-
-template <class Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout = 15s) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
-}
 }  // namespace
+using test::eventually;
 
 TEST(SimService, JoinedDroneGetsOdometryAndScansOfTheWorld) {
   test::private_domain(20);
