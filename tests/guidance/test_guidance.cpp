@@ -258,6 +258,30 @@ TEST(GuidanceFeedback, WaitsForALaggingMember) {
 }
 TEST(GuidanceScale, FollowsLeave) { expect_scale_follows(7, 4); }
 
+// While the formation waits (speed limit at wait_floor) the first guess's pieces last many seconds;
+// from a DVS still changing its scale (as right after a join, where this was seen in frustum12) a
+// quintic that long swung r through zero, the cost was undefined at the start and the swarm braked.
+TEST(GuidanceFeedback, WaitingFromAStateThatStillRescalesPlans) {
+  const formation::Assignment a = paas("hexagon", 7);
+  GuidanceInput in;
+  in.assignment = &a;
+  in.goal = Eigen::Vector3d(20.0, 0.0, 1.5);
+  in.state = DvsHead::Zero();
+  in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.0);
+  in.state.col(1) = make_sigma({0.5, 0.0, 0.0}, -0.1, 0.0);
+  in.state.col(2) = make_sigma({0.0, 0.0, 0.0}, 1.6, 0.0);
+  const Eigen::Matrix3Xd slots = slot_positions(a, Vector5d(in.state.col(0)));
+  std::map<int, Eigen::Vector3d> positions;
+  for (std::size_t i = 0; i < a.slots.size(); ++i) positions[a.slots[i].agent] = slots.col(Eigen::Index(i));
+  positions[a.slots[0].agent].x() -= 5.0;
+  in.positions = &positions;
+  Guidance guidance;
+  const DvsPlan plan = guidance.plan(in);
+  ASSERT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
+  EXPECT_NE(plan.diagnostics.lbfgs, traj::LbfgsStatus::NaN);
+  EXPECT_GT(plan.diagnostics.check->min_r, 0.5 * a.r);
+}
+
 // Bad input: a Hold plan with a reason, braking to rest where the DVS is, never a throw.
 void expect_hold(Guidance& guidance, const GuidanceInput& in, const std::string& why) {
   DvsPlan plan;

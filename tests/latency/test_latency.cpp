@@ -61,6 +61,10 @@ class Invocation {
       kill(pid_, SIGKILL);
       waitpid(pid_, nullptr, 0);
     }
+    std::error_code ec;  // the directory goes with the last invocation's files
+    std::filesystem::remove(out_, ec);
+    std::filesystem::remove(err_, ec);
+    std::filesystem::remove(std::filesystem::path(out_).parent_path(), ec);
   }
   // Exit code, or -1 if it had to be killed after `timeout`.
   int wait(std::chrono::milliseconds timeout = 20s) {
