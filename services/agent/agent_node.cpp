@@ -174,7 +174,11 @@ int run(const Options& options) {
       const std::int64_t t0 = node.clock().now_ns() + static_cast<std::int64_t>(1e9 * options.lead_s);
       const auto result = d.agent.plan(t0, *d.odom, assignment ? &*assignment : nullptr,
                                        dvs_now ? &*dvs_now : nullptr, others);
-      if (result.status != planner::PlanStatus::Ok) spdlog::debug("agent {}: {}", id, planner::to_string(result.status));
+      if (result.status != planner::PlanStatus::Ok) {
+        const planner::Clearance& c = result.candidate;
+        spdlog::debug("agent {}: {} ({}; candidate: obstacle {:.3f} m, agents {:.3f} m, {:.2f} m/s, {:.1f} m/s^2)", id,
+                      planner::to_string(result.status), dvs_now ? "DVS" : "no DVS", c.obstacle, c.agents, c.speed, c.accel);
+      }
       {
         std::lock_guard<std::mutex> lock(in.mutex);
         in.published[id] = result.trajectory;
