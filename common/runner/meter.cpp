@@ -1,8 +1,18 @@
 #include "runner/meter.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dg::runner {
+
+std::map<int, DroneState> states_at(const std::map<int, StampedState>& heard, std::int64_t t_ns, double max_s) {
+  std::map<int, DroneState> out;
+  for (const auto& [id, h] : heard) {
+    const double dt = std::clamp(static_cast<double>(t_ns - h.stamp_ns) / 1e9, -max_s, max_s);
+    out[id] = {h.state.p + dt * h.state.v, h.state.v};
+  }
+  return out;
+}
 
 namespace {
 constexpr long kRecordEvery = 5;  // samples: states and DVS at 20 Hz

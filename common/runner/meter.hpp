@@ -11,6 +11,7 @@
 // at once — without the joiners, or without the drones that left.
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <map>
 #include <optional>
 
@@ -24,6 +25,18 @@ namespace dg::runner {
 struct DroneState {
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
 };
+
+// A drone's state as heard, and when it was sampled (mission ns).
+struct StampedState {
+  std::int64_t stamp_ns = 0;
+  DroneState state;
+};
+// Every drone where it was at t_ns: each state carried along its velocity from its stamp, over at
+// most max_s (beyond that, held). Over DDS the latest samples of two drones can be ticks apart —
+// each drone's odometry has a writer of its own, and a late sampler catches up in bursts — and a
+// pair flying side by side at 2 m/s showed 0.27 m closer than it was. Over 0.1 s at the
+// acceleration limit (7 m/s^2) the carried position is within 4 cm.
+std::map<int, DroneState> states_at(const std::map<int, StampedState>& heard, std::int64_t t_ns, double max_s = 0.1);
 
 class MissionMeter {
  public:

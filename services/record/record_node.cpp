@@ -28,7 +28,7 @@ namespace {
 struct Inbox {
   std::mutex mutex;
   std::optional<std::int64_t> t0_ns;  // the first JOIN
-  std::map<int, runner::DroneState> drones;
+  std::map<int, runner::StampedState> drones;
   std::set<int> present;
   std::optional<traj::Trajectory> dvs;
   std::vector<std::pair<std::int64_t, formation::Assignment>> assignments;
@@ -52,7 +52,8 @@ int run(const Options& options) {
   Inbox in;
   auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
-    if (in.present.count(m.agent())) in.drones[m.agent()] = {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())};
+    if (in.present.count(m.agent()))
+      in.drones[m.agent()] = {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}};
   });
   auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
     auto t = msgs::from_msg(m);
@@ -123,7 +124,7 @@ int run(const Options& options) {
       in.maps.erase(in.maps.begin(), in.maps.begin() + static_cast<long>(m));
       std::optional<Eigen::VectorXd> sigma;
       if (in.dvs) sigma = in.dvs->position(in.dvs->local_time(t_ns));
-      meter.sample(t_of(t_ns), in.drones, sigma);
+      meter.sample(t_of(t_ns), runner::states_at(in.drones, t_ns), sigma);
       // Where dg-run --inproc stops: every event of the scenario played, recovered, and the swarm
       // formed at the goal. dg-launch ends the mission on this file.
       if (sc && !done_written && applied_events >= sc->events.size() + 1 && meter.done()) {

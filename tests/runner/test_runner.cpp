@@ -186,5 +186,20 @@ TEST(DgRun, BadScenarioNamesFileAndKey) {
   EXPECT_NE(printed.find("agents.radius"), std::string::npos) << printed;
 }
 
+// Two drones flying side by side 0.6 m apart at 2 m/s, whose latest odometry is 0.135 s apart in
+// time (the multi-process case of meter.hpp): taken as heard they look 0.27 m closer than they are.
+TEST(StatesAt, DronesHeardAtDifferentTimesAreComparedAtOneTime) {
+  const Eigen::Vector3d v(2.0, 0.0, 0.0);
+  auto at = [&](double t, double y) { return StampedState{std::int64_t(t * 1e9), {Eigen::Vector3d(2.0 * t, y, 1.5), v}}; };
+  const std::map<int, StampedState> heard{{1, at(10.0, 0.0)}, {2, at(10.135, 0.6)}};
+  const std::int64_t t_ns = 10'090'000'000;
+  const std::map<int, DroneState> s = states_at(heard, t_ns);
+  EXPECT_NEAR((s.at(1).p - s.at(2).p).norm(), 0.6, 1e-9);
+  EXPECT_NEAR(s.at(1).p.x(), 2.0 * 10.09, 1e-9);
+  // A drone not heard from for longer is held where 0.1 s carries it, not flown on forever.
+  const std::map<int, DroneState> late = states_at(heard, 12'000'000'000);
+  EXPECT_NEAR(late.at(1).p.x(), 2.0 * 10.1, 1e-9);
+}
+
 }  // namespace
 }  // namespace dg::runner
