@@ -43,25 +43,30 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, c
   // e_dist against the offsets at the assignment's own scale r (metrics.hpp says why).
   std::vector<Eigen::Vector3d> p, offsets;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  bool all_heard = true;  // over DDS a joiner's odometry can come after its assignment
   if (assignment_) {
     for (const auto& slot : assignment_->slots) {
       const auto it = positions.find(slot.agent);
-      if (it == positions.end()) continue;
+      if (it == positions.end()) {
+        all_heard = false;
+        continue;
+      }
       p.push_back(it->second);
       offsets.push_back(formation::slot_world(*assignment_, slot, {}));
       centroid += it->second;
     }
   }
   e_dist_ = p.empty() ? 0.0 : metrics::formation_error(p, offsets).error;
-  if (!p.empty()) {
+  // A swarm with a member not yet heard from is not formed, whatever the others do.
+  if (!p.empty() && all_heard) {
     centroid /= static_cast<double>(p.size());
     flight_.add(t, centroid, e_dist_);
   }
-  if (!awaiting_assignment_) {
+  if (!awaiting_assignment_ && all_heard) {
     recovery_.add(t, e_dist_);
     if (sigma && assignment_) recovery_.add_scale(t, (*sigma)(3), assignment_->r);
   }
-  at_goal_ = !p.empty() && (centroid - goal_).norm() <= metrics::kGoalTolerance;
+  at_goal_ = !p.empty() && all_heard && (centroid - goal_).norm() <= metrics::kGoalTolerance;
   if (sigma && samples_ % kScaleEvery == 0) scale_.push_back({t, (*sigma)(3), (*sigma)(4)});
   if (recording_) {
     recording_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());

@@ -164,6 +164,35 @@ TEST(MissionMeter, RecoveryWaitsForTheAssignmentThatFollowsTheEvent) {
   EXPECT_NEAR(*s.recovery[0].seconds, 1.5, 1e-9);
 }
 
+// Over DDS the new assignment can also come before dg-record hears the joiner's odometry: a swarm
+// with an assigned member it has not heard from is not formed (a pentagram join of 10 multi-process
+// "recovered" in 0.02 s, on the 80 it could see).
+TEST(MissionMeter, AnAssignedDroneNotYetHeardFromKeepsTheSwarmUnformed) {
+  const auto shape = formation::builtin_shape("diamond4");
+  const auto three = formation::assign(formation::make_formation(shape, 3), {0, 1, 2},
+                                       {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}});
+  const auto four = formation::assign(formation::make_formation(shape, 4), {0, 1, 2, 3},
+                                      {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}});
+  MissionMeter meter(sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50))),
+                     0.2, Eigen::Vector3d(40, 0, 1));
+  // The three in the slots the four-drone assignment gives them; the joiner unheard until 2 s.
+  std::map<int, DroneState> drones;
+  for (const auto& slot : four.slots) drones[slot.agent].p = formation::slot_world(four, slot, {});
+  std::map<int, DroneState> without_joiner = drones;
+  without_joiner.erase(3);
+  meter.assignment(0.0, three);
+  meter.event(1.0, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{1, 1, 1}}}, 3, 4);
+  meter.assignment(1.0, four);
+  for (int k = 100; k <= 250; ++k) {
+    const double t = k / 100.0;
+    meter.sample(t, k < 200 ? without_joiner : drones, std::nullopt);
+  }
+  const auto s = meter.summary(60);
+  ASSERT_EQ(s.recovery.size(), 1u);
+  ASSERT_TRUE(s.recovery[0].seconds);
+  EXPECT_NEAR(*s.recovery[0].seconds, 1.0, 1e-9);
+}
+
 // dg-run as a user meets it: a bad file is an error naming the file and the key, exit code 2.
 TEST(DgRun, BadScenarioNamesFileAndKey) {
   const auto file = std::filesystem::temp_directory_path() / ("dg-run-bad-" + std::to_string(getpid()) + ".yaml");
