@@ -132,33 +132,42 @@ TEST(Runner, RunFolderKeepsTheFlight) {
   std::filesystem::remove_all(dir);
 }
 
+// A diamond of three that a fourth drone joins, and a meter for them.
+struct DiamondJoin {
+  static formation::Assignment diamond(int n) {
+    const std::vector<Eigen::Vector3d> at{{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+    std::vector<int> ids(n);
+    for (int i = 0; i < n; ++i) ids[i] = i;
+    return formation::assign(formation::make_formation(formation::builtin_shape("diamond4"), n), ids,
+                             std::vector<Eigen::Vector3d>(at.begin(), at.begin() + n));
+  }
+  static std::map<int, DroneState> at_slots(const formation::Assignment& a) {
+    std::map<int, DroneState> drones;
+    for (const auto& slot : a.slots) drones[slot.agent].p = formation::slot_world(a, slot, {});
+    return drones;
+  }
+  const formation::Assignment three = diamond(3), four = diamond(4);
+  MissionMeter meter{sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50))),
+                     0.2, Eigen::Vector3d(40, 0, 1)};
+};
+
 // Over DDS dg-record hears a join before dg-paas's new assignment: the recovery is measured from
 // the event against that new assignment, not declared at once against the old one (which has no
 // place for the joiner and so sees the old swarm formed).
 TEST(MissionMeter, RecoveryWaitsForTheAssignmentThatFollowsTheEvent) {
-  const auto shape = formation::builtin_shape("diamond4");
-  const auto at_slots = [](const formation::Assignment& a) {
-    std::map<int, DroneState> drones;
-    for (const auto& slot : a.slots) drones[slot.agent].p = formation::slot_world(a, slot, {});
-    return drones;
-  };
-  const auto three = formation::assign(formation::make_formation(shape, 3), {0, 1, 2},
-                                       {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}});
-  const auto four = formation::assign(formation::make_formation(shape, 4), {0, 1, 2, 3},
-                                      {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}});
-  MissionMeter meter(sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50))),
-                     0.2, Eigen::Vector3d(40, 0, 1));
-  auto joined = at_slots(three);
+  DiamondJoin j;
+  auto joined = DiamondJoin::at_slots(j.three);
   joined[3].p = {20, 20, 1};
-  meter.assignment(0.0, three);
+  j.meter.assignment(0.0, j.three);
   for (int k = 0; k <= 250; ++k) {  // 10 ms samples
     const double t = k / 100.0;
-    if (k == 100) meter.event(t, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{20, 20, 1}}}, 3, 4);
-    if (k == 200) meter.assignment(t, four);
+    if (k == 100) j.meter.event(t, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{20, 20, 1}}}, 3, 4);
+    if (k == 200) j.meter.assignment(t, j.four);
     // Until 2.5 s the joiner hovers far away: formed by the old count, not by the new one.
-    meter.sample(t, k < 100 ? at_slots(three) : k < 250 ? joined : at_slots(four), std::nullopt);
+    j.meter.sample(t, k < 100 ? DiamondJoin::at_slots(j.three) : k < 250 ? joined : DiamondJoin::at_slots(j.four),
+                   std::nullopt);
   }
-  const auto s = meter.summary(60);
+  const auto s = j.meter.summary(60);
   ASSERT_EQ(s.recovery.size(), 1u);
   ASSERT_TRUE(s.recovery[0].seconds);
   EXPECT_NEAR(*s.recovery[0].seconds, 1.5, 1e-9);
@@ -168,26 +177,16 @@ TEST(MissionMeter, RecoveryWaitsForTheAssignmentThatFollowsTheEvent) {
 // with an assigned member it has not heard from is not formed (a pentagram join of 10 multi-process
 // "recovered" in 0.02 s, on the 80 it could see).
 TEST(MissionMeter, AnAssignedDroneNotYetHeardFromKeepsTheSwarmUnformed) {
-  const auto shape = formation::builtin_shape("diamond4");
-  const auto three = formation::assign(formation::make_formation(shape, 3), {0, 1, 2},
-                                       {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}});
-  const auto four = formation::assign(formation::make_formation(shape, 4), {0, 1, 2, 3},
-                                      {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}});
-  MissionMeter meter(sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50))),
-                     0.2, Eigen::Vector3d(40, 0, 1));
+  DiamondJoin j;
   // The three in the slots the four-drone assignment gives them; the joiner unheard until 2 s.
-  std::map<int, DroneState> drones;
-  for (const auto& slot : four.slots) drones[slot.agent].p = formation::slot_world(four, slot, {});
+  const std::map<int, DroneState> drones = DiamondJoin::at_slots(j.four);
   std::map<int, DroneState> without_joiner = drones;
   without_joiner.erase(3);
-  meter.assignment(0.0, three);
-  meter.event(1.0, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{1, 1, 1}}}, 3, 4);
-  meter.assignment(1.0, four);
-  for (int k = 100; k <= 250; ++k) {
-    const double t = k / 100.0;
-    meter.sample(t, k < 200 ? without_joiner : drones, std::nullopt);
-  }
-  const auto s = meter.summary(60);
+  j.meter.assignment(0.0, j.three);
+  j.meter.event(1.0, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{1, 1, 1}}}, 3, 4);
+  j.meter.assignment(1.0, j.four);
+  for (int k = 100; k <= 250; ++k) j.meter.sample(k / 100.0, k < 200 ? without_joiner : drones, std::nullopt);
+  const auto s = j.meter.summary(60);
   ASSERT_EQ(s.recovery.size(), 1u);
   ASSERT_TRUE(s.recovery[0].seconds);
   EXPECT_NEAR(*s.recovery[0].seconds, 1.0, 1e-9);
