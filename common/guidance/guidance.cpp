@@ -219,13 +219,14 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   // weight cannot buy speed by bending it.
   OptimizerParams bounded = optimizer;
   if (!deform.scale || !deform.affine) bounded.w_bounds *= 100.0;
-  DvsSolution solution = optimize_dvs(in.state, rest_at(to), q, T, limits, a, env, bounded, in.start_ns);
   // The first guess's pieces take as long as a cruise at half the speed limit, which is many seconds
   // while the formation waits for a member (wait_floor). From a state that still accelerates, such
-  // a long quintic swings r or alpha through zero, where the cost is undefined: shorter ones do not.
-  for (int shorter = 0; shorter < 3 && solution.result.status == traj::LbfgsStatus::NaN; ++shorter) {
-    T *= 0.5;
+  // a long quintic swings r or alpha through zero, where the cost is undefined: up to 3 times, the
+  // pieces are halved.
+  DvsSolution solution;
+  for (int shorter = 0;; ++shorter, T *= 0.5) {
     solution = optimize_dvs(in.state, rest_at(to), q, T, limits, a, env, bounded, in.start_ns);
+    if (solution.result.status != traj::LbfgsStatus::NaN || shorter == 3) break;
   }
   out.diagnostics.optimize_ms = ms_since(start);
   out.diagnostics.lbfgs = solution.result.status;

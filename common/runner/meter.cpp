@@ -58,7 +58,8 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, c
   }
   e_dist_ = p.empty() ? 0.0 : metrics::formation_error(p, offsets).error;
   // A swarm with a member not yet heard from is not formed, whatever the others do.
-  if (!p.empty() && all_heard) {
+  const bool whole = all_heard && !p.empty();
+  if (whole) {
     centroid /= static_cast<double>(p.size());
     flight_.add(t, centroid, e_dist_);
   }
@@ -66,7 +67,7 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, c
     recovery_.add(t, e_dist_);
     if (sigma && assignment_) recovery_.add_scale(t, (*sigma)(3), assignment_->r);
   }
-  at_goal_ = !p.empty() && all_heard && (centroid - goal_).norm() <= metrics::kGoalTolerance;
+  at_goal_ = whole && (centroid - goal_).norm() <= metrics::kGoalTolerance;
   if (sigma && samples_ % kScaleEvery == 0) scale_.push_back({t, (*sigma)(3), (*sigma)(4)});
   if (recording_) {
     recording_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());

@@ -11,7 +11,15 @@ namespace dg::agent_node {
 
 struct Options {
   std::vector<int> ids;  // drones hosted by this process
-  planner::AgentParams agent;
+  // [decision] The plans aim at swarm_margin 0.3 m, wider than in process (PlannerParams: 0.15 m),
+  // where a drone hears a neighbour's new plan in the same step. Between processes it hears it a
+  // lead, a delivery and a solve later, on a loaded machine more: a drone cruising 0.55 m behind one
+  // that braked hard closed in to 0.24 m in heart20 runs on local (docs/benchmarks.md, stop 18).
+  planner::AgentParams agent = [] {
+    planner::AgentParams a;
+    a.planner.swarm_margin = 0.3;
+    return a;
+  }();
   double rate_hz = 5.0;
   double lead_s = 0.05;        // a plan starts this far ahead of now (compute time)
   double dvs_timeout_s = 1.0;  // a DVS older than this (no new one) counts as lost: fly the plan, then brake

@@ -20,11 +20,6 @@ int main(int argc, char** argv) {
   app.add_option("--ground-z", options.agent.ground_z,
                  "height of a known flat ground, m: its returns stay out of the local map and plans keep above it "
                  "(default: the ground is mapped like any obstacle)");
-  // [decision] Wider than in process (PlannerParams: 0.15 m), where a drone hears a neighbour's new
-  // plan in the same step. Between processes it hears it a lead, a delivery and a solve later, on a
-  // loaded machine more: a drone cruising 0.55 m behind one that brakes hard closed in to 0.24 m in
-  // heart20 runs on local. docs/benchmarks.md has the runs.
-  options.agent.planner.swarm_margin = 0.3;
   app.add_option("--swarm-margin", options.agent.planner.swarm_margin,
                  "m beyond 2 r_a the plans aim to keep from the other drones' plans")
       ->capture_default_str()
