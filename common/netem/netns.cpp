@@ -30,13 +30,14 @@ std::string script_path() {
 
 }  // namespace
 
-Netns::Netns(const std::string& stem, const std::string& profile, int drones)
+Netns::Netns(const std::string& stem, const std::string& profile, int drones, const std::string& log_dir)
     : script_(script_path()), prefix_(stem + std::to_string(getpid())) {
   // dg-netem from the same build as this binary.
   setenv("DG_BIN_DIR", std::filesystem::read_symlink("/proc/self/exe").parent_path().c_str(), 1);
-  const int code = util::run_command({script_, "up", prefix_, "--drones", std::to_string(drones), "--profile", profile,
-                                      "--owner", std::to_string(getpid())},
-                                     true);
+  std::vector<std::string> up{script_, "up", prefix_, "--drones", std::to_string(drones), "--profile", profile,
+                              "--owner", std::to_string(getpid())};
+  if (!log_dir.empty()) up.insert(up.end(), {"--log-dir", std::filesystem::absolute(log_dir).string()});
+  const int code = util::run_command(up, true);
   if (code != 0)
     throw std::runtime_error(script_ + " up " + prefix_ + " failed (exit code " + std::to_string(code) +
                              "); --link needs root, iproute2 and iptables");

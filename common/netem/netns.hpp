@@ -13,9 +13,10 @@ namespace dg::netem {
 
 class Netns {
  public:
-  // Prefix: `stem` and this process's pid. Throws std::runtime_error if the topology cannot be
-  // brought up (not root, no iptables, …).
-  Netns(const std::string& stem, const std::string& profile, int drones);
+  // Prefix: `stem` and this process's pid. The emulators log to log_dir/dg-netem-HOST.log (an
+  // existing directory; empty: with the topology, gone once it is). Throws std::runtime_error if the
+  // topology cannot be brought up (not root, no iptables, …).
+  Netns(const std::string& stem, const std::string& profile, int drones, const std::string& log_dir = "");
   ~Netns();
   Netns(const Netns&) = delete;
   Netns& operator=(const Netns&) = delete;

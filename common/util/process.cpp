@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cerrno>
 #include <csignal>
 #include <stdexcept>
@@ -26,6 +27,24 @@ void on_signal(int) { g_stop.store(true); }
 void add_process_options(CLI::App& app, ProcessOptions& options) {
   app.add_option("--log-level", options.log_level, "trace, debug, info, warn, error, critical or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+}
+
+void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& what) {
+  auto* one = app.add_option_function<int>("--id", [&ids](int id) { ids = {id}; }, "the drone this process " + what)
+                  ->check(CLI::NonNegativeNumber);
+  auto* many = app.add_option_function<std::string>(
+      "--ids",
+      [&ids](const std::string& range) {
+        int a = 0, b = -1;
+        char end = 0;
+        if (std::sscanf(range.c_str(), "%d-%d%c", &a, &b, &end) != 2 || a < 0 || b < a)
+          throw CLI::ValidationError("--ids", "'" + range + "': expected A-B with 0 <= A <= B");
+        ids.clear();
+        for (int i = a; i <= b; ++i) ids.push_back(i);
+      },
+      "A-B: the drones A..B this process " + what);
+  one->excludes(many);
+  many->excludes(one);
 }
 
 void init_process(const std::string& name, const ProcessOptions& options) {

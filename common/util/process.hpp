@@ -18,6 +18,9 @@ struct ProcessOptions {
 
 // Adds --log-level to `app`.
 void add_process_options(CLI::App& app, ProcessOptions& options);
+// Adds `--id N` and `--ids A-B` (one or the other) for the drones a process serves, into `ids` in
+// increasing order; `what` says what it does with them. Bad values are parse errors.
+void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& what);
 
 // Installs the default logger named `name` (to stderr) at the chosen level, and the signal handlers.
 // Throws std::invalid_argument for an unknown level.

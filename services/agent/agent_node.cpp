@@ -126,6 +126,8 @@ int run(const Options& options) {
   for (auto& d : drones) by_id[d.agent.id()] = &d;
   std::optional<std::uint64_t> outline_seq;  // the assignment `outline` was computed for
   std::set<int> outline;
+  std::uint64_t plans = 0, late_plans = 0;  // late: solved only after the start it was given
+  double latest_s = 0;
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     if (const std::int64_t now = node.clock().now_ns(); now >= next_cycle) {
       next_cycle = std::max(next_cycle + period, now);
@@ -174,6 +176,11 @@ int run(const Options& options) {
       const std::int64_t t0 = node.clock().now_ns() + static_cast<std::int64_t>(1e9 * options.lead_s);
       const auto result = d.agent.plan(t0, *d.odom, assignment ? &*assignment : nullptr,
                                        dvs_now ? &*dvs_now : nullptr, others);
+      ++plans;
+      if (const std::int64_t solved = node.clock().now_ns(); solved > t0) {
+        ++late_plans;
+        latest_s = std::max(latest_s, 1e-9 * static_cast<double>(solved - t0));
+      }
       if (result.status != planner::PlanStatus::Ok) {
         const planner::Clearance& c = result.candidate;
         spdlog::debug("agent {}: {} ({}; candidate: obstacle {:.3f} m, agents {:.3f} m, {:.2f} m/s, {:.1f} m/s^2)", id,
@@ -191,6 +198,8 @@ int run(const Options& options) {
       d.out->write(m);
     }
   }
+  spdlog::info("{} plans, {} solved after their start (up to {:.3f} s of mission time late; --lead {} s)", plans,
+               late_plans, latest_s, options.lead_s);
   spdlog::info("dropped invalid samples: assignments {}, dvs {}, trajectories {}, odometry {}, scans {}, events {}",
                assignments->dropped(), dvs->dropped(), trajectories->dropped(), odom->dropped(), scans->dropped(),
                events->dropped());

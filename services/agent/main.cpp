@@ -9,11 +9,7 @@ int main(int argc, char** argv) {
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
   dg::agent_node::Options options;
-  int id = -1;
-  std::string range;
-  auto* one = app.add_option("--id", id, "the drone this process plans for");
-  auto* many = app.add_option("--ids", range, "A-B: host drones A..B in this process")->excludes(one);
-  one->excludes(many);
+  dg::util::add_drone_options(app, options.ids, "plans for");
   app.add_option("--r-agent", options.agent.planner.r_a, "drone radius r_a, m")->capture_default_str();
   app.add_option("--v-max", options.agent.planner.v_max, "speed limit, m/s")->capture_default_str();
   app.add_option("--a-max", options.agent.planner.a_max, "acceleration limit, m/s^2")->capture_default_str();
@@ -31,16 +27,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  if (id >= 0) {
-    options.ids = {id};
-  } else if (!range.empty()) {
-    int a = 0, b = -1;
-    if (std::sscanf(range.c_str(), "%d-%d", &a, &b) != 2 || a < 0 || b < a) {
-      std::fprintf(stderr, "dg-agent: --ids takes A-B with 0 <= A <= B\n");
-      return 2;
-    }
-    for (int i = a; i <= b; ++i) options.ids.push_back(i);
-  } else {
+  if (options.ids.empty()) {
     std::fprintf(stderr, "dg-agent: give --id N or --ids A-B\n");
     return 2;
   }

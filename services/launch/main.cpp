@@ -1,5 +1,5 @@
-// dg-launch: a scenario as the processes of DESIGN §2 — dg-record, dg-sim, dg-mapper, dg-paas,
-// dg-guidance, the dg-agent hosts and `dg-ctl start` — on one mission clock; supervised, stopped
+// dg-launch: a scenario as the processes of DESIGN §2 — dg-record, dg-mapper, dg-paas, dg-guidance,
+// the dg-agent hosts each with a dg-sim of its drones, and `dg-ctl start` — on one mission clock; supervised, stopped
 // cleanly, and a run folder like `dg-run --out`: metrics.json (the schema of dg-run --inproc),
 // processes.json and logs/<process>.log.
 #include <CLI/CLI.hpp>
@@ -210,12 +210,12 @@ int run(const Options& o) {
   std::vector<Fault> planned_faults;
   for (const std::string& text : o.faults) {
     const auto fault = parse_fault(text);
-    bool known = fault && (fault->process == "dg-sim" || fault->process == "dg-mapper" || fault->process == "dg-paas" ||
-                           fault->process == "dg-guidance");
-    for (const auto& host : hosts) known = known || (fault && fault->process == "dg-agent-" + id_range(host));
+    bool known = fault && (fault->process == "dg-mapper" || fault->process == "dg-paas" || fault->process == "dg-guidance");
+    for (const auto& host : hosts)
+      known = known || (fault && (fault->process == "dg-agent-" + id_range(host) || fault->process == "dg-sim-" + id_range(host)));
     if (!known || fault->t >= sc.time_limit) {
-      spdlog::error("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's dg-sim, dg-mapper, "
-                    "dg-paas, dg-guidance or dg-agent hosts, and 0 <= T < the time limit {} s",
+      spdlog::error("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's dg-mapper, dg-paas, "
+                    "dg-guidance, dg-agent or dg-sim hosts, and 0 <= T < the time limit {} s",
                     text, sc.time_limit);
       return 2;
     }
@@ -226,7 +226,7 @@ int run(const Options& o) {
   std::optional<netem::Netns> netns;  // outlives the supervisor: its processes stop first
   if (linked) {
     try {
-      netns.emplace("dgr", o.link, static_cast<int>(hosts.size()));
+      netns.emplace("dgr", o.link, static_cast<int>(hosts.size()), out + "/logs");
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
       return 1;
@@ -254,13 +254,22 @@ int run(const Options& o) {
     launch_in("gs", "dg-discovery",
               {kDiscoveryServer, "-i", "0", "-l", netem::Netns::kGroundStation, "-p", "11811"});
   start("dg-record", "dg-record", {"--out", out, "--scenario", file});
-  start("dg-sim", "dg-sim", {file, "--odom-rate", "100"});
+  // dg-agent's and dg-sim's drones: "--id 3" or "--ids 20-24".
+  const auto drones_of = [](const std::pair<int, int>& host) {
+    return std::vector<std::string>{host.first == host.second ? "--id" : "--ids", id_range(host)};
+  };
+  // A vehicle simulator beside each agent host, as the autopilot is on board (sim_node::Options::ids).
+  for (std::size_t h = 0; h < hosts.size(); ++h) {
+    std::vector<std::string> args = drones_of(hosts[h]);
+    args.insert(args.begin(), {file, "--odom-rate", "100"});
+    start("dg-sim-" + id_range(hosts[h]), "dg-sim", args, "d" + std::to_string(h + 1));
+  }
   // The two services the drones' data crosses the link to tell how it arrived (metrics.json "network").
   const std::string clouds_json = out + "/logs/dg-mapper.delivery.json", plans_json = out + "/logs/dg-guidance.delivery.json";
   start("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", clouds_json});
   start("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
   start("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius), "--delivery", plans_json});
-  // Over a link a plan must reach the other drones and dg-sim before it departs from the last one:
+  // Over a link a plan must reach the other drones before it departs from the last one:
   // 50 ms of solve, plus the worst one-way delay and one repair (a heartbeat of at most 100 ms and
   // a round trip), in wall time, so times k in mission time.
   const auto link = netem::find_profile(o.link);
@@ -270,7 +279,7 @@ int run(const Options& o) {
                                            "--lead", num(lead)};
   for (std::size_t h = 0; h < hosts.size(); ++h) {
     const auto& host = hosts[h];
-    std::vector<std::string> args = {host.first == host.second ? "--id" : "--ids", id_range(host)};
+    std::vector<std::string> args = drones_of(host);
     args.insert(args.end(), limits.begin(), limits.end());
     start("dg-agent-" + id_range(host), "dg-agent", args, "d" + std::to_string(h + 1));
   }
@@ -389,8 +398,8 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-launch: flies a scenario as separate processes over DDS (dg-record, dg-sim, dg-mapper, dg-paas, "
-               "dg-guidance, dg-agent hosts, dg-ctl start), supervises them and writes a run folder.\n"
+  CLI::App app{"dg-launch: flies a scenario as separate processes over DDS (dg-record, dg-mapper, dg-paas, "
+               "dg-guidance, dg-agent hosts each with its dg-sim, dg-ctl start), supervises them and writes a run folder.\n"
                "Exit code: 0 success, 1 mission failed or a process failed, 2 bad input."};
   Options o;
   util::add_process_options(app, o.process);
@@ -400,8 +409,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--link", o.link,
                  std::string("link emulation (needs root): ") + netem::kProfileNames +
-                     ". Not none: dg-sim, dg-mapper, dg-paas, dg-guidance, dg-record and dg-ctl in a ground-station "
-                     "network namespace, each agent host in one of its own, over deploy/netem/dg-netns; profile local "
+                     ". Not none: dg-mapper, dg-paas, dg-guidance, dg-record and dg-ctl in a ground-station "
+                     "network namespace, each agent host and its dg-sim in one of its own, over deploy/netem/dg-netns; profile local "
                      "becomes lan, and 5g gets a discovery server on the ground station")
       ->capture_default_str();
   app.add_option("--qos", o.qos, "endpoint QoS of every process: tuned (the topic table's, DESIGN §4) or default (Fast DDS's)")

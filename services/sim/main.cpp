@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   dg::util::add_process_options(app, process);
   dg::sim_node::Options options;
   app.add_option("scenario", options.scenario, "scenario YAML (its world: section is simulated)")->required();
+  dg::util::add_drone_options(app, options.ids, "simulates (default: every drone that joins)");
   app.add_option("--rays", options.lidar.rays, "LiDAR rays per scan (at most 2000)")->capture_default_str();
   app.add_option("--scan-rate", options.lidar.rate_hz, "LiDAR scans per second")->capture_default_str();
   app.add_option("--range-noise", options.lidar.range_noise, "range noise sigma, m")->capture_default_str();

@@ -2,8 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "AgentTrajectory.h"
 #include "Odometry.h"
@@ -32,6 +34,32 @@ struct Outputs {
   std::unique_ptr<dds::Writer<msg::PointCloud>> scan;
 };
 
+// Plans that reach dg-sim after their start and change what the drone flies: it flew the previous
+// plan until then, so it switches mid-flight, and the ideal vehicle jumps by the two plans'
+// difference. A host republishing its previous plan (KeptPrevious) changes nothing and is not
+// counted. Logged so a run tells; dg-launch sizes dg-agent's --lead so that this stays rare.
+struct LatePlans {
+  static constexpr double kWarnM = 0.1, kWarnMps = 0.5;
+  std::uint64_t count = 0, warned = 0;
+  double latest_s = 0, largest_m = 0, largest_mps = 0;
+
+  void note(int id, const sim::Vehicle& v, const traj::Trajectory& plan) {
+    const double late_s = 1e-9 * static_cast<double>(v.time_ns() - plan.t0_ns());
+    if (late_s <= 0) return;
+    const double t = plan.local_time(v.time_ns());
+    const double jump_m = (plan.position(t) - v.state().p).norm(), jump_mps = (plan.velocity(t) - v.state().v).norm();
+    if (jump_m < 1e-3 && jump_mps < 1e-2) return;
+    ++count;
+    latest_s = std::max(latest_s, late_s);
+    largest_m = std::max(largest_m, jump_m);
+    largest_mps = std::max(largest_mps, jump_mps);
+    if (jump_m < kWarnM && jump_mps < kWarnMps) return;
+    ++warned;
+    spdlog::warn("drone {}: a plan arrived {:.3f} s after its start, {:.2f} m and {:.2f} m/s from the drone's state", id,
+                 late_s, jump_m, jump_mps);
+  }
+};
+
 }  // namespace
 
 int run(const Options& options) {
@@ -44,10 +72,12 @@ int run(const Options& options) {
   std::map<int, Drone> drones;
 
   std::map<int, Outputs> outputs;  // main loop only: DDS entities are not made in a callback
+  const std::set<int> ours(options.ids.begin(), options.ids.end());
   auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(mutex);
     for (std::size_t i = 0; i < m.agents().size(); ++i) {
       const int id = m.agents()[i];
+      if (!ours.empty() && !ours.count(id)) continue;
       if (m.kind() == msg::LEAVE) {
         drones.erase(id);
       } else if (!drones.count(id)) {
@@ -61,9 +91,14 @@ int run(const Options& options) {
       }
     }
   });
+  LatePlans late;
   auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (auto it = drones.find(m.agent()); it != drones.end()) it->second.vehicle.set_plan(msgs::from_msg(m));
+    const auto it = drones.find(m.agent());
+    if (it == drones.end()) return;
+    auto plan = msgs::from_msg(m);
+    late.note(m.agent(), it->second.vehicle, plan);
+    it->second.vehicle.set_plan(std::move(plan));
   });
   spdlog::info("world {} with {} boxes and {} cylinders; drones enter by JOIN events", options.scenario,
                world.boxes().size(), world.cylinders().size());
@@ -105,6 +140,9 @@ int run(const Options& options) {
   }
   spdlog::info("events: {} applied, {} dropped; trajectories: {} accepted, {} dropped", events->accepted(),
                events->dropped(), plans->accepted(), plans->dropped());
+  spdlog::info("{} new plans arrived after their start (up to {:.3f} s of mission time; the state jumped up to "
+               "{:.2f} m, {:.2f} m/s; {} warned)",
+               late.count, late.latest_s, late.largest_m, late.largest_mps, late.warned);
   return 0;
 }
 

@@ -203,8 +203,8 @@ TEST_F(Netem, TopologyToolPrintsItsHostsAndTheEmulatorRemovesItsRuleOnSigterm) {
   for (int i = 0; i < 100 && alive(pids[0]); ++i) std::this_thread::sleep_for(20ms);
   EXPECT_FALSE(alive(pids[0]));
   EXPECT_EQ(sh(netns() + " exec " + prefix + " d2 " + rule), "0\n");
-  EXPECT_NE(sh(std::string("cat /run/dg-netns/") + prefix + "/d2.log"), "");
-  EXPECT_NE(sh(std::string("cat /run/dg-netns/") + prefix + "/d2.log").find("packets passed"), std::string::npos);
+  EXPECT_NE(sh(std::string("cat /run/dg-netns/") + prefix + "/dg-netem-d2.log"), "");
+  EXPECT_NE(sh(std::string("cat /run/dg-netns/") + prefix + "/dg-netem-d2.log").find("packets passed"), std::string::npos);
   sh(netns() + " down " + prefix, &code);
   EXPECT_EQ(code, 0);
   EXPECT_EQ(namespaces_with(prefix), "");

@@ -1,5 +1,5 @@
-// dg-launch flies a shipped scenario as separate processes over DDS: dg-record, dg-sim, dg-mapper,
-// dg-paas, dg-guidance, a dg-agent per drone and `dg-ctl start`. Four drones 3.5 m wide fly through a
+// dg-launch flies a shipped scenario as separate processes over DDS: dg-record, dg-mapper, dg-paas,
+// dg-guidance, a dg-agent and a dg-sim per drone and `dg-ctl start`. Four drones 3.5 m wide fly through a
 // 1.7 m gap to the goal. What they flew (the latest plan at every instant, sampled at 100 Hz) must
 // have no collision with the ground-truth wall or with each other (DESIGN §8), and the run folder
 // must say the same. A signal stops every process and leaves no shared memory; a killed service
@@ -157,8 +157,9 @@ TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
     EXPECT_TRUE(gone(p["pid"].get<pid_t>())) << p;
     EXPECT_TRUE(fs::exists(p["log"].get<std::string>())) << p;
   }
-  EXPECT_EQ(names, (std::set<std::string>{"dg-record", "dg-sim", "dg-mapper", "dg-paas", "dg-guidance", "dg-agent-0",
-                                          "dg-agent-1", "dg-agent-2", "dg-agent-3", "dg-ctl"}));
+  EXPECT_EQ(names, (std::set<std::string>{"dg-record", "dg-mapper", "dg-paas", "dg-guidance", "dg-sim-0", "dg-sim-1",
+                                          "dg-sim-2", "dg-sim-3", "dg-agent-0", "dg-agent-1", "dg-agent-2", "dg-agent-3",
+                                          "dg-ctl"}));
 
   // What each drone flew: at time t, its latest plan that had started by t.
   std::lock_guard<std::mutex> lock(mutex);
@@ -337,6 +338,12 @@ TEST(Launch, Diamond4ThroughTheGapOverThe5gBusyLink) {
               net["trajectories"]["latency_p99_ms"].get<double>(), net["trajectories"]["delivery_rate"].get<double>(),
               net["clouds"]["latency_p50_ms"].get<double>(), net["clouds"]["delivery_rate"].get<double>());
   for (const auto& p : json::parse(slurp(dir.path / "processes.json"))) EXPECT_TRUE(gone(p["pid"].get<pid_t>())) << p;
+  // Each host's emulator tells in the run folder what the link carried, so a stalled run can be read.
+  for (const char* host : {"gs", "d1", "d2", "d3", "d4"}) {
+    const std::string netem = slurp(dir.path / "logs" / (std::string("dg-netem-") + host + ".log"));
+    EXPECT_NE(netem.find("Mbit/s"), std::string::npos) << host << ": " << netem;
+    EXPECT_NE(netem.find("packets passed"), std::string::npos) << host << ": " << netem;
+  }
   const std::string prefix = "dgr" + std::to_string(launcher) + "-";
   EXPECT_EQ(output_of("ip netns list").find(prefix), std::string::npos) << "namespaces left behind";
 }
