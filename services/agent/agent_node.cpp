@@ -27,7 +27,7 @@ namespace {
 struct Drone {
   planner::Agent agent;
   std::optional<planner::State> odom;  // what the vehicle reports
-  std::optional<msgs::Cloud> scan;     // latest, not yet inserted
+  std::vector<msgs::Cloud> scans;      // received since the last replan, oldest first
   std::unique_ptr<dds::Writer<msg::AgentTrajectory>> out;
 };
 
@@ -41,7 +41,12 @@ struct Inbox {
   std::map<int, traj::Trajectory> published;     // the hosted drones' last plans
   std::set<int> conflicted;                      // hosted drones whose plan a newer one crosses
   std::map<int, planner::State> odom;
-  std::map<int, msgs::Cloud> scans;
+  // Every scan goes into the local map, as in process: the LiDAR runs at 10 Hz and the replans at 5,
+  // and keeping only the latest left the maps half the scans (a thin trunk's cells then flickered
+  // out under the misses of the next scan's rays). Bounded: a stalled host drops the oldest.
+  static constexpr std::size_t kMaxPendingScans = 10;
+  std::map<int, std::vector<msgs::Cloud>> scans;
+  std::uint64_t scans_dropped = 0;
   // Drones that left on command (a LEAVE after their last JOIN, not one dg-paas inferred from their
   // silence): as in the in-process runner they are gone, so their plans are no obstacle to anyone,
   // and a hosted one plans no more. Before, a leaver's host went on publishing its last plan and
@@ -60,7 +65,7 @@ int run(const Options& options) {
   std::set<int> hosted(options.ids.begin(), options.ids.end());
   std::vector<Drone> drones;
   for (int id : options.ids)
-    drones.push_back({planner::Agent(id, options.agent), std::nullopt, std::nullopt,
+    drones.push_back({planner::Agent(id, options.agent), std::nullopt, {},
                       node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id)});
   auto clouds = node.writer<msg::PointCloud>(dds::Topic::SwarmCloud);
   auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
@@ -109,7 +114,9 @@ int run(const Options& options) {
     auto cloud = msgs::from_msg(m);
     std::lock_guard<std::mutex> lock(in.mutex);
     if (in.left.count(m.agent())) return;
-    in.scans[m.agent()] = std::move(cloud);
+    auto& pending = in.scans[m.agent()];
+    if (pending.size() == Inbox::kMaxPendingScans) pending.erase(pending.begin()), ++in.scans_dropped;
+    pending.push_back(std::move(cloud));
   }, options.ids);
   spdlog::info("hosting {} drone(s) from id {} on domain {} ({})", drones.size(), options.ids.front(), node.domain(),
                node.profile());
@@ -146,11 +153,11 @@ int run(const Options& options) {
         if (!(next = queue.next())) break;
         now = node.clock().now_ns();
         Drone& d = *by_id.at(*next);
-        if (in.rejoined.erase(*next)) d = Drone{planner::Agent(*next, options.agent), std::nullopt, std::nullopt, std::move(d.out)};
+        if (in.rejoined.erase(*next)) d = Drone{planner::Agent(*next, options.agent), std::nullopt, {}, std::move(d.out)};
         if (in.left.count(*next)) continue;
         if (auto it = in.odom.find(*next); it != in.odom.end()) d.odom = it->second;
         if (!d.odom) continue;  // the vehicle has not reported yet: it has not joined
-        if (auto it = in.scans.find(*next); it != in.scans.end()) d.scan = std::move(it->second), in.scans.erase(it);
+        if (auto it = in.scans.find(*next); it != in.scans.end()) d.scans = std::move(it->second), in.scans.erase(it);
         assignment = in.assignment;
         if (in.dvs && now - in.dvs_received_ns < static_cast<std::int64_t>(1e9 * options.dvs_timeout_s)) dvs_now = in.dvs;
         for (const auto& [id, t] : in.trajectories)
@@ -163,16 +170,14 @@ int run(const Options& options) {
         outline = formation::outline_agents(*assignment);
         outline_seq = assignment->seq;
       }
-      if (d.scan) {
-        const bool on_outline = assignment && outline.count(id) > 0;
-        const auto fov = d.agent.sense(now, d.scan->origin, d.scan->points, d.odom->v, on_outline);
-        if (fov) {
+      const bool on_outline = assignment && outline.count(id) > 0;
+      for (const msgs::Cloud& scan : d.scans)
+        if (const auto fov = d.agent.sense(now, scan.origin, scan.points, d.odom->v, on_outline)) {
           msg::PointCloud m;
           msgs::to_msg(id, msgs::Cloud{fov->origin, fov->points}, m);
           clouds->write(m);
         }
-        d.scan.reset();
-      }
+      d.scans.clear();
       const std::int64_t t0 = node.clock().now_ns() + static_cast<std::int64_t>(1e9 * options.lead_s);
       const auto result = d.agent.plan(t0, *d.odom, assignment ? &*assignment : nullptr,
                                        dvs_now ? &*dvs_now : nullptr, others);
@@ -198,8 +203,8 @@ int run(const Options& options) {
       d.out->write(m);
     }
   }
-  spdlog::info("{} plans, {} solved after their start (up to {:.3f} s of mission time late; --lead {} s)", plans,
-               late_plans, latest_s, options.lead_s);
+  spdlog::info("{} plans, {} solved after their start (up to {:.3f} s of mission time late; --lead {} s); {} scans "
+               "dropped unmapped behind a stall", plans, late_plans, latest_s, options.lead_s, in.scans_dropped);
   spdlog::info("dropped invalid samples: assignments {}, dvs {}, trajectories {}, odometry {}, scans {}, events {}",
                assignments->dropped(), dvs->dropped(), trajectories->dropped(), odom->dropped(), scans->dropped(),
                events->dropped());
