@@ -9,7 +9,7 @@ const std::vector<TopicInfo>& topics() {
       {Topic::Odometry, "dg/agent/odom", "dg::msg::Odometry", "best effort, keep last 1, a partition per drone", true},
       {Topic::Scan, "dg/agent/scan", "dg::msg::PointCloud", "best effort, keep last 1, a partition per drone", true},
       {Topic::AgentTrajectory, "dg/agent/trajectory", "dg::msg::AgentTrajectory",
-       "reliable, keep last 1, deadline 0.5 s, liveliness automatic with 1 s lease"},
+       "reliable, keep last 1, deadline 0.5 s, liveliness automatic with 1 s lease, a partition per drone", true},
       {Topic::SwarmCloud, "dg/swarm/cloud", "dg::msg::PointCloud", "best effort, keep last 1, lifespan 0.3 s"},
       {Topic::OccupancyMap, "dg/map/occupancy", "dg::msg::OccupancyMap",
        "reliable, transient local, keep last 1, asynchronous writer limited to 20 Mbit/s"},

@@ -27,8 +27,9 @@ struct TopicInfo {
   const char* name;  // "dg/agent/odom"
   const char* type;  // IDL type name, "dg::msg::Odometry"
   const char* qos;   // for people: "best effort, keep last 1"
-  // A drone's odometry and scans concern only the process that flies it: they travel in a DDS
-  // partition per drone ("agent/<id>"), so no other host receives them.
+  // A drone's odometry and scans concern only the process that flies it, and its plan every planner
+  // but only its own vehicle: they travel in a DDS partition per drone ("agent/<id>"), so a reader
+  // of some drones (a dg-agent's odometry, a dg-sim's plans) is sent nothing of the others.
   bool per_drone = false;
 };
 

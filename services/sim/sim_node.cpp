@@ -99,7 +99,7 @@ int run(const Options& options) {
     auto plan = msgs::from_msg(m);
     late.note(m.agent(), it->second.vehicle, plan);
     it->second.vehicle.set_plan(std::move(plan));
-  });
+  }, options.ids);
   spdlog::info("world {} with {} boxes and {} cylinders; drones enter by JOIN events", options.scenario,
                world.boxes().size(), world.cylinders().size());
 

@@ -89,10 +89,10 @@ TEST_F(Transport, TransientLocalLateJoinerReceivesLastSample) {
 }
 
 TEST_F(Transport, ReliableTrajectoryReachesALiveReader) {
-  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory);
+  auto sample = t::agent_trajectory(2, 64);
+  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, sample.agent());
   Echo echo("dg/agent/trajectory", 1);
   ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
-  auto sample = t::agent_trajectory(2, 64);
   ASSERT_TRUE(writer->write(sample));
   const auto lines = echo.finish();
   ASSERT_EQ(lines.size(), 1u);
@@ -102,13 +102,14 @@ TEST_F(Transport, ReliableTrajectoryReachesALiveReader) {
 // A swarm is more than Fast DDS's default of 10 instances: every drone's plan must arrive.
 TEST_F(Transport, ReliableTrajectoriesOfThirtyDronesAllArrive) {
   constexpr int kDrones = 30;
-  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory);
+  std::vector<std::unique_ptr<dds::Writer<msg::AgentTrajectory>>> writers;
+  for (int id = 0; id < kDrones; ++id) writers.push_back(node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id));
   Echo echo("dg/agent/trajectory", kDrones);
-  ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
+  for (const auto& writer : writers) ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
   for (int id = 0; id < kDrones; ++id) {
     auto sample = t::agent_trajectory(id);
     sample.agent(id);
-    EXPECT_TRUE(writer->write(sample)) << "drone " << id;
+    EXPECT_TRUE(writers[id]->write(sample)) << "drone " << id;
   }
   std::set<int> ids;
   for (const auto& line : echo.finish()) ids.insert(line["agent"].get<int>());
@@ -148,39 +149,46 @@ TEST_F(Transport, BestEffortSensorStreams) {
   best_effort_stream(node, dds::Topic::SwarmCloud, t::cloud(2, 500));
 }
 
-// A host hears only its own drones' odometry (and scans): the others' never reach its process,
-// while a reader of every drone (dg-record) hears them all.
-TEST_F(Transport, PerDroneTopicReachesOnlyTheHostsOfThatDrone) {
+// A host hears only its own drones' odometry (and scans), a dg-sim only its own drones' plans: the
+// others' never reach its process, while a reader of every drone (dg-record, a planner) hears them all.
+template <class M>
+void per_drone_reaches_only_its_hosts(dds::Participant& node, dds::Topic topic, const M& sample) {
   dds::Participant host(dds::NodeOptions("test-host", msg::SENDER_TEST));
   std::mutex mutex;
   std::set<int> hosted_heard, all_heard;
-  auto hosted = host.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+  auto hosted = host.reader<M>(topic, [&](const M& m) {
     std::lock_guard<std::mutex> lock(mutex);
     hosted_heard.insert(m.agent());
   }, {2, 5});
-  auto all = host.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+  auto all = host.reader<M>(topic, [&](const M& m) {
     std::lock_guard<std::mutex> lock(mutex);
     all_heard.insert(m.agent());
   });
-  std::vector<std::unique_ptr<dds::Writer<msg::Odometry>>> writers;
-  for (int id = 1; id <= 5; ++id) writers.push_back(node.writer<msg::Odometry>(dds::Topic::Odometry, id));
+  std::vector<std::unique_ptr<dds::Writer<M>>> writers;
+  for (int id = 1; id <= 5; ++id) writers.push_back(node.writer<M>(topic, id));
   for (int i = 0; i < 300; ++i) {
     for (int id = 1; id <= 5; ++id) {
-      auto sample = t::odometry();
-      sample.agent(id);
-      writers[id - 1]->write(sample);
+      M m = sample;
+      m.agent(id);
+      writers[id - 1]->write(m);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     std::lock_guard<std::mutex> lock(mutex);
     if (all_heard.size() == 5 && hosted_heard.size() == 2) break;
   }
   std::lock_guard<std::mutex> lock(mutex);
-  EXPECT_EQ(all_heard, (std::set<int>{1, 2, 3, 4, 5}));
-  EXPECT_EQ(hosted_heard, (std::set<int>{2, 5}));
-  EXPECT_THROW(node.writer<msg::Odometry>(dds::Topic::Odometry), std::logic_error);
-  auto someone_else = t::odometry();
+  EXPECT_EQ(all_heard, (std::set<int>{1, 2, 3, 4, 5})) << dds::info(topic).name;
+  EXPECT_EQ(hosted_heard, (std::set<int>{2, 5})) << dds::info(topic).name;
+  EXPECT_THROW(node.writer<M>(topic), std::logic_error);
+  M someone_else = sample;
   someone_else.agent(3);
   EXPECT_THROW(writers[0]->write(someone_else), std::logic_error);  // drone 1's writer
+}
+
+TEST_F(Transport, PerDroneTopicReachesOnlyTheHostsOfThatDrone) {
+  per_drone_reaches_only_its_hosts(node, dds::Topic::Odometry, t::odometry());
+  per_drone_reaches_only_its_hosts(node, dds::Topic::AgentTrajectory, t::agent_trajectory());
+  dds::Participant host(dds::NodeOptions("test-host", msg::SENDER_TEST));
   EXPECT_THROW(host.reader<msg::MissionGoal>(dds::Topic::MissionGoal, [](const msg::MissionGoal&) {}, {1}),
                std::logic_error);
 }
@@ -200,7 +208,7 @@ TEST_F(Transport, TheNextDomainDoesNotHearThisOne) {
   auto here = same.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     if (m.agent() == 777) ++heard_here;
   });
-  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory);
+  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, 777);
   for (int i = 0; i < 150 && heard_here == 0; ++i) {
     auto sample = t::agent_trajectory(1);
     sample.agent(777);

@@ -31,7 +31,7 @@ pid_t spawn_planner(int agent) {
   const pid_t pid = fork();
   if (pid != 0) return pid;
   dds::Participant node(dds::NodeOptions("test-planner", msg::SENDER_TEST));
-  auto out = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory);
+  auto out = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, agent);
   for (int k = 0;; ++k) {
     msg::AgentTrajectory m = test::agent_trajectory(k);
     m.agent(agent);
