@@ -15,6 +15,7 @@
 #include "dds/node.hpp"
 #include "msgs/json.hpp"
 #include "samples.hpp"
+#include "support/child.hpp"
 
 using namespace dg;
 namespace t = dg::test;
@@ -58,9 +59,9 @@ class Echo {
 class Transport : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    // A domain of our own (ctest may run other DDS tests at the same time), loopback only.
-    setenv("DG_DOMAIN", std::to_string(100 + getpid() % 120).c_str(), 1);
-    setenv("DG_PROFILE", "local", 1);
+    // A domain of our own, loopback only: a domain from the pid alone was now and then a dg-launch
+    // test's, whose dg-record then heard this suite's 10 000 joins.
+    test::private_domain(0);
   }
   dds::Participant node{dds::NodeOptions("test-transport", msg::SENDER_TEST)};
 };
