@@ -259,9 +259,11 @@ int run(const Options& o) {
     return std::vector<std::string>{host.first == host.second ? "--id" : "--ids", id_range(host)};
   };
   // A vehicle simulator beside each agent host, as the autopilot is on board (sim_node::Options::ids).
+  // Odometry at 50 Hz: dg-record carries each drone along its velocity between samples (a millimetre
+  // over 20 ms at a_max), and at 100 Hz it was most of what the hosts sent over an emulated link.
   for (std::size_t h = 0; h < hosts.size(); ++h) {
     std::vector<std::string> args = drones_of(hosts[h]);
-    args.insert(args.begin(), {file, "--odom-rate", "100"});
+    args.insert(args.begin(), {file, "--odom-rate", "50"});
     start("dg-sim-" + id_range(hosts[h]), "dg-sim", args, "d" + std::to_string(h + 1));
   }
   // The two services the drones' data crosses the link to tell how it arrived (metrics.json "network").
