@@ -42,8 +42,7 @@ struct Inbox {
   std::set<int> conflicted;                      // hosted drones whose plan a newer one crosses
   std::map<int, planner::State> odom;
   // Every scan goes into the local map, as in process: the LiDAR runs at 10 Hz and the replans at 5,
-  // and keeping only the latest left the maps half the scans (a thin trunk's cells then flickered
-  // out under the misses of the next scan's rays). Bounded: a stalled host drops the oldest.
+  // and keeping only the latest left the maps half the scans. Bounded: a stalled host drops the oldest.
   static constexpr std::size_t kMaxPendingScans = 10;
   std::map<int, std::vector<msgs::Cloud>> scans;
   std::uint64_t scans_dropped = 0;
