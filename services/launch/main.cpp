@@ -210,10 +210,9 @@ int run(const Options& o) {
   std::vector<Fault> planned_faults;
   for (const std::string& text : o.faults) {
     const auto fault = parse_fault(text);
-    bool known = fault && (fault->process == "dg-mapper" || fault->process == "dg-paas" || fault->process == "dg-guidance");
-    for (const auto& host : hosts)
-      known = known || (fault && (fault->process == "dg-agent-" + id_range(host) || fault->process == "dg-sim-" + id_range(host)));
-    if (!known || fault->t >= sc.time_limit) {
+    std::set<std::string> names{"dg-mapper", "dg-paas", "dg-guidance"};
+    for (const auto& host : hosts) names.insert({"dg-agent-" + id_range(host), "dg-sim-" + id_range(host)});
+    if (!fault || !names.count(fault->process) || fault->t >= sc.time_limit) {
       spdlog::error("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's dg-mapper, dg-paas, "
                     "dg-guidance, dg-agent or dg-sim hosts, and 0 <= T < the time limit {} s",
                     text, sc.time_limit);
@@ -254,18 +253,6 @@ int run(const Options& o) {
     launch_in("gs", "dg-discovery",
               {kDiscoveryServer, "-i", "0", "-l", netem::Netns::kGroundStation, "-p", "11811"});
   start("dg-record", "dg-record", {"--out", out, "--scenario", file});
-  // dg-agent's and dg-sim's drones: "--id 3" or "--ids 20-24".
-  const auto drones_of = [](const std::pair<int, int>& host) {
-    return std::vector<std::string>{host.first == host.second ? "--id" : "--ids", id_range(host)};
-  };
-  // A vehicle simulator beside each agent host, as the autopilot is on board (sim_node::Options::ids).
-  // Odometry at 50 Hz: dg-record carries each drone along its velocity between samples (a millimetre
-  // over 20 ms at a_max), and at 100 Hz it was most of what the hosts sent over an emulated link.
-  for (std::size_t h = 0; h < hosts.size(); ++h) {
-    std::vector<std::string> args = drones_of(hosts[h]);
-    args.insert(args.begin(), {file, "--odom-rate", "50"});
-    start("dg-sim-" + id_range(hosts[h]), "dg-sim", args, "d" + std::to_string(h + 1));
-  }
   // The two services the drones' data crosses the link to tell how it arrived (metrics.json "network").
   const std::string clouds_json = out + "/logs/dg-mapper.delivery.json", plans_json = out + "/logs/dg-guidance.delivery.json";
   start("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", clouds_json});
@@ -279,11 +266,18 @@ int run(const Options& o) {
   const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
                                            "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z()),
                                            "--lead", num(lead)};
+  // Each agent host with a vehicle simulator of its drones beside it, as the autopilot is on board
+  // (sim_node::Options::ids). Odometry at 50 Hz: dg-record carries each drone along its velocity
+  // between samples (a millimetre over 20 ms at a_max), and at 100 Hz it was most of what the hosts
+  // sent over an emulated link.
   for (std::size_t h = 0; h < hosts.size(); ++h) {
-    const auto& host = hosts[h];
-    std::vector<std::string> args = drones_of(host);
-    args.insert(args.end(), limits.begin(), limits.end());
-    start("dg-agent-" + id_range(host), "dg-agent", args, "d" + std::to_string(h + 1));
+    const std::string range = id_range(hosts[h]), netns_host = "d" + std::to_string(h + 1);
+    const std::vector<std::string> drones = {hosts[h].first == hosts[h].second ? "--id" : "--ids", range};
+    std::vector<std::string> sim = {file, "--odom-rate", "50"}, agent = drones;
+    sim.insert(sim.end(), drones.begin(), drones.end());
+    agent.insert(agent.end(), limits.begin(), limits.end());
+    start("dg-sim-" + range, "dg-sim", sim, netns_host);
+    start("dg-agent-" + range, "dg-agent", agent, netns_host);
   }
   start("dg-ctl", "dg-ctl", {"start", file});
   const auto wall0 = std::chrono::steady_clock::now();
