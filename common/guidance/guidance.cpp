@@ -114,8 +114,8 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
                 std::to_string(st.rejected_sidestep) + " cannot step around them; " +
                 std::to_string(st.rejected_spacing) + " variants break l_s)");
   }
-  // A DVS already closer than the clearance (in a gap) must not get closer still.
-  const double allowed = in.env ? std::min(clearance, slot_clearance(a, in.state.col(0), *in.env)) : 0.0;
+  const double allowed =
+      in.env ? std::min(clearance - params_.graze_slack, slot_clearance(a, in.state.col(0), *in.env)) : 0.0;
   try {
     // The time weight sets how hard the plan pushes against the speed limit; while the formation
     // waits for a member it must not push against the lowered one.

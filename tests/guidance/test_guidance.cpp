@@ -108,7 +108,8 @@ void expect_through_gap(double width, double center_y) {
   Guidance guidance;
   const Eigen::Vector3d goal(7.0, center_y, 1.5);
   const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &env, 120);
-  const double clearance = guidance.params().r_agent + guidance.params().margin;
+  // A finished plan may dip into the margin by graze_slack (guidance.hpp says why), no further.
+  const double clearance = guidance.params().r_agent + guidance.params().margin - guidance.params().graze_slack;
   EXPECT_EQ(f.holds, 0);
   EXPECT_EQ(f.flickers, 0);
   EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05) << "did not reach the goal in " << f.cycles << " cycles";
