@@ -174,6 +174,30 @@ TEST(GuidanceGap, Width2_8) { expect_through_gap(2.8, 0.0); }
 TEST(GuidanceGap, Width2_4) { expect_through_gap(2.4, 0.0); }
 TEST(GuidanceGap, Width2_0) { expect_through_gap(2.0, 0.0); }
 TEST(GuidanceGap, Width1_6) { expect_through_gap(1.6, 0.0); }
+// A DVS already deeper in the margin than graze_slack allows (squeezed in the gap itself) is measured
+// against where its slots are: it is not held there for good, and it flies out without coming closer.
+TEST(GuidanceGap, ADvsStartingInsideTheSlackFliesOutWithoutComingCloser) {
+  const sim::World world = gap_world(1.6, 0.0);
+  const WorldEnvironment env(world);
+  formation::Assignment a = paas("diamond4", 4);
+  a.r = formation::scale_for_width(a, 3.5);
+  Guidance guidance;
+  const double limit = guidance.params().r_agent + guidance.params().margin - guidance.params().graze_slack;
+  auto clearance = [&](double r) {
+    const Eigen::Matrix3Xd slots = slot_positions(a, make_sigma({0.0, 0.0, 1.5}, r, 2.5));
+    double d = kInf;
+    for (Eigen::Index i = 0; i < slots.cols(); ++i) d = std::min(d, env.distance(slots.col(i)));
+    return d;
+  };
+  double lo = 0.1 * a.r, hi = a.r;  // the scale at which the slots start 2 cm inside the slack
+  for (int it = 0; it < 50; ++it) ((clearance(0.5 * (lo + hi)) > limit - 0.02) ? lo : hi) = 0.5 * (lo + hi);
+  const double start = clearance(lo);
+  ASSERT_NEAR(start, limit - 0.02, 1e-3);
+  const Eigen::Vector3d goal(7.0, 0.0, 1.5);
+  const Flight f = fly(guidance, a, make_sigma({0.0, 0.0, 1.5}, lo, 2.5), goal, &env, 120);
+  EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05) << "did not reach the goal in " << f.cycles << " cycles";
+  EXPECT_GE(f.flown.min_clearance, start - 0.005);  // flown sampled at 10 ms, checked at check_dt
+}
 TEST(GuidanceGap, OffsetLeft) { expect_through_gap(2.4, 1.5); }
 TEST(GuidanceGap, OffsetRight) { expect_through_gap(2.0, -1.0); }
 
