@@ -32,6 +32,16 @@ const std::vector<Eigen::Vector3d>& unit_body_samples() {
   return points;
 }
 
+// c_d (search.hpp): the squared mean distance, relative to r_a, each slot moves from the undeformed
+// formation to the variant; z never scales.
+double deformation_cost(const formation::Formation& formation, double r, double alpha) {
+  double sum = 0.0;
+  for (const formation::Slot& slot : formation.slots)
+    sum += Eigen::Vector2d((alpha * r - formation.r) * slot.offset.x(), (r / alpha - formation.r) * slot.offset.y()).norm();
+  const double mean = sum / (static_cast<double>(formation.slots.size()) * formation.r0 * formation.r);
+  return mean * mean;
+}
+
 bool same_primitive(const Primitive& a, const Primitive& b) {
   return a.yaw == b.yaw && a.pitch == b.pitch && a.variant == b.variant;
 }
@@ -154,7 +164,7 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
       ++stats_.rejected_spacing;
       continue;
     }
-    const double c_r = std::pow((var.r - formation.r) / formation.r, 2), c_a = std::pow(var.alpha - 1.0, 2);
+    const double c_d = deformation_cost(formation, var.r, var.alpha);
     for (std::size_t j = 0; j < params_.pitch_deg.size(); ++j)
       for (std::size_t i = 0; i < params_.yaw_deg.size(); ++i) {
         const double yaw = yaw0 + params_.yaw_deg[i] * kDeg;
@@ -168,7 +178,7 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
         c.end = c.to_goal ? goal : Eigen::Vector3d(p_W + length * c.direction);
         c.r = var.r;
         c.alpha = var.alpha;
-        c.cost = params_.w_r * c_r + params_.w_alpha * c_a + params_.w_e * (1.0 - c.direction.dot(goal_dir));
+        c.cost = params_.w_d * c_d + params_.w_e * (1.0 - c.direction.dot(goal_dir));
         candidates.push_back(c);
       }
   }

@@ -1,9 +1,11 @@
 #pragma once
 // DVS primitive path search [paper III-B, DESIGN §5.2]. Straight primitives from the centroid along
 // directions around the goal direction (yaw and pitch offsets), each with (r, alpha) variants held
-// constant along it. Score S = 1 / (w_r c_r + w_a c_a + w_o c_o + w_e c_e) with
-//   c_r = ((r - r_a) / r_a)^2   (r_a: the assignment's scale; relative, so weights are unit-free)
-//   c_a = (alpha - 1)^2
+// constant along it. Score S = 1 / (w_d c_d + w_o c_o + w_e c_e) with
+//   c_d = (mean over the slots of |deformed - undeformed slot offset| / r_a)^2   (r_a: the
+//         assignment's scale). [decision] The paper scores ((r - r_a) / r_a)^2 and (alpha - 1)^2;
+//         bounded by 1 as r -> 0, its scale term made shrinking to a quarter cheaper than a
+//         moderate stretch, so the drones moved farther than the gap needed (benchmarks.md, stop 20)
 //   c_o = occupied fraction of the deformed body ellipsoid sampled along the primitive
 //   c_e = 1 - cos(goal direction, primitive direction)   ([decision]: the paper's cosine rewards pointing away)
 // A variant is rejected when its deformed slots break l_s, or when a slot comes closer than the
@@ -38,7 +40,7 @@ struct SearchParams {
   double horizon_per_r = 1.0;
   double step = 0.02;    // least advance of the slot check along a primitive, m: a dip below the
                          // clearance shallower than step / 2 can slip between two checks
-  double w_r = 1.0, w_alpha = 2.0, w_o = 10.0, w_e = 4.0;
+  double w_d = 1.0, w_o = 10.0, w_e = 4.0;
   double hysteresis = 0.15, hysteresis_floor = 0.02;  // keep the last if cost <= best (1 + h) + floor
   double clearance_slack = 0.08;  // m the search adds to the slot clearance where it can
   double spacing_slack = 0.05;  // the tightest scale variant keeps (1 + this) l_s, capped at r_a
