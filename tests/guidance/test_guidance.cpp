@@ -198,6 +198,25 @@ TEST(GuidanceGap, ADvsStartingInsideTheSlackFliesOutWithoutComingCloser) {
   EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05) << "did not reach the goal in " << f.cycles << " cycles";
   EXPECT_GE(f.flown.min_clearance, start - 0.005);  // flown sampled at 10 ms, checked at check_dt
 }
+// 3 m before a 2.4 m gap, the paper's score shrank the 3.5 m diamond to a quarter of its scale
+// (r 0.89 m; the slots moved 1.33 m on average). A stretch fits too and moves the slots less.
+TEST(GuidanceSearch, PicksTheVariantThatMovesTheSlotsLeast) {
+  const sim::World world = gap_world(2.4, 0.0);
+  const WorldEnvironment env(world);
+  formation::Assignment a = paas("diamond4", 4);
+  a.r = formation::scale_for_width(a, 3.5);
+  PrimitiveSearch search;
+  const std::optional<Primitive> p = search.search({-3.0, 0.0, 1.5}, {7.0, 0.0, 1.5}, a, a.l_s, 0.3, &env);
+  ASSERT_TRUE(p);
+  auto mean_move = [&](double r, double alpha) {
+    double sum = 0.0;
+    for (const formation::Slot& slot : a.slots)
+      sum += Eigen::Vector2d((alpha * r - a.r) * slot.offset.x(), (r / alpha - a.r) * slot.offset.y()).norm() / a.r0;
+    return sum / static_cast<double>(a.slots.size());
+  };
+  EXPECT_GT(p->r, 0.4 * a.r) << "alpha " << p->alpha;
+  EXPECT_LT(mean_move(p->r, p->alpha), 1.0) << "r " << p->r << ", alpha " << p->alpha;
+}
 TEST(GuidanceGap, OffsetLeft) { expect_through_gap(2.4, 1.5); }
 TEST(GuidanceGap, OffsetRight) { expect_through_gap(2.0, -1.0); }
 
