@@ -28,6 +28,13 @@ formation::Assignment paas(const std::string& shape, int n) {
   return formation::solve_paas(formation::builtin_shape(shape), ids, at);
 }
 
+// The gap benchmark's formation: the diamond of 4, 3.5 m wide.
+formation::Assignment wide_diamond() {
+  formation::Assignment a = paas("diamond4", 4);
+  a.r = formation::scale_for_width(a, 3.5);
+  return a;
+}
+
 sim::World gap_world(double width, double center_y) {
   sim::World world(Eigen::AlignedBox3d(Eigen::Vector3d(-20, -10, 0), Eigen::Vector3d(20, 10, 4)));
   world.add(sim::GapWall{0.0, width, 0.4, center_y});
@@ -103,8 +110,7 @@ Flight fly(Guidance& guidance, const formation::Assignment& a, const Vector5d& s
 void expect_through_gap(double width, double center_y) {
   const sim::World world = gap_world(width, center_y);
   const WorldEnvironment env(world);
-  formation::Assignment a = paas("diamond4", 4);
-  a.r = formation::scale_for_width(a, 3.5);
+  const formation::Assignment a = wide_diamond();
   Guidance guidance;
   const Eigen::Vector3d goal(7.0, center_y, 1.5);
   const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &env, 120);
@@ -136,8 +142,7 @@ TEST(GuidanceGap, ThroughTheDecodedSwarmMap) {
   const auto decoded = map::OccupancyMap::decode(mapper.serialize(), world.bounds(), mapper.params().resolution);
   const MapEnvironment mapped(decoded);
   const WorldEnvironment truth(world);
-  formation::Assignment a = paas("diamond4", 4);
-  a.r = formation::scale_for_width(a, 3.5);
+  const formation::Assignment a = wide_diamond();
   Guidance guidance;
   const Eigen::Vector3d goal(7.0, 0.0, 1.5);
   const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &mapped, 120, &truth);
@@ -179,8 +184,7 @@ TEST(GuidanceGap, Width1_6) { expect_through_gap(1.6, 0.0); }
 TEST(GuidanceGap, ADvsStartingInsideTheSlackFliesOutWithoutComingCloser) {
   const sim::World world = gap_world(1.6, 0.0);
   const WorldEnvironment env(world);
-  formation::Assignment a = paas("diamond4", 4);
-  a.r = formation::scale_for_width(a, 3.5);
+  const formation::Assignment a = wide_diamond();
   Guidance guidance;
   const double limit = guidance.params().r_agent + guidance.params().margin - guidance.params().graze_slack;
   auto clearance = [&](double r) {
@@ -203,8 +207,7 @@ TEST(GuidanceGap, ADvsStartingInsideTheSlackFliesOutWithoutComingCloser) {
 TEST(GuidanceSearch, PicksTheVariantThatMovesTheSlotsLeast) {
   const sim::World world = gap_world(2.4, 0.0);
   const WorldEnvironment env(world);
-  formation::Assignment a = paas("diamond4", 4);
-  a.r = formation::scale_for_width(a, 3.5);
+  const formation::Assignment a = wide_diamond();
   PrimitiveSearch search;
   const std::optional<Primitive> p = search.search({-3.0, 0.0, 1.5}, {7.0, 0.0, 1.5}, a, a.l_s, 0.3, &env);
   ASSERT_TRUE(p);
