@@ -23,12 +23,19 @@
 
 namespace dg::dds {
 
+// Participant ids 0..kParticipantIds-1: local.xml's unicast peers are their ports (maxInitialPeersRange).
+constexpr int kParticipantIds = 120;
+
 struct NodeOptions {
   NodeOptions(std::string name_, int sender_) : name(std::move(name_)), sender(sender_) {}
   std::string name;     // participant name, normally the process name
   int sender = 0;       // header.sender of every sample written: agent id or msg::SENDER_*
   std::string profile;  // QoS profile local | lan | 5g; empty: $DG_PROFILE, else "local"
   int domain = -1;      // DDS domain; -1: $DG_DOMAIN, else 0
+  // RTPS participant id, which fixes the participant's ports; -1: $DG_PARTICIPANT_ID, else the first
+  // free one. dg-launch gives every process its own, never reused: with shared memory a new process
+  // on a killed one's port takes its segment over, and the others keep writing into the old one.
+  int participant_id = -1;
   // Endpoints with Fast DDS's default QoS instead of the topic table's and the profile's endpoint
   // settings (the participant keeps the profile's transports): dg-latency --qos default compares both.
   // Also on when $DG_ENDPOINT_QOS is `default` (dg-launch --qos default sets it for every process).

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 namespace dg::util {
 
 namespace fs = std::filesystem;
@@ -20,7 +22,8 @@ std::set<std::string> dds_shm_files() {
   return out;
 }
 
-std::set<std::string> shm_held() {
+std::set<std::string> shm_held(bool but_this_one) {
+  const std::string self = std::to_string(getpid());
   const std::string dir = "/dev/shm/";
   std::set<std::string> held;
   const auto add = [&](const std::string& path) {
@@ -29,7 +32,7 @@ std::set<std::string> shm_held() {
   std::error_code ec;
   for (const auto& proc : fs::directory_iterator("/proc", ec)) {
     const std::string pid = proc.path().filename().string();
-    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (pid.find_first_not_of("0123456789") != std::string::npos || (but_this_one && pid == self)) continue;
     std::error_code fd_ec;
     for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec)) add(fs::read_symlink(fd.path(), fd_ec).string());
     std::ifstream maps(proc.path() / "maps");
@@ -53,9 +56,9 @@ int port_of(const std::string& name) {
 }
 }  // namespace
 
-std::set<std::string> stale_dds_shm(const std::set<std::string>& before, int domain) {
+std::set<std::string> stale_dds_shm(const std::set<std::string>& before, int domain, bool but_this_one) {
   const int first_port = 7400 + 250 * domain;
-  const auto held = shm_held();
+  const auto held = shm_held(but_this_one);
   std::set<std::string> stale;
   for (const auto& name : dds_shm_files()) {
     const int port = port_of(name);
@@ -65,9 +68,9 @@ std::set<std::string> stale_dds_shm(const std::set<std::string>& before, int dom
   return stale;
 }
 
-std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain) {
+std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain, bool but_this_one) {
   std::set<std::string> removed;
-  for (const auto& name : stale_dds_shm(before, domain)) {
+  for (const auto& name : stale_dds_shm(before, domain, but_this_one)) {
     std::error_code ec;
     if (fs::remove("/dev/shm/" + name, ec)) removed.insert(name);
   }

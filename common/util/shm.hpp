@@ -10,12 +10,13 @@ namespace dg::util {
 
 // The names (without /dev/shm/) of Fast DDS's files there now.
 std::set<std::string> dds_shm_files();
-// The names of the files in /dev/shm that a live process has open or mapped (one pass over /proc).
-std::set<std::string> shm_held();
+// The names of the files in /dev/shm that a live process has open or mapped (one pass over /proc);
+// with `but_this_one`, any live process except the caller.
+std::set<std::string> shm_held(bool but_this_one = false);
 // The stale files of a run on `domain`: every Fast DDS file that is not in `before` and that nobody
-// holds, except the port files (fastrtps_port<N>…) of other domains.
-std::set<std::string> stale_dds_shm(const std::set<std::string>& before, int domain);
+// holds (`but_this_one`: as shm_held), except the port files (fastrtps_port<N>…) of other domains.
+std::set<std::string> stale_dds_shm(const std::set<std::string>& before, int domain, bool but_this_one = false);
 // Removes them; returns the removed.
-std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain);
+std::set<std::string> remove_stale_dds_shm(const std::set<std::string>& before, int domain, bool but_this_one = false);
 
 }  // namespace dg::util

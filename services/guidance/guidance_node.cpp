@@ -78,7 +78,7 @@ int run(const Options& options) {
   spdlog::info("planning at {} Hz on domain {} ({})", options.rate_hz, node.domain(), node.profile());
 
   std::optional<traj::Trajectory> last;
-  bool waiting_logged = false;
+  int waited = 0;  // planning periods without an assignment or a goal
   // The rate is per mission second: at time scale k < 1 the loop waits 1/k times longer in wall time.
   const std::chrono::nanoseconds period(node.clock().to_wall_ns(static_cast<std::int64_t>(1e9 / options.rate_hz)));
   while (util::sleep_while_running(period)) {
@@ -90,8 +90,11 @@ int run(const Options& options) {
     {
       std::lock_guard<std::mutex> lock(in.mutex);
       if (!in.assignment || !in.goal) {
-        if (!waiting_logged) spdlog::info("waiting for an assignment and a goal");
-        waiting_logged = true;
+        // Every few seconds, with what has arrived: a reader that hears nothing at all while
+        // writers are matched tells a deaf transport from a silent publisher.
+        if (waited++ % (5 * static_cast<int>(options.rate_hz) + 1) == 0)
+          spdlog::info("waiting for an assignment ({} writers matched) and a goal ({}); heard so far: {} trajectories, {} maps",
+                       assignments->matched_writers(), goals->matched_writers(), trajectories->accepted(), maps->accepted());
         continue;
       }
       assignment = in.assignment;

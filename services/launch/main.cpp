@@ -125,7 +125,7 @@ std::string stamp() {
 // the profile and the one mission clock.
 std::vector<std::string> child_env(const std::string& profile, const std::string& qos, int domain, double time_scale) {
   const std::vector<std::string> ours = {"DG_PROFILE=", "DG_ENDPOINT_QOS=", "DG_DOMAIN=", "DG_MISSION_T0_NS=",
-                                         "DG_MISSION_WALL0_NS=", "DG_TIME_SCALE="};
+                                         "DG_MISSION_WALL0_NS=", "DG_TIME_SCALE=", "DG_PARTICIPANT_ID="};
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e) {
     const std::string kv = *e;
@@ -236,13 +236,22 @@ int run(const Options& o) {
   const auto processes_json = [&] { write_json(dir / "processes.json", sup.to_json()); };
   // The order of the issue: the recorder first so it hears everything, dg-ctl last.
   std::map<std::string, std::vector<std::string>> command_of;  // for restart faults
+  // Every process its own participant id, a restarted one a new one (dds::NodeOptions::participant_id:
+  // on a killed process's ports a restarted dg-guidance heard none of the transient-local samples).
+  // Past the ids local.xml's peers cover, Fast DDS picks.
+  int next_participant_id = 0;
+  const auto start_process = [&](const std::string& name, const std::vector<std::string>& argv) -> const launch::Process& {
+    std::vector<std::string> env;
+    if (next_participant_id < dds::kParticipantIds) env.push_back("DG_PARTICIPANT_ID=" + std::to_string(next_participant_id++));
+    return sup.start(name, argv, env);
+  };
   const auto launch_in = [&](const std::string& host, const std::string& name, std::vector<std::string> argv) {
     if (netns) {
       const auto in_host = netns->exec_in(host);
       argv.insert(argv.begin(), in_host.begin(), in_host.end());
     }
     command_of[name] = argv;
-    sup.start(name, argv);
+    start_process(name, argv);
   };
   const auto start = [&](const std::string& name, const char* exe, std::vector<std::string> args,
                          const std::string& host = "gs") {
@@ -312,7 +321,7 @@ int run(const Options& o) {
       faulted.insert(i);
       spdlog::info("t = {:.2f} s: fault: killed {} (pid {})", mission_t, fault.process, sup.processes()[i].pid);
       if (fault.restart) {
-        const auto& again = sup.start(fault.process + "-restart", command_of.at(fault.process));
+        const auto& again = start_process(fault.process + "-restart", command_of.at(fault.process));
         spdlog::info("t = {:.2f} s: fault: restarted {} as {} (pid {})", mission_t, fault.process, again.name, again.pid);
         processes_json();
       }

@@ -28,7 +28,8 @@ Supervisor::~Supervisor() {
   stop(all, std::chrono::steady_clock::now() + std::chrono::seconds(1));
 }
 
-const Process& Supervisor::start(const std::string& name, const std::vector<std::string>& argv) {
+const Process& Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
+                                 const std::vector<std::string>& env) {
   const std::string log = log_dir_ + "/" + name + ".log";
   const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(log + ": " + std::strerror(errno));
@@ -37,6 +38,7 @@ const Process& Supervisor::start(const std::string& name, const std::vector<std:
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   for (const auto& e : env_) envp.push_back(const_cast<char*>(e.c_str()));
+  for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
   envp.push_back(nullptr);
   const pid_t parent = getpid();
 
@@ -62,7 +64,7 @@ const Process& Supervisor::start(const std::string& name, const std::vector<std:
   close(fd);
   if (pid < 0) throw std::runtime_error(name + ": fork: " + std::strerror(fork_errno));
   setpgid(pid, pid);  // also here, so that a signal to the group right after start reaches it
-  processes_.push_back({name, pid, log, std::nullopt, 0.0, 0.0});
+  processes_.push_back({name, pid, log, env, std::nullopt, 0.0, 0.0});
   return processes_.back();
 }
 
@@ -119,7 +121,7 @@ nlohmann::json Supervisor::to_json() const {
   for (const auto& p : processes_) {
     nlohmann::json exit = nullptr;
     if (p.exit) exit = {{"code", p.exit->code}, {"signal", p.exit->signal}};
-    out.push_back({{"name", p.name}, {"pid", p.pid}, {"exit", exit}, {"max_rss_mb", p.max_rss_mb},
+    out.push_back({{"name", p.name}, {"pid", p.pid}, {"env", p.env}, {"exit", exit}, {"max_rss_mb", p.max_rss_mb},
                    {"cpu_seconds", p.cpu_seconds}, {"log", p.log}});
   }
   return out;

@@ -27,6 +27,7 @@ struct Process {
   std::string name;  // also the log file's name: <log_dir>/<name>.log
   pid_t pid = -1;
   std::string log;
+  std::vector<std::string> env;    // what it got beyond the common environment
   std::optional<ExitStatus> exit;  // set once reaped
   double max_rss_mb = 0.0;         // from wait4's rusage, once reaped
   double cpu_seconds = 0.0;        // user + system, likewise
@@ -40,9 +41,11 @@ class Supervisor {
   Supervisor(const Supervisor&) = delete;
   Supervisor& operator=(const Supervisor&) = delete;
 
-  // argv[0] is the executable's path. Throws std::runtime_error when the log cannot be opened or
-  // the process cannot be created (a failing exec shows up as exit 127).
-  const Process& start(const std::string& name, const std::vector<std::string>& argv);
+  // argv[0] is the executable's path; `env` is added to the common environment. Throws
+  // std::runtime_error when the log cannot be opened or the process cannot be created (a failing
+  // exec shows up as exit 127).
+  const Process& start(const std::string& name, const std::vector<std::string>& argv,
+                       const std::vector<std::string>& env = {});
 
   // Reaps, without blocking, every child that ended since the last call; returns their indices
   // into processes().
@@ -54,7 +57,7 @@ class Supervisor {
   void stop(const std::vector<std::size_t>& indices, std::chrono::steady_clock::time_point deadline);
 
   const std::vector<Process>& processes() const { return processes_; }
-  // [{name, pid, exit: {code, signal} or null, max_rss_mb, cpu_seconds, log}]
+  // [{name, pid, env, exit: {code, signal} or null, max_rss_mb, cpu_seconds, log}]
   nlohmann::json to_json() const;
 
  private:

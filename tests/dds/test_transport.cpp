@@ -1,11 +1,18 @@
 // Every topic's type and QoS across two processes: this test writes, a `dg-ctl echo` child process
 // reads, both pinned to loopback (profile "local") on a domain of their own.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <mutex>
 #include <optional>
@@ -16,6 +23,7 @@
 #include "msgs/json.hpp"
 #include "samples.hpp"
 #include "support/child.hpp"
+#include "support/shm_cleanup.hpp"
 
 using namespace dg;
 namespace t = dg::test;
@@ -223,6 +231,95 @@ TEST_F(Transport, TheNextDomainDoesNotHearThisOne) {
   writer->write(sample);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(heard.load(), 0) << "domain " << next.domain << " heard domain " << node.domain();
+}
+
+// The participant id fixes the ports (and with them the shared-memory port): given in the options or
+// as DG_PARTICIPANT_ID, which dg-launch sets for every process; nonsense is refused with its name.
+TEST_F(Transport, ParticipantIdFixesThePorts) {
+  // Its metatraffic unicast port on 127.0.0.1 (RTPS: 7400 + 250 domain + 10 + 2 id) is taken.
+  const auto port_taken = [&](int id) {
+    const int s = socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(static_cast<std::uint16_t>(7400 + 250 * node.domain() + 10 + 2 * id));
+    const bool taken = bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0;
+    close(s);
+    return taken;
+  };
+  ASSERT_FALSE(port_taken(50));
+  dds::NodeOptions options("test-id", msg::SENDER_TEST);
+  options.participant_id = 50;
+  dds::Participant fifty(options);
+  EXPECT_TRUE(port_taken(50));
+  ASSERT_FALSE(port_taken(51));
+  setenv("DG_PARTICIPANT_ID", "51", 1);
+  dds::Participant fifty_one(dds::NodeOptions("test-id-env", msg::SENDER_TEST));
+  EXPECT_TRUE(port_taken(51));
+  for (const char* bad : {"5x", "120", "-2"}) {
+    setenv("DG_PARTICIPANT_ID", bad, 1);
+    try {
+      dds::Participant refused(dds::NodeOptions("test-id-bad", msg::SENDER_TEST));
+      ADD_FAILURE() << "DG_PARTICIPANT_ID=" << bad << " was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("DG_PARTICIPANT_ID"), std::string::npos) << e.what();
+    }
+  }
+  unsetenv("DG_PARTICIPANT_ID");
+}
+
+// `dg-ctl echo dg/mission/goal` on a participant id of its own, its output in `log`.
+std::unique_ptr<t::Child> goal_echo(int participant_id, int count, double timeout_s, const std::string& log) {
+  setenv("DG_PARTICIPANT_ID", std::to_string(participant_id).c_str(), 1);
+  auto child = std::make_unique<t::Child>("dg-ctl", std::vector<std::string>{"--log-level", "warn", "echo",
+                                          dds::info(dds::Topic::MissionGoal).name, "--count", std::to_string(count),
+                                          "--timeout", std::to_string(timeout_s)},
+                                          log);
+  unsetenv("DG_PARTICIPANT_ID");
+  return child;
+}
+
+// Why dg-launch starts a restarted service on a participant id never used before. A reader killed
+// with SIGKILL while it waits leaves its shared-memory port behind; a new process on the same
+// participant id (the first free one, as Fast DDS picks) finds it dead, deletes and recreates it,
+// while the writer keeps pushing into the deleted segment: that reader never hears the
+// transient-local goal, as a restarted dg-guidance once did not. On a fresh id it hears it at once.
+// Whether the killed reader was waiting is up to the scheduler, so the stranding is printed, not
+// asserted (stranded in about half the runs here).
+TEST(TransportRestart, AReaderStartedAfterAKillOnAFreshParticipantIdHearsTheGoal) {
+  t::private_domain(7);
+  // Not a Transport case: no participant of this process may outlive the writer below, so that
+  // the cleanup can take what this process still maps (Fast DDS keeps the killed reader's segment).
+  const t::ShmCleanup cleanup(t::ShmCleanup::kAlsoOurs);
+  const std::string dir = ::testing::TempDir() + "/dg-transport-" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  auto last = t::goal(1);
+  {
+    dds::Participant node(dds::NodeOptions("test-goal-writer", msg::SENDER_TEST));
+    auto writer = node.writer<msg::MissionGoal>(dds::Topic::MissionGoal);
+    auto goal = t::goal(0);
+    ASSERT_TRUE(writer->write(goal));
+    {
+      auto killed = goal_echo(40, 2, 30, dir + "/killed.log");
+      ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(10)));
+      ASSERT_TRUE(writer->wait_for_acks(std::chrono::seconds(10)));
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // idle, waiting on its port
+      killed->signal(SIGKILL);
+      killed->wait(std::chrono::seconds(5));
+    }
+    ASSERT_TRUE(writer->write(last));
+    auto same_id = goal_echo(40, 1, 3, dir + "/same-id.log");
+    std::printf("on the killed reader's participant id: %s\n",
+                same_id->wait(std::chrono::seconds(10)) == 0 ? "heard the goal" : "stranded, never heard the goal");
+    auto fresh_id = goal_echo(41, 1, 10, dir + "/fresh-id.log");
+    ASSERT_EQ(fresh_id->wait(std::chrono::seconds(15)), 0) << "on a fresh participant id it never heard the goal";
+  }
+  std::ifstream in(dir + "/fresh-id.log");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(json::parse(line), msgs::to_json(last));
+  in.close();
+  std::filesystem::remove_all(dir);
 }
 
 TEST_F(Transport, KeepAllEventTopicLosesNoneOfTenThousandEvents) {

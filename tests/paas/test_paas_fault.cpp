@@ -17,7 +17,7 @@
 #include "formation/paas.hpp"
 #include "msgs/convert.hpp"
 #include "support/child.hpp"
-#include "util/shm.hpp"
+#include "support/shm_cleanup.hpp"
 
 using namespace dg;
 using namespace std::chrono_literals;
@@ -44,11 +44,7 @@ pid_t spawn_planner(int agent) {
 
 TEST(PaasFault, APlannerKilledMidMissionLeavesTheFormation) {
   test::private_domain(65);
-  // The killed planner cannot remove its shared-memory port: removed at the end if nobody holds it.
-  struct ShmCleanup {
-    ~ShmCleanup() { util::remove_stale_dds_shm(before, std::atoi(std::getenv("DG_DOMAIN"))); }
-    std::set<std::string> before = util::dds_shm_files();
-  } cleanup;
+  const test::ShmCleanup cleanup;  // the killed planner's shared-memory port
   const pid_t planner = spawn_planner(2);
   ASSERT_GT(planner, 0);
   struct Reap {

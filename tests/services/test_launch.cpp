@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include "scenario/scenario.hpp"
 #include "support/child.hpp"
+#include "support/shm_cleanup.hpp"
 #include "util/shm.hpp"
 
 using namespace dg;
@@ -85,11 +86,6 @@ std::set<std::string> stale_shm(const std::set<std::string>& before) {
 
 // Removes, when it goes, what the test's own participant kept held past dg-launch's clean-up: the
 // port files of the children it talked to.
-struct ShmCleanup {
-  ~ShmCleanup() { util::remove_stale_dds_shm(before, std::atoi(std::getenv("DG_DOMAIN"))); }
-  std::set<std::string> before = util::dds_shm_files();
-};
-
 // Waits for a mission's dg-launch and checks what every mission run must show: exit code 0 and a
 // metrics.json with success and no collision. Returns the metrics (not an object when there are
 // none) and dg-launch's log.
@@ -113,7 +109,7 @@ std::pair<json, std::string> finished_mission(test::Child& launch, const RunDir&
 TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
   const auto sc = scenario::load_scenario(kDiamond);
   test::private_domain(100);
-  const ShmCleanup cleanup;  // declared before the participant: runs after it is gone
+  const test::ShmCleanup cleanup;  // declared before the participant: runs after it is gone
   dds::Participant node(dds::NodeOptions("test-launch", msg::SENDER_TEST));
   std::mutex mutex;
   std::map<int, std::vector<traj::Trajectory>> flown;  // agent -> every plan, in arrival order
@@ -260,7 +256,7 @@ std::optional<double> logged_at(const std::string& log, const std::string& what)
 // succeeds with no collision.
 TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
   test::private_domain(90);
-  const ShmCleanup cleanup;
+  const test::ShmCleanup cleanup;
   RunDir dir("faults");
   test::Child launch("dg-launch", {kDiamond, "--fault", "kill:dg-agent-3@4.5", "--fault", "kill:dg-mapper@2.5", "--out",
                                    dir.path.string()},
@@ -295,7 +291,7 @@ TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
 // Without a working restart the drones would brake a second after the last DVS and never arrive.
 TEST(Launch, GuidanceKilledAndRestartedMidMissionPicksTheFormationUp) {
   test::private_domain(120);
-  const ShmCleanup cleanup;
+  const test::ShmCleanup cleanup;
   RunDir dir("restart");
   test::Child launch("dg-launch", {kDiamond, "--fault", "restart:dg-guidance@3", "--out", dir.path.string()}, dir.log());
   const auto [metrics, log] = finished_mission(launch, dir, 60s);
@@ -306,6 +302,14 @@ TEST(Launch, GuidanceKilledAndRestartedMidMissionPicksTheFormationUp) {
   ASSERT_TRUE(by_name.count("dg-guidance") && by_name.count("dg-guidance-restart")) << slurp(dir.path / "processes.json");
   EXPECT_EQ(by_name["dg-guidance"]["exit"]["signal"], SIGKILL);
   EXPECT_EQ(by_name["dg-guidance-restart"]["exit"]["code"], 0);
+  // On a participant id of its own: on the killed one's it could miss every transient-local sample
+  // (TransportRestart.AReaderStartedAfterAKillOnAFreshParticipantIdHearsTheGoal).
+  std::map<json, std::string> id_owner;
+  for (const auto& [name, p] : by_name) {
+    ASSERT_EQ(p["env"].size(), 1u) << p;
+    const auto [it, fresh] = id_owner.emplace(p["env"][0], name);
+    EXPECT_TRUE(fresh) << name << " and " << it->second << " share " << p["env"][0];
+  }
   EXPECT_NE(log.find("fault: restarted dg-guidance as dg-guidance-restart"), std::string::npos) << log;
   std::printf("dg-guidance restarted at 3 s: t_f %s s, min clearance %s m\n", metrics["t_f"].dump().c_str(),
               metrics["min_obstacle_clearance"].dump().c_str());
@@ -317,7 +321,7 @@ TEST(Launch, GuidanceKilledAndRestartedMidMissionPicksTheFormationUp) {
 // where shared memory takes well under 1 ms), and no namespace is left behind.
 TEST(Launch, Diamond4ThroughTheGapOverThe5gBusyLink) {
   test::private_domain(110);
-  const ShmCleanup cleanup;
+  const test::ShmCleanup cleanup;
   RunDir dir("link");
   test::Child launch("dg-launch", {kDiamond, "--link", "5g-busy", "--out", dir.path.string()}, dir.log());
   const pid_t launcher = launch.pid();
