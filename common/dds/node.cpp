@@ -32,6 +32,7 @@
 #include "PointCloudPubSubTypes.h"
 #include "SwarmEventPubSubTypes.h"
 #include "msgs/validate.hpp"
+#include "util/env.hpp"
 
 namespace dg::dds {
 
@@ -73,17 +74,6 @@ constexpr int kMaxInstances = 1000;  // drones in one mission; every id fits (sc
 std::string env_or(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
   return (v && *v) ? std::string(v) : fallback;
-}
-
-int env_int(const char* name, int fallback) {
-  const std::string v = env_or(name, std::to_string(fallback));
-  std::size_t end = 0;
-  try {
-    const int i = std::stoi(v, &end);
-    if (end == v.size()) return i;
-  } catch (const std::exception&) {
-  }
-  throw std::runtime_error(std::string(name) + "=" + v + ": expected an integer");
 }
 
 eprosima::fastrtps::Duration_t seconds(double s) { return eprosima::fastrtps::Duration_t(s); }
@@ -217,13 +207,14 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
     throw std::runtime_error("DG_ENDPOINT_QOS=" + endpoint_qos + ": expected tuned or default");
   core_->default_endpoint_qos = options.default_endpoint_qos || endpoint_qos == "default";
   core_->profile = options.profile.empty() ? env_or("DG_PROFILE", "local") : options.profile;
-  core_->domain = options.domain >= 0 ? options.domain : env_int("DG_DOMAIN", 0);
-  if (core_->domain < 0 || core_->domain > 232) throw std::runtime_error("DDS domain must be in [0, 232]");
-  const int participant_id =
-      options.participant_id >= 0 ? options.participant_id : env_int("DG_PARTICIPANT_ID", -1);
+  const std::int64_t domain = options.domain >= 0 ? options.domain : util::env_int("DG_DOMAIN", 0);
+  if (domain < 0 || domain > 232) throw std::runtime_error("DDS domain must be in [0, 232]");
+  core_->domain = static_cast<int>(domain);
+  const bool id_given = options.participant_id >= 0;
+  const std::int64_t participant_id = id_given ? options.participant_id : util::env_int("DG_PARTICIPANT_ID", -1);
   if (participant_id < -1 || participant_id >= kParticipantIds)
-    throw std::runtime_error("participant id " + std::to_string(participant_id) + " (DG_PARTICIPANT_ID) must be in [0, " +
-                             std::to_string(kParticipantIds - 1) + "]");
+    throw std::runtime_error(std::string(id_given ? "NodeOptions::participant_id" : "DG_PARTICIPANT_ID") + "=" +
+                             std::to_string(participant_id) + ": must be in [0, " + std::to_string(kParticipantIds - 1) + "]");
 
   // Fast DDS makes a participant a discovery-server client only when ROS_DISCOVERY_SERVER is set;
   // without it the 5g profile would fall back to multicast discovery, which carriers drop: the
@@ -236,7 +227,7 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
   fdds::DomainParticipantQos pqos;
   factory->get_participant_qos_from_profile("dg_" + core_->profile, pqos);
   pqos.name(options.name);
-  if (participant_id >= 0) pqos.wire_protocol().participant_id = participant_id;
+  if (participant_id >= 0) pqos.wire_protocol().participant_id = static_cast<std::int32_t>(participant_id);
   // Flow controllers cannot be given in XML on Fast DDS 2.9: the map writer's limiter lives here.
   auto limiter = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
   limiter->name = kMapFlowController;

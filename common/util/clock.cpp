@@ -6,23 +6,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "util/env.hpp"
+
 namespace dg::util {
 
 MissionClock::MissionClock(std::int64_t t0_ns, std::int64_t wall0_ns, double scale)
     : t0_ns_(t0_ns), wall0_ns_(wall0_ns), scale_(scale) {
   if (!(scale > 0.0 && scale <= 1.0)) throw std::invalid_argument("time scale must be in (0, 1]");
 }
-
-namespace {
-std::int64_t env_int(const char* name, std::int64_t fallback) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return fallback;
-  std::size_t used = 0;
-  const long long x = std::stoll(v, &used);
-  if (used != std::string(v).size()) throw std::invalid_argument(std::string(name) + ": not an integer");
-  return x;
-}
-}  // namespace
 
 MissionClock MissionClock::from_env() {
   const char* k = std::getenv("DG_TIME_SCALE");

@@ -84,8 +84,6 @@ std::set<std::string> stale_shm(const std::set<std::string>& before) {
   return util::stale_dds_shm(before, std::atoi(std::getenv("DG_DOMAIN")));
 }
 
-// Removes, when it goes, what the test's own participant kept held past dg-launch's clean-up: the
-// port files of the children it talked to.
 // Waits for a mission's dg-launch and checks what every mission run must show: exit code 0 and a
 // metrics.json with success and no collision. Returns the metrics (not an object when there are
 // none) and dg-launch's log.
