@@ -34,6 +34,8 @@ AgentPlanner::AgentPlanner(const PlannerParams& params) : params_(params) {
           "weights must be positive");
   require(p.obstacle_margin >= 0.0 && p.swarm_margin >= 0.0, "margins must be >= 0");
   require(p.downwash >= 1.0 && std::isfinite(p.downwash), "downwash must be >= 1");
+  require(std::all_of(p.stop_offsets.begin(), p.stop_offsets.end(), [](double o) { return std::isfinite(o); }),
+          "stop_offsets must be finite");
   require(positive(p.check_dt) && p.limit_tolerance >= 1.0 && p.keep_margin >= 0.0,
           "check_dt > 0, limit_tolerance >= 1, keep_margin >= 0");
 }
@@ -64,7 +66,7 @@ bool AgentPlanner::keepable(const PlanInput& input, const Clearance& start, Clea
   return safe(c, start) && (at_rest || end - last_.local_time(input.t0_ns) >= params_.keep_margin);
 }
 
-traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, PlanResult& result) const {
+traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, bool warm_start, PlanResult& result) const {
   const PlannerParams& p = params_;
   const int M = p.pieces;
   const double step = p.horizon / M;
@@ -89,7 +91,7 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, Plan
                                                    : Eigen::Vector3d::UnitY();
   for (int k = 1; k < M; ++k) {
     const double t = k * step;
-    const bool reaches = !last_.empty() && warm + t <= last_.duration();
+    const bool reaches = warm_start && !last_.empty() && warm + t <= last_.duration();
     q.col(k - 1) = (reaches ? Eigen::Vector3d(last_.position(warm + t)) : reachable(t).p) +
                    detour * std::sin(M_PI * k / M) * side;
   }
@@ -113,6 +115,45 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, Plan
   }
 }
 
+double AgentPlanner::overlap(const Clearance& c, const Clearance& start) const {
+  const PlannerParams& p = params_;
+  return std::max({0.0, std::min(p.r_a, start.obstacle) - c.obstacle, std::min(2.0 * p.r_a, start.agents) - c.agents});
+}
+
+void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResult& result) const {
+  const PlannerParams& p = params_;
+  auto measured = [&](const traj::Trajectory& plan) {
+    return measure(plan, input.t0_ns, input.distance, input.others, p.downwash, p.check_dt);
+  };
+  result.trajectory = brake_trajectory(input.start, p.a_max, input.t0_ns);
+  result.clearance = measured(result.trajectory);
+  if (safe(result.clearance, start)) return;
+  // The straight brake runs into something, typically a neighbour flying its plan through where this
+  // drone stops. Stop optimized clear of it instead, at half the braking deceleration, straight on and
+  // to either side; the straight brake stays if every such stop overlaps more.
+  const Eigen::Vector3d& v = input.start.v;
+  const Eigen::Vector3d flat(v.x(), v.y(), 0.0);
+  const Eigen::Vector3d side = flat.norm() > 1e-6 ? Eigen::Vector3d(-flat.y(), flat.x(), 0.0).normalized()
+                                                  : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d straight = input.start.p + v * v.norm() / p.a_max;
+  for (double offset : p.stop_offsets) {
+    PlanInput to_stop = input;
+    const Eigen::Vector3d point = straight + offset * side;
+    to_stop.slot = [point](std::int64_t, double) { return Motion{point, Eigen::Vector3d::Zero()}; };
+    to_stop.extra.clear();  // a baseline's formation cost has no say in how to stop
+    PlanResult scratch;
+    traj::Trajectory plan = solve(to_stop, 0.0, false, scratch);
+    if (plan.empty()) continue;
+    const Clearance c = measured(plan);
+    const bool within_limits = c.speed <= p.limit_tolerance * p.v_max && c.accel <= p.limit_tolerance * p.a_max;
+    if (within_limits && overlap(c, start) < overlap(result.clearance, start)) {
+      result.trajectory = std::move(plan);
+      result.clearance = c;
+      if (safe(c, start)) return;
+    }
+  }
+}
+
 PlanResult AgentPlanner::replan(const PlanInput& input) {
   const auto started = std::chrono::steady_clock::now();
   if (!input.start.p.allFinite() || !input.start.v.allFinite() || !input.start.a.allFinite())
@@ -128,7 +169,7 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
   detours.insert(detours.end(), params_.detours.begin(), params_.detours.end());
   for (double detour : detours) {
     if (!input.slot) break;
-    traj::Trajectory candidate = solve(input, detour, result);
+    traj::Trajectory candidate = solve(input, detour, true, result);
     result.solved = result.solved || !candidate.empty();
     if (candidate.empty()) continue;
     const Clearance c = measure(candidate, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
@@ -147,8 +188,7 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
       result.trajectory = last_;
     } else {
       result.status = PlanStatus::Braking;
-      result.trajectory = brake_trajectory(input.start, params_.a_max, input.t0_ns);
-      result.clearance = measure(result.trajectory, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+      stop(input, start, result);
     }
   }
   last_ = result.trajectory;

@@ -16,8 +16,10 @@
 // times (or, from a start already closer, no closer than the start), |v|, |a| <= limit_tolerance x
 // limits. Otherwise the previous plan is kept if it passes the
 // same check from t0 on and either ends at rest or still runs keep_margin seconds; else the agent
-// brakes to a hover along its current velocity; that is returned even if it fails the check too (its
-// clearance says so), as nothing safer is left. A lost DVS (no slot) takes the same fallback path, so
+// brakes to a hover along its current velocity. When that brake fails the check too, stops optimized
+// clear of obstacles and the others (no slot, ending at rest near the straight stopping point) are
+// tried, and the first that passes is flown, else whichever overlaps least, the brake included: it
+// is returned even if it fails the check (its clearance says so), as nothing safer is left. A lost DVS (no slot) takes the same fallback path, so
 // the agent flies its last plan and then brakes.
 #include <cstdint>
 #include <vector>
@@ -49,6 +51,9 @@ struct PlannerParams {
   double keep_margin = 0.4;  // s a moving previous plan must still run to be kept instead of braking
   // m: a plan that hits an obstacle is solved again from guesses bent this far aside, in this order
   std::vector<double> detours = {1.0, -1.0, 2.0, -2.0};
+  // m: when the straight brake is unsafe, stops optimized clear of what it hits, ending this far to
+  // the side of the straight stopping point, in this order
+  std::vector<double> stop_offsets = {0.0, 0.5, -0.5};
   traj::LbfgsParams lbfgs = [] {
     traj::LbfgsParams p;
     p.max_iterations = 200;
@@ -105,8 +110,13 @@ class AgentPlanner {
   Clearance start_clearance(const PlanInput& input) const;
   bool safe(const Clearance& c, const Clearance& start) const;
   bool keepable(const PlanInput& input, const Clearance& start, Clearance& c) const;
-  // detour: the initial guess bent this far sideways (m, signed) in the middle of the horizon.
-  traj::Trajectory solve(const PlanInput& input, double detour, PlanResult& result) const;
+  // detour: the initial guess bent this far sideways (m, signed) in the middle of the horizon;
+  // warm_start: guess along the last plan where it reaches, else along the slot.
+  traj::Trajectory solve(const PlanInput& input, double detour, bool warm_start, PlanResult& result) const;
+  // How deep c overlaps an obstacle or another agent past what safe() allows, m (0 when safe()).
+  double overlap(const Clearance& c, const Clearance& start) const;
+  // The Braking fallback into result: its trajectory and clearance.
+  void stop(const PlanInput& input, const Clearance& start, PlanResult& result) const;
 
   PlannerParams params_;
   traj::Trajectory last_;

@@ -221,6 +221,9 @@ TEST(AgentPlanner, RejectsBadInput) {
   bad = kParams;
   bad.downwash = 0.5;
   EXPECT_THROW(AgentPlanner{bad}, std::invalid_argument);
+  bad = kParams;
+  bad.stop_offsets.push_back(NAN);
+  EXPECT_THROW(AgentPlanner{bad}, std::invalid_argument);
   AgentPlanner planner(kParams);
   const SlotFunction slot = test::line_slot({0, 0, 1}, {1, 0, 0});
   EXPECT_THROW(planner.replan({at(0.0), State{Eigen::Vector3d::Constant(NAN), {}, {}}, slot, {}, {}, {}}), std::invalid_argument);
@@ -246,6 +249,34 @@ TEST(AgentPlanner, DetoursAroundAnObstacleDeadAhead) {
   EXPECT_EQ(around.status, PlanStatus::Ok);
   EXPECT_GE(around.clearance.obstacle, kParams.r_a);
   EXPECT_GT(around.trajectory.position(around.trajectory.duration()).x(), 3.0) << "it passed the pillar";
+}
+
+// A drone hovers without a DVS while a neighbour's plan flies straight through it at 2 m/s (a
+// neighbour that has not yet heard of it, or cannot brake in time). Braking in place would be hit;
+// the fallback steps aside and stops, clear of the neighbour, within the limits.
+TEST(AgentPlanner, FallbackStopsClearOfANeighbourFlyingThroughTheBrake) {
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(6, 3);
+  c.row(0) = Eigen::RowVector3d(-2.0, 0.0, 1.0);
+  c.row(1) = Eigen::RowVector3d(2.0, 0.0, 0.0);
+  const traj::Trajectory through(at(0.0), Eigen::VectorXd::Constant(1, 2.0), c);  // (0, 0, 1) at 1 s
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}}, SlotFunction(), {through}, {}, {}};
+  const PlannerParams& p = kParams;
+  ASSERT_LT(measure(brake_trajectory(input.start, p.a_max, input.t0_ns), input.t0_ns, {}, {through}, p.downwash,
+                    p.check_dt).agents, 2.0 * p.r_a) << "the brake must be hit: not a test";
+
+  const PlanResult r = AgentPlanner(kParams).replan(input);
+  EXPECT_EQ(r.status, PlanStatus::Braking);
+  const Clearance flown = measure(r.trajectory, input.t0_ns, {}, {through}, p.downwash, p.check_dt);
+  EXPECT_GE(flown.agents, 2.0 * p.r_a);
+  EXPECT_LE(flown.speed, p.limit_tolerance * p.v_max);
+  EXPECT_LE(flown.accel, p.limit_tolerance * p.a_max);
+  EXPECT_TRUE(r.trajectory.position(0.0).isApprox(input.start.p));
+  EXPECT_LE(r.trajectory.velocity(r.trajectory.duration()).norm(), 1e-6) << "it ends at rest";
+  EXPECT_EQ(r.clearance.agents, flown.agents) << "the clearance reported is the one flown";
+
+  PlannerParams straight = kParams;
+  straight.stop_offsets.clear();
+  EXPECT_LT(AgentPlanner(straight).replan(input).clearance.agents, 2.0 * p.r_a) << "without the stops it is hit";
 }
 
 }  // namespace
