@@ -50,6 +50,10 @@ Clearance AgentPlanner::start_clearance(const PlanInput& input) const {
   return c;
 }
 
+Clearance AgentPlanner::measured(const PlanInput& input, const traj::Trajectory& plan) const {
+  return measure(plan, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+}
+
 bool AgentPlanner::safe(const Clearance& c, const Clearance& start) const {
   const PlannerParams& p = params_;
   constexpr double kRounding = 1e-6;  // m: the plan's first sample is the start state up to rounding
@@ -60,7 +64,7 @@ bool AgentPlanner::safe(const Clearance& c, const Clearance& start) const {
 
 bool AgentPlanner::keepable(const PlanInput& input, const Clearance& start, Clearance& c) const {
   if (last_.empty()) return false;
-  c = measure(last_, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+  c = measured(input, last_);
   const double end = last_.duration();
   const bool at_rest = last_.velocity(end).norm() < 1e-6 && last_.acceleration(end).norm() < 1e-6;
   return safe(c, start) && (at_rest || end - last_.local_time(input.t0_ns) >= params_.keep_margin);
@@ -122,11 +126,8 @@ double AgentPlanner::overlap(const Clearance& c, const Clearance& start) const {
 
 void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResult& result) const {
   const PlannerParams& p = params_;
-  auto measured = [&](const traj::Trajectory& plan) {
-    return measure(plan, input.t0_ns, input.distance, input.others, p.downwash, p.check_dt);
-  };
   result.trajectory = brake_trajectory(input.start, p.a_max, input.t0_ns);
-  result.clearance = measured(result.trajectory);
+  result.clearance = measured(input, result.trajectory);
   if (safe(result.clearance, start)) return;
   // The straight brake runs into something, typically a neighbour flying its plan through where this
   // drone stops. Stop optimized clear of it instead, at half the braking deceleration, straight on and
@@ -144,7 +145,7 @@ void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResu
     PlanResult scratch;
     traj::Trajectory plan = solve(to_stop, 0.0, false, scratch);
     if (plan.empty()) continue;
-    const Clearance c = measured(plan);
+    const Clearance c = measured(input, plan);
     const bool within_limits = c.speed <= p.limit_tolerance * p.v_max && c.accel <= p.limit_tolerance * p.a_max;
     if (within_limits && overlap(c, start) < overlap(result.clearance, start)) {
       result.trajectory = std::move(plan);
@@ -172,7 +173,7 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
     traj::Trajectory candidate = solve(input, detour, true, result);
     result.solved = result.solved || !candidate.empty();
     if (candidate.empty()) continue;
-    const Clearance c = measure(candidate, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+    const Clearance c = measured(input, candidate);
     if (detour == 0.0) result.candidate = c;
     if (safe(c, start)) {
       result.status = PlanStatus::Ok;

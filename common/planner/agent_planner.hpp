@@ -108,6 +108,7 @@ class AgentPlanner {
   // Of the start state alone. A plan from a state already closer than the limits (another agent
   // changed its plan late) is safe when it gets no closer: otherwise no plan could ever pass again.
   Clearance start_clearance(const PlanInput& input) const;
+  Clearance measured(const PlanInput& input, const traj::Trajectory& plan) const;  // from input.t0_ns on
   bool safe(const Clearance& c, const Clearance& start) const;
   bool keepable(const PlanInput& input, const Clearance& start, Clearance& c) const;
   // detour: the initial guess bent this far sideways (m, signed) in the middle of the horizon;
