@@ -119,11 +119,6 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, bool
   }
 }
 
-double AgentPlanner::overlap(const Clearance& c, const Clearance& start) const {
-  const PlannerParams& p = params_;
-  return std::max({0.0, std::min(p.r_a, start.obstacle) - c.obstacle, std::min(2.0 * p.r_a, start.agents) - c.agents});
-}
-
 void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResult& result) const {
   const PlannerParams& p = params_;
   result.trajectory = brake_trajectory(input.start, p.a_max, input.t0_ns);
@@ -131,7 +126,8 @@ void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResu
   if (safe(result.clearance, start)) return;
   // The straight brake runs into something, typically a neighbour flying its plan through where this
   // drone stops. Stop optimized clear of it instead, at half the braking deceleration, straight on and
-  // to either side; the straight brake stays if every such stop overlaps more.
+  // to either side. An optimized stop that fails the check too is not flown: neighbours braking at
+  // the same time each took the one that overlapped least, and steered into each other.
   const Eigen::Vector3d& v = input.start.v;
   const Eigen::Vector3d flat(v.x(), v.y(), 0.0);
   const Eigen::Vector3d side = flat.norm() > 1e-6 ? Eigen::Vector3d(-flat.y(), flat.x(), 0.0).normalized()
@@ -145,12 +141,10 @@ void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResu
     PlanResult scratch;
     traj::Trajectory plan = solve(to_stop, 0.0, false, scratch);
     if (plan.empty()) continue;
-    const Clearance c = measured(input, plan);
-    const bool within_limits = c.speed <= p.limit_tolerance * p.v_max && c.accel <= p.limit_tolerance * p.a_max;
-    if (within_limits && overlap(c, start) < overlap(result.clearance, start)) {
+    if (const Clearance c = measured(input, plan); safe(c, start)) {
       result.trajectory = std::move(plan);
       result.clearance = c;
-      if (safe(c, start)) return;
+      return;
     }
   }
 }

@@ -18,8 +18,8 @@
 // same check from t0 on and either ends at rest or still runs keep_margin seconds; else the agent
 // brakes to a hover along its current velocity. When that brake fails the check too, stops optimized
 // clear of obstacles and the others (no slot, ending at rest near the straight stopping point) are
-// tried, and the first that passes is flown, else whichever overlaps least, the brake included: it
-// is returned even if it fails the check (its clearance says so), as nothing safer is left. A lost DVS (no slot) takes the same fallback path, so
+// tried, and the first that passes is flown; if none does, the brake is returned even though it
+// fails the check (its clearance says so), as nothing safer is left. A lost DVS (no slot) takes the same fallback path, so
 // the agent flies its last plan and then brakes.
 #include <cstdint>
 #include <vector>
@@ -114,8 +114,6 @@ class AgentPlanner {
   // detour: the initial guess bent this far sideways (m, signed) in the middle of the horizon;
   // warm_start: guess along the last plan where it reaches, else along the slot.
   traj::Trajectory solve(const PlanInput& input, double detour, bool warm_start, PlanResult& result) const;
-  // How deep c overlaps an obstacle or another agent past what safe() allows, m (0 when safe()).
-  double overlap(const Clearance& c, const Clearance& start) const;
   // The Braking fallback into result: its trajectory and clearance.
   void stop(const PlanInput& input, const Clearance& start, PlanResult& result) const;
 

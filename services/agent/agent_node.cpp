@@ -16,6 +16,7 @@
 #include "SwarmEvent.h"
 #include "dds/node.hpp"
 #include "formation/outline.hpp"
+#include "metrics/metrics.hpp"
 #include "msgs/convert.hpp"
 #include "planner/replan_queue.hpp"
 #include "util/process.hpp"
@@ -29,6 +30,7 @@ struct Drone {
   std::optional<planner::State> odom;  // what the vehicle reports
   std::vector<msgs::Cloud> scans;      // received since the last replan, oldest first
   std::unique_ptr<dds::Writer<msg::AgentTrajectory>> out;
+  std::optional<std::int64_t> last_t0;  // of its last replan, mission ns
 };
 
 struct Inbox {
@@ -133,6 +135,9 @@ int run(const Options& options) {
   std::optional<std::uint64_t> outline_seq;  // the assignment `outline` was computed for
   std::set<int> outline;
   std::uint64_t plans = 0, late_plans = 0;  // late: solved only after the start it was given
+  // Mission time between a drone's replans. Its p99 well past the period means the host fell behind
+  // (in emulation, the CPU): every drone then flies its plans longer than the planner assumes.
+  std::vector<double> intervals;  // s
   double latest_s = 0;
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     if (const std::int64_t now = node.clock().now_ns(); now >= next_cycle) {
@@ -181,6 +186,8 @@ int run(const Options& options) {
       const auto result = d.agent.plan(t0, *d.odom, assignment ? &*assignment : nullptr,
                                        dvs_now ? &*dvs_now : nullptr, others);
       ++plans;
+      if (d.last_t0) intervals.push_back(1e-9 * static_cast<double>(t0 - *d.last_t0));
+      d.last_t0 = t0;
       if (const std::int64_t solved = node.clock().now_ns(); solved > t0) {
         ++late_plans;
         latest_s = std::max(latest_s, 1e-9 * static_cast<double>(solved - t0));
@@ -204,6 +211,15 @@ int run(const Options& options) {
   }
   spdlog::info("{} plans, {} solved after their start (up to {:.3f} s of mission time late; --lead {} s); {} scans "
                "dropped unmapped behind a stall", plans, late_plans, latest_s, options.lead_s, in.scans_dropped);
+  if (!intervals.empty()) {
+    std::sort(intervals.begin(), intervals.end());
+    const double p99 = metrics::nearest_rank(intervals, 0.99);
+    const bool behind = p99 > 2e-9 * static_cast<double>(period);
+    spdlog::log(behind ? spdlog::level::warn : spdlog::level::info,
+                "replan interval per drone, mission time: median {:.2f} s, p99 {:.2f} s, max {:.2f} s{}",
+                metrics::nearest_rank(intervals, 0.5), p99, intervals.back(),
+                behind ? ": the host fell behind its period (a lower --time-scale or fewer drones per host)" : "");
+  }
   spdlog::info("dropped invalid samples: assignments {}, dvs {}, trajectories {}, odometry {}, scans {}, events {}",
                assignments->dropped(), dvs->dropped(), trajectories->dropped(), odom->dropped(), scans->dropped(),
                events->dropped());
