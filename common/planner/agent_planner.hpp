@@ -19,8 +19,8 @@
 // brakes to a hover along its current velocity. When that brake fails the check too, stops optimized
 // clear of obstacles and the others (no slot, ending at rest near the straight stopping point) are
 // tried, and the first that passes is flown; if none does, the brake is returned even though it
-// fails the check (its clearance says so), as nothing safer is left. A lost DVS (no slot) takes the same fallback path, so
-// the agent flies its last plan and then brakes.
+// fails the check (its clearance says so), as nothing safer is left. A lost DVS (no slot) takes the
+// same fallback path, so the agent flies its last plan and then brakes.
 #include <cstdint>
 #include <vector>
 
