@@ -10,6 +10,15 @@
 #include "traj/objective.hpp"
 
 namespace dg::planner {
+namespace {
+
+// The horizontal unit vector to the left of direction d; +y when d is vertical or zero.
+Eigen::Vector3d horizontal_side(const Eigen::Vector3d& d) {
+  const Eigen::Vector3d left(-d.y(), d.x(), 0.0);
+  return left.norm() > 1e-6 ? Eigen::Vector3d(left.normalized()) : Eigen::Vector3d::UnitY();
+}
+
+}  // namespace
 
 const char* to_string(PlanStatus status) {
   switch (status) {
@@ -90,9 +99,7 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, bool
 
   Eigen::MatrixXd q(3, M - 1);
   const double warm = last_.empty() ? 0.0 : last_.local_time(input.t0_ns);
-  const Eigen::Vector3d ahead(end.p.x() - input.start.p.x(), end.p.y() - input.start.p.y(), 0.0);
-  const Eigen::Vector3d side = ahead.norm() > 1e-6 ? Eigen::Vector3d(-ahead.y(), ahead.x(), 0.0).normalized()
-                                                   : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d side = horizontal_side(end.p - input.start.p);
   for (int k = 1; k < M; ++k) {
     const double t = k * step;
     const bool reaches = warm_start && !last_.empty() && warm + t <= last_.duration();
@@ -129,15 +136,13 @@ void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResu
   // to either side. An optimized stop that fails the check too is not flown: neighbours braking at
   // the same time each took the one that overlapped least, and steered into each other.
   const Eigen::Vector3d& v = input.start.v;
-  const Eigen::Vector3d flat(v.x(), v.y(), 0.0);
-  const Eigen::Vector3d side = flat.norm() > 1e-6 ? Eigen::Vector3d(-flat.y(), flat.x(), 0.0).normalized()
-                                                  : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d side = horizontal_side(v);
   const Eigen::Vector3d straight = input.start.p + v * v.norm() / p.a_max;
+  PlanInput to_stop = input;
+  to_stop.extra.clear();  // a baseline's formation cost has no say in how to stop
   for (double offset : p.stop_offsets) {
-    PlanInput to_stop = input;
     const Eigen::Vector3d point = straight + offset * side;
     to_stop.slot = [point](std::int64_t, double) { return Motion{point, Eigen::Vector3d::Zero()}; };
-    to_stop.extra.clear();  // a baseline's formation cost has no say in how to stop
     PlanResult scratch;
     traj::Trajectory plan = solve(to_stop, 0.0, false, scratch);
     if (plan.empty()) continue;
