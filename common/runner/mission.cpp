@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 #include "formation/outline.hpp"
 #include "map/mapper.hpp"
@@ -37,6 +38,12 @@ struct Drone {
   sim::Vehicle vehicle;
   sim::Lidar lidar;
   planner::Agent agent;
+  std::uint64_t late_state;  // RunOptions::late_replans' stream
+  // Whether this cycle's replan is missed: true with probability p (splitmix64's next output).
+  bool late(double p) {
+    late_state += 0x9E3779B97F4A7C15ull;
+    return p > 0.0 && static_cast<double>(util::splitmix64(late_state) >> 11) * 0x1.0p-53 < p;
+  }
 };
 
 class Mission {
@@ -136,7 +143,8 @@ class Mission {
       agent.planner.v_max = sc_.agents.v_max;
       agent.planner.a_max = sc_.agents.a_max;
       agent.ground_z = sc_.world.ground_z();
-      drones_.emplace(id, Drone{sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar), planner::Agent(id, agent)});
+      drones_.emplace(id, Drone{sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar), planner::Agent(id, agent),
+                                util::stream_seed(seed_, id, util::kLateStream)});
     }
     meter_.event(to_s(now_), e, before, static_cast<int>(drones_.size()), starts_recovery);
     return true;
@@ -287,8 +295,12 @@ class Mission {
     };
     const auto replans = [&] {
       std::deque<std::size_t> queue;
-      for (std::size_t k = 0; k < drones.size(); ++k) queue.push_back(k);
       std::vector<int> extra(drones.size(), 0);
+      for (std::size_t k = 0; k < drones.size(); ++k)
+        if (drones[k]->late(options_.late_replans))
+          extra[k] = planner::kMaxConflictReplans;  // nor any conflict replan
+        else
+          queue.push_back(k);
       while (!queue.empty()) {
         const std::size_t k = queue.front();
         queue.pop_front();
@@ -376,6 +388,8 @@ class Mission {
 }  // namespace
 
 metrics::Summary run_mission(const scenario::Scenario& scenario, const RunOptions& options) {
+  if (!(options.late_replans >= 0.0 && options.late_replans < 1.0))
+    throw std::invalid_argument("RunOptions: late_replans must be in [0, 1)");
   return Mission(scenario, options).run();
 }
 

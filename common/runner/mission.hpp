@@ -52,6 +52,10 @@ struct RunOptions {
   double agent_lead_s = 0.05;     // a plan starts this far ahead of the cycle (as in dg-agent)
   double guidance_lead_s = 0.1;   // as in dg-guidance
   std::string out_dir;            // non-empty: keep the run there (runner/recording.hpp)
+  // Stress: each cycle, each drone misses its replan with this probability (its own seeded stream),
+  // as a drone whose dg-agent host fell behind: it flies on its last plan and answers no conflict
+  // that cycle. In [0, 1), else run_mission throws std::invalid_argument.
+  double late_replans = 0.0;
   // Drones sense and plan side by side on this many threads (<= 0: one per core). The metrics do
   // not depend on it.
   int threads = 0;

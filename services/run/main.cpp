@@ -30,6 +30,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--accel-noise", options.vehicle.accel_noise, "second-order: acceleration noise sigma, m/s^2")
       ->capture_default_str();
+  app.add_option("--late-replans", options.late_replans,
+                 "stress: the probability that a drone misses a replan, per drone and cycle, as behind a late host")
+      ->check(CLI::Range(0.0, 0.999))
+      ->capture_default_str();
   app.add_option("--threads", options.threads, "drones sense and plan on this many threads (0: one per core)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);

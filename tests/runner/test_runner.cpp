@@ -98,6 +98,24 @@ TEST(Runner, SecondOrderVehicleFliesTheMissionToo) {
   EXPECT_NE(s.min_agent_distance, fly("diamond4-leave").min_agent_distance) << "not the ideal flight";
 }
 
+// The late-host stress: drones miss about that share of their replans, the same ones whatever the
+// threads, and this mission is still flown safely with 30 % of them missed.
+TEST(Runner, LateReplansAreMissedReproduciblyAndTheMissionStaysSafe) {
+  const auto base = fly("diamond4-leave");
+  RunOptions late;
+  late.late_replans = 0.3;
+  late.threads = 1;
+  const auto a = fly("diamond4-leave", late);
+  expect_safe_success(a, "diamond4-leave, 30 % of replans missed");
+  const double share = double(a.compute.at("agent").calls) / double(base.compute.at("agent").calls);
+  EXPECT_GT(share, 0.5);
+  EXPECT_LT(share, 0.85);
+  late.threads = 3;
+  EXPECT_EQ(without_wall_times(fly("diamond4-leave", late)), without_wall_times(a));
+  late.late_replans = 1.0;
+  EXPECT_THROW(fly("diamond4-leave", late), std::invalid_argument);
+}
+
 std::size_t lines(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::size_t n = 0;
