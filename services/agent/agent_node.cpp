@@ -67,7 +67,7 @@ int run(const Options& options) {
   std::vector<Drone> drones;
   for (int id : options.ids)
     drones.push_back({planner::Agent(id, options.agent), std::nullopt, {},
-                      node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id)});
+                      node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id), std::nullopt});
   auto clouds = node.writer<msg::PointCloud>(dds::Topic::SwarmCloud);
   auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
                                                            [&](const msg::FormationAssignment& m) {
@@ -157,7 +157,7 @@ int run(const Options& options) {
         if (!(next = queue.next())) break;
         now = node.clock().now_ns();
         Drone& d = *by_id.at(*next);
-        if (in.rejoined.erase(*next)) d = Drone{planner::Agent(*next, options.agent), std::nullopt, {}, std::move(d.out)};
+        if (in.rejoined.erase(*next)) d = Drone{planner::Agent(*next, options.agent), std::nullopt, {}, std::move(d.out), std::nullopt};
         if (in.left.count(*next)) continue;
         if (auto it = in.odom.find(*next); it != in.odom.end()) d.odom = it->second;
         if (!d.odom) continue;  // the vehicle has not reported yet: it has not joined
