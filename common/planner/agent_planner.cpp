@@ -45,8 +45,10 @@ AgentPlanner::AgentPlanner(const PlannerParams& params) : params_(params) {
   require(p.downwash >= 1.0 && std::isfinite(p.downwash), "downwash must be >= 1");
   require(std::all_of(p.stop_offsets.begin(), p.stop_offsets.end(), [](double o) { return std::isfinite(o); }),
           "stop_offsets must be finite");
-  require(positive(p.check_dt) && p.limit_tolerance >= 1.0 && p.keep_margin >= 0.0,
-          "check_dt > 0, limit_tolerance >= 1, keep_margin >= 0");
+  require(std::all_of(p.gentle_brakes.begin(), p.gentle_brakes.end(), [](double f) { return f > 0.0 && f < 1.0; }),
+          "gentle_brakes must be in (0, 1)");
+  require(positive(p.check_dt) && p.limit_tolerance >= 1.0 && p.keep_margin >= 0.0 && p.check_window > 0.0,
+          "check_dt > 0, limit_tolerance >= 1, keep_margin >= 0, check_window > 0");
 }
 
 Clearance AgentPlanner::start_clearance(const PlanInput& input) const {
@@ -60,15 +62,24 @@ Clearance AgentPlanner::start_clearance(const PlanInput& input) const {
 }
 
 Clearance AgentPlanner::measured(const PlanInput& input, const traj::Trajectory& plan) const {
-  return measure(plan, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt);
+  return measure(plan, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt,
+                 params_.check_window);
+}
+
+double AgentPlanner::agents_bound(const Clearance& start) const {
+  constexpr double kRounding = 1e-6;  // m: the plan's first sample is the start state up to rounding
+  return std::min(2.0 * params_.r_a, start.agents - kRounding);
+}
+
+bool AgentPlanner::clear(const Clearance& c, const Clearance& start) const {
+  const PlannerParams& p = params_;
+  constexpr double kRounding = 1e-6;
+  return c.obstacle >= std::min(p.r_a, start.obstacle - kRounding) && c.speed <= p.limit_tolerance * p.v_max &&
+         c.accel <= p.limit_tolerance * p.a_max;
 }
 
 bool AgentPlanner::safe(const Clearance& c, const Clearance& start) const {
-  const PlannerParams& p = params_;
-  constexpr double kRounding = 1e-6;  // m: the plan's first sample is the start state up to rounding
-  return c.obstacle >= std::min(p.r_a, start.obstacle - kRounding) &&
-         c.agents >= std::min(2.0 * p.r_a, start.agents - kRounding) && c.speed <= p.limit_tolerance * p.v_max &&
-         c.accel <= p.limit_tolerance * p.a_max;
+  return clear(c, start) && c.agents >= agents_bound(start);
 }
 
 bool AgentPlanner::keepable(const PlanInput& input, const Clearance& start, Clearance& c) const {
@@ -130,7 +141,28 @@ void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResu
   const PlannerParams& p = params_;
   result.trajectory = brake_trajectory(input.start, p.a_max, input.t0_ns);
   result.clearance = measured(input, result.trajectory);
-  if (safe(result.clearance, start)) return;
+  if (safe(result.clearance, start) || stop_aside(input, start, result)) return;
+  // Nothing stops clear of the others' plans: typically a neighbour close behind, whose plan runs
+  // through every stopping point ahead. It will brake too once it hears of this one, a replan or two
+  // late; braking gentler gives it that time, and braking straight on steers into no one.
+  const auto conflict = [&](const traj::Trajectory& brake) {
+    return time_to_conflict(brake, input.t0_ns, input.others, agents_bound(start), p.downwash, p.check_dt,
+                            p.check_window);
+  };
+  double latest = conflict(result.trajectory);
+  for (double fraction : p.gentle_brakes) {
+    traj::Trajectory brake = brake_trajectory(input.start, fraction * p.a_max, input.t0_ns);
+    const Clearance c = measured(input, brake);
+    if (const double t = conflict(brake); clear(c, start) && t > latest) {
+      latest = t;
+      result.trajectory = std::move(brake);
+      result.clearance = c;
+    }
+  }
+}
+
+bool AgentPlanner::stop_aside(const PlanInput& input, const Clearance& start, PlanResult& result) const {
+  const PlannerParams& p = params_;
   // The straight brake runs into something, typically a neighbour flying its plan through where this
   // drone stops. Stop optimized clear of it instead, at half the braking deceleration, straight on and
   // to either side. An optimized stop that fails the check too is not flown: neighbours braking at
@@ -149,9 +181,10 @@ void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResu
     if (const Clearance c = measured(input, plan); safe(c, start)) {
       result.trajectory = std::move(plan);
       result.clearance = c;
-      return;
+      return true;
     }
   }
+  return false;
 }
 
 PlanResult AgentPlanner::replan(const PlanInput& input) {

@@ -11,15 +11,17 @@
 // Initial guess: the previous plan at the same absolute times where it reaches, else the slot (pulled
 // in the same way); when that plan hits an obstacle, the same guess bent sideways (`detours`).
 //
-// After the solve the plan is measured densely (planner/safety.hpp). It is returned only if it passes:
+// After the solve the plan is measured densely over its first check_window seconds
+// (planner/safety.hpp). It is returned only if it passes:
 // obstacle distance >= r_a, downwash distance to every other agent >= 2 r_a at the same absolute
 // times (or, from a start already closer, no closer than the start), |v|, |a| <= limit_tolerance x
 // limits. Otherwise the previous plan is kept if it passes the
 // same check from t0 on and either ends at rest or still runs keep_margin seconds; else the agent
 // brakes to a hover along its current velocity. When that brake fails the check too, stops optimized
 // clear of obstacles and the others (no slot, ending at rest near the straight stopping point) are
-// tried, and the first that passes is flown; if none does, the brake is returned even though it
-// fails the check (its clearance says so), as nothing safer is left. A lost DVS (no slot) takes the
+// tried, and the first that passes is flown. If none does, a straight brake is returned even though
+// it fails the check (its clearance says so), as nothing safer is left: of those at a_max and
+// gentler (`gentle_brakes`) that keep clear of obstacles, the one the others' plans meet last. A lost DVS (no slot) takes the
 // same fallback path, so the agent flies its last plan and then brakes.
 #include <cstdint>
 #include <vector>
@@ -47,6 +49,11 @@ struct PlannerParams {
   double swarm_margin = 0.15;
   double downwash = 2.0;  // z semi-axis / horizontal semi-axis of the agent-agent ellipsoid
   double check_dt = 0.01;  // s between safety-check samples
+  // s of a plan the check covers from its start. A conflict further on is left to the replans to
+  // come: until one of them succeeds the plan is flown, and a brake from inside the window, even
+  // after a few late replans, still stops short of it. Checking the whole horizon made drones brake
+  // hard for trees 2 s ahead, into the path of the drone behind.
+  double check_window = 1.5;
   double limit_tolerance = 1.05;
   double keep_margin = 0.4;  // s a moving previous plan must still run to be kept instead of braking
   // m: a plan that hits an obstacle is solved again from guesses bent this far aside, in this order
@@ -54,6 +61,9 @@ struct PlannerParams {
   // m: when the straight brake is unsafe, stops optimized clear of what it hits, ending this far to
   // the side of the straight stopping point, in this order
   std::vector<double> stop_offsets = {0.0, 0.5, -0.5};
+  // fractions of a_max: when no stop passes, straight brakes this gentle are tried beside the full one,
+  // and the one the others' plans meet last is flown
+  std::vector<double> gentle_brakes = {0.5, 1.0 / 3.0};
   traj::LbfgsParams lbfgs = [] {
     traj::LbfgsParams p;
     p.max_iterations = 200;
@@ -109,6 +119,8 @@ class AgentPlanner {
   // changed its plan late) is safe when it gets no closer: otherwise no plan could ever pass again.
   Clearance start_clearance(const PlanInput& input) const;
   Clearance measured(const PlanInput& input, const traj::Trajectory& plan) const;  // from input.t0_ns on
+  double agents_bound(const Clearance& start) const;               // the check's least swarm distance
+  bool clear(const Clearance& c, const Clearance& start) const;     // the check but for the agents
   bool safe(const Clearance& c, const Clearance& start) const;
   bool keepable(const PlanInput& input, const Clearance& start, Clearance& c) const;
   // detour: the initial guess bent this far sideways (m, signed) in the middle of the horizon;
@@ -116,6 +128,8 @@ class AgentPlanner {
   traj::Trajectory solve(const PlanInput& input, double detour, bool warm_start, PlanResult& result) const;
   // The Braking fallback into result: its trajectory and clearance.
   void stop(const PlanInput& input, const Clearance& start, PlanResult& result) const;
+  // The optimized stops of `stop_offsets`: the first that passes into result; false if none does.
+  bool stop_aside(const PlanInput& input, const Clearance& start, PlanResult& result) const;
 
   PlannerParams params_;
   traj::Trajectory last_;

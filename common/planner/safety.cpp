@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -10,11 +11,13 @@ namespace dg::planner {
 
 namespace {
 
-// The sample times of measure(): every dt from max(from, t0) to the end of the plan, and the end.
+// The sample times of measure(): every dt from max(from, t0) for `window` seconds or to the end of
+// the plan, and the last.
 struct Samples {
-  Samples(const traj::Trajectory& plan, std::int64_t from_ns, double dt_)
+  Samples(const traj::Trajectory& plan, std::int64_t from_ns, double dt_,
+          double window = std::numeric_limits<double>::infinity())
       : begin(std::clamp(plan.local_time(from_ns), 0.0, plan.duration())),
-        end(plan.duration()),
+        end(std::min(plan.duration(), begin + window)),
         dt(dt_),
         last(static_cast<int>(std::ceil((end - begin) / dt))) {}
   double t(int k) const { return std::min(begin + k * dt, end); }
@@ -33,8 +36,9 @@ double jumps(const traj::Trajectory& x) {
   return sum;
 }
 
-// Visits the pair's swarm distances at the samples, a block of kBlock at a time: first the middle
-// one, then — unless skip(middle, slack) says no sample of the block can matter — every sample.
+// Visits the pair's swarm distances at the samples, visit(k, distance), a block of kBlock at a time:
+// first the middle one, then — unless skip(middle, slack) says no sample of the block can matter —
+// every sample.
 // swarm_distance is 1-Lipschitz in the relative position, which within a block moves at most
 // `slack` from the middle (the speed bounds of both times half a block, plus any jumps). Stops
 // when visit returns true; returns whether it did.
@@ -54,10 +58,10 @@ bool visit_pair(const traj::Trajectory& plan, Position&& position, const Samples
     const int last = std::min(first + kBlock - 1, samples.last);
     const int middle = std::min(first + kBlock / 2, last);
     const double d = distance(middle);
-    if (visit(d)) return true;
+    if (visit(middle, d)) return true;
     if (skip(d, slack)) continue;
     for (int k = first; k <= last; ++k)
-      if (k != middle && visit(distance(k))) return true;
+      if (k != middle && visit(k, distance(k))) return true;
   }
   return false;
 }
@@ -70,9 +74,10 @@ void require_plan(const traj::Trajectory& plan, double dt, const char* who) {
 }  // namespace
 
 Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const DistanceFunction& distance,
-                  const std::vector<traj::Trajectory>& others, double downwash, double dt) {
+                  const std::vector<traj::Trajectory>& others, double downwash, double dt, double window) {
   require_plan(plan, dt, "measure");
-  const Samples samples(plan, from_ns, dt);
+  if (!(window > 0.0)) throw std::invalid_argument("measure: window must be positive");
+  const Samples samples(plan, from_ns, dt, window);
   std::vector<Eigen::Vector3d> p(std::size_t(samples.last) + 1);
   Clearance c;
   for (int k = 0; k <= samples.last; ++k) {
@@ -88,7 +93,7 @@ Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const Dist
       visit_pair(
           plan, [&](int k) { return p[std::size_t(k)]; }, samples, other, downwash,
           [&](double d, double slack) { return d - slack >= c.agents; },
-          [&](double d) {
+          [&](int, double d) {
             c.agents = std::min(c.agents, d);
             return false;
           });
@@ -102,7 +107,24 @@ bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj:
   const Samples samples(plan, from_ns, dt);
   return visit_pair(
       plan, [&](int k) { return Eigen::Vector3d(plan.position(samples.t(k))); }, samples, other, downwash,
-      [&](double d, double slack) { return d - slack >= threshold; }, [&](double d) { return d < threshold; });
+      [&](double d, double slack) { return d - slack >= threshold; }, [&](int, double d) { return d < threshold; });
+}
+
+double time_to_conflict(const traj::Trajectory& plan, std::int64_t from_ns, const std::vector<traj::Trajectory>& others,
+                        double threshold, double downwash, double dt, double window) {
+  require_plan(plan, dt, "time_to_conflict");
+  const Samples samples(plan, from_ns, dt, window);
+  int first = samples.last + 1;
+  for (const traj::Trajectory& other : others)
+    if (!other.empty())
+      visit_pair(
+          plan, [&](int k) { return Eigen::Vector3d(plan.position(samples.t(k))); }, samples, other, downwash,
+          [&](double d, double slack) { return d - slack >= threshold; },
+          [&](int k, double d) {
+            if (d < threshold) first = std::min(first, k);
+            return false;
+          });
+  return first > samples.last ? std::numeric_limits<double>::infinity() : samples.t(first) - samples.begin;
 }
 
 traj::Trajectory brake_trajectory(const State& state, double a_max, std::int64_t t0_ns) {

@@ -146,12 +146,15 @@ TEST(AgentPlanner, KeepsOutOfAnotherAgentsDownwash) {
   EXPECT_LE((agents[1].state(at(5.0)).p - hover).norm(), 0.05) << "the hovering agent held its slot";
 }
 
-// A slot that runs into a wall: the fresh plan must end inside it, so it fails the check. The previous
-// plan is kept while it is safe and long enough, then the agent brakes.
+// A slot that runs into a wall: the fresh plan must end inside it, so it fails the check (over the
+// whole plan here, so that a wall 2 s ahead counts). The previous plan is kept while it is safe and
+// long enough, then the agent brakes.
 TEST(AgentPlanner, UnsafeSolveKeepsPreviousThenBrakes) {
   const DistanceFunction wall = test::boxes({{Eigen::Vector3d(3.6, 0, 1.5), Eigen::Vector3d(0.4, 5.0, 3.0)}});
   const SlotFunction slot = test::line_slot({0, 0, 1}, {1, 0, 0});
-  AgentPlanner planner(kParams);
+  PlannerParams whole = kParams;
+  whole.check_window = 10.0;
+  AgentPlanner planner(whole);
   const PlanResult first = planner.replan({at(0.0), State{{0, 0, 1}, {1, 0, 0}, {0, 0, 0}}, slot, {}, wall, {}});
   ASSERT_EQ(first.status, PlanStatus::Ok);
   const traj::Trajectory& previous = first.trajectory;
@@ -180,12 +183,12 @@ TEST(AgentPlanner, UnsafeSolveKeepsPreviousThenBrakes) {
   PlanInput blocked = from_previous(0.9);
   blocked.distance = test::boxes({{Eigen::Vector3d(3.6, 0, 1.5), Eigen::Vector3d(0.4, 5.0, 3.0)},
                                   {previous.position(2.0), Eigen::Vector3d(0.3, 0.3, 0.3)}});
-  AgentPlanner again(kParams);
+  AgentPlanner again(whole);
   ASSERT_EQ(again.replan({at(0.0), State{{0, 0, 1}, {1, 0, 0}, {0, 0, 0}}, slot, {}, wall, {}}).status, PlanStatus::Ok);
   EXPECT_EQ(again.replan(blocked).status, PlanStatus::Braking);
 
   // With no plan to keep, an unsafe first solve brakes at once.
-  AgentPlanner fresh(kParams);
+  AgentPlanner fresh(whole);
   const PlanResult at_once = fresh.replan(from_previous(0.9));
   EXPECT_EQ(at_once.status, PlanStatus::Braking);
 }
@@ -277,6 +280,68 @@ TEST(AgentPlanner, FallbackStopsClearOfANeighbourFlyingThroughTheBrake) {
   PlannerParams straight = kParams;
   straight.stop_offsets.clear();
   EXPECT_LT(AgentPlanner(straight).replan(input).clearance.agents, 2.0 * p.r_a) << "without the stops it is hit";
+}
+
+// A straight line at 2 m/s along x from x0, starting at t0.
+traj::Trajectory cruise(std::int64_t t0, double x0, double duration) {
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(6, 3);
+  c.row(0) = Eigen::RowVector3d(x0, 0.0, 1.0);
+  c.row(1) = Eigen::RowVector3d(2.0, 0.0, 0.0);
+  return traj::Trajectory(t0, Eigen::VectorXd::Constant(1, duration), c);
+}
+
+// A drone that must stop (its DVS is lost) with a neighbour 0.6 m behind at the same 2 m/s, whose
+// plan runs through every stopping point ahead. No stop passes; the neighbour brakes at a_max as
+// soon as it hears, a replan (0.25 s) late. Braking at a_max it would hit this drone; braking gentler
+// gives it the room, and that is the brake flown.
+TEST(AgentPlanner, BrakesGentlyWhenANeighbourCloseBehindMustReactFirst) {
+  const traj::Trajectory behind = cruise(at(0.0), -0.6, 3.0);
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {2, 0, 0}, {0, 0, 0}}, SlotFunction(), {behind}, {}, {}};
+  PlannerParams p = kParams;
+  p.stop_offsets.clear();
+  constexpr double kReaction = 0.25;  // s
+  const traj::Trajectory reacting = [&] {  // the neighbour's plan up to kReaction, then its brake
+    const double s = kReaction;
+    const traj::Trajectory brake =
+        brake_trajectory(State{behind.position(s), behind.velocity(s), Eigen::Vector3d::Zero()}, p.a_max, at(kReaction));
+    Eigen::MatrixXd c(12, 3);
+    c << behind.coeffs(), brake.coeffs().topRows<6>();
+    Eigen::VectorXd d(2);
+    d << kReaction, brake.durations()(0);
+    return traj::Trajectory(at(0.0), d, c);
+  }();
+  const auto gap = [&](const traj::Trajectory& flown) {
+    return measure(flown, input.t0_ns, {}, {reacting}, p.downwash, p.check_dt).agents;
+  };
+  ASSERT_LT(gap(brake_trajectory(input.start, p.a_max, input.t0_ns)), 2.0 * p.r_a) << "a hard brake is hit: not a test";
+
+  const PlanResult r = AgentPlanner(p).replan(input);
+  EXPECT_EQ(r.status, PlanStatus::Braking);
+  EXPECT_LT(r.clearance.agents, 2.0 * p.r_a) << "it fails the check, as every stop does";
+  EXPECT_GE(gap(r.trajectory), 2.0 * p.r_a) << "but leaves the reacting neighbour room";
+  EXPECT_TRUE(r.trajectory.position(0.0).isApprox(input.start.p));
+  EXPECT_LE(r.trajectory.velocity(r.trajectory.duration()).norm(), 1e-9) << "it ends at rest";
+  EXPECT_LE(r.clearance.accel, p.a_max);
+
+  p.gentle_brakes.clear();
+  EXPECT_LT(gap(AgentPlanner(p).replan(input).trajectory), 2.0 * p.r_a) << "without the gentle brakes it is hit";
+}
+
+// A tree on the slot's line 2.6 s ahead is past the check window: the plan toward it is flown, and the
+// replans to come turn or stop in time. Checked over the whole horizon, the drone would brake now.
+TEST(AgentPlanner, AConflictPastTheCheckWindowIsLeftToTheReplansToCome) {
+  const DistanceFunction tree = test::boxes({{Eigen::Vector3d(5.4, 0, 1.0), Eigen::Vector3d(0.3, 0.3, 3.0)}});
+  const SlotFunction slot = test::line_slot({0, 0, 1}, {2, 0, 0});
+  PlannerParams p = kParams;
+  p.detours.clear();  // the straight plan only, so that it reaches the tree
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {2, 0, 0}, {0, 0, 0}}, slot, {}, tree, {}};
+  const PlanResult r = AgentPlanner(p).replan(input);
+  ASSERT_LT(measure(r.trajectory, input.t0_ns, tree, {}, p.downwash, p.check_dt).obstacle, p.r_a)
+      << "the plan does reach the tree: not a test";
+  EXPECT_EQ(r.status, PlanStatus::Ok);
+  EXPECT_GE(r.clearance.obstacle, p.r_a);
+  p.check_window = p.horizon + 1.0;
+  EXPECT_EQ(AgentPlanner(p).replan(input).status, PlanStatus::Braking);
 }
 
 }  // namespace

@@ -69,10 +69,11 @@ TEST(Measure, WorstObstacleAndAgentDistanceAtTheSameTimes) {
   EXPECT_THROW(measure(ours, 0, {}, {}, 2.0, 0.0), std::invalid_argument);
 }
 
-// The shortcuts of measure() and of the conflict check must never change their answers: on random pairs of 5-piece quintic
-// plans passing near each other at random times, continuous or (as a bad received plan could be)
-// not, measure() finds the brute-force minimum and closer_than agrees with it at every threshold, including those within a sample of
-// the true minimum.
+// The shortcuts of measure() and of the conflict checks must never change their answers: on random
+// pairs of 5-piece quintic plans passing near each other at random times, continuous or (as a bad
+// received plan could be) not, measure() finds the brute-force minimum over the whole plan and over
+// a 1 s window, closer_than agrees with it at every threshold, including those within a sample of the
+// true minimum, and time_to_conflict finds the first sample below each threshold.
 TEST(CloserThan, MeasureAndCloserThanMatchBruteForceOnRandomPlans) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -96,15 +97,27 @@ TEST(CloserThan, MeasureAndCloserThanMatchBruteForceOnRandomPlans) {
     const std::int64_t from = at(10.0 + u(rng));
     // By brute force over the samples of measure(): every 0.01 s from `from` to a's end, and the end.
     const double begin = std::clamp(a.local_time(from), 0.0, a.duration());
-    double closest = std::numeric_limits<double>::infinity();
+    std::vector<std::pair<double, double>> samples;  // (seconds from begin, distance)
     for (int k = 0; k <= int(std::ceil((a.duration() - begin) / 0.01)); ++k) {
       const double t = std::min(begin + k * 0.01, a.duration());
-      closest = std::min(closest, swarm_distance(a.position(t) - motion(b, b.local_time(a.t0_ns()) + t).p, 2.0));
+      samples.emplace_back(t - begin, swarm_distance(a.position(t) - motion(b, b.local_time(a.t0_ns()) + t).p, 2.0));
+    }
+    double closest = std::numeric_limits<double>::infinity(), closest_1s = closest;
+    for (const auto& [t, d] : samples) closest = std::min(closest, d);
+    const double end_1s = std::min(a.duration(), begin + 1.0);  // the window's samples, and its end
+    for (int k = 0; k <= int(std::ceil((end_1s - begin) / 0.01)); ++k) {
+      const double t = std::min(begin + k * 0.01, end_1s);
+      closest_1s = std::min(closest_1s, swarm_distance(a.position(t) - motion(b, b.local_time(a.t0_ns()) + t).p, 2.0));
     }
     EXPECT_EQ(measure(a, from, {}, {b}, 2.0, 0.01).agents, closest) << "pair " << pair;
+    EXPECT_EQ(measure(a, from, {}, {b}, 2.0, 0.01, 1.0).agents, closest_1s) << "pair " << pair;
     for (const double threshold : {0.2, 0.4, 0.8, 1.6, closest, std::nextafter(closest, 10.0)}) {
       const bool expected = closest < threshold;
       EXPECT_EQ(closer_than(a, from, b, threshold, 2.0, 0.01), expected) << "pair " << pair << ", threshold " << threshold;
+      const auto first = std::find_if(samples.begin(), samples.end(), [&](const auto& s) { return s.second < threshold; });
+      EXPECT_EQ(time_to_conflict(a, from, {b}, threshold, 2.0, 0.01),
+                first == samples.end() ? std::numeric_limits<double>::infinity() : first->first)
+          << "pair " << pair << ", threshold " << threshold;
       conflicts += expected;
       ++checks;
     }
