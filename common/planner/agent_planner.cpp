@@ -12,6 +12,8 @@
 namespace dg::planner {
 namespace {
 
+constexpr double kRounding = 1e-6;  // m: a plan's first sample is its start state up to rounding
+
 // The horizontal unit vector to the left of direction d; +y when d is vertical or zero.
 Eigen::Vector3d horizontal_side(const Eigen::Vector3d& d) {
   const Eigen::Vector3d left(-d.y(), d.x(), 0.0);
@@ -67,13 +69,11 @@ Clearance AgentPlanner::measured(const PlanInput& input, const traj::Trajectory&
 }
 
 double AgentPlanner::agents_bound(const Clearance& start) const {
-  constexpr double kRounding = 1e-6;  // m: the plan's first sample is the start state up to rounding
   return std::min(2.0 * params_.r_a, start.agents - kRounding);
 }
 
 bool AgentPlanner::clear(const Clearance& c, const Clearance& start) const {
   const PlannerParams& p = params_;
-  constexpr double kRounding = 1e-6;
   return c.obstacle >= std::min(p.r_a, start.obstacle - kRounding) && c.speed <= p.limit_tolerance * p.v_max &&
          c.accel <= p.limit_tolerance * p.a_max;
 }

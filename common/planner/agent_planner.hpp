@@ -12,17 +12,17 @@
 // in the same way); when that plan hits an obstacle, the same guess bent sideways (`detours`).
 //
 // After the solve the plan is measured densely over its first check_window seconds
-// (planner/safety.hpp). It is returned only if it passes:
-// obstacle distance >= r_a, downwash distance to every other agent >= 2 r_a at the same absolute
-// times (or, from a start already closer, no closer than the start), |v|, |a| <= limit_tolerance x
-// limits. Otherwise the previous plan is kept if it passes the
-// same check from t0 on and either ends at rest or still runs keep_margin seconds; else the agent
-// brakes to a hover along its current velocity. When that brake fails the check too, stops optimized
-// clear of obstacles and the others (no slot, ending at rest near the straight stopping point) are
-// tried, and the first that passes is flown. If none does, a straight brake is returned even though
-// it fails the check (its clearance says so), as nothing safer is left: of those at a_max and
-// gentler (`gentle_brakes`) that keep clear of obstacles, the one the others' plans meet last. A lost DVS (no slot) takes the
-// same fallback path, so the agent flies its last plan and then brakes.
+// (planner/safety.hpp). It is returned only if it passes: obstacle distance >= r_a, downwash
+// distance to every other agent >= 2 r_a at the same absolute times (or, from a start already
+// closer, no closer than the start), |v|, |a| <= limit_tolerance x limits. Otherwise the previous
+// plan is kept if it passes the same check from t0 on and either ends at rest or still runs
+// keep_margin seconds; else the agent brakes to a hover along its current velocity. When that brake
+// fails the check too, stops optimized clear of obstacles and the others (no slot, ending at rest
+// near the straight stopping point) are tried, and the first that passes is flown. If none does, a
+// straight brake is returned even though it fails the check (its clearance says so), as nothing
+// safer is left: of those at a_max and gentler (`gentle_brakes`) that keep clear of obstacles, the
+// one the others' plans meet last. A lost DVS (no slot) takes the same fallback path, so the agent
+// flies its last plan and then brakes.
 #include <cstdint>
 #include <vector>
 

@@ -66,17 +66,17 @@ bool visit_pair(const traj::Trajectory& plan, Position&& position, const Samples
   return false;
 }
 
-void require_plan(const traj::Trajectory& plan, double dt, const char* who) {
+void require_plan(const traj::Trajectory& plan, double dt, double window, const char* who) {
   if (plan.empty() || plan.dim() != 3) throw std::invalid_argument(std::string(who) + ": expected a non-empty 3-D plan");
   if (!(dt > 0.0)) throw std::invalid_argument(std::string(who) + ": dt must be positive");
+  if (!(window > 0.0)) throw std::invalid_argument(std::string(who) + ": window must be positive");
 }
 
 }  // namespace
 
 Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const DistanceFunction& distance,
                   const std::vector<traj::Trajectory>& others, double downwash, double dt, double window) {
-  require_plan(plan, dt, "measure");
-  if (!(window > 0.0)) throw std::invalid_argument("measure: window must be positive");
+  require_plan(plan, dt, window, "measure");
   const Samples samples(plan, from_ns, dt, window);
   std::vector<Eigen::Vector3d> p(std::size_t(samples.last) + 1);
   Clearance c;
@@ -102,7 +102,7 @@ Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const Dist
 
 bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj::Trajectory& other, double threshold,
                  double downwash, double dt) {
-  require_plan(plan, dt, "closer_than");
+  require_plan(plan, dt, std::numeric_limits<double>::infinity(), "closer_than");
   if (other.empty()) return false;
   const Samples samples(plan, from_ns, dt);
   return visit_pair(
@@ -112,7 +112,7 @@ bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj:
 
 double time_to_conflict(const traj::Trajectory& plan, std::int64_t from_ns, const std::vector<traj::Trajectory>& others,
                         double threshold, double downwash, double dt, double window) {
-  require_plan(plan, dt, "time_to_conflict");
+  require_plan(plan, dt, window, "time_to_conflict");
   const Samples samples(plan, from_ns, dt, window);
   int first = samples.last + 1;
   for (const traj::Trajectory& other : others)

@@ -33,7 +33,7 @@ bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj:
                  double downwash, double dt);
 
 // Seconds from the first sample of measure(…, window) to the first at which plan comes closer than
-// `threshold` (swarm_distance) to any of others; infinity if none does.
+// `threshold` (swarm_distance) to any of others; infinity if none does. Throws as measure().
 double time_to_conflict(const traj::Trajectory& plan, std::int64_t from_ns, const std::vector<traj::Trajectory>& others,
                         double threshold, double downwash, double dt,
                         double window = std::numeric_limits<double>::infinity());
