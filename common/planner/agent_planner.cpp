@@ -153,7 +153,8 @@ void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResu
   for (double fraction : p.gentle_brakes) {
     traj::Trajectory brake = brake_trajectory(input.start, fraction * p.a_max, input.t0_ns);
     const Clearance c = measured(input, brake);
-    if (const double t = conflict(brake); clear(c, start) && t > latest) {
+    if (!clear(c, start)) continue;
+    if (const double t = conflict(brake); t > latest) {
       latest = t;
       result.trajectory = std::move(brake);
       result.clearance = c;
