@@ -2,6 +2,7 @@
 // state reached, and check what the agents would fly (DESIGN §8 quantities) at every sampled time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -219,6 +220,36 @@ TEST(GuidanceSearch, PicksTheVariantThatMovesTheSlotsLeast) {
   };
   EXPECT_GT(p->r, 0.4 * a.r) << "alpha " << p->alpha;
   EXPECT_LT(mean_move(p->r, p->alpha), 1.0) << "r " << p->r << ", alpha " << p->alpha;
+}
+// A halted hexagon with three of its seven slots among thin trees just behind them, more than the
+// second tier's share (0.34). Every slot can step aside, and ahead is free: the search must find the
+// way out, not hold the formation there for good (forest-random deadlocked so, stop 24).
+TEST(GuidanceSearch, AFormationWithMoreSlotsAmongTreesThanTheSecondTierAllowsStillGetsOut) {
+  const formation::Assignment a = paas("hexagon", 7);
+  const Eigen::Vector3d p_W(0.0, 0.0, 1.5);
+  const Eigen::Matrix3Xd slots = slot_positions(a, make_sigma(p_W, a.r, 1.0));
+  sim::World world(Eigen::AlignedBox3d(Eigen::Vector3d(-20, -10, 0), Eigen::Vector3d(20, 10, 4)));
+  // The three slots farthest apart (every other corner), each with a pole 0.1 m behind it.
+  std::vector<Eigen::Index> corners;
+  for (Eigen::Index i = 0; i < slots.cols(); ++i)
+    if ((slots.col(i) - p_W).head<2>().norm() > 0.5 * a.r) corners.push_back(i);
+  ASSERT_EQ(corners.size(), 6u);
+  std::sort(corners.begin(), corners.end(), [&](Eigen::Index i, Eigen::Index j) {
+    return std::atan2(slots(1, i), slots(0, i)) < std::atan2(slots(1, j), slots(0, j));
+  });
+  for (std::size_t k = 0; k < corners.size(); k += 2)
+    world.add(sim::Cylinder{slots.col(corners[k]).head<2>() - Eigen::Vector2d(0.1, 0.0), 0.05, 0, 4});
+  const WorldEnvironment env(world);
+  PrimitiveSearch search;
+  const double clearance = 0.3;
+  int blocked = 0;
+  for (Eigen::Index i = 0; i < slots.cols(); ++i) blocked += env.distance(slots.col(i)) < clearance;
+  ASSERT_EQ(blocked, 3);
+  ASSERT_GT(blocked, search.params().max_sidestep_fraction * 7);
+  const std::optional<Primitive> p = search.search(p_W, {7.0, 0.0, 1.5}, a, a.l_s, clearance, &env);
+  ASSERT_TRUE(p);
+  EXPECT_TRUE(p->sidestep);
+  EXPECT_GT(p->direction.x(), 0.5);
 }
 TEST(GuidanceGap, OffsetLeft) { expect_through_gap(2.4, 1.5); }
 TEST(GuidanceGap, OffsetRight) { expect_through_gap(2.0, -1.0); }
