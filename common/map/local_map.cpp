@@ -20,6 +20,8 @@ LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
   if (!p.size.allFinite() || !std::isfinite(p.resolution) || !std::isfinite(p.max_distance) ||
       !(p.resolution > 0.0) || !(p.max_distance > 0.0))
     throw std::invalid_argument("local map: size, resolution and max_distance must be finite and > 0");
+  if (!(p.unknown_margin >= 0.0) || !(p.unknown_margin <= 1.0))
+    throw std::invalid_argument("local map: unknown_margin must be within 0 to 1 m");
   const Eigen::Vector3d cells = (p.size / p.resolution).array().round();
   if ((cells.array() < 2.0).any() || (cells.array() > 4096.0).any() || cells.prod() > kMaxCells)
     throw std::invalid_argument("local map: the window needs 2 to 4096 cells per axis, 2^26 in all");
@@ -37,6 +39,11 @@ LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
   grid_.size = cells.cast<int>();
   min_cell_ = -grid_.size / 2;
   grid_.origin = min_cell_.cast<double>() * p.resolution;
+  const int reach = int(std::floor(p.unknown_margin / p.resolution + 1e-9));
+  for (int z = -reach; z <= reach; ++z)
+    for (int y = -reach; y <= reach; ++y)
+      for (int x = -reach; x <= reach; ++x)
+        if ((x || y || z) && x * x + y * y + z * z <= reach * reach) shade_.emplace_back(x, y, z);
   set_ring();
   cells_.assign(std::size_t(grid_.cells()), Cell{kUnknown, 0});
 }
@@ -76,10 +83,26 @@ const DistanceField& LocalMap::field() const {
         std::transform(row + offset_.x(), row + n.x(), out, occupied);
         std::transform(row, row + offset_.x(), out + split, occupied);
       }
+    shade_unknown();
     field_.compute(grid_, window_occupied_, params_.max_distance);
   }
   field_stale_ = false;
   return field_;
+}
+
+void LocalMap::shade_unknown() const {
+  if (shade_.empty()) return;
+  const Eigen::Vector3i& n = grid_.size;
+  for (int z = 0; z < n.z(); ++z)
+    for (int y = 0; y < n.y(); ++y)
+      for (int x = 0; x < n.x(); ++x) {
+        if (window_occupied_[std::size_t(grid_.index({x, y, z}))] != 1) continue;
+        for (const Eigen::Vector3i& d : shade_) {
+          const Eigen::Vector3i c(x + d.x(), y + d.y(), z + d.z());
+          if ((c.array() < 0).any() || (c.array() >= n.array()).any()) continue;
+          if (cells_[std::size_t(slot(c))].log_odds == kUnknown) window_occupied_[std::size_t(grid_.index(c))] = 2;
+        }
+      }
 }
 
 Occupancy LocalMap::occupancy(const Eigen::Vector3d& p) const {

@@ -13,6 +13,10 @@
 // optimizer would find no trajectory at all; being safe in unknown space is the planner's job — its
 // horizon stays inside the sensed range, it replans at 5 Hz as new space is seen, and the LiDAR
 // sees 360° around. `occupancy()` still tells unknown from free for anyone who needs to know.
+// Unknown cells next to an occupied one are the exception (`unknown_margin`): they are an obstacle's
+// hidden side, and a drone rounding a trunk flies there next. Seen only at grazing angles, that side
+// read up to 7 cm further than it is 0.4 s ahead of a drone at 2 m/s, 0.2 m from the bark, beyond
+// the half cell the planner allows for (tests/planner/test_agent.cpp).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -35,6 +39,9 @@ struct LocalMapParams {
   // lines (dg-bench map: update 10.2 ms at a 5 m clamp, 7.9 ms at 3 m).
   double max_distance = 3.0;
   std::size_t max_points = kMaxCloudPoints;
+  // m: unknown cells this close to an occupied one (0.1: its six face neighbours) count as occupied
+  // in the distance field. See the unknown space policy above.
+  double unknown_margin = 0.1;
   // Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]);
   // occupied above 0.
   float hit = 0.85f;
@@ -67,6 +74,7 @@ class LocalMap {
  private:
   void recentre(const Eigen::Vector3d& origin);
   void integrate(const Eigen::Vector3d& origin, const Points& points);
+  void shade_unknown() const;  // marks, in window_occupied_, the unknown cells within unknown_margin
   void update(long slot, std::int16_t delta) {
     std::int16_t& v = cells_[std::size_t(slot)].log_odds;
     const int was = v == kUnknown ? 0 : v;
@@ -96,6 +104,7 @@ class LocalMap {
   std::vector<Cell> cells_;              // by slot
   Eigen::Vector3i offset_;               // min_cell_ mod size: the slot of window cell 0
   std::vector<long> ring_[3];
+  std::vector<Eigen::Vector3i> shade_;  // cell offsets within unknown_margin
   long occupied_ = 0;  // cells in the window: none, and the field needs no EDT
   mutable std::vector<std::uint8_t> window_occupied_;  // in window order: the distance field's input
   std::vector<long> hits_;

@@ -39,14 +39,30 @@ LocalMap scanned(const dg::sim::World& w, const Vector3d& pos, int scans) {
 TEST(LocalMap, DistanceFieldEqualsBruteForceOverItsOwnOccupancy) {
   const LocalMap map = scanned(scene(), {0, 0, 1.5}, 5);
   const auto& g = map.grid();
+  // What the field takes as an obstacle: occupied cells, and unknown ones beside them (unknown_margin).
+  const auto solid = [&](const Vector3i& c) {
+    const Occupancy o = map.occupancy(g.center(c));
+    if (o != Occupancy::unknown) return o == Occupancy::occupied;
+    for (int a = 0; a < 3; ++a)
+      for (int step : {-1, 1}) {
+        Vector3i n = c;
+        n[a] += step;
+        if (g.contains(n) && map.occupancy(g.center(n)) == Occupancy::occupied) return true;
+      }
+    return false;
+  };
   std::vector<Vector3d> occupied, free;
+  int shaded = 0;
   for (int z = 0; z < g.size.z(); ++z)
     for (int y = 0; y < g.size.y(); ++y)
       for (int x = 0; x < g.size.x(); ++x) {
         const Vector3d c = g.center({x, y, z});
-        (map.occupancy(c) == Occupancy::occupied ? occupied : free).push_back(c);
+        const bool s = solid({x, y, z});
+        (s ? occupied : free).push_back(c);
+        shaded += s && map.occupancy(c) == Occupancy::unknown;
       }
   ASSERT_GT(occupied.size(), 500u);
+  ASSERT_GT(shaded, 100);  // the obstacles' hidden sides
   std::mt19937 rng(1);
   const auto nearest = [](const std::vector<Vector3d>& set, const Vector3d& p) {
     double best = std::numeric_limits<double>::infinity();
@@ -59,13 +75,13 @@ TEST(LocalMap, DistanceFieldEqualsBruteForceOverItsOwnOccupancy) {
                      std::uniform_int_distribution<int>(0, g.size.y() - 1)(rng),
                      std::uniform_int_distribution<int>(0, g.size.z() - 1)(rng));
     const Vector3d p = g.center(c);
-    const bool occ = map.occupancy(p) == Occupancy::occupied;
+    const bool occ = solid(c);
     const double expected =
         occ ? -std::min(nearest(free, p) - res, cap) : std::min(nearest(occupied, p), cap);
     EXPECT_NEAR(map.field().at(c), expected, 1e-5);
     // Anywhere in the cell: within one cell of the exact distance to the occupied centres.
     const Vector3d q = p + 0.5 * res * Vector3d::Random();
-    if (!occ && map.occupancy(q) != Occupancy::occupied) {
+    if (!occ && !solid(g.cell(q))) {
       EXPECT_LE(std::abs(map.distance(q) - std::min(nearest(occupied, q), cap)), res);
     }
   }
