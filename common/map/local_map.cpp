@@ -40,10 +40,9 @@ LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
   min_cell_ = -grid_.size / 2;
   grid_.origin = min_cell_.cast<double>() * p.resolution;
   const int reach = int(std::floor(p.unknown_margin / p.resolution + 1e-9));
-  for (int z = -reach; z <= reach; ++z)
-    for (int y = -reach; y <= reach; ++y)
-      for (int x = -reach; x <= reach; ++x)
-        if ((x || y || z) && x * x + y * y + z * z <= reach * reach) shade_.emplace_back(x, y, z);
+  for (int y = -reach; y <= reach; ++y)
+    for (int x = -reach; x <= reach; ++x)
+      if ((x || y) && x * x + y * y <= reach * reach) shade_.emplace_back(x, y, 0);
   set_ring();
   cells_.assign(std::size_t(grid_.cells()), Cell{kUnknown, 0});
 }
@@ -74,7 +73,9 @@ const DistanceField& LocalMap::field() const {
     // Unrolled into window order, a row at a time: a row is at most two runs of slots.
     const Eigen::Vector3i& n = grid_.size;
     window_occupied_.resize(cells_.size());
-    const auto occupied = [](const Cell& c) { return std::uint8_t(c.log_odds > 0); };
+    // 1 occupied, 0 free; unknown cells are 3 until shade_unknown() has decided them.
+    const std::uint8_t unknown = shade_.empty() ? 0 : 3;
+    const auto occupied = [unknown](const Cell& c) { return c.log_odds == kUnknown ? unknown : std::uint8_t(c.log_odds > 0); };
     for (int z = 0; z < n.z(); ++z)
       for (int y = 0; y < n.y(); ++y) {
         const Cell* row = &cells_[std::size_t(slot({0, y, z}) - offset_.x())];
@@ -93,16 +94,19 @@ const DistanceField& LocalMap::field() const {
 void LocalMap::shade_unknown() const {
   if (shade_.empty()) return;
   const Eigen::Vector3i& n = grid_.size;
-  for (int z = 0; z < n.z(); ++z)
-    for (int y = 0; y < n.y(); ++y)
-      for (int x = 0; x < n.x(); ++x) {
-        if (window_occupied_[std::size_t(grid_.index({x, y, z}))] != 1) continue;
-        for (const Eigen::Vector3i& d : shade_) {
-          const Eigen::Vector3i c(x + d.x(), y + d.y(), z + d.z());
-          if ((c.array() < 0).any() || (c.array() >= n.array()).any()) continue;
-          if (cells_[std::size_t(slot(c))].log_odds == kUnknown) window_occupied_[std::size_t(grid_.index(c))] = 2;
-        }
-      }
+  const auto begin = window_occupied_.begin(), end = window_occupied_.end();
+  // Only the occupied cells (1) shade; a shaded cell becomes 2, the unknown ones left become free.
+  for (auto it = std::find(begin, end, 1); it != end; it = std::find(it + 1, end, 1)) {
+    const long i = it - begin;
+    const Eigen::Vector3i c(int(i % n.x()), int(i / n.x() % n.y()), int(i / (long(n.x()) * n.y())));
+    for (const Eigen::Vector3i& d : shade_) {
+      const Eigen::Vector3i q = c + d;
+      if ((q.array() < 0).any() || (q.array() >= n.array()).any()) continue;
+      std::uint8_t& v = window_occupied_[std::size_t(grid_.index(q))];
+      if (v == 3) v = 2;
+    }
+  }
+  std::replace(begin, end, std::uint8_t(3), std::uint8_t(0));
 }
 
 Occupancy LocalMap::occupancy(const Eigen::Vector3d& p) const {

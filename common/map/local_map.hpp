@@ -13,7 +13,7 @@
 // optimizer would find no trajectory at all; being safe in unknown space is the planner's job — its
 // horizon stays inside the sensed range, it replans at 5 Hz as new space is seen, and the LiDAR
 // sees 360° around. `occupancy()` still tells unknown from free for anyone who needs to know.
-// Unknown cells next to an occupied one are the exception (`unknown_margin`): they are an obstacle's
+// Unknown cells beside an occupied one are the exception (`unknown_margin`): they are an obstacle's
 // hidden side, and a drone rounding a trunk flies there next. Seen only at grazing angles, that side
 // read up to 7 cm further than it is 0.4 s ahead of a drone at 2 m/s, 0.2 m from the bark, beyond
 // the half cell the planner allows for (tests/planner/test_agent.cpp).
@@ -39,8 +39,9 @@ struct LocalMapParams {
   // lines (dg-bench map: update 10.2 ms at a 5 m clamp, 7.9 ms at 3 m).
   double max_distance = 3.0;
   std::size_t max_points = kMaxCloudPoints;
-  // m: unknown cells this close to an occupied one (0.1: its six face neighbours) count as occupied
-  // in the distance field. See the unknown space policy above.
+  // m: unknown cells this close to an occupied one horizontally (0.1: its four neighbours) count as
+  // occupied in the distance field. See the unknown space policy above. Horizontally, as the LiDAR
+  // looks within 30° of it: shading below a mapped ground made every EDT 1.4 ms slower (dg-bench map).
   double unknown_margin = 0.1;
   // Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]);
   // occupied above 0.

@@ -39,11 +39,12 @@ LocalMap scanned(const dg::sim::World& w, const Vector3d& pos, int scans) {
 TEST(LocalMap, DistanceFieldEqualsBruteForceOverItsOwnOccupancy) {
   const LocalMap map = scanned(scene(), {0, 0, 1.5}, 5);
   const auto& g = map.grid();
-  // What the field takes as an obstacle: occupied cells, and unknown ones beside them (unknown_margin).
+  // What the field takes as an obstacle: occupied cells, and unknown ones beside them horizontally
+  // (unknown_margin).
   const auto solid = [&](const Vector3i& c) {
     const Occupancy o = map.occupancy(g.center(c));
     if (o != Occupancy::unknown) return o == Occupancy::occupied;
-    for (int a = 0; a < 3; ++a)
+    for (int a = 0; a < 2; ++a)  // beside it: x and y
       for (int step : {-1, 1}) {
         Vector3i n = c;
         n[a] += step;
