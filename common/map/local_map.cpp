@@ -75,14 +75,14 @@ const DistanceField& LocalMap::field() const {
     window_occupied_.resize(cells_.size());
     // 1 occupied, 0 free; unknown cells are 3 until shade_unknown() has decided them.
     const std::uint8_t unknown = shade_.empty() ? 0 : 3;
-    const auto occupied = [unknown](const Cell& c) { return c.log_odds == kUnknown ? unknown : std::uint8_t(c.log_odds > 0); };
+    const auto flag = [unknown](const Cell& c) { return c.log_odds == kUnknown ? unknown : std::uint8_t(c.log_odds > 0); };
     for (int z = 0; z < n.z(); ++z)
       for (int y = 0; y < n.y(); ++y) {
         const Cell* row = &cells_[std::size_t(slot({0, y, z}) - offset_.x())];
         std::uint8_t* out = &window_occupied_[std::size_t(grid_.index({0, y, z}))];
         const int split = n.x() - offset_.x();  // window x where the slots wrap to 0
-        std::transform(row + offset_.x(), row + n.x(), out, occupied);
-        std::transform(row, row + offset_.x(), out + split, occupied);
+        std::transform(row + offset_.x(), row + n.x(), out, flag);
+        std::transform(row, row + offset_.x(), out + split, flag);
       }
     shade_unknown();
     field_.compute(grid_, window_occupied_, params_.max_distance);

@@ -41,7 +41,8 @@ struct LocalMapParams {
   std::size_t max_points = kMaxCloudPoints;
   // m: unknown cells this close to an occupied one horizontally (0.1: its four neighbours) count as
   // occupied in the distance field. See the unknown space policy above. Horizontally, as the LiDAR
-  // looks within 30° of it: shading below a mapped ground made every EDT 1.4 ms slower (dg-bench map).
+  // looks within 30° of it: shading also under a mapped ground made an update over open ground
+  // 1.2 ms slower (dg-bench map, benchmarks.md stop 24).
   double unknown_margin = 0.1;
   // Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]);
   // occupied above 0.

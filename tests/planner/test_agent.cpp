@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "planner/agent.hpp"
 #include "sim/lidar.hpp"
@@ -93,8 +94,9 @@ TEST(Agent, ItsObstacleDistanceIsNeverOptimisticWhereItRoundsATrunk) {
   for (const auto& [R, c] : {std::pair{0.28, Eigen::Vector2d(0.037, 0.513)}, std::pair{0.15, Eigen::Vector2d(0.071, -0.022)},
                              std::pair{0.22, Eigen::Vector2d(-0.05, 0.05)}})
     for (double clearance : {0.2, 0.3, 0.4})
-    for (double speed : {1.0, 2.0})
-      EXPECT_LE(worst_error_ahead(R, c, clearance, speed, params), 0.0) << R << " m trunk, " << clearance << " m, " << speed << " m/s";
+      for (double speed : {1.0, 2.0})
+        EXPECT_LE(worst_error_ahead(R, c, clearance, speed, params), 0.0)
+            << R << " m trunk, " << clearance << " m from it at " << speed << " m/s";
   // Without the unknown margin the far side of the largest reads 7 cm too far at 0.2 m and 2 m/s.
   params.map.unknown_margin = 0.0;
   EXPECT_GT(worst_error_ahead(0.28, Eigen::Vector2d(0.037, 0.513), 0.2, 2.0, params), 0.03);
