@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -175,10 +176,9 @@ TEST(LatencyTool, LoopbackPingPongMeasuresEverySizeAndLeavesNothingBehind) {
   }
   std::filesystem::remove(json_path);
 
-  std::vector<std::string> left;
-  const auto held = util::shm_held();  // a DDS test running beside this one (ctest -j) holds its own
-  for (const auto& f : util::dds_shm_files())
-    if (!shm_before.count(f) && !held.count(f)) left.push_back(f);
+  // A DDS test running beside this one (ctest -j) holds its own files, and its domain's port files
+  // may outlive it.
+  const auto left = util::stale_dds_shm(shm_before, std::atoi(std::getenv("DG_DOMAIN")));
   EXPECT_TRUE(left.empty()) << "shared memory left in /dev/shm: " << testing::PrintToString(left);
 }
 
