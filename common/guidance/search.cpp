@@ -140,24 +140,24 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
                                                     : Eigen::Vector3d::UnitY();
     const int n = static_cast<int>(formation.slots.size());
     const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.sidestep_sample)));
-    // As in the first tier, a DVS that already has more slots among obstacles must still find a way
-    // out: up to that many may stay blocked. Otherwise a tree mapped late inside a halted formation
-    // held it there for good (forest-random, stop 24).
-    const Eigen::Vector3d gain0 = slot_gain({c.r, c.alpha});
-    int at_start = 0;
-    for (const formation::Slot& slot : formation.slots) at_start += env->distance(p_W + gain0.cwiseProduct(slot.offset)) < clearance;
-    const double limit = std::max(params_.max_sidestep_fraction * n, static_cast<double>(at_start));
+    double limit = params_.max_sidestep_fraction * n;
+    std::vector<int> blocked;
     for (int k = 0; k <= steps; ++k) {
       const bool end = k == steps && c.to_goal;
       const Eigen::Vector3d centre = end ? c.end : Eigen::Vector3d(p_W + length * k / steps * c.direction);
       const Eigen::Vector3d gain = end ? slot_gain({formation.r, 1.0}) : slot_gain({c.r, c.alpha});
       Eigen::Matrix3Xd slots(3, n);
       for (int i = 0; i < n; ++i) slots.col(i) = centre + gain.cwiseProduct(formation.slots[i].offset);
-      int blocked = 0;
-      for (int i = 0; i < n; ++i) {
-        if (env->distance(slots.col(i)) >= clearance) continue;
-        if (++blocked > limit || !can_step_aside(slots, i, side)) return false;
-      }
+      blocked.clear();
+      for (int i = 0; i < n; ++i)
+        if (env->distance(slots.col(i)) < clearance) blocked.push_back(i);
+      // As in the first tier, a DVS that already has more slots among obstacles (the first sample is
+      // its start) must still find a way out: up to that many may stay blocked. Otherwise a tree
+      // mapped late inside a halted formation held it there for good (forest-random, stop 24).
+      if (k == 0) limit = std::max(limit, static_cast<double>(blocked.size()));
+      if (static_cast<double>(blocked.size()) > limit) return false;
+      for (const int i : blocked)
+        if (!can_step_aside(slots, i, side)) return false;
     }
     return true;
   };

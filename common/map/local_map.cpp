@@ -11,6 +11,9 @@ namespace {
 constexpr float kLogOddsScale = 1024.f;  // log-odds steps of 0.001, far below any update
 constexpr std::uint16_t kScans = 1 << 15;  // scan numbers that fit a mark
 constexpr double kMaxCells = double(1 << 26);
+// The distance field's input per window cell (nonzero: an obstacle), and, while it is built, the
+// unknown cells not yet decided by shade_unknown().
+constexpr std::uint8_t kFree = 0, kOccupied = 1, kShaded = 2, kUndecided = 3;
 
 int mod(int a, int n) { return (a % n + n) % n; }
 
@@ -73,9 +76,10 @@ const DistanceField& LocalMap::field() const {
     // Unrolled into window order, a row at a time: a row is at most two runs of slots.
     const Eigen::Vector3i& n = grid_.size;
     window_occupied_.resize(cells_.size());
-    // 1 occupied, 0 free; unknown cells are 3 until shade_unknown() has decided them.
-    const std::uint8_t unknown = shade_.empty() ? 0 : 3;
-    const auto flag = [unknown](const Cell& c) { return c.log_odds == kUnknown ? unknown : std::uint8_t(c.log_odds > 0); };
+    const std::uint8_t unknown = shade_.empty() ? kFree : kUndecided;
+    const auto flag = [unknown](const Cell& c) {
+      return c.log_odds == kUnknown ? unknown : c.log_odds > 0 ? kOccupied : kFree;
+    };
     for (int z = 0; z < n.z(); ++z)
       for (int y = 0; y < n.y(); ++y) {
         const Cell* row = &cells_[std::size_t(slot({0, y, z}) - offset_.x())];
@@ -95,18 +99,18 @@ void LocalMap::shade_unknown() const {
   if (shade_.empty()) return;
   const Eigen::Vector3i& n = grid_.size;
   const auto begin = window_occupied_.begin(), end = window_occupied_.end();
-  // Only the occupied cells (1) shade; a shaded cell becomes 2, the unknown ones left become free.
-  for (auto it = std::find(begin, end, 1); it != end; it = std::find(it + 1, end, 1)) {
+  // Only occupied cells shade, so a shaded one shades nothing; the unknown ones left are free.
+  for (auto it = std::find(begin, end, kOccupied); it != end; it = std::find(it + 1, end, kOccupied)) {
     const long i = it - begin;
     const Eigen::Vector3i c(int(i % n.x()), int(i / n.x() % n.y()), int(i / (long(n.x()) * n.y())));
     for (const Eigen::Vector3i& d : shade_) {
       const Eigen::Vector3i q = c + d;
       if ((q.array() < 0).any() || (q.array() >= n.array()).any()) continue;
       std::uint8_t& v = window_occupied_[std::size_t(grid_.index(q))];
-      if (v == 3) v = 2;
+      if (v == kUndecided) v = kShaded;
     }
   }
-  std::replace(begin, end, std::uint8_t(3), std::uint8_t(0));
+  std::replace(begin, end, kUndecided, kFree);
 }
 
 Occupancy LocalMap::occupancy(const Eigen::Vector3d& p) const {
