@@ -19,6 +19,7 @@
 #include "metrics/metrics.hpp"
 #include "msgs/convert.hpp"
 #include "planner/replan_queue.hpp"
+#include "planner/safety.hpp"
 #include "util/process.hpp"
 
 namespace dg::agent_node {
@@ -43,6 +44,10 @@ struct Inbox {
   std::map<int, traj::Trajectory> published;     // the hosted drones' last plans
   std::set<int> conflicted;                      // hosted drones whose plan a newer one crosses
   std::map<int, planner::State> odom;
+  // Drones that joined and have not been heard from since: at rest where they joined, as their
+  // vehicles hover until a first plan comes. Without them a drone flew into a neighbour whose host
+  // started a second late (heart20 over 5g-busy: 0.30 m, drones 12 and 17 at 1.7 s).
+  std::map<int, Eigen::Vector3d> unheard;
   // Every scan goes into the local map, as in process: the LiDAR runs at 10 Hz and the replans at 5,
   // and keeping only the latest left the maps half the scans. Bounded: a stalled host drops the oldest.
   static constexpr std::size_t kMaxPendingScans = 10;
@@ -81,9 +86,11 @@ int run(const Options& options) {
   });
   auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
-    for (const int id : m.agents()) {
+    for (std::size_t i = 0; i < m.agents().size(); ++i) {
+      const int id = m.agents()[i];
       if (m.kind() == msg::JOIN) {
         if (in.left.erase(id) && hosted.count(id)) in.rejoined.insert(id);
+        if (!in.trajectories.count(id)) in.unheard[id] = msgs::from_vec3(m.positions()[i]);
         continue;
       }
       if (m.reason().to_string() == msgs::kReasonPlannerLost) continue;
@@ -93,6 +100,7 @@ int run(const Options& options) {
       in.published.erase(id);
       in.odom.erase(id);
       in.scans.erase(id);
+      in.unheard.erase(id);
     }
   });
   auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
@@ -105,6 +113,7 @@ int run(const Options& options) {
         if (planner::plans_conflict(mine, plan, now, options.agent.planner)) in.conflicted.insert(id);
     in.trajectories.insert_or_assign(m.agent(), std::move(plan));
     in.heard_ns[m.agent()] = now;
+    in.unheard.erase(m.agent());
   });
   auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
@@ -167,6 +176,8 @@ int run(const Options& options) {
         for (const auto& [id, t] : in.trajectories)
           if (now - in.heard_ns[id] < static_cast<std::int64_t>(1e9 * options.stale_others_s)) others.emplace(id, t);
         for (const auto& [id, t] : in.published) others.insert_or_assign(id, t);  // newer than their echo
+        for (const auto& [id, p] : in.unheard)
+          if (!others.count(id)) others.emplace(id, planner::brake_trajectory({p, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, 1.0, now));
       }
       Drone& d = *by_id.at(*next);
       const int id = *next;

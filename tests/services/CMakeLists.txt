@@ -15,6 +15,6 @@ target_compile_definitions(test_launch PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}
   DG_SCENARIOS="${PROJECT_SOURCE_DIR}/deploy/scenarios")
 add_dependencies(test_launch dg-launch)
 
-dg_add_test(test_agent_service SOURCES test_agent_service.cpp LIBS dg_dds dg_msgconv LABELS planner)
+dg_add_test(test_agent_service SOURCES test_agent_service.cpp LIBS dg_dds dg_msgconv dg_guidance LABELS planner)
 target_compile_definitions(test_agent_service PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 add_dependencies(test_agent_service dg-agent)
