@@ -85,6 +85,7 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
     spdlog::warn("guidance: {}; holding position", reason);
     out.status = PlanStatus::Hold;
     out.reason = reason;
+    launched_ = true;  // else a DVS at rest whose quick launch grazes would hold for good
     if (in.state.allFinite()) out.trajectory = hold_trajectory(in.state, in.a_max, in.start_ns);
     last_.reset();
     return out;
@@ -122,6 +123,9 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
     const double v_max = speed_limit(in);
     OptimizerParams optimizer = params_.optimizer;
     optimizer.w_time *= (v_max / in.v_max) * (v_max / in.v_max);
+    const double speed = in.state.col(1).head<3>().norm(), fade = params_.launch_fade * in.v_max;
+    launched_ = launched_ || speed >= fade;
+    if (!launched_) optimizer.w_time *= 1.0 + (params_.launch_gain - 1.0) * (1.0 - speed / fade);
     DvsPlan planned = optimize(in, *primitive, v_max, optimizer, true);
     // The penalties are sampled, so a plan can graze a wall corner between samples. Once more from
     // cold, sampled twice as densely with a stiffer clearance: the warm start would repeat the graze.
@@ -210,15 +214,21 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   limits.alpha_max = deform.affine ? std::max(from(kAlpha), kMaxStretch) : 1.0;
   limits.l_s = a.l_s * (1.0 + params_.spacing_slack);
   limits.clearance = params_.r_agent + params_.margin + params_.optimizer_slack;
+  // [decision] On the undeformed primitive (free space, after a gap, after a join) the DVS is pulled
+  // to the formation's own shape all along, not only at the plan's end: the jerk-optimal return of
+  // alpha spread over the whole receding horizon, so a formation stretched for a joiner stayed
+  // stretched to the goal. triangle3's join recovery was under 3 s in 3 of 20 variants of its join
+  // time and place without the pull (benchmarks.md, stop 25).
+  if (primitive.r == a.r && primitive.alpha == 1.0) limits.shape = Eigen::Vector2d(a.r, 1.0);
 
   const auto start = Clock::now();
   // A second-tier primitive passes obstacles between the slots: the agents keep clear of them, and
   // a slot clearance term would only bend the DVS around every tree.
   const Environment* env = primitive.sidestep ? nullptr : in.env;
   // The bounds are penalties: for a baseline's fixed degree of freedom, stiff enough that the time
-  // weight cannot buy speed by bending it.
+  // weight in use (the launch gain raises it) cannot buy speed by bending it.
   OptimizerParams bounded = optimizer;
-  if (!deform.scale || !deform.affine) bounded.w_bounds *= 100.0;
+  if (!deform.scale || !deform.affine) bounded.w_bounds *= 100.0 * std::max(1.0, optimizer.w_time / params_.optimizer.w_time);
   // The first guess's pieces take as long as a cruise at half the speed limit, which is many seconds
   // while the formation waits for a member (wait_floor). From a state that still accelerates, such
   // a long quintic swings r or alpha through zero, where the cost is undefined: up to 3 times, the

@@ -46,6 +46,13 @@ struct GuidanceParams {
   // chasing a slot that runs off. Speed limit x1 up to wait_lag m of lag, falling linearly to
   // wait_floor at wait_lag + wait_span.
   double wait_lag = 1.0, wait_span = 2.0, wait_floor = 0.1;
+  // Launch gain: from rest the DVS plans with w_T g, g = 1 + (launch_gain - 1)(1 - v / (launch_fade v_max)),
+  // until it first reaches launch_fade v_max. [decision] The jerk-against-time trade that shapes a
+  // squeeze well ramps up from rest in about 1 s, against 0.29 s at a_max: 0.2 s of flight time at
+  // every gap (benchmarks.md, stops 20, 21, 24, 25). Only on the first launch: a DVS that slows later
+  // (for a joiner, a straggler, a hold) starts again at the plain w_T, and so does one that held
+  // before its first launch.
+  double launch_gain = 30.0, launch_fade = 0.6;
 };
 
 struct GuidanceInput {
@@ -111,6 +118,7 @@ class Guidance {
   GuidanceParams params_;
   PrimitiveSearch search_;
   std::optional<DvsPlan> last_;  // warm start and hysteresis, for last_->assignment_seq
+  bool launched_ = false;        // the DVS has reached launch_fade v_max or held once
 };
 
 }  // namespace dg::guidance

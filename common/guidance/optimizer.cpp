@@ -74,6 +74,12 @@ double DvsObjective::Context::density(const traj::Sample& s, traj::SampleGrad& g
 
   cost += bound_penalty(r, limits.r_min, limits.r_max, params.w_bounds, &g_sigma(kR));
   cost += bound_penalty(alpha, limits.alpha_min, limits.alpha_max, params.w_bounds, &g_sigma(kAlpha));
+  if (limits.shape) {
+    const double r_star = limits.shape->x(), dr = r / r_star - 1.0, da = alpha - limits.shape->y();
+    cost += params.w_shape * (dr * dr + da * da);
+    g_sigma(kR) += 2.0 * params.w_shape * dr / r_star;
+    g_sigma(kAlpha) += 2.0 * params.w_shape * da;
+  }
 
   // Slots: p_i = p_W + (a o_x, b o_y, o_z) with a = g_x / r0, b = g_y / r0.
   const double r0 = formation->r0, ga = gx.value / r0, gb = gy.value / r0;

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct DvsLimits {
   double alpha_min = 1.0 / kMaxStretch, alpha_max = kMaxStretch;
   double l_s = 0.0;                    // slot spacing (0: unchecked)
   double clearance = 0.0;              // slot distance to obstacles (used only with an environment)
+  // The shape (r, alpha) the DVS is pulled towards all along, by w_shape ((r / r* - 1)^2 + (alpha - alpha*)^2);
+  // none: no pull.
+  std::optional<Eigen::Vector2d> shape;
 };
 
 struct OptimizerParams {
@@ -37,6 +41,7 @@ struct OptimizerParams {
   double w_time = 300.0;                                                   // w_T
   int samples_per_piece = 10;
   double w_dynamics = 1e5, w_bounds = 1e6, w_spacing = 1e6, w_clearance = 1e5;
+  double w_shape = 1e3;  // of the pull to DvsLimits::shape
   traj::LbfgsParams lbfgs = [] {
     traj::LbfgsParams p;
     p.max_iterations = 200;

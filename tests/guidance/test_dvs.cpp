@@ -96,6 +96,14 @@ TEST(Dvs, PlanStartPicksUpTheFormationTheAgentsFly) {
   EXPECT_FALSE(plan_start(nullptr, a, {}, 0, velocities)) << "no position, no start";
 }
 
+void expect_exact_gradient(DvsObjective& f, const Eigen::VectorXd& x) {
+  Eigen::VectorXd g(x.size()), scratch(x.size());
+  ASSERT_TRUE(std::isfinite(f(x, g)));
+  EXPECT_GT(f.parts().penalty, 1.0);  // the penalties really are active
+  const Eigen::VectorXd fd = dg::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
+  EXPECT_LT((g - fd).norm() / fd.norm(), 1e-5) << "analytic " << g.transpose() << "\nnumeric  " << fd.transpose();
+}
+
 // Every penalty active: contour speed and acceleration above the limits, a stretch and scale that
 // break the spacing and the bounds, and slots inside the gap wall.
 TEST(DvsObjective, GradientMatchesFiniteDifferences) {
@@ -125,13 +133,24 @@ TEST(DvsObjective, GradientMatchesFiniteDifferences) {
   Eigen::MatrixXd q(5, M - 1);
   q.col(0) = make_sigma({-0.5, 0.05, 1.5}, 0.7 * a.r, 0.5);
   q.col(1) = make_sigma({0.3, 0.0, 1.55}, 0.75 * a.r, 2.0);
-  const Eigen::VectorXd x = f.pack(q, Eigen::Vector3d(0.6, 0.5, 0.7));
-  Eigen::VectorXd g(x.size()), scratch(x.size());
-  const double cost = f(x, g);
-  ASSERT_TRUE(std::isfinite(cost));
-  EXPECT_GT(f.parts().penalty, 1.0);  // the penalties really are active
-  const Eigen::VectorXd fd = dg::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
-  EXPECT_LT((g - fd).norm() / fd.norm(), 1e-5) << "analytic " << g.transpose() << "\nnumeric  " << fd.transpose();
+  expect_exact_gradient(f, f.pack(q, Eigen::Vector3d(0.6, 0.5, 0.7)));
+}
+
+// The pull to a shape alone (free space, slow, within every bound): against the penalties above its
+// share of the gradient would hide below the tolerance.
+TEST(DvsObjective, ShapePullGradientMatchesFiniteDifferences) {
+  const formation::Assignment a = hexagon();
+  DvsHead head = DvsHead::Zero(), tail = DvsHead::Zero();
+  head.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.0);
+  tail.col(0) = make_sigma({3.0, 0.0, 1.5}, a.r, 1.0);
+  DvsLimits limits;
+  limits.shape = Eigen::Vector2d(0.8 * a.r, 1.2);
+  const int M = 3;
+  DvsObjective f(head, tail, M, limits, a, nullptr);
+  Eigen::MatrixXd q(5, M - 1);
+  q.col(0) = make_sigma({1.0, 0.1, 1.5}, 0.9 * a.r, 1.1);
+  q.col(1) = make_sigma({2.0, -0.1, 1.5}, 1.1 * a.r, 0.9);
+  expect_exact_gradient(f, f.pack(q, Eigen::Vector3d(2.0, 2.5, 2.0)));
 }
 
 TEST(DvsObjective, TrajectoryIsInSigmaUnitsAndMeetsBoundaryStates) {

@@ -182,6 +182,7 @@ TEST(GuidanceGap, Width2_0) { expect_through_gap(2.0, 0.0); }
 TEST(GuidanceGap, Width1_6) { expect_through_gap(1.6, 0.0); }
 // A DVS already deeper in the margin than graze_slack allows (squeezed in the gap itself) is measured
 // against where its slots are: it is not held there for good, and it flies out without coming closer.
+// It starts at rest, so the launch gain's plan comes first, grazes and holds; the hold ends the launch.
 TEST(GuidanceGap, ADvsStartingInsideTheSlackFliesOutWithoutComingCloser) {
   const sim::World world = gap_world(1.6, 0.0);
   const WorldEnvironment env(world);
@@ -267,6 +268,57 @@ TEST(GuidanceFreeSpace, FliesStraightUndeformed) {
   EXPECT_LT(f.max_alpha, 1.02);
   EXPECT_LE(f.flown.max_speed, 1.02 * kVmax);
   EXPECT_GE(f.flown.min_spacing, a.l_s * (1.0 - 1e-3));
+}
+
+// A formation left stretched (alpha 1.3, as after a joiner came in from the side) in free space is
+// back in its shape within 2 s, not only at the goal 40 m ahead: the pull to the undeformed shape
+// acts all along the plan. Without it, alpha returned along the whole receding horizon.
+TEST(GuidanceFreeSpace, AStretchedFormationIsBackInShapeWithinTwoSeconds) {
+  const formation::Assignment a = paas("diamond4", 4);
+  auto alpha_after_2s = [&](double w_shape) {
+    GuidanceParams params;
+    params.optimizer.w_shape = w_shape;
+    Guidance guidance(params);
+    GuidanceInput in;
+    in.assignment = &a;
+    in.goal = Eigen::Vector3d(40.0, 0.0, 1.5);
+    in.state = DvsHead::Zero();
+    in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.3);
+    in.state.col(1).x() = kVmax;
+    for (int k = 0; k < 10; ++k) {
+      in.start_ns = k * kCycleNs;
+      const DvsPlan plan = guidance.plan(in);
+      EXPECT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
+      in.state = state_at(plan.trajectory, in.start_ns + kCycleNs);
+    }
+    return in.state(kAlpha, 0);
+  };
+  EXPECT_GT(alpha_after_2s(0.0), 1.1) << "without the pull it stays stretched: else not a test";
+  EXPECT_NEAR(alpha_after_2s(GuidanceParams().optimizer.w_shape), 1.0, 0.03);
+}
+
+// From rest the first launch is quick (the launch gain); a later start from rest, as after a wait,
+// is not: it gets the plain time weight, as a DVS with no launch gain at all.
+TEST(GuidanceLaunch, TheFirstLaunchFromRestIsQuickALaterOneIsNot) {
+  const formation::Assignment a = paas("diamond4", 4);
+  auto speed_at = [&](Guidance& guidance, double v0, double t) {
+    GuidanceInput in;
+    in.assignment = &a;
+    in.goal = Eigen::Vector3d(30.0, 0.0, 1.5);
+    in.state = DvsHead::Zero();
+    in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.0);
+    in.state.col(1).x() = v0;
+    const DvsPlan plan = guidance.plan(in);
+    EXPECT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
+    return plan.trajectory.velocity(t).head<3>().norm();
+  };
+  GuidanceParams plain_params;
+  plain_params.launch_gain = 1.0;
+  Guidance gained, plain(plain_params), relaunched;
+  speed_at(relaunched, 1.5, 0.0);  // in flight: launched
+  const double first = speed_at(gained, 0.0, 0.4), without = speed_at(plain, 0.0, 0.4), later = speed_at(relaunched, 0.0, 0.4);
+  EXPECT_GT(first, 1.5 * without) << "0.4 s after the first launch";
+  EXPECT_NEAR(later, without, 0.05 * without) << "a later start from rest has no launch gain";
 }
 
 // After a join or a leave the scale moves from the old r to the new one without a jump: continuous
