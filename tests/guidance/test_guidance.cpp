@@ -270,6 +270,17 @@ TEST(GuidanceFreeSpace, FliesStraightUndeformed) {
   EXPECT_GE(f.flown.min_spacing, a.l_s * (1.0 - 1e-3));
 }
 
+// Free space, the DVS at sigma flying at v along x, the goal 40 m ahead.
+GuidanceInput flying_along_x(const formation::Assignment& a, const Vector5d& sigma, double v) {
+  GuidanceInput in;
+  in.assignment = &a;
+  in.goal = sigma.head<3>() + Eigen::Vector3d(40.0, 0.0, 0.0);
+  in.state = DvsHead::Zero();
+  in.state.col(0) = sigma;
+  in.state.col(1).x() = v;
+  return in;
+}
+
 // A formation left stretched (alpha 1.3, as after a joiner came in from the side) in free space is
 // back in its shape within 2 s, not only at the goal 40 m ahead: the pull to the undeformed shape
 // acts all along the plan. Without it, alpha returned along the whole receding horizon.
@@ -279,12 +290,7 @@ TEST(GuidanceFreeSpace, AStretchedFormationIsBackInShapeWithinTwoSeconds) {
     GuidanceParams params;
     params.optimizer.w_shape = w_shape;
     Guidance guidance(params);
-    GuidanceInput in;
-    in.assignment = &a;
-    in.goal = Eigen::Vector3d(40.0, 0.0, 1.5);
-    in.state = DvsHead::Zero();
-    in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.3);
-    in.state.col(1).x() = kVmax;
+    GuidanceInput in = flying_along_x(a, make_sigma({0.0, 0.0, 1.5}, a.r, 1.3), kVmax);
     for (int k = 0; k < 10; ++k) {
       in.start_ns = k * kCycleNs;
       const DvsPlan plan = guidance.plan(in);
@@ -302,13 +308,7 @@ TEST(GuidanceFreeSpace, AStretchedFormationIsBackInShapeWithinTwoSeconds) {
 TEST(GuidanceLaunch, TheFirstLaunchFromRestIsQuickALaterOneIsNot) {
   const formation::Assignment a = paas("diamond4", 4);
   auto speed_at = [&](Guidance& guidance, double v0, double t) {
-    GuidanceInput in;
-    in.assignment = &a;
-    in.goal = Eigen::Vector3d(30.0, 0.0, 1.5);
-    in.state = DvsHead::Zero();
-    in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.0);
-    in.state.col(1).x() = v0;
-    const DvsPlan plan = guidance.plan(in);
+    const DvsPlan plan = guidance.plan(flying_along_x(a, make_sigma({0.0, 0.0, 1.5}, a.r, 1.0), v0));
     EXPECT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
     return plan.trajectory.velocity(t).head<3>().norm();
   };

@@ -29,11 +29,19 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// The plans dg-agent publishes, per drone.
 struct Heard {
   std::mutex mutex;
-  std::map<int, int> plans;                   // per drone
+  std::map<int, int> plans;                   // how many
   std::map<int, Eigen::Vector3d> last_start;  // where its latest plan starts
   std::map<int, traj::Trajectory> latest;
+  void add(const msg::AgentTrajectory& m) {
+    auto t = msgs::from_msg(m);
+    std::lock_guard<std::mutex> lock(mutex);
+    ++plans[m.agent()];
+    last_start[m.agent()] = t.position(0.0);
+    latest[m.agent()] = std::move(t);
+  }
   int count(int id) {
     std::lock_guard<std::mutex> lock(mutex);
     return plans[id];
@@ -55,13 +63,7 @@ TEST(AgentService, ADroneThatLeftIsPlannedNoMoreAndStartsAfreshWhenItRejoins) {
   ASSERT_TRUE(agent.started());
   dds::Participant node(dds::NodeOptions("test-agent", msg::SENDER_TEST));
   Heard heard;
-  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
-    const auto t = msgs::from_msg(m);
-    std::lock_guard<std::mutex> lock(heard.mutex);
-    ++heard.plans[m.agent()];
-    heard.last_start[m.agent()] = t.position(0.0);
-    heard.latest[m.agent()] = t;
-  });
+  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) { heard.add(m); });
   auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
   // The vehicles hover; drone 2 reappears elsewhere after its LEAVE, as dg-sim does on a JOIN.
   std::mutex where_mutex;
@@ -125,10 +127,7 @@ TEST(AgentService, ADroneThatHasPublishedNoPlanYetIsAvoidedWhereItJoined) {
   ASSERT_TRUE(agent.started());
   dds::Participant node(dds::NodeOptions("test-agent", msg::SENDER_TEST));
   Heard heard;
-  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
-    std::lock_guard<std::mutex> lock(heard.mutex);
-    heard.latest[m.agent()] = msgs::from_msg(m);
-  });
+  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) { heard.add(m); });
   auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
   auto assignments = node.writer<msg::FormationAssignment>(dds::Topic::FormationAssignment);
   auto dvs = node.writer<msg::DvsTrajectory>(dds::Topic::Dvs);
