@@ -44,10 +44,10 @@ struct Inbox {
   std::map<int, traj::Trajectory> published;     // the hosted drones' last plans
   std::set<int> conflicted;                      // hosted drones whose plan a newer one crosses
   std::map<int, planner::State> odom;
-  // Drones that joined and have not been heard from since: at rest where they joined, as their
-  // vehicles hover until a first plan comes. Without them a drone flew into a neighbour whose host
-  // started a second late (heart20 over 5g-busy: 0.30 m, drones 12 and 17 at 1.7 s).
-  std::map<int, Eigen::Vector3d> unheard;
+  // Drones that joined and have not been heard from since, as a plan at rest where they joined:
+  // their vehicles hover until a first plan comes. Without them a drone flew into a neighbour whose
+  // host started a second late (heart20 over 5g-busy: 0.30 m, drones 12 and 17 at 1.7 s).
+  std::map<int, traj::Trajectory> unheard;
   // Every scan goes into the local map, as in process: the LiDAR runs at 10 Hz and the replans at 5,
   // and keeping only the latest left the maps half the scans. Bounded: a stalled host drops the oldest.
   static constexpr std::size_t kMaxPendingScans = 10;
@@ -90,7 +90,9 @@ int run(const Options& options) {
       const int id = m.agents()[i];
       if (m.kind() == msg::JOIN) {
         if (in.left.erase(id) && hosted.count(id)) in.rejoined.insert(id);
-        if (!in.trajectories.count(id)) in.unheard[id] = msgs::from_vec3(m.positions()[i]);
+        if (!in.trajectories.count(id))  // a brake from rest: held from now on (a_max is moot)
+          in.unheard[id] = planner::brake_trajectory({msgs::from_vec3(m.positions()[i]), Eigen::Vector3d::Zero(),
+                                                      Eigen::Vector3d::Zero()}, 1.0, node.clock().now_ns());
         continue;
       }
       if (m.reason().to_string() == msgs::kReasonPlannerLost) continue;
@@ -176,8 +178,7 @@ int run(const Options& options) {
         for (const auto& [id, t] : in.trajectories)
           if (now - in.heard_ns[id] < static_cast<std::int64_t>(1e9 * options.stale_others_s)) others.emplace(id, t);
         for (const auto& [id, t] : in.published) others.insert_or_assign(id, t);  // newer than their echo
-        for (const auto& [id, p] : in.unheard)
-          if (!others.count(id)) others.emplace(id, planner::brake_trajectory({p, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, 1.0, now));
+        for (const auto& [id, t] : in.unheard) others.emplace(id, t);  // a plan heard comes first
       }
       Drone& d = *by_id.at(*next);
       const int id = *next;
