@@ -27,6 +27,7 @@ const char* to_string(PlanStatus status) {
     case PlanStatus::Ok: return "ok";
     case PlanStatus::KeptPrevious: return "kept previous";
     case PlanStatus::Braking: return "braking";
+    case PlanStatus::Grazing: return "grazing";
   }
   return "unknown";
 }
@@ -72,10 +73,21 @@ double AgentPlanner::agents_bound(const Clearance& start) const {
   return std::min(2.0 * params_.r_a, start.agents - kRounding);
 }
 
-bool AgentPlanner::clear(const Clearance& c, const Clearance& start) const {
+double AgentPlanner::obstacle_bound(const Clearance& start) const {
+  return std::min(params_.r_a, start.obstacle - kRounding);
+}
+
+bool AgentPlanner::within_limits(const Clearance& c) const {
   const PlannerParams& p = params_;
-  return c.obstacle >= std::min(p.r_a, start.obstacle - kRounding) && c.speed <= p.limit_tolerance * p.v_max &&
-         c.accel <= p.limit_tolerance * p.a_max;
+  return c.speed <= p.limit_tolerance * p.v_max && c.accel <= p.limit_tolerance * p.a_max;
+}
+
+bool AgentPlanner::clear(const Clearance& c, const Clearance& start) const {
+  return c.obstacle >= obstacle_bound(start) && within_limits(c);
+}
+
+double AgentPlanner::shortfall(const Clearance& c, const Clearance& start) const {
+  return std::max({0.0, obstacle_bound(start) - c.obstacle, agents_bound(start) - c.agents});
 }
 
 bool AgentPlanner::safe(const Clearance& c, const Clearance& start) const {
@@ -201,6 +213,7 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
   // dead ahead pushes back, not aside): then start again from guesses bent to either side.
   std::vector<double> detours{0.0};
   detours.insert(detours.end(), params_.detours.begin(), params_.detours.end());
+  PlanResult graze;  // of the solves that fail on obstacles alone, the one that comes least close
   for (double detour : detours) {
     if (!input.slot) break;
     traj::Trajectory candidate = solve(input, detour, true, result);
@@ -214,6 +227,10 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
       result.trajectory = std::move(candidate);
       break;
     }
+    if (within_limits(c) && c.agents >= agents_bound(start) && (graze.trajectory.empty() || c.obstacle > graze.clearance.obstacle)) {
+      graze.clearance = c;
+      graze.trajectory = candidate;
+    }
     if (c.obstacle >= std::min(params_.r_a, start.obstacle)) break;  // not an obstacle problem: no detour helps
   }
   if (result.trajectory.empty()) {
@@ -224,6 +241,15 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
       result.status = PlanStatus::Braking;
       stop(input, start, result);
     }
+  }
+  // Nothing passed and the stop runs into someone or deeper into something: a solve that keeps clear
+  // of every other agent and only grazes the obstacle margin of the map (which reads short of the
+  // truth) is the smaller risk. Braking instead in front of a neighbour a replan late rear-ended it.
+  if (result.status == PlanStatus::Braking && !graze.trajectory.empty() &&
+      shortfall(graze.clearance, start) < shortfall(result.clearance, start)) {
+    result.status = PlanStatus::Grazing;
+    result.clearance = graze.clearance;
+    result.trajectory = std::move(graze.trajectory);
   }
   last_ = result.trajectory;
   result.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();

@@ -21,8 +21,10 @@
 // near the straight stopping point) are tried, and the first that passes is flown. If none does, a
 // straight brake is returned even though it fails the check (its clearance says so), as nothing
 // safer is left: of those at a_max and gentler (`gentle_brakes`) that keep clear of obstacles, the
-// one the others' plans meet last. A lost DVS (no slot) takes the same fallback path, so the agent
-// flies its last plan and then brakes.
+// one the others' plans meet last. Unless a fresh solve that fails the check on obstacles alone (it
+// keeps clear of every other agent) falls shorter of its bounds than that brake: then that solve is
+// flown (Grazing). A lost DVS (no slot) takes the same fallback path, so the agent flies its last
+// plan and then brakes.
 #include <cstdint>
 #include <vector>
 
@@ -89,6 +91,7 @@ enum class PlanStatus {
   Ok,            // the fresh solve passed the check
   KeptPrevious,  // no safe solve (or no slot): the previous plan, still safe from t0
   Braking,       // neither: brake_trajectory from the start state
+  Grazing,       // nothing passed, and a solve short of the check on obstacles alone fell shorter than the stop
 };
 const char* to_string(PlanStatus status);
 
@@ -120,7 +123,11 @@ class AgentPlanner {
   Clearance start_clearance(const PlanInput& input) const;
   Clearance measured(const PlanInput& input, const traj::Trajectory& plan) const;  // from input.t0_ns on
   double agents_bound(const Clearance& start) const;               // the check's least swarm distance
+  double obstacle_bound(const Clearance& start) const;             // the check's least obstacle distance
+  bool within_limits(const Clearance& c) const;                      // |v|, |a| within the check's tolerance
   bool clear(const Clearance& c, const Clearance& start) const;     // the check but for the agents
+  // m by which c falls short of the check's obstacle or agent bound, the larger; 0 if it meets both
+  double shortfall(const Clearance& c, const Clearance& start) const;
   bool safe(const Clearance& c, const Clearance& start) const;
   bool keepable(const PlanInput& input, const Clearance& start, Clearance& c) const;
   // detour: the initial guess bent this far sideways (m, signed) in the middle of the horizon;

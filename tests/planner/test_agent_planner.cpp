@@ -327,6 +327,36 @@ TEST(AgentPlanner, BrakesGentlyWhenANeighbourCloseBehindMustReactFirst) {
   EXPECT_LT(gap(AgentPlanner(p).replan(input).trajectory), 2.0 * p.r_a) << "without the gentle brakes it is hit";
 }
 
+// A slit 0.34 m wide lies 1 m ahead in a wall with no way round, and a neighbour 0.6 m behind flies on
+// at the same 2 m/s. Through the slit the drone comes 3 cm short of r_a; every brake is rear-ended.
+// The graze is flown (it keeps clear of the neighbour): braking in front of a neighbour a replan late
+// is how two drones collided behind a late host. With no one behind, the drone brakes as before.
+TEST(AgentPlanner, GrazesAnObstacleRatherThanBrakeInFrontOfANeighbour) {
+  constexpr double kHalfSlit = 0.17;  // m
+  const DistanceFunction wall = test::boxes({{Eigen::Vector3d(2.0, kHalfSlit + 2.5, 1.0), Eigen::Vector3d(1.0, 2.5, 5.0)},
+                                             {Eigen::Vector3d(2.0, -kHalfSlit - 2.5, 1.0), Eigen::Vector3d(1.0, 2.5, 5.0)}});
+  const SlotFunction slot = test::line_slot({0, 0, 1}, {2, 0, 0});
+  const traj::Trajectory behind = cruise(at(0.0), -0.6, 4.0);
+  PlannerParams p = kParams;
+  p.stop_offsets.clear();  // no stop aside that dodges the neighbour: only brakes are left
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {2, 0, 0}, {0, 0, 0}}, slot, {behind}, wall, {}};
+  const PlanResult r = AgentPlanner(p).replan(input);
+  EXPECT_EQ(r.status, PlanStatus::Grazing);
+  const Clearance flown = measure(r.trajectory, input.t0_ns, wall, {behind}, p.downwash, p.check_dt, p.check_window);
+  EXPECT_GE(flown.agents, 2.0 * p.r_a);
+  EXPECT_LT(flown.obstacle, p.r_a) << "it does pass the slit";
+  EXPECT_GE(flown.obstacle, kHalfSlit - 0.01);
+  EXPECT_LE(flown.speed, p.limit_tolerance * p.v_max);
+  EXPECT_LE(flown.accel, p.limit_tolerance * p.a_max);
+  EXPECT_GT(r.trajectory.position(r.trajectory.duration()).x(), 3.0) << "and flies on past it";
+
+  PlanInput alone = input;
+  alone.others.clear();
+  const PlanResult brake = AgentPlanner(p).replan(alone);
+  EXPECT_EQ(brake.status, PlanStatus::Braking);
+  EXPECT_GE(brake.clearance.obstacle, p.r_a);
+}
+
 // A tree on the slot's line 2.6 s ahead is past the check window: the plan toward it is flown, and the
 // replans to come turn or stop in time. Checked over the whole horizon, the drone would brake now.
 TEST(AgentPlanner, AConflictPastTheCheckWindowIsLeftToTheReplansToCome) {
