@@ -34,8 +34,8 @@ struct GuidanceParams {
   double margin = 0.1;           // slots keep r_a + margin from obstacles
   // m a finished plan may dip under r_a + margin and still be flown. The agents keep r_a from
   // obstacles on their own; a hold brakes in front of the gap, and braking there made the next plans
-  // graze deeper (benchmarks.md, stop 20). A DVS already under it must not get closer still.
-  double graze_slack = 0.03;
+  // graze deeper (benchmarks.md, stops 20 and 26). A DVS already under it must not get closer still.
+  double graze_slack = 0.10;
   double optimizer_slack = 0.04; // m of clearance the optimizer adds (the search: search.clearance_slack)
   double spacing_slack = 0.02;   // relative spacing the optimizer adds to l_s
   double speed_slack = 0.01;     // the optimizer aims at (1 - this) v_max, a_max: sampling overshoots
