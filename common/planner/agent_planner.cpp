@@ -227,9 +227,10 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
       result.trajectory = std::move(candidate);
       break;
     }
-    if (within_limits(c) && c.agents >= agents_bound(start) && (graze.trajectory.empty() || c.obstacle > graze.clearance.obstacle)) {
+    const bool grazes = within_limits(c) && c.agents >= agents_bound(start);
+    if (grazes && (graze.trajectory.empty() || c.obstacle > graze.clearance.obstacle)) {
       graze.clearance = c;
-      graze.trajectory = candidate;
+      graze.trajectory = std::move(candidate);  // not needed past this point of the loop
     }
     if (c.obstacle >= std::min(params_.r_a, start.obstacle)) break;  // not an obstacle problem: no detour helps
   }
