@@ -31,7 +31,7 @@
 namespace dg::guidance {
 
 struct SearchParams {
-  std::vector<double> yaw_deg = {0, -4, 4, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50};
+  std::vector<double> yaw_deg = {0, -2, 2, -4, 4, -6, 6, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50};
   std::vector<double> pitch_deg = {0, -12, 12};
   std::vector<double> scales = {1.0, 0.85, 0.7};  // r / r_a; the tightest spacing-safe r is added per alpha
   // alpha > 1 narrows the formation across y (x gain alpha s, y gain s / alpha), alpha < 1 along x.

@@ -253,6 +253,10 @@ TEST(GuidanceSearch, AFormationWithMoreSlotsAmongTreesThanTheSecondTierAllowsSti
   EXPECT_GT(p->direction.x(), 0.5);
 }
 TEST(GuidanceGap, OffsetLeft) { expect_through_gap(2.4, 1.5); }
+// A quarter metre off the line the DVS flies a 2 deg primitive with a mild stretch through the gap.
+// The hysteresis kept that stretch over the undeformed primitive to the goal, and the DVS came to
+// rest stretched there, never formed (the gap benchmark's t_f).
+TEST(GuidanceGap, SlightlyOffTheLineItEndsUndeformedAtTheGoal) { expect_through_gap(2.8, -0.25); }
 TEST(GuidanceGap, OffsetRight) { expect_through_gap(2.0, -1.0); }
 
 TEST(GuidanceFreeSpace, FliesStraightUndeformed) {
