@@ -31,6 +31,9 @@
 namespace dg::guidance {
 
 struct SearchParams {
+  // [decision] 2 and 6 deg between the 4 deg steps: a gap centre up to 0.3 m off the line fell
+  // between two primitives, and the search squeezed the formation tighter than the gap needed
+  // (benchmarks.md, stop 27).
   std::vector<double> yaw_deg = {0, -2, 2, -4, 4, -6, 6, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50};
   std::vector<double> pitch_deg = {0, -12, 12};
   std::vector<double> scales = {1.0, 0.85, 0.7};  // r / r_a; the tightest spacing-safe r is added per alpha
