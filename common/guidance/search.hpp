@@ -18,7 +18,8 @@
 // keeps sidestep_spacing l_s from every other slot. A wall or a gap too narrow for the formation
 // offers no such point, so that case still holds the swarm rather than squeezing it.
 // Hysteresis: the previous choice is kept while it stays valid and costs at most
-// best (1 + hysteresis) + hysteresis_floor (the floor matters where the best costs about 0).
+// best (1 + hysteresis) + hysteresis_floor (the floor matters where the best costs about 0), unless
+// the best ends at the goal and the previous does not.
 #include <Eigen/Core>
 
 #include <optional>
