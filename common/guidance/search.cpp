@@ -210,7 +210,8 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
     }
     // A primitive that ends at the goal is never kept waiting for one that does not: the hysteresis
     // floor is worth more than a mild stretch, which then stayed on to the goal and rested there.
-    if (best && last_ && last_->sidestep == sidestep && !same_primitive(*best, *last_) && !(best->to_goal && !last_->to_goal)) {
+    const bool leaves_the_goal = best && last_ && best->to_goal && !last_->to_goal;
+    if (best && last_ && last_->sidestep == sidestep && !same_primitive(*best, *last_) && !leaves_the_goal) {
       const auto kept = std::find_if(candidates.begin(), candidates.end(),
                                      [&](const Primitive& c) { return same_primitive(c, *last_); });
       if (kept != candidates.end()) {
