@@ -24,6 +24,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <string>
 
 namespace dg::formation {
 
@@ -113,7 +114,12 @@ struct SwarmEvent {
   Kind kind = Kind::Join;
   std::vector<int> agents;
   std::vector<Eigen::Vector3d> positions;  // Join only: where each new agent is
+  std::string reason;                      // why, for people and for kReasonPlannerLost
 };
+
+// SwarmEvent::reason of a LEAVE that dg-paas inferred from a drone's silence: the drone may still
+// fly (its host stalled), so unlike a commanded LEAVE it stays an obstacle while its plans come.
+inline constexpr const char* kReasonPlannerLost = "liveliness lost";
 
 // The stateful, transport-free step that dg-paas and the in-process runner wrap. Inputs (agent set,
 // shape) change through apply() and set_shape(); the output changes only through recompute(),

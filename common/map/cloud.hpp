@@ -14,6 +14,12 @@ using Points = std::vector<Eigen::Vector3f>;
 // Most points one cloud may carry (msg::MAX_CLOUD_POINTS, paper V-E: 2000 per 0.2 s).
 inline constexpr std::size_t kMaxCloudPoints = 2000;
 
+// A cloud with the origin of the sensor that took it: a scan, or the FoV cut an agent forwards.
+struct Cloud {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Points points;
+};
+
 enum class CloudStatus { accepted, non_finite, oversize };
 const char* to_string(CloudStatus s);
 

@@ -137,6 +137,7 @@ formation::SwarmEvent from_msg(const msg::SwarmEvent& m) {
   e.kind = m.kind() == msg::JOIN ? formation::SwarmEvent::Kind::Join : formation::SwarmEvent::Kind::Leave;
   e.agents = m.agents();
   for (const auto& p : m.positions()) e.positions.push_back(from_vec3(p));
+  e.reason = m.reason().to_string();
   return e;
 }
 
@@ -146,16 +147,17 @@ void to_msg(const formation::SwarmEvent& e, msg::SwarmEvent& m) {
   m.agents(e.agents);
   m.positions().clear();
   for (const auto& p : e.positions) m.positions().push_back(to_vec3(p));
+  m.reason(e.reason);
 }
 
-Cloud from_msg(const msg::PointCloud& m) {
-  Cloud c{from_vec3(m.origin()), {}};
+map::Cloud from_msg(const msg::PointCloud& m) {
+  map::Cloud c{from_vec3(m.origin()), {}};
   c.points.reserve(m.points().size());
   for (const auto& p : m.points()) c.points.emplace_back(p.x(), p.y(), p.z());
   return c;
 }
 
-void to_msg(int agent, const Cloud& c, msg::PointCloud& m) {
+void to_msg(int agent, const map::Cloud& c, msg::PointCloud& m) {
   if (c.points.size() > static_cast<std::size_t>(msg::MAX_CLOUD_POINTS))
     throw std::invalid_argument(std::to_string(c.points.size()) + " points do not fit one cloud message");
   m.agent(agent);

@@ -27,19 +27,11 @@ void to_msg(const formation::Shape& s, msg::FormationShape& m);
 formation::Assignment from_msg(const msg::FormationAssignment& m);
 void to_msg(const formation::Assignment& a, msg::FormationAssignment& m);
 
-// SwarmEvent.reason of a LEAVE that dg-paas inferred from a drone's silence: the drone may still
-// fly (its host stalled), so unlike a commanded LEAVE it stays an obstacle while its plans come.
-inline constexpr const char* kReasonPlannerLost = "liveliness lost";
-
 formation::SwarmEvent from_msg(const msg::SwarmEvent& m);
 void to_msg(const formation::SwarmEvent& e, msg::SwarmEvent& m);
 
 // Point clouds (dg/agent/scan, dg/swarm/cloud): sensor origin and world-frame points.
-struct Cloud {
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  map::Points points;
-};
-Cloud from_msg(const msg::PointCloud& m);
-void to_msg(int agent, const Cloud& c, msg::PointCloud& m);  // throws if more than MAX_CLOUD_POINTS
+map::Cloud from_msg(const msg::PointCloud& m);
+void to_msg(int agent, const map::Cloud& c, msg::PointCloud& m);  // throws if more than MAX_CLOUD_POINTS
 
 }  // namespace dg::msgs

@@ -11,7 +11,7 @@ namespace dg::planner {
 Agent::Agent(int id, const AgentParams& params)
     : id_(id), params_(params), map_(params.map), planner_(params.planner) {}
 
-std::optional<ForwardedCloud> Agent::sense(std::int64_t now_ns, const Eigen::Vector3d& origin,
+std::optional<map::Cloud> Agent::sense(std::int64_t now_ns, const Eigen::Vector3d& origin,
                                            const map::Points& points, const Eigen::Vector3d& velocity,
                                            bool on_outline) {
   const map::Points* scan = &points;
@@ -26,7 +26,7 @@ std::optional<ForwardedCloud> Agent::sense(std::int64_t now_ns, const Eigen::Vec
   if (!on_outline) return std::nullopt;
   // Hovering has no direction of flight: look along +x, the missions' direction of travel.
   const Eigen::Vector3d dir = velocity.norm() > 0.2 ? velocity : Eigen::Vector3d::UnitX();
-  ForwardedCloud fov{origin, map::select_fov_cloud(*scan, origin, dir, params_.fov)};
+  map::Cloud fov{origin, map::select_fov_cloud(*scan, origin, dir, params_.fov)};
   if (fov.points.empty() || !limiter_.admit(now_ns, fov.points.size())) return std::nullopt;
   return fov;
 }

@@ -32,12 +32,6 @@ struct AgentParams {
   std::optional<double> ground_z;
 };
 
-// A forwarded cloud: world frame, with its sensor origin.
-struct ForwardedCloud {
-  Eigen::Vector3d origin;
-  map::Points points;
-};
-
 // Whether `mine` comes closer than 2 r_a (downwash metric) to `other`, another drone's newer plan,
 // from now on: then the drone must replan at once rather than at its next cycle (as EGO-Swarm does
 // on receipt), or a neighbour that brakes is rear-ended. False if either is empty.
@@ -50,7 +44,7 @@ class Agent {
 
   // A scan of its own LiDAR goes into the local map. On the outline the FoV cut along the direction
   // of flight comes back for the swarm map when the rate limiter admits it.
-  std::optional<ForwardedCloud> sense(std::int64_t now_ns, const Eigen::Vector3d& origin, const map::Points& points,
+  std::optional<map::Cloud> sense(std::int64_t now_ns, const Eigen::Vector3d& origin, const map::Points& points,
                                       const Eigen::Vector3d& velocity, bool on_outline);
 
   // One replan of a plan starting at t0_ns, from the state of the plan being flown (`odom` before

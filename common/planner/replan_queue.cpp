@@ -4,10 +4,15 @@
 
 namespace dg::planner {
 
-void ReplanQueue::start_cycle(const std::vector<int>& ids) {
+void ReplanQueue::start_cycle(const std::vector<int>& ids, const std::set<int>& skipped) {
   conflicted_.clear();
-  due_.assign(ids.begin(), ids.end());
+  due_.clear();
   extra_.clear();
+  for (int id : ids)
+    if (skipped.count(id))
+      extra_[id] = kMaxConflictReplans;
+    else
+      due_.push_back(id);
 }
 
 void ReplanQueue::conflict(int id) {

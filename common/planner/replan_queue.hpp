@@ -8,6 +8,7 @@
 #include <deque>
 #include <map>
 #include <optional>
+#include <set>
 #include <vector>
 
 namespace dg::planner {
@@ -16,8 +17,9 @@ inline constexpr int kMaxConflictReplans = 2;
 
 class ReplanQueue {
  public:
-  // Every drone in `ids` is due once, in this order; any replans still pending are dropped.
-  void start_cycle(const std::vector<int>& ids);
+  // Every drone in `ids` is due once, in this order, but those in `skipped`, which miss this cycle
+  // and answer no conflict in it; any replans still pending are dropped.
+  void start_cycle(const std::vector<int>& ids, const std::set<int>& skipped = {});
   // `id`'s plan conflicts with a newer one: it goes first. Ignored past the extra replans allowed.
   void conflict(int id);
   // The drone to replan now; nothing when the cycle is done and no conflict is pending.

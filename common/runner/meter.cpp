@@ -29,6 +29,7 @@ void MissionMeter::assignment(double t, const formation::Assignment& a) {
 }
 
 void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before, int n_after, bool starts_recovery) {
+  ++events_;
   if (starts_recovery) {
     recovery_.event(t, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", n_before, n_after);
     awaiting_assignment_ = true;
@@ -80,7 +81,8 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, c
   return e_dist_;
 }
 
-bool MissionMeter::done() const {
+bool MissionMeter::done(std::size_t events) const {
+  if (events_ < events) return false;
   for (const auto& r : recovery_.recoveries())
     if (!r.seconds) return false;
   return at_goal_ && e_dist_ < metrics::kFormedError;

@@ -50,8 +50,10 @@ class MissionMeter {
   double sample(double t, const std::map<int, DroneState>& drones, const std::optional<Eigen::VectorXd>& sigma);
 
   double e_dist() const { return e_dist_; }
-  // Every event recovered and the swarm formed at the goal: a mission can end here.
-  bool done() const;
+  // Where a mission may end before its time limit, in process and (through dg-record's done.json)
+  // between processes alike: at least `events` events told, the start JOIN included, each
+  // recovered, and the swarm formed at the goal.
+  bool done(std::size_t events) const;
 
   // success, collisions, clearances, t_f, recoveries, e_dist_final, scale; compute and times are the
   // caller's.
@@ -69,6 +71,7 @@ class MissionMeter {
   bool at_goal_ = false;
   bool awaiting_assignment_ = false;  // an event happened, its assignment has not come yet
   long samples_ = 0;
+  std::size_t events_ = 0;  // told through event()
 };
 
 }  // namespace dg::runner

@@ -13,10 +13,10 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "formation/outline.hpp"
 #include "map/mapper.hpp"
 #include "map/occupancy_map.hpp"
-#include "planner/replan_queue.hpp"
+#include "formation/paas_host.hpp"
+#include "planner/agent_host.hpp"
 #include "runner/meter.hpp"
 #include "runner/recording.hpp"
 #include "util/parallel.hpp"
@@ -29,15 +29,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::int64_t kMs = 1'000'000;  // ns
 constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, DESIGN §8
+// Ids of the LEAVEs the runner announces for a silent drone, apart from any scenario's.
+constexpr std::uint64_t kSilenceEventIds = 1ull << 62;
 constexpr std::int64_t kScanPeriod = 100 * kMs, kPlanPeriod = 200 * kMs, kMapPeriod = 500 * kMs;
 
 std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
 double to_s(std::int64_t ns) { return static_cast<double>(ns) / 1e9; }  // 8.6e9 ns reads 8.6, not 8.600000000000001
 
 struct Drone {
+  int id;
   sim::Vehicle vehicle;
   sim::Lidar lidar;
-  planner::Agent agent;
   std::uint64_t late_state;  // RunOptions::late_replans' stream
   // Whether this cycle's replan is missed: true with probability p (splitmix64's next output).
   bool late(double p) {
@@ -52,11 +54,12 @@ class Mission {
       : sc_(sc),
         options_(options),
         seed_(options.seed.value_or(sc.seed)),
-        paas_(sc.shape, sc.formation_params()),
+        paas_(sc.shape, sc.formation_params(), options.silent_s),
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), options.map_resolution}),
         recording_(options.out_dir.empty() ? std::nullopt : std::make_optional<Recording>(options.out_dir)),
         meter_(sc.world, sc.agents.radius, sc.goal, recording_ ? &*recording_ : nullptr),
+        host_(scenario_ids(sc), agent_params(), host_params()),
         pool_(options.threads) {
     if (recording_) recording_->world(sc.world, sc.goal, sc.agents.radius);
     if (options.formation == FormationMethod::Laplacian) {
@@ -80,6 +83,7 @@ class Mission {
       for (; next_event < sc_.events.size() && to_ns(sc_.events[next_event].t) <= now; ++next_event) {
         changed = apply(sc_.events[next_event].event, true) || changed;
       }
+      changed = announce_silent(now) || changed;
       if (changed) recompute();
       for (auto& [id, d] : drones_) d.vehicle.advance(now);
       const bool replan = now % kPlanPeriod == kPlanPeriod / 2;
@@ -88,7 +92,7 @@ class Mission {
       const double e_dist = measure(now);
       if (options_.progress && now % 1'000'000'000 == 0)
         options_.progress({to_s(now), sc_.time_limit, static_cast<int>(drones_.size()), e_dist, wall_since(wall0)});
-      if (now >= end || (next_event == sc_.events.size() && meter_.done())) break;
+      if (now >= end || meter_.done(sc_.events.size() + 1)) break;
     }
 
     metrics::Summary s = meter_.summary(sc_.time_limit);
@@ -103,6 +107,28 @@ class Mission {
   guidance::GuidanceParams guidance_params() const {
     guidance::GuidanceParams p = options_.guidance;
     p.r_agent = sc_.agents.radius;
+    return p;
+  }
+
+  // One host of every drone the mission will ever fly, so every drone follows dg-agent's rules.
+  static std::vector<int> scenario_ids(const scenario::Scenario& sc) {
+    std::set<int> ids;
+    for (int i = 0; i < sc.agents.count; ++i) ids.insert(i);
+    for (const auto& e : sc.events) ids.insert(e.event.agents.begin(), e.event.agents.end());
+    return {ids.begin(), ids.end()};
+  }
+  planner::AgentParams agent_params() const {
+    planner::AgentParams agent = options_.agent;
+    agent.planner.r_a = sc_.agents.radius;
+    agent.planner.v_max = sc_.agents.v_max;
+    agent.planner.a_max = sc_.agents.a_max;
+    agent.ground_z = sc_.world.ground_z();
+    return agent;
+  }
+  planner::HostParams host_params() const {
+    planner::HostParams p = options_.host;
+    p.rate_hz = 1e9 / static_cast<double>(kPlanPeriod);
+    p.lead_s = options_.agent_lead_s;
     return p;
   }
 
@@ -126,45 +152,43 @@ class Mission {
   // agents at once. Returns whether the agent set changed.
   bool apply(const formation::SwarmEvent& e, bool starts_recovery) {
     const int before = static_cast<int>(drones_.size());
-    if (!paas_.apply(e)) return false;
+    if (!paas_.on_event(e)) return false;
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
       const int id = e.agents[i];
       if (e.kind == formation::SwarmEvent::Kind::Leave) {
-        drones_.erase(id);
-        trajectories_.erase(id);
+        if (e.reason != formation::kReasonPlannerLost) drones_.erase(id);  // else it flies on, unheard
         continue;
       }
       sim::VehicleParams vehicle = options_.vehicle;
       vehicle.seed = util::stream_seed(seed_, id, util::kVehicleStream);
       sim::LidarParams lidar = options_.lidar;
       lidar.seed = util::stream_seed(seed_, id, util::kLidarStream);
-      planner::AgentParams agent = options_.agent;
-      agent.planner.r_a = sc_.agents.radius;
-      agent.planner.v_max = sc_.agents.v_max;
-      agent.planner.a_max = sc_.agents.a_max;
-      agent.ground_z = sc_.world.ground_z();
-      drones_.emplace(id, Drone{sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar), planner::Agent(id, agent),
+      drones_.emplace(id, Drone{id, sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar),
                                 util::stream_seed(seed_, id, util::kLateStream)});
     }
+    host_.on_event(e, now_);
     meter_.event(to_s(now_), e, before, static_cast<int>(drones_.size()), starts_recovery);
     return true;
   }
 
   // As dg-paas: the slots placed on the DVS where it is now, or on the swarm before there is one.
   void recompute() {
-    std::map<int, Eigen::Vector3d> positions;
-    for (const auto& [id, d] : drones_) positions[id] = d.vehicle.state().p;
-    std::optional<formation::DvsState> state;
-    if (dvs_) {
-      const Eigen::VectorXd s = dvs_->position(dvs_->local_time(now_));
-      state = formation::DvsState{s.head<3>(), std::nullopt, s(4)};
+    if (const formation::Assignment* a = timed("paas", [&] { return paas_.step(now_); })) {
+      meter_.assignment(to_s(now_), *a);
+      host_.on_assignment(*a);
     }
-    try {
-      timed("paas", [&] { return &paas_.recompute(positions, state); });
-      meter_.assignment(to_s(now_), *paas_.assignment());
-    } catch (const formation::FormationError& e) {
-      spdlog::error("no new assignment, the last one stays: {}", e.what());
+  }
+
+  // As dg-paas: a drone whose planner fell silent leaves the formation (it may still fly).
+  bool announce_silent(std::int64_t now) {
+    bool changed = false;
+    for (int id : paas_.silent(now)) {
+      spdlog::warn("t = {:.2f} s: agent {}: its planner is silent, it leaves the formation", to_s(now), id);
+      formation::SwarmEvent e{kSilenceEventIds + silence_events_++, formation::SwarmEvent::Kind::Leave,
+                              {id}, {}, formation::kReasonPlannerLost};
+      changed = apply(e, true) || changed;
     }
+    return changed;
   }
 
   // Side by side on the pool: the drones' scans (each has its own LiDAR and map) and the swarm
@@ -184,18 +208,17 @@ class Mission {
               map::OccupancyMap::decode(mapper_.serialize(), sc_.world.bounds(), options_.map_resolution));
         });
       });
+    // Each scan reaches its drone's host at once, as if dg-agent replanned on every scan.
     const std::vector<Drone*> drones = scan ? drone_list() : std::vector<Drone*>{};
-    clouds_.assign(drones.size(), std::nullopt);
-    const auto& a = paas_.assignment();
-    const std::set<int> outline = a && scan ? formation::outline_agents(*a) : std::set<int>{};
+    clouds_.assign(drones.size(), {});
     for (std::size_t k = 0; k < drones.size(); ++k)
       tasks.emplace_back([&, k] {
         Drone& d = *drones[k];
         const sim::VehicleState& x = d.vehicle.state();
-        const auto points = timed("lidar", [&] { return d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity()); });
-        clouds_[k] = timed("local_map", [&] {
-          return d.agent.sense(now, points.origin, points.points, x.v, outline.count(d.agent.id()) > 0);
-        });
+        auto points = timed("lidar", [&] { return d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity()); });
+        host_.on_odometry(d.id, {x.p, x.v, x.a});
+        host_.on_scan(d.id, {points.origin, std::move(points.points)});
+        clouds_[k] = timed("local_map", [&] { return host_.sense(d.id, now); });
       });
     pool_.run(tasks);
     if (published) {
@@ -215,8 +238,8 @@ class Mission {
   }
 
   void insert_clouds() {
-    for (const auto& cloud : clouds_)
-      if (cloud) timed("mapper", [&] { return mapper_.insert(cloud->origin, cloud->points); });
+    for (const auto& drone : clouds_)
+      for (const map::Cloud& cloud : drone) timed("mapper", [&] { return mapper_.insert(cloud.origin, cloud.points); });
     clouds_.clear();
   }
 
@@ -224,14 +247,15 @@ class Mission {
   std::map<int, Eigen::Vector3d> positions_at(std::int64_t t_ns) const {
     std::map<int, Eigen::Vector3d> positions;
     for (const auto& [id, d] : drones_) {
-      const auto t = trajectories_.find(id);
-      positions[id] = t == trajectories_.end() ? d.vehicle.state().p : Eigen::Vector3d(t->second.position(t->second.local_time(t_ns)));
+      const auto t = host_.published().find(id);
+      positions[id] = t == host_.published().end() ? d.vehicle.state().p
+                                                   : Eigen::Vector3d(t->second.position(t->second.local_time(t_ns)));
     }
     return positions;
   }
 
   void plan_dvs(std::int64_t now) {
-    const auto& assignment = paas_.assignment();
+    const auto& assignment = paas_.paas()->assignment();
     if (!assignment) return;
     const std::int64_t start_ns = now + to_ns(options_.guidance_lead_s);
     const std::map<int, Eigen::Vector3d> positions = positions_at(start_ns);
@@ -252,7 +276,10 @@ class Mission {
     if (plan.status != guidance::PlanStatus::Ok && plan.reason != last_hold_)
       spdlog::warn("t = {:.2f} s: guidance holds: {}", to_s(now), plan.reason);
     last_hold_ = plan.status == guidance::PlanStatus::Ok ? "" : plan.reason;
-    if (!plan.trajectory.empty()) dvs_ = plan.trajectory;
+    if (plan.trajectory.empty()) return;
+    dvs_ = plan.trajectory;
+    host_.on_dvs(plan.trajectory, now);
+    paas_.on_dvs(plan.trajectory);
   }
 
   // The SF baseline's stand-in for the guidance, at its rate and on the same map: the global path
@@ -270,53 +297,45 @@ class Mission {
     path_lost_ = status == planner::GlobalPath::Update::NoPath;
   }
 
-  // One after the other in id order, each against the latest plans of all the others: agents on a
-  // network replan at different instants (two at the very same one is a race that only dg-launch
-  // shows). [decision] Not side by side against the cycle before's plans: measured with
-  // `dg-bench missions`, that was 2x faster on 2 cores but the agents, planning against plans
-  // 0.2 s old, recovered slower (heart20 +4: 10.8 s against 6.6 s) and once collided. The EDTs,
-  // which need no plan, are computed on the other threads meanwhile, in id order, and a replan
-  // waits only for its own drone's. A new plan that conflicts with another agent's current one
-  // makes that agent replan at once, as dg-agent does on receipt, at most planner::kMaxConflictReplans extra times
-  // per cycle.
+  // One after the other, each against the latest plans of all the others, in the order of the
+  // host's queue: agents on a network replan at different instants (two at the very same one is a
+  // race that only dg-launch shows). [decision] Not side by side against the cycle before's plans:
+  // measured with `dg-bench missions`, that was 2x faster on 2 cores but the agents, planning
+  // against plans 0.2 s old, recovered slower (heart20 +4: 10.8 s against 6.6 s) and once collided.
+  // The EDTs, which need no plan, are computed on the other threads meanwhile, in id order, and a
+  // replan waits only for its own drone's.
   void plan_agents(std::int64_t now) {
     const std::vector<Drone*> drones = drone_list();
+    std::map<int, std::size_t> index;
+    std::set<int> late;
+    for (std::size_t k = 0; k < drones.size(); ++k) {
+      Drone& d = *drones[k];
+      index[d.id] = k;
+      const sim::VehicleState& x = d.vehicle.state();
+      host_.on_odometry(d.id, {x.p, x.v, x.a});
+      if (d.late(options_.late_replans)) late.insert(d.id);
+    }
+    host_.start_cycle(late);
     std::mutex mutex;
     std::condition_variable edt_done;
     std::vector<char> ready(drones.size(), 0);
     std::atomic<std::size_t> next_edt{0};
     const auto edts = [&] {
       for (std::size_t k; (k = next_edt++) < drones.size();) {
-        timed("edt", [&] { return &drones[k]->agent.local_map().field(); });  // apart from the replan
+        timed("edt", [&] { return &host_.agent(drones[k]->id).local_map().field(); });  // apart from the replan
         const std::lock_guard<std::mutex> lock(mutex);
         ready[k] = 1;
         edt_done.notify_all();
       }
     };
     const auto replans = [&] {
-      std::deque<std::size_t> queue;
-      std::vector<int> extra(drones.size(), 0);
-      for (std::size_t k = 0; k < drones.size(); ++k)
-        if (drones[k]->late(options_.late_replans))
-          extra[k] = planner::kMaxConflictReplans;  // nor any conflict replan
-        else
-          queue.push_back(k);
-      while (!queue.empty()) {
-        const std::size_t k = queue.front();
-        queue.pop_front();
+      while (const std::optional<int> id = host_.next()) {
+        Drone& d = *drones[index.at(*id)];
         {
           std::unique_lock<std::mutex> lock(mutex);
-          edt_done.wait(lock, [&] { return ready[k] != 0; });
+          edt_done.wait(lock, [&] { return ready[index.at(*id)] != 0; });
         }
-        Drone& d = *drones[k];
-        adopt(now, d, replan(now, d));
-        const traj::Trajectory& plan = trajectories_.at(d.agent.id());
-        for (std::size_t o = 0; o < drones.size(); ++o)
-          if (o != k && extra[o] < planner::kMaxConflictReplans && std::find(queue.begin(), queue.end(), o) == queue.end() &&
-              drones[o]->agent.conflicts(now, plan)) {
-            ++extra[o];
-            queue.push_back(o);
-          }
+        adopt(now, d, global_path_ ? host_.replan_to_goal(*id, now, *global_path_) : host_.replan(*id, now));
       }
     };
     // The EDT tasks come first: on one thread they all run before the replans, which wait for them.
@@ -327,25 +346,16 @@ class Mission {
     pool_.run(tasks);
   }
 
-  planner::PlanResult replan(std::int64_t now, Drone& d) const {
-    const sim::VehicleState& x = d.vehicle.state();
-    const std::int64_t t0 = now + to_ns(options_.agent_lead_s);
-    const auto& assignment = paas_.assignment();
-    const formation::Assignment* a = assignment ? &*assignment : nullptr;
-    return options_.formation == FormationMethod::Dvs
-               ? d.agent.plan(t0, {x.p, x.v, x.a}, a, dvs_ ? &*dvs_ : nullptr, trajectories_)
-               : d.agent.plan_to_goal(t0, {x.p, x.v, x.a}, a, *global_path_, trajectories_);
-  }
-
-  void adopt(std::int64_t now, Drone& d, planner::PlanResult result) {
+  void adopt(std::int64_t now, Drone& d, const planner::Replan& replan) {
+    const planner::PlanResult& result = replan.result;
     record("agent", result.solve_ms);
     if (result.status != planner::PlanStatus::Ok)
       spdlog::debug("t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "
                     "accel {:.2f})",
-                    to_s(now), d.agent.id(), planner::to_string(result.status), result.solved ? "rejected" : "none",
+                    to_s(now), d.id, planner::to_string(result.status), result.solved ? "rejected" : "none",
                     result.candidate.obstacle, result.candidate.agents, result.candidate.speed, result.candidate.accel);
     d.vehicle.set_plan(result.trajectory);
-    trajectories_[d.agent.id()] = std::move(result.trajectory);
+    paas_.on_trajectory(d.id, result.trajectory, now);
   }
 
   std::vector<Drone*> drone_list() {
@@ -366,13 +376,13 @@ class Mission {
   const scenario::Scenario& sc_;
   const RunOptions& options_;
   std::uint64_t seed_;
-  formation::Paas paas_;
+  formation::PaasHost paas_;
+  std::uint64_t silence_events_ = 0;
   guidance::Guidance guidance_;
   map::Mapper mapper_;
   std::shared_ptr<const map::OccupancyMap> map_;
-  std::vector<std::optional<planner::ForwardedCloud>> clouds_;  // from the last scans, for the swarm map
+  std::vector<std::vector<map::Cloud>> clouds_;  // from the last scans, for the swarm map
   std::map<int, Drone> drones_;
-  std::map<int, traj::Trajectory> trajectories_;  // every agent's latest plan
   std::optional<traj::Trajectory> dvs_;
   std::string last_hold_;
   std::optional<planner::GlobalPath> global_path_;  // Laplacian only
@@ -380,6 +390,7 @@ class Mission {
   std::int64_t now_ = 0;  // mission clock, ns
   std::optional<Recording> recording_;
   MissionMeter meter_;
+  planner::AgentHost host_;
   metrics::ComputeRecorder compute_;
   std::mutex compute_mutex_;
   util::WorkerPool pool_;

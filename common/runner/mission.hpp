@@ -19,7 +19,7 @@
 
 #include "guidance/guidance.hpp"
 #include "metrics/metrics.hpp"
-#include "planner/agent.hpp"
+#include "planner/agent_host.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/lidar.hpp"
 #include "sim/vehicle.hpp"
@@ -45,12 +45,14 @@ struct RunOptions {
   sim::LidarParams lidar;
   // Radius, v_max, a_max and the ground height are the scenario's; everything else as given here.
   planner::AgentParams agent;
+  planner::HostParams host{5.0, 0.05, 1.0, 1.0, 10};  // rate and lead are the runner's own
   guidance::GuidanceParams guidance;  // Dvs only
   planner::GlobalPathParams global_path;  // Laplacian only
   FormationMethod formation = FormationMethod::Dvs;
   double map_resolution = 0.2;  // m, the swarm map's
   double agent_lead_s = 0.05;     // a plan starts this far ahead of the cycle (as in dg-agent)
   double guidance_lead_s = 0.1;   // as in dg-guidance
+  double silent_s = 1.25;         // as in dg-paas
   std::string out_dir;            // non-empty: keep the run there (runner/recording.hpp)
   // Stress: each cycle, each drone misses its replan with this probability (its own seeded stream),
   // as a drone whose dg-agent host fell behind: it flies on its last plan and answers no conflict

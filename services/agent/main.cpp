@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
   dg::agent_node::Options options;
+  options.agent.planner.swarm_margin = 0.3;
+  options.host = {5.0, 0.05, 1.0, 1.0, 10};
   dg::util::add_drone_options(app, options.ids, "plans for");
   app.add_option("--r-agent", options.agent.planner.r_a, "drone radius r_a, m")->capture_default_str();
   app.add_option("--v-max", options.agent.planner.v_max, "speed limit, m/s")->capture_default_str();
@@ -20,8 +22,8 @@ int main(int argc, char** argv) {
                  "m beyond 2 r_a the plans aim to keep from the other drones' plans")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--rate", options.rate_hz, "replans per second")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--lead", options.lead_s,
+  app.add_option("--rate", options.host.rate_hz, "replans per second")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--lead", options.host.lead_s,
                  "s (mission time) a plan starts ahead of now: its solve and its way to the other drones and "
                  "the vehicle must fit in it")
       ->capture_default_str()

@@ -18,7 +18,7 @@ int run(const Options& options) {
   map::Mapper mapper(options.map);
   dds::Participant node(dds::NodeOptions("dg-mapper", msg::SENDER_MAPPER));
   std::mutex mutex;
-  std::deque<msgs::Cloud> queue;
+  std::deque<map::Cloud> queue;
   std::uint64_t overflow = 0;
   auto out = node.writer<msg::OccupancyMap>(dds::Topic::OccupancyMap);
   auto clouds = node.reader<msg::PointCloud>(dds::Topic::SwarmCloud, [&](const msg::PointCloud& m) {
@@ -37,7 +37,7 @@ int run(const Options& options) {
   const std::chrono::nanoseconds period(node.clock().to_wall_ns(static_cast<std::int64_t>(1e9 / options.rate_hz)));
   auto next_publish = std::chrono::steady_clock::now() + period;
   while (util::running()) {
-    std::deque<msgs::Cloud> batch;
+    std::deque<map::Cloud> batch;
     {
       std::lock_guard<std::mutex> lock(mutex);
       batch.swap(queue);

@@ -86,7 +86,6 @@ int run(const Options& options) {
 
   std::int64_t tick = 0;  // 10 ms samples since t0
   bool first_event = true;
-  std::size_t applied_events = 0;  // the start JOIN included
   bool done_written = false;
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     std::unique_lock<std::mutex> lock(in.mutex);
@@ -112,7 +111,6 @@ int run(const Options& options) {
         }
         meter.event(t_of(ns), event, before, static_cast<int>(in.present.size()), !first_event);
         first_event = false;
-        ++applied_events;
       }
       in.events.erase(in.events.begin(), in.events.begin() + static_cast<long>(e));
       for (; a < in.assignments.size() && in.assignments[a].first <= t_ns; ++a)
@@ -127,7 +125,7 @@ int run(const Options& options) {
       meter.sample(t_of(t_ns), runner::states_at(in.drones, t_ns), sigma);
       // Where dg-run --inproc stops: every event of the scenario played, recovered, and the swarm
       // formed at the goal. dg-launch ends the mission on this file.
-      if (sc && !done_written && applied_events >= sc->events.size() + 1 && meter.done()) {
+      if (sc && !done_written && meter.done(sc->events.size() + 1)) {
         std::ofstream(options.out + "/done.json") << "{\"t\": " << t_of(t_ns) << "}\n";
         done_written = true;
         spdlog::info("t = {:.2f} s: mission done (every event recovered, formed at the goal)", t_of(t_ns));

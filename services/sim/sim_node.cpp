@@ -134,7 +134,7 @@ int run(const Options& options) {
       drone.next_scan_ns = now + scan_period_ns;
       const auto scan = drone.lidar.scan(world, x.p, Eigen::Quaterniond::Identity());
       msg::PointCloud cloud;
-      msgs::to_msg(id, msgs::Cloud{scan.origin, scan.points}, cloud);
+      msgs::to_msg(id, map::Cloud{scan.origin, scan.points}, cloud);
       out->second.scan->write(cloud);
     }
   }

@@ -38,7 +38,7 @@ TEST(SimService, JoinedDroneGetsOdometryAndScansOfTheWorld) {
   dds::Participant node(dds::NodeOptions("test-sim", msg::SENDER_TEST));
   std::mutex mutex;
   std::optional<msg::Odometry> odom;
-  std::optional<msgs::Cloud> scan;
+  std::optional<map::Cloud> scan;
   auto odom_in = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(mutex);
     odom = m;
@@ -102,7 +102,7 @@ TEST(MapperService, ForwardedCloudsBecomeAMapWithTheWallOccupiedAndTheGapFree) {
     const Eigen::Vector3d p(-6.0 + 0.1 * static_cast<double>(sent % 40), 0.0, 1.5);
     const auto s = lidar.scan(world, p, Eigen::Quaterniond::Identity());
     msg::PointCloud m;
-    msgs::to_msg(1, msgs::Cloud{s.origin, map::select_fov_cloud(s.points, s.origin, Eigen::Vector3d::UnitX())}, m);
+    msgs::to_msg(1, map::Cloud{s.origin, map::select_fov_cloud(s.points, s.origin, Eigen::Vector3d::UnitX())}, m);
     clouds->write(m);
     ++sent;
     std::lock_guard<std::mutex> lock(mutex);

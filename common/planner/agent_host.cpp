@@ -1,0 +1,164 @@
+#include "planner/agent_host.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "formation/outline.hpp"
+#include "planner/safety.hpp"
+
+namespace dg::planner {
+
+namespace {
+
+std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
+
+}  // namespace
+
+AgentHost::AgentHost(std::vector<int> ids, AgentParams agent, HostParams params)
+    : ids_(std::move(ids)), agent_params_(std::move(agent)), params_(params) {
+  if (!(params_.rate_hz > 0.0) || !(params_.lead_s >= 0.0) || params_.max_pending_scans < 1)
+    throw std::invalid_argument("AgentHost: rate_hz must be > 0, lead_s >= 0 and max_pending_scans >= 1");
+  std::sort(ids_.begin(), ids_.end());
+  for (int id : ids_) drones_.emplace(id, Drone{Agent(id, agent_params_), std::nullopt, {}, std::nullopt, 0});
+}
+
+void AgentHost::on_assignment(formation::Assignment assignment) {
+  outline_ = formation::outline_agents(assignment);
+  assignment_ = std::move(assignment);
+}
+
+void AgentHost::on_dvs(traj::Trajectory dvs, std::int64_t now_ns) {
+  dvs_ = std::move(dvs);
+  dvs_received_ns_ = now_ns;
+}
+
+void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns) {
+  for (std::size_t i = 0; i < event.agents.size(); ++i) {
+    const int id = event.agents[i];
+    if (event.kind == formation::SwarmEvent::Kind::Join) {
+      left_.erase(id);
+      if (!heard_.count(id) && i < event.positions.size())  // a brake from rest: held from now on (a_max is moot)
+        unheard_[id] = brake_trajectory({event.positions[i], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, 1.0, now_ns);
+      continue;
+    }
+    if (event.reason == formation::kReasonPlannerLost) continue;
+    left_.insert(id);
+    heard_.erase(id);
+    heard_ns_.erase(id);
+    published_.erase(id);
+    unheard_.erase(id);
+    // A hosted leaver starts afresh if it rejoins: a new map, no odometry until its vehicle reports.
+    if (auto it = drones_.find(id); it != drones_.end()) {
+      const std::uint64_t dropped = it->second.scans_dropped;
+      it->second = Drone{Agent(id, agent_params_), std::nullopt, {}, std::nullopt, dropped};
+    }
+  }
+}
+
+void AgentHost::on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns) {
+  if (left_.count(id)) return;  // still in flight when its LEAVE came
+  if (!hosted(id))
+    for (const auto& [mine, p] : published_)
+      if (plans_conflict(p, plan, now_ns, agent_params_.planner)) queue_.conflict(mine);
+  heard_.insert_or_assign(id, std::move(plan));
+  heard_ns_[id] = now_ns;
+  unheard_.erase(id);
+}
+
+void AgentHost::on_odometry(int id, const State& state) {
+  if (auto it = drones_.find(id); it != drones_.end() && !left_.count(id)) it->second.odom = state;
+}
+
+void AgentHost::on_scan(int id, map::Cloud scan) {
+  const auto it = drones_.find(id);
+  if (it == drones_.end() || left_.count(id)) return;
+  auto& pending = it->second.scans;
+  if (pending.size() == static_cast<std::size_t>(params_.max_pending_scans)) {
+    pending.erase(pending.begin());
+    ++it->second.scans_dropped;
+  }
+  pending.push_back(std::move(scan));
+}
+
+void AgentHost::tick(std::int64_t now_ns) {
+  const std::int64_t period = to_ns(1.0 / params_.rate_hz);
+  if (!next_cycle_ns_) next_cycle_ns_ = now_ns + period;
+  if (now_ns < *next_cycle_ns_) return;
+  next_cycle_ns_ = std::max(*next_cycle_ns_ + period, now_ns);
+  start_cycle();
+}
+
+void AgentHost::start_cycle(const std::set<int>& skipped) { queue_.start_cycle(ids_, skipped); }
+
+std::optional<int> AgentHost::next() {
+  while (const auto id = queue_.next())
+    if (!left_.count(*id) && drones_.at(*id).odom) return id;  // no odometry yet: it has not joined
+  return std::nullopt;
+}
+
+std::vector<map::Cloud> AgentHost::sense(int id, std::int64_t now_ns) {
+  Drone& d = drones_.at(id);
+  std::vector<map::Cloud> out;
+  const bool on_outline = outline_.count(id) > 0;
+  for (const map::Cloud& scan : d.scans)
+    if (auto fov = d.agent.sense(now_ns, scan.origin, scan.points, d.odom ? d.odom->v : Eigen::Vector3d::Zero(), on_outline))
+      out.push_back(std::move(*fov));
+  d.scans.clear();
+  return out;
+}
+
+std::map<int, traj::Trajectory> AgentHost::others(std::int64_t now_ns) const {
+  std::map<int, traj::Trajectory> out;
+  const std::int64_t stale = to_ns(params_.stale_others_s);
+  for (const auto& [id, plan] : heard_)
+    if (now_ns - heard_ns_.at(id) < stale) out.emplace(id, plan);
+  for (const auto& [id, plan] : published_) out.insert_or_assign(id, plan);  // newer than their echo
+  for (const auto& [id, plan] : unheard_) out.emplace(id, plan);             // a plan heard comes first
+  return out;
+}
+
+template <class Plan>
+Replan AgentHost::replan_with(int id, std::int64_t now_ns, Plan&& plan) {
+  Drone& d = drones_.at(id);
+  Replan out;
+  out.id = id;
+  out.clouds = sense(id, now_ns);
+  out.t0_ns = now_ns + to_ns(params_.lead_s);
+  out.result = plan(d, out.t0_ns, others(now_ns));
+  ++stats_.plans;
+  if (d.last_t0) stats_.intervals_s.push_back(1e-9 * static_cast<double>(out.t0_ns - *d.last_t0));
+  d.last_t0 = out.t0_ns;
+  published_[id] = out.result.trajectory;
+  unheard_.erase(id);
+  for (const auto& [other, p] : published_)
+    if (other != id && plans_conflict(p, out.result.trajectory, out.t0_ns, agent_params_.planner)) queue_.conflict(other);
+  return out;
+}
+
+Replan AgentHost::replan(int id, std::int64_t now_ns) {
+  const bool dvs_fresh = dvs_ && now_ns - dvs_received_ns_ < to_ns(params_.dvs_timeout_s);
+  return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const std::map<int, traj::Trajectory>& others) {
+    return d.agent.plan(t0, *d.odom, assignment_ ? &*assignment_ : nullptr, dvs_fresh ? &*dvs_ : nullptr, others);
+  });
+}
+
+Replan AgentHost::replan_to_goal(int id, std::int64_t now_ns, const GlobalPath& path) {
+  return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const std::map<int, traj::Trajectory>& others) {
+    return d.agent.plan_to_goal(t0, *d.odom, assignment_ ? &*assignment_ : nullptr, path, others);
+  });
+}
+
+HostStats AgentHost::stats() const {
+  HostStats s = stats_;
+  for (const auto& [id, d] : drones_) s.scans_dropped += d.scans_dropped;
+  return s;
+}
+
+void AgentHost::solved(const Replan& replan, std::int64_t solved_ns) {
+  if (solved_ns <= replan.t0_ns) return;
+  ++stats_.late_plans;
+  stats_.latest_s = std::max(stats_.latest_s, 1e-9 * static_cast<double>(solved_ns - replan.t0_ns));
+}
+
+}  // namespace dg::planner

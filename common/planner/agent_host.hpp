@@ -1,0 +1,130 @@
+#pragma once
+// The rules of one host of drones, transport-free, so that dg-agent (a host of a few drones) and the
+// in-process runner (one host of them all) fly by the same ones: which drones have left or
+// rejoined, which joiners are not yet heard from, when another drone's plan is too old to count,
+// which scans wait for the next replan, and which drone replans next (planner::ReplanQueue).
+//
+// The caller hands in every input with the mission time it arrived at, asks next() which drone to
+// replan, calls replan() and sends what comes out. Nothing here locks or reads a clock: calls come
+// from one thread, except sense() and agent() for different drones, which may run side by side.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "formation/paas.hpp"
+#include "map/cloud.hpp"
+#include "planner/agent.hpp"
+#include "planner/replan_queue.hpp"
+
+namespace dg::planner {
+
+struct HostParams {
+  double rate_hz;         // due replans per drone per mission second
+  double lead_s;          // a plan starts this far ahead of its replan: solve, delivery, vehicle
+  double dvs_timeout_s;   // a DVS not renewed for this long is lost: fly the plan, then brake
+  double stale_others_s;  // another drone's plan not renewed for this long no longer counts
+  int max_pending_scans;  // per drone; a stalled host drops the oldest beyond this
+};
+
+// One replan's outcome, for the caller to send.
+struct Replan {
+  int id = -1;
+  std::int64_t t0_ns = 0;
+  PlanResult result;
+  std::vector<map::Cloud> clouds;  // FoV cuts of its pending scans, for the swarm map
+};
+
+struct HostStats {
+  std::uint64_t plans = 0;
+  std::uint64_t late_plans = 0;  // solved only after the start they were given
+  double latest_s = 0.0;         // the latest of those, mission s past its start
+  std::uint64_t scans_dropped = 0;
+  // Mission s between a drone's replans. A p99 well past the period means the host fell behind
+  // (in emulation, the CPU): every drone then flies its plans longer than the planner assumes.
+  std::vector<double> intervals_s;
+};
+
+class AgentHost {
+ public:
+  AgentHost(std::vector<int> ids, AgentParams agent, HostParams params);
+
+  void on_assignment(formation::Assignment assignment);
+  void on_dvs(traj::Trajectory dvs, std::int64_t now_ns);
+  void on_event(const formation::SwarmEvent& event, std::int64_t now_ns);
+  // Any drone's plan as broadcast, a hosted one's echo included.
+  void on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns);
+  void on_odometry(int id, const State& state);  // hosted drones only; others are ignored
+  void on_scan(int id, map::Cloud scan);         // hosted drones only; others are ignored
+
+  // Starts a cycle when one is due at now_ns: every hosted drone replans once, in id order.
+  void tick(std::int64_t now_ns);
+  // Starts a cycle now; the drones in `skipped` miss it and answer no conflict in it (a stalled
+  // host, as the runner's stress emulates).
+  void start_cycle(const std::set<int>& skipped = {});
+  // The hosted drone to replan now, if any: conflicts first, then the cycle's due ones. A drone
+  // that has left or whose vehicle has not reported yet is passed over.
+  std::optional<int> next();
+
+  // Senses the drone's pending scans into its local map; the forwarded cuts come back.
+  std::vector<map::Cloud> sense(int id, std::int64_t now_ns);
+  // Senses, then replans `id` (from next()) for a start at now_ns + lead_s against the latest plans
+  // of the others. solved_ns, the mission time the solve ended, counts late plans. The new plan is
+  // this host's view of the drone from now on, and a hosted plan it crosses replans next.
+  Replan replan(int id, std::int64_t now_ns);
+  // The same with Agent::plan_to_goal on `path` instead of the DVS: the SF baseline.
+  Replan replan_to_goal(int id, std::int64_t now_ns, const GlobalPath& path);
+  void solved(const Replan& replan, std::int64_t solved_ns);
+
+  // The plans a replan at now_ns flies against: every drone heard within stale_others_s, the hosted
+  // drones' own latest, and the joiners not yet heard from, at rest where they joined.
+  std::map<int, traj::Trajectory> others(std::int64_t now_ns) const;
+
+  const Agent& agent(int id) const { return drones_.at(id).agent; }
+  // The hosted drones' latest plans: what this host has sent.
+  const std::map<int, traj::Trajectory>& published() const { return published_; }
+  HostStats stats() const;
+  const std::vector<int>& ids() const { return ids_; }
+
+ private:
+  struct Drone {
+    Agent agent;
+    std::optional<State> odom;  // what the vehicle reports
+    std::vector<map::Cloud> scans;
+    std::optional<std::int64_t> last_t0;
+    std::uint64_t scans_dropped = 0;  // per drone, as sense() may run side by side
+  };
+
+  bool hosted(int id) const { return drones_.count(id) > 0; }
+  template <class Plan>
+  Replan replan_with(int id, std::int64_t now_ns, Plan&& plan);
+
+  std::vector<int> ids_;
+  AgentParams agent_params_;
+  HostParams params_;
+  std::map<int, Drone> drones_;
+  ReplanQueue queue_;
+  std::optional<std::int64_t> next_cycle_ns_;
+
+  std::optional<formation::Assignment> assignment_;
+  std::set<int> outline_;  // of assignment_
+  std::optional<traj::Trajectory> dvs_;
+  std::int64_t dvs_received_ns_ = 0;
+  std::map<int, traj::Trajectory> heard_;  // every drone's latest broadcast plan
+  std::map<int, std::int64_t> heard_ns_;
+  std::map<int, traj::Trajectory> published_;
+  // Drones that joined and have not been heard from since, as a plan at rest where they joined:
+  // their vehicles hover until a first plan comes. Without them a drone flew into a neighbour whose
+  // host started a second late (heart20 over 5g-busy: 0.30 m).
+  std::map<int, traj::Trajectory> unheard_;
+  // Drones that left on command (a LEAVE after their last JOIN, not one dg-paas inferred from their
+  // silence): they are gone, so their plans are no obstacle to anyone, and a hosted one plans no
+  // more. A leaver's plan kept as an obstacle had the others fly around a ghost. A drone taken as
+  // gone for its silence may still fly: its plans count while they come (a stalled host under
+  // 5g-busy was taken as gone and resumed).
+  std::set<int> left_;
+  HostStats stats_;
+};
+
+}  // namespace dg::planner

@@ -1,0 +1,169 @@
+#include <gtest/gtest.h>
+
+#include <variant>
+
+#include "planner/agent_host.hpp"
+#include "planner/safety.hpp"
+#include "support.hpp"
+#include "util/inbox.hpp"
+
+namespace {
+
+using dg::formation::SwarmEvent;
+using dg::planner::AgentHost;
+using dg::planner::State;
+using dg::planner::test::at;
+using Eigen::Vector3d;
+
+const dg::planner::HostParams kHost{5.0, 0.05, 1.0, 1.0, 10};
+
+dg::traj::Trajectory moving(const Vector3d& p, const Vector3d& v, double t) {
+  return dg::planner::brake_trajectory({p, v, Vector3d::Zero()}, 1.0, at(t));
+}
+
+Vector3d where(const dg::traj::Trajectory& plan, double t) { return plan.position(plan.local_time(at(t))); }
+
+SwarmEvent leave(std::uint64_t id, int agent, std::string reason = "") {
+  return {id, SwarmEvent::Kind::Leave, {agent}, {}, std::move(reason)};
+}
+
+std::vector<int> drain(AgentHost& host, double t) {
+  std::vector<int> order;
+  while (const auto id = host.next()) {
+    order.push_back(*id);
+    host.replan(*id, at(t));
+  }
+  return order;
+}
+
+AgentHost hovering(const std::vector<int>& ids) {
+  AgentHost host(ids, dg::planner::AgentParams{}, kHost);
+  for (int id : ids) host.on_odometry(id, {Vector3d(2.0 * id, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()});
+  return host;
+}
+
+TEST(AgentHost, ALeaverOnCommandIsNoObstacleButADroneTakenAsSilentStillIs) {
+  AgentHost host({0}, dg::planner::AgentParams{}, kHost);
+  host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.0), at(0.0));
+  host.on_event(leave(1, 7, dg::formation::kReasonPlannerLost), at(0.1));
+  EXPECT_EQ(host.others(at(0.2)).count(7), 1u);  // its host stalled; it may still fly
+  host.on_event(leave(2, 7), at(0.3));
+  EXPECT_EQ(host.others(at(0.3)).count(7), 0u);
+  host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.3), at(0.35));  // in flight when its LEAVE came
+  EXPECT_EQ(host.others(at(0.4)).count(7), 0u);
+}
+
+TEST(AgentHost, AJoinerNotYetHeardFromIsAtRestWhereItJoinedUntilItsFirstPlan) {
+  AgentHost host({0}, dg::planner::AgentParams{}, kHost);
+  host.on_event({1, SwarmEvent::Kind::Join, {9}, {Vector3d(3, 4, 1.5)}, ""}, at(1.0));
+  ASSERT_EQ(host.others(at(1.0)).count(9), 1u);
+  EXPECT_TRUE(where(host.others(at(5.0)).at(9), 5.0).isApprox(Vector3d(3, 4, 1.5)));
+  host.on_trajectory(9, moving({3, 4, 1.5}, {1, 0, 0}, 1.2), at(1.2));
+  EXPECT_GT(where(host.others(at(1.3)).at(9), 1.3).x(), 3.05);
+}
+
+TEST(AgentHost, AnotherDronesPlanStopsCountingOnceItIsStale) {
+  AgentHost host({0}, dg::planner::AgentParams{}, kHost);
+  host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.0), at(0.0));
+  EXPECT_EQ(host.others(at(0.9)).count(7), 1u);
+  EXPECT_EQ(host.others(at(1.1)).count(7), 0u);
+}
+
+TEST(AgentHost, EveryJoinedDroneOncePerCycleAndACrossedOneFirst) {
+  AgentHost host = hovering({0, 1, 2});
+  host.on_odometry(5, {});  // not hosted: ignored
+  host.start_cycle();
+  EXPECT_EQ(drain(host, 0.0), (std::vector<int>{0, 1, 2}));
+  // A plan from elsewhere that flies through drone 2's spot (4, 0, 1.5) makes it replan first.
+  host.start_cycle();
+  host.on_trajectory(7, moving({2.5, 0, 1.5}, {3, 0, 0}, 0.2), at(0.2));
+  EXPECT_EQ(drain(host, 0.2), (std::vector<int>{2, 0, 1}));
+}
+
+TEST(AgentHost, ADroneWithoutOdometryOrThatLeftOrThatMissesTheCycleDoesNotReplan) {
+  AgentHost host = hovering({0, 1});
+  host.start_cycle({1});
+  EXPECT_EQ(drain(host, 0.0), (std::vector<int>{0}));
+  dg::planner::AgentHost fresh({0, 1, 3}, dg::planner::AgentParams{}, kHost);
+  fresh.on_odometry(0, {});
+  fresh.on_odometry(3, {Vector3d(6, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()});
+  fresh.on_event(leave(1, 3), at(0.0));
+  fresh.start_cycle();
+  EXPECT_EQ(drain(fresh, 0.0), (std::vector<int>{0}));
+}
+
+TEST(AgentHost, TheCycleComesAtTheRateFromTheFirstTick) {
+  AgentHost host = hovering({0});
+  host.tick(at(0.0));
+  EXPECT_FALSE(host.next());
+  host.tick(at(0.19));
+  EXPECT_FALSE(host.next());
+  host.tick(at(0.2));
+  EXPECT_EQ(host.next(), 0);
+}
+
+// One recorded input sequence, delivered as dg-agent does (through its listeners' inbox, drained
+// between replans) and as the runner does (calls in lockstep): the same replans, the same plans.
+using Input = std::variant<SwarmEvent, std::pair<int, State>, std::pair<int, dg::traj::Trajectory>>;
+struct Timed {
+  double t;
+  Input input;
+};
+
+void deliver(AgentHost& h, const Timed& in) {
+  if (const auto* e = std::get_if<SwarmEvent>(&in.input)) h.on_event(*e, at(in.t));
+  if (const auto* o = std::get_if<std::pair<int, State>>(&in.input)) h.on_odometry(o->first, o->second);
+  if (const auto* p = std::get_if<std::pair<int, dg::traj::Trajectory>>(&in.input)) h.on_trajectory(p->first, p->second, at(in.t));
+}
+
+std::vector<Timed> recorded() {
+  std::vector<Timed> seq;
+  for (int id : {0, 1, 2}) seq.push_back({0.0, std::pair<int, State>{id, {Vector3d(2.0 * id, 0, 1.5), {}, {}}}});
+  seq.push_back({0.05, SwarmEvent{1, SwarmEvent::Kind::Join, {8}, {Vector3d(1, 1.2, 1.5)}, ""}});
+  seq.push_back({0.25, std::pair<int, dg::traj::Trajectory>{7, moving({2.5, 0, 1.5}, {3, 0, 0}, 0.25)}});
+  seq.push_back({0.45, leave(2, 1)});
+  seq.push_back({0.50, std::pair<int, dg::traj::Trajectory>{8, moving({1, 1.2, 1.5}, {0, -2, 0}, 0.5)}});
+  return seq;
+}
+
+struct Decision {
+  int id;
+  std::int64_t t0_ns;
+  Vector3d end;
+  bool operator==(const Decision& o) const { return id == o.id && t0_ns == o.t0_ns && end == o.end; }
+};
+
+TEST(AgentHost, FedThroughTheListenersInboxOrInLockstepItDecidesTheSame) {
+  const std::vector<Timed> seq = recorded();
+  const std::vector<double> cycles{0.0, 0.2, 0.4, 0.6};
+  const auto decide = [&](bool via_inbox) {
+    AgentHost host({0, 1, 2}, dg::planner::AgentParams{}, kHost);
+    dg::util::Inbox<AgentHost> inbox;
+    std::vector<Decision> out;
+    std::size_t k = 0;
+    for (double t : cycles) {
+      host.start_cycle();
+      for (; k < seq.size() && seq[k].t <= t + 0.1; ++k) {
+        if (via_inbox)
+          inbox.push([in = seq[k]](AgentHost& h) { deliver(h, in); });
+        else
+          deliver(host, seq[k]);
+      }
+      inbox.drain(host);
+      for (std::optional<int> id; (id = host.next()); inbox.drain(host)) {
+        const auto r = host.replan(*id, at(t + 0.1));
+        out.push_back({*id, r.t0_ns, where(r.result.trajectory, t + 2.0)});
+      }
+    }
+    return out;
+  };
+  const std::vector<Decision> lockstep = decide(false), inbox = decide(true);
+  EXPECT_EQ(lockstep, inbox);
+  // And they are the decisions of the rules: drone 1 leaves at 0.45 s and replans no more; drone 2,
+  // crossed by drone 7 at 0.25 s, replans first in the next cycle.
+  ASSERT_GE(lockstep.size(), 7u);
+  EXPECT_EQ(lockstep[3].id, 2);
+  for (std::size_t i = 6; i < lockstep.size(); ++i) EXPECT_NE(lockstep[i].id, 1);
+}
+
+}  // namespace
