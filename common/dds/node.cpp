@@ -78,7 +78,7 @@ std::string env_or(const char* name, const std::string& fallback) {
 
 eprosima::fastrtps::Duration_t seconds(double s) { return eprosima::fastrtps::Duration_t(s); }
 
-// The semantics of each topic (DESIGN §4); transport timing (heartbeats, buffers) comes from the
+// The semantics of each topic (design.md §3); transport timing (heartbeats, buffers) comes from the
 // profile XML. Writer and reader QoS share these policies, so one function serves both.
 template <class Q>
 void topic_qos(Topic t, Q& q) {

@@ -1,5 +1,5 @@
 #pragma once
-// The one table of topics (DESIGN §4): name, message type and QoS. Writers and readers take a Topic,
+// The one table of topics (design.md §3): name, message type and QoS. Writers and readers take a Topic,
 // never a string, so a topic cannot be published with the wrong type or QoS.
 #include <optional>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// PAAS — partitioning and assignment (paper III-A, DESIGN §5.1): what a shape becomes for n agents,
+// PAAS — partitioning and assignment (paper III-A, design.md §4.1): what a shape becomes for n agents,
 // and which agent flies which slot.
 //
 // Notation (DVS, paper III-B). A slot's world position is p_i = p_W + diag(α·s, s/α, 1)·p_ic with

@@ -1,5 +1,5 @@
 #pragma once
-// Formation shapes: horizontal layers of polygon regions (DESIGN §5.1, §7.1).
+// Formation shapes: horizontal layers of polygon regions (design.md §4.1, §6.1).
 //
 // Units. x and y are in the shape's own units (any: a file may be drawn in pixels); PAAS normalizes
 // them so the shape's circumscribed xy radius about its centre is 1, where "centre" and "radius" are

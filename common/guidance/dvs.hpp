@@ -1,5 +1,5 @@
 #pragma once
-// The deformable virtual structure (DVS) state and where it puts the slots [paper III-B, DESIGN §5.2].
+// The deformable virtual structure (DVS) state and where it puts the slots [paper III-B, design.md §4.2].
 //   sigma = (p_W, r, alpha): centroid p_W, scale r (circumscribed radius, m), affine stretch alpha.
 // A slot with undeformed offset p_ic (at the reference scale r0) sits at
 //   p_i = p_W + diag(a, b, 1) p_ic,   a = alpha r / r0,  b = r / (alpha r0),

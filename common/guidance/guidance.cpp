@@ -218,7 +218,7 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   // to the formation's own shape all along, not only at the plan's end: the jerk-optimal return of
   // alpha spread over the whole receding horizon, so a formation stretched for a joiner stayed
   // stretched to the goal. triangle3's join recovery was under 3 s in 3 of 20 variants of its join
-  // time and place without the pull (benchmarks.md, stop 25).
+  // time and place without the pull (docs/decisions.md D30).
   if (primitive.r == a.r && primitive.alpha == 1.0) limits.shape = Eigen::Vector2d(a.r, 1.0);
 
   const auto start = Clock::now();

@@ -1,5 +1,5 @@
 #pragma once
-// The DVS guidance step that dg-guidance runs at 5 Hz [paper III-B/C, DESIGN §5.2-5.3]: primitive
+// The DVS guidance step that dg-guidance runs at 5 Hz [paper III-B/C, design.md §4.3–4.4]: primitive
 // search, then the 5-D MINCO optimization from the DVS state at the plan's start time to the chosen
 // primitive's end (or the goal in the undeformed formation), warm-started from the last plan.
 //
@@ -34,7 +34,7 @@ struct GuidanceParams {
   double margin = 0.1;           // slots keep r_a + margin from obstacles
   // m a finished plan may dip under r_a + margin and still be flown. The agents keep r_a from
   // obstacles on their own; a hold brakes in front of the gap, and braking there made the next plans
-  // graze deeper (benchmarks.md, stops 20 and 26). A DVS already under it must not get closer still.
+  // graze deeper (docs/decisions.md D24). A DVS already under it must not get closer still.
   double graze_slack = 0.10;
   double optimizer_slack = 0.04; // m of clearance the optimizer adds (the search: search.clearance_slack)
   double spacing_slack = 0.02;   // relative spacing the optimizer adds to l_s
@@ -49,7 +49,7 @@ struct GuidanceParams {
   // Launch gain: from rest the DVS plans with w_T g, g = 1 + (launch_gain - 1)(1 - v / (launch_fade v_max)),
   // until it first reaches launch_fade v_max. [decision] The jerk-against-time trade that shapes a
   // squeeze well ramps up from rest in about 1 s, against 0.29 s at a_max: 0.2 s of flight time at
-  // every gap (benchmarks.md, stops 20, 21, 24, 25). Only on the first launch: a DVS that slows later
+  // every gap (docs/decisions.md D29). Only on the first launch: a DVS that slows later
   // (for a joiner, a straggler, a hold) starts again at the plain w_T, and so does one that held
   // before its first launch.
   double launch_gain = 30.0, launch_fade = 0.6;
@@ -68,7 +68,7 @@ struct GuidanceInput {
 };
 
 // What a plan does over its first `span` seconds (all of it by default), sampled about every dt
-// (DESIGN §8 quantities; clearance +inf without an environment, spacing +inf for one slot).
+// (design.md §7 quantities; clearance +inf without an environment, spacing +inf for one slot).
 struct PlanCheck {
   double min_clearance;  // slot distance to obstacles
   double min_spacing;    // between any two slots

@@ -33,7 +33,7 @@ struct DvsObjective::Context {
   std::vector<Eigen::Vector2d> contour;  // hull_corners: the slots that can be fastest
 
   // Penalty density at one sample of the scaled trajectory and its partials (paper eq. 11-13 and
-  // DESIGN §5.3).
+  // design.md §4.4).
   double density(const traj::Sample& s, traj::SampleGrad& g) const;
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// DVS trajectory optimization [paper III-C, DESIGN §5.3]: MINCO s = 3 in sigma = (p_W, r, alpha),
+// DVS trajectory optimization [paper III-C, design.md §4.4]: MINCO s = 3 in sigma = (p_W, r, alpha),
 // piece durations through the smooth positive map, solved by L-BFGS. Cost:
 //   sum_d w_d * integral(sigma_d''')^2 + w_T * T
 //   + sampled penalties: slot speed and acceleration <= v_max, a_max at the slots' hull corners

@@ -153,7 +153,7 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
         if (env->distance(slots.col(i)) < clearance) blocked.push_back(i);
       // As in the first tier, a DVS that already has more slots among obstacles (the first sample is
       // its start) must still find a way out: up to that many may stay blocked. Otherwise a tree
-      // mapped late inside a halted formation held it there for good (forest-random, stop 24).
+      // mapped late inside a halted formation held it there for good (forest-random; docs/decisions.md D1).
       if (k == 0) limit = std::max(limit, static_cast<double>(blocked.size()));
       if (static_cast<double>(blocked.size()) > limit) return false;
       for (const int i : blocked)

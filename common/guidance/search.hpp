@@ -1,11 +1,11 @@
 #pragma once
-// DVS primitive path search [paper III-B, DESIGN §5.2]. Straight primitives from the centroid along
+// DVS primitive path search [paper III-B, design.md §4.3]. Straight primitives from the centroid along
 // directions around the goal direction (yaw and pitch offsets), each with (r, alpha) variants held
 // constant along it. Score S = 1 / (w_d c_d + w_o c_o + w_e c_e) with
 //   c_d = (mean over the slots of |deformed - undeformed slot offset| / r_a)^2   (r_a: the
 //         assignment's scale). [decision] The paper scores ((r - r_a) / r_a)^2 and (alpha - 1)^2;
 //         bounded by 1 as r -> 0, its scale term made shrinking to a quarter cheaper than a
-//         moderate stretch, so the drones moved farther than the gap needed (benchmarks.md, stop 20)
+//         moderate stretch, so the drones moved farther than the gap needed (docs/decisions.md D21)
 //   c_o = occupied fraction of the deformed body ellipsoid sampled along the primitive
 //   c_e = 1 - cos(goal direction, primitive direction)   ([decision]: the paper's cosine rewards pointing away)
 // A variant is rejected when its deformed slots break l_s, or when a slot comes closer than the
@@ -34,7 +34,7 @@ namespace dg::guidance {
 struct SearchParams {
   // [decision] 2 and 6 deg between the 4 deg steps: a gap centre up to 0.3 m off the line fell
   // between two primitives, and the search squeezed the formation tighter than the gap needed
-  // (benchmarks.md, stop 27).
+  // (docs/decisions.md D25).
   std::vector<double> yaw_deg = {0, -2, 2, -4, 4, -6, 6, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50};
   std::vector<double> pitch_deg = {0, -12, 12};
   std::vector<double> scales = {1.0, 0.85, 0.7};  // r / r_a; the tightest spacing-safe r is added per alpha

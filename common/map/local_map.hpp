@@ -1,5 +1,5 @@
 #pragma once
-// An agent's local map (paper II-C, DESIGN §5.5): a rolling occupancy grid that follows the drone,
+// An agent's local map (paper II-C, design.md §4.7): a rolling occupancy grid that follows the drone,
 // built from its own scans, and the signed distance field its trajectory optimizer reads.
 //
 // Each scan recentres the window on the sensor origin (cells that leave are forgotten, cells that
@@ -42,7 +42,7 @@ struct LocalMapParams {
   // m: unknown cells this close to an occupied one horizontally (0.1: its four neighbours) count as
   // occupied in the distance field. See the unknown space policy above. Horizontally, as the LiDAR
   // looks within 30° of it: shading also under a mapped ground made an update over open ground
-  // 1.2 ms slower (dg-bench map, benchmarks.md stop 24).
+  // 1.2 ms slower (dg-bench map, docs/benchmarks.md).
   double unknown_margin = 0.1;
   // Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]);
   // occupied above 0.

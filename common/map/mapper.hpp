@@ -1,5 +1,5 @@
 #pragma once
-// Swarm-wide occupancy map for the DVS search (paper II-C; DESIGN §2, §5.5): an OctoMap built from
+// Swarm-wide occupancy map for the DVS search (paper II-C; design.md §2, §4.7): an OctoMap built from
 // the FoV clouds of the outline agents, each inserted with its sensor origin so the space along
 // every ray is cleared. dg-mapper wraps it: insert() per received dg/swarm/cloud sample,
 // serialize() at 2 Hz into dg/map/occupancy, decoded on the reading side by OccupancyMap.

@@ -1,5 +1,5 @@
 #pragma once
-// How a topic's samples arrive at one reader (DESIGN §9's QoS evidence, docs/network.md): per
+// How a topic's samples arrive at one reader (design.md §8's QoS evidence, docs/network.md): per
 // sender, the header's seq says what was lost and its stamp how late the rest came.
 //   delivery rate  received / (received + seq gaps), over each sender's seq span;
 //   latency        receipt minus stamp, in wall ms (both on the one mission clock);

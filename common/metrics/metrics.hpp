@@ -1,5 +1,5 @@
 #pragma once
-// The one definition of every mission metric (DESIGN §8), used by the closed-loop runner and every
+// The one definition of every mission metric (design.md §7), used by the closed-loop runner and every
 // benchmark. Transport-free: the caller samples the flown trajectories and feeds positions.
 //
 // Conventions:
@@ -68,7 +68,7 @@ class MetricsRecorder {
 };
 
 // e_dist = min_{s>0, t} (1/n) Σ_i ‖p_i − (s·d_i + t)‖ / L with d_i the assigned undeformed offsets
-// (3-D, no rotation) and L the largest pairwise distance of the d_i. As DESIGN §8 writes it, s also
+// (3-D, no rotation) and L the largest pairwise distance of the d_i. As design.md §7 writes it, s also
 // scales the layer heights; pass the d_i at the assignment's own scale r so that flying the assigned
 // slots exactly scores 0 for multi-layer shapes too.
 struct FormationFit {

@@ -1,5 +1,5 @@
 #pragma once
-// Receive-side validation (DESIGN §4): every sample is checked before anyone acts on it. Each
+// Receive-side validation (design.md §3): every sample is checked before anyone acts on it. Each
 // function returns an empty string for a valid sample, else the reason it is rejected
 // ("points[12].x is not finite"). Bounds are those of the IDL; the numbers must be finite, sizes
 // must match, ids must be in range, durations positive.

@@ -1,5 +1,5 @@
 #pragma once
-// One direction of an emulated link (DESIGN §9): what happens to each packet a host sends — dropped,
+// One direction of an emulated link (design.md §8): what happens to each packet a host sends — dropped,
 // or released after serialization at the link rate plus a one-way delay with jitter. Pure
 // scheduling, no kernel: services/netem feeds it the packets of an NFQUEUE and issues the verdicts.
 //
@@ -27,7 +27,7 @@ struct LinkProfile {
   double rate_mbit = 0;  // serialization rate, Mbit/s; 0: unlimited
 };
 
-// The DESIGN §9 profiles and `none` (no emulation); nullopt for any other name.
+// The design.md §8 profiles and `none` (no emulation); nullopt for any other name.
 std::optional<LinkProfile> find_profile(const std::string& name);
 inline constexpr const char* kProfileNames = "none, 5g-good, 5g-busy, degraded";
 // Empty when usable, else which field is wrong and why.

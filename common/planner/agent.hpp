@@ -1,5 +1,5 @@
 #pragma once
-// One drone's planning stack [paper III-D, DESIGN §5.4-5.5], the same in dg-agent and the in-process
+// One drone's planning stack [paper III-D, design.md §4.5, §4.7], the same in dg-agent and the in-process
 // runner: its scans build a local map, its replans follow its slot on the DVS clear of obstacles and
 // of the other drones' broadcast plans, and on the formation's outline it forwards FoV clouds for the
 // swarm map. Transport-free: the caller delivers samples and sends what comes out.

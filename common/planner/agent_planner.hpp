@@ -1,5 +1,5 @@
 #pragma once
-// The per-drone trajectory optimizer [paper III-D, DESIGN §5.4], one step per replan (5 Hz):
+// The per-drone trajectory optimizer [paper III-D, design.md §4.5], one step per replan (5 Hz):
 //
 //   min over q, T   jerk energy + rho T_Sigma + J_d (v, a limits) + J_f (slot) + J_o (ESDF) + J_s (swarm)
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The check every plan passes before it is flown [DESIGN §5.4: "a failed solve never sends a worse
+// The check every plan passes before it is flown [design.md §4.6: "a failed solve never sends a worse
 // trajectory"], and the last resort when nothing passes.
 #include <cstdint>
 #include <limits>

@@ -1,5 +1,5 @@
 #pragma once
-// The agent's penalty terms beyond the dynamic limits [paper III-D, DESIGN §5.4], as
+// The agent's penalty terms beyond the dynamic limits [paper III-D, design.md §4.5], as
 // traj::PenaltyTerm for traj::SampledPenalty. Every term reads the sample time as seconds since the
 // plan start t0_ns (the objective runs with sample_t0 = 0) and converts to the other clocks by an
 // integer difference first, so mission-clock magnitudes cost no precision.
@@ -46,7 +46,7 @@ double speed_bound(const traj::Trajectory& traj);
 // A slot that is a 3-D trajectory with an absolute t0 (tests, or a slot path sampled by the caller).
 SlotFunction slot_of(traj::Trajectory traj);
 
-// Slot p_ic on a DVS trajectory (5-D: p_W, r, alpha) [paper III-B, DESIGN §5.2]:
+// Slot p_ic on a DVS trajectory (5-D: p_W, r, alpha) [paper III-B, design.md §4.2]:
 //   p_{i,f} = p_W + diag(alpha s, s / alpha, 1) p_ic,  s = r / r0,
 // with its exact time derivative. Outside the DVS trajectory's span the state is held (velocity 0):
 // it ends at its goal. A non-positive alpha yields NaN, which the planner treats as no usable slot.

@@ -115,7 +115,7 @@ nlohmann::json run_view(const Run& run, const std::string& title) {
           {"metrics", run.metrics},
           {"world", world_json(run.world)},
           {"map", map_json(run)},
-          // DESIGN §8: a collision is a centre closer than r_a to an obstacle, or 2 r_a to another agent.
+          // design.md §7: a collision is a centre closer than r_a to an obstacle, or 2 r_a to another agent.
           {"thresholds", {{"obstacle_clearance", r}, {"agent_distance", 2 * r}}},
           {"agents", tracks_json(run.agents)},
           {"dvs", dvs_json(run.dvs)},

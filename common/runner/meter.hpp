@@ -1,5 +1,5 @@
 #pragma once
-// The measurements of DESIGN §8 over one mission, whatever flies it: the in-process runner feeds
+// The measurements of design.md §7 over one mission, whatever flies it: the in-process runner feeds
 // its simulated states, dg-record the odometry it hears over DDS. Either way the same summary comes
 // out (the JSON of dg-run), and with a Recording the same run folder.
 //

@@ -11,7 +11,7 @@
 //   map.jsonl         {"t","resolution","points":[[x,y,z]]}   one line per swarm map the recorder sees
 //                      (2 Hz in dg-run): the centres of its occupied voxels, rounded to mm, so a
 //                      replay shows what the guidance planned on, not only the obstacles as they are
-//   metrics.json      the summary (DESIGN §8), written last: a folder without it is an unfinished run
+//   metrics.json      the summary (design.md §7), written last: a folder without it is an unfinished run
 // Times are mission seconds. Non-finite values are written as empty CSV fields / JSON null.
 #include <Eigen/Core>
 

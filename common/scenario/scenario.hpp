@@ -1,5 +1,5 @@
 #pragma once
-// A mission scenario (DESIGN §7.2) parsed, resolved and validated into one value: the runner and the
+// A mission scenario (design.md §6.2) parsed, resolved and validated into one value: the runner and the
 // benchmarks never see YAML. Everything a file can get wrong is reported here as util::ConfigError
 // "<file>: <key.path>: <reason>", so no mission starts half-configured.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Simulated drone flying its latest plan (DESIGN §2). Two tracking models:
+// Simulated drone flying its latest plan (design.md §2). Two tracking models:
 //   Ideal        the state is the reference at the current time, exactly: a perfect vehicle. It
 //                ignores the SecondOrder parameters (they are still checked).
 //   SecondOrder  a position/velocity loop with acceleration feed-forward, as a multirotor's

@@ -1,8 +1,8 @@
 #pragma once
 // Ground-truth world of an emulated mission: static obstacles inside a bounding box. It is the
-// reference for the collision metrics (DESIGN §8) and the scene the simulated LiDAR sees.
+// reference for the collision metrics (design.md §7) and the scene the simulated LiDAR sees.
 //
-// Scenario YAML, the `world:` section (DESIGN §7.2):
+// Scenario YAML, the `world:` section (design.md §6.2):
 //   bounds: [[x, y, z], [x, y, z]]          mission box; its bottom face z = min.z is the ground
 //   obstacles:
 //     - {type: box, min: [x, y, z], max: [x, y, z]}

@@ -1,5 +1,5 @@
 #pragma once
-// MINCO for s = 3 (minimum jerk) in D dimensions [paper III-C, DESIGN §5.3-5.4; Wang et al. 2022].
+// MINCO for s = 3 (minimum jerk) in D dimensions [paper III-C, design.md §4.4–4.5; Wang et al. 2022].
 // For fixed start/end states (p, v, a), interior waypoints q_1..q_{M-1} and piece durations T, the
 // unique minimum-jerk M-piece quintic is the solution of a banded (6M x 6M, bandwidth 6) linear
 // system M(T) c = b(q): position at the waypoints, continuity up to snap between pieces, boundary

@@ -1,6 +1,6 @@
 #pragma once
 // Inequality constraints as penalties integrated along the trajectory by sampling [paper III-C/D,
-// DESIGN §5.3-5.4]: each piece i is sampled at s_k = k T_i / K, k = 0..K, and the penalty density
+// design.md §4.4–4.5]: each piece i is sampled at s_k = k T_i / K, k = 0..K, and the penalty density
 // P is integrated with trapezoid weights w_k = T_i / K (halved at k = 0 and k = K).
 //
 // A term sees the sample's absolute time t = t0 + T_1 + ... + T_{i-1} + s_k, so it can compare with

@@ -2,7 +2,7 @@
 // Piecewise quintic trajectory in D dimensions (D = 3 for an agent, 5 for the DVS: p_W, r, alpha).
 //
 // Storage, identical to the AgentTrajectory / DvsTrajectory messages:
-//   t0_ns        start time, int64 nanoseconds on the mission clock (DESIGN §6). Integer, so a message
+//   t0_ns        start time, int64 nanoseconds on the mission clock (design.md §5). Integer, so a message
 //                round trip is exact and mission-clock magnitudes (~1e18 ns) lose no precision.
 //   durations    M piece durations T_i > 0 in seconds.
 //   coeffs       (6M x D) matrix; row 6i + k, column d holds c_k of piece i in dimension d, in the

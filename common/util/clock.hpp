@@ -1,5 +1,5 @@
 #pragma once
-// The mission clock (DESIGN §6): every process stamps and evaluates trajectories on it, so a delayed
+// The mission clock (design.md §5): every process stamps and evaluates trajectories on it, so a delayed
 // message is still evaluated at the right instant. t = t0 + k * (wall - wall0), k = time scale <= 1
 // lets a large emulated swarm run slower than real time. Without a configuration it is wall time.
 #include <cstdint>

@@ -2,7 +2,7 @@
 # -3 then -4 late (15 %). The joiners hover beside the route, outside the forest.
 name: heart20-join-leave
 seed: 11
-time_scale: 0.4   # emulation: 6 agent hosts keep up on 2 cores, over 5g-busy too (docs/benchmarks.md, stop 22)
+time_scale: 0.4   # emulation: 6 agent hosts keep up on 2 cores, over 5g-busy too (docs/benchmarks.md)
 agents: {count: 20, radius: 0.2, v_max: 2.0, a_max: 7.0, start: {center: [-14, 0, 1.5], formation: heart, width: 4.0}}
 formation: {shape: heart, h: 1.5}
 world:

@@ -7,7 +7,7 @@
 // starts: start jitter uniform ±0.2 m per agent in x and y, the gap centre uniform ±0.3 m in y, wall
 // thickness uniform 0.3–0.6 m. Fixed: the wall at x = 0, the start centroid (-7, 0, 1.5), the goal
 // (7, 0, 1.5) (the wall spans z 0..4 m, so flying over it is no way out), r_a 0.2 m, h 1.5,
-// v_max 2 m/s, a_max 7 m/s², a 30 s limit. Success and t_f are DESIGN §8's (runner Summary).
+// v_max 2 m/s, a_max 7 m/s², a 30 s limit. Success and t_f are design.md §7's (runner Summary).
 #include <cstdint>
 #include <functional>
 #include <optional>

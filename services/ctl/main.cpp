@@ -1,4 +1,4 @@
-// dg-ctl: the command line for people and scripts — join, leave, goal, shape, start, echo (DESIGN §2).
+// dg-ctl: the command line for people and scripts — join, leave, goal, shape, start, echo (design.md §2).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>

@@ -1,5 +1,5 @@
 #pragma once
-// dg-guidance's DDS adapter around guidance::Guidance (DESIGN §2, §5.2-5.3): map, assignment, goal
+// dg-guidance's DDS adapter around guidance::Guidance (design.md §2, §4.3–4.4): map, assignment, goal
 // and agent trajectories in; a DVS trajectory out at 5 Hz.
 #include <string>
 

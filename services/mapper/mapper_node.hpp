@@ -1,6 +1,6 @@
 #pragma once
 // dg-mapper's DDS adapter around map::Mapper: forwarded FoV clouds in (dg/swarm/cloud), the
-// swarm's OctoMap out (dg/map/occupancy) at a fixed rate (DESIGN §2, §5.5).
+// swarm's OctoMap out (dg/map/occupancy) at a fixed rate (design.md §2, §4.7).
 #include <string>
 
 #include "map/mapper.hpp"

@@ -1,4 +1,4 @@
-// dg-netem: one direction of an emulated link (DESIGN §9) on a device of this network namespace —
+// dg-netem: one direction of an emulated link (design.md §8) on a device of this network namespace —
 // what this host sends through it is delayed, jittered, rate-limited and dropped per a profile.
 // deploy/netem/dg-netns starts one in every host namespace, so each direction has its own delay.
 #include <CLI/CLI.hpp>

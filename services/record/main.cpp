@@ -1,4 +1,4 @@
-// dg-record: the run folder of a multi-process mission, the same as `dg-run --out` (DESIGN §2, §8).
+// dg-record: the run folder of a multi-process mission, the same as `dg-run --out` (design.md §2, §7).
 #include <CLI/CLI.hpp>
 
 #include "record/record_node.hpp"

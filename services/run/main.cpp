@@ -1,4 +1,4 @@
-// dg-run: one scenario, every service in this process on a lockstep clock (DESIGN §2, §8).
+// dg-run: one scenario, every service in this process on a lockstep clock (design.md §2, §7).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -12,14 +12,14 @@
 #include "util/yaml.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-run: flies a scenario in one process, deterministically, and prints the metrics of DESIGN §8 as JSON"};
+  CLI::App app{"dg-run: flies a scenario in one process, deterministically, and prints the metrics of design.md §7 as JSON"};
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
   std::string file, json, vehicle = "ideal";
   bool inproc = false;
   std::uint64_t seed = 0;
   dg::runner::RunOptions options;
-  app.add_option("scenario", file, "scenario YAML (DESIGN §7.2)")->required();
+  app.add_option("scenario", file, "scenario YAML (design.md §6.2)")->required();
   app.add_flag("--inproc", inproc, "compose every service in this process (the only mode; dg-launch runs processes)")
       ->required();
   app.add_option("--json", json, "also write the metrics to this file");

@@ -1,4 +1,4 @@
-// dg-sim: the emulated world, vehicles and LiDAR (DESIGN §2).
+// dg-sim: the emulated world, vehicles and LiDAR (design.md §2).
 #include <CLI/CLI.hpp>
 
 #include "sim/sim_node.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// dg-sim's DDS adapter: the emulated world, one vehicle and one LiDAR per drone (DESIGN §2).
+// dg-sim's DDS adapter: the emulated world, one vehicle and one LiDAR per drone (design.md §2).
 // Drones enter with a JOIN event (hovering at its position) and leave with a LEAVE. A drone flies
 // its latest dg/agent/trajectory through a sim::Vehicle: ideal tracking (its state is the
 // trajectory's at mission time now) or the second-order model with lag and acceleration noise.

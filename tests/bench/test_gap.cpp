@@ -48,7 +48,7 @@ TEST(GapBench, SfFormsUpInFreeSpace) {
   EXPECT_TRUE(s.success);
   EXPECT_EQ(s.collisions.agent, 0);
   EXPECT_LT(s.e_dist_final, metrics::kFormedError);
-  ASSERT_TRUE(s.t_f) << "formed at the goal (DESIGN §8)";
+  ASSERT_TRUE(s.t_f) << "formed at the goal (design.md §7)";
   EXPECT_LT(*s.t_f, 10.0);
 }
 
@@ -60,7 +60,7 @@ TEST(GapBench, SfPassesAWideGapOnItsGlobalPath) {
   EXPECT_TRUE(s.success);
   EXPECT_EQ(s.collisions.obstacle, 0);
   EXPECT_EQ(s.collisions.agent, 0);
-  ASSERT_TRUE(s.t_f) << "formed at the goal (DESIGN §8)";
+  ASSERT_TRUE(s.t_f) << "formed at the goal (design.md §7)";
 }
 
 TEST(GapBench, ReducedTable) {

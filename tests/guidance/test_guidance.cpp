@@ -1,5 +1,5 @@
 // The guidance cycle in closed loop: plan at 5 Hz, fly the first 0.2 s of each plan, replan from the
-// state reached, and check what the agents would fly (DESIGN §8 quantities) at every sampled time.
+// state reached, and check what the agents would fly (design.md §7 quantities) at every sampled time.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -224,7 +224,7 @@ TEST(GuidanceSearch, PicksTheVariantThatMovesTheSlotsLeast) {
 }
 // A halted hexagon with three of its seven slots among thin trees just behind them, more than the
 // second tier's share (0.34). Every slot can step aside, and ahead is free: the search must find the
-// way out, not hold the formation there for good (forest-random deadlocked so, stop 24).
+// way out, not hold the formation there for good (forest-random deadlocked so; docs/decisions.md D1).
 TEST(GuidanceSearch, AFormationWithMoreSlotsAmongTreesThanTheSecondTierAllowsStillGetsOut) {
   const formation::Assignment a = paas("hexagon", 7);
   const Eigen::Vector3d p_W(0.0, 0.0, 1.5);

@@ -1,4 +1,4 @@
-// dg-paas as a separate process, and the fault of DESIGN §9 / issue 9: a drone's planner process is
+// dg-paas as a separate process, and the fault of design.md §8 / issue 9: a drone's planner process is
 // killed (kill -9) mid-mission. Its trajectory writer's liveliness lapses (1 s lease), dg-paas
 // announces the drone's LEAVE on the event topic and publishes an assignment without it.
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // dg-launch flies a shipped scenario as separate processes over DDS: dg-record, dg-mapper, dg-paas,
 // dg-guidance, a dg-agent and a dg-sim per drone and `dg-ctl start`. Four drones 3.5 m wide fly through a
 // 1.7 m gap to the goal. What they flew (the latest plan at every instant, sampled at 100 Hz) must
-// have no collision with the ground-truth wall or with each other (DESIGN §8), and the run folder
+// have no collision with the ground-truth wall or with each other (design.md §7), and the run folder
 // must say the same. A signal stops every process and leaves no shared memory; a killed service
 // fails the run, unless it is a scripted fault; bad input is refused with exit code 2.
 #include <gtest/gtest.h>

@@ -69,7 +69,7 @@ export function renderRun(app, data) {
   const marks = data.events.filter((e) => e.t > 0).map((e) => ({ x: e.t, label: `${e.kind} ${e.agents.join(",")}` }));
   app.append(el("h1", {}, `Run ${data.title} `, el("span", { class: m.success ? "ok" : "bad" }, m.success ? "success" : "FAILED")));
 
-  summary(section(app, "Summary", "metrics.json of the run (DESIGN §8)"), data);
+  summary(section(app, "Summary", "metrics.json of the run (design.md §7)"), data);
 
   const top = section(app, "Top view", "Flown paths (hollow circle: start, dot: end), obstacles in grey, the goal (+) with its 0.5 m tolerance; + joins, × leaves.");
   top.append(legend(data));
