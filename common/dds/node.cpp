@@ -350,7 +350,7 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
   std::atomic<std::uint64_t> accepted{0};
   std::atomic<std::uint64_t> dropped{0};
   mutable std::mutex delivery_mutex;
-  metrics::Delivery delivery;
+  Delivery delivery;
 
   void on_data_available(fdds::DataReader* r) override {
     M sample;
@@ -430,7 +430,7 @@ std::uint64_t Reader<M>::dropped() const {
   return impl_->dropped.load();
 }
 template <class M>
-metrics::DeliveryStats Reader<M>::delivery() const {
+DeliveryStats Reader<M>::delivery() const {
   const std::lock_guard<std::mutex> lock(impl_->delivery_mutex);
   return impl_->delivery.stats();
 }

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "dds/topics.hpp"
-#include "metrics/delivery.hpp"
+#include "dds/delivery.hpp"
 #include "util/clock.hpp"
 
 namespace dg::dds {
@@ -107,7 +107,7 @@ class Reader {
   std::uint64_t accepted() const;  // valid samples handed to the callback
   std::uint64_t dropped() const;   // invalid samples rejected
   // How the valid samples arrived: losses from each sender's seq, latency from its stamp.
-  metrics::DeliveryStats delivery() const;
+  DeliveryStats delivery() const;
   int matched_writers() const;
   // Keyed topics: called with the key (agent id) of an instance whose writer lost liveliness or was
   // disposed; used to detect a drone that went silent.

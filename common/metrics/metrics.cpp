@@ -148,11 +148,6 @@ void ComputeRecorder::add(const std::string& component, double ms) {
   samples_[component].push_back(ms);
 }
 
-double nearest_rank(const std::vector<double>& sorted, double q) {
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(sorted.size())));
-  return sorted[std::clamp<std::size_t>(rank, 1, sorted.size()) - 1];
-}
-
 std::map<std::string, ComputeStats> ComputeRecorder::stats() const {
   std::map<std::string, ComputeStats> out;
   for (const auto& [name, v] : samples_) {

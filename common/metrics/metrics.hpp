@@ -15,6 +15,7 @@
 //     min_agent_distance is the min centre-to-centre distance (collision below 2·r_a). Both are +inf
 //     until there is something to measure.
 #include "sim/world.hpp"
+#include "util/percentile.hpp"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -123,8 +124,8 @@ class RecoveryTimer {
   std::vector<Recovery> recoveries_;
 };
 
-// The nearest-rank q-quantile (0 < q <= 1) of ascending, non-empty samples: always a measured value.
-double nearest_rank(const std::vector<double>& sorted, double q);
+// Every percentile of the metrics is nearest-rank: a measured value.
+using util::nearest_rank;
 
 struct ComputeStats {
   double mean_ms = 0.0, median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;

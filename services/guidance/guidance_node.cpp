@@ -130,7 +130,7 @@ int run(const Options& options) {
   spdlog::info("dropped invalid samples: assignments {}, goals {}, maps {}, trajectories {}, events {}",
                assignments->dropped(), goals->dropped(), maps->dropped(), trajectories->dropped(), events->dropped());
   if (!options.delivery_out.empty() &&
-      !util::write_file(options.delivery_out, metrics::to_json(trajectories->delivery()).dump(2) + "\n"))
+      !util::write_file(options.delivery_out, dds::to_json(trajectories->delivery()).dump(2) + "\n"))
     return 1;
   return 0;
 }

@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "metrics/metrics.hpp"
+#include "util/percentile.hpp"
 
 namespace dg::latency {
 
@@ -54,8 +54,8 @@ Row summarize(int points, std::vector<double> one_way_ms, int lost, int mismatch
   r.avg_ms = std::accumulate(one_way_ms.begin(), one_way_ms.end(), 0.0) / static_cast<double>(one_way_ms.size());
   r.min_ms = one_way_ms.front();
   r.max_ms = one_way_ms.back();
-  r.p50_ms = metrics::nearest_rank(one_way_ms, 0.5);
-  r.p99_ms = metrics::nearest_rank(one_way_ms, 0.99);
+  r.p50_ms = util::nearest_rank(one_way_ms, 0.5);
+  r.p99_ms = util::nearest_rank(one_way_ms, 0.99);
   return r;
 }
 

@@ -60,7 +60,7 @@ int run(const Options& options) {
                "dropped behind",
                s.accepted, s.rejected(), s.non_finite, s.oversize, clouds->dropped(), overflow);
   if (!options.delivery_out.empty() &&
-      !util::write_file(options.delivery_out, metrics::to_json(clouds->delivery()).dump(2) + "\n"))
+      !util::write_file(options.delivery_out, dds::to_json(clouds->delivery()).dump(2) + "\n"))
     return 1;
   return 0;
 }

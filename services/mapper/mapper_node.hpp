@@ -11,7 +11,7 @@ struct Options {
   map::MapperParams map;
   double rate_hz = 2.0;       // map publications per second
   std::size_t max_queue = 64;  // clouds waiting for insertion; the oldest is dropped beyond it
-  std::string delivery_out;    // non-empty: how the clouds arrived (metrics/delivery.hpp), JSON at exit
+  std::string delivery_out;    // non-empty: how the clouds arrived (dds/delivery.hpp), JSON at exit
 };
 
 int run(const Options& options);

@@ -1,2 +1,1 @@
 dg_add_test(test_metrics SOURCES test_metrics.cpp LIBS dg_metrics LABELS metrics)
-dg_add_test(test_delivery SOURCES test_delivery.cpp LIBS dg_metrics LABELS metrics)

@@ -2,9 +2,9 @@
 // gaps, latency percentiles.
 #include <gtest/gtest.h>
 
-#include "metrics/delivery.hpp"
+#include "dds/delivery.hpp"
 
-namespace dg::metrics {
+namespace dg::dds {
 namespace {
 
 TEST(Delivery, CountsSeqGapsAsLostPerSender) {
@@ -47,4 +47,4 @@ TEST(Delivery, LatencyPercentilesAreMeasuredValues) {
 }
 
 }  // namespace
-}  // namespace dg::metrics
+}  // namespace dg::dds

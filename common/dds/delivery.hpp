@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace dg::metrics {
+namespace dg::dds {
 
 struct DeliveryStats {
   std::uint64_t received = 0, lost = 0;
@@ -42,4 +42,4 @@ class Delivery {
 
 nlohmann::json to_json(const DeliveryStats& s);
 
-}  // namespace dg::metrics
+}  // namespace dg::dds

@@ -1,10 +1,10 @@
-#include "metrics/delivery.hpp"
+#include "dds/delivery.hpp"
 
 #include <algorithm>
 
-#include "metrics/metrics.hpp"
+#include "util/percentile.hpp"
 
-namespace dg::metrics {
+namespace dg::dds {
 
 void Delivery::add(int sender, std::uint64_t seq, double latency_ms, double received_wall_s) {
   latencies_ms_.push_back(latency_ms);
@@ -35,8 +35,8 @@ DeliveryStats Delivery::stats() const {
   if (!latencies_ms_.empty()) {
     std::vector<double> sorted = latencies_ms_;
     std::sort(sorted.begin(), sorted.end());
-    out.latency_p50_ms = nearest_rank(sorted, 0.5);
-    out.latency_p99_ms = nearest_rank(sorted, 0.99);
+    out.latency_p50_ms = util::nearest_rank(sorted, 0.5);
+    out.latency_p99_ms = util::nearest_rank(sorted, 0.99);
     out.latency_max_ms = sorted.back();
   }
   out.stalls = stalls_;
@@ -51,4 +51,4 @@ nlohmann::json to_json(const DeliveryStats& s) {
           {"stalls_over_1s", s.stalls},      {"longest_gap_s", s.longest_gap_s}};
 }
 
-}  // namespace dg::metrics
+}  // namespace dg::dds
