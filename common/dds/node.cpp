@@ -181,6 +181,7 @@ struct ParticipantCore {
     auto it = topic_handles.find(t);
     if (it != topic_handles.end()) return it->second;
     const TopicInfo& ti = info(t);
+    // The tags bind the C++ type; this checks that the table's name for it is the IDL's.
     if (type.get_type_name() != ti.type)
       throw std::logic_error(std::string("topic ") + ti.name + " carries " + ti.type + ", not " + type.get_type_name());
     if (participant->find_type(ti.type).empty() && type.register_type(participant) != ReturnCode_t::RETCODE_OK)
@@ -306,7 +307,7 @@ bool Writer<M>::wait_for_acks(std::chrono::milliseconds timeout) const {
 }
 
 template <class M>
-std::unique_ptr<Writer<M>> Participant::writer(Topic t, std::optional<int> sender) {
+std::unique_ptr<Writer<M>> Participant::make_writer(Topic t, std::optional<int> sender) {
   fdds::Topic* topic = core_->topic(t, fdds::TypeSupport(new typename PubSub<M>::type()));
   fdds::DataWriterQos qos = core_->publisher->get_default_datawriter_qos();
   if (!core_->default_endpoint_qos) {
@@ -447,8 +448,8 @@ void Reader<M>::on_instance_lost(std::function<void(int)> callback) {
 }
 
 template <class M>
-std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const M&)> on_sample,
-                                               const std::vector<int>& drones) {
+std::unique_ptr<Reader<M>> Participant::make_reader(Topic t, std::function<void(const M&)> on_sample,
+                                                    const std::vector<int>& drones) {
   fdds::Topic* topic = core_->topic(t, fdds::TypeSupport(new typename PubSub<M>::type()));
   fdds::DataReaderQos qos = core_->subscriber->get_default_datareader_qos();
   if (!core_->default_endpoint_qos) {
@@ -479,9 +480,9 @@ std::unique_ptr<Reader<M>> Participant::reader(Topic t, std::function<void(const
 #define DG_INSTANTIATE(M)                                                                              \
   template class Writer<msg::M>;                                                                       \
   template class Reader<msg::M>;                                                                       \
-  template std::unique_ptr<Writer<msg::M>> Participant::writer<msg::M>(Topic, std::optional<int>);                         \
-  template std::unique_ptr<Reader<msg::M>> Participant::reader<msg::M>(Topic, std::function<void(const msg::M&)>, \
-                                                                         const std::vector<int>&);
+  template std::unique_ptr<Writer<msg::M>> Participant::make_writer<msg::M>(Topic, std::optional<int>);                    \
+  template std::unique_ptr<Reader<msg::M>> Participant::make_reader<msg::M>(Topic, std::function<void(const msg::M&)>, \
+                                                                              const std::vector<int>&);
 DG_INSTANTIATE(Odometry)
 DG_INSTANTIATE(PointCloud)
 DG_INSTANTIATE(AgentTrajectory)

@@ -3,8 +3,8 @@
 // header: services include it, algorithm code never does.
 //
 //   dds::Participant node({"dg-paas", msg::SENDER_PAAS});
-//   auto out = node.writer<msg::FormationAssignment>(dds::Topic::FormationAssignment);
-//   auto in = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& e) {...});
+//   auto out = node.writer(dds::topic::FormationAssignment);  // a Writer<msg::FormationAssignment>
+//   auto in = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& e) {...});
 //
 // Readers validate every sample (msgs/validate.hpp) before the callback sees it; invalid ones are
 // dropped, counted and logged. Callbacks run on a DDS thread: guard shared state.
@@ -65,18 +65,31 @@ class Participant {
 
   // `sender` overrides the participant's sender id (a process hosting several agents). On a
   // per-drone topic (TopicInfo::per_drone) it is required and names the drone the writer speaks for.
-  template <class M>
-  std::unique_ptr<Writer<M>> writer(Topic topic, std::optional<int> sender = std::nullopt);
+  template <class M, Topic T>
+  std::unique_ptr<Writer<M>> writer(TopicTag<M, T>, std::optional<int> sender = std::nullopt) {
+    return make_writer<M>(T, sender);
+  }
   // `drones`: on a per-drone topic, the drones to hear (empty: all); elsewhere it must be empty.
-  template <class M>
-  std::unique_ptr<Reader<M>> reader(Topic topic, std::function<void(const M&)> on_sample,
-                                    const std::vector<int>& drones = {});
+  // The callback's type is not deduced: the topic alone says what it is called with.
+  template <class M, Topic T>
+  std::unique_ptr<Reader<M>> reader(TopicTag<M, T>,
+                                    std::function<void(const typename TopicTag<M, T>::Message&)> on_sample,
+                                    const std::vector<int>& drones = {}) {
+    return make_reader<M>(T, std::move(on_sample), drones);
+  }
 
   const util::MissionClock& clock() const;
   const std::string& profile() const;
   int domain() const;
 
  private:
+  // Defined, with Fast DDS, in node.cpp for every message type.
+  template <class M>
+  std::unique_ptr<Writer<M>> make_writer(Topic topic, std::optional<int> sender);
+  template <class M>
+  std::unique_ptr<Reader<M>> make_reader(Topic topic, std::function<void(const M&)> on_sample,
+                                         const std::vector<int>& drones);
+
   std::shared_ptr<ParticipantCore> core_;
 };
 

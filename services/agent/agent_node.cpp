@@ -72,19 +72,19 @@ int run(const Options& options) {
   std::vector<Drone> drones;
   for (int id : options.ids)
     drones.push_back({planner::Agent(id, options.agent), std::nullopt, {},
-                      node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id), std::nullopt});
-  auto clouds = node.writer<msg::PointCloud>(dds::Topic::SwarmCloud);
-  auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
+                      node.writer(dds::topic::AgentTrajectory, id), std::nullopt});
+  auto clouds = node.writer(dds::topic::SwarmCloud);
+  auto assignments = node.reader(dds::topic::FormationAssignment,
                                                            [&](const msg::FormationAssignment& m) {
                                                              std::lock_guard<std::mutex> lock(in.mutex);
                                                              in.assignment = msgs::from_msg(m);
                                                            });
-  auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     in.dvs = msgs::from_msg(m);
     in.dvs_received_ns = node.clock().now_ns();
   });
-  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     for (std::size_t i = 0; i < m.agents().size(); ++i) {
       const int id = m.agents()[i];
@@ -105,7 +105,7 @@ int run(const Options& options) {
       in.unheard.erase(id);
     }
   });
-  auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto trajectories = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     auto plan = msgs::from_msg(m);
     const std::int64_t now = node.clock().now_ns();
     std::lock_guard<std::mutex> lock(in.mutex);
@@ -117,12 +117,12 @@ int run(const Options& options) {
     in.heard_ns[m.agent()] = now;
     in.unheard.erase(m.agent());
   });
-  auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     if (in.left.count(m.agent())) return;  // a rejoin starts from the vehicle's new odometry
     in.odom[m.agent()] = {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity()), msgs::from_vec3(m.acceleration())};
   }, options.ids);
-  auto scans = node.reader<msg::PointCloud>(dds::Topic::Scan, [&](const msg::PointCloud& m) {
+  auto scans = node.reader(dds::topic::Scan, [&](const msg::PointCloud& m) {
     auto cloud = msgs::from_msg(m);
     std::lock_guard<std::mutex> lock(in.mutex);
     if (in.left.count(m.agent())) return;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "AgentTrajectory.h"
@@ -25,12 +26,13 @@ namespace dg::ctl {
 
 namespace {
 
-template <class M>
-int echo_typed(dds::Topic topic, int count, double timeout_s) {
+template <class Tag>
+int echo_typed(Tag topic, int count, double timeout_s) {
+  using M = typename Tag::Message;
   dds::Participant node({"dg-ctl-echo", msg::SENDER_CTL});
   std::mutex out_mutex;
   std::atomic<int> printed{0};
-  auto reader = node.reader<M>(topic, [&](const M& m) {
+  auto reader = node.reader(topic, [&](const M& m) {
     std::lock_guard<std::mutex> lock(out_mutex);
     if (count > 0 && printed >= count) return;
     std::cout << msgs::to_json(m).dump() << '\n' << std::flush;
@@ -48,27 +50,14 @@ int echo_typed(dds::Topic topic, int count, double timeout_s) {
 }  // namespace
 
 int echo(const std::string& name, int count, double timeout_s) {
-  const auto topic = dds::find_topic(name);
-  if (!topic) {
-    std::string known;
-    for (const auto& t : dds::topics()) known += std::string("\n  ") + t.name;
-    spdlog::error("unknown topic '{}'; topics are:{}", name, known);
-    return 2;
-  }
-  switch (*topic) {
-    case dds::Topic::Odometry: return echo_typed<msg::Odometry>(*topic, count, timeout_s);
-    case dds::Topic::Scan:
-    case dds::Topic::SwarmCloud:
-    case dds::Topic::LatencyPing:
-    case dds::Topic::LatencyPong: return echo_typed<msg::PointCloud>(*topic, count, timeout_s);
-    case dds::Topic::AgentTrajectory: return echo_typed<msg::AgentTrajectory>(*topic, count, timeout_s);
-    case dds::Topic::OccupancyMap: return echo_typed<msg::OccupancyMap>(*topic, count, timeout_s);
-    case dds::Topic::SwarmEvent: return echo_typed<msg::SwarmEvent>(*topic, count, timeout_s);
-    case dds::Topic::FormationShape: return echo_typed<msg::FormationShape>(*topic, count, timeout_s);
-    case dds::Topic::FormationAssignment: return echo_typed<msg::FormationAssignment>(*topic, count, timeout_s);
-    case dds::Topic::Dvs: return echo_typed<msg::DvsTrajectory>(*topic, count, timeout_s);
-    case dds::Topic::MissionGoal: return echo_typed<msg::MissionGoal>(*topic, count, timeout_s);
-  }
+  std::optional<int> code;
+  dds::for_each_topic([&](auto topic) {
+    if (name == dds::info(topic).name) code = echo_typed(topic, count, timeout_s);
+  });
+  if (code) return *code;
+  std::string known;
+  for (const auto& t : dds::topics()) known += std::string("\n  ") + t.name;
+  spdlog::error("unknown topic '{}'; topics are:{}", name, known);
   return 2;
 }
 

@@ -23,10 +23,10 @@ namespace {
 
 // Publishes one sample and returns only when the readers present have acknowledged it: dg-ctl
 // exits right after, and a transient-local sample dies with its writer.
-template <class M>
-int deliver(dds::Topic topic, M& sample, double wait_s) {
+template <class M, dds::Topic T>
+int deliver(dds::TopicTag<M, T> topic, M& sample, double wait_s) {
   dds::Participant node({"dg-ctl", msg::SENDER_CTL});
-  auto writer = node.writer<M>(topic);
+  auto writer = node.writer(topic);
   const auto wait = std::chrono::milliseconds(static_cast<long>(1000 * wait_s));
   if (!writer->wait_for_readers(1, wait)) {
     spdlog::error("no reader of {} appeared within {} s: nothing sent (is the mission running, same domain "
@@ -51,9 +51,9 @@ unsigned long long new_event_id() { return util::unique_event_id(static_cast<std
 int play(const std::string& file, double wait_s) {
   const auto sc = scenario::load_scenario(file);
   dds::Participant node({"dg-ctl", msg::SENDER_CTL});
-  auto shapes = node.writer<msg::FormationShape>(dds::Topic::FormationShape);
-  auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
-  auto goals = node.writer<msg::MissionGoal>(dds::Topic::MissionGoal);
+  auto shapes = node.writer(dds::topic::FormationShape);
+  auto events = node.writer(dds::topic::SwarmEvent);
+  auto goals = node.writer(dds::topic::MissionGoal);
   const auto wait = std::chrono::milliseconds(static_cast<long>(1000 * wait_s));
   if (!events->wait_for_readers(1, wait) || !shapes->wait_for_readers(1, wait)) {
     spdlog::error("no reader of dg/swarm/event and dg/formation/shape within {} s (is dg-paas running?)", wait_s);
@@ -191,20 +191,20 @@ int main(int argc, char** argv) {
         }
       }
       e.reason(reason);
-      return deliver(dds::Topic::SwarmEvent, e, wait_s);
+      return deliver(dds::topic::SwarmEvent, e, wait_s);
     }
     if (*shape) {
       msg::FormationShape m;
       msgs::to_msg(formation::load_shape(shape_file, d_z), m);
       m.width(width);
-      return deliver(dds::Topic::FormationShape, m, wait_s);
+      return deliver(dds::topic::FormationShape, m, wait_s);
     }
     if (*goal) {
       msg::MissionGoal g;
       g.position(vec3(goal_xyz));
       g.v_max(v_max);
       g.a_max(a_max);
-      return deliver(dds::Topic::MissionGoal, g, wait_s);
+      return deliver(dds::topic::MissionGoal, g, wait_s);
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

@@ -40,17 +40,17 @@ int run(const Options& options) {
   guidance::Guidance planner(options.params);
   dds::Participant node(dds::NodeOptions("dg-guidance", msg::SENDER_GUIDANCE));
   Inbox in;
-  auto out = node.writer<msg::DvsTrajectory>(dds::Topic::Dvs);
-  auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
+  auto out = node.writer(dds::topic::Dvs);
+  auto assignments = node.reader(dds::topic::FormationAssignment,
                                                            [&](const msg::FormationAssignment& m) {
                                                              std::lock_guard<std::mutex> lock(in.mutex);
                                                              in.assignment = msgs::from_msg(m);
                                                            });
-  auto goals = node.reader<msg::MissionGoal>(dds::Topic::MissionGoal, [&](const msg::MissionGoal& m) {
+  auto goals = node.reader(dds::topic::MissionGoal, [&](const msg::MissionGoal& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     in.goal = m;
   });
-  auto maps = node.reader<msg::OccupancyMap>(dds::Topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
+  auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
     try {
       auto decoded = std::make_shared<const map::OccupancyMap>(map::OccupancyMap::decode(
           m.octree(), Eigen::AlignedBox3d(msgs::from_vec3(m.min()), msgs::from_vec3(m.max())), m.resolution()));
@@ -60,18 +60,18 @@ int run(const Options& options) {
       spdlog::warn("map from sender {} not decoded, keeping the last one: {}", m.header().sender(), e.what());
     }
   });
-  auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto trajectories = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     in.trajectories.insert_or_assign(m.agent(), msgs::from_msg(m));
   });
-  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     for (std::size_t i = 0; i < m.positions().size(); ++i) in.joined_at[m.agents()[i]] = msgs::from_vec3(m.positions()[i]);
   });
   // A DVS of another dg-guidance still running (a standby) arrives here (transient local) and the
   // new plan continues from it. A crashed instance's DVS dies with its writer: then the plan starts
   // from the formation the agents are flying (plan_start), not from rest.
-  auto previous = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+  auto previous = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     if (m.header().sender() == msg::SENDER_GUIDANCE && !in.resumed) in.resumed = msgs::from_msg(m);
   });

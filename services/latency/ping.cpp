@@ -68,7 +68,7 @@ struct Outstanding {
 std::optional<PingResult> ping(const PingOptions& options) {
   dds::Participant node(node_options("dg-latency", options.default_qos));
   Outstanding out;
-  auto pongs = node.reader<msg::PointCloud>(dds::Topic::LatencyPong, [&](const msg::PointCloud& m) {
+  auto pongs = node.reader(dds::topic::LatencyPong, [&](const msg::PointCloud& m) {
     const auto now = Clock::now();  // first, so the lock and the checks are not counted
     std::lock_guard<std::mutex> lock(out.mutex);
     const auto part = static_cast<std::size_t>(m.agent());
@@ -83,7 +83,7 @@ std::optional<PingResult> ping(const PingOptions& options) {
     out.at = now;
     out.arrived_cv.notify_one();
   });
-  auto pings = node.writer<msg::PointCloud>(dds::Topic::LatencyPing);
+  auto pings = node.writer(dds::topic::LatencyPing);
 
   std::optional<EchoPeer> peer;
   if (options.spawn_echo) {
@@ -164,8 +164,8 @@ int echo(bool default_qos, int parent_pid) {
     if (getppid() != parent_pid) return 0;  // the parent ended before prctl took effect
   }
   dds::Participant node(node_options("dg-latency-echo", default_qos));
-  auto pongs = node.writer<msg::PointCloud>(dds::Topic::LatencyPong);
-  auto pings = node.reader<msg::PointCloud>(dds::Topic::LatencyPing, [&](const msg::PointCloud& m) {
+  auto pongs = node.writer(dds::topic::LatencyPong);
+  auto pings = node.reader(dds::topic::LatencyPing, [&](const msg::PointCloud& m) {
     msg::PointCloud copy = m;
     pongs->write(copy);
   });

@@ -20,8 +20,8 @@ int run(const Options& options) {
   std::mutex mutex;
   std::deque<msgs::Cloud> queue;
   std::uint64_t overflow = 0;
-  auto out = node.writer<msg::OccupancyMap>(dds::Topic::OccupancyMap);
-  auto clouds = node.reader<msg::PointCloud>(dds::Topic::SwarmCloud, [&](const msg::PointCloud& m) {
+  auto out = node.writer(dds::topic::OccupancyMap);
+  auto clouds = node.reader(dds::topic::SwarmCloud, [&](const msg::PointCloud& m) {
     auto cloud = msgs::from_msg(m);
     std::lock_guard<std::mutex> lock(mutex);
     queue.push_back(std::move(cloud));

@@ -47,12 +47,12 @@ int run(const Options& options) {
 
   dds::Participant node(dds::NodeOptions("dg-paas", msg::SENDER_PAAS));
   Inbox inbox;
-  auto out = node.writer<msg::FormationAssignment>(dds::Topic::FormationAssignment);
-  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+  auto out = node.writer(dds::topic::FormationAssignment);
+  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.inputs.emplace_back(msgs::from_msg(m));
   });
-  auto shapes = node.reader<msg::FormationShape>(dds::Topic::FormationShape, [&](const msg::FormationShape& m) {
+  auto shapes = node.reader(dds::topic::FormationShape, [&](const msg::FormationShape& m) {
     try {
       auto shape = msgs::from_msg(m);
       std::lock_guard<std::mutex> lock(inbox.mutex);
@@ -61,7 +61,7 @@ int run(const Options& options) {
       spdlog::warn("ignored shape '{}' from sender {}: {}", m.name().to_string(), m.header().sender(), e.what());
     }
   });
-  auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto trajectories = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.trajectories.insert_or_assign(m.agent(), msgs::from_msg(m));
     inbox.heard_ns[m.agent()] = node.clock().now_ns();
@@ -75,14 +75,14 @@ int run(const Options& options) {
   // killed neighbour's shared memory) for silent_s of mission time is taken as gone. The LEAVE goes
   // out on the event topic, and is applied when it comes back, like any other, so dg-record and the
   // log see it.
-  auto leaves = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto leaves = node.writer(dds::topic::SwarmEvent);
   trajectories->on_instance_lost([&](int agent) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.silent.push_back(agent);
     inbox.trajectories.erase(agent);
     inbox.heard_ns.erase(agent);
   });
-  auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.dvs = msgs::from_msg(m);
   });

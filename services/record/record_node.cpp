@@ -50,30 +50,30 @@ int run(const Options& options) {
 
   dds::Participant node(dds::NodeOptions("dg-record", msg::SENDER_RECORD));
   Inbox in;
-  auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     if (in.present.count(m.agent()))
       in.drones[m.agent()] = {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}};
   });
-  auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     auto t = msgs::from_msg(m);
     std::lock_guard<std::mutex> lock(in.mutex);
     in.dvs = std::move(t);
   });
-  auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
+  auto assignments = node.reader(dds::topic::FormationAssignment,
                                                            [&](const msg::FormationAssignment& m) {
                                                              auto a = msgs::from_msg(m);
                                                              std::lock_guard<std::mutex> lock(in.mutex);
                                                              in.assignments.emplace_back(node.clock().now_ns(), std::move(a));
                                                            });
-  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     auto e = msgs::from_msg(m);
     const std::int64_t now = node.clock().now_ns();
     std::lock_guard<std::mutex> lock(in.mutex);
     if (!in.t0_ns && e.kind == formation::SwarmEvent::Kind::Join) in.t0_ns = now;
     in.events.emplace_back(now, std::move(e));
   });
-  auto maps = node.reader<msg::OccupancyMap>(dds::Topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
+  auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
     const std::int64_t now = node.clock().now_ns();
     std::lock_guard<std::mutex> lock(in.mutex);
     // Each map is the whole map so far: before the mission starts only the latest one matters.

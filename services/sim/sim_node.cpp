@@ -73,7 +73,7 @@ int run(const Options& options) {
 
   std::map<int, Outputs> outputs;  // main loop only: DDS entities are not made in a callback
   const std::set<int> ours(options.ids.begin(), options.ids.end());
-  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(mutex);
     for (std::size_t i = 0; i < m.agents().size(); ++i) {
       const int id = m.agents()[i];
@@ -92,7 +92,7 @@ int run(const Options& options) {
     }
   });
   LatePlans late;
-  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto plans = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(mutex);
     const auto it = drones.find(m.agent());
     if (it == drones.end()) return;
@@ -115,7 +115,7 @@ int run(const Options& options) {
     // Outside the lock: creating a writer waits for Fast DDS's threads, which may be waiting for
     // the lock in a callback (the mission stopped at the first join).
     for (int id : joined)
-      outputs[id] = {node.writer<msg::Odometry>(dds::Topic::Odometry, id), node.writer<msg::PointCloud>(dds::Topic::Scan, id)};
+      outputs[id] = {node.writer(dds::topic::Odometry, id), node.writer(dds::topic::Scan, id)};
     std::lock_guard<std::mutex> lock(mutex);
     const std::int64_t now = node.clock().now_ns();
     for (auto& [id, drone] : drones) {

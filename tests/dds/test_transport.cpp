@@ -75,9 +75,9 @@ class Transport : public ::testing::Test {
 };
 
 // Transient local, keep last 1: a reader that starts after two samples were written gets the last.
-template <class M>
-void late_joiner_gets_last(dds::Participant& node, dds::Topic topic, M first, M last) {
-  auto writer = node.writer<M>(topic);
+template <class M, dds::Topic T>
+void late_joiner_gets_last(dds::Participant& node, dds::TopicTag<M, T> topic, M first, M last) {
+  auto writer = node.writer(topic);
   ASSERT_TRUE(writer->write(first));
   ASSERT_TRUE(writer->write(last));
   Echo echo(dds::info(topic).name, 1);
@@ -90,16 +90,16 @@ void late_joiner_gets_last(dds::Participant& node, dds::Topic topic, M first, M 
 }  // namespace
 
 TEST_F(Transport, TransientLocalLateJoinerReceivesLastSample) {
-  late_joiner_gets_last(node, dds::Topic::FormationShape, t::shape(0), t::shape(1));
-  late_joiner_gets_last(node, dds::Topic::FormationAssignment, t::assignment(0), t::assignment(1, 100));
-  late_joiner_gets_last(node, dds::Topic::Dvs, t::dvs_trajectory(0), t::dvs_trajectory(1, 20));
-  late_joiner_gets_last(node, dds::Topic::MissionGoal, t::goal(0), t::goal(1));
-  late_joiner_gets_last(node, dds::Topic::OccupancyMap, t::occupancy_map(0), t::occupancy_map(1));
+  late_joiner_gets_last(node, dds::topic::FormationShape, t::shape(0), t::shape(1));
+  late_joiner_gets_last(node, dds::topic::FormationAssignment, t::assignment(0), t::assignment(1, 100));
+  late_joiner_gets_last(node, dds::topic::Dvs, t::dvs_trajectory(0), t::dvs_trajectory(1, 20));
+  late_joiner_gets_last(node, dds::topic::MissionGoal, t::goal(0), t::goal(1));
+  late_joiner_gets_last(node, dds::topic::OccupancyMap, t::occupancy_map(0), t::occupancy_map(1));
 }
 
 TEST_F(Transport, ReliableTrajectoryReachesALiveReader) {
   auto sample = t::agent_trajectory(2, 64);
-  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, sample.agent());
+  auto writer = node.writer(dds::topic::AgentTrajectory, sample.agent());
   Echo echo("dg/agent/trajectory", 1);
   ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
   ASSERT_TRUE(writer->write(sample));
@@ -112,7 +112,7 @@ TEST_F(Transport, ReliableTrajectoryReachesALiveReader) {
 TEST_F(Transport, ReliableTrajectoriesOfThirtyDronesAllArrive) {
   constexpr int kDrones = 30;
   std::vector<std::unique_ptr<dds::Writer<msg::AgentTrajectory>>> writers;
-  for (int id = 0; id < kDrones; ++id) writers.push_back(node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id));
+  for (int id = 0; id < kDrones; ++id) writers.push_back(node.writer(dds::topic::AgentTrajectory, id));
   Echo echo("dg/agent/trajectory", kDrones);
   for (const auto& writer : writers) ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
   for (int id = 0; id < kDrones; ++id) {
@@ -127,9 +127,9 @@ TEST_F(Transport, ReliableTrajectoriesOfThirtyDronesAllArrive) {
 
 // Best effort may lose the first samples while the reader's side settles; keep sending until the
 // child has what it asked for, as a sensor stream would.
-template <class M>
-void best_effort_stream(dds::Participant& node, dds::Topic topic, M sample) {
-  auto writer = node.writer<M>(topic, dds::info(topic).per_drone ? std::optional<int>(sample.agent()) : std::nullopt);
+template <class M, dds::Topic T>
+void best_effort_stream(dds::Participant& node, dds::TopicTag<M, T> topic, M sample) {
+  auto writer = node.writer(topic, dds::info(topic).per_drone ? std::optional<int>(sample.agent()) : std::nullopt);
   std::atomic<bool> done{false};
   std::thread sender([&] {
     while (!done) {
@@ -153,28 +153,28 @@ void best_effort_stream(dds::Participant& node, dds::Topic topic, M sample) {
 }
 
 TEST_F(Transport, BestEffortSensorStreams) {
-  best_effort_stream(node, dds::Topic::Odometry, t::odometry(1));
-  best_effort_stream(node, dds::Topic::Scan, t::cloud(1, 2000));
-  best_effort_stream(node, dds::Topic::SwarmCloud, t::cloud(2, 500));
+  best_effort_stream(node, dds::topic::Odometry, t::odometry(1));
+  best_effort_stream(node, dds::topic::Scan, t::cloud(1, 2000));
+  best_effort_stream(node, dds::topic::SwarmCloud, t::cloud(2, 500));
 }
 
 // A host hears only its own drones' odometry (and scans), a dg-sim only its own drones' plans: the
 // others' never reach its process, while a reader of every drone (dg-record, a planner) hears them all.
-template <class M>
-void per_drone_reaches_only_its_hosts(dds::Participant& node, dds::Topic topic, const M& sample) {
+template <class M, dds::Topic T>
+void per_drone_reaches_only_its_hosts(dds::Participant& node, dds::TopicTag<M, T> topic, const M& sample) {
   dds::Participant host(dds::NodeOptions("test-host", msg::SENDER_TEST));
   std::mutex mutex;
   std::set<int> hosted_heard, all_heard;
-  auto hosted = host.reader<M>(topic, [&](const M& m) {
+  auto hosted = host.reader(topic, [&](const M& m) {
     std::lock_guard<std::mutex> lock(mutex);
     hosted_heard.insert(m.agent());
   }, {2, 5});
-  auto all = host.reader<M>(topic, [&](const M& m) {
+  auto all = host.reader(topic, [&](const M& m) {
     std::lock_guard<std::mutex> lock(mutex);
     all_heard.insert(m.agent());
   });
   std::vector<std::unique_ptr<dds::Writer<M>>> writers;
-  for (int id = 1; id <= 5; ++id) writers.push_back(node.writer<M>(topic, id));
+  for (int id = 1; id <= 5; ++id) writers.push_back(node.writer(topic, id));
   for (int i = 0; i < 300; ++i) {
     for (int id = 1; id <= 5; ++id) {
       M m = sample;
@@ -188,17 +188,17 @@ void per_drone_reaches_only_its_hosts(dds::Participant& node, dds::Topic topic, 
   std::lock_guard<std::mutex> lock(mutex);
   EXPECT_EQ(all_heard, (std::set<int>{1, 2, 3, 4, 5})) << dds::info(topic).name;
   EXPECT_EQ(hosted_heard, (std::set<int>{2, 5})) << dds::info(topic).name;
-  EXPECT_THROW(node.writer<M>(topic), std::logic_error);
+  EXPECT_THROW(node.writer(topic), std::logic_error);
   M someone_else = sample;
   someone_else.agent(3);
   EXPECT_THROW(writers[0]->write(someone_else), std::logic_error);  // drone 1's writer
 }
 
 TEST_F(Transport, PerDroneTopicReachesOnlyTheHostsOfThatDrone) {
-  per_drone_reaches_only_its_hosts(node, dds::Topic::Odometry, t::odometry());
-  per_drone_reaches_only_its_hosts(node, dds::Topic::AgentTrajectory, t::agent_trajectory());
+  per_drone_reaches_only_its_hosts(node, dds::topic::Odometry, t::odometry());
+  per_drone_reaches_only_its_hosts(node, dds::topic::AgentTrajectory, t::agent_trajectory());
   dds::Participant host(dds::NodeOptions("test-host", msg::SENDER_TEST));
-  EXPECT_THROW(host.reader<msg::MissionGoal>(dds::Topic::MissionGoal, [](const msg::MissionGoal&) {}, {1}),
+  EXPECT_THROW(host.reader(dds::topic::MissionGoal, [](const msg::MissionGoal&) {}, {1}),
                std::logic_error);
 }
 
@@ -209,15 +209,15 @@ TEST_F(Transport, TheNextDomainDoesNotHearThisOne) {
   next.domain = node.domain() + 1;
   dds::Participant neighbour(next);
   std::atomic<int> heard{0};
-  auto reader = neighbour.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto reader = neighbour.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     if (m.agent() == 777) ++heard;
   });
   dds::Participant same(dds::NodeOptions("test-same-domain", msg::SENDER_TEST));
   std::atomic<int> heard_here{0};
-  auto here = same.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto here = same.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     if (m.agent() == 777) ++heard_here;
   });
-  auto writer = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, 777);
+  auto writer = node.writer(dds::topic::AgentTrajectory, 777);
   for (int i = 0; i < 150 && heard_here == 0; ++i) {
     auto sample = t::agent_trajectory(1);
     sample.agent(777);
@@ -272,7 +272,7 @@ TEST_F(Transport, ParticipantIdFixesThePorts) {
 std::unique_ptr<t::Child> goal_echo(int participant_id, int count, double timeout_s, const std::string& log) {
   setenv("DG_PARTICIPANT_ID", std::to_string(participant_id).c_str(), 1);
   auto child = std::make_unique<t::Child>("dg-ctl", std::vector<std::string>{"--log-level", "warn", "echo",
-                                          dds::info(dds::Topic::MissionGoal).name, "--count", std::to_string(count),
+                                          dds::info(dds::topic::MissionGoal).name, "--count", std::to_string(count),
                                           "--timeout", std::to_string(timeout_s)},
                                           log);
   unsetenv("DG_PARTICIPANT_ID");
@@ -296,7 +296,7 @@ TEST(TransportRestart, AReaderStartedAfterAKillOnAFreshParticipantIdHearsTheGoal
   auto last = t::goal(1);
   {
     dds::Participant node(dds::NodeOptions("test-goal-writer", msg::SENDER_TEST));
-    auto writer = node.writer<msg::MissionGoal>(dds::Topic::MissionGoal);
+    auto writer = node.writer(dds::topic::MissionGoal);
     auto goal = t::goal(0);
     ASSERT_TRUE(writer->write(goal));
     {
@@ -324,7 +324,7 @@ TEST(TransportRestart, AReaderStartedAfterAKillOnAFreshParticipantIdHearsTheGoal
 
 TEST_F(Transport, KeepAllEventTopicLosesNoneOfTenThousandEvents) {
   constexpr int kEvents = 10000;
-  auto writer = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto writer = node.writer(dds::topic::SwarmEvent);
   Echo echo("dg/swarm/event", kEvents, 120);
   ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
   for (int k = 0; k < kEvents; ++k) {
@@ -339,7 +339,7 @@ TEST_F(Transport, KeepAllEventTopicLosesNoneOfTenThousandEvents) {
 }
 
 TEST_F(Transport, KeepAllEventTopicReplaysEveryEventToALateJoiner) {
-  auto writer = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto writer = node.writer(dds::topic::SwarmEvent);
   for (int k = 0; k < 50; ++k) {
     auto e = t::join_event(k);
     ASSERT_TRUE(writer->write(e));
@@ -353,11 +353,11 @@ TEST_F(Transport, KeepAllEventTopicReplaysEveryEventToALateJoiner) {
 TEST_F(Transport, ReaderDropsAndCountsInvalidSamples) {
   std::atomic<int> delivered{0};
   dds::Participant other(dds::NodeOptions("test-reader", msg::SENDER_TEST));
-  auto reader = other.reader<msg::MissionGoal>(dds::Topic::MissionGoal, [&](const msg::MissionGoal& g) {
+  auto reader = other.reader(dds::topic::MissionGoal, [&](const msg::MissionGoal& g) {
     EXPECT_TRUE(std::isfinite(g.position().x()));
     ++delivered;
   });
-  auto writer = node.writer<msg::MissionGoal>(dds::Topic::MissionGoal);
+  auto writer = node.writer(dds::topic::MissionGoal);
   ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(20)));
   auto bad = t::goal();
   bad.position().x(std::numeric_limits<double>::quiet_NaN());

@@ -31,7 +31,7 @@ pid_t spawn_planner(int agent) {
   const pid_t pid = fork();
   if (pid != 0) return pid;
   dds::Participant node(dds::NodeOptions("test-planner", msg::SENDER_TEST));
-  auto out = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, agent);
+  auto out = node.writer(dds::topic::AgentTrajectory, agent);
   for (int k = 0;; ++k) {
     msg::AgentTrajectory m = test::agent_trajectory(k);
     m.agent(agent);
@@ -61,17 +61,17 @@ TEST(PaasFault, APlannerKilledMidMissionLeavesTheFormation) {
   std::mutex mutex;
   std::optional<formation::Assignment> latest;
   std::optional<msg::SwarmEvent> leave;
-  auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
+  auto assignments = node.reader(dds::topic::FormationAssignment,
                                                            [&](const msg::FormationAssignment& m) {
                                                              std::lock_guard<std::mutex> lock(mutex);
                                                              latest = msgs::from_msg(m);
                                                            });
-  auto heard = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+  auto heard = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(mutex);
     if (m.kind() == msg::LEAVE) leave = m;
   });
-  auto shapes = node.writer<msg::FormationShape>(dds::Topic::FormationShape);
-  auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto shapes = node.writer(dds::topic::FormationShape);
+  auto events = node.writer(dds::topic::SwarmEvent);
   ASSERT_TRUE(shapes->wait_for_readers(1, 20s));
   msg::FormationShape shape;
   msgs::to_msg(formation::builtin_shape("triangle"), shape);

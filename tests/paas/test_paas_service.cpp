@@ -28,10 +28,10 @@ class PaasService : public ::testing::Test {
     paas_ = std::make_unique<test::Child>("dg-paas", std::vector<std::string>{"--shape", "hexagon", "--log-level", "warn"});
     ASSERT_TRUE(paas_->started());
     node_ = std::make_unique<dds::Participant>(dds::NodeOptions("test-paas", msg::SENDER_TEST));
-    events_ = node_->writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
-    shapes_ = node_->writer<msg::FormationShape>(dds::Topic::FormationShape);
-    assignments_ = node_->reader<msg::FormationAssignment>(
-        dds::Topic::FormationAssignment, [this](const msg::FormationAssignment& a) {
+    events_ = node_->writer(dds::topic::SwarmEvent);
+    shapes_ = node_->writer(dds::topic::FormationShape);
+    assignments_ = node_->reader(
+        dds::topic::FormationAssignment, [this](const msg::FormationAssignment& a) {
           std::lock_guard<std::mutex> lock(mutex_);
           received_.push_back(msgs::from_msg(a));
         });

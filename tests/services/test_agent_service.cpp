@@ -63,15 +63,15 @@ TEST(AgentService, ADroneThatLeftIsPlannedNoMoreAndStartsAfreshWhenItRejoins) {
   ASSERT_TRUE(agent.started());
   dds::Participant node(dds::NodeOptions("test-agent", msg::SENDER_TEST));
   Heard heard;
-  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) { heard.add(m); });
-  auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto plans = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) { heard.add(m); });
+  auto events = node.writer(dds::topic::SwarmEvent);
   // The vehicles hover; drone 2 reappears elsewhere after its LEAVE, as dg-sim does on a JOIN.
   std::mutex where_mutex;
   std::map<int, Eigen::Vector3d> where{{1, {0, 0, 1.5}}, {2, {0, 3, 1.5}}};
   std::atomic<bool> done{false};
   std::thread vehicles([&] {
     std::map<int, std::unique_ptr<dds::Writer<msg::Odometry>>> out;
-    for (int id : {1, 2}) out[id] = node.writer<msg::Odometry>(dds::Topic::Odometry, id);
+    for (int id : {1, 2}) out[id] = node.writer(dds::topic::Odometry, id);
     while (!done) {
       for (auto& [id, w] : out) {
         msg::Odometry m;
@@ -127,12 +127,12 @@ TEST(AgentService, ADroneThatHasPublishedNoPlanYetIsAvoidedWhereItJoined) {
   ASSERT_TRUE(agent.started());
   dds::Participant node(dds::NodeOptions("test-agent", msg::SENDER_TEST));
   Heard heard;
-  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) { heard.add(m); });
-  auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
-  auto assignments = node.writer<msg::FormationAssignment>(dds::Topic::FormationAssignment);
-  auto dvs = node.writer<msg::DvsTrajectory>(dds::Topic::Dvs);
-  auto odometry = node.writer<msg::Odometry>(dds::Topic::Odometry, 1);
-  auto drone2 = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, 2);
+  auto plans = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) { heard.add(m); });
+  auto events = node.writer(dds::topic::SwarmEvent);
+  auto assignments = node.writer(dds::topic::FormationAssignment);
+  auto dvs = node.writer(dds::topic::Dvs);
+  auto odometry = node.writer(dds::topic::Odometry, 1);
+  auto drone2 = node.writer(dds::topic::AgentTrajectory, 2);
   ASSERT_TRUE(dvs->wait_for_readers(1, 20s));
 
   const Eigen::Vector3d centre(0, 0, 1.5);

@@ -27,13 +27,13 @@ TEST(GuidanceService, PlansTheDvsFromTheFormationTowardTheGoal) {
   dds::Participant node(dds::NodeOptions("test-guidance", msg::SENDER_TEST));
   std::mutex mutex;
   std::vector<msg::DvsTrajectory> plans;
-  auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     std::lock_guard<std::mutex> lock(mutex);
     plans.push_back(m);
   });
-  auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
-  auto assignments = node.writer<msg::FormationAssignment>(dds::Topic::FormationAssignment);
-  auto goals = node.writer<msg::MissionGoal>(dds::Topic::MissionGoal);
+  auto events = node.writer(dds::topic::SwarmEvent);
+  auto assignments = node.writer(dds::topic::FormationAssignment);
+  auto goals = node.writer(dds::topic::MissionGoal);
   ASSERT_TRUE(goals->wait_for_readers(1, 20s));
 
   // Seven drones hovering in a hexagon around (-5, 0, 1.5), and the goal 10 m ahead.

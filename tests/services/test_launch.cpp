@@ -111,7 +111,7 @@ TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
   dds::Participant node(dds::NodeOptions("test-launch", msg::SENDER_TEST));
   std::mutex mutex;
   std::map<int, std::vector<traj::Trajectory>> flown;  // agent -> every plan, in arrival order
-  auto plans = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto plans = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(mutex);
     flown[m.agent()].push_back(msgs::from_msg(m));
   });

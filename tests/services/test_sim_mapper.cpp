@@ -39,15 +39,15 @@ TEST(SimService, JoinedDroneGetsOdometryAndScansOfTheWorld) {
   std::mutex mutex;
   std::optional<msg::Odometry> odom;
   std::optional<msgs::Cloud> scan;
-  auto odom_in = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+  auto odom_in = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(mutex);
     odom = m;
   }, {4});
-  auto scan_in = node.reader<msg::PointCloud>(dds::Topic::Scan, [&](const msg::PointCloud& m) {
+  auto scan_in = node.reader(dds::topic::Scan, [&](const msg::PointCloud& m) {
     std::lock_guard<std::mutex> lock(mutex);
     scan = msgs::from_msg(m);
   }, {4});
-  auto events = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto events = node.writer(dds::topic::SwarmEvent);
   ASSERT_TRUE(events->wait_for_readers(1, 20s));
   msg::SwarmEvent join;
   msgs::to_msg(formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {4}, {{-3, 0, 1.5}}}, join);
@@ -87,11 +87,11 @@ TEST(MapperService, ForwardedCloudsBecomeAMapWithTheWallOccupiedAndTheGapFree) {
   dds::Participant node(dds::NodeOptions("test-mapper", msg::SENDER_TEST));
   std::mutex mutex;
   std::optional<msg::OccupancyMap> latest;
-  auto maps = node.reader<msg::OccupancyMap>(dds::Topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
+  auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
     std::lock_guard<std::mutex> lock(mutex);
     latest = m;
   });
-  auto clouds = node.writer<msg::PointCloud>(dds::Topic::SwarmCloud);
+  auto clouds = node.writer(dds::topic::SwarmCloud);
   ASSERT_TRUE(clouds->wait_for_readers(1, 20s));
 
   // A drone flying toward the gap, forwarding its FoV cloud at 10 Hz like an outline agent.
