@@ -8,63 +8,22 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <optional>
-#include <set>
-#include <thread>
 
 #include "dds/node.hpp"
-#include "launch/supervisor.hpp"
-#include "metrics/metrics.hpp"
+#include "launch/plan.hpp"
+#include "launch/run.hpp"
 #include "netem/link.hpp"
-#include "netem/netns.hpp"
 #include "scenario/scenario.hpp"
-#include "util/clock.hpp"
-#include "util/file.hpp"
 #include "util/process.hpp"
-#include "util/shm.hpp"
-#include "util/yaml.hpp"
-
-extern char** environ;
 
 using namespace dg;
 namespace fs = std::filesystem;
 
 namespace {
-
-// Past this many drones, agents share processes. Every agent process receives every drone's
-// odometry, scans and plans: on 2 cores heart20 (30 ids) took 191 CPU-s in 30 agent processes
-// against 86 CPU-s in 6 hosts of 5, and only the latter kept up at time scale 0.5.
-constexpr int kMaxAgentProcesses = 6;
-
-constexpr const char* kDiscoveryServer = "/usr/bin/fast-discovery-server";  // --link with profile 5g
-
-// --fault kill:NAME@T: process NAME gets SIGKILL at mission time T (s); restart:NAME@T also
-// starts it again at once, with the same command line, as process NAME-restart.
-struct Fault {
-  std::string process;
-  double t = 0.0;
-  bool restart = false;
-};
-
-// "kill:dg-agent-3@4.5", "restart:dg-guidance@3"; nullopt when it is not of that form.
-std::optional<Fault> parse_fault(const std::string& text) {
-  const auto colon = text.find(':');
-  const auto at = text.rfind('@');
-  if (colon == std::string::npos || at == std::string::npos || at <= colon + 1) return std::nullopt;
-  const std::string kind = text.substr(0, colon);
-  if (kind != "kill" && kind != "restart") return std::nullopt;
-  char* end = nullptr;
-  const double t = std::strtod(text.c_str() + at + 1, &end);
-  if (end == text.c_str() + at + 1 || *end != '\0' || !std::isfinite(t) || t < 0.0) return std::nullopt;
-  return Fault{text.substr(colon + 1, at - colon - 1), t, kind == "restart"};
-}
 
 struct Options {
   std::string scenario, profile = "local", out, link = "none", qos = "tuned";
@@ -92,28 +51,6 @@ int free_domain() {
   throw std::runtime_error("no free DDS domain in 1..99 (give --domain)");
 }
 
-// "3" or "20-24": a host's ids as dg-agent takes them; its process is dg-agent-<range>.
-std::string id_range(const std::pair<int, int>& host) {
-  return std::to_string(host.first) + (host.first == host.second ? "" : "-" + std::to_string(host.second));
-}
-
-// Every id the scenario ever flies, cut into hosts of up to `per_host` consecutive ids.
-std::vector<std::pair<int, int>> agent_hosts(const scenario::Scenario& sc, int per_host) {
-  std::set<int> ids;
-  for (int i = 0; i < sc.agents.count; ++i) ids.insert(i);
-  for (const auto& e : sc.events)
-    if (e.event.kind == formation::SwarmEvent::Kind::Join) ids.insert(e.event.agents.begin(), e.event.agents.end());
-  if (per_host <= 0) per_host = (static_cast<int>(ids.size()) + kMaxAgentProcesses - 1) / kMaxAgentProcesses;
-  std::vector<std::pair<int, int>> hosts;
-  for (int id : ids) {
-    if (!hosts.empty() && hosts.back().second == id - 1 && hosts.back().second - hosts.back().first + 1 < per_host)
-      hosts.back().second = id;
-    else
-      hosts.emplace_back(id, id);
-  }
-  return hosts;
-}
-
 std::string stamp() {
   const std::time_t t = std::time(nullptr);
   char buf[32];
@@ -121,72 +58,54 @@ std::string stamp() {
   return buf;
 }
 
-// The children's environment: ours (ROS_DISCOVERY_SERVER as dg-launch set it), with the domain,
-// the profile and the one mission clock.
-std::vector<std::string> child_env(const std::string& profile, const std::string& qos, int domain, double time_scale) {
-  const std::vector<std::string> ours = {"DG_PROFILE=", "DG_ENDPOINT_QOS=", "DG_DOMAIN=", "DG_MISSION_T0_NS=",
-                                         "DG_MISSION_WALL0_NS=", "DG_TIME_SCALE=", "DG_PARTICIPANT_ID="};
-  std::vector<std::string> env;
-  for (char** e = environ; *e; ++e) {
-    const std::string kv = *e;
-    if (std::none_of(ours.begin(), ours.end(), [&](const std::string& key) { return kv.rfind(key, 0) == 0; }))
-      env.push_back(kv);
-  }
-  const std::int64_t now = util::MissionClock::wall_ns();
-  env.push_back("DG_PROFILE=" + profile);
-  env.push_back("DG_ENDPOINT_QOS=" + qos);
-  env.push_back("DG_DOMAIN=" + std::to_string(domain));
-  env.push_back("DG_MISSION_T0_NS=" + std::to_string(now));
-  env.push_back("DG_MISSION_WALL0_NS=" + std::to_string(now));
-  env.push_back("DG_TIME_SCALE=" + std::to_string(time_scale));
-  return env;
-}
-
-void write_json(const fs::path& path, const nlohmann::json& j) { util::write_file(path.string(), j.dump(2) + "\n"); }
-
-// Runs the mission; returns the exit code.
+// Plans the mission, checks what it needs is here, and flies it; returns the exit code.
 int run(const Options& o) {
-  // --link: the ground station's processes in one namespace, each agent host in one of its own,
-  // over the emulated link (DESIGN §9). local's shared memory would bypass the link, so local
-  // becomes lan (multicast discovery on our private bridge); 5g gets a discovery server on the
-  // ground station, as deployed.
-  const bool linked = o.link != "none";
-  std::string profile = o.profile;
-  const bool discovery_server = linked && profile == "5g";
-  if (linked) {
-    if (!netem::find_profile(o.link)) {
-      spdlog::error("--link {}: unknown link profile; known: {}", o.link, netem::kProfileNames);
-      return 2;
-    }
-    if (profile == "local") {
-      spdlog::info("--link {}: DDS profile lan instead of local (shared memory would not cross the link)", o.link);
-      profile = "lan";
-    }
-    if (discovery_server) {
-      if (access(kDiscoveryServer, X_OK) != 0) {
-        spdlog::error("--link with --profile 5g needs {} (Debian package fastdds-tools)", kDiscoveryServer);
-        return 2;
-      }
-      setenv("ROS_DISCOVERY_SERVER", (std::string(netem::Netns::kGroundStation) + ":11811").c_str(), 1);
-    }
-  }
-  const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
-  std::optional<scenario::Scenario> loaded;
+  std::optional<scenario::Scenario> sc;
   try {
-    loaded = scenario::load_scenario(o.scenario);
-    dds::load_profile(profile);
+    sc = scenario::load_scenario(o.scenario);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  const scenario::Scenario& sc = *loaded;
-  for (const char* name : {"dg-record", "dg-sim", "dg-mapper", "dg-paas", "dg-guidance", "dg-agent", "dg-ctl"})
-    if (access((bin / name).c_str(), X_OK) != 0) {
-      spdlog::error("{} not found (or not executable) beside dg-launch", (bin / name).string());
+  const fs::path bin = fs::read_symlink("/proc/self/exe").parent_path();
+  const fs::path dir = o.out.empty() ? fs::path("run") / (sc->name + "-" + stamp()) : fs::path(o.out);
+  launch::PlanOptions po;
+  po.scenario_file = fs::absolute(o.scenario).string();
+  po.bin_dir = bin.string();
+  po.out = fs::absolute(dir).string();
+  po.profile = o.profile;
+  po.link = o.link;
+  po.qos = o.qos;
+  po.log_level = o.process.log_level;
+  po.faults = o.faults;
+  po.agents_per_host = o.agents_per_host;
+  po.time_scale = o.time_scale;
+  if (o.domain) {
+    po.domain = *o.domain;
+  } else if (const char* d = std::getenv("DG_DOMAIN"); d && *d) {
+    po.domain = std::atoi(d);
+  } else {
+    po.domain = free_domain();
+  }
+  launch::Plan plan;
+  try {
+    plan = launch::make_plan(*sc, po);
+    if (plan.profile != o.profile)
+      spdlog::info("--link {}: DDS profile lan instead of local (shared memory would not cross the link)", o.link);
+    dds::load_profile(plan.profile);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  if (plan.discovery_server && access(launch::kDiscoveryServer, X_OK) != 0) {
+    spdlog::error("--link with --profile 5g needs {} (Debian package fastdds-tools)", launch::kDiscoveryServer);
+    return 2;
+  }
+  for (const auto& p : plan.processes)
+    if (access(p.argv[0].c_str(), X_OK) != 0) {
+      spdlog::error("{} not found (or not executable) beside dg-launch", p.argv[0]);
       return 2;
     }
-  const double k = o.time_scale.value_or(sc.time_scale);
-  const fs::path dir = o.out.empty() ? fs::path("run") / (sc.name + "-" + stamp()) : fs::path(o.out);
   std::error_code ec;
   fs::create_directories(dir / "logs", ec);
   if (ec) {
@@ -195,209 +114,7 @@ int run(const Options& o) {
   }
   // An earlier run's verdict in a reused folder must not end this one.
   for (const char* old : {"done.json", "metrics.json", "processes.json"}) fs::remove(dir / old, ec);
-  int domain = 0;
-  if (o.domain) {
-    domain = *o.domain;
-  } else if (const char* d = std::getenv("DG_DOMAIN"); d && *d) {
-    domain = std::atoi(d);
-  } else {
-    domain = free_domain();
-  }
-  const std::string file = fs::absolute(o.scenario).string(), out = fs::absolute(dir).string();
-  const auto hosts = agent_hosts(sc, o.agents_per_host);
-  const auto num = [](double x) { return std::to_string(x); };
-
-  std::vector<Fault> planned_faults;
-  for (const std::string& text : o.faults) {
-    const auto fault = parse_fault(text);
-    std::set<std::string> names{"dg-mapper", "dg-paas", "dg-guidance"};
-    for (const auto& host : hosts) names.insert({"dg-agent-" + id_range(host), "dg-sim-" + id_range(host)});
-    if (!fault || !names.count(fault->process) || fault->t >= sc.time_limit) {
-      spdlog::error("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's dg-mapper, dg-paas, "
-                    "dg-guidance, dg-agent or dg-sim hosts, and 0 <= T < the time limit {} s",
-                    text, sc.time_limit);
-      return 2;
-    }
-    planned_faults.push_back(*fault);
-  }
-  std::sort(planned_faults.begin(), planned_faults.end(), [](const Fault& a, const Fault& b) { return a.t < b.t; });
-
-  std::optional<netem::Netns> netns;  // outlives the supervisor: its processes stop first
-  if (linked) {
-    try {
-      netns.emplace("dgr", o.link, static_cast<int>(hosts.size()), out + "/logs");
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
-      return 1;
-    }
-  }
-  const auto shm_before = util::dds_shm_files();
-  launch::Supervisor sup(child_env(profile, o.qos, domain, k), out + "/logs");
-  const auto processes_json = [&] { write_json(dir / "processes.json", sup.to_json()); };
-  // The order of the issue: the recorder first so it hears everything, dg-ctl last.
-  std::map<std::string, std::vector<std::string>> command_of;  // for restart faults
-  // Every process its own participant id, a restarted one a new one (dds::NodeOptions::participant_id:
-  // on a killed process's ports a restarted dg-guidance heard none of the transient-local samples).
-  // Past the ids local.xml's peers cover, Fast DDS picks.
-  int next_participant_id = 0;
-  const auto start_process = [&](const std::string& name, const std::vector<std::string>& argv) -> const launch::Process& {
-    std::vector<std::string> env;
-    if (next_participant_id < dds::kParticipantIds) env.push_back("DG_PARTICIPANT_ID=" + std::to_string(next_participant_id++));
-    return sup.start(name, argv, env);
-  };
-  const auto launch_in = [&](const std::string& host, const std::string& name, std::vector<std::string> argv) {
-    if (netns) {
-      const auto in_host = netns->exec_in(host);
-      argv.insert(argv.begin(), in_host.begin(), in_host.end());
-    }
-    command_of[name] = argv;
-    start_process(name, argv);
-  };
-  const auto start = [&](const std::string& name, const char* exe, std::vector<std::string> args,
-                         const std::string& host = "gs") {
-    args.insert(args.begin(), {(bin / exe).string(), "--log-level", o.process.log_level});
-    launch_in(host, name, args);
-  };
-  if (discovery_server)
-    launch_in("gs", "dg-discovery",
-              {kDiscoveryServer, "-i", "0", "-l", netem::Netns::kGroundStation, "-p", "11811"});
-  start("dg-record", "dg-record", {"--out", out, "--scenario", file});
-  // The two services the drones' data crosses the link to tell how it arrived (metrics.json "network").
-  const std::string clouds_json = out + "/logs/dg-mapper.delivery.json", plans_json = out + "/logs/dg-guidance.delivery.json";
-  start("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", clouds_json});
-  start("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
-  start("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius), "--delivery", plans_json});
-  // Over a link a plan must reach the other drones before it departs from the last one:
-  // 50 ms of solve, plus the worst one-way delay and one repair (a heartbeat of at most 100 ms and
-  // a round trip), in wall time, so times k in mission time.
-  const auto link = netem::find_profile(o.link);
-  const double lead = 0.05 + k * 1e-3 * (3 * (link->delay_ms + link->jitter_ms) + (linked ? 100 : 0));
-  const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
-                                           "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z()),
-                                           "--lead", num(lead)};
-  // Each agent host with a vehicle simulator of its drones beside it, as the autopilot is on board
-  // (sim_node::Options::ids). Odometry at 50 Hz: dg-record carries each drone along its velocity
-  // between samples (a millimetre over 20 ms at a_max), and at 100 Hz it was most of what the hosts
-  // sent over an emulated link.
-  for (std::size_t h = 0; h < hosts.size(); ++h) {
-    const std::string range = id_range(hosts[h]), netns_host = "d" + std::to_string(h + 1);
-    const std::vector<std::string> drones = {hosts[h].first == hosts[h].second ? "--id" : "--ids", range};
-    std::vector<std::string> sim = {file, "--odom-rate", "50"}, agent = drones;
-    sim.insert(sim.end(), drones.begin(), drones.end());
-    agent.insert(agent.end(), limits.begin(), limits.end());
-    start("dg-sim-" + range, "dg-sim", sim, netns_host);
-    start("dg-agent-" + range, "dg-agent", agent, netns_host);
-  }
-  start("dg-ctl", "dg-ctl", {"start", file});
-  const auto wall0 = std::chrono::steady_clock::now();
-  std::vector<std::pair<Fault, std::size_t>> faults;  // with the process's index, in time order
-  for (const Fault& f : planned_faults) {
-    std::size_t i = 0;
-    while (sup.processes()[i].name != f.process) ++i;
-    faults.emplace_back(f, i);
-  }
-  std::size_t fired = 0;          // faults done so far
-  std::set<std::size_t> faulted;  // killed on purpose: their end fails nothing
-  processes_json();  // the PIDs, for whoever watches the run
-  spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}, link {}), time scale {}; run folder {}", sc.name,
-               sup.processes().size(), hosts.size(), domain, profile, o.link, k, out);
-
-  // Until dg-ctl reaches the time limit, dg-record says the mission is done, a process fails or a
-  // signal arrives.
-  bool failed = false;
-  std::set<std::size_t> crashed;  // ended on their own during the mission
-  std::string end;
-  while (end.empty()) {
-    if (!util::running()) {
-      end = "interrupted";
-      failed = true;
-    } else if (fs::exists(dir / "done.json")) {
-      end = "done";
-    }
-    const double mission_t = k * std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    for (; fired < faults.size() && faults[fired].first.t <= mission_t; ++fired) {
-      const auto& [fault, i] = faults[fired];
-      sup.kill(i);
-      faulted.insert(i);
-      spdlog::info("t = {:.2f} s: fault: killed {} (pid {})", mission_t, fault.process, sup.processes()[i].pid);
-      if (fault.restart) {
-        const auto& again = start_process(fault.process + "-restart", command_of.at(fault.process));
-        spdlog::info("t = {:.2f} s: fault: restarted {} as {} (pid {})", mission_t, fault.process, again.name, again.pid);
-        processes_json();
-      }
-    }
-    for (std::size_t i : sup.reap()) {
-      const auto& p = sup.processes()[i];
-      if (faulted.count(i)) continue;
-      if (p.name == "dg-ctl" && p.exit->clean()) {
-        end = "time limit";
-        continue;
-      }
-      spdlog::error("{} (pid {}) ended unexpectedly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
-      crashed.insert(i);
-      end = "a process failed";
-      failed = true;
-    }
-    if (end.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-
-  // dg-ctl and dg-record first: dg-record writes metrics.json while every service is still up, and
-  // is not among those that see dozens of participants leave at once — there Fast DDS 2.9 now and
-  // then aborts (assertion in PDP::check_remote_participant_liveliness).
-  const auto stop_begin = std::chrono::steady_clock::now();
-  std::vector<std::size_t> first, rest;
-  for (std::size_t i = 0; i < sup.processes().size(); ++i) {
-    const auto& name = sup.processes()[i].name;
-    (name == "dg-record" || name == "dg-ctl" ? first : rest).push_back(i);
-  }
-  sup.stop(first, stop_begin + std::chrono::milliseconds(2000));
-  sup.stop(rest, std::max(stop_begin + std::chrono::milliseconds(2500),
-                          std::chrono::steady_clock::now() + std::chrono::milliseconds(300)));
-  // The mission is over by now: an unclean stop is reported, and the verdict stays dg-record's.
-  for (std::size_t i = 0; i < sup.processes().size(); ++i) {
-    const auto& p = sup.processes()[i];
-    if (!p.exit->clean() && !crashed.count(i) && !faulted.count(i))
-      spdlog::warn("{} (pid {}) did not stop cleanly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
-  }
-  auto removed = util::remove_stale_dds_shm(shm_before, domain);
-  // The discovery server is a participant of domain 0, whatever the run's domain.
-  if (discovery_server) removed.merge(util::remove_stale_dds_shm(shm_before, 0));
-  if (!removed.empty())
-    spdlog::info("removed {} stale Fast DDS shared-memory file(s): {}", removed.size(), fmt::join(removed, " "));
-  processes_json();
-
-  nlohmann::json m = metrics::to_json(metrics::Summary{});  // the schema, should dg-record have written nothing
-  if (std::ifstream in(dir / "metrics.json"); in) {
-    m = nlohmann::json::parse(in, nullptr, false);
-  } else {
-    spdlog::error("dg-record wrote no metrics.json");
-    failed = true;
-  }
-  if (m.is_discarded()) {
-    spdlog::error("{}: not valid JSON", (dir / "metrics.json").string());
-    m = metrics::to_json(metrics::Summary{});
-    failed = true;
-  }
-  if (failed) m["success"] = false;
-  m["wall_seconds"] = wall_seconds;
-  m["network"] = {{"profile", profile}, {"link", o.link}, {"qos", o.qos}};
-  for (const auto& [key, path] : {std::pair<const char*, std::string>{"trajectories", plans_json}, {"clouds", clouds_json}})
-    if (std::ifstream in(path); in) m["network"][key] = nlohmann::json::parse(in, nullptr, false);
-  write_json(dir / "metrics.json", m);
-
-  const bool success = m["success"].get<bool>();
-  const auto f = [](const nlohmann::json& v) { return v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : "-"; };
-  std::string recoveries;
-  for (const auto& r : m["recovery"])
-    recoveries += fmt::format(" {} {}->{} {} s;", r["kind"].get<std::string>(), r["n_before"].get<int>(),
-                              r["n_after"].get<int>(), f(r["seconds"]));
-  spdlog::info("{}: {} ({}): collisions obstacle {} agent {}, min clearance {} m, min agent distance {} m, t_f {} s, "
-               "recovery{} {:.1f} s wall; run folder {}",
-               sc.name, success ? "success" : "FAILED", end, m["collisions"]["obstacle"].dump(),
-               m["collisions"]["agent"].dump(), f(m["min_obstacle_clearance"]), f(m["min_agent_distance"]), f(m["t_f"]),
-               recoveries.empty() ? " none;" : recoveries, wall_seconds, out);
-  return success ? 0 : 1;
+  return launch::fly(plan);
 }
 
 }  // namespace

@@ -1,0 +1,183 @@
+#include "launch/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "dds/node.hpp"  // kParticipantIds only: a plan creates no participant
+#include "netem/link.hpp"
+#include "netem/netns.hpp"
+
+namespace dg::launch {
+
+namespace {
+
+// "3" or "20-24": a host's ids as dg-agent takes them; its process is dg-agent-<range>.
+std::string id_range(const std::pair<int, int>& host) {
+  return std::to_string(host.first) + (host.first == host.second ? "" : "-" + std::to_string(host.second));
+}
+
+std::string num(double x) { return std::to_string(x); }
+
+}  // namespace
+
+std::optional<Fault> parse_fault(const std::string& text) {
+  const auto colon = text.find(':');
+  const auto at = text.rfind('@');
+  if (colon == std::string::npos || at == std::string::npos || at <= colon + 1) return std::nullopt;
+  const std::string kind = text.substr(0, colon);
+  if (kind != "kill" && kind != "restart") return std::nullopt;
+  char* end = nullptr;
+  const double t = std::strtod(text.c_str() + at + 1, &end);
+  if (end == text.c_str() + at + 1 || *end != '\0' || !std::isfinite(t) || t < 0.0) return std::nullopt;
+  return Fault{text.substr(colon + 1, at - colon - 1), t, kind == "restart"};
+}
+
+std::vector<std::pair<int, int>> agent_hosts(const scenario::Scenario& sc, int per_host) {
+  std::set<int> ids;
+  for (int i = 0; i < sc.agents.count; ++i) ids.insert(i);
+  for (const auto& e : sc.events)
+    if (e.event.kind == formation::SwarmEvent::Kind::Join) ids.insert(e.event.agents.begin(), e.event.agents.end());
+  if (per_host <= 0) per_host = (static_cast<int>(ids.size()) + kMaxAgentProcesses - 1) / kMaxAgentProcesses;
+  std::vector<std::pair<int, int>> hosts;
+  for (int id : ids) {
+    if (!hosts.empty() && hosts.back().second == id - 1 && hosts.back().second - hosts.back().first + 1 < per_host)
+      hosts.back().second = id;
+    else
+      hosts.emplace_back(id, id);
+  }
+  return hosts;
+}
+
+Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
+  // --link: the ground station's processes in one namespace, each agent host in one of its own,
+  // over the emulated link (DESIGN §9). local's shared memory would bypass the link, so local
+  // becomes lan (multicast discovery on our private bridge); 5g gets a discovery server on the
+  // ground station, as deployed.
+  const auto link = netem::find_profile(o.link);
+  if (!link) throw PlanError("--link " + o.link + ": unknown link profile; known: " + netem::kProfileNames);
+  const bool linked = o.link != "none";
+  Plan plan;
+  plan.name = sc.name;
+  plan.out = o.out;
+  plan.profile = linked && o.profile == "local" ? "lan" : o.profile;
+  plan.link = o.link;
+  plan.qos = o.qos;
+  plan.domain = o.domain;
+  plan.time_scale = o.time_scale.value_or(sc.time_scale);
+  plan.time_limit = sc.time_limit;
+  plan.discovery_server = linked && plan.profile == "5g";
+  plan.env = {"DG_PROFILE=" + plan.profile, "DG_ENDPOINT_QOS=" + plan.qos, "DG_DOMAIN=" + std::to_string(plan.domain),
+              "DG_TIME_SCALE=" + std::to_string(plan.time_scale)};
+  if (plan.discovery_server) plan.env.push_back(std::string("ROS_DISCOVERY_SERVER=") + netem::Netns::kGroundStation + ":11811");
+  const auto hosts = agent_hosts(sc, o.agents_per_host);
+  plan.agent_hosts = static_cast<int>(hosts.size());
+
+  const auto add = [&](ProcessSpec spec) {
+    spec.env = participant_env(static_cast<int>(plan.processes.size()));
+    plan.processes.push_back(std::move(spec));
+  };
+  const auto service = [&](const std::string& name, const std::string& exe, std::vector<std::string> args) {
+    ProcessSpec spec;
+    spec.name = name;
+    spec.argv = {o.bin_dir + "/" + exe, "--log-level", o.log_level};
+    spec.argv.insert(spec.argv.end(), args.begin(), args.end());
+    return spec;
+  };
+  if (plan.discovery_server) {
+    ProcessSpec spec;
+    spec.name = "dg-discovery";
+    spec.argv = {kDiscoveryServer, "-i", "0", "-l", netem::Netns::kGroundStation, "-p", "11811"};
+    add(spec);
+  }
+  const std::string& file = o.scenario_file;
+  ProcessSpec record = service("dg-record", "dg-record", {"--out", o.out, "--scenario", file});
+  record.stops_first = true;
+  add(record);
+  plan.clouds_delivery = o.out + "/logs/dg-mapper.delivery.json";
+  plan.plans_delivery = o.out + "/logs/dg-guidance.delivery.json";
+  ProcessSpec mapper = service("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", plan.clouds_delivery});
+  ProcessSpec paas = service("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
+  ProcessSpec guidance =
+      service("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius), "--delivery", plan.plans_delivery});
+  for (ProcessSpec* s : {&mapper, &paas, &guidance}) {
+    s->faultable = true;
+    add(*s);
+  }
+  // Over a link a plan must reach the other drones before it departs from the last one:
+  // 50 ms of solve, plus the worst one-way delay and one repair (a heartbeat of at most 100 ms and
+  // a round trip), in wall time, so times k in mission time.
+  const double lead =
+      0.05 + plan.time_scale * 1e-3 * (3 * (link->delay_ms + link->jitter_ms) + (linked ? 100 : 0));
+  const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
+                                           "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z()),
+                                           "--lead", num(lead)};
+  // Odometry at 50 Hz: dg-record carries each drone along its velocity between samples (a
+  // millimetre over 20 ms at a_max), and at 100 Hz it was most of what the hosts sent over an
+  // emulated link.
+  for (std::size_t h = 0; h < hosts.size(); ++h) {
+    const std::string range = id_range(hosts[h]);
+    const std::vector<std::string> drones = {hosts[h].first == hosts[h].second ? "--id" : "--ids", range};
+    std::vector<std::string> sim_args = {file, "--odom-rate", "50"}, agent_args = drones;
+    sim_args.insert(sim_args.end(), drones.begin(), drones.end());
+    agent_args.insert(agent_args.end(), limits.begin(), limits.end());
+    ProcessSpec sim = service("dg-sim-" + range, "dg-sim", sim_args);
+    ProcessSpec agent = service("dg-agent-" + range, "dg-agent", agent_args);
+    for (ProcessSpec* s : {&sim, &agent}) {
+      s->host = "d" + std::to_string(h + 1);
+      for (int id = hosts[h].first; id <= hosts[h].second; ++id) s->drones.push_back(id);
+      s->faultable = true;
+      add(*s);
+    }
+  }
+  ProcessSpec ctl = service("dg-ctl", "dg-ctl", {"start", file});
+  ctl.stops_first = true;
+  ctl.ends_mission = true;
+  add(ctl);
+
+  for (const std::string& text : o.faults) {
+    const auto fault = parse_fault(text);
+    const auto target = std::find_if(plan.processes.begin(), plan.processes.end(), [&](const ProcessSpec& p) {
+      return fault && p.faultable && p.name == fault->process;
+    });
+    if (target == plan.processes.end() || fault->t >= sc.time_limit)
+      throw PlanError(fmt::format("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's "
+                                  "dg-mapper, dg-paas, dg-guidance, dg-agent or dg-sim hosts, and 0 <= T < the time "
+                                  "limit {} s",
+                                  text, sc.time_limit));
+    plan.faults.push_back(*fault);
+  }
+  std::sort(plan.faults.begin(), plan.faults.end(), [](const Fault& a, const Fault& b) { return a.t < b.t; });
+  return plan;
+}
+
+std::vector<std::string> participant_env(int participant) {
+  if (participant >= dds::kParticipantIds) return {};
+  return {"DG_PARTICIPANT_ID=" + std::to_string(participant)};
+}
+
+ProcessSpec restarted(const ProcessSpec& spec, int participant) {
+  ProcessSpec again = spec;
+  again.name += "-restart";
+  again.env = participant_env(participant);
+  return again;
+}
+
+std::vector<std::string> child_env(const std::vector<std::string>& inherited, const Plan& plan, std::int64_t t0_ns) {
+  std::vector<std::string> set = plan.env;
+  set.push_back("DG_MISSION_T0_NS=" + std::to_string(t0_ns));
+  set.push_back("DG_MISSION_WALL0_NS=" + std::to_string(t0_ns));
+  const auto key = [](const std::string& kv) { return kv.substr(0, kv.find('=') + 1); };
+  std::set<std::string> ours = {"DG_PARTICIPANT_ID="};
+  for (const auto& kv : set) ours.insert(key(kv));
+  std::vector<std::string> env;
+  for (const auto& kv : inherited)
+    if (!ours.count(key(kv))) env.push_back(kv);
+  env.insert(env.end(), set.begin(), set.end());
+  return env;
+}
+
+}  // namespace dg::launch

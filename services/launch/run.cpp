@@ -1,0 +1,175 @@
+#include "launch/run.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <thread>
+
+#include "launch/supervisor.hpp"
+#include "metrics/metrics.hpp"
+#include "netem/netns.hpp"
+#include "util/clock.hpp"
+#include "util/file.hpp"
+#include "util/process.hpp"
+#include "util/shm.hpp"
+
+extern char** environ;
+
+namespace dg::launch {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void write_json(const fs::path& path, const nlohmann::json& j) { util::write_file(path.string(), j.dump(2) + "\n"); }
+
+// metrics.json as dg-record wrote it (the schema of dg-run --inproc), with what only dg-launch
+// knows: the wall time, the network and how it delivered. `failed`: the run failed whatever
+// dg-record says; set also when dg-record wrote nothing usable.
+nlohmann::json complete_metrics(const Plan& plan, bool& failed, double wall_seconds) {
+  const fs::path file = fs::path(plan.out) / "metrics.json";
+  nlohmann::json m = metrics::to_json(metrics::Summary{});  // the schema, should dg-record have written nothing
+  if (std::ifstream in(file); in) {
+    m = nlohmann::json::parse(in, nullptr, false);
+  } else {
+    spdlog::error("dg-record wrote no metrics.json");
+    failed = true;
+  }
+  if (m.is_discarded()) {
+    spdlog::error("{}: not valid JSON", file.string());
+    m = metrics::to_json(metrics::Summary{});
+    failed = true;
+  }
+  if (failed) m["success"] = false;
+  m["wall_seconds"] = wall_seconds;
+  m["network"] = {{"profile", plan.profile}, {"link", plan.link}, {"qos", plan.qos}};
+  for (const auto& [key, path] : {std::pair<const char*, std::string>{"trajectories", plan.plans_delivery},
+                                  {"clouds", plan.clouds_delivery}})
+    if (std::ifstream in(path); in) m["network"][key] = nlohmann::json::parse(in, nullptr, false);
+  write_json(file, m);
+  return m;
+}
+
+}  // namespace
+
+int fly(const Plan& plan) {
+  const fs::path dir = plan.out;
+  std::optional<netem::Netns> netns;  // outlives the supervisor: its processes stop first
+  if (plan.link != "none") {
+    try {
+      netns.emplace("dgr", plan.link, plan.agent_hosts, plan.out + "/logs");
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return 1;
+    }
+  }
+  const auto shm_before = util::dds_shm_files();
+  std::vector<std::string> inherited;
+  for (char** e = environ; *e; ++e) inherited.emplace_back(*e);
+  Supervisor sup(child_env(inherited, plan, util::MissionClock::wall_ns()), plan.out + "/logs");
+  std::vector<ProcessSpec> specs;  // of sup.processes(), restarts included
+  const auto start = [&](const ProcessSpec& spec) -> const Process& {
+    std::vector<std::string> argv = spec.argv;
+    if (netns) {
+      const auto in_host = netns->exec_in(spec.host);
+      argv.insert(argv.begin(), in_host.begin(), in_host.end());
+    }
+    const Process& started = sup.start(spec.name, argv, spec.env);
+    specs.push_back(spec);
+    return started;
+  };
+  const auto processes_json = [&] { write_json(dir / "processes.json", sup.to_json()); };
+  for (const ProcessSpec& spec : plan.processes) start(spec);
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::vector<std::size_t> targets;  // of plan.faults, the index of the process each hits
+  for (const Fault& f : plan.faults)
+    targets.push_back(static_cast<std::size_t>(
+        std::find_if(plan.processes.begin(), plan.processes.end(), [&](const ProcessSpec& p) { return p.name == f.process; }) -
+        plan.processes.begin()));
+  processes_json();  // the PIDs, for whoever watches the run
+  spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}, link {}), time scale {}; run folder {}", plan.name,
+               sup.processes().size(), plan.agent_hosts, plan.domain, plan.profile, plan.link, plan.time_scale, plan.out);
+
+  // Until dg-ctl reaches the time limit, dg-record says the mission is done, a process fails or a
+  // signal arrives.
+  std::size_t fired = 0;          // faults done so far
+  std::set<std::size_t> faulted;  // killed on purpose: their end fails nothing
+  bool failed = false;
+  std::set<std::size_t> crashed;  // ended on their own during the mission
+  std::string end;
+  while (end.empty()) {
+    if (!util::running()) {
+      end = "interrupted";
+      failed = true;
+    } else if (fs::exists(dir / "done.json")) {
+      end = "done";
+    }
+    const double mission_t =
+        plan.time_scale * std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    for (; fired < plan.faults.size() && plan.faults[fired].t <= mission_t; ++fired) {
+      const Fault& fault = plan.faults[fired];
+      const std::size_t i = targets[fired];
+      sup.kill(i);
+      faulted.insert(i);
+      spdlog::info("t = {:.2f} s: fault: killed {} (pid {})", mission_t, fault.process, sup.processes()[i].pid);
+      if (fault.restart) {
+        const auto& again = start(restarted(plan.processes[i], static_cast<int>(specs.size())));
+        spdlog::info("t = {:.2f} s: fault: restarted {} as {} (pid {})", mission_t, fault.process, again.name, again.pid);
+        processes_json();
+      }
+    }
+    for (std::size_t i : sup.reap()) {
+      const auto& p = sup.processes()[i];
+      if (faulted.count(i)) continue;
+      if (specs[i].ends_mission && p.exit->clean()) {
+        end = "time limit";
+        continue;
+      }
+      spdlog::error("{} (pid {}) ended unexpectedly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
+      crashed.insert(i);
+      end = "a process failed";
+      failed = true;
+    }
+    if (end.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  const auto stop_begin = std::chrono::steady_clock::now();
+  std::vector<std::size_t> first, rest;
+  for (std::size_t i = 0; i < specs.size(); ++i) (specs[i].stops_first ? first : rest).push_back(i);
+  sup.stop(first, stop_begin + std::chrono::milliseconds(2000));
+  sup.stop(rest, std::max(stop_begin + std::chrono::milliseconds(2500),
+                          std::chrono::steady_clock::now() + std::chrono::milliseconds(300)));
+  // The mission is over by now: an unclean stop is reported, and the verdict stays dg-record's.
+  for (std::size_t i = 0; i < sup.processes().size(); ++i) {
+    const auto& p = sup.processes()[i];
+    if (!p.exit->clean() && !crashed.count(i) && !faulted.count(i))
+      spdlog::warn("{} (pid {}) did not stop cleanly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
+  }
+  auto removed = util::remove_stale_dds_shm(shm_before, plan.domain);
+  // The discovery server is a participant of domain 0, whatever the run's domain.
+  if (plan.discovery_server) removed.merge(util::remove_stale_dds_shm(shm_before, 0));
+  if (!removed.empty())
+    spdlog::info("removed {} stale Fast DDS shared-memory file(s): {}", removed.size(), fmt::join(removed, " "));
+  processes_json();
+
+  const nlohmann::json m = complete_metrics(plan, failed, wall_seconds);
+  const bool success = m["success"].get<bool>();
+  const auto f = [](const nlohmann::json& v) { return v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : "-"; };
+  std::string recoveries;
+  for (const auto& r : m["recovery"])
+    recoveries += fmt::format(" {} {}->{} {} s;", r["kind"].get<std::string>(), r["n_before"].get<int>(),
+                              r["n_after"].get<int>(), f(r["seconds"]));
+  spdlog::info("{}: {} ({}): collisions obstacle {} agent {}, min clearance {} m, min agent distance {} m, t_f {} s, "
+               "recovery{} {:.1f} s wall; run folder {}",
+               plan.name, success ? "success" : "FAILED", end, m["collisions"]["obstacle"].dump(),
+               m["collisions"]["agent"].dump(), f(m["min_obstacle_clearance"]), f(m["min_agent_distance"]), f(m["t_f"]),
+               recoveries.empty() ? " none;" : recoveries, wall_seconds, plan.out);
+  return success ? 0 : 1;
+}
+
+}  // namespace dg::launch
