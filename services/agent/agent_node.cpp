@@ -13,7 +13,7 @@
 #include "PointCloud.h"
 #include "SwarmEvent.h"
 #include "dds/node.hpp"
-#include "metrics/metrics.hpp"
+#include "util/percentile.hpp"
 #include "msgs/convert.hpp"
 #include "util/inbox.hpp"
 #include "util/process.hpp"
@@ -25,11 +25,11 @@ namespace {
 void log_intervals(std::vector<double> intervals, double period_s) {
   if (intervals.empty()) return;
   std::sort(intervals.begin(), intervals.end());
-  const double p99 = metrics::nearest_rank(intervals, 0.99);
+  const double p99 = util::nearest_rank(intervals, 0.99);
   const bool behind = p99 > 2.0 * period_s;
   spdlog::log(behind ? spdlog::level::warn : spdlog::level::info,
               "replan interval per drone, mission time: median {:.2f} s, p99 {:.2f} s, max {:.2f} s{}",
-              metrics::nearest_rank(intervals, 0.5), p99, intervals.back(),
+              util::nearest_rank(intervals, 0.5), p99, intervals.back(),
               behind ? ": the host fell behind its period (a lower --time-scale or fewer drones per host)" : "");
 }
 
@@ -41,29 +41,29 @@ int run(const Options& options) {
   planner::AgentHost host(options.ids, options.agent, options.host);
   util::Inbox<planner::AgentHost> in;
   std::map<int, std::unique_ptr<dds::Writer<msg::AgentTrajectory>>> out;
-  for (int id : options.ids) out[id] = node.writer<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, id);
-  auto clouds = node.writer<msg::PointCloud>(dds::Topic::SwarmCloud);
+  for (int id : options.ids) out[id] = node.writer(dds::topic::AgentTrajectory, id);
+  auto clouds = node.writer(dds::topic::SwarmCloud);
 
-  auto assignments = node.reader<msg::FormationAssignment>(dds::Topic::FormationAssignment,
+  auto assignments = node.reader(dds::topic::FormationAssignment,
                                                            [&](const msg::FormationAssignment& m) {
     in.push([a = msgs::from_msg(m)](planner::AgentHost& h) mutable { h.on_assignment(std::move(a)); });
   });
-  auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     in.push([t = msgs::from_msg(m), at = now()](planner::AgentHost& h) mutable { h.on_dvs(std::move(t), at); });
   });
-  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     in.push([e = msgs::from_msg(m), at = now()](planner::AgentHost& h) { h.on_event(e, at); });
   });
-  auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto trajectories = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     in.push([id = static_cast<int>(m.agent()), t = msgs::from_msg(m), at = now()](planner::AgentHost& h) mutable {
       h.on_trajectory(id, std::move(t), at);
     });
   });
-  auto odom = node.reader<msg::Odometry>(dds::Topic::Odometry, [&](const msg::Odometry& m) {
+  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
     const planner::State s{msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity()), msgs::from_vec3(m.acceleration())};
     in.push([id = static_cast<int>(m.agent()), s](planner::AgentHost& h) { h.on_odometry(id, s); });
   }, options.ids);
-  auto scans = node.reader<msg::PointCloud>(dds::Topic::Scan, [&](const msg::PointCloud& m) {
+  auto scans = node.reader(dds::topic::Scan, [&](const msg::PointCloud& m) {
     in.push([id = static_cast<int>(m.agent()), c = msgs::from_msg(m)](planner::AgentHost& h) mutable {
       h.on_scan(id, std::move(c));
     });

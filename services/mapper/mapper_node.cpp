@@ -20,8 +20,8 @@ int run(const Options& options) {
   std::mutex mutex;
   std::deque<map::Cloud> queue;
   std::uint64_t overflow = 0;
-  auto out = node.writer<msg::OccupancyMap>(dds::Topic::OccupancyMap);
-  auto clouds = node.reader<msg::PointCloud>(dds::Topic::SwarmCloud, [&](const msg::PointCloud& m) {
+  auto out = node.writer(dds::topic::OccupancyMap);
+  auto clouds = node.reader(dds::topic::SwarmCloud, [&](const msg::PointCloud& m) {
     auto cloud = msgs::from_msg(m);
     std::lock_guard<std::mutex> lock(mutex);
     queue.push_back(std::move(cloud));
@@ -60,7 +60,7 @@ int run(const Options& options) {
                "dropped behind",
                s.accepted, s.rejected(), s.non_finite, s.oversize, clouds->dropped(), overflow);
   if (!options.delivery_out.empty() &&
-      !util::write_file(options.delivery_out, metrics::to_json(clouds->delivery()).dump(2) + "\n"))
+      !util::write_file(options.delivery_out, dds::to_json(clouds->delivery()).dump(2) + "\n"))
     return 1;
   return 0;
 }

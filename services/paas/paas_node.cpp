@@ -26,18 +26,18 @@ int run(const Options& options) {
 
   dds::Participant node(dds::NodeOptions("dg-paas", msg::SENDER_PAAS));
   const auto now = [&] { return node.clock().now_ns(); };
-  auto out = node.writer<msg::FormationAssignment>(dds::Topic::FormationAssignment);
-  auto events = node.reader<msg::SwarmEvent>(dds::Topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+  auto out = node.writer(dds::topic::FormationAssignment);
+  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     in.push([e = msgs::from_msg(m)](formation::PaasHost& h) { h.on_event(e); });
   });
-  auto shapes = node.reader<msg::FormationShape>(dds::Topic::FormationShape, [&](const msg::FormationShape& m) {
+  auto shapes = node.reader(dds::topic::FormationShape, [&](const msg::FormationShape& m) {
     try {
       in.push([s = msgs::from_msg(m), width = m.width()](formation::PaasHost& h) mutable { h.on_shape(std::move(s), width); });
     } catch (const formation::FormationError& e) {
       spdlog::warn("ignored shape '{}' from sender {}: {}", m.name().to_string(), m.header().sender(), e.what());
     }
   });
-  auto trajectories = node.reader<msg::AgentTrajectory>(dds::Topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
+  auto trajectories = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     in.push([id = static_cast<int>(m.agent()), t = msgs::from_msg(m), at = now()](formation::PaasHost& h) mutable {
       h.on_trajectory(id, std::move(t), at);
     });
@@ -45,9 +45,9 @@ int run(const Options& options) {
   // A drone whose planner died leaves the formation, so the others close its slot instead of flying
   // around a hole. The LEAVE goes out on the event topic and is applied when it comes back, like
   // any other, so dg-record and the log see it.
-  auto leaves = node.writer<msg::SwarmEvent>(dds::Topic::SwarmEvent);
+  auto leaves = node.writer(dds::topic::SwarmEvent);
   trajectories->on_instance_lost([&](int agent) { in.push([agent](formation::PaasHost& h) { h.on_lost(agent); }); });
-  auto dvs = node.reader<msg::DvsTrajectory>(dds::Topic::Dvs, [&](const msg::DvsTrajectory& m) {
+  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     in.push([t = msgs::from_msg(m)](formation::PaasHost& h) mutable { h.on_dvs(std::move(t)); });
   });
   spdlog::info("running on domain {} ({}), shape {}", node.domain(), node.profile(),
