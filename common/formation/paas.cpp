@@ -149,12 +149,11 @@ double converged_energy(const Shape& shape, int n, const FormationParams& params
 }
 
 Vector3d slot_world(const Formation& formation, const Slot& slot, const DvsState& dvs) {
-  const double s = dvs.r.value_or(formation.r) / formation.r0;
-  return dvs.p_W + Vector3d(dvs.alpha * s, s / dvs.alpha, 1.0).cwiseProduct(slot.offset);
+  return Dvs{dvs.p_W, dvs.r.value_or(formation.r), dvs.alpha}.slot(slot.offset, formation.r0);
 }
 
 double min_spacing(const Formation& formation) {
-  const Vector3d scale(formation.r / formation.r0, formation.r / formation.r0, 1.0);
+  const Vector3d scale = Dvs{Vector3d::Zero(), formation.r, 1.0}.gain(formation.r0);
   double d = std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < formation.slots.size(); ++a)
     for (std::size_t b = a + 1; b < formation.slots.size(); ++b)

@@ -2,11 +2,10 @@
 // PAAS — partitioning and assignment (paper III-A, DESIGN §5.1): what a shape becomes for n agents,
 // and which agent flies which slot.
 //
-// Notation (DVS, paper III-B). A slot's world position is p_i = p_W + diag(α·s, s/α, 1)·p_ic with
-// s = r/r0: p_W the DVS centroid, r its scale, α its affine stretch, p_ic the undeformed offset at
-// the reference scale r0. Offsets are p_ic = (r0·u_x, r0·u_y, z − z_centre) with u the Lloyd point in
-// the unit-circumradius shape (shape.hpp), so scaling and deformation act on x and y only and the
-// layer heights (downwash slices, metres) never scale.
+// Notation (DVS, paper III-B): dvs.hpp, where the DVS (p_W, r, α) places a slot's undeformed offset
+// p_ic, given at the reference scale r0. Offsets are p_ic = (r0·u_x, r0·u_y, z − z_centre) with u the
+// Lloyd point in the unit-circumradius shape (shape.hpp); the layer heights (downwash slices,
+// metres) never scale.
 //
 // Scale. l_s = 2·h·r_a is the safety spacing and r = r0·l_s/l_min, so r does not depend on r0: it is
 // the formation's circumscribed radius in metres for this count. l_min is the minimum over slot pairs
@@ -17,6 +16,7 @@
 // constraining pair (one agent, or one per layer ≥ l_s apart) l_min = 2·r0, so r = l_s/2 = h·r_a.
 //
 // Layers get agents in proportion to their area by the largest-remainder method, at least one each.
+#include "formation/dvs.hpp"
 #include "formation/lloyd.hpp"
 #include "formation/shape.hpp"
 
@@ -89,7 +89,7 @@ double scale_for_width(const Formation& formation, double width);
 // make_formation (same seeds) taken to full convergence (tolerance 0).
 double converged_energy(const Shape& shape, int n, const FormationParams& params = {});
 
-// p_W + diag(α·s, s/α, 1)·p_ic with s = r/r0, r = dvs.r or else the formation's own.
+// The slot on the DVS `dvs` (dvs.hpp), at r = dvs.r or else the formation's own.
 Eigen::Vector3d slot_world(const Formation& formation, const Slot& slot, const DvsState& dvs);
 
 // Smallest 3-D distance between slots at scale r, α = 1 (≥ l_s by construction); +inf for one slot.
