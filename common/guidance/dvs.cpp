@@ -25,21 +25,16 @@ GainRates gain_rates(const Gain& g, double rd, double ad, double rdd, double add
 }
 
 DvsHead state_at(const traj::Trajectory& dvs, std::int64_t t_ns) {
-  if (dvs.dim() != 5) throw std::invalid_argument("state_at: a DVS trajectory has 5 dimensions");
+  if (dvs.dim() != Dvs::kDim) throw std::invalid_argument("state_at: a DVS trajectory has 5 dimensions");
   const double t = dvs.local_time(t_ns);
   DvsHead s;
   for (int k = 0; k < 3; ++k) s.col(k) = dvs.derivative(t, k);
   return s;
 }
 
-Eigen::Vector3d slot_position(const Vector5d& sigma, const Eigen::Vector3d& p_ic, double r0) {
-  const double r = sigma(kR) / r0, alpha = sigma(kAlpha);
-  return sigma.head<3>() + Eigen::Vector3d(alpha * r, r / alpha, 1.0).cwiseProduct(p_ic);
-}
-
-Eigen::Matrix<double, 3, 5> slot_jacobian(const Vector5d& sigma, const Eigen::Vector3d& p_ic, double r0) {
-  const Gain gx = gain_x(sigma(kR), sigma(kAlpha)), gy = gain_y(sigma(kR), sigma(kAlpha));
-  Eigen::Matrix<double, 3, 5> J = Eigen::Matrix<double, 3, 5>::Zero();
+Eigen::Matrix<double, 3, Dvs::kDim> slot_jacobian(const Dvs& dvs, const Eigen::Vector3d& p_ic, double r0) {
+  const Gain gx = gain_x(dvs.r, dvs.alpha), gy = gain_y(dvs.r, dvs.alpha);
+  Eigen::Matrix<double, 3, Dvs::kDim> J = Eigen::Matrix<double, 3, Dvs::kDim>::Zero();
   J.leftCols<3>().setIdentity();
   J(0, kR) = gx.dr * p_ic.x() / r0;
   J(0, kAlpha) = gx.da * p_ic.x() / r0;
@@ -48,16 +43,15 @@ Eigen::Matrix<double, 3, 5> slot_jacobian(const Vector5d& sigma, const Eigen::Ve
   return J;
 }
 
-Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Vector5d& sigma) {
+Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Dvs& dvs) {
   Eigen::Matrix3Xd p(3, formation.slots.size());
-  for (std::size_t i = 0; i < formation.slots.size(); ++i)
-    p.col(i) = slot_position(sigma, formation.slots[i].offset, formation.r0);
+  for (std::size_t i = 0; i < formation.slots.size(); ++i) p.col(i) = dvs.slot(formation.slots[i].offset, formation.r0);
   return p;
 }
 
 Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs,
                                 std::int64_t t_ns) {
-  return slot_positions(formation, Vector5d(dvs.position(dvs.local_time(t_ns))));
+  return slot_positions(formation, formation::dvs_at(dvs, t_ns));
 }
 
 std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const std::map<int, Eigen::Vector3d>& positions) {
@@ -79,7 +73,9 @@ std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const s
     den += (o - d).head<2>().squaredNorm();
   }
   const double s = (den > 1e-12 && num > 0.0) ? num / den : formation.r / formation.r0;
-  return make_sigma(c - Eigen::Vector3d(s * d.x(), s * d.y(), d.z()), s * formation.r0, 1.0);
+  Dvs fit{Eigen::Vector3d::Zero(), s * formation.r0, 1.0};
+  fit.p_W = c - fit.gain(formation.r0).cwiseProduct(d);  // the mean offset lands on the mean position
+  return fit.to_vector();
 }
 
 std::vector<Eigen::Vector2d> hull_corners(const formation::Formation& formation) {
@@ -123,7 +119,7 @@ std::vector<std::pair<int, int>> neighbour_pairs(const formation::Formation& for
 
 double slot_spacing(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs,
                     double r, double alpha) {
-  const Eigen::Vector3d gain(alpha * r / formation.r0, r / (alpha * formation.r0), 1.0);
+  const Eigen::Vector3d gain = Dvs{Eigen::Vector3d::Zero(), r, alpha}.gain(formation.r0);
   double d = std::numeric_limits<double>::infinity();
   for (const auto& [i, j] : pairs)
     d = std::min(d, (formation.slots[i].offset - formation.slots[j].offset).cwiseProduct(gain).norm());

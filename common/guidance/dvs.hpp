@@ -1,9 +1,7 @@
 #pragma once
-// The deformable virtual structure (DVS) state and where it puts the slots [paper III-B, DESIGN §5.2].
-//   sigma = (p_W, r, alpha): centroid p_W, scale r (circumscribed radius, m), affine stretch alpha.
-// A slot with undeformed offset p_ic (at the reference scale r0) sits at
-//   p_i = p_W + diag(a, b, 1) p_ic,   a = alpha r / r0,  b = r / (alpha r0),
-// so scaling and stretch act on x and y only and the layer heights (downwash) never change.
+// The DVS as the guidance plans it [paper III-B, DESIGN §5.2]: its MINCO head, the derivatives of its
+// slot map, and the formation's slots on it. The state and the slot map are formation::Dvs
+// (formation/dvs.hpp, which explains the notation); this header re-exports it.
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -11,23 +9,23 @@
 #include <optional>
 #include <vector>
 
+#include "formation/dvs.hpp"
 #include "formation/paas.hpp"
 #include "traj/trajectory.hpp"
 
 namespace dg::guidance {
 
-using Vector5d = Eigen::Matrix<double, 5, 1>;
-using DvsHead = Eigen::Matrix<double, 5, 3>;  // columns sigma, sigma', sigma'' (a MINCO head/tail)
-inline constexpr int kR = 3, kAlpha = 4;      // indices of r and alpha in sigma
+using formation::Dvs;
+using Vector5d = Dvs::Vector;                        // sigma, or one of its derivatives or gradients
+using DvsHead = Eigen::Matrix<double, Dvs::kDim, 3>;  // columns sigma, sigma', sigma'' (a MINCO head/tail)
+// The rows of r and alpha, for the code that works on sigma and its gradients as vectors (the optimizer).
+inline constexpr int kR = Dvs::kR, kAlpha = Dvs::kAlpha;
 
-inline Vector5d make_sigma(const Eigen::Vector3d& p_W, double r, double alpha) {
-  Vector5d s;
-  s << p_W, r, alpha;
-  return s;
-}
-
-// One xy gain g(r, alpha) of the deformation (a or b above, with r0 = 1) and its partial derivatives
-// up to third order, which the contour-point velocity and acceleration and their gradients need.
+// One xy gain g(r, alpha) of the slot map (Dvs::gain at r0 = 1) and its partial derivatives up to
+// third order, which the contour-point velocity and acceleration and their gradients need. The
+// optimizer places its slots with this value rather than Dvs::gain: g_y is r * (1 / alpha) here and
+// r / alpha there, one ulp apart at most, and L-BFGS amplifies that ulp into a different flight, so
+// the benchmarks (docs/benchmarks.md) are reproduced only with this rounding.
 struct Gain {
   double value;
   double dr, da;            // first partials
@@ -48,12 +46,10 @@ GainRates gain_rates(const Gain& g, double r_dot, double alpha_dot, double r_ddo
 // sigma, sigma', sigma'' at the absolute time t_ns (clamped to the trajectory's span).
 DvsHead state_at(const traj::Trajectory& dvs, std::int64_t t_ns);
 
-// p_i for the slot offset p_ic.
-Eigen::Vector3d slot_position(const Vector5d& sigma, const Eigen::Vector3d& p_ic, double r0);
-// d p_i / d sigma (3 x 5).
-Eigen::Matrix<double, 3, 5> slot_jacobian(const Vector5d& sigma, const Eigen::Vector3d& p_ic, double r0);
+// d p_i / d sigma (3 x 5) of Dvs::slot.
+Eigen::Matrix<double, 3, Dvs::kDim> slot_jacobian(const Dvs& dvs, const Eigen::Vector3d& p_ic, double r0);
 // All slots of the formation (in slot order), 3 x n.
-Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Vector5d& sigma);
+Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Dvs& dvs);
 // All slots at the absolute time t_ns on a 5-D DVS trajectory (clamped to its time span).
 Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs,
                                 std::int64_t t_ns);

@@ -20,16 +20,16 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-double slot_clearance(const formation::Formation& formation, const Vector5d& sigma, const Environment& env) {
-  const Eigen::Matrix3Xd slots = slot_positions(formation, sigma);
+double slot_clearance(const formation::Formation& formation, const Dvs& dvs, const Environment& env) {
+  const Eigen::Matrix3Xd slots = slot_positions(formation, dvs);
   double d = std::numeric_limits<double>::infinity();
   for (Eigen::Index i = 0; i < slots.cols(); ++i) d = std::min(d, env.distance(slots.col(i)));
   return d;
 }
 
-DvsHead rest_at(const Vector5d& sigma) {
+DvsHead rest_at(const Dvs& dvs) {
   DvsHead s = DvsHead::Zero();
-  s.col(0) = sigma;
+  s.col(0) = dvs.to_vector();
   return s;
 }
 
@@ -45,20 +45,21 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
   const std::vector<Eigen::Vector2d> corners = hull_corners(formation);
   for (int k = 0; k <= steps; ++k) {
     const double t = end * k / steps;
-    const Vector5d sigma = dvs.position(t), vel = dvs.velocity(t), acc = dvs.acceleration(t);
-    c.min_r = std::min(c.min_r, sigma(kR));
-    c.min_alpha = std::min(c.min_alpha, sigma(kAlpha));
-    if (!(sigma(kR) > 0.0) || !(sigma(kAlpha) > 0.0)) continue;  // no slots to speak of
+    const Dvs sigma = Dvs::from_vector(dvs.position(t)), vel = Dvs::from_vector(dvs.velocity(t)),
+              acc = Dvs::from_vector(dvs.acceleration(t));
+    c.min_r = std::min(c.min_r, sigma.r);
+    c.min_alpha = std::min(c.min_alpha, sigma.alpha);
+    if (!(sigma.r > 0.0) || !(sigma.alpha > 0.0)) continue;  // no slots to speak of
     const Eigen::Matrix3Xd slots = slot_positions(formation, sigma);
     for (int i = 0; i < n_slots; ++i) {
       if (env) c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
       for (int j = i + 1; j < n_slots; ++j) c.min_spacing = std::min(c.min_spacing, (slots.col(i) - slots.col(j)).norm());
     }
-    const GainRates rx = gain_rates(gain_x(sigma(kR), sigma(kAlpha)), vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
-    const GainRates ry = gain_rates(gain_y(sigma(kR), sigma(kAlpha)), vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
+    const GainRates rx = gain_rates(gain_x(sigma.r, sigma.alpha), vel.r, vel.alpha, acc.r, acc.alpha);
+    const GainRates ry = gain_rates(gain_y(sigma.r, sigma.alpha), vel.r, vel.alpha, acc.r, acc.alpha);
     for (const Eigen::Vector2d& corner : corners) {
-      c.max_speed = std::max(c.max_speed, (vel.head<3>() + Eigen::Vector3d(rx.d1 * corner.x(), ry.d1 * corner.y(), 0)).norm());
-      c.max_acc = std::max(c.max_acc, (acc.head<3>() + Eigen::Vector3d(rx.d2 * corner.x(), ry.d2 * corner.y(), 0)).norm());
+      c.max_speed = std::max(c.max_speed, (vel.p_W + Eigen::Vector3d(rx.d1 * corner.x(), ry.d1 * corner.y(), 0)).norm());
+      c.max_acc = std::max(c.max_acc, (acc.p_W + Eigen::Vector3d(rx.d2 * corner.x(), ry.d2 * corner.y(), 0)).norm());
     }
   }
   return c;
@@ -66,13 +67,13 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
 
 traj::Trajectory hold_trajectory(const DvsHead& state, double a_max, std::int64_t t0_ns) {
   const double a = a_max > 0.0 && std::isfinite(a_max) ? a_max : 1.0;
-  const double T = std::max(1.0, 3.0 * state.col(1).head<3>().norm() / a);
+  const Dvs from = Dvs::from_vector(state.col(0)), rate = Dvs::from_vector(state.col(1));
+  const double T = std::max(1.0, 3.0 * rate.p_W.norm() / a);
   // Coming to rest from v within T under a quintic covers about v T / 2; r and alpha stop where
   // they are, so a hold never drives the scale through zero.
-  Vector5d end = state.col(0) + 0.5 * T * state.col(1);
-  end.tail<2>() = state.col(0).tail<2>();
+  const Dvs end{from.p_W + 0.5 * T * rate.p_W, from.r, from.alpha};
   traj::Minco minco(state, rest_at(end), 1);
-  minco.set_parameters(Eigen::MatrixXd(5, 0), Eigen::VectorXd::Constant(1, T));
+  minco.set_parameters(Eigen::MatrixXd(Dvs::kDim, 0), Eigen::VectorXd::Constant(1, T));
   return minco.trajectory(t0_ns);
 }
 
@@ -90,7 +91,8 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
     last_.reset();
     return out;
   };
-  if (!in.state.allFinite() || !(in.state(kR, 0) > 0.0) || !(in.state(kAlpha, 0) > 0.0))
+  const Dvs current = Dvs::from_vector(in.state.col(0));
+  if (!in.state.allFinite() || !(current.r > 0.0) || !(current.alpha > 0.0))
     return hold("DVS state is non-finite or has r, alpha <= 0");
   if (!in.assignment) return hold("no assignment yet");
   const formation::Assignment& a = *in.assignment;
@@ -105,7 +107,7 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
   const auto start = Clock::now();
   // PAAS puts the undeformed formation at l_s up to rounding.
   const std::optional<Primitive> primitive =
-      search_.search(in.state.col(0).head<3>(), in.goal, a, a.l_s * (1.0 - 1e-9), clearance, in.env);
+      search_.search(current.p_W, in.goal, a, a.l_s * (1.0 - 1e-9), clearance, in.env);
   out.diagnostics.search_ms = ms_since(start);
   out.diagnostics.search = search_.stats();
   if (!primitive) {
@@ -116,14 +118,14 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
                 std::to_string(st.rejected_spacing) + " variants break l_s)");
   }
   const double allowed =
-      in.env ? std::min(clearance - params_.graze_slack, slot_clearance(a, in.state.col(0), *in.env)) : 0.0;
+      in.env ? std::min(clearance - params_.graze_slack, slot_clearance(a, current, *in.env)) : 0.0;
   try {
     // The time weight sets how hard the plan pushes against the speed limit; while the formation
     // waits for a member it must not push against the lowered one.
     const double v_max = speed_limit(in);
     OptimizerParams optimizer = params_.optimizer;
     optimizer.w_time *= (v_max / in.v_max) * (v_max / in.v_max);
-    const double speed = in.state.col(1).head<3>().norm(), fade = params_.launch_fade * in.v_max;
+    const double speed = Dvs::from_vector(in.state.col(1)).p_W.norm(), fade = params_.launch_fade * in.v_max;
     launched_ = launched_ || speed >= fade;
     if (!launched_) optimizer.w_time *= 1.0 + (params_.launch_gain - 1.0) * (1.0 - speed / fade);
     DvsPlan planned = optimize(in, *primitive, v_max, optimizer, true);
@@ -143,7 +145,7 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
     const PlanCheck& c = *planned.diagnostics.check;
     // The optimizer bounds r >= 0.9 min(r now, primitive r) and alpha >= 1 / kMaxStretch by penalties;
     // far below them (through zero, seen once in the gap benchmark) the plan is numerically broken.
-    if (c.min_r < 0.25 * std::min(in.state(kR, 0), primitive->r) || c.min_alpha < 0.25 / kMaxStretch) {
+    if (c.min_r < 0.25 * std::min(current.r, primitive->r) || c.min_alpha < 0.25 / kMaxStretch) {
       out.diagnostics = planned.diagnostics;
       return hold("optimized DVS collapses (r " + std::to_string(c.min_r) + " m, alpha " + std::to_string(c.min_alpha) + ")");
     }
@@ -161,7 +163,7 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
 double Guidance::speed_limit(const GuidanceInput& in) const {
   if (!in.positions) return in.v_max;
   const formation::Assignment& a = *in.assignment;
-  const Eigen::Matrix3Xd slots = slot_positions(a, in.state.col(0));
+  const Eigen::Matrix3Xd slots = slot_positions(a, Dvs::from_vector(in.state.col(0)));
   double lag = 0.0;
   for (std::size_t i = 0; i < a.slots.size(); ++i)
     if (const auto it = in.positions->find(a.slots[i].agent); it != in.positions->end())
@@ -173,9 +175,9 @@ double Guidance::speed_limit(const GuidanceInput& in) const {
 DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, double v_max,
                            const OptimizerParams& optimizer, bool warm) {
   const formation::Assignment& a = *in.assignment;
-  const Vector5d from = in.state.col(0);
-  const Vector5d to = primitive.to_goal ? make_sigma(in.goal, a.r, 1.0) : make_sigma(primitive.end, primitive.r, primitive.alpha);
-  const double length = (to.head<3>() - from.head<3>()).norm();
+  const Dvs from = Dvs::from_vector(in.state.col(0));
+  const Dvs to = primitive.to_goal ? Dvs{in.goal, a.r, 1.0} : Dvs{primitive.end, primitive.r, primitive.alpha};
+  const double length = (to.p_W - from.p_W).norm();
   const int M = std::clamp(static_cast<int>(std::ceil(length / params_.piece_length)), 2, 8);
 
   DvsPlan out;
@@ -183,9 +185,9 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   out.assignment_seq = a.seq;
   out.primitive = primitive;
   // Waypoints on the primitive in its shape; durations from a cruise at half the speed limit.
-  Eigen::MatrixXd q(5, M - 1);
+  Eigen::MatrixXd q(Dvs::kDim, M - 1);
   for (int k = 1; k < M; ++k)
-    q.col(k - 1) = make_sigma(from.head<3>() + (to.head<3>() - from.head<3>()) * k / M, primitive.r, primitive.alpha);
+    q.col(k - 1) = Dvs{from.p_W + (to.p_W - from.p_W) * k / M, primitive.r, primitive.alpha}.to_vector();
   Eigen::VectorXd T = Eigen::VectorXd::Constant(M, std::max(0.3, length / M / (0.5 * v_max)));
   // Warm start: the rest of the last plan, resampled onto M pieces, when it followed the same primitive.
   if (warm && last_ && last_->primitive && last_->primitive->yaw == primitive.yaw && last_->primitive->pitch == primitive.pitch &&
@@ -206,12 +208,12 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   // A fixed degree of freedom is bound to its value, so a DVS that starts elsewhere (at the swarm's
   // own scale, or after a leave) is brought there as fast as the contour limits allow.
   const Deformation& deform = params_.deform;
-  limits.r_min = deform.scale ? 0.9 * std::min(from(kR), primitive.r) : a.r;
+  limits.r_min = deform.scale ? 0.9 * std::min(from.r, primitive.r) : a.r;
   // Not above the assignment's r even when the DVS is larger (after a leave): a larger DVS costs
   // nothing in free space, so without the bound the receding horizon would put off shrinking forever.
   limits.r_max = deform.scale ? 1.005 * a.r : a.r;
-  limits.alpha_min = deform.affine ? std::min(from(kAlpha), 1.0 / kMaxStretch) : 1.0;
-  limits.alpha_max = deform.affine ? std::max(from(kAlpha), kMaxStretch) : 1.0;
+  limits.alpha_min = deform.affine ? std::min(from.alpha, 1.0 / kMaxStretch) : 1.0;
+  limits.alpha_max = deform.affine ? std::max(from.alpha, kMaxStretch) : 1.0;
   limits.l_s = a.l_s * (1.0 + params_.spacing_slack);
   limits.clearance = params_.r_agent + params_.margin + params_.optimizer_slack;
   // [decision] On the undeformed primitive (free space, after a gap, after a join) the DVS is pulled

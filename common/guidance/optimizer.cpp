@@ -40,20 +40,21 @@ struct DvsObjective::Context {
 double DvsObjective::Context::density(const traj::Sample& s, traj::SampleGrad& g) const {
   const Vector5d sigma = s.p.cwiseQuotient(scale), vel = s.v.cwiseQuotient(scale), acc = s.a.cwiseQuotient(scale);
   Vector5d g_sigma = Vector5d::Zero(), g_vel = Vector5d::Zero(), g_acc = Vector5d::Zero();
-  const double r = sigma(kR), alpha = sigma(kAlpha);
+  const Dvs dvs = Dvs::from_vector(sigma), rate = Dvs::from_vector(vel), accel = Dvs::from_vector(acc);
+  const double r = dvs.r, alpha = dvs.alpha;
   if (!(r > 0.0) || !(alpha > 0.0)) return std::numeric_limits<double>::quiet_NaN();  // line search backs off
   const Gain gx = gain_x(r, alpha), gy = gain_y(r, alpha);
   double cost = 0.0;
 
   // Contour points (the hull's corners) p_j = p_W + (g_x c_x, g_y c_y, z): velocity v_W + (g_x' c_x, g_y' c_y, 0), likewise
   // acceleration. The partials w.r.t. the gains' rates are summed first and chained once.
-  const GainRates rx = gain_rates(gx, vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
-  const GainRates ry = gain_rates(gy, vel(kR), vel(kAlpha), acc(kR), acc(kAlpha));
+  const GainRates rx = gain_rates(gx, rate.r, rate.alpha, accel.r, accel.alpha);
+  const GainRates ry = gain_rates(gy, rate.r, rate.alpha, accel.r, accel.alpha);
   const double v2 = limits.v_max * limits.v_max, a2 = limits.a_max * limits.a_max, wd = params.w_dynamics;
   double gx1 = 0.0, gy1 = 0.0, gx2 = 0.0, gy2 = 0.0;
   for (const Eigen::Vector2d& c : contour) {
-    const Eigen::Vector3d v = vel.head<3>() + Eigen::Vector3d(rx.d1 * c.x(), ry.d1 * c.y(), 0.0);
-    const Eigen::Vector3d a = acc.head<3>() + Eigen::Vector3d(rx.d2 * c.x(), ry.d2 * c.y(), 0.0);
+    const Eigen::Vector3d v = rate.p_W + Eigen::Vector3d(rx.d1 * c.x(), ry.d1 * c.y(), 0.0);
+    const Eigen::Vector3d a = accel.p_W + Eigen::Vector3d(rx.d2 * c.x(), ry.d2 * c.y(), 0.0);
     const Penalty1D pv = cubic_penalty(v.squaredNorm() - v2), pa = cubic_penalty(a.squaredNorm() - a2);
     cost += wd * (pv.value + pa.value);
     const Eigen::Vector3d dv = 2.0 * wd * pv.slope * v, da = 2.0 * wd * pa.slope * a;
@@ -81,7 +82,8 @@ double DvsObjective::Context::density(const traj::Sample& s, traj::SampleGrad& g
     g_sigma(kAlpha) += 2.0 * params.w_shape * da;
   }
 
-  // Slots: p_i = p_W + (a o_x, b o_y, o_z) with a = g_x / r0, b = g_y / r0.
+  // Slots: p_i = p_W + (a o_x, b o_y, o_z) with a = g_x / r0, b = g_y / r0, Dvs::slot with the gains
+  // taken from the tables of their partials (dvs.hpp says why).
   const double r0 = formation->r0, ga = gx.value / r0, gb = gy.value / r0;
   double d_ga = 0.0, d_gb = 0.0;  // dP/da, dP/db
   const double ls2 = limits.l_s * limits.l_s;
@@ -96,7 +98,7 @@ double DvsObjective::Context::density(const traj::Sample& s, traj::SampleGrad& g
   if (env) {
     for (const formation::Slot& slot : formation->slots) {
       const Eigen::Vector3d& o = slot.offset;
-      const Eigen::Vector3d p = sigma.head<3>() + Eigen::Vector3d(ga * o.x(), gb * o.y(), o.z());
+      const Eigen::Vector3d p = dvs.p_W + Eigen::Vector3d(ga * o.x(), gb * o.y(), o.z());
       if (env->distance(p) >= limits.clearance) continue;
       Eigen::Vector3d grad;
       const Penalty1D pc = cubic_penalty(limits.clearance - env->distance(p, &grad));

@@ -35,10 +35,12 @@ const std::vector<Eigen::Vector3d>& unit_body_samples() {
 // c_d (search.hpp): the squared mean distance, relative to r_a, each slot moves from the undeformed
 // formation to the variant; z never scales.
 double deformation_cost(const formation::Formation& formation, double r, double alpha) {
+  // How far a slot moves per unit of its offset, from the undeformed formation to the variant.
+  const Eigen::Vector3d moved = Dvs{Eigen::Vector3d::Zero(), r, alpha}.gain(formation.r0) -
+                                Dvs{Eigen::Vector3d::Zero(), formation.r, 1.0}.gain(formation.r0);
   double sum = 0.0;
-  for (const formation::Slot& slot : formation.slots)
-    sum += Eigen::Vector2d((alpha * r - formation.r) * slot.offset.x(), (r / alpha - formation.r) * slot.offset.y()).norm();
-  const double mean = sum / (static_cast<double>(formation.slots.size()) * formation.r0 * formation.r);
+  for (const formation::Slot& slot : formation.slots) sum += moved.cwiseProduct(slot.offset).head<2>().norm();
+  const double mean = sum / (static_cast<double>(formation.slots.size()) * formation.r);
   return mean * mean;
 }
 
@@ -80,12 +82,11 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
   double z_half = 0.5 * l_s;  // the body's vertical half-extent: z never scales
   for (const formation::Slot& slot : formation.slots) z_half = std::max(z_half, std::abs(slot.offset.z()) + 0.5 * l_s);
 
-  auto slot_gain = [&](const Variant& v) {
-    return Eigen::Vector3d(v.alpha * v.r / formation.r0, v.r / (v.alpha * formation.r0), 1.0);
-  };
   auto occupied_fraction = [&](const Variant& v, const Eigen::Vector3d& end) {
     if (!env) return 0.0;
-    const Eigen::Vector3d axes(v.alpha * v.r, v.r / v.alpha, z_half);
+    // The circumscribed circle (radius r, at unit reference scale) under the variant's slot map.
+    Eigen::Vector3d axes = Dvs{Eigen::Vector3d::Zero(), v.r, v.alpha}.gain(1.0);
+    axes.z() = z_half;
     const int n = std::max(2, static_cast<int>(std::ceil(length / 0.75))) + 1;
     int hits = 0;
     for (int k = 0; k < n; ++k) {
@@ -94,10 +95,10 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
     }
     return static_cast<double>(hits) / (n * unit_body_samples().size());
   };
-  // Smallest slot distance to obstacles for the DVS at `centre` with the given gains.
-  auto slot_distance = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& gain) {
+  // Smallest slot distance to obstacles for the DVS `dvs`.
+  auto slot_distance = [&](const Dvs& dvs) {
     double d = std::numeric_limits<double>::infinity();
-    for (const formation::Slot& slot : formation.slots) d = std::min(d, env->distance(centre + gain.cwiseProduct(slot.offset)));
+    for (const formation::Slot& slot : formation.slots) d = std::min(d, env->distance(dvs.slot(slot.offset, formation.r0)));
     return d;
   };
   // Slots keep clearance + clearance_slack along the primitive, or at least what they have at its
@@ -107,18 +108,17 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
   // 1-Lipschitz): sphere tracing.
   auto valid = [&](const Primitive& c) {
     if (!env) return true;
-    const Eigen::Vector3d gain = slot_gain({c.r, c.alpha});
-    const double start = slot_distance(p_W, gain);
+    const double start = slot_distance(Dvs{p_W, c.r, c.alpha});
     if (start < clearance) return false;
     const double threshold = std::min(clearance + params_.clearance_slack, start);
     for (double t = std::min(length, params_.step);; t = std::min(length, t + params_.step)) {
-      const double d = slot_distance(p_W + t * c.direction, gain) - threshold;
+      const double d = slot_distance(Dvs{p_W + t * c.direction, c.r, c.alpha}) - threshold;
       if (d < 0.0) return false;
       if (t >= length) break;
       t += d;
     }
     // A primitive to the goal ends in the undeformed formation there.
-    return !c.to_goal || slot_distance(c.end, slot_gain({formation.r, 1.0})) >= threshold;
+    return !c.to_goal || slot_distance(Dvs{c.end, formation.r, 1.0}) >= threshold;
   };
   // The second tier (see search.hpp), sampled at fixed steps: a blocked slot needs a free side step.
   auto can_step_aside = [&](const Eigen::Matrix3Xd& slots, Eigen::Index i, const Eigen::Vector3d& side) {
@@ -145,9 +145,7 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
     for (int k = 0; k <= steps; ++k) {
       const bool end = k == steps && c.to_goal;
       const Eigen::Vector3d centre = end ? c.end : Eigen::Vector3d(p_W + length * k / steps * c.direction);
-      const Eigen::Vector3d gain = end ? slot_gain({formation.r, 1.0}) : slot_gain({c.r, c.alpha});
-      Eigen::Matrix3Xd slots(3, n);
-      for (int i = 0; i < n; ++i) slots.col(i) = centre + gain.cwiseProduct(formation.slots[i].offset);
+      const Eigen::Matrix3Xd slots = slot_positions(formation, end ? Dvs{centre, formation.r, 1.0} : Dvs{centre, c.r, c.alpha});
       blocked.clear();
       for (int i = 0; i < n; ++i)
         if (env->distance(slots.col(i)) < clearance) blocked.push_back(i);

@@ -96,7 +96,7 @@ Case run(int n, bool gap, int max_cycles) {
   in.v_max = kVmax;
   in.a_max = kAmax;
   in.env = gap ? &env : nullptr;
-  in.state.col(0) = guidance::make_sigma({-s.distance, 0.0, 1.5}, a.r, 1.0);
+  in.state.col(0) = guidance::Dvs{{-s.distance, 0.0, 1.5}, a.r, 1.0}.to_vector();
   for (int cycle = 0; cycle < max_cycles; ++cycle) {
     in.start_ns = cycle * kCycleNs;
     const auto start = Clock::now();

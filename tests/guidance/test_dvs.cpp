@@ -23,19 +23,36 @@ formation::Assignment hexagon() {
   return formation::solve_paas(formation::builtin_shape("hexagon"), ids, at);
 }
 
-TEST(Dvs, SlotPositionMatchesFormationAndJacobianIsExact) {
+TEST(Dvs, SlotJacobianIsExact) {
   const formation::Assignment a = hexagon();
-  const Vector5d sigma = make_sigma({1.0, -2.0, 1.5}, 1.3, 0.7);
+  const Vector5d sigma = Dvs{{1.0, -2.0, 1.5}, 1.3, 0.7}.to_vector();
   for (const formation::Slot& slot : a.slots) {
-    const Eigen::Vector3d expected = formation::slot_world(a, slot, formation::DvsState{sigma.head<3>(), 1.3, 0.7});
-    EXPECT_LT((slot_position(sigma, slot.offset, a.r0) - expected).norm(), 1e-12);
-    const Eigen::Matrix<double, 3, 5> J = slot_jacobian(sigma, slot.offset, a.r0);
-    for (int d = 0; d < 5; ++d) {
+    const Eigen::Matrix<double, 3, Dvs::kDim> J = slot_jacobian(Dvs::from_vector(sigma), slot.offset, a.r0);
+    for (int d = 0; d < Dvs::kDim; ++d) {
       const Vector5d h = 1e-6 * Vector5d::Unit(d);
       const Eigen::Vector3d fd =
-          (slot_position(sigma + h, slot.offset, a.r0) - slot_position(sigma - h, slot.offset, a.r0)) / 2e-6;
+          (Dvs::from_vector(sigma + h).slot(slot.offset, a.r0) - Dvs::from_vector(sigma - h).slot(slot.offset, a.r0)) / 2e-6;
       EXPECT_LT((J.col(d) - fd).norm(), 1e-8) << "dimension " << d;
     }
+  }
+}
+
+// The optimizer's gains and their partials are those of the slot map everyone else uses.
+TEST(Dvs, GainTablesAreThoseOfTheSlotMap) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.3, 3.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double r = u(rng), alpha = u(rng), h = 1e-6;
+    auto gain = [](double r_, double alpha_) { return Dvs{Eigen::Vector3d::Zero(), r_, alpha_}.gain(1.0); };
+    const Eigen::Vector3d d_r = (gain(r + h, alpha) - gain(r - h, alpha)) / (2 * h);
+    const Eigen::Vector3d d_a = (gain(r, alpha + h) - gain(r, alpha - h)) / (2 * h);
+    const Gain gx = gain_x(r, alpha), gy = gain_y(r, alpha);
+    EXPECT_NEAR(gx.value, gain(r, alpha).x(), 1e-15 * gx.value);  // to the last bit's rounding
+    EXPECT_NEAR(gy.value, gain(r, alpha).y(), 1e-15 * gy.value);
+    EXPECT_NEAR(gx.dr, d_r.x(), 1e-7);
+    EXPECT_NEAR(gx.da, d_a.x(), 1e-7);
+    EXPECT_NEAR(gy.dr, d_r.y(), 1e-7);
+    EXPECT_NEAR(gy.da, d_a.y(), 1e-7);
   }
 }
 
@@ -69,7 +86,7 @@ TEST(Dvs, HullCornersBoundEverySlotsSpeed) {
 TEST(Dvs, WidthScaleAndSpacing) {
   const formation::Assignment a = hexagon();
   const double r = formation::scale_for_width(a, 3.5);
-  const Eigen::Matrix3Xd p = slot_positions(a, make_sigma(Eigen::Vector3d::Zero(), r, 1.0));
+  const Eigen::Matrix3Xd p = slot_positions(a, Dvs{Eigen::Vector3d::Zero(), r, 1.0});
   EXPECT_NEAR(p.row(1).maxCoeff() - p.row(1).minCoeff(), 3.5, 1e-9);
   // At the assignment's own scale the neighbour pairs see exactly the PAAS spacing.
   EXPECT_NEAR(slot_spacing(a, neighbour_pairs(a), a.r, 1.0), formation::min_spacing(a), 1e-9);
@@ -79,7 +96,7 @@ TEST(Dvs, WidthScaleAndSpacing) {
 // must pick the formation up where the agents fly it, moving, or the DVS would brake under them.
 TEST(Dvs, PlanStartPicksUpTheFormationTheAgentsFly) {
   const formation::Assignment a = hexagon();
-  const Vector5d flown = make_sigma(Eigen::Vector3d(3.0, -1.0, 1.5), 1.2 * a.r, 1.0);
+  const Dvs flown{Eigen::Vector3d(3.0, -1.0, 1.5), 1.2 * a.r, 1.0};
   const Eigen::Matrix3Xd p = slot_positions(a, flown);
   const Eigen::Vector3d v(1.5, 0.2, 0.0);
   std::map<int, Eigen::Vector3d> positions, velocities;
@@ -89,7 +106,7 @@ TEST(Dvs, PlanStartPicksUpTheFormationTheAgentsFly) {
   }
   const auto head = plan_start(nullptr, a, positions, 0, velocities);
   ASSERT_TRUE(head);
-  EXPECT_LT((head->col(0) - flown).norm(), 1e-9);
+  EXPECT_LT((head->col(0) - flown.to_vector()).norm(), 1e-9);
   EXPECT_LT((head->col(1).head<3>() - v).norm(), 1e-12);
   EXPECT_EQ(head->col(2).norm(), 0.0);
   EXPECT_EQ(plan_start(nullptr, a, positions, 0)->col(1).norm(), 0.0) << "at the start the swarm hovers";
@@ -112,10 +129,10 @@ TEST(DvsObjective, GradientMatchesFiniteDifferences) {
   world.add(sim::GapWall{0.0, 1.2, 0.4, 0.0});
   const WorldEnvironment env(world);
   DvsHead head = DvsHead::Zero(), tail = DvsHead::Zero();
-  head.col(0) = make_sigma({-1.5, 0.1, 1.5}, a.r, 1.0);
-  head.col(1) = make_sigma({3.0, 0.5, 0.0}, 0.8, -1.0);
-  head.col(2) = make_sigma({2.0, 0.0, 1.0}, 0.5, 0.5);
-  tail.col(0) = make_sigma({1.5, -0.1, 1.6}, 0.8 * a.r, 0.45);
+  head.col(0) = Dvs{{-1.5, 0.1, 1.5}, a.r, 1.0}.to_vector();
+  head.col(1) = Dvs{{3.0, 0.5, 0.0}, 0.8, -1.0}.to_vector();
+  head.col(2) = Dvs{{2.0, 0.0, 1.0}, 0.5, 0.5}.to_vector();
+  tail.col(0) = Dvs{{1.5, -0.1, 1.6}, 0.8 * a.r, 0.45}.to_vector();
   DvsLimits limits;
   limits.v_max = 1.5;
   limits.a_max = 2.0;
@@ -131,8 +148,8 @@ TEST(DvsObjective, GradientMatchesFiniteDifferences) {
   const int M = 3;
   DvsObjective f(head, tail, M, limits, a, &env, params);
   Eigen::MatrixXd q(5, M - 1);
-  q.col(0) = make_sigma({-0.5, 0.05, 1.5}, 0.7 * a.r, 0.5);
-  q.col(1) = make_sigma({0.3, 0.0, 1.55}, 0.75 * a.r, 2.0);
+  q.col(0) = Dvs{{-0.5, 0.05, 1.5}, 0.7 * a.r, 0.5}.to_vector();
+  q.col(1) = Dvs{{0.3, 0.0, 1.55}, 0.75 * a.r, 2.0}.to_vector();
   expect_exact_gradient(f, f.pack(q, Eigen::Vector3d(0.6, 0.5, 0.7)));
 }
 
@@ -141,24 +158,24 @@ TEST(DvsObjective, GradientMatchesFiniteDifferences) {
 TEST(DvsObjective, ShapePullGradientMatchesFiniteDifferences) {
   const formation::Assignment a = hexagon();
   DvsHead head = DvsHead::Zero(), tail = DvsHead::Zero();
-  head.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.0);
-  tail.col(0) = make_sigma({3.0, 0.0, 1.5}, a.r, 1.0);
+  head.col(0) = Dvs{{0.0, 0.0, 1.5}, a.r, 1.0}.to_vector();
+  tail.col(0) = Dvs{{3.0, 0.0, 1.5}, a.r, 1.0}.to_vector();
   DvsLimits limits;
   limits.shape = Eigen::Vector2d(0.8 * a.r, 1.2);
   const int M = 3;
   DvsObjective f(head, tail, M, limits, a, nullptr);
   Eigen::MatrixXd q(5, M - 1);
-  q.col(0) = make_sigma({1.0, 0.1, 1.5}, 0.9 * a.r, 1.1);
-  q.col(1) = make_sigma({2.0, -0.1, 1.5}, 1.1 * a.r, 0.9);
+  q.col(0) = Dvs{{1.0, 0.1, 1.5}, 0.9 * a.r, 1.1}.to_vector();
+  q.col(1) = Dvs{{2.0, -0.1, 1.5}, 1.1 * a.r, 0.9}.to_vector();
   expect_exact_gradient(f, f.pack(q, Eigen::Vector3d(2.0, 2.5, 2.0)));
 }
 
 TEST(DvsObjective, TrajectoryIsInSigmaUnitsAndMeetsBoundaryStates) {
   const formation::Assignment a = hexagon();
   DvsHead head = DvsHead::Zero(), tail = DvsHead::Zero();
-  head.col(0) = make_sigma({0, 0, 1.5}, a.r, 1.0);
-  head.col(1) = make_sigma({1, 0, 0}, 0.1, 0.0);
-  tail.col(0) = make_sigma({5, 1, 1.5}, 0.8 * a.r, 0.6);
+  head.col(0) = Dvs{{0, 0, 1.5}, a.r, 1.0}.to_vector();
+  head.col(1) = Dvs{{1, 0, 0}, 0.1, 0.0}.to_vector();
+  tail.col(0) = Dvs{{5, 1, 1.5}, 0.8 * a.r, 0.6}.to_vector();
   OptimizerParams params;
   params.w_energy << 1.0, 1.0, 1.0, 25.0, 16.0;
   DvsObjective f(head, tail, 3, DvsLimits{}, a, nullptr, params);
@@ -178,13 +195,13 @@ TEST(FitSigma, RecoversCentroidAndScaleFromSlotPositions) {
   std::vector<Eigen::Vector3d> at;
   for (int i = 0; i < 7; ++i) at.emplace_back(0.3 * i, 0.0, 1.5);
   const formation::Assignment a = formation::solve_paas(formation::builtin_shape("hexagon"), ids, at);
-  const Vector5d truth = make_sigma({-4.0, 2.0, 1.5}, 1.7 * a.r, 1.0);
+  const Dvs truth{{-4.0, 2.0, 1.5}, 1.7 * a.r, 1.0};
   const Eigen::Matrix3Xd slots = slot_positions(a, truth);
   std::map<int, Eigen::Vector3d> positions;
   for (std::size_t i = 0; i < a.slots.size(); ++i) positions[a.slots[i].agent] = slots.col(Eigen::Index(i));
   const auto fit = fit_sigma(a, positions);
   ASSERT_TRUE(fit);
-  EXPECT_LT((*fit - truth).norm(), 1e-9);
+  EXPECT_LT((*fit - truth.to_vector()).norm(), 1e-9);
   EXPECT_FALSE(fit_sigma(a, {}));
 }
 }  // namespace dg::guidance

@@ -114,7 +114,7 @@ void expect_through_gap(double width, double center_y) {
   const formation::Assignment a = wide_diamond();
   Guidance guidance;
   const Eigen::Vector3d goal(7.0, center_y, 1.5);
-  const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &env, 120);
+  const Flight f = fly(guidance, a, Dvs{{-7.0, 0.0, 1.5}, a.r, 1.0}.to_vector(), goal, &env, 120);
   // A finished plan may dip into the margin by graze_slack (guidance.hpp says why), no further.
   const double clearance = guidance.params().r_agent + guidance.params().margin - guidance.params().graze_slack;
   EXPECT_EQ(f.holds, 0);
@@ -146,7 +146,7 @@ TEST(GuidanceGap, ThroughTheDecodedSwarmMap) {
   const formation::Assignment a = wide_diamond();
   Guidance guidance;
   const Eigen::Vector3d goal(7.0, 0.0, 1.5);
-  const Flight f = fly(guidance, a, make_sigma({-7.0, 0.0, 1.5}, a.r, 1.0), goal, &mapped, 120, &truth);
+  const Flight f = fly(guidance, a, Dvs{{-7.0, 0.0, 1.5}, a.r, 1.0}.to_vector(), goal, &mapped, 120, &truth);
   EXPECT_EQ(f.holds, 0);
   EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05) << "did not reach the goal in " << f.cycles << " cycles";
   EXPECT_GE(f.flown.min_clearance, guidance.params().r_agent);
@@ -190,7 +190,7 @@ TEST(GuidanceGap, ADvsStartingInsideTheSlackFliesOutWithoutComingCloser) {
   Guidance guidance;
   const double limit = guidance.params().r_agent + guidance.params().margin - guidance.params().graze_slack;
   auto clearance = [&](double r) {
-    const Eigen::Matrix3Xd slots = slot_positions(a, make_sigma({0.0, 0.0, 1.5}, r, 2.5));
+    const Eigen::Matrix3Xd slots = slot_positions(a, Dvs{{0.0, 0.0, 1.5}, r, 2.5});
     double d = kInf;
     for (Eigen::Index i = 0; i < slots.cols(); ++i) d = std::min(d, env.distance(slots.col(i)));
     return d;
@@ -200,7 +200,7 @@ TEST(GuidanceGap, ADvsStartingInsideTheSlackFliesOutWithoutComingCloser) {
   const double start = clearance(lo);
   ASSERT_NEAR(start, limit - 0.02, 1e-3);
   const Eigen::Vector3d goal(7.0, 0.0, 1.5);
-  const Flight f = fly(guidance, a, make_sigma({0.0, 0.0, 1.5}, lo, 2.5), goal, &env, 120);
+  const Flight f = fly(guidance, a, Dvs{{0.0, 0.0, 1.5}, lo, 2.5}.to_vector(), goal, &env, 120);
   EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05) << "did not reach the goal in " << f.cycles << " cycles";
   EXPECT_GE(f.flown.min_clearance, start - 0.005);  // flown sampled at 10 ms, checked at check_dt
 }
@@ -228,7 +228,7 @@ TEST(GuidanceSearch, PicksTheVariantThatMovesTheSlotsLeast) {
 TEST(GuidanceSearch, AFormationWithMoreSlotsAmongTreesThanTheSecondTierAllowsStillGetsOut) {
   const formation::Assignment a = paas("hexagon", 7);
   const Eigen::Vector3d p_W(0.0, 0.0, 1.5);
-  const Eigen::Matrix3Xd slots = slot_positions(a, make_sigma(p_W, a.r, 1.0));
+  const Eigen::Matrix3Xd slots = slot_positions(a, Dvs{p_W, a.r, 1.0});
   sim::World world(Eigen::AlignedBox3d(Eigen::Vector3d(-20, -10, 0), Eigen::Vector3d(20, 10, 4)));
   // The three slots farthest apart (every other corner), each with a pole 0.1 m behind it.
   std::vector<Eigen::Index> corners;
@@ -263,7 +263,7 @@ TEST(GuidanceFreeSpace, FliesStraightUndeformed) {
   const formation::Assignment a = paas("hexagon", 7);
   Guidance guidance;
   const Eigen::Vector3d goal(6.0, 3.0, 2.0);
-  const Flight f = fly(guidance, a, make_sigma({-4.0, 0.0, 1.5}, a.r, 1.0), goal, nullptr, 80);
+  const Flight f = fly(guidance, a, Dvs{{-4.0, 0.0, 1.5}, a.r, 1.0}.to_vector(), goal, nullptr, 80);
   EXPECT_EQ(f.holds, 0);
   EXPECT_LT((f.state.col(0).head<3>() - goal).norm(), 0.05);
   EXPECT_LT(f.max_offset, 0.05);
@@ -294,7 +294,7 @@ TEST(GuidanceFreeSpace, AStretchedFormationIsBackInShapeWithinTwoSeconds) {
     GuidanceParams params;
     params.optimizer.w_shape = w_shape;
     Guidance guidance(params);
-    GuidanceInput in = flying_along_x(a, make_sigma({0.0, 0.0, 1.5}, a.r, 1.3), kVmax);
+    GuidanceInput in = flying_along_x(a, Dvs{{0.0, 0.0, 1.5}, a.r, 1.3}.to_vector(), kVmax);
     for (int k = 0; k < 10; ++k) {
       in.start_ns = k * kCycleNs;
       const DvsPlan plan = guidance.plan(in);
@@ -312,7 +312,7 @@ TEST(GuidanceFreeSpace, AStretchedFormationIsBackInShapeWithinTwoSeconds) {
 TEST(GuidanceLaunch, TheFirstLaunchFromRestIsQuickALaterOneIsNot) {
   const formation::Assignment a = paas("diamond4", 4);
   auto speed_at = [&](Guidance& guidance, double v0, double t) {
-    const DvsPlan plan = guidance.plan(flying_along_x(a, make_sigma({0.0, 0.0, 1.5}, a.r, 1.0), v0));
+    const DvsPlan plan = guidance.plan(flying_along_x(a, Dvs{{0.0, 0.0, 1.5}, a.r, 1.0}.to_vector(), v0));
     EXPECT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
     return plan.trajectory.velocity(t).head<3>().norm();
   };
@@ -335,7 +335,7 @@ void expect_scale_follows(int before, int after) {
   in.assignment = &new_a;
   in.goal = Eigen::Vector3d(20.0, 0.0, 1.5);
   in.state = DvsHead::Zero();
-  in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, old_a.r, 1.0);
+  in.state.col(0) = Dvs{{0.0, 0.0, 1.5}, old_a.r, 1.0}.to_vector();
   in.state.col(1).x() = 1.5;  // in flight
   const DvsPlan plan = guidance.plan(in);
   ASSERT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
@@ -355,7 +355,7 @@ void expect_scale_follows(int before, int after) {
   EXPECT_LT(r_max, hi + 0.25 * (hi - lo));
   EXPECT_LT(rate, kVmax);
   // Within two seconds of flight the scale has settled on the new r (no obstacle asks otherwise).
-  const Flight f = fly(guidance, new_a, make_sigma({0.0, 0.0, 1.5}, old_a.r, 1.0), Eigen::Vector3d(6, 0, 1.5),
+  const Flight f = fly(guidance, new_a, Dvs{{0.0, 0.0, 1.5}, old_a.r, 1.0}.to_vector(), Eigen::Vector3d(6, 0, 1.5),
                        nullptr, 10);
   EXPECT_NEAR(f.state(kR, 0), new_a.r, 0.02 * new_a.r);
 }
@@ -371,8 +371,8 @@ TEST(GuidanceFeedback, WaitsForALaggingMember) {
     in.assignment = &a;
     in.goal = Eigen::Vector3d(40.0, 0.0, 1.5);
     in.state = DvsHead::Zero();
-    in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.0);
-    const Eigen::Matrix3Xd slots = slot_positions(a, Vector5d(in.state.col(0)));
+    in.state.col(0) = Dvs{{0.0, 0.0, 1.5}, a.r, 1.0}.to_vector();
+    const Eigen::Matrix3Xd slots = slot_positions(a, Dvs::from_vector(in.state.col(0)));
     std::map<int, Eigen::Vector3d> positions;
     for (std::size_t i = 0; i < a.slots.size(); ++i) positions[a.slots[i].agent] = slots.col(Eigen::Index(i));
     positions[a.slots[0].agent].x() -= lag;
@@ -401,10 +401,10 @@ TEST(GuidanceFeedback, WaitingFromAStateThatStillRescalesPlans) {
   in.assignment = &a;
   in.goal = Eigen::Vector3d(20.0, 0.0, 1.5);
   in.state = DvsHead::Zero();
-  in.state.col(0) = make_sigma({0.0, 0.0, 1.5}, a.r, 1.0);
-  in.state.col(1) = make_sigma({0.5, 0.0, 0.0}, -0.1, 0.0);
-  in.state.col(2) = make_sigma({0.0, 0.0, 0.0}, 1.6, 0.0);
-  const Eigen::Matrix3Xd slots = slot_positions(a, Vector5d(in.state.col(0)));
+  in.state.col(0) = Dvs{{0.0, 0.0, 1.5}, a.r, 1.0}.to_vector();
+  in.state.col(1) = Dvs{{0.5, 0.0, 0.0}, -0.1, 0.0}.to_vector();
+  in.state.col(2) = Dvs{{0.0, 0.0, 0.0}, 1.6, 0.0}.to_vector();
+  const Eigen::Matrix3Xd slots = slot_positions(a, Dvs::from_vector(in.state.col(0)));
   std::map<int, Eigen::Vector3d> positions;
   for (std::size_t i = 0; i < a.slots.size(); ++i) positions[a.slots[i].agent] = slots.col(Eigen::Index(i));
   positions[a.slots[0].agent].x() -= 5.0;
@@ -433,7 +433,7 @@ void expect_hold(Guidance& guidance, const GuidanceInput& in, const std::string&
 // moment of the hold must not be carried through zero (which left the DVS unusable for good).
 TEST(GuidanceHold, StopsTheScaleWhereItIs) {
   DvsHead state = DvsHead::Zero();
-  state.col(0) = make_sigma({0.0, 0.0, 1.5}, 0.5, 1.2);
+  state.col(0) = Dvs{{0.0, 0.0, 1.5}, 0.5, 1.2}.to_vector();
   state.col(1) << 1.5, 0.0, 0.0, -2.0, -0.5;
   const traj::Trajectory hold = hold_trajectory(state, kAmax, 0);
   for (int k = 0; k <= 400; ++k) {
@@ -454,7 +454,7 @@ TEST(GuidanceBadInput, HoldsPosition) {
   GuidanceInput in;
   in.start_ns = 123;
   in.state = DvsHead::Zero();
-  in.state.col(0) = make_sigma({-5.0, 0.0, 1.5}, a.r, 1.0);
+  in.state.col(0) = Dvs{{-5.0, 0.0, 1.5}, a.r, 1.0}.to_vector();
   in.state.col(1).x() = 1.0;
   in.goal = Eigen::Vector3d(5.0, 0.0, 1.5);
   in.env = &env;

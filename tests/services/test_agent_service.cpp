@@ -140,12 +140,12 @@ TEST(AgentService, ADroneThatHasPublishedNoPlanYetIsAvoidedWhereItJoined) {
                                  {centre, std::nullopt, 1.0});
   a.seq = 1;
   const auto slot = std::find_if(a.slots.begin(), a.slots.end(), [](const formation::Slot& s) { return s.agent == 1; });
-  const Eigen::Vector3d start = guidance::slot_position(guidance::make_sigma(centre, a.r, 1.0), slot->offset, a.r0);
+  const Eigen::Vector3d start = guidance::Dvs{centre, a.r, 1.0}.slot(slot->offset, a.r0);
   const Eigen::Vector3d blocker = start + Eigen::Vector3d(2.5, 0, 0);
   msg::FormationAssignment am;
   msgs::to_msg(a, am);
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(traj::kCoeffs, 5);  // the centroid along x at 1 m/s
-  c.row(0) = guidance::make_sigma(centre, a.r, 1.0).transpose();
+  c.row(0) = guidance::Dvs{centre, a.r, 1.0}.to_vector().transpose();
   c(1, 0) = 1.0;
   const std::int64_t t0 = node.clock().now_ns() + 1'000'000'000;
   msg::DvsTrajectory dm;
