@@ -1,5 +1,7 @@
 #include "planner/terms.hpp"
 
+#include "formation/dvs.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -56,21 +58,19 @@ SlotFunction slot_of(traj::Trajectory traj) {
 }
 
 SlotFunction dvs_slot(traj::Trajectory dvs, const Eigen::Vector3d& p_ic, double r0) {
-  if (dvs.empty() || dvs.dim() != 5) throw std::invalid_argument("dvs_slot: expected a non-empty 5-D DVS trajectory");
+  if (dvs.empty() || dvs.dim() != formation::Dvs::kDim) throw std::invalid_argument("dvs_slot: expected a non-empty 5-D DVS trajectory");
   if (!p_ic.allFinite()) throw std::invalid_argument("dvs_slot: non-finite offset");
   require_positive(r0, "dvs_slot: r0");
   return [dvs = std::move(dvs), p_ic, r0](std::int64_t epoch_ns, double t) {
     const double u = dvs.local_time(epoch_ns) + t;
     const auto [i, s] = dvs.locate(u);
     const auto c = dvs.coeffs().middleRows<traj::kCoeffs>(traj::kCoeffs * i);
-    const Eigen::Matrix<double, 5, 1> x = c.transpose() * traj::basis(s, 0);
-    Eigen::Matrix<double, 5, 1> dx = Eigen::Matrix<double, 5, 1>::Zero();
+    const formation::Dvs::Vector x = c.transpose() * traj::basis(s, 0);
+    formation::Dvs::Vector dx = formation::Dvs::Vector::Zero();
     if (u >= 0.0 && u <= dvs.duration()) dx.noalias() = c.transpose() * traj::basis(s, 1);
-    const double scale = x(3) / r0, dscale = dx(3) / r0, alpha = x(4), dalpha = dx(4);
-    if (!(alpha > 0.0)) return Motion{Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Constant(NAN)};
-    const Eigen::Vector3d stretch(alpha * scale, scale / alpha, 1.0);
-    const Eigen::Vector3d dstretch(dalpha * scale + alpha * dscale, dscale / alpha - scale * dalpha / (alpha * alpha), 0.0);
-    return Motion{x.head<3>() + stretch.cwiseProduct(p_ic), dx.head<3>() + dstretch.cwiseProduct(p_ic)};
+    const formation::Dvs state = formation::Dvs::from_vector(x), rate = formation::Dvs::from_vector(dx);
+    if (!(state.alpha > 0.0)) return Motion{Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Constant(NAN)};
+    return Motion{state.slot(p_ic, r0), state.slot_velocity(rate, p_ic, r0)};
   };
 }
 

@@ -46,9 +46,8 @@ double speed_bound(const traj::Trajectory& traj);
 // A slot that is a 3-D trajectory with an absolute t0 (tests, or a slot path sampled by the caller).
 SlotFunction slot_of(traj::Trajectory traj);
 
-// Slot p_ic on a DVS trajectory (5-D: p_W, r, alpha) [paper III-B, DESIGN §5.2]:
-//   p_{i,f} = p_W + diag(alpha s, s / alpha, 1) p_ic,  s = r / r0,
-// with its exact time derivative. Outside the DVS trajectory's span the state is held (velocity 0):
+// Slot p_ic on a DVS trajectory [paper III-B, DESIGN §5.2]: p_{i,f} = formation::Dvs::slot, with its
+// exact time derivative. Outside the DVS trajectory's span the state is held (velocity 0):
 // it ends at its goal. A non-positive alpha yields NaN, which the planner treats as no usable slot.
 // Throws std::invalid_argument unless dvs is non-empty 5-D, p_ic finite and r0 > 0.
 SlotFunction dvs_slot(traj::Trajectory dvs, const Eigen::Vector3d& p_ic, double r0);
