@@ -37,6 +37,7 @@ void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before,
 }
 
 double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, const std::optional<Eigen::VectorXd>& sigma) {
+  const std::optional<formation::Dvs> dvs = sigma ? std::optional(formation::Dvs::from_vector(*sigma)) : std::nullopt;
   std::map<int, Eigen::Vector3d> positions;
   for (const auto& [id, d] : drones) positions[id] = d.p;
   recorder_.add_sample(t, positions);
@@ -65,15 +66,15 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, c
   }
   if (!awaiting_assignment_ && all_heard) {
     recovery_.add(t, e_dist_);
-    if (sigma && assignment_) recovery_.add_scale(t, (*sigma)(3), assignment_->r);
+    if (dvs && assignment_) recovery_.add_scale(t, dvs->r, assignment_->r);
   }
   at_goal_ = whole && (centroid - goal_).norm() <= metrics::kGoalTolerance;
-  if (sigma && samples_ % kScaleEvery == 0) scale_.push_back({t, (*sigma)(3), (*sigma)(4)});
+  if (dvs && samples_ % kScaleEvery == 0) scale_.push_back({t, dvs->r, dvs->alpha});
   if (recording_) {
     recording_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());
     if (samples_ % kRecordEvery == 0) {
       for (const auto& [id, d] : drones) recording_->state(t, id, d.p, d.v);
-      if (sigma) recording_->dvs(t, *sigma);
+      if (dvs) recording_->dvs(t, *dvs);
     }
   }
   ++samples_;

@@ -62,10 +62,10 @@ void Recording::state(double t, int agent, const Eigen::Vector3d& p, const Eigen
   states_ << '\n';
 }
 
-void Recording::dvs(double t, const Eigen::VectorXd& sigma) {
+void Recording::dvs(double t, const formation::Dvs& dvs) {
   dvs_ << field(t);
-  for (Eigen::Index i = 0; i < sigma.size(); ++i) dvs_ << ',' << field(sigma(i));
-  dvs_ << '\n';
+  for (int i = 0; i < 3; ++i) dvs_ << ',' << field(dvs.p_W(i));
+  dvs_ << ',' << field(dvs.r) << ',' << field(dvs.alpha) << '\n';
 }
 
 void Recording::safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance) {

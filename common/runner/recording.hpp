@@ -33,7 +33,7 @@ class Recording {
   // What the report draws and measures against; written at once, whole.
   void world(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius);
   void state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d& v);
-  void dvs(double t, const Eigen::VectorXd& sigma);  // p_W, r, alpha
+  void dvs(double t, const formation::Dvs& dvs);
   void safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance);
   void event(double t, const formation::SwarmEvent& event);
   void assignment(double t, const formation::Assignment& assignment);

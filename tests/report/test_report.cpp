@@ -63,9 +63,7 @@ fs::path write_run(const std::string& name) {
     const double t = 0.05 * k;
     rec.state(t, 0, Eigen::Vector3d(-4 + t, 0, 1.5), Eigen::Vector3d(1, 0, 0));
     if (t >= 1.0) rec.state(t, 1, Eigen::Vector3d(-4 + t, 1, 1.5), Eigen::Vector3d(1, 0, 0));
-    Eigen::VectorXd sigma(5);
-    sigma << -4 + t, 0.5, 1.5, 0.8, 1.0;
-    rec.dvs(t, sigma);
+    rec.dvs(t, formation::Dvs{Eigen::Vector3d(-4 + t, 0.5, 1.5), 0.8, 1.0});
     rec.safety(t, 0.01, t >= 1.0 ? 1.0 : INFINITY, 2.0 - t);
   }
   rec.summary(metrics::Summary{});
