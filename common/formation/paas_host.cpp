@@ -68,8 +68,8 @@ const Assignment* PaasHost::step(std::int64_t now_ns) {
   for (const auto& [id, t] : plans_) positions[id] = t.position(t.local_time(now_ns));
   std::optional<DvsState> dvs;  // none yet: PAAS centres the slots on the swarm
   if (dvs_) {
-    const Eigen::VectorXd s = dvs_->position(dvs_->local_time(now_ns));
-    dvs = DvsState{s.head<3>(), std::nullopt, s(4)};
+    const Dvs d = dvs_at(*dvs_, now_ns);
+    dvs = DvsState{d.p_W, std::nullopt, d.alpha};
   }
   try {
     return &paas_->recompute(positions, dvs);

@@ -9,6 +9,7 @@
 #include <set>
 #include <vector>
 
+#include "formation/dvs.hpp"
 #include "formation/paas.hpp"
 #include "traj/trajectory.hpp"
 

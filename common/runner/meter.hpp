@@ -15,6 +15,7 @@
 #include <map>
 #include <optional>
 
+#include "formation/dvs.hpp"
 #include "formation/paas.hpp"
 #include "metrics/metrics.hpp"
 #include "runner/recording.hpp"
@@ -46,8 +47,8 @@ class MissionMeter {
   void assignment(double t, const formation::Assignment& assignment);
   // starts_recovery: false for the mission's start JOIN, which is no join into a formation.
   void event(double t, const formation::SwarmEvent& event, int n_before, int n_after, bool starts_recovery = true);
-  // sigma: the DVS (p_W, r, alpha) at t, if there is one. Returns e_dist against the assignment.
-  double sample(double t, const std::map<int, DroneState>& drones, const std::optional<Eigen::VectorXd>& sigma);
+  // dvs: the DVS at t, if there is one. Returns e_dist against the assignment.
+  double sample(double t, const std::map<int, DroneState>& drones, const std::optional<formation::Dvs>& dvs);
 
   double e_dist() const { return e_dist_; }
   // Where a mission may end before its time limit, in process and (through dg-record's done.json)

@@ -28,7 +28,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::int64_t kMs = 1'000'000;  // ns
-constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, DESIGN §8
+constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, design.md §7
 // Ids of the LEAVEs the runner announces for a silent drone, apart from any scenario's.
 constexpr std::uint64_t kSilenceEventIds = 1ull << 62;
 constexpr std::int64_t kScanPeriod = 100 * kMs, kPlanPeriod = 200 * kMs, kMapPeriod = 500 * kMs;
@@ -364,13 +364,11 @@ class Mission {
     return out;
   }
 
-  // One 10 ms sample of DESIGN §8; returns e_dist against the current assignment.
+  // One 10 ms sample of design.md §7; returns e_dist against the current assignment.
   double measure(std::int64_t now) {
     std::map<int, DroneState> states;
     for (const auto& [id, d] : drones_) states[id] = {d.vehicle.state().p, d.vehicle.state().v};
-    std::optional<Eigen::VectorXd> sigma;
-    if (dvs_) sigma = dvs_->position(dvs_->local_time(now));
-    return meter_.sample(to_s(now), states, sigma);
+    return meter_.sample(to_s(now), states, dvs_ ? std::optional(formation::dvs_at(*dvs_, now)) : std::nullopt);
   }
 
   const scenario::Scenario& sc_;

@@ -1,5 +1,5 @@
 #pragma once
-// The in-process runner behind `dg-run SCENARIO --inproc` (DESIGN §2, §6, §8): the simulator,
+// The in-process runner behind `dg-run SCENARIO --inproc` (design.md §2, §5, §7): the simulator,
 // mapper, PAAS, guidance and every agent of the services, composed in one process on a lockstep
 // simulated clock, so a mission is deterministic (same scenario, options and seed: same metrics,
 // bit for bit, apart from the measured wall times) and runs as fast as the machine allows.
@@ -8,7 +8,7 @@
 // guidance 5 Hz, swarm map 2 Hz) and hands every output to its consumers at once; transport delay
 // is what the multi-process emulation (dg-launch) is for. Guidance and agents plan half a period
 // apart, so an agent never follows a DVS older than 0.1 s. The metrics are sampled every 10 ms
-// along the flown states, the DESIGN §8 rate.
+// along the flown states, the design.md §7 rate.
 //
 // The mission ends at the time limit, or earlier once every event has been applied and recovered
 // and the swarm is formed at the goal.

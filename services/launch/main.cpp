@@ -1,4 +1,4 @@
-// dg-launch: a scenario as the processes of DESIGN §2 — dg-record, dg-mapper, dg-paas, dg-guidance,
+// dg-launch: a scenario as the processes of design.md §2 — dg-record, dg-mapper, dg-paas, dg-guidance,
 // the dg-agent hosts each with a dg-sim of its drones, and `dg-ctl start` — on one mission clock; supervised, stopped
 // cleanly, and a run folder like `dg-run --out`: metrics.json (the schema of dg-run --inproc),
 // processes.json and logs/<process>.log.
@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
                "Exit code: 0 success, 1 mission failed or a process failed, 2 bad input."};
   Options o;
   util::add_process_options(app, o.process);
-  app.add_option("scenario", o.scenario, "scenario YAML (DESIGN §7.2)")->required();
+  app.add_option("scenario", o.scenario, "scenario YAML (design.md §6.2)")->required();
   app.add_option("--profile", o.profile, "QoS profile of every process")
       ->check(CLI::IsMember({"local", "lan", "5g"}))
       ->capture_default_str();
@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
                      "network namespace, each agent host and its dg-sim in one of its own, over deploy/netem/dg-netns; profile local "
                      "becomes lan, and 5g gets a discovery server on the ground station")
       ->capture_default_str();
-  app.add_option("--qos", o.qos, "endpoint QoS of every process: tuned (the topic table's, DESIGN §4) or default (Fast DDS's)")
+  app.add_option("--qos", o.qos, "endpoint QoS of every process: tuned (the topic table's, design.md §3) or default (Fast DDS's)")
       ->check(CLI::IsMember({"tuned", "default"}))
       ->capture_default_str();
   app.add_option("--out", o.out, "run folder (default run/<scenario>-<date>-<time>)");

@@ -54,7 +54,7 @@ std::vector<std::pair<int, int>> agent_hosts(const scenario::Scenario& sc, int p
 
 Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   // --link: the ground station's processes in one namespace, each agent host in one of its own,
-  // over the emulated link (DESIGN §9). local's shared memory would bypass the link, so local
+  // over the emulated link (design.md §8). local's shared memory would bypass the link, so local
   // becomes lan (multicast discovery on our private bridge); 5g gets a discovery server on the
   // ground station, as deployed.
   const auto link = netem::find_profile(o.link);

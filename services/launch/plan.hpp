@@ -2,7 +2,7 @@
 // What dg-launch starts for a scenario, in which order and with which command lines: a pure
 // function of the scenario and the options, which starts nothing (launch/run.hpp flies a plan).
 //
-// The order of DESIGN §2: dg-record first so it hears everything, then dg-mapper, dg-paas,
+// The order of design.md §2: dg-record first so it hears everything, then dg-mapper, dg-paas,
 // dg-guidance, each agent host with the dg-sim of its drones beside it (the autopilot is on board),
 // and `dg-ctl start` last, once every reader of the scenario's events is up.
 #include <cstdint>

@@ -1,6 +1,6 @@
 #pragma once
 // dg-paas's DDS adapter around formation::Paas: events, shape, trajectories and the DVS in; a new
-// FormationAssignment out after every join, leave or shape change (DESIGN §2, §5.1).
+// FormationAssignment out after every join, leave or shape change (design.md §2, §4.1).
 #include <memory>
 
 #include "formation/paas.hpp"

@@ -120,9 +120,8 @@ int run(const Options& options) {
       for (; m < in.maps.size() && in.maps[m].first <= t_ns; ++m)
         due_maps.emplace_back(t_of(in.maps[m].first), std::move(in.maps[m].second));
       in.maps.erase(in.maps.begin(), in.maps.begin() + static_cast<long>(m));
-      std::optional<Eigen::VectorXd> sigma;
-      if (in.dvs) sigma = in.dvs->position(in.dvs->local_time(t_ns));
-      meter.sample(t_of(t_ns), runner::states_at(in.drones, t_ns), sigma);
+      meter.sample(t_of(t_ns), runner::states_at(in.drones, t_ns),
+                   in.dvs ? std::optional(formation::dvs_at(*in.dvs, t_ns)) : std::nullopt);
       // Where dg-run --inproc stops: every event of the scenario played, recovered, and the swarm
       // formed at the goal. dg-launch ends the mission on this file.
       if (sc && !done_written && meter.done(sc->events.size() + 1)) {

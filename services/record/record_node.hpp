@@ -1,11 +1,11 @@
 #pragma once
-// dg-record's DDS adapter (DESIGN §2, §8): hears the drones' odometry, the DVS, the assignments, the
+// dg-record's DDS adapter (design.md §2, §7): hears the drones' odometry, the DVS, the assignments, the
 // swarm events and the swarm map, and writes the run folder of runner/recording.hpp — the same files as
 // `dg-run --out` — with the same metrics (runner/meter.hpp) when it knows the scenario.
 //
 // Mission time 0 is the first JOIN heard (dg-ctl start plays the scenario's start first). The
 // metrics are sampled every 10 ms of mission time from the latest odometry of each drone, held
-// between messages: run dg-sim with --odom-rate 100 for the full DESIGN §8 rate. Compute times are
+// between messages: run dg-sim with --odom-rate 100 for the full design.md §7 rate. Compute times are
 // each service's own and are not in this summary.
 //
 // With a scenario, dg-record also writes DIR/done.json {"t": mission seconds} at the first sample
