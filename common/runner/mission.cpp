@@ -31,9 +31,16 @@ constexpr std::int64_t kMs = 1'000'000;  // ns
 constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, design.md §7
 // Ids of the LEAVEs the runner announces for a silent drone, apart from any scenario's.
 constexpr std::uint64_t kSilenceEventIds = 1ull << 62;
-constexpr std::int64_t kScanPeriod = 100 * kMs, kPlanPeriod = 200 * kMs, kMapPeriod = 500 * kMs;
 
 std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
+
+// The lockstep period of a rate: a whole number of ticks, or the run cannot keep it.
+std::int64_t period_of(double rate_hz, const char* key) {
+  const std::int64_t period = to_ns(1.0 / rate_hz);
+  if (period < kTick || period % kTick != 0)
+    throw std::invalid_argument(std::string("dg-run --inproc: ") + key + " must give a period that is a multiple of 10 ms");
+  return period;
+}
 double to_s(std::int64_t ns) { return static_cast<double>(ns) / 1e9; }  // 8.6e9 ns reads 8.6, not 8.600000000000001
 
 struct Drone {
@@ -53,17 +60,25 @@ class Mission {
   Mission(const scenario::Scenario& sc, const RunOptions& options)
       : sc_(sc),
         options_(options),
+        params_(options.params.value_or(sc.params)),
+        scan_period_(period_of(params_.lidar.rate_hz, "lidar.rate_hz")),
+        plan_period_(period_of(params_.host.rate_hz, "agent.rate_hz")),
+        guide_period_(period_of(params_.guidance_rate_hz, "guidance.rate_hz")),
+        map_period_(period_of(params_.map_rate_hz, "map.rate_hz")),
         seed_(options.seed.value_or(sc.seed)),
-        paas_(sc.shape, sc.formation_params(), options.silent_s),
+        paas_(sc.shape, sc.formation_params(), params_.paas_silent_s),
         guidance_(guidance_params()),
-        mapper_(map::MapperParams{sc.world.bounds(), options.map_resolution}),
+        mapper_(map::MapperParams{sc.world.bounds(), params_.map_resolution, params_.map_max_range}),
         recording_(options.out_dir.empty() ? std::nullopt : std::make_optional<Recording>(options.out_dir)),
         meter_(sc.world, sc.agents.radius, sc.goal, recording_ ? &*recording_ : nullptr),
         host_(scenario_ids(sc), agent_params(), host_params()),
         pool_(options.threads) {
-    if (recording_) recording_->world(sc.world, sc.goal, sc.agents.radius);
+    if (recording_) {
+      recording_->world(sc.world, sc.goal, sc.agents.radius);
+      recording_->params(params_);
+    }
     if (options.formation == FormationMethod::Laplacian) {
-      planner::GlobalPathParams p = options.global_path;
+      planner::GlobalPathParams p = params_.global_path;
       p.r_a = sc.agents.radius;
       global_path_.emplace(p, sc.goal);
     }
@@ -86,8 +101,8 @@ class Mission {
       changed = announce_silent(now) || changed;
       if (changed) recompute();
       for (auto& [id, d] : drones_) d.vehicle.advance(now);
-      const bool replan = now % kPlanPeriod == kPlanPeriod / 2;
-      sense_and_guide(now, now % kScanPeriod == 0, now % kMapPeriod == 0, now % kPlanPeriod == 0, replan);
+      const bool replan = now % plan_period_ == plan_period_ / 2;
+      sense_and_guide(now, now % scan_period_ == 0, now % map_period_ == 0, now % guide_period_ == 0, replan);
       if (replan) plan_agents(now);
       const double e_dist = measure(now);
       if (options_.progress && now % 1'000'000'000 == 0)
@@ -105,7 +120,8 @@ class Mission {
 
  private:
   guidance::GuidanceParams guidance_params() const {
-    guidance::GuidanceParams p = options_.guidance;
+    guidance::GuidanceParams p = params_.guidance;
+    p.deform = options_.deform;
     p.r_agent = sc_.agents.radius;
     return p;
   }
@@ -118,7 +134,7 @@ class Mission {
     return {ids.begin(), ids.end()};
   }
   planner::AgentParams agent_params() const {
-    planner::AgentParams agent = options_.agent;
+    planner::AgentParams agent = params_.agent;
     agent.planner.r_a = sc_.agents.radius;
     agent.planner.v_max = sc_.agents.v_max;
     agent.planner.a_max = sc_.agents.a_max;
@@ -126,10 +142,7 @@ class Mission {
     return agent;
   }
   planner::HostParams host_params() const {
-    planner::HostParams p = options_.host;
-    p.rate_hz = 1e9 / static_cast<double>(kPlanPeriod);
-    p.lead_s = options_.agent_lead_s;
-    return p;
+    return params_.host;
   }
 
   static double wall_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -159,9 +172,11 @@ class Mission {
         if (e.reason != formation::kReasonPlannerLost) drones_.erase(id);  // else it flies on, unheard
         continue;
       }
-      sim::VehicleParams vehicle = options_.vehicle;
+      sim::VehicleParams vehicle = params_.vehicle;
+      vehicle.model = options_.vehicle;
+      vehicle.accel_noise = options_.accel_noise;
       vehicle.seed = util::stream_seed(seed_, id, util::kVehicleStream);
-      sim::LidarParams lidar = options_.lidar;
+      sim::LidarParams lidar = params_.lidar;
       lidar.seed = util::stream_seed(seed_, id, util::kLidarStream);
       drones_.emplace(id, Drone{id, sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar),
                                 util::stream_seed(seed_, id, util::kLateStream)});
@@ -205,7 +220,7 @@ class Mission {
         // Through the bytes dg-mapper publishes, so dg-guidance's decoder is what the runner plans on.
         published = timed("map_publish", [&] {
           return std::make_shared<const map::OccupancyMap>(
-              map::OccupancyMap::decode(mapper_.serialize(), sc_.world.bounds(), options_.map_resolution));
+              map::OccupancyMap::decode(mapper_.serialize(), sc_.world.bounds(), params_.map_resolution));
         });
       });
     // Each scan reaches its drone's host at once, as if dg-agent replanned on every scan.
@@ -257,7 +272,7 @@ class Mission {
   void plan_dvs(std::int64_t now) {
     const auto& assignment = paas_.paas()->assignment();
     if (!assignment) return;
-    const std::int64_t start_ns = now + to_ns(options_.guidance_lead_s);
+    const std::int64_t start_ns = now + to_ns(params_.guidance_lead_s);
     const std::map<int, Eigen::Vector3d> positions = positions_at(start_ns);
     const auto head = guidance::plan_start(dvs_ ? &*dvs_ : nullptr, *assignment, positions, start_ns);
     if (!head) return;
@@ -287,7 +302,7 @@ class Mission {
   void update_global_path(std::int64_t now) {
     if (drones_.empty()) return;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const auto& [id, p] : positions_at(now + to_ns(options_.agent_lead_s) + kPlanPeriod / 2)) centre += p;
+    for (const auto& [id, p] : positions_at(now + to_ns(params_.host.lead_s) + plan_period_ / 2)) centre += p;
     centre /= static_cast<double>(drones_.size());
     // Aliasing: the field is the map's member, and the path keeps the whole map alive through it.
     std::shared_ptr<const map::DistanceField> field = map_ ? std::shared_ptr<const map::DistanceField>(map_, &map_->field()) : nullptr;
@@ -373,6 +388,8 @@ class Mission {
 
   const scenario::Scenario& sc_;
   const RunOptions& options_;
+  const params::Params params_;
+  const std::int64_t scan_period_, plan_period_, guide_period_, map_period_;  // ns
   std::uint64_t seed_;
   formation::PaasHost paas_;
   std::uint64_t silence_events_ = 0;

@@ -19,6 +19,7 @@
 
 #include "guidance/guidance.hpp"
 #include "metrics/metrics.hpp"
+#include "params/params.hpp"
 #include "planner/agent_host.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/lidar.hpp"
@@ -41,19 +42,14 @@ enum class FormationMethod { Dvs, Laplacian };
 
 struct RunOptions {
   std::optional<std::uint64_t> seed;  // LiDAR and vehicle noise; default: the scenario's seed
-  sim::VehicleParams vehicle;         // ideal tracking by default
-  sim::LidarParams lidar;
-  // Radius, v_max, a_max and the ground height are the scenario's; everything else as given here.
-  planner::AgentParams agent;
-  planner::HostParams host{5.0, 0.05, 1.0, 1.0, 10};  // rate and lead are the runner's own
-  guidance::GuidanceParams guidance;  // Dvs only
-  planner::GlobalPathParams global_path;  // Laplacian only
+  // What the run flies; default: the scenario's (its params: section on the shipped defaults).
+  // The rates must give whole 10 ms ticks.
+  std::optional<params::Params> params;
+  sim::VehicleParams::Model vehicle = sim::VehicleParams::Model::Ideal;
+  double accel_noise = 0.0;  // second-order only: acceleration noise sigma, m/s^2
   FormationMethod formation = FormationMethod::Dvs;
-  double map_resolution = 0.2;  // m, the swarm map's
-  double agent_lead_s = 0.05;     // a plan starts this far ahead of the cycle (as in dg-agent)
-  double guidance_lead_s = 0.1;   // as in dg-guidance
-  double silent_s = 1.25;         // as in dg-paas
-  std::string out_dir;            // non-empty: keep the run there (runner/recording.hpp)
+  guidance::Deformation deform;  // Dvs only: all on; off: the gap benchmark's baselines
+  std::string out_dir;           // non-empty: keep the run there (runner/recording.hpp)
   // Stress: each cycle, each drone misses its replan with this probability (its own seeded stream),
   // as a drone whose dg-agent host fell behind: it flies on its last plan and answers no conflict
   // that cycle. In [0, 1), else run_mission throws std::invalid_argument.

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "util/file.hpp"
+
 namespace dg::runner {
 
 namespace {
@@ -39,6 +41,11 @@ std::ofstream Recording::open(const std::string& name, const char* header) {
   if (!out) throw std::runtime_error(dir_ + "/" + name + ": cannot write");
   if (header) out << header << '\n';
   return out;
+}
+
+void Recording::params(const params::Params& params) {
+  if (!util::write_file(dir_ + "/params.yaml", params::to_yaml(params)))
+    throw std::runtime_error(dir_ + "/params.yaml: cannot write the parameters");
 }
 
 void Recording::world(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius) {

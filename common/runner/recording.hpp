@@ -11,6 +11,7 @@
 //   map.jsonl         {"t","resolution","points":[[x,y,z]]}   one line per swarm map the recorder sees
 //                      (2 Hz in dg-run): the centres of its occupied voxels, rounded to mm, so a
 //                      replay shows what the guidance planned on, not only the obstacles as they are
+//   params.yaml       the parameters flown (params/params.hpp): `dg-run --params` of it flies them again
 //   metrics.json      the summary (design.md §7), written last: a folder without it is an unfinished run
 // Times are mission seconds. Non-finite values are written as empty CSV fields / JSON null.
 #include <Eigen/Core>
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <string>
 
+#include "params/params.hpp"
 #include "formation/paas.hpp"
 #include "map/occupancy_map.hpp"
 #include "metrics/metrics.hpp"
@@ -32,6 +34,7 @@ class Recording {
 
   // What the report draws and measures against; written at once, whole.
   void world(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius);
+  void params(const params::Params& params);  // written at once, whole
   void state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d& v);
   void dvs(double t, const formation::Dvs& dvs);
   void safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance);

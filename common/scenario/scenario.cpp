@@ -45,8 +45,8 @@ bool is_builtin(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-formation::FormationParams params_for(double r_agent, double h) {
-  formation::FormationParams p;
+formation::FormationParams params_for(const formation::FormationParams& paas, double r_agent, double h) {
+  formation::FormationParams p = paas;
   p.r_agent = r_agent;
   p.h = h;
   return p;
@@ -207,7 +207,7 @@ std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& for
 }
 
 formation::FormationParams Scenario::formation_params() const {
-  formation::FormationParams p = params_for(agents.radius, h);
+  formation::FormationParams p = params_for(params.paas, agents.radius, h);
   p.width = width;
   return p;
 }
@@ -230,12 +230,14 @@ Scenario load_scenario(const std::string& path) {
 }
 
 Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
-  doc.only_keys({"name", "seed", "time_scale", "agents", "formation", "world", "goal", "events", "limits"});
+  doc.only_keys({"name", "seed", "time_scale", "agents", "formation", "world", "goal", "events", "limits", "params"});
   const std::string name = doc["name"].as<std::string>();
   const int seed = doc.get<int>("seed", 0);
   if (seed < 0) doc["seed"].fail("expected a non-negative integer");
   const double time_scale = doc.get<double>("time_scale", 1.0);
   if (!(time_scale > 0.0 && time_scale <= 1.0)) doc["time_scale"].fail("must be in (0, 1]");
+
+  params::Params params = doc.has("params") ? params::apply(params::defaults(), doc["params"]) : params::defaults();
 
   const util::Yaml agents_key = doc["agents"];
   const AgentSpec agents = parse_agents(agents_key);
@@ -248,7 +250,7 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
   if (form.has("shape") && !is_builtin(shape_name))
     shape_key.fail("'" + shape_name + "' is not a built-in shape; use shape_file for a file");
   formation::Shape shape = shape_at(shape_key, shape_name, base_dir);
-  const double h = form.get<double>("h", formation::FormationParams().h);
+  const double h = form.get<double>("h", kDefaultSafetyFactor);
   if (!(h >= 1.0)) form["h"].fail("the safety factor must be >= 1");
   const double width = form.has("width") ? positive(form["width"]) : 0.0;
 
@@ -260,7 +262,7 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
 
   const util::Yaml start_key = agents_key["start"];
   std::vector<Eigen::Vector3d> start =
-      start_positions(start_key, agents, params_for(agents.radius, h), base_dir);
+      start_positions(start_key, agents, params_for(params.paas, agents.radius, h), base_dir);
   check_start(start_key, world, start, agents.radius, 2.0 * h * agents.radius);
   if (static_cast<std::size_t>(agents.count) < shape.layers().size())
     agents_key["count"].fail("fewer agents than the " + std::to_string(shape.layers().size()) +
@@ -277,7 +279,7 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
   return Scenario{name,       doc.file(),     static_cast<std::uint64_t>(seed),
                   time_scale, agents,         std::move(start),
                   std::move(shape), h,        width, std::move(world),
-                  goal,       std::move(events), time_limit};
+                  goal,       std::move(events), time_limit, std::move(params)};
 }
 
 }  // namespace dg::scenario

@@ -19,6 +19,7 @@
 //     and clear of obstacles by more than the radius.
 #include "formation/paas.hpp"
 #include "formation/shape.hpp"
+#include "params/params.hpp"
 #include "sim/world.hpp"
 
 #include <Eigen/Core>
@@ -32,6 +33,9 @@ class Yaml;
 }
 
 namespace dg::scenario {
+
+// The paper's safety factor h of l_s = 2 h r_a, where a scenario names none.
+inline constexpr double kDefaultSafetyFactor = 1.5;
 
 struct AgentSpec {
   int count = 0;        // initial agents, ids 0..count-1
@@ -59,6 +63,8 @@ struct Scenario {
   Eigen::Vector3d goal;
   std::vector<TimedEvent> events;  // sorted by t
   double time_limit = 0.0;         // [s]
+  // The shipped parameters with the file's `params:` section applied (params/params.hpp).
+  params::Params params;
 
   formation::FormationParams formation_params() const;
   double safety_spacing() const { return 2.0 * h * agents.radius; }  // l_s

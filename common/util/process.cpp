@@ -29,6 +29,10 @@ void add_process_options(CLI::App& app, ProcessOptions& options) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
 }
 
+void add_params_option(CLI::App& app, std::string& file) {
+  app.add_option("--params", file, "parameter file whose keys override the shipped defaults (docs/design.md §6.4)");
+}
+
 void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& what) {
   auto* one = app.add_option_function<int>("--id", [&ids](int id) { ids = {id}; }, "the drone this process " + what)
                   ->check(CLI::NonNegativeNumber);

@@ -22,6 +22,9 @@ void add_process_options(CLI::App& app, ProcessOptions& options);
 // increasing order; `what` says what it does with them. Bad values are parse errors.
 void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& what);
 
+// Adds --params FILE: a parameter file over the shipped defaults (params/params.hpp) into `file`.
+void add_params_option(CLI::App& app, std::string& file);
+
 // Installs the default logger named `name` (to stderr) at the chosen level, and the signal handlers.
 // Throws std::invalid_argument for an unknown level.
 void init_process(const std::string& name, const ProcessOptions& options);

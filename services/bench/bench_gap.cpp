@@ -12,6 +12,7 @@
 
 #include "gap.hpp"
 #include "output.hpp"
+#include "util/process.hpp"
 #include "util/progress.hpp"
 
 using namespace dg;
@@ -64,7 +65,10 @@ int bench_gap(int argc, char** argv) {
   app.add_option("--jobs", setup.jobs, "missions flown at once, one thread each")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--seed", setup.seed, "seed of the trials (jitter, gap offset, wall thickness, sensor noise)")
       ->capture_default_str();
+  std::string params_file;
+  util::add_params_option(app, params_file);
   CLI11_PARSE(app, argc, argv);
+  setup.params = params::load(params::defaults(), params_file);
   setup.methods.clear();
   for (const std::string& m : methods) setup.methods.push_back(*gapbench::parse_method(m));
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log

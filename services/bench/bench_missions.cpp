@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "runner/mission.hpp"
+#include "util/process.hpp"
 #include "util/progress.hpp"
 
 using namespace dg;
@@ -71,6 +72,8 @@ int bench_missions(int argc, char** argv) {
   app.add_option("--dir", dir, "scenario folder")->capture_default_str();
   app.add_option("--scenarios", names, "scenario names (files DIR/NAME.yaml)")->delimiter(',')->capture_default_str();
   app.add_option("--json", json_path, "write the metrics of every run here");
+  std::string params_file;
+  util::add_params_option(app, params_file);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 
@@ -81,6 +84,7 @@ int bench_missions(int argc, char** argv) {
   for (const std::string& name : names) {
     const auto scenario = scenario::load_scenario(dir + "/" + name + ".yaml");
     runner::RunOptions options;
+    options.params = params::load(scenario.params, params_file);
     util::ProgressBar bar(name);
     if (bar.drawing())
       options.progress = [&bar](const runner::Progress& p) {

@@ -63,7 +63,7 @@ scenario::Scenario gap_scenario(const std::string& formation, double width, std:
   std::snprintf(name, sizeof name, "%s-gap%.2f-trial%d", formation.c_str(), width, trial);
   scenario::Scenario sc{name, "", seed_of_trial, 1.0, scenario::AgentSpec{count->second, 0.2, 2.0, 7.0}, {},
                         formation::load_shape(formation), 1.5, kStartWidth, std::move(world), Eigen::Vector3d(kRunUp, 0.0, kHeight),
-                        {}, 30.0};
+                        {}, 30.0, params::defaults()};
   sc.start = scenario::formation_positions(formation::make_formation(sc.shape, sc.agents.count, sc.formation_params()),
                                            Eigen::Vector3d(-kRunUp, 0.0, kHeight), kStartWidth);
   for (Eigen::Vector3d& p : sc.start) p += Eigen::Vector3d(uniform(-kJitter, kJitter), uniform(-kJitter, kJitter), 0.0);
@@ -75,8 +75,8 @@ runner::RunOptions method_options(Method method) {
   o.threads = 1;  // the trials run side by side instead
   switch (method) {
     case Method::Dg: break;
-    case Method::Scale: o.guidance.deform.affine = false; break;
-    case Method::Vrb: o.guidance.deform = {false, false}; break;
+    case Method::Scale: o.deform.affine = false; break;
+    case Method::Vrb: o.deform = {false, false}; break;
     case Method::Sf: o.formation = runner::FormationMethod::Laplacian; break;
   }
   return o;
@@ -99,6 +99,7 @@ std::vector<Cell> run_gap(const GapSetup& setup, const std::function<void(int, i
     const Job& job = jobs[i];
     const auto sc = gap_scenario(setup.formation, setup.widths[job.width], setup.seed, job.trial);
     runner::RunOptions options = method_options(setup.methods[job.method]);
+    options.params = setup.params;
     if (!setup.out_dir.empty()) options.out_dir = setup.out_dir + "/" + to_string(setup.methods[job.method]) + "-" + sc.name;
     results[i] = runner::run_mission(sc, options);
     const std::lock_guard<std::mutex> lock(progress_mutex);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "params/params.hpp"
 #include "runner/mission.hpp"
 #include "scenario/scenario.hpp"
 
@@ -40,6 +41,7 @@ struct GapSetup {
   std::uint64_t seed = 1;
   int jobs = 1;  // threads, each running whole missions
   std::string out_dir;  // non-empty: every mission's run folder (dg-run --out) in DIR/METHOD-SCENARIO
+  params::Params params = params::defaults();  // what every trial flies (dg-bench gap --params)
 };
 
 // One method at one width over all trials.

@@ -9,8 +9,8 @@ namespace dg::guidance_node {
 
 struct Options {
   guidance::GuidanceParams params;
-  double rate_hz = 5.0;
-  double lead_s = 0.1;  // a plan starts this far in the future: compute time + link delay
+  double rate_hz;
+  double lead_s;  // a plan starts this far in the future: compute time + link delay
   std::string delivery_out;  // non-empty: how the agents' trajectories arrived (dds/delivery.hpp), JSON at exit
 };
 

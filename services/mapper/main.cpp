@@ -1,6 +1,7 @@
 // dg-mapper: aggregates the outline agents' FoV clouds into the swarm's OctoMap (paper II-C).
 #include <CLI/CLI.hpp>
 
+#include "params/params.hpp"
 #include "mapper/mapper_node.hpp"
 #include "sim/world.hpp"
 #include "util/yaml.hpp"
@@ -18,9 +19,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::string scenario;
   app.add_option("--scenario", scenario, "take the bounds from this scenario's world (instead of --bounds)");
-  app.add_option("--resolution", options.map.resolution, "leaf size, m")->capture_default_str();
-  app.add_option("--max-range", options.map.max_range, "longest ray inserted, m")->capture_default_str();
-  app.add_option("--rate", options.rate_hz, "map publications per second")->capture_default_str()->check(CLI::PositiveNumber);
+  std::string params_file;
+  dg::util::add_params_option(app, params_file);
   app.add_option("--delivery", options.delivery_out,
                  "at exit, write how the clouds arrived here (received, lost, latency, stalls; JSON) to this file");
   CLI11_PARSE(app, argc, argv);
@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
   return dg::util::run_main("dg-mapper", process, [&] {
     if (!scenario.empty())
       options.map.bounds = dg::sim::World::from_yaml(dg::util::Yaml::load_file(scenario)["world"]).bounds();
+    const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
+    options.map.resolution = p.map_resolution;
+    options.map.max_range = p.map_max_range;
+    options.rate_hz = p.map_rate_hz;
     return dg::mapper::run(options);
   });
 }

@@ -11,10 +11,7 @@ struct Options {
   std::string shape;  // built-in name or YAML file; empty: wait for dg/formation/shape
   formation::FormationParams params;
   double d_z = formation::kDefaultLayerSpacing;
-  // A drone whose planner sent nothing for this long (mission s) leaves: six missed plans at 5 Hz,
-  // so the LEAVE goes out within the 1.5 s of issue 9 (1.07-1.25 s after a kill -9, 19 loaded runs).
-  // A LEAVE is for good: at 1 s a loaded ctest run once took three healthy drones as gone.
-  double silent_s = 1.25;
+  double silent_s;  // a planner silent this long (mission s) is gone (formation::PaasHost::silent)
 };
 
 // Runs until a signal. Throws on a bad --shape or when DDS cannot start.

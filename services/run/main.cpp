@@ -19,16 +19,19 @@ int main(int argc, char** argv) {
   bool inproc = false;
   std::uint64_t seed = 0;
   dg::runner::RunOptions options;
+  std::string params_file;
+  bool print_params = false;
+  dg::util::add_params_option(app, params_file);
+  app.add_flag("--print-params", print_params, "print the parameters this run would fly (YAML) and exit");
   app.add_option("scenario", file, "scenario YAML (design.md §6.2)")->required();
-  app.add_flag("--inproc", inproc, "compose every service in this process (the only mode; dg-launch runs processes)")
-      ->required();
+  app.add_flag("--inproc", inproc, "compose every service in this process (the only mode; dg-launch runs processes)");
   app.add_option("--json", json, "also write the metrics to this file");
   app.add_option("--out", options.out_dir, "keep the run in this folder (states, DVS, events, assignments, metrics)");
   auto* seed_opt = app.add_option("--seed", seed, "noise seed of the LiDARs and vehicles (default: the scenario's)");
   app.add_option("--vehicle", vehicle, "ideal | second-order tracking of the planned trajectories")
       ->check(CLI::IsMember({"ideal", "second-order"}))
       ->capture_default_str();
-  app.add_option("--accel-noise", options.vehicle.accel_noise, "second-order: acceleration noise sigma, m/s^2")
+  app.add_option("--accel-noise", options.accel_noise, "second-order: acceleration noise sigma, m/s^2")
       ->capture_default_str();
   app.add_option("--late-replans", options.late_replans,
                  "stress: the probability that a drone misses a replan, per drone and cycle, as behind a late host")
@@ -37,12 +40,21 @@ int main(int argc, char** argv) {
   app.add_option("--threads", options.threads, "drones sense and plan on this many threads (0: one per core)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (!inproc && !print_params) {
+    std::fprintf(stderr, "dg-run: give --inproc (dg-launch flies a scenario between processes)\n");
+    return 2;
+  }
   if (*seed_opt) options.seed = seed;
-  if (vehicle == "second-order") options.vehicle.model = dg::sim::VehicleParams::Model::SecondOrder;
+  if (vehicle == "second-order") options.vehicle = dg::sim::VehicleParams::Model::SecondOrder;
 
   return dg::util::run_main("dg-run", process, [&] {
     try {
       const auto scenario = dg::scenario::load_scenario(file);
+      options.params = dg::params::load(scenario.params, params_file);
+      if (print_params) {
+        std::cout << dg::params::to_yaml(*options.params);
+        return 0;
+      }
       dg::util::ProgressBar bar(scenario.name);
       if (bar.drawing())
         options.progress = [&bar](const dg::runner::Progress& p) {

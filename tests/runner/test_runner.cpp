@@ -77,8 +77,8 @@ nlohmann::json without_wall_times(const metrics::Summary& s) {
 
 TEST(Runner, SameInputsSameMetrics) {
   RunOptions noisy;
-  noisy.vehicle.model = sim::VehicleParams::Model::SecondOrder;
-  noisy.vehicle.accel_noise = 0.2;
+  noisy.vehicle = sim::VehicleParams::Model::SecondOrder;
+  noisy.accel_noise = 0.2;
   noisy.threads = 1;
   const auto a = fly("triangle3-join", noisy);
   noisy.threads = 3;  // drones sense and plan side by side: the same numbers
@@ -91,8 +91,8 @@ TEST(Runner, SameInputsSameMetrics) {
 // The lagging, noisy vehicle still flies the mission safely.
 TEST(Runner, SecondOrderVehicleFliesTheMissionToo) {
   RunOptions options;
-  options.vehicle.model = sim::VehicleParams::Model::SecondOrder;
-  options.vehicle.accel_noise = 0.2;
+  options.vehicle = sim::VehicleParams::Model::SecondOrder;
+  options.accel_noise = 0.2;
   const auto s = fly("diamond4-leave", options);
   expect_safe_success(s, "diamond4-leave, second order");
   EXPECT_NE(s.min_agent_distance, fly("diamond4-leave").min_agent_distance) << "not the ideal flight";

@@ -1,0 +1,48 @@
+#pragma once
+// Every tuned constant of the swarm in one value, read from the parameter file (design.md §6.4).
+// The shipped defaults are deploy/params/default.yaml, compiled into every binary so that each
+// process, the in-process runner and the benchmarks start from the same values; a file given with
+// --params, then a scenario's `params:` section, override any subset of its keys. What a mission
+// takes from its scenario (r_a, v_max, a_max, h, width, the ground) is not here.
+//
+// Every error is a util::ConfigError naming the file, the key and the reason: an unknown key (a
+// typo), a wrong type, a value out of its range. A file is applied whole or not at all.
+#include <string>
+
+#include "formation/paas.hpp"
+#include "guidance/guidance.hpp"
+#include "planner/agent_host.hpp"
+#include "planner/global_path.hpp"
+#include "sim/lidar.hpp"
+#include "sim/vehicle.hpp"
+
+namespace dg::util {
+class Yaml;
+}
+
+namespace dg::params {
+
+struct Params {
+  formation::FormationParams paas;  // r_agent, h and width are the mission's
+  double paas_silent_s;             // dg-paas: a planner silent this long (mission s) is gone
+  guidance::GuidanceParams guidance;  // r_agent is the mission's
+  double guidance_rate_hz, guidance_lead_s;
+  planner::AgentParams agent;  // r_a, v_max, a_max and ground_z are the mission's
+  planner::HostParams host;
+  planner::GlobalPathParams global_path;  // the SF baseline; r_a is the mission's
+  double map_resolution, map_max_range, map_rate_hz;  // the swarm map (dg-mapper)
+  sim::LidarParams lidar;      // seed is per drone
+  sim::VehicleParams vehicle;  // the second-order model's loop; model, noise and seed are per run
+};
+
+// The shipped defaults.
+const Params& defaults();
+
+// `base` with the keys of `doc` (a map, or null for none) applied; `doc`'s file names the errors.
+Params apply(const Params& base, const util::Yaml& doc);
+// `base` with a parameter file applied; an empty name applies none.
+Params load(const Params& base, const std::string& file);
+// The whole value as a parameter file: load(defaults(), a file holding it) gives it back.
+std::string to_yaml(const Params& params);
+
+}  // namespace dg::params

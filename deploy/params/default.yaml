@@ -1,0 +1,195 @@
+# deformguide's parameters: every tuned constant of the swarm, with the values that ship.
+# Every process and tool reads these (compiled in); --params FILE and a scenario's `params:` section
+# override any subset of the keys. `dg-run SCENARIO --print-params` prints what a run would fly, and
+# every run folder keeps it as params.yaml. Keys: docs/design.md §6.4.
+
+# PAAS (dg-paas and the runner): partitioning and assignment of the shape for the current count.
+paas:
+  # A drone whose planner sent nothing for this long (mission s) leaves: six missed plans at 5 Hz,
+  # so the LEAVE goes out within 1.5 s of a kill. At 1 s a loaded ctest run once took three healthy
+  # drones as gone.
+  silent_s: 1.25
+  # Reference scale of the slot offsets (any value > 0: the DVS scale r does not depend on it).
+  r0: 1
+  # Lloyd partitioning: lattice samples per generator and the convergence rule.
+  lloyd:
+    samples_per_agent: 32
+    min_samples: 1500
+    tolerance: 1e-05
+    max_iterations: 1000
+# DVS guidance (dg-guidance and the runner): primitive search, then MINCO optimization.
+guidance:
+  rate_hz: 5
+  # A plan starts this far ahead of its cycle: compute time plus link delay (dg-launch adds the link's).
+  lead_s: 0.1
+  # Slots keep r_a + margin from obstacles.
+  margin: 0.1
+  # m a finished plan may dip under r_a + margin and still be flown: braking in front of a gap made
+  # the next plans graze deeper (docs/decisions.md).
+  graze_slack: 0.1
+  optimizer_slack: 0.04
+  spacing_slack: 0.02
+  # The optimizer aims at (1 - this) v_max, a_max: sampling overshoots.
+  speed_slack: 0.01
+  piece_length: 1.5
+  check_dt: 0.05
+  # Formation feedback: the DVS slows while its slowest member lags: speed x1 up to wait_lag m of
+  # lag, falling linearly to wait_floor at wait_lag + wait_span.
+  wait_lag: 1
+  wait_span: 2
+  wait_floor: 0.1
+  # From rest the DVS plans with w_T g, g = 1 + (launch_gain - 1)(1 - v / (launch_fade v_max)), on
+  # its first launch only (docs/decisions.md: 0.2 s of flight time at every gap).
+  launch_gain: 30
+  launch_fade: 0.6
+  search:
+    # 2 and 6 deg between the 4 deg steps: a gap centre up to 0.3 m off the line fell between two
+    # primitives, and the search squeezed tighter than the gap needed (docs/decisions.md).
+    yaw_deg: [0, -2, 2, -4, 4, -6, 6, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50]
+    pitch_deg: [0, -12, 12]
+    # r / r_a; the tightest spacing-safe r is added per alpha.
+    scales: [1, 0.85, 0.7]
+    # alpha > 1 narrows the formation across y (x gain alpha s, y gain s / alpha), alpha < 1 along x.
+    alphas: [1, 1.2, 1.45, 1.75, 2.1, 2.5, 0.85, 0.7, 0.55, 0.4]
+    # m, plus horizon_per_r * r: a large DVS needs longer to reshape.
+    horizon: 8
+    horizon_per_r: 1
+    # Least advance of the slot check along a primitive, m.
+    step: 0.02
+    w_d: 1
+    w_o: 10
+    w_e: 4
+    # Keep the last primitive if its cost <= best (1 + hysteresis) + hysteresis_floor.
+    hysteresis: 0.15
+    hysteresis_floor: 0.02
+    clearance_slack: 0.08
+    spacing_slack: 0.05
+    # Second tier: blocked slots an agent can step around, at most this far, for at most this
+    # fraction of the slots.
+    sidestep: 1
+    max_sidestep_fraction: 0.34
+    sidestep_spacing: 0
+    sidestep_sample: 0.2
+  optimizer:
+    # Jerk weight per dimension (p_W x, y, z, r, alpha).
+    w_energy: [1, 1, 1, 4, 4]
+    w_time: 300
+    samples_per_piece: 10
+    w_dynamics: 1e+05
+    w_bounds: 1e+06
+    w_spacing: 1e+06
+    w_clearance: 1e+05
+    w_shape: 1000
+    lbfgs:
+      memory: 8
+      g_epsilon: 1e-06
+      past: 3
+      delta: 1e-05
+      max_iterations: 200
+      max_linesearch: 60
+      c1: 1e-04
+      c2: 0.9
+      cautious: 1e-06
+      cost_noise: 1e-10
+      min_step: 1e-20
+      max_step: 1e+20
+# Every drone's planner and the rules of its host (dg-agent and the runner alike).
+agent:
+  # Due replans per drone per mission second; a plan starts lead_s ahead of its replan.
+  rate_hz: 5
+  lead_s: 0.05
+  # A DVS not renewed for this long is lost (fly the plan, then brake); another drone's plan not
+  # renewed for stale_others_s no longer counts.
+  dvs_timeout_s: 1
+  stale_others_s: 1
+  max_pending_scans: 10
+  # The SF baseline only: weight of its graph-Laplacian formation cost.
+  w_laplacian: 1000
+  planner:
+    horizon: 2.5
+    pieces: 5
+    samples_per_piece: 12
+    # Time weight.
+    rho: 20
+    formation_scale: 1
+    # Penalty weights of J_f, J_o, J_s and of J_d's velocity and acceleration parts. J_d outweighs
+    # J_f so that chasing a slot never trades the limits away.
+    w_formation: 200
+    w_obstacle: 1e+05
+    w_swarm: 1e+05
+    w_v: 10000
+    w_a: 100
+    # The penalties aim past the checked clearance by these, m.
+    obstacle_margin: 0.15
+    # m beyond 2 r_a the plans aim to keep from the other drones' plans.
+    swarm_margin: 0.15
+    # z semi-axis / horizontal semi-axis of the agent-agent ellipsoid.
+    downwash: 2
+    check_dt: 0.01
+    # s of a plan the safety check covers: checking the whole horizon made drones brake hard for trees
+    # 2 s ahead, into the path of the drone behind.
+    check_window: 1.5
+    limit_tolerance: 1.05
+    # s a moving previous plan must still run to be kept instead of braking.
+    keep_margin: 0.4
+    # m: a plan that hits an obstacle is solved again from guesses bent this far aside, in order;
+    # stop_offsets: stops optimized clear of what the straight brake hits; gentle_brakes: fractions
+    # of a_max tried beside the full brake.
+    detours: [1, -1, 2, -2]
+    stop_offsets: [0, 0.5, -0.5]
+    gentle_brakes: [0.5, 0.3333333333333333]
+    lbfgs:
+      memory: 8
+      g_epsilon: 1e-05
+      past: 3
+      delta: 1e-06
+      max_iterations: 200
+      max_linesearch: 60
+      c1: 1e-04
+      c2: 0.9
+      cautious: 1e-06
+      cost_noise: 1e-10
+      min_step: 1e-20
+      max_step: 1e+20
+  # The drone's own map: a window around it, log-odds occupancy, a Euclidean distance field.
+  local_map:
+    size: [10, 10, 4]
+    resolution: 0.1
+    max_distance: 3
+    # Unknown cells beside an occupied one count as occupied this far (docs/decisions.md).
+    unknown_margin: 0.1
+    hit: 0.85
+    miss: -0.41
+    clamp_min: -2
+    clamp_max: 3.5
+  # The FoV cut an outline drone forwards for the swarm map (paper: 500 points at 10 Hz).
+  forward:
+    fov_deg: 120
+    horizon: 7
+    voxel: 0.2
+    max_points: 500
+# The SF baseline's global path of the formation's centre.
+global_path:
+  margin: 0.1
+  lookahead: 5
+# The swarm map (dg-mapper and the runner): OctoMap leaf size, longest ray, publications per second.
+map:
+  resolution: 0.2
+  max_range: 10
+  rate_hz: 2
+# The simulated LiDAR (dg-sim and the runner).
+lidar:
+  rays: 2000
+  rate_hz: 10
+  min_range: 0.1
+  max_range: 40
+  elevation_min_deg: -30
+  elevation_max_deg: 30
+  range_noise: 0.02
+# The second-order tracking model (--vehicle second-order): natural frequency, damping, the
+# reference's delay at the vehicle, integration step.
+vehicle:
+  omega: 5
+  zeta: 0.9
+  lag: 0.04
+  step: 0.002
