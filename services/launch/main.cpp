@@ -18,6 +18,7 @@
 #include "launch/run.hpp"
 #include "netem/link.hpp"
 #include "scenario/scenario.hpp"
+#include "util/file.hpp"
 #include "util/process.hpp"
 
 using namespace dg;
@@ -31,6 +32,7 @@ struct Options {
   int agents_per_host = 0;  // 0: auto
   std::optional<double> time_scale;
   std::optional<int> domain;
+  std::string params_file;
   util::ProcessOptions process;
 };
 
@@ -89,6 +91,7 @@ int run(const Options& o) {
   }
   launch::Plan plan;
   try {
+    po.params = params::load(sc->params, o.params_file);
     plan = launch::make_plan(*sc, po);
     if (plan.profile != o.profile)
       spdlog::info("--link {}: DDS profile lan instead of local (shared memory would not cross the link)", o.link);
@@ -114,6 +117,10 @@ int run(const Options& o) {
   }
   // An earlier run's verdict in a reused folder must not end this one.
   for (const char* old : {"done.json", "metrics.json", "processes.json"}) fs::remove(dir / old, ec);
+  if (!util::write_file(plan.params_file, params::to_yaml(plan.params))) {
+    spdlog::error("{}: cannot write the parameters", plan.params_file);
+    return 2;
+  }
   return launch::fly(plan);
 }
 
@@ -150,6 +157,7 @@ int main(int argc, char** argv) {
                  "repeatable. The run is judged as usual: the drones that remain must succeed");
   app.add_option("--domain", o.domain, "DDS domain (default: $DG_DOMAIN, else a free one in 1..99)")
       ->check(CLI::Range(0, 232));
+  util::add_params_option(app, o.params_file);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

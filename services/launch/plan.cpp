@@ -70,6 +70,8 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   plan.time_scale = o.time_scale.value_or(sc.time_scale);
   plan.time_limit = sc.time_limit;
   plan.discovery_server = linked && plan.profile == "5g";
+  plan.params = o.params.value_or(sc.params);
+  plan.params_file = o.out + "/params.yaml";
   plan.env = {"DG_PROFILE=" + plan.profile, "DG_ENDPOINT_QOS=" + plan.qos, "DG_DOMAIN=" + std::to_string(plan.domain),
               "DG_TIME_SCALE=" + std::to_string(plan.time_scale)};
   if (plan.discovery_server) plan.env.push_back(std::string("ROS_DISCOVERY_SERVER=") + netem::Netns::kGroundStation + ":11811");
@@ -84,6 +86,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     ProcessSpec spec;
     spec.name = name;
     spec.argv = {o.bin_dir + "/" + exe, "--log-level", o.log_level};
+    if (exe != "dg-record" && exe != "dg-ctl") spec.argv.insert(spec.argv.end(), {"--params", plan.params_file});
     spec.argv.insert(spec.argv.end(), args.begin(), args.end());
     return spec;
   };
@@ -108,10 +111,10 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     add(*s);
   }
   // Over a link a plan must reach the other drones before it departs from the last one:
-  // 50 ms of solve, plus the worst one-way delay and one repair (a heartbeat of at most 100 ms and
+  // the solve (agent.lead_s), plus the worst one-way delay and one repair (a heartbeat of at most 100 ms and
   // a round trip), in wall time, so times k in mission time.
   const double lead =
-      0.05 + plan.time_scale * 1e-3 * (3 * (link->delay_ms + link->jitter_ms) + (linked ? 100 : 0));
+      plan.params.host.lead_s + plan.time_scale * 1e-3 * (3 * (link->delay_ms + link->jitter_ms) + (linked ? 100 : 0));
   const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
                                            "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z()),
                                            "--lead", num(lead)};

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "params/params.hpp"
 #include "scenario/scenario.hpp"
 
 namespace dg::launch {
@@ -43,6 +44,7 @@ struct PlanOptions {
   int agents_per_host = 0;          // 0: as many as keep the agent processes at kMaxAgentProcesses
   std::optional<double> time_scale;  // default: the scenario's
   int domain = 0;
+  std::optional<params::Params> params;  // what every process flies; default: the scenario's
 };
 
 struct ProcessSpec {
@@ -76,6 +78,10 @@ struct Plan {
   std::vector<Fault> faults;           // in time order, each naming a faultable process
   // Where dg-mapper and dg-guidance write how the drones' data reached them (metrics.json "network").
   std::string clouds_delivery, plans_delivery;
+  // What every process flies, written to params_file before the first starts and given to each
+  // with --params, so the run folder says what flew.
+  params::Params params;
+  std::string params_file;
 };
 
 // Bad input: an unknown link profile or a fault that does not fit the run (dg-launch exits 2).

@@ -42,8 +42,12 @@ const ProcessSpec& process(const Plan& plan, const std::string& name) {
   return *it;
 }
 
-// The arguments after `--log-level LEVEL`, which every dg- process gets first.
-Args args_of(const ProcessSpec& p) { return Args(p.argv.begin() + 3, p.argv.end()); }
+// The arguments after `--log-level LEVEL`, which every dg- process gets first, and after `--params
+// FILE`, which every process that flies a part of the mission gets next.
+Args args_of(const ProcessSpec& p) {
+  const bool params = p.argv.size() > 4 && p.argv[3] == "--params";
+  return Args(p.argv.begin() + (params ? 5 : 3), p.argv.end());
+}
 
 // A scenario of `count` drones and joins of `joined`, for the hosts' cutting.
 scenario::Scenario swarm(int count, std::vector<std::vector<int>> joined = {}) {
@@ -87,7 +91,12 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
   for (const auto& p : plan.processes) {
     EXPECT_EQ(p.argv[0], "/opt/dg/bin/" + binary(p.name));
     EXPECT_EQ(Args(p.argv.begin() + 1, p.argv.begin() + 3), (Args{"--log-level", "warn"})) << p.name;
+    // Every process that flies a part of the mission flies the run's parameters.
+    const bool flies = p.name != "dg-record" && p.name != "dg-ctl";
+    EXPECT_EQ(flies, Args(p.argv.begin() + 3, p.argv.begin() + 5) == (Args{"--params", "/tmp/run/params.yaml"}))
+        << p.name;
   }
+  EXPECT_EQ(plan.params_file, "/tmp/run/params.yaml");
   const std::string r = std::to_string(sc.agents.radius);
   EXPECT_EQ(args_of(process(plan, "dg-record")), (Args{"--out", "/tmp/run", "--scenario", kDiamond}));
   EXPECT_EQ(args_of(process(plan, "dg-mapper")),
@@ -133,8 +142,8 @@ TEST(LaunchPlan, ManyDronesShareAtMostSixHostsOfConsecutiveIds) {
   }());
   EXPECT_EQ(names(plan), (std::vector<std::string>{"dg-record", "dg-mapper", "dg-paas", "dg-guidance", "dg-sim-0-3",
                                                    "dg-agent-0-3", "dg-sim-7-8", "dg-agent-7-8", "dg-ctl"}));
-  EXPECT_EQ(Args(process(plan, "dg-agent-0-3").argv.begin() + 3, process(plan, "dg-agent-0-3").argv.begin() + 5),
-            (Args{"--ids", "0-3"}));
+  const Args host = args_of(process(plan, "dg-agent-0-3"));
+  EXPECT_EQ(Args(host.begin(), host.begin() + 2), (Args{"--ids", "0-3"}));
   EXPECT_EQ(process(plan, "dg-sim-7-8").drones, (std::vector<int>{7, 8}));
   EXPECT_EQ(process(plan, "dg-sim-0-3").host, "d1");
   EXPECT_EQ(process(plan, "dg-agent-7-8").host, "d2");
@@ -236,3 +245,19 @@ TEST(LaunchPlan, ChildrenInheritTheEnvironmentButThePlansKeysAndTheClock) {
   EXPECT_EQ(values["DG_MISSION_WALL0_NS"], Args{"123456789"});
   EXPECT_EQ(values.count("DG_PARTICIPANT_ID"), 0u);  // each process gets its own
 }
+
+namespace {
+
+TEST(LaunchPlan, TheRunsParametersAreTheScenariosUnlessGivenAndSetTheAgentsLead) {
+  const auto sc = scenario::load_scenario(kDiamond);
+  EXPECT_EQ(dg::params::to_yaml(launch::make_plan(sc, options(kDiamond)).params), dg::params::to_yaml(sc.params));
+  auto o = options(kDiamond);
+  o.params = sc.params;
+  o.params->host.lead_s = 0.08;
+  const Plan plan = launch::make_plan(sc, o);
+  EXPECT_EQ(plan.params.host.lead_s, 0.08);
+  const Args agent = args_of(process(plan, "dg-agent-2"));
+  EXPECT_EQ(agent.back(), "0.080000");  // --lead: the solve's, on no link
+}
+
+}  // namespace
