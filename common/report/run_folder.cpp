@@ -266,6 +266,7 @@ Run read_run(const std::string& dir) {
   run.events = read_events(path_in(dir, "events.jsonl"));
   run.assignments = read_assignments(path_in(dir, "assignments.jsonl"));
   run.maps = read_maps(path_in(dir, "map.jsonl"));
+  if (const std::string params = path_in(dir, "params.yaml"); std::filesystem::exists(params)) run.params = read_file(params);
   return run;
 }
 

@@ -121,7 +121,8 @@ nlohmann::json run_view(const Run& run, const std::string& title) {
           {"dvs", dvs_json(run.dvs)},
           {"safety", safety_json(run.safety)},
           {"events", events},
-          {"assignments", assignments}};
+          {"assignments", assignments},
+          {"params", run.params}};
 }
 
 namespace {

@@ -105,6 +105,9 @@ test("a run's report shows every plot with its data", async () => {
   assert.equal(names.length, expected.length, `exactly the expected plots: ${names.join(", ")}`);
   const metrics = JSON.parse(fs.readFileSync(path.join(dir, "metrics.json"), "utf8"));
   assert.match(await opened.page.locator("h1").innerText(), metrics.success ? /success/ : /FAILED/);
+  // The parameters the run flew are on the page, as the run folder has them.
+  const params = fs.readFileSync(path.join(dir, "params.yaml"), "utf8");
+  assert.equal(await opened.page.locator("details pre").textContent(), params);
 
   // The slider moves the replay: at t = 0 the drones are elsewhere and the trails not yet flown.
   const atEnd = await plotPixels(opened.page, "replay");

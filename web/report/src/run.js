@@ -104,4 +104,8 @@ export function renderRun(app, data) {
   } else compute.append(el("p", { class: "note" }, "No compute times in this run (dg-record does not have them)."));
 
   replay(section(app, "3-D replay", "Drag to orbit, scroll to zoom; the slider sets the time."), data);
+
+  const params = section(app, "Parameters", "params.yaml of the run: what every planner flew (docs/design.md §6.4).");
+  if (data.params) params.append(el("details", {}, el("summary", {}, "params.yaml"), el("pre", {}, data.params)));
+  else params.append(el("p", { class: "note" }, "This run folder has no params.yaml."));
 }
