@@ -156,8 +156,9 @@ void fields(V& v, planner::HostParams& p) {
 }
 
 template <class V>
-void fields(V& v, planner::AgentParams& p, planner::HostParams& host) {
+void fields(V& v, planner::AgentParams& p, planner::HostParams& host, double& margin_between_processes) {
   fields(v, host);
+  v("swarm_margin_between_processes", margin_between_processes, Range::non_negative);
   v("w_laplacian", p.w_laplacian, Range::non_negative);
   v.nest("planner", p.planner);
   v.nest("local_map", p.map);
@@ -201,7 +202,7 @@ void fields(V& v, Params& p) {
     s("lead_s", p.guidance_lead_s, Range::non_negative);
     fields(s, p.guidance);
   });
-  v.section("agent", [&](V& s) { fields(s, p.agent, p.host); });
+  v.section("agent", [&](V& s) { fields(s, p.agent, p.host, p.swarm_margin_between_processes); });
   v.nest("global_path", p.global_path);
   v.section("map", [&](V& s) {
     s("resolution", p.map_resolution, Range::positive);

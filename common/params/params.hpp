@@ -29,6 +29,9 @@ struct Params {
   double guidance_rate_hz, guidance_lead_s;
   planner::AgentParams agent;  // r_a, v_max, a_max and ground_z are the mission's
   planner::HostParams host;
+  // m dg-agent adds to agent.planner.swarm_margin: between processes a neighbour's new plan arrives
+  // a lead, a delivery and a solve later than in the runner, which hands it over at once.
+  double swarm_margin_between_processes;
   planner::GlobalPathParams global_path;  // the SF baseline; r_a is the mission's
   double map_resolution, map_max_range, map_rate_hz;  // the swarm map (dg-mapper)
   sim::LidarParams lidar;      // seed is per drone

@@ -103,6 +103,11 @@ agent:
   dvs_timeout_s: 1
   stale_others_s: 1
   max_pending_scans: 10
+  # m dg-agent adds to planner.swarm_margin. Between processes a drone hears a neighbour's new plan a
+  # lead, a delivery and a solve later than in the runner: with 0.15 in all, a drone cruising 0.55 m
+  # behind one that braked hard closed in to 0.24 m in heart20 runs on local. 0.3 in the runner too
+  # cost heart20 3.4 s of flight time and frustum12's join 14 s (docs/decisions.md D36).
+  swarm_margin_between_processes: 0.15
   # The SF baseline only: weight of its graph-Laplacian formation cost.
   w_laplacian: 1000
   planner:

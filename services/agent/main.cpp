@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   return dg::util::run_main("dg-agent", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.agent = p.agent;
+    options.agent.planner.swarm_margin += p.swarm_margin_between_processes;
     options.agent.planner.r_a = r_a;
     options.agent.planner.v_max = v_max;
     options.agent.planner.a_max = a_max;
