@@ -15,15 +15,12 @@
 namespace dg::sim {
 
 struct LidarParams {
-  // Rays per scan. A real MID360 gives ~20 000 per 0.1 s; 2000 (the scan message's cap) is enough
-  // for a 0.1 m local map thanks to the non-repetitive pattern, and ten drones stay cheap to emulate.
-  int rays = 2000;
-  double rate_hz = 10.0;    // scans per second; the caller (dg-sim) schedules scans at this rate
-  double min_range = 0.1;   // blind zone, m
-  double max_range = 40.0;  // m; rays without a return within it give no point
-  double elevation_min_deg = -30.0;
-  double elevation_max_deg = 30.0;
-  double range_noise = 0.02;  // standard deviation, m
+  int rays;  // rays per scan (at most the scan message's cap)
+  double rate_hz;    // scans per second; the caller (dg-sim) schedules scans at this rate
+  double min_range;  // blind zone, m
+  double max_range;  // m; rays without a return within it give no point
+  double elevation_min_deg, elevation_max_deg;  // the vertical field of view, deg
+  double range_noise;  // standard deviation, m
   std::uint64_t seed = 1;     // noise
 };
 

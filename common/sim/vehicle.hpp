@@ -29,19 +29,19 @@ struct VehicleParams {
   Model model = Model::Ideal;
   // SecondOrder: p'' = a_ref(t - lag) + omega^2 (p_ref(t - lag) - p) + 2 zeta omega (v_ref(t - lag) - v) + w.
   // Integrated with semi-implicit Euler (v += h p'', then p += h v): with noise the scheme is
-  // Euler–Maruyama whatever the deterministic order, so RK4 would buy nothing; at omega * step =
-  // 0.01 its error is far below the model's own; and like the continuous loop it tracks a
+  // Euler–Maruyama whatever the deterministic order, so RK4 would buy nothing; at a small
+  // omega * step its error is far below the model's own; and like the continuous loop it tracks a
   // constant-velocity reference with zero steady-state error (to the lagged reference). It is stable for
   // omega step (omega step + 4 zeta) < 4, which the constructor checks.
-  double omega = 5.0;  // rad/s, natural frequency of the loop
-  double zeta = 0.9;   // damping ratio
-  double lag = 0.04;   // s: the reference reaches the vehicle this late (attitude loop, link)
+  double omega;  // rad/s, natural frequency of the loop
+  double zeta;   // damping ratio
+  double lag;    // s: the reference reaches the vehicle this late (attitude loop, link)
   // w is white noise of density accel_noise per axis, in m/s^2/sqrt(Hz): each step of h seconds
   // applies a constant acceleration drawn from N(0, accel_noise^2 / h), so the velocity performs a
   // random walk gaining accel_noise^2 m^2/s^2 of variance per second whatever the step. At hover the
   // stationary position error has per-axis variance accel_noise^2 / (4 zeta omega^3).
   double accel_noise = 0.0;
-  double step = 0.002;  // s
+  double step;  // s, the integration step
   std::uint64_t seed = 1;  // noise
 };
 
@@ -56,7 +56,7 @@ class Vehicle {
   // Starts hovering at `hover` (at rest) at mission time t_ns. Throws std::invalid_argument on bad
   // params: non-finite values, hover included; omega, zeta or step <= 0; lag or accel_noise < 0;
   // step or lag not representable in nanoseconds; an unstable step for omega and zeta (see above).
-  Vehicle(const Eigen::Vector3d& hover, std::int64_t t_ns, VehicleParams params = {});
+  Vehicle(const Eigen::Vector3d& hover, std::int64_t t_ns, VehicleParams params);
 
   // Latest plan (3-D, absolute t0_ns, see traj/trajectory.hpp). Before a plan's t0 the reference is
   // the previous plan (or the hover point); past its end the plan's final state is held (Trajectory

@@ -179,6 +179,8 @@ map:
   rate_hz: 2
 # The simulated LiDAR (dg-sim and the runner).
 lidar:
+  # Rays per scan. A real MID360 gives ~20 000 per 0.1 s; 2000 (the scan message's cap) is enough
+  # for a 0.1 m local map thanks to the non-repetitive pattern, and ten drones stay cheap to emulate.
   rays: 2000
   rate_hz: 10
   min_range: 0.1
@@ -192,4 +194,5 @@ vehicle:
   omega: 5
   zeta: 0.9
   lag: 0.04
+  # s: at omega * step = 0.01 the semi-implicit Euler's error is far below the model's own.
   step: 0.002

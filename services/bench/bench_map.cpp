@@ -18,6 +18,7 @@
 #include "map/cloud_filter.hpp"
 #include "map/local_map.hpp"
 #include "map/mapper.hpp"
+#include "params/params.hpp"
 #include "planner/agent.hpp"
 #include "sim/lidar.hpp"
 
@@ -110,7 +111,7 @@ std::vector<Cloud> formation_clouds(const dg::sim::World& world, double seconds,
   };
   std::vector<Agent> agents;
   for (int i = 0; i < 10; ++i) {
-    dg::sim::LidarParams p;
+    dg::sim::LidarParams p = dg::params::defaults().lidar;
     p.rays = rays;
     p.seed = std::uint64_t(100 + i);
     agents.push_back({Vector3d(-1.0 * (i / 5), 0.4 * (i % 5 - 2), 1.5 + 0.5 * (i / 5)), dg::sim::Lidar(p),
@@ -164,7 +165,7 @@ struct EsdfRun {
 // One agent flies the corridor; each 2000-point scan goes into its rolling local map (window
 // recentre, ray casting, EDT). The EDT alone is timed again on the same occupancy.
 EsdfRun run_esdf(const dg::sim::World& world, double seconds) {
-  dg::sim::LidarParams p;
+  dg::sim::LidarParams p = dg::params::defaults().lidar;
   p.rays = 3200;  // about 2000 returns: rays above the trees and the wall find nothing
   dg::sim::Lidar lidar(p);
   dg::map::LocalMap map;
@@ -202,7 +203,7 @@ EsdfRun run_esdf(const dg::sim::World& world, double seconds) {
 // (planner::AgentParams::ground_z).
 Timing run_open_ground(double seconds, bool ground_plane) {
   const dg::sim::World world(Eigen::AlignedBox3d(Vector3d(-20, -20, 0), Vector3d(40, 20, 5)));
-  dg::sim::Lidar lidar(dg::sim::LidarParams{});
+  dg::sim::Lidar lidar(dg::params::defaults().lidar);
   dg::planner::AgentParams params;
   if (ground_plane) params.ground_z = world.ground_z();
   dg::planner::Agent agent(0, params);

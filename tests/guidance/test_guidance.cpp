@@ -10,6 +10,7 @@
 #include "guidance/guidance.hpp"
 #include "map/mapper.hpp"
 #include "map/occupancy_map.hpp"
+#include "params/params.hpp"
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
 
@@ -134,7 +135,7 @@ void expect_through_gap(double width, double center_y) {
 TEST(GuidanceGap, ThroughTheDecodedSwarmMap) {
   const sim::World world = gap_world(2.4, 0.0);
   map::Mapper mapper(map::MapperParams{world.bounds()});
-  sim::Lidar lidar(sim::LidarParams{});
+  sim::Lidar lidar(dg::params::defaults().lidar);
   for (int k = 0; k < 40; ++k) {
     const auto scan = lidar.scan(world, Eigen::Vector3d(-7.0 + 0.15 * k, 0.3 * std::sin(k), 1.5),
                                  Eigen::Quaterniond::Identity());

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "map/local_map.hpp"
+#include "params/params.hpp"
 #include "sim/lidar.hpp"
 
 namespace {
@@ -25,7 +26,7 @@ dg::sim::World scene() {
 }
 
 LocalMap scanned(const dg::sim::World& w, const Vector3d& pos, int scans) {
-  dg::sim::LidarParams p;
+  dg::sim::LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.0;
   dg::sim::Lidar lidar(p);
   LocalMap map;
@@ -100,7 +101,7 @@ TEST(LocalMap, DistanceFieldMatchesTheWorldAlongTheSensorsLinesOfSight) {
     const double r = (q - pos).head<2>().norm(), h = q.z() - w.ground_z();
     return std::min(w.distance(q), r >= blind ? h : std::hypot(blind - r, h));
   };
-  dg::sim::LidarParams p;
+  dg::sim::LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.0;
   p.rays = 3000;
   p.seed = 99;
@@ -165,7 +166,7 @@ TEST(LocalMap, AHitWinsOverRaysPassingThroughTheSameCellInOneScan) {
 TEST(LocalMap, RaysClearAnObstacleThatLeft) {
   dg::sim::World with = scene(), without(with.bounds());
   const Vector3d pos(0, 0, 1.5);
-  dg::sim::LidarParams p;
+  dg::sim::LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.0;
   dg::sim::Lidar lidar(p);
   LocalMap map;

@@ -10,6 +10,7 @@
 #include "map/cloud_filter.hpp"
 #include "map/mapper.hpp"
 #include "map/occupancy_map.hpp"
+#include "params/params.hpp"
 #include "sim/lidar.hpp"
 
 namespace {
@@ -45,7 +46,7 @@ Mapper fly(const dg::sim::World& w, const Flight& f, std::vector<Vector3d>* path
   std::vector<dg::sim::Lidar> lidars;
   std::vector<dg::map::CloudRateLimiter> limiters(f.lanes_y.size());
   for (std::size_t i = 0; i < f.lanes_y.size(); ++i) {
-    dg::sim::LidarParams p;
+    dg::sim::LidarParams p = dg::params::defaults().lidar;
     p.seed = 7 + i;
     lidars.emplace_back(p);
   }
@@ -163,7 +164,7 @@ TEST(Mapper, StreamIsOctoMapsWriteBinaryConstOfTheSameInsertions) {
   reference.useBBXLimit(true);
   Mapper mapper(MapperParams{kBounds});
   const dg::sim::World w = gap_world();
-  dg::sim::Lidar lidar(dg::sim::LidarParams{});
+  dg::sim::Lidar lidar(dg::params::defaults().lidar);
   for (int k = 0; k < 10; ++k) {
     const Vector3d pos(-4.0 + 0.3 * k, 0.2, 1.5);
     const Points cloud =

@@ -4,6 +4,7 @@
 #include <limits>
 #include <utility>
 
+#include "params/params.hpp"
 #include "planner/agent.hpp"
 #include "sim/lidar.hpp"
 
@@ -18,7 +19,7 @@ using Eigen::Vector3d;
 Agent scanned(const AgentParams& params) {
   dg::sim::World w(Eigen::AlignedBox3d(Vector3d(-20, -20, 0), Vector3d(20, 20, 4)));
   w.add(dg::sim::Cylinder{{2.0, 0.0}, 0.3, 0, 4});
-  dg::sim::Lidar lidar(dg::sim::LidarParams{});
+  dg::sim::Lidar lidar(dg::params::defaults().lidar);
   Agent agent(0, params);
   const Vector3d pos(0, 0, 1.5);
   for (int i = 0; i < 5; ++i) agent.sense(0, pos, lidar.scan(w, pos, Eigen::Quaterniond::Identity()).points, {}, false);
@@ -73,7 +74,7 @@ double worst_error_ahead(double R, const Eigen::Vector2d& c, double clearance, d
     const double th = M_PI / 2 - (s - approach) / rho;
     return Vector3d(c.x() + rho * std::cos(th), c.y() + rho * std::sin(th), 1.5);
   };
-  dg::sim::Lidar lidar(dg::sim::LidarParams{});  // with its range noise
+  dg::sim::Lidar lidar(dg::params::defaults().lidar);  // with its range noise
   Agent agent(0, params);
   double worst = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < 40; ++k) {  // 10 Hz scans

@@ -1,4 +1,4 @@
-dg_add_test(test_sim_mapper SOURCES test_sim_mapper.cpp LIBS dg_dds dg_msgconv dg_map dg_sim LABELS map)
+dg_add_test(test_sim_mapper SOURCES test_sim_mapper.cpp LIBS dg_dds dg_msgconv dg_map dg_params dg_sim LABELS map)
 target_compile_definitions(test_sim_mapper PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   DG_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(test_sim_mapper dg-sim dg-mapper)

@@ -17,6 +17,7 @@
 #include "map/cloud_filter.hpp"
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
+#include "params/params.hpp"
 #include "sim/lidar.hpp"
 #include "sim/world.hpp"
 #include "support/child.hpp"
@@ -96,7 +97,7 @@ TEST(MapperService, ForwardedCloudsBecomeAMapWithTheWallOccupiedAndTheGapFree) {
 
   // A drone flying toward the gap, forwarding its FoV cloud at 10 Hz like an outline agent.
   const auto world = sim::World::from_yaml(util::Yaml::load_file(kWorld)["world"]);
-  sim::Lidar lidar(sim::LidarParams{});
+  sim::Lidar lidar(dg::params::defaults().lidar);
   std::uint64_t sent = 0;
   ASSERT_TRUE(eventually([&] {
     const Eigen::Vector3d p(-6.0 + 0.1 * static_cast<double>(sent % 40), 0.0, 1.5);

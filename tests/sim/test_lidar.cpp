@@ -4,6 +4,7 @@
 #include <set>
 #include <tuple>
 
+#include "params/params.hpp"
 #include "sim/lidar.hpp"
 
 namespace {
@@ -23,7 +24,7 @@ World room() {
 double elevation_deg(const Vector3d& d) { return std::asin(d.normalized().z()) * 180.0 / M_PI; }
 
 TEST(Lidar, NoiselessPointsLieOnSurfacesWithinTheField) {
-  LidarParams p;
+  LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.0;
   Lidar lidar(p);
   const World w = room();
@@ -49,7 +50,7 @@ TEST(Lidar, NoiselessPointsLieOnSurfacesWithinTheField) {
 }
 
 TEST(Lidar, RangeNoiseHasTheConfiguredSpread) {
-  LidarParams p;
+  LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.05;
   Lidar lidar(p);
   const World w = room();
@@ -72,7 +73,7 @@ TEST(Lidar, RangeNoiseHasTheConfiguredSpread) {
 }
 
 TEST(Lidar, PatternIsNonRepetitiveSoCoverageGrows) {
-  LidarParams p;
+  LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.0;
   Lidar lidar(p);
   const World w = room();
@@ -90,7 +91,7 @@ TEST(Lidar, PatternIsNonRepetitiveSoCoverageGrows) {
 }
 
 TEST(Lidar, FieldFollowsTheAttitude) {
-  LidarParams p;
+  LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.0;
   p.elevation_min_deg = -5;
   p.elevation_max_deg = 5;
@@ -108,20 +109,20 @@ TEST(Lidar, FieldFollowsTheAttitude) {
 }
 
 TEST(Lidar, RejectsBadParameters) {
-  LidarParams p;
+  LidarParams p = dg::params::defaults().lidar;
   p.rays = 0;
   EXPECT_THROW(Lidar{p}, std::invalid_argument);
-  p = {};
+  p = dg::params::defaults().lidar;
   p.max_range = p.min_range;
   EXPECT_THROW(Lidar{p}, std::invalid_argument);
-  p = {};
+  p = dg::params::defaults().lidar;
   p.elevation_min_deg = 10;
   p.elevation_max_deg = 0;
   EXPECT_THROW(Lidar{p}, std::invalid_argument);
-  p = {};
+  p = dg::params::defaults().lidar;
   p.range_noise = std::nan("");
   EXPECT_THROW(Lidar{p}, std::invalid_argument);
-  Lidar lidar{LidarParams{}};
+  Lidar lidar{dg::params::defaults().lidar};
   EXPECT_THROW(lidar.scan(room(), {0, NAN, 1}, Eigen::Quaterniond::Identity()), std::invalid_argument);
   EXPECT_THROW(lidar.scan(room(), {0, 0, 1}, Eigen::Quaterniond(0, 0, 0, 0)), std::invalid_argument);
 }

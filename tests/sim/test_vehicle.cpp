@@ -4,6 +4,7 @@
 #include <random>
 #include <vector>
 
+#include "params/params.hpp"
 #include "sim/vehicle.hpp"
 
 namespace {
@@ -36,7 +37,7 @@ Trajectory curvy(std::int64_t t0_ns) {
 }
 
 VehicleParams second_order(double accel_noise = 0.0, std::uint64_t seed = 1) {
-  VehicleParams p;
+  VehicleParams p = dg::params::defaults().vehicle;
   p.model = Model::SecondOrder;
   p.accel_noise = accel_noise;
   p.seed = seed;
@@ -51,7 +52,7 @@ void expect_same(const dg::sim::VehicleState& a, const dg::sim::VehicleState& b)
 
 TEST(Vehicle, IdealHoversWithoutAPlanThenIsThePlanAtAnyTime) {
   const Vector3d hover(1, 2, 1.5);
-  Vehicle v(hover, at(0));
+  Vehicle v(hover, at(0), dg::params::defaults().vehicle);
   v.advance(at(0.5));
   EXPECT_EQ(v.state().p, hover);
   EXPECT_EQ(v.state().v, Vector3d::Zero());
@@ -75,7 +76,7 @@ TEST(Vehicle, IdealHoversWithoutAPlanThenIsThePlanAtAnyTime) {
 
 TEST(Vehicle, APlanTakesOverOnlyAtItsStart) {
   const Vector3d hover(0, 0, 1);
-  Vehicle v(hover, at(0));
+  Vehicle v(hover, at(0), dg::params::defaults().vehicle);
   v.set_plan(line(at(0.5), hover, {1, 0, 0}));  // starts later: hover until then
   v.advance(at(0.4));
   EXPECT_EQ(v.state().p, hover);
@@ -209,7 +210,7 @@ TEST(Vehicle, HowAdvanceIsChunkedDoesNotMatter) {
 
 TEST(Vehicle, RejectsBadParametersAndPlans) {
   const Vector3d hover(0, 0, 1);
-  EXPECT_THROW(Vehicle(Vector3d(0, NAN, 1), 0), std::invalid_argument);
+  EXPECT_THROW(Vehicle(Vector3d(0, NAN, 1), 0, dg::params::defaults().vehicle), std::invalid_argument);
   const auto bad = [&](auto change) {
     VehicleParams p = second_order();
     change(p);
@@ -226,7 +227,7 @@ TEST(Vehicle, RejectsBadParametersAndPlans) {
   bad([](VehicleParams& p) { p.accel_noise = -1; });
   EXPECT_NO_THROW(Vehicle(hover, 0, second_order()));
 
-  Vehicle v(hover, 0);
+  Vehicle v(hover, 0, dg::params::defaults().vehicle);
   EXPECT_THROW(v.set_plan(Trajectory()), std::invalid_argument);
   EXPECT_THROW(v.set_plan(Trajectory(0, Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Zero(6, 5))),
                std::invalid_argument);
