@@ -14,10 +14,10 @@
 namespace dg::map {
 
 struct FovParams {
-  double fov_deg = 120.0;        // full cone angle around the direction of motion
-  double horizon = 7.0;          // m; the agent's planning horizon — farther points are not sent
-  double voxel = 0.2;            // m, down-sampling leaf: one point per dg-mapper voxel is enough
-  std::size_t max_points = 500;  // per message (paper: 500 points at 10 Hz)
+  double fov_deg;          // full cone angle around the direction of motion
+  double horizon;          // m; farther points are not sent
+  double voxel;            // m, down-sampling leaf
+  std::size_t max_points;  // per message
 };
 
 // Points p with |p - origin| <= horizon inside the cone of half angle fov/2 around motion_dir,
@@ -26,7 +26,7 @@ struct FovParams {
 // non-finite points are dropped. Throws std::invalid_argument on a zero or non-finite motion_dir,
 // a non-finite origin or bad parameters.
 Points select_fov_cloud(const Points& points, const Eigen::Vector3d& origin,
-                        const Eigen::Vector3d& motion_dir, const FovParams& params = {});
+                        const Eigen::Vector3d& motion_dir, const FovParams& params);
 
 struct RateLimitParams {
   std::int64_t min_interval_ns = 100'000'000;  // 10 Hz

@@ -32,29 +32,21 @@
 namespace dg::map {
 
 struct LocalMapParams {
-  Eigen::Vector3d size{10.0, 10.0, 4.0};  // window, m, centred on the latest sensor origin
-  double resolution = 0.1;                // m
-  // Distance field clamp, m, and its value outside the window. The planner's clearance penalties act
-  // within about a metre of obstacles; 3 m keeps room for larger margins and makes the EDT skip far
-  // lines (dg-bench map: update 10.2 ms at a 5 m clamp, 7.9 ms at 3 m).
-  double max_distance = 3.0;
+  Eigen::Vector3d size;  // window, m, centred on the latest sensor origin
+  double resolution;     // m
+  double max_distance;   // distance field clamp, m, and its value outside the window
   std::size_t max_points = kMaxCloudPoints;
-  // m: unknown cells this close to an occupied one horizontally (0.1: its four neighbours) count as
-  // occupied in the distance field. See the unknown space policy above. Horizontally, as the LiDAR
-  // looks within 30° of it: shading also under a mapped ground made an update over open ground
-  // 1.2 ms slower (dg-bench map, docs/benchmarks.md).
-  double unknown_margin = 0.1;
-  // Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]);
-  // occupied above 0.
-  float hit = 0.85f;
-  float miss = -0.41f;
-  float clamp_min = -2.0f;
-  float clamp_max = 3.5f;
+  // m: unknown cells this close to an occupied one horizontally count as occupied in the distance
+  // field. See the unknown space policy above.
+  double unknown_margin;
+  // Log-odds update per scan (hit, miss), clamped to [clamp_min, clamp_max]; occupied above 0.
+  float hit, miss;
+  float clamp_min, clamp_max;
 };
 
 class LocalMap {
  public:
-  explicit LocalMap(const LocalMapParams& params = {});  // throws std::invalid_argument
+  explicit LocalMap(const LocalMapParams& params);  // throws std::invalid_argument
 
   // Recentres on `origin` and integrates the scan. A rejected scan (see CloudStats) changes nothing.
   CloudStatus insert(const Eigen::Vector3d& origin, const Points& points);

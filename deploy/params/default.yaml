@@ -155,9 +155,16 @@ agent:
   local_map:
     size: [10, 10, 4]
     resolution: 0.1
+    # Distance field clamp, m. The planner's clearance penalties act within about a metre of
+    # obstacles; 3 m keeps room for larger margins and makes the EDT skip far lines (dg-bench map:
+    # update 10.2 ms at a 5 m clamp, 7.9 ms at 3 m).
     max_distance: 3
-    # Unknown cells beside an occupied one count as occupied this far (docs/decisions.md).
+    # Unknown cells this close to an occupied one horizontally (0.1: its four neighbours) count as
+    # occupied (docs/decisions.md). Horizontally, as the LiDAR looks within 30° of it: shading also
+    # under a mapped ground made an update over open ground 1.2 ms slower (dg-bench map,
+    # docs/benchmarks.md).
     unknown_margin: 0.1
+    # Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]).
     hit: 0.85
     miss: -0.41
     clamp_min: -2
@@ -165,7 +172,9 @@ agent:
   # The FoV cut an outline drone forwards for the swarm map (paper: 500 points at 10 Hz).
   forward:
     fov_deg: 120
+    # m: the agent's planning horizon.
     horizon: 7
+    # m, down-sampling leaf: one point per dg-mapper voxel is enough.
     voxel: 0.2
     max_points: 500
 # The SF baseline's global path of the formation's centre.

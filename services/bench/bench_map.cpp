@@ -168,7 +168,7 @@ EsdfRun run_esdf(const dg::sim::World& world, double seconds) {
   dg::sim::LidarParams p = dg::params::defaults().lidar;
   p.rays = 3200;  // about 2000 returns: rays above the trees and the wall find nothing
   dg::sim::Lidar lidar(p);
-  dg::map::LocalMap map;
+  dg::map::LocalMap map(dg::params::defaults().agent.map);
   dg::map::DistanceField field;
   std::vector<std::uint8_t> occupied;
   Timer update, edt;
@@ -248,7 +248,7 @@ int bench_map(int argc, char** argv) {
   const EsdfRun esdf = run_esdf(world, seconds);
   // Forwarded clouds from a MID360-like density: 500 points at 10 Hz (paper V-E) and the 2000-point
   // maximum, which the rate limiter then passes at 5 Hz.
-  dg::map::FovParams fov;  // 120°, 7 m horizon, 0.2 m voxels, 500 points
+  dg::map::FovParams fov = dg::params::defaults().agent.fov;  // 120°, 7 m horizon, 0.2 m voxels, 500 points
   const MapperRun m500 = run_mapper(world, formation_clouds(world, seconds, 8000, fov), seconds);
   fov.max_points = 2000;
   fov.voxel = 0.1;

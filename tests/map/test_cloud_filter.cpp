@@ -5,6 +5,7 @@
 #include <random>
 
 #include "map/cloud_filter.hpp"
+#include "params/params.hpp"
 
 namespace {
 
@@ -37,7 +38,7 @@ TEST(FovCloud, KeepsOnlyPointsAheadWithinTheHorizonAndCoversThem) {
   Points pts = ball(30000, 10.0f, 1);
   for (auto& p : pts) p += shift;
   const Vector3d origin = shift.cast<double>(), motion(1, 1, 0);
-  FovParams params;
+  FovParams params = dg::params::defaults().agent.fov;
   params.max_points = 100000;  // no cap here
   const Points out = select_fov_cloud(pts, origin, motion, params);
   const Vector3f axis = motion.normalized().cast<float>();
@@ -65,7 +66,7 @@ TEST(FovCloud, DownSamplesADenseWallToAboutOnePointPerVoxel) {
   std::uniform_real_distribution<float> u(-1, 1);
   Points wall;
   for (int i = 0; i < 20000; ++i) wall.push_back({3.0f, u(rng), 1.5f + u(rng)});
-  const Points out = select_fov_cloud(wall, {0, 0, 1.5}, {1, 0, 0});
+  const Points out = select_fov_cloud(wall, {0, 0, 1.5}, {1, 0, 0}, dg::params::defaults().agent.fov);
   EXPECT_GE(out.size(), 100u);
   EXPECT_LE(out.size(), 121u);  // 11 x 11 when the patch straddles voxel borders
 }
@@ -75,8 +76,8 @@ TEST(FovCloud, CapIsDeterministicAndSpreadOverTheView) {
   std::uniform_real_distribution<float> y(-5, 5), z(0, 3);
   Points wall;
   for (int i = 0; i < 20000; ++i) wall.push_back({4.0f, y(rng), z(rng)});
-  const Points a = select_fov_cloud(wall, {0, 0, 1.5}, {1, 0, 0});
-  const Points b = select_fov_cloud(wall, {0, 0, 1.5}, {1, 0, 0});
+  const Points a = select_fov_cloud(wall, {0, 0, 1.5}, {1, 0, 0}, dg::params::defaults().agent.fov);
+  const Points b = select_fov_cloud(wall, {0, 0, 1.5}, {1, 0, 0}, dg::params::defaults().agent.fov);
   ASSERT_EQ(a.size(), 500u);
   EXPECT_EQ(a, b);
   // Spread: every 1 m x 1 m tile of the wall keeps some points.
@@ -88,16 +89,16 @@ TEST(FovCloud, CapIsDeterministicAndSpreadOverTheView) {
 
 TEST(FovCloud, DropsNonFinitePointsAndRejectsBadArguments) {
   Points pts = {{1, 0, 0}, {NAN, 0, 0}, {INFINITY, 0, 0}, {2, 0.1f, 0}};
-  EXPECT_EQ(select_fov_cloud(pts, {0, 0, 0}, {1, 0, 0}).size(), 2u);
-  EXPECT_TRUE(select_fov_cloud(pts, {0, 0, 0}, {-1, 0, 0}).empty());  // all behind
-  EXPECT_TRUE(select_fov_cloud({}, {0, 0, 0}, {1, 0, 0}).empty());
-  EXPECT_THROW(select_fov_cloud(pts, {0, 0, 0}, {0, 0, 0}), std::invalid_argument);
-  EXPECT_THROW(select_fov_cloud(pts, {0, 0, 0}, {NAN, 1, 0}), std::invalid_argument);
-  EXPECT_THROW(select_fov_cloud(pts, {0, NAN, 0}, {1, 0, 0}), std::invalid_argument);
-  FovParams p;
+  EXPECT_EQ(select_fov_cloud(pts, {0, 0, 0}, {1, 0, 0}, dg::params::defaults().agent.fov).size(), 2u);
+  EXPECT_TRUE(select_fov_cloud(pts, {0, 0, 0}, {-1, 0, 0}, dg::params::defaults().agent.fov).empty());  // all behind
+  EXPECT_TRUE(select_fov_cloud({}, {0, 0, 0}, {1, 0, 0}, dg::params::defaults().agent.fov).empty());
+  EXPECT_THROW(select_fov_cloud(pts, {0, 0, 0}, {0, 0, 0}, dg::params::defaults().agent.fov), std::invalid_argument);
+  EXPECT_THROW(select_fov_cloud(pts, {0, 0, 0}, {NAN, 1, 0}, dg::params::defaults().agent.fov), std::invalid_argument);
+  EXPECT_THROW(select_fov_cloud(pts, {0, NAN, 0}, {1, 0, 0}, dg::params::defaults().agent.fov), std::invalid_argument);
+  FovParams p = dg::params::defaults().agent.fov;
   p.voxel = 0.001;  // VoxelGrid's 32-bit voxel index would overflow
   EXPECT_THROW(select_fov_cloud(pts, {0, 0, 0}, {1, 0, 0}, p), std::invalid_argument);
-  p = {};
+  p = dg::params::defaults().agent.fov;
   p.fov_deg = 0;
   EXPECT_THROW(select_fov_cloud(pts, {0, 0, 0}, {1, 0, 0}, p), std::invalid_argument);
 }

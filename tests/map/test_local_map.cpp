@@ -29,7 +29,7 @@ LocalMap scanned(const dg::sim::World& w, const Vector3d& pos, int scans) {
   dg::sim::LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.0;
   dg::sim::Lidar lidar(p);
-  LocalMap map;
+  LocalMap map(dg::params::defaults().agent.map);
   for (int i = 0; i < scans; ++i) {
     const auto s = lidar.scan(w, pos, Eigen::Quaterniond::Identity());
     EXPECT_EQ(map.insert(s.origin, s.points), CloudStatus::accepted);
@@ -150,7 +150,7 @@ TEST(LocalMap, WindowFollowsTheDroneAndForgetsWhatItLeaves) {
 }
 
 TEST(LocalMap, AHitWinsOverRaysPassingThroughTheSameCellInOneScan) {
-  LocalMap map;
+  LocalMap map(dg::params::defaults().agent.map);
   const Vector3d o(0.05, 0.05, 1.55);
   const Eigen::Vector3f near(2.05f, 0.05f, 1.55f), far(4.05f, 0.05f, 1.55f);
   // Many rays through the cell of `near`, one ending in it.
@@ -169,7 +169,7 @@ TEST(LocalMap, RaysClearAnObstacleThatLeft) {
   dg::sim::LidarParams p = dg::params::defaults().lidar;
   p.range_noise = 0.0;
   dg::sim::Lidar lidar(p);
-  LocalMap map;
+  LocalMap map(dg::params::defaults().agent.map);
   for (int i = 0; i < 3; ++i) map.insert(pos, lidar.scan(with, pos, Eigen::Quaterniond::Identity()).points);
   // The box's near face below the sensor: rays through it now reach the ground behind. (Above
   // the sensor nothing is behind it, and a ray without a return clears nothing.)
@@ -188,7 +188,7 @@ TEST(LocalMap, RaysClearAnObstacleThatLeft) {
 }
 
 TEST(LocalMap, FarButFiniteCoordinatesAreHarmless) {
-  LocalMap map;
+  LocalMap map(dg::params::defaults().agent.map);
   const Points pts = {{1e30f, 0, 0}, {-3e38f, 1, 2}, {1, 1, 1}};
   EXPECT_EQ(map.insert({0, 0, 1.5}, pts), CloudStatus::accepted);
   EXPECT_EQ(map.occupancy({1.05, 1.05, 1.05}), Occupancy::occupied);

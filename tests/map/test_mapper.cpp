@@ -56,7 +56,7 @@ Mapper fly(const dg::sim::World& w, const Flight& f, std::vector<Vector3d>* path
       const Vector3d pos(f.x0 + f.speed * k * dt, f.lanes_y[i], f.z);
       if (path) path->push_back(pos);
       const auto scan = lidars[i].scan(w, pos, Eigen::Quaterniond::Identity());
-      const Points cloud = dg::map::select_fov_cloud(scan.points, pos, {1, 0, 0});
+      const Points cloud = dg::map::select_fov_cloud(scan.points, pos, {1, 0, 0}, dg::params::defaults().agent.fov);
       if (limiters[i].admit(std::int64_t(k) * 100'000'000, cloud.size())) {
         EXPECT_EQ(mapper.insert(pos, cloud), CloudStatus::accepted);
       }
@@ -168,7 +168,7 @@ TEST(Mapper, StreamIsOctoMapsWriteBinaryConstOfTheSameInsertions) {
   for (int k = 0; k < 10; ++k) {
     const Vector3d pos(-4.0 + 0.3 * k, 0.2, 1.5);
     const Points cloud =
-        dg::map::select_fov_cloud(lidar.scan(w, pos, Eigen::Quaterniond::Identity()).points, pos, {1, 0, 0});
+        dg::map::select_fov_cloud(lidar.scan(w, pos, Eigen::Quaterniond::Identity()).points, pos, {1, 0, 0}, dg::params::defaults().agent.fov);
     ASSERT_EQ(mapper.insert(pos, cloud), CloudStatus::accepted);
     octomap::Pointcloud pc;
     for (const auto& p : cloud) pc.push_back(p.x(), p.y(), p.z());

@@ -103,7 +103,7 @@ TEST(MapperService, ForwardedCloudsBecomeAMapWithTheWallOccupiedAndTheGapFree) {
     const Eigen::Vector3d p(-6.0 + 0.1 * static_cast<double>(sent % 40), 0.0, 1.5);
     const auto s = lidar.scan(world, p, Eigen::Quaterniond::Identity());
     msg::PointCloud m;
-    msgs::to_msg(1, map::Cloud{s.origin, map::select_fov_cloud(s.points, s.origin, Eigen::Vector3d::UnitX())}, m);
+    msgs::to_msg(1, map::Cloud{s.origin, map::select_fov_cloud(s.points, s.origin, Eigen::Vector3d::UnitX(), dg::params::defaults().agent.fov)}, m);
     clouds->write(m);
     ++sent;
     std::lock_guard<std::mutex> lock(mutex);
