@@ -21,7 +21,7 @@ struct AgentParams {
   PlannerParams planner;
   map::LocalMapParams map;
   map::FovParams fov;
-  double w_laplacian = 1e3;  // plan_to_goal only: weight of the SF baseline's formation cost
+  double w_laplacian;  // plan_to_goal only: weight of the SF baseline's formation cost
   // Height of a known flat ground (the mission box's floor), m. [decision] When given, returns
   // within one map cell of it are the ground, not obstacles: they stay out of the local map and of
   // the forwarded clouds, and the distance the planner reads is the smaller of the map's and the

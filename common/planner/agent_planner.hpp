@@ -36,42 +36,37 @@
 namespace dg::planner {
 
 struct PlannerParams {
-  double v_max = 2.0;  // m/s
-  double a_max = 7.0;  // m/s^2
-  double r_a = 0.2;    // agent radius, m: obstacle distance >= r_a, agent distance >= 2 r_a
-  double horizon = 2.5;  // nominal plan length, s
-  int pieces = 5;
-  int samples_per_piece = 12;
-  double rho = 20.0;  // time weight
-  double formation_scale = 1.0;  // m, delta of the pseudo-Huber J_f
-  // Penalty weights of J_f, J_o, J_s and of J_d's velocity and acceleration parts. J_d outweighs J_f
-  // so that chasing a slot never trades the limits away.
-  double w_formation = 200.0, w_obstacle = 1e5, w_swarm = 1e5, w_v = 1e4, w_a = 100.0;
-  double obstacle_margin = 0.15;  // the penalties aim past the checked clearance by these, m
-  double swarm_margin = 0.15;
-  double downwash = 2.0;  // z semi-axis / horizontal semi-axis of the agent-agent ellipsoid
-  double check_dt = 0.01;  // s between safety-check samples
+  // The mission's limits and radius, set by every caller from its scenario or command line (0 until
+  // then, which the constructor rejects).
+  double v_max{};  // m/s
+  double a_max{};  // m/s^2
+  double r_a{};    // agent radius, m: obstacle distance >= r_a, agent distance >= 2 r_a
+  double horizon;  // nominal plan length, s
+  int pieces;
+  int samples_per_piece;
+  double rho;  // time weight
+  double formation_scale;  // m, delta of the pseudo-Huber J_f
+  // Penalty weights of J_f, J_o, J_s and of J_d's velocity and acceleration parts.
+  double w_formation, w_obstacle, w_swarm, w_v, w_a;
+  double obstacle_margin;  // the penalties aim past the checked clearance by these, m
+  double swarm_margin;
+  double downwash;  // z semi-axis / horizontal semi-axis of the agent-agent ellipsoid
+  double check_dt;  // s between safety-check samples
   // s of a plan the check covers from its start. A conflict further on is left to the replans to
   // come: until one of them succeeds the plan is flown, and a brake from inside the window, even
-  // after a few late replans, still stops short of it. Checking the whole horizon made drones brake
-  // hard for trees 2 s ahead, into the path of the drone behind.
-  double check_window = 1.5;
-  double limit_tolerance = 1.05;
-  double keep_margin = 0.4;  // s a moving previous plan must still run to be kept instead of braking
+  // after a few late replans, still stops short of it.
+  double check_window;
+  double limit_tolerance;
+  double keep_margin;  // s a moving previous plan must still run to be kept instead of braking
   // m: a plan that hits an obstacle is solved again from guesses bent this far aside, in this order
-  std::vector<double> detours = {1.0, -1.0, 2.0, -2.0};
+  std::vector<double> detours;
   // m: when the straight brake is unsafe, stops optimized clear of what it hits, ending this far to
   // the side of the straight stopping point, in this order
-  std::vector<double> stop_offsets = {0.0, 0.5, -0.5};
+  std::vector<double> stop_offsets;
   // fractions of a_max: when no stop passes, straight brakes this gentle are tried beside the full one,
   // and the one the others' plans meet last is flown
-  std::vector<double> gentle_brakes = {0.5, 1.0 / 3.0};
-  traj::LbfgsParams lbfgs = [] {
-    traj::LbfgsParams p;
-    p.max_iterations = 200;
-    p.g_epsilon = 1e-5;
-    return p;
-  }();
+  std::vector<double> gentle_brakes;
+  traj::LbfgsParams lbfgs;
 };
 
 struct PlanInput {
@@ -108,7 +103,7 @@ struct PlanResult {
 
 class AgentPlanner {
  public:
-  explicit AgentPlanner(const PlannerParams& params = {});  // throws std::invalid_argument on bad params
+  explicit AgentPlanner(const PlannerParams& params);  // throws std::invalid_argument on bad params
 
   // Throws std::invalid_argument on a non-finite start state or a non-3-D trajectory in others;
   // everything else ends in one of the three statuses.

@@ -30,11 +30,10 @@
 namespace dg::planner {
 
 struct GlobalPathParams {
-  double r_a = 0.2;     // agent radius, m
-  double margin = 0.1;  // m beyond r_a
-  // m: v_max x the planner's horizon, as far as one plan reaches, so in free space the drones fly
-  // as they did toward their slots at the goal (AgentPlanner pulls a farther target in to that).
-  double lookahead = 5.0;
+  double r_a{};   // agent radius, m: the mission's, set by the caller (0 until then, which is rejected)
+  double margin;  // m beyond r_a
+  // m: how far ahead along the path the formation's target is taken.
+  double lookahead;
 };
 
 class GlobalPath {

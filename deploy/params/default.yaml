@@ -179,7 +179,10 @@ agent:
     max_points: 500
 # The SF baseline's global path of the formation's centre.
 global_path:
+  # m beyond r_a the path keeps from obstacles.
   margin: 0.1
+  # m: v_max x the planner's horizon, as far as one plan reaches, so in free space the drones fly as
+  # they did toward their slots at the goal (AgentPlanner pulls a farther target in to that).
   lookahead: 5
 # The swarm map (dg-mapper and the runner): OctoMap leaf size, longest ray, publications per second.
 map:

@@ -204,7 +204,10 @@ EsdfRun run_esdf(const dg::sim::World& world, double seconds) {
 Timing run_open_ground(double seconds, bool ground_plane) {
   const dg::sim::World world(Eigen::AlignedBox3d(Vector3d(-20, -20, 0), Vector3d(40, 20, 5)));
   dg::sim::Lidar lidar(dg::params::defaults().lidar);
-  dg::planner::AgentParams params;
+  dg::planner::AgentParams params = dg::params::defaults().agent;
+  params.planner.r_a = 0.2;  // the mission's: a 0.2 m drone at 2 m/s, 7 m/s^2
+  params.planner.v_max = 2.0;
+  params.planner.a_max = 7.0;
   if (ground_plane) params.ground_z = world.ground_z();
   dg::planner::Agent agent(0, params);
   Timer timer;

@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "params/params.hpp"
 #include "planner/agent_planner.hpp"
 
 namespace dg::planner::test {
@@ -17,6 +18,21 @@ constexpr std::int64_t kSecond = 1'000'000'000;
 constexpr std::int64_t kMission = 1'700'000'000 * kSecond;  // a realistic mission-clock epoch
 
 inline std::int64_t at(double seconds) { return kMission + static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
+
+// The shipped planner parameters (deploy/params/default.yaml) for the mission the tests fly:
+// r_a 0.2 m, v_max 2 m/s, a_max 7 m/s^2.
+inline PlannerParams planner_params() {
+  PlannerParams p = params::defaults().agent.planner;
+  p.v_max = 2.0;
+  p.a_max = 7.0;
+  p.r_a = 0.2;
+  return p;
+}
+inline AgentParams agent_params() {
+  AgentParams p = params::defaults().agent;
+  p.planner = planner_params();
+  return p;
+}
 
 struct Box {
   Eigen::Vector3d centre, half;

@@ -7,6 +7,7 @@
 #include "params/params.hpp"
 #include "planner/agent.hpp"
 #include "sim/lidar.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -39,7 +40,7 @@ int occupied_near_ground(const Agent& agent) {
 }
 
 TEST(Agent, AKnownGroundIsAPlaneUnderItsPlansNotCellsOfItsMap) {
-  AgentParams params;
+  AgentParams params = dg::planner::test::agent_params();
   params.ground_z = 0.0;
   const Agent agent = scanned(params);
   // The pillar is mapped, the ground is not.
@@ -57,7 +58,7 @@ TEST(Agent, AKnownGroundIsAPlaneUnderItsPlansNotCellsOfItsMap) {
 }
 
 TEST(Agent, WithoutAKnownGroundTheGroundIsMapped) {
-  const Agent agent = scanned(AgentParams{});
+  const Agent agent = scanned(dg::planner::test::agent_params());
   EXPECT_GT(occupied_near_ground(agent), 1000);
   EXPECT_NEAR(agent.obstacle_distance({-4.0, 0.0, 0.6}), 0.6, 0.2);
 }
@@ -89,7 +90,7 @@ double worst_error_ahead(double R, const Eigen::Vector2d& c, double clearance, d
 }
 
 TEST(Agent, ItsObstacleDistanceIsNeverOptimisticWhereItRoundsATrunk) {
-  AgentParams params;
+  AgentParams params = dg::planner::test::agent_params();
   params.ground_z = 0.0;
   // Trunks of the forests' radii, off the 0.1 m lattice.
   for (const auto& [R, c] : {std::pair{0.28, Eigen::Vector2d(0.037, 0.513)}, std::pair{0.15, Eigen::Vector2d(0.071, -0.022)},

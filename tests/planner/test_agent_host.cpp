@@ -37,13 +37,13 @@ std::vector<int> drain(AgentHost& host, double t) {
 }
 
 AgentHost hovering(const std::vector<int>& ids) {
-  AgentHost host(ids, dg::planner::AgentParams{}, kHost);
+  AgentHost host(ids, dg::planner::test::agent_params(), kHost);
   for (int id : ids) host.on_odometry(id, {Vector3d(2.0 * id, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()});
   return host;
 }
 
 TEST(AgentHost, ALeaverOnCommandIsNoObstacleButADroneTakenAsSilentStillIs) {
-  AgentHost host({0}, dg::planner::AgentParams{}, kHost);
+  AgentHost host({0}, dg::planner::test::agent_params(), kHost);
   host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.0), at(0.0));
   host.on_event(leave(1, 7, dg::formation::kReasonPlannerLost), at(0.1));
   EXPECT_EQ(host.others(at(0.2)).count(7), 1u);  // its host stalled; it may still fly
@@ -54,7 +54,7 @@ TEST(AgentHost, ALeaverOnCommandIsNoObstacleButADroneTakenAsSilentStillIs) {
 }
 
 TEST(AgentHost, AJoinerNotYetHeardFromIsAtRestWhereItJoinedUntilItsFirstPlan) {
-  AgentHost host({0}, dg::planner::AgentParams{}, kHost);
+  AgentHost host({0}, dg::planner::test::agent_params(), kHost);
   host.on_event({1, SwarmEvent::Kind::Join, {9}, {Vector3d(3, 4, 1.5)}, ""}, at(1.0));
   ASSERT_EQ(host.others(at(1.0)).count(9), 1u);
   EXPECT_TRUE(where(host.others(at(5.0)).at(9), 5.0).isApprox(Vector3d(3, 4, 1.5)));
@@ -63,7 +63,7 @@ TEST(AgentHost, AJoinerNotYetHeardFromIsAtRestWhereItJoinedUntilItsFirstPlan) {
 }
 
 TEST(AgentHost, AnotherDronesPlanStopsCountingOnceItIsStale) {
-  AgentHost host({0}, dg::planner::AgentParams{}, kHost);
+  AgentHost host({0}, dg::planner::test::agent_params(), kHost);
   host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.0), at(0.0));
   EXPECT_EQ(host.others(at(0.9)).count(7), 1u);
   EXPECT_EQ(host.others(at(1.1)).count(7), 0u);
@@ -84,7 +84,7 @@ TEST(AgentHost, ADroneWithoutOdometryOrThatLeftOrThatMissesTheCycleDoesNotReplan
   AgentHost host = hovering({0, 1});
   host.start_cycle({1});
   EXPECT_EQ(drain(host, 0.0), (std::vector<int>{0}));
-  dg::planner::AgentHost fresh({0, 1, 3}, dg::planner::AgentParams{}, kHost);
+  dg::planner::AgentHost fresh({0, 1, 3}, dg::planner::test::agent_params(), kHost);
   fresh.on_odometry(0, {});
   fresh.on_odometry(3, {Vector3d(6, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()});
   fresh.on_event(leave(1, 3), at(0.0));
@@ -137,7 +137,7 @@ TEST(AgentHost, FedThroughTheListenersInboxOrInLockstepItDecidesTheSame) {
   const std::vector<Timed> seq = recorded();
   const std::vector<double> cycles{0.0, 0.2, 0.4, 0.6};
   const auto decide = [&](bool via_inbox) {
-    AgentHost host({0, 1, 2}, dg::planner::AgentParams{}, kHost);
+    AgentHost host({0, 1, 2}, dg::planner::test::agent_params(), kHost);
     dg::util::Inbox<AgentHost> inbox;
     std::vector<Decision> out;
     std::size_t k = 0;

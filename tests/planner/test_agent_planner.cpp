@@ -13,7 +13,7 @@ namespace {
 using test::Agent;
 using test::at;
 
-const PlannerParams kParams;  // the defaults: what dg-agent flies unless configured otherwise
+const PlannerParams kParams = dg::planner::test::planner_params();  // what dg-agent flies unless configured otherwise
 
 // An agent at rest at `start` with a default planner.
 Agent agent(const Eigen::Vector3d& start, SlotFunction slot) {
