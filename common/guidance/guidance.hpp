@@ -31,28 +31,25 @@ struct GuidanceParams {
   Deformation deform;  // all on: DVS; off: the gap benchmark's baselines (search.hpp)
   OptimizerParams optimizer;
   double r_agent = 0.2;          // r_a
-  double margin = 0.1;           // slots keep r_a + margin from obstacles
-  // m a finished plan may dip under r_a + margin and still be flown. The agents keep r_a from
-  // obstacles on their own; a hold brakes in front of the gap, and braking there made the next plans
-  // graze deeper (docs/decisions.md D24). A DVS already under it must not get closer still.
-  double graze_slack = 0.10;
-  double optimizer_slack = 0.04; // m of clearance the optimizer adds (the search: search.clearance_slack)
-  double spacing_slack = 0.02;   // relative spacing the optimizer adds to l_s
-  double speed_slack = 0.01;     // the optimizer aims at (1 - this) v_max, a_max: sampling overshoots
-  double piece_length = 1.5;     // m of path per MINCO piece
-  double check_dt = 0.05;        // s between the checked samples of a plan
+  double margin;           // slots keep r_a + margin from obstacles
+  // m a finished plan may dip under r_a + margin and still be flown (the agents keep r_a from
+  // obstacles on their own). A DVS already under it must not get closer still.
+  double graze_slack;
+  double optimizer_slack;  // m of clearance the optimizer adds (the search: search.clearance_slack)
+  double spacing_slack;    // relative spacing the optimizer adds to l_s
+  double speed_slack;      // the optimizer aims at (1 - this) v_max, a_max: sampling overshoots
+  double piece_length;     // m of path per MINCO piece
+  double check_dt;         // s between the checked samples of a plan
   // Formation feedback (as in virtual structures since Lewis & Tan): the DVS slows down while its
   // slowest member lags, so a drone held up by trees or a joiner far away is waited for instead of
   // chasing a slot that runs off. Speed limit x1 up to wait_lag m of lag, falling linearly to
   // wait_floor at wait_lag + wait_span.
-  double wait_lag = 1.0, wait_span = 2.0, wait_floor = 0.1;
+  double wait_lag, wait_span, wait_floor;
   // Launch gain: from rest the DVS plans with w_T g, g = 1 + (launch_gain - 1)(1 - v / (launch_fade v_max)),
-  // until it first reaches launch_fade v_max. [decision] The jerk-against-time trade that shapes a
-  // squeeze well ramps up from rest in about 1 s, against 0.29 s at a_max: 0.2 s of flight time at
-  // every gap (docs/decisions.md D29). Only on the first launch: a DVS that slows later
+  // until it first reaches launch_fade v_max. Only on the first launch: a DVS that slows later
   // (for a joiner, a straggler, a hold) starts again at the plain w_T, and so does one that held
   // before its first launch.
-  double launch_gain = 30.0, launch_fade = 0.6;
+  double launch_gain, launch_fade;
 };
 
 struct GuidanceInput {
@@ -105,7 +102,7 @@ traj::Trajectory hold_trajectory(const DvsHead& state, double a_max, std::int64_
 
 class Guidance {
  public:
-  explicit Guidance(GuidanceParams params = {});
+  explicit Guidance(GuidanceParams params);
   // One planning cycle. Never throws on bad input: it logs and returns a Hold plan.
   DvsPlan plan(const GuidanceInput& input);
   const GuidanceParams& params() const { return params_; }

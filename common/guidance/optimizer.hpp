@@ -37,17 +37,12 @@ struct DvsLimits {
 };
 
 struct OptimizerParams {
-  Vector5d w_energy = (Vector5d() << 1.0, 1.0, 1.0, 4.0, 4.0).finished();  // jerk weight per dimension
-  double w_time = 300.0;                                                   // w_T
-  int samples_per_piece = 10;
-  double w_dynamics = 1e5, w_bounds = 1e6, w_spacing = 1e6, w_clearance = 1e5;
-  double w_shape = 1e3;  // of the pull to DvsLimits::shape
-  traj::LbfgsParams lbfgs = [] {
-    traj::LbfgsParams p;
-    p.max_iterations = 200;
-    p.delta = 1e-5;
-    return p;
-  }();
+  Vector5d w_energy;  // jerk weight per dimension
+  double w_time;      // w_T
+  int samples_per_piece;
+  double w_dynamics, w_bounds, w_spacing, w_clearance;
+  double w_shape;  // of the pull to DvsLimits::shape
+  traj::LbfgsParams lbfgs;
 };
 
 // The problem, with [q, tau] as decision vector exactly like traj::MincoObjective (q in sigma units).
@@ -56,7 +51,7 @@ class DvsObjective {
   // head, tail: sigma and its first two derivatives. The formation and the environment must outlive
   // the objective; env may be null (free space). Throws std::invalid_argument on bad sizes/values.
   DvsObjective(const DvsHead& head, const DvsHead& tail, int pieces, const DvsLimits& limits,
-               const formation::Formation& formation, const Environment* env, const OptimizerParams& params = {});
+               const formation::Formation& formation, const Environment* env, const OptimizerParams& params);
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) { return minco_(x, g); }
   Eigen::Index size() const { return minco_.size(); }

@@ -32,26 +32,22 @@
 namespace dg::guidance {
 
 struct SearchParams {
-  // [decision] 2 and 6 deg between the 4 deg steps: a gap centre up to 0.3 m off the line fell
-  // between two primitives, and the search squeezed the formation tighter than the gap needed
-  // (docs/decisions.md D25).
-  std::vector<double> yaw_deg = {0, -2, 2, -4, 4, -6, 6, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50};
-  std::vector<double> pitch_deg = {0, -12, 12};
-  std::vector<double> scales = {1.0, 0.85, 0.7};  // r / r_a; the tightest spacing-safe r is added per alpha
+  std::vector<double> yaw_deg, pitch_deg;  // the primitives' directions relative to the goal's, deg
+  std::vector<double> scales;  // r / r_a; the tightest spacing-safe r is added per alpha
   // alpha > 1 narrows the formation across y (x gain alpha s, y gain s / alpha), alpha < 1 along x.
-  std::vector<double> alphas = {1.0, 1.2, 1.45, 1.75, 2.1, 2.5, 0.85, 0.7, 0.55, 0.4};
-  double horizon = 8.0;  // m, plus horizon_per_r * r: a large DVS needs longer to reshape
-  double horizon_per_r = 1.0;
-  double step = 0.02;    // least advance of the slot check along a primitive, m: a dip below the
-                         // clearance shallower than step / 2 can slip between two checks
-  double w_d = 1.0, w_o = 10.0, w_e = 4.0;
-  double hysteresis = 0.15, hysteresis_floor = 0.02;  // keep the last if cost <= best (1 + h) + floor
-  double clearance_slack = 0.08;  // m the search adds to the slot clearance where it can
-  double spacing_slack = 0.05;  // the tightest scale variant keeps (1 + this) l_s, capped at r_a
-  double sidestep = 1.0;        // m, second tier (see above)
-  double max_sidestep_fraction = 0.34;
-  double sidestep_spacing = 0.0;
-  double sidestep_sample = 0.2;    // m between the second tier's checks along a primitive
+  std::vector<double> alphas;
+  double horizon;  // m, plus horizon_per_r * r: a large DVS needs longer to reshape
+  double horizon_per_r;
+  double step;     // least advance of the slot check along a primitive, m: a dip below the
+                   // clearance shallower than step / 2 can slip between two checks
+  double w_d, w_o, w_e;
+  double hysteresis, hysteresis_floor;  // keep the last if cost <= best (1 + h) + floor
+  double clearance_slack;  // m the search adds to the slot clearance where it can
+  double spacing_slack;    // the tightest scale variant keeps (1 + this) l_s, capped at r_a
+  double sidestep;         // m, second tier (see above)
+  double max_sidestep_fraction;
+  double sidestep_spacing;
+  double sidestep_sample;  // m between the second tier's checks along a primitive
 };
 
 // Which degrees of freedom of the DVS may deform (GuidanceParams::deform). Switching them off gives
@@ -78,7 +74,7 @@ struct SearchStats {
 
 class PrimitiveSearch {
  public:
-  explicit PrimitiveSearch(SearchParams params = {}, Deformation deform = {})
+  explicit PrimitiveSearch(SearchParams params, Deformation deform = {})
       : params_(std::move(params)), deform_(deform) {}
 
   // Best valid primitive from p_W towards the goal for the formation at its scale r_a = formation.r,

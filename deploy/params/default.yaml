@@ -24,8 +24,9 @@ guidance:
   lead_s: 0.1
   # Slots keep r_a + margin from obstacles.
   margin: 0.1
-  # m a finished plan may dip under r_a + margin and still be flown: braking in front of a gap made
-  # the next plans graze deeper (docs/decisions.md).
+  # m a finished plan may dip under r_a + margin and still be flown. The agents keep r_a from
+  # obstacles on their own; a hold brakes in front of the gap, and braking there made the next plans
+  # graze deeper (docs/decisions.md D24).
   graze_slack: 0.1
   optimizer_slack: 0.04
   spacing_slack: 0.02
@@ -39,12 +40,13 @@ guidance:
   wait_span: 2
   wait_floor: 0.1
   # From rest the DVS plans with w_T g, g = 1 + (launch_gain - 1)(1 - v / (launch_fade v_max)), on
-  # its first launch only (docs/decisions.md: 0.2 s of flight time at every gap).
+  # its first launch only. The jerk-against-time trade that shapes a squeeze well ramps up from rest
+  # in about 1 s, against 0.29 s at a_max: 0.2 s of flight time at every gap (docs/decisions.md D29).
   launch_gain: 30
   launch_fade: 0.6
   search:
     # 2 and 6 deg between the 4 deg steps: a gap centre up to 0.3 m off the line fell between two
-    # primitives, and the search squeezed tighter than the gap needed (docs/decisions.md).
+    # primitives, and the search squeezed tighter than the gap needed (docs/decisions.md D25).
     yaw_deg: [0, -2, 2, -4, 4, -6, 6, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50]
     pitch_deg: [0, -12, 12]
     # r / r_a; the tightest spacing-safe r is added per alpha.

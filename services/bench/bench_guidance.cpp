@@ -23,6 +23,7 @@
 
 #include "formation/paas.hpp"
 #include "guidance/guidance.hpp"
+#include "params/params.hpp"
 #include "sim/world.hpp"
 
 using namespace dg;
@@ -89,7 +90,7 @@ Case run(int n, bool gap, int max_cycles) {
   sim::World world(Eigen::AlignedBox3d(Eigen::Vector3d(-40, -20, 0), Eigen::Vector3d(40, 20, 4)));
   world.add(sim::GapWall{0.0, s.gap, 0.4, 0.0});
   const guidance::WorldEnvironment env(world);
-  guidance::Guidance planner;
+  guidance::Guidance planner(params::defaults().guidance);
   guidance::GuidanceInput in;
   in.assignment = &a;
   in.goal = Eigen::Vector3d(s.distance, 0.0, 1.5);
@@ -130,7 +131,7 @@ int bench_guidance(int argc, char** argv) {
   app.add_option("--cycles", max_cycles, "most planning cycles per flight")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
-  const double clearance = guidance::GuidanceParams{}.r_agent + guidance::GuidanceParams{}.margin;
+  const double clearance = params::defaults().guidance.r_agent + params::defaults().guidance.margin;
   std::printf("DVS guidance cycle (search + optimization), closed loop at 5 Hz through a gap wall and in free space\n"
               "(4, 7 slots: %.1f m wide, %.1f m gap, 14 m flight; 20, 100: see --help); flown: slot clearance\n"
               "(>= %.2f m), spacing (>= l_s = 0.6 m), contour speed and acceleration (<= 1.02 x %.1f, %.1f)\n",

@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "params/params.hpp"
 #include "support/gradient.hpp"
 #include "formation/paas.hpp"
 #include "guidance/dvs.hpp"
@@ -142,7 +143,7 @@ TEST(DvsObjective, GradientMatchesFiniteDifferences) {
   limits.alpha_max = 1.5;
   limits.l_s = a.l_s;
   limits.clearance = 0.3;
-  OptimizerParams params;
+  OptimizerParams params = dg::params::defaults().guidance.optimizer;
   params.w_energy << 1.0, 1.0, 1.0, 4.0, 9.0;
   params.samples_per_piece = 6;
   const int M = 3;
@@ -163,7 +164,7 @@ TEST(DvsObjective, ShapePullGradientMatchesFiniteDifferences) {
   DvsLimits limits;
   limits.shape = Eigen::Vector2d(0.8 * a.r, 1.2);
   const int M = 3;
-  DvsObjective f(head, tail, M, limits, a, nullptr);
+  DvsObjective f(head, tail, M, limits, a, nullptr, dg::params::defaults().guidance.optimizer);
   Eigen::MatrixXd q(5, M - 1);
   q.col(0) = Dvs{{1.0, 0.1, 1.5}, 0.9 * a.r, 1.1}.to_vector();
   q.col(1) = Dvs{{2.0, -0.1, 1.5}, 1.1 * a.r, 0.9}.to_vector();
@@ -176,7 +177,7 @@ TEST(DvsObjective, TrajectoryIsInSigmaUnitsAndMeetsBoundaryStates) {
   head.col(0) = Dvs{{0, 0, 1.5}, a.r, 1.0}.to_vector();
   head.col(1) = Dvs{{1, 0, 0}, 0.1, 0.0}.to_vector();
   tail.col(0) = Dvs{{5, 1, 1.5}, 0.8 * a.r, 0.6}.to_vector();
-  OptimizerParams params;
+  OptimizerParams params = dg::params::defaults().guidance.optimizer;
   params.w_energy << 1.0, 1.0, 1.0, 25.0, 16.0;
   DvsObjective f(head, tail, 3, DvsLimits{}, a, nullptr, params);
   const traj::Trajectory t = f.trajectory(f.pack(Eigen::MatrixXd::Zero(5, 2), Eigen::Vector3d(1, 1, 1)), 42);

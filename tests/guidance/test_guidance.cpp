@@ -113,7 +113,7 @@ void expect_through_gap(double width, double center_y) {
   const sim::World world = gap_world(width, center_y);
   const WorldEnvironment env(world);
   const formation::Assignment a = wide_diamond();
-  Guidance guidance;
+  Guidance guidance(dg::params::defaults().guidance);
   const Eigen::Vector3d goal(7.0, center_y, 1.5);
   const Flight f = fly(guidance, a, Dvs{{-7.0, 0.0, 1.5}, a.r, 1.0}.to_vector(), goal, &env, 120);
   // A finished plan may dip into the margin by graze_slack (guidance.hpp says why), no further.
@@ -145,7 +145,7 @@ TEST(GuidanceGap, ThroughTheDecodedSwarmMap) {
   const MapEnvironment mapped(decoded);
   const WorldEnvironment truth(world);
   const formation::Assignment a = wide_diamond();
-  Guidance guidance;
+  Guidance guidance(dg::params::defaults().guidance);
   const Eigen::Vector3d goal(7.0, 0.0, 1.5);
   const Flight f = fly(guidance, a, Dvs{{-7.0, 0.0, 1.5}, a.r, 1.0}.to_vector(), goal, &mapped, 120, &truth);
   EXPECT_EQ(f.holds, 0);
@@ -188,7 +188,7 @@ TEST(GuidanceGap, ADvsStartingInsideTheSlackFliesOutWithoutComingCloser) {
   const sim::World world = gap_world(1.6, 0.0);
   const WorldEnvironment env(world);
   const formation::Assignment a = wide_diamond();
-  Guidance guidance;
+  Guidance guidance(dg::params::defaults().guidance);
   const double limit = guidance.params().r_agent + guidance.params().margin - guidance.params().graze_slack;
   auto clearance = [&](double r) {
     const Eigen::Matrix3Xd slots = slot_positions(a, Dvs{{0.0, 0.0, 1.5}, r, 2.5});
@@ -211,7 +211,7 @@ TEST(GuidanceSearch, PicksTheVariantThatMovesTheSlotsLeast) {
   const sim::World world = gap_world(2.4, 0.0);
   const WorldEnvironment env(world);
   const formation::Assignment a = wide_diamond();
-  PrimitiveSearch search;
+  PrimitiveSearch search(dg::params::defaults().guidance.search);
   const std::optional<Primitive> p = search.search({-3.0, 0.0, 1.5}, {7.0, 0.0, 1.5}, a, a.l_s, 0.3, &env);
   ASSERT_TRUE(p);
   auto mean_move = [&](double r, double alpha) {
@@ -242,7 +242,7 @@ TEST(GuidanceSearch, AFormationWithMoreSlotsAmongTreesThanTheSecondTierAllowsSti
   for (std::size_t k = 0; k < corners.size(); k += 2)
     world.add(sim::Cylinder{slots.col(corners[k]).head<2>() - Eigen::Vector2d(0.1, 0.0), 0.05, 0, 4});
   const WorldEnvironment env(world);
-  PrimitiveSearch search;
+  PrimitiveSearch search(dg::params::defaults().guidance.search);
   const double clearance = 0.3;
   int blocked = 0;
   for (Eigen::Index i = 0; i < slots.cols(); ++i) blocked += env.distance(slots.col(i)) < clearance;
@@ -262,7 +262,7 @@ TEST(GuidanceGap, OffsetRight) { expect_through_gap(2.0, -1.0); }
 
 TEST(GuidanceFreeSpace, FliesStraightUndeformed) {
   const formation::Assignment a = paas("hexagon", 7);
-  Guidance guidance;
+  Guidance guidance(dg::params::defaults().guidance);
   const Eigen::Vector3d goal(6.0, 3.0, 2.0);
   const Flight f = fly(guidance, a, Dvs{{-4.0, 0.0, 1.5}, a.r, 1.0}.to_vector(), goal, nullptr, 80);
   EXPECT_EQ(f.holds, 0);
@@ -292,7 +292,7 @@ GuidanceInput flying_along_x(const formation::Assignment& a, const Vector5d& sig
 TEST(GuidanceFreeSpace, AStretchedFormationIsBackInShapeWithinTwoSeconds) {
   const formation::Assignment a = paas("diamond4", 4);
   auto alpha_after_2s = [&](double w_shape) {
-    GuidanceParams params;
+    GuidanceParams params = dg::params::defaults().guidance;
     params.optimizer.w_shape = w_shape;
     Guidance guidance(params);
     GuidanceInput in = flying_along_x(a, Dvs{{0.0, 0.0, 1.5}, a.r, 1.3}.to_vector(), kVmax);
@@ -305,7 +305,7 @@ TEST(GuidanceFreeSpace, AStretchedFormationIsBackInShapeWithinTwoSeconds) {
     return in.state(kAlpha, 0);
   };
   EXPECT_GT(alpha_after_2s(0.0), 1.1) << "without the pull it stays stretched: else not a test";
-  EXPECT_NEAR(alpha_after_2s(GuidanceParams().optimizer.w_shape), 1.0, 0.03);
+  EXPECT_NEAR(alpha_after_2s(dg::params::defaults().guidance.optimizer.w_shape), 1.0, 0.03);
 }
 
 // From rest the first launch is quick (the launch gain); a later start from rest, as after a wait,
@@ -317,9 +317,9 @@ TEST(GuidanceLaunch, TheFirstLaunchFromRestIsQuickALaterOneIsNot) {
     EXPECT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
     return plan.trajectory.velocity(t).head<3>().norm();
   };
-  GuidanceParams plain_params;
+  GuidanceParams plain_params = dg::params::defaults().guidance;
   plain_params.launch_gain = 1.0;
-  Guidance gained, plain(plain_params), relaunched;
+  Guidance gained(dg::params::defaults().guidance), plain(plain_params), relaunched(dg::params::defaults().guidance);
   speed_at(relaunched, 1.5, 0.0);  // in flight: launched
   const double first = speed_at(gained, 0.0, 0.4), without = speed_at(plain, 0.0, 0.4), later = speed_at(relaunched, 0.0, 0.4);
   EXPECT_GT(first, 1.5 * without) << "0.4 s after the first launch";
@@ -331,7 +331,7 @@ TEST(GuidanceLaunch, TheFirstLaunchFromRestIsQuickALaterOneIsNot) {
 void expect_scale_follows(int before, int after) {
   const formation::Assignment old_a = paas("hexagon", before), new_a = paas("hexagon", after);
   ASSERT_GT(std::abs(old_a.r - new_a.r), 0.05) << "the test needs counts with different scales";
-  Guidance guidance;
+  Guidance guidance(dg::params::defaults().guidance);
   GuidanceInput in;
   in.assignment = &new_a;
   in.goal = Eigen::Vector3d(20.0, 0.0, 1.5);
@@ -378,14 +378,14 @@ TEST(GuidanceFeedback, WaitsForALaggingMember) {
     for (std::size_t i = 0; i < a.slots.size(); ++i) positions[a.slots[i].agent] = slots.col(Eigen::Index(i));
     positions[a.slots[0].agent].x() -= lag;
     in.positions = &positions;
-    Guidance guidance;
+    Guidance guidance(dg::params::defaults().guidance);
     const DvsPlan plan = guidance.plan(in);
     EXPECT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
     double v = 0.0;
     for (int k = 0; k <= 200; ++k) v = std::max(v, plan.trajectory.velocity(plan.trajectory.duration() * k / 200).head<3>().norm());
     return v;
   };
-  const GuidanceParams p;
+  const GuidanceParams p = dg::params::defaults().guidance;
   EXPECT_GT(top_speed(0.0), 0.9 * kVmax);
   EXPECT_GT(top_speed(p.wait_lag), 0.9 * kVmax) << "a small lag is no reason to slow down";
   // The limit is a sampled penalty, soft at a tenth of v_max: the DVS creeps at most 15 %.
@@ -410,7 +410,7 @@ TEST(GuidanceFeedback, WaitingFromAStateThatStillRescalesPlans) {
   for (std::size_t i = 0; i < a.slots.size(); ++i) positions[a.slots[i].agent] = slots.col(Eigen::Index(i));
   positions[a.slots[0].agent].x() -= 5.0;
   in.positions = &positions;
-  Guidance guidance;
+  Guidance guidance(dg::params::defaults().guidance);
   const DvsPlan plan = guidance.plan(in);
   ASSERT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
   EXPECT_NE(plan.diagnostics.lbfgs, traj::LbfgsStatus::NaN);
@@ -451,7 +451,7 @@ TEST(GuidanceBadInput, HoldsPosition) {
   const sim::World world = gap_world(2.0, 0.0);
   const WorldEnvironment env(world);
   formation::Assignment a = paas("diamond4", 4);
-  Guidance guidance;
+  Guidance guidance(dg::params::defaults().guidance);
   GuidanceInput in;
   in.start_ns = 123;
   in.state = DvsHead::Zero();
