@@ -24,8 +24,9 @@ guidance:
   lead_s: 0.1
   # Slots keep r_a + margin from obstacles.
   margin: 0.1
-  # m a finished plan may dip under r_a + margin and still be flown: braking in front of a gap made
-  # the next plans graze deeper (docs/decisions.md).
+  # m a finished plan may dip under r_a + margin and still be flown. The agents keep r_a from
+  # obstacles on their own; a hold brakes in front of the gap, and braking there made the next plans
+  # graze deeper (docs/decisions.md D24).
   graze_slack: 0.1
   optimizer_slack: 0.04
   spacing_slack: 0.02
@@ -39,12 +40,13 @@ guidance:
   wait_span: 2
   wait_floor: 0.1
   # From rest the DVS plans with w_T g, g = 1 + (launch_gain - 1)(1 - v / (launch_fade v_max)), on
-  # its first launch only (docs/decisions.md: 0.2 s of flight time at every gap).
+  # its first launch only. The jerk-against-time trade that shapes a squeeze well ramps up from rest
+  # in about 1 s, against 0.29 s at a_max: 0.2 s of flight time at every gap (docs/decisions.md D29).
   launch_gain: 30
   launch_fade: 0.6
   search:
     # 2 and 6 deg between the 4 deg steps: a gap centre up to 0.3 m off the line fell between two
-    # primitives, and the search squeezed tighter than the gap needed (docs/decisions.md).
+    # primitives, and the search squeezed tighter than the gap needed (docs/decisions.md D25).
     yaw_deg: [0, -2, 2, -4, 4, -6, 6, -8, 8, -12, 12, -18, 18, -26, 26, -36, 36, -50, 50]
     pitch_deg: [0, -12, 12]
     # r / r_a; the tightest spacing-safe r is added per alpha.
@@ -160,9 +162,16 @@ agent:
   local_map:
     size: [10, 10, 4]
     resolution: 0.1
+    # Distance field clamp, m. The planner's clearance penalties act within about a metre of
+    # obstacles; 3 m keeps room for larger margins and makes the EDT skip far lines (dg-bench map:
+    # update 10.2 ms at a 5 m clamp, 7.9 ms at 3 m).
     max_distance: 3
-    # Unknown cells beside an occupied one count as occupied this far (docs/decisions.md).
+    # Unknown cells this close to an occupied one horizontally (0.1: its four neighbours) count as
+    # occupied (docs/decisions.md). Horizontally, as the LiDAR looks within 30° of it: shading also
+    # under a mapped ground made an update over open ground 1.2 ms slower (dg-bench map,
+    # docs/benchmarks.md).
     unknown_margin: 0.1
+    # Log-odds update per scan, OctoMap's defaults (hit 0.7, miss 0.4, clamped to [0.12, 0.97]).
     hit: 0.85
     miss: -0.41
     clamp_min: -2
@@ -170,12 +179,17 @@ agent:
   # The FoV cut an outline drone forwards for the swarm map (paper: 500 points at 10 Hz).
   forward:
     fov_deg: 120
+    # m: the agent's planning horizon.
     horizon: 7
+    # m, down-sampling leaf: one point per dg-mapper voxel is enough.
     voxel: 0.2
     max_points: 500
 # The SF baseline's global path of the formation's centre.
 global_path:
+  # m beyond r_a the path keeps from obstacles.
   margin: 0.1
+  # m: v_max x the planner's horizon, as far as one plan reaches, so in free space the drones fly as
+  # they did toward their slots at the goal (AgentPlanner pulls a farther target in to that).
   lookahead: 5
 # The swarm map (dg-mapper and the runner): OctoMap leaf size, longest ray, publications per second.
 map:
@@ -184,6 +198,8 @@ map:
   rate_hz: 2
 # The simulated LiDAR (dg-sim and the runner).
 lidar:
+  # Rays per scan. A real MID360 gives ~20 000 per 0.1 s; 2000 (the scan message's cap) is enough
+  # for a 0.1 m local map thanks to the non-repetitive pattern, and ten drones stay cheap to emulate.
   rays: 2000
   rate_hz: 10
   min_range: 0.1
@@ -197,4 +213,5 @@ vehicle:
   omega: 5
   zeta: 0.9
   lag: 0.04
+  # s: at omega * step = 0.01 the semi-implicit Euler's error is far below the model's own.
   step: 0.002

@@ -18,6 +18,7 @@
 #include "map/cloud_filter.hpp"
 #include "map/local_map.hpp"
 #include "map/mapper.hpp"
+#include "params/params.hpp"
 #include "planner/agent.hpp"
 #include "sim/lidar.hpp"
 
@@ -110,7 +111,7 @@ std::vector<Cloud> formation_clouds(const dg::sim::World& world, double seconds,
   };
   std::vector<Agent> agents;
   for (int i = 0; i < 10; ++i) {
-    dg::sim::LidarParams p;
+    dg::sim::LidarParams p = dg::params::defaults().lidar;
     p.rays = rays;
     p.seed = std::uint64_t(100 + i);
     agents.push_back({Vector3d(-1.0 * (i / 5), 0.4 * (i % 5 - 2), 1.5 + 0.5 * (i / 5)), dg::sim::Lidar(p),
@@ -164,10 +165,10 @@ struct EsdfRun {
 // One agent flies the corridor; each 2000-point scan goes into its rolling local map (window
 // recentre, ray casting, EDT). The EDT alone is timed again on the same occupancy.
 EsdfRun run_esdf(const dg::sim::World& world, double seconds) {
-  dg::sim::LidarParams p;
+  dg::sim::LidarParams p = dg::params::defaults().lidar;
   p.rays = 3200;  // about 2000 returns: rays above the trees and the wall find nothing
   dg::sim::Lidar lidar(p);
-  dg::map::LocalMap map;
+  dg::map::LocalMap map(dg::params::defaults().agent.map);
   dg::map::DistanceField field;
   std::vector<std::uint8_t> occupied;
   Timer update, edt;
@@ -202,8 +203,11 @@ EsdfRun run_esdf(const dg::sim::World& world, double seconds) {
 // (planner::AgentParams::ground_z).
 Timing run_open_ground(double seconds, bool ground_plane) {
   const dg::sim::World world(Eigen::AlignedBox3d(Vector3d(-20, -20, 0), Vector3d(40, 20, 5)));
-  dg::sim::Lidar lidar(dg::sim::LidarParams{});
-  dg::planner::AgentParams params;
+  dg::sim::Lidar lidar(dg::params::defaults().lidar);
+  dg::planner::AgentParams params = dg::params::defaults().agent;
+  params.planner.r_a = 0.2;  // the mission's: a 0.2 m drone at 2 m/s, 7 m/s^2
+  params.planner.v_max = 2.0;
+  params.planner.a_max = 7.0;
   if (ground_plane) params.ground_z = world.ground_z();
   dg::planner::Agent agent(0, params);
   Timer timer;
@@ -247,7 +251,7 @@ int bench_map(int argc, char** argv) {
   const EsdfRun esdf = run_esdf(world, seconds);
   // Forwarded clouds from a MID360-like density: 500 points at 10 Hz (paper V-E) and the 2000-point
   // maximum, which the rate limiter then passes at 5 Hz.
-  dg::map::FovParams fov;  // 120°, 7 m horizon, 0.2 m voxels, 500 points
+  dg::map::FovParams fov = dg::params::defaults().agent.fov;  // 120°, 7 m horizon, 0.2 m voxels, 500 points
   const MapperRun m500 = run_mapper(world, formation_clouds(world, seconds, 8000, fov), seconds);
   fov.max_points = 2000;
   fov.voxel = 0.1;

@@ -10,6 +10,7 @@
 #include "map/cloud_filter.hpp"
 #include "map/mapper.hpp"
 #include "map/occupancy_map.hpp"
+#include "params/params.hpp"
 #include "sim/lidar.hpp"
 
 namespace {
@@ -45,7 +46,7 @@ Mapper fly(const dg::sim::World& w, const Flight& f, std::vector<Vector3d>* path
   std::vector<dg::sim::Lidar> lidars;
   std::vector<dg::map::CloudRateLimiter> limiters(f.lanes_y.size());
   for (std::size_t i = 0; i < f.lanes_y.size(); ++i) {
-    dg::sim::LidarParams p;
+    dg::sim::LidarParams p = dg::params::defaults().lidar;
     p.seed = 7 + i;
     lidars.emplace_back(p);
   }
@@ -55,7 +56,7 @@ Mapper fly(const dg::sim::World& w, const Flight& f, std::vector<Vector3d>* path
       const Vector3d pos(f.x0 + f.speed * k * dt, f.lanes_y[i], f.z);
       if (path) path->push_back(pos);
       const auto scan = lidars[i].scan(w, pos, Eigen::Quaterniond::Identity());
-      const Points cloud = dg::map::select_fov_cloud(scan.points, pos, {1, 0, 0});
+      const Points cloud = dg::map::select_fov_cloud(scan.points, pos, {1, 0, 0}, dg::params::defaults().agent.fov);
       if (limiters[i].admit(std::int64_t(k) * 100'000'000, cloud.size())) {
         EXPECT_EQ(mapper.insert(pos, cloud), CloudStatus::accepted);
       }
@@ -163,11 +164,11 @@ TEST(Mapper, StreamIsOctoMapsWriteBinaryConstOfTheSameInsertions) {
   reference.useBBXLimit(true);
   Mapper mapper(MapperParams{kBounds});
   const dg::sim::World w = gap_world();
-  dg::sim::Lidar lidar(dg::sim::LidarParams{});
+  dg::sim::Lidar lidar(dg::params::defaults().lidar);
   for (int k = 0; k < 10; ++k) {
     const Vector3d pos(-4.0 + 0.3 * k, 0.2, 1.5);
     const Points cloud =
-        dg::map::select_fov_cloud(lidar.scan(w, pos, Eigen::Quaterniond::Identity()).points, pos, {1, 0, 0});
+        dg::map::select_fov_cloud(lidar.scan(w, pos, Eigen::Quaterniond::Identity()).points, pos, {1, 0, 0}, dg::params::defaults().agent.fov);
     ASSERT_EQ(mapper.insert(pos, cloud), CloudStatus::accepted);
     octomap::Pointcloud pc;
     for (const auto& p : cloud) pc.push_back(p.x(), p.y(), p.z());

@@ -4,8 +4,10 @@
 #include <limits>
 #include <utility>
 
+#include "params/params.hpp"
 #include "planner/agent.hpp"
 #include "sim/lidar.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -18,7 +20,7 @@ using Eigen::Vector3d;
 Agent scanned(const AgentParams& params) {
   dg::sim::World w(Eigen::AlignedBox3d(Vector3d(-20, -20, 0), Vector3d(20, 20, 4)));
   w.add(dg::sim::Cylinder{{2.0, 0.0}, 0.3, 0, 4});
-  dg::sim::Lidar lidar(dg::sim::LidarParams{});
+  dg::sim::Lidar lidar(dg::params::defaults().lidar);
   Agent agent(0, params);
   const Vector3d pos(0, 0, 1.5);
   for (int i = 0; i < 5; ++i) agent.sense(0, pos, lidar.scan(w, pos, Eigen::Quaterniond::Identity()).points, {}, false);
@@ -38,7 +40,7 @@ int occupied_near_ground(const Agent& agent) {
 }
 
 TEST(Agent, AKnownGroundIsAPlaneUnderItsPlansNotCellsOfItsMap) {
-  AgentParams params;
+  AgentParams params = dg::planner::test::agent_params();
   params.ground_z = 0.0;
   const Agent agent = scanned(params);
   // The pillar is mapped, the ground is not.
@@ -56,7 +58,7 @@ TEST(Agent, AKnownGroundIsAPlaneUnderItsPlansNotCellsOfItsMap) {
 }
 
 TEST(Agent, WithoutAKnownGroundTheGroundIsMapped) {
-  const Agent agent = scanned(AgentParams{});
+  const Agent agent = scanned(dg::planner::test::agent_params());
   EXPECT_GT(occupied_near_ground(agent), 1000);
   EXPECT_NEAR(agent.obstacle_distance({-4.0, 0.0, 0.6}), 0.6, 0.2);
 }
@@ -73,7 +75,7 @@ double worst_error_ahead(double R, const Eigen::Vector2d& c, double clearance, d
     const double th = M_PI / 2 - (s - approach) / rho;
     return Vector3d(c.x() + rho * std::cos(th), c.y() + rho * std::sin(th), 1.5);
   };
-  dg::sim::Lidar lidar(dg::sim::LidarParams{});  // with its range noise
+  dg::sim::Lidar lidar(dg::params::defaults().lidar);  // with its range noise
   Agent agent(0, params);
   double worst = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < 40; ++k) {  // 10 Hz scans
@@ -88,7 +90,7 @@ double worst_error_ahead(double R, const Eigen::Vector2d& c, double clearance, d
 }
 
 TEST(Agent, ItsObstacleDistanceIsNeverOptimisticWhereItRoundsATrunk) {
-  AgentParams params;
+  AgentParams params = dg::planner::test::agent_params();
   params.ground_z = 0.0;
   // Trunks of the forests' radii, off the 0.1 m lattice.
   for (const auto& [R, c] : {std::pair{0.28, Eigen::Vector2d(0.037, 0.513)}, std::pair{0.15, Eigen::Vector2d(0.071, -0.022)},
