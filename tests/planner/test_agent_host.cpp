@@ -118,7 +118,7 @@ void deliver(AgentHost& h, const Timed& in) {
 
 std::vector<Timed> recorded() {
   std::vector<Timed> seq;
-  for (int id : {0, 1, 2}) seq.push_back({0.0, std::pair<int, State>{id, {Vector3d(2.0 * id, 0, 1.5), {}, {}}}});
+  for (int id : {0, 1, 2}) seq.push_back({0.0, std::pair<int, State>{id, {Vector3d(2.0 * id, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}}});
   seq.push_back({0.05, SwarmEvent{1, SwarmEvent::Kind::Join, {8}, {Vector3d(1, 1.2, 1.5)}, ""}});
   seq.push_back({0.25, std::pair<int, dg::traj::Trajectory>{7, moving({2.5, 0, 1.5}, {3, 0, 0}, 0.25)}});
   seq.push_back({0.45, leave(2, 1)});
