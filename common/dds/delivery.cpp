@@ -31,7 +31,8 @@ DeliveryStats Delivery::stats() const {
     out.received += s.received;
     out.lost += span > s.received ? span - s.received : 0;
   }
-  if (out.received + out.lost > 0) out.rate = static_cast<double>(out.received) / static_cast<double>(out.received + out.lost);
+  if (out.received + out.lost > 0)
+    out.rate = static_cast<double>(out.received) / static_cast<double>(out.received + out.lost);
   if (!latencies_ms_.empty()) {
     std::vector<double> sorted = latencies_ms_;
     std::sort(sorted.begin(), sorted.end());
@@ -45,10 +46,14 @@ DeliveryStats Delivery::stats() const {
 }
 
 nlohmann::json to_json(const DeliveryStats& s) {
-  return {{"received", s.received},          {"lost", s.lost},
-          {"delivery_rate", s.rate},         {"latency_p50_ms", s.latency_p50_ms},
-          {"latency_p99_ms", s.latency_p99_ms}, {"latency_max_ms", s.latency_max_ms},
-          {"stalls_over_1s", s.stalls},      {"longest_gap_s", s.longest_gap_s}};
+  return {{"received", s.received},
+          {"lost", s.lost},
+          {"delivery_rate", s.rate},
+          {"latency_p50_ms", s.latency_p50_ms},
+          {"latency_p99_ms", s.latency_p99_ms},
+          {"latency_max_ms", s.latency_max_ms},
+          {"stalls_over_1s", s.stalls},
+          {"longest_gap_s", s.longest_gap_s}};
 }
 
 }  // namespace dg::dds

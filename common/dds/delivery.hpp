@@ -17,7 +17,7 @@ struct DeliveryStats {
   std::uint64_t received = 0, lost = 0;
   double rate = 1.0;  // received / (received + lost); 1 with nothing received
   double latency_p50_ms = 0.0, latency_p99_ms = 0.0, latency_max_ms = 0.0;
-  int stalls = 0;            // gaps > kStallSeconds
+  int stalls = 0;  // gaps > kStallSeconds
   double longest_gap_s = 0.0;
 };
 

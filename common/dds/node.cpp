@@ -42,10 +42,10 @@ namespace {
 
 template <class M>
 struct PubSub;
-#define DG_PUBSUB(M)                   \
-  template <>                          \
-  struct PubSub<msg::M> {              \
-    using type = msg::M##PubSubType;   \
+#define DG_PUBSUB(M)                                                   \
+  template <>                                                          \
+  struct PubSub<msg::M> {                                              \
+    using type = msg::M##PubSubType;                                   \
     static constexpr bool keyed_by_agent = requires_agent_key<msg::M>; \
   };
 // Keyed types carry `@key long agent` as their first member.
@@ -215,7 +215,8 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
   const std::int64_t participant_id = id_given ? options.participant_id : util::env_int("DG_PARTICIPANT_ID", -1);
   if (participant_id < -1 || participant_id >= kParticipantIds)
     throw std::runtime_error(std::string(id_given ? "NodeOptions::participant_id" : "DG_PARTICIPANT_ID") + "=" +
-                             std::to_string(participant_id) + ": must be in [0, " + std::to_string(kParticipantIds - 1) + "]");
+                             std::to_string(participant_id) + ": must be in [0, " +
+                             std::to_string(kParticipantIds - 1) + "]");
 
   // Fast DDS makes a participant a discovery-server client only when ROS_DISCOVERY_SERVER is set;
   // without it the 5g profile would fall back to multicast discovery, which carriers drop: the
@@ -324,7 +325,8 @@ std::unique_ptr<Writer<M>> Participant::make_writer(Topic t, std::optional<int> 
   impl->sender = sender.value_or(core_->sender);
   impl->publisher = core_->publisher;
   if (info(t).per_drone) {
-    if (!sender) throw std::logic_error(std::string("a writer on ") + info(t).name + " speaks for one drone: give its id");
+    if (!sender)
+      throw std::logic_error(std::string("a writer on ") + info(t).name + " speaks for one drone: give its id");
     fdds::PublisherQos pub;
     pub.partition().push_back(drone_partition(*sender).c_str());
     impl->publisher = core_->participant->create_publisher(pub);
@@ -345,8 +347,8 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
   std::function<void(const M&)> on_sample;
   std::mutex lost_mutex;
   std::function<void(int)> on_lost;
-  std::map<fdds::InstanceHandle_t, int> instance_keys;  // listener thread only
-  std::mutex writers_mutex;  // liveliness changes come from Fast DDS's event thread
+  std::map<fdds::InstanceHandle_t, int> instance_keys;          // listener thread only
+  std::mutex writers_mutex;                                     // liveliness changes come from Fast DDS's event thread
   std::map<fdds::InstanceHandle_t, std::set<int>> writer_keys;  // the keys each writer wrote
   std::atomic<std::uint64_t> accepted{0};
   std::atomic<std::uint64_t> dropped{0};
@@ -374,9 +376,11 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
         ++accepted;
         {
           const util::MissionClock& clock = core->clock;
-          const double late_ms = 1e-6 * static_cast<double>(clock.to_wall_ns(clock.now_ns() - sample.header().stamp_ns()));
+          const double late_ms =
+              1e-6 * static_cast<double>(clock.to_wall_ns(clock.now_ns() - sample.header().stamp_ns()));
           const std::lock_guard<std::mutex> lock(delivery_mutex);
-          delivery.add(sample.header().sender(), sample.header().seq(), late_ms, 1e-9 * static_cast<double>(util::MissionClock::wall_ns()));
+          delivery.add(sample.header().sender(), sample.header().seq(), late_ms,
+                       1e-9 * static_cast<double>(util::MissionClock::wall_ns()));
         }
         on_sample(sample);
       } else if constexpr (PubSub<M>::keyed_by_agent) {
@@ -477,12 +481,12 @@ std::unique_ptr<Reader<M>> Participant::make_reader(Topic t, std::function<void(
   return std::make_unique<Reader<M>>(std::move(impl));
 }
 
-#define DG_INSTANTIATE(M)                                                                              \
-  template class Writer<msg::M>;                                                                       \
-  template class Reader<msg::M>;                                                                       \
-  template std::unique_ptr<Writer<msg::M>> Participant::make_writer<msg::M>(Topic, std::optional<int>);                    \
+#define DG_INSTANTIATE(M)                                                                                              \
+  template class Writer<msg::M>;                                                                                       \
+  template class Reader<msg::M>;                                                                                       \
+  template std::unique_ptr<Writer<msg::M>> Participant::make_writer<msg::M>(Topic, std::optional<int>);                \
   template std::unique_ptr<Reader<msg::M>> Participant::make_reader<msg::M>(Topic, std::function<void(const msg::M&)>, \
-                                                                              const std::vector<int>&);
+                                                                            const std::vector<int>&);
 DG_INSTANTIATE(Odometry)
 DG_INSTANTIATE(PointCloud)
 DG_INSTANTIATE(AgentTrajectory)

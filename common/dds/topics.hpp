@@ -11,22 +11,22 @@
 // odometry and scans concern only the process that flies it, and its plan every planner but only
 // its own vehicle: they travel in a DDS partition per drone ("agent/<id>"), so a reader of some
 // drones (a dg-agent's odometry, a dg-sim's plans) is sent nothing of the others.
-#define DG_DDS_TOPICS(X)                                                                                       \
-  X(Odometry, Odometry, "dg/agent/odom", "best effort, keep last 1, a partition per drone", true)               \
-  X(Scan, PointCloud, "dg/agent/scan", "best effort, keep last 1, a partition per drone", true)                 \
-  X(AgentTrajectory, AgentTrajectory, "dg/agent/trajectory",                                                    \
-    "reliable, keep last 1, deadline 0.5 s, liveliness automatic with 1 s lease, a partition per drone", true)  \
-  X(SwarmCloud, PointCloud, "dg/swarm/cloud", "best effort, keep last 1, lifespan 0.3 s", false)                \
-  X(OccupancyMap, OccupancyMap, "dg/map/occupancy",                                                             \
-    "reliable, transient local, keep last 1, asynchronous writer limited to 20 Mbit/s", false)                  \
-  X(SwarmEvent, SwarmEvent, "dg/swarm/event", "reliable, transient local, keep all", false)                     \
-  X(FormationShape, FormationShape, "dg/formation/shape", "reliable, transient local, keep last 1", false)      \
+#define DG_DDS_TOPICS(X)                                                                                           \
+  X(Odometry, Odometry, "dg/agent/odom", "best effort, keep last 1, a partition per drone", true)                  \
+  X(Scan, PointCloud, "dg/agent/scan", "best effort, keep last 1, a partition per drone", true)                    \
+  X(AgentTrajectory, AgentTrajectory, "dg/agent/trajectory",                                                       \
+    "reliable, keep last 1, deadline 0.5 s, liveliness automatic with 1 s lease, a partition per drone", true)     \
+  X(SwarmCloud, PointCloud, "dg/swarm/cloud", "best effort, keep last 1, lifespan 0.3 s", false)                   \
+  X(OccupancyMap, OccupancyMap, "dg/map/occupancy",                                                                \
+    "reliable, transient local, keep last 1, asynchronous writer limited to 20 Mbit/s", false)                     \
+  X(SwarmEvent, SwarmEvent, "dg/swarm/event", "reliable, transient local, keep all", false)                        \
+  X(FormationShape, FormationShape, "dg/formation/shape", "reliable, transient local, keep last 1", false)         \
   X(FormationAssignment, FormationAssignment, "dg/formation/assignment", "reliable, transient local, keep last 1", \
-    false)                                                                                                      \
-  X(Dvs, DvsTrajectory, "dg/guidance/dvs", "reliable, transient local, keep last 1", false)                     \
-  X(MissionGoal, MissionGoal, "dg/mission/goal", "reliable, transient local, keep last 1", false)               \
-  /* dg-latency only */                                                                                         \
-  X(LatencyPing, PointCloud, "dg/latency/ping", "best effort, keep last 1", false)                              \
+    false)                                                                                                         \
+  X(Dvs, DvsTrajectory, "dg/guidance/dvs", "reliable, transient local, keep last 1", false)                        \
+  X(MissionGoal, MissionGoal, "dg/mission/goal", "reliable, transient local, keep last 1", false)                  \
+  /* dg-latency only */                                                                                            \
+  X(LatencyPing, PointCloud, "dg/latency/ping", "best effort, keep last 1", false)                                 \
   X(LatencyPong, PointCloud, "dg/latency/pong", "best effort, keep last 1", false)
 
 namespace dg::dds {

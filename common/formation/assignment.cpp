@@ -24,8 +24,15 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 class Lap {
  public:
   explicit Lap(const CostMatrix& c)
-      : c_(c), n_(static_cast<int>(c.rows())), u_(n_), v_(n_, 0.0), col_of_row_(n_, -1),
-        row_of_col_(n_, -1), shortest_(n_), via_(n_), done_(n_, 0) {}
+      : c_(c),
+        n_(static_cast<int>(c.rows())),
+        u_(n_),
+        v_(n_, 0.0),
+        col_of_row_(n_, -1),
+        row_of_col_(n_, -1),
+        shortest_(n_),
+        via_(n_),
+        done_(n_, 0) {}
 
   std::vector<int> solve() {
     auction();
@@ -100,8 +107,7 @@ class Lap {
         const double d = base + cost[j] - v_[j];
         if (d < shortest_[j]) shortest_[j] = d, via_[j] = row;
         // Among equally short columns prefer a free one: the path ends there.
-        if (shortest_[j] < lowest ||
-            (shortest_[j] == lowest && row_of_col_[j] < 0 && row_of_col_[next] >= 0))
+        if (shortest_[j] < lowest || (shortest_[j] == lowest && row_of_col_[j] < 0 && row_of_col_[next] >= 0))
           lowest = shortest_[j], next = j;
       }
       reach = lowest;

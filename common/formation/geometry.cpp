@@ -23,8 +23,8 @@ int orientation(const Vector2d& a, const Vector2d& b, const Vector2d& c) {
 }
 
 bool on_segment(const Vector2d& a, const Vector2d& b, const Vector2d& p) {
-  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
-         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= p.y() &&
+         p.y() <= std::max(a.y(), b.y());
 }
 
 // Closed segments ab and cd share at least one point (touching counts).
@@ -32,8 +32,8 @@ bool segments_meet(const Vector2d& a, const Vector2d& b, const Vector2d& c, cons
   const int o1 = orientation(a, b, c), o2 = orientation(a, b, d);
   const int o3 = orientation(c, d, a), o4 = orientation(c, d, b);
   if (o1 != o2 && o3 != o4) return true;
-  return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) ||
-         (o3 == 0 && on_segment(c, d, a)) || (o4 == 0 && on_segment(c, d, b));
+  return (o1 == 0 && on_segment(a, b, c)) || (o2 == 0 && on_segment(a, b, d)) || (o3 == 0 && on_segment(c, d, a)) ||
+         (o4 == 0 && on_segment(c, d, b));
 }
 
 double segment_distance(const Vector2d& a, const Vector2d& b, const Vector2d& p) {
@@ -56,17 +56,13 @@ struct Edge {
   Vector2d a, b;
 };
 
-std::string ring_name(std::size_t ring) {
-  return ring == 0 ? "outer ring" : "hole " + std::to_string(ring - 1);
-}
+std::string ring_name(std::size_t ring) { return ring == 0 ? "outer ring" : "hole " + std::to_string(ring - 1); }
 
 void validate_ring(const Ring& ring, std::size_t r) {
   if (ring.size() < 3)
-    throw FormationError(ring_name(r) + ": needs at least 3 vertices, has " +
-                         std::to_string(ring.size()));
+    throw FormationError(ring_name(r) + ": needs at least 3 vertices, has " + std::to_string(ring.size()));
   for (std::size_t i = 0; i < ring.size(); ++i)
-    if (!ring[i].allFinite())
-      throw FormationError(ring_name(r) + ": vertex " + std::to_string(i) + " is not finite");
+    if (!ring[i].allFinite()) throw FormationError(ring_name(r) + ": vertex " + std::to_string(i) + " is not finite");
   // All vertices on one line (or one point): nothing else can be said about such a ring.
   std::size_t far = 0;
   for (std::size_t i = 1; i < ring.size(); ++i)
@@ -97,8 +93,7 @@ double area(const Region& region) {
 bool contains(const Region& region, const Vector2d& p) {
   bool inside = false;
   for_each_edge(region, [&](const Vector2d& a, const Vector2d& b) {
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
       inside = !inside;
   });
   return inside;
@@ -106,9 +101,7 @@ bool contains(const Region& region, const Vector2d& p) {
 
 double boundary_distance(const Region& region, const Vector2d& p) {
   double d = std::numeric_limits<double>::infinity();
-  for_each_edge(region, [&](const Vector2d& a, const Vector2d& b) {
-    d = std::min(d, segment_distance(a, b, p));
-  });
+  for_each_edge(region, [&](const Vector2d& a, const Vector2d& b) { d = std::min(d, segment_distance(a, b, p)); });
   return d;
 }
 
@@ -136,11 +129,10 @@ void validate(const Region& region) {
         bad = segments_meet(p.a, p.b, q.a, q.b);
       }
       if (bad)
-        throw FormationError(
-            p.ring == q.ring
-                ? ring_name(p.ring) + ": self-intersecting (edges " + std::to_string(p.index) +
-                      " and " + std::to_string(q.index) + " meet)"
-                : ring_name(p.ring) + " and " + ring_name(q.ring) + " intersect");
+        throw FormationError(p.ring == q.ring
+                                 ? ring_name(p.ring) + ": self-intersecting (edges " + std::to_string(p.index) +
+                                       " and " + std::to_string(q.index) + " meet)"
+                                 : ring_name(p.ring) + " and " + ring_name(q.ring) + " intersect");
     }
   }
   const Region outer_only{region.outer, {}};
@@ -201,12 +193,8 @@ Circle min_enclosing_circle(const std::vector<Vector2d>& points) {
   std::mt19937 rng(12345);
   for (std::size_t i = p.size(); i > 1; --i) std::swap(p[i - 1], p[rng() % i]);
 
-  auto inside = [](const Circle& c, const Vector2d& q) {
-    return (q - c.centre).norm() <= c.radius * (1 + 1e-12);
-  };
-  auto diameter = [](const Vector2d& a, const Vector2d& b) {
-    return Circle{0.5 * (a + b), 0.5 * (a - b).norm()};
-  };
+  auto inside = [](const Circle& c, const Vector2d& q) { return (q - c.centre).norm() <= c.radius * (1 + 1e-12); };
+  auto diameter = [](const Vector2d& a, const Vector2d& b) { return Circle{0.5 * (a + b), 0.5 * (a - b).norm()}; };
   auto circumcircle = [&](const Vector2d& a, const Vector2d& b, const Vector2d& q) {
     const Vector2d u = b - a, w = q - a;
     const double d = 2 * cross(u, w);

@@ -43,8 +43,7 @@ void validate(const Region& region);
 // Points c + ((i + offset)·h, (j + offset)·h) of the axis-aligned lattice centred on the region's
 // bounding-box centre c (so symmetric shapes get symmetric point sets) that lie inside the region
 // at least `margin` from its boundary, ordered row by row (y, then x). offset = 0 puts a point on c.
-std::vector<Eigen::Vector2d> lattice_points(const Region& region, double h, double offset,
-                                            double margin);
+std::vector<Eigen::Vector2d> lattice_points(const Region& region, double h, double offset, double margin);
 
 // Smallest circle containing all points (Welzl, deterministic order). Throws if `points` is empty.
 Circle min_enclosing_circle(const std::vector<Eigen::Vector2d>& points);

@@ -25,7 +25,9 @@ class BucketGrid {
         nx_(std::max(1, static_cast<int>(std::ceil(box.sizes().x() / cell)))),
         ny_(std::max(1, static_cast<int>(std::ceil(box.sizes().y() / cell)))) {}
 
-  int bucket(const Vector2d& p) const { return coord(p.y() - origin_.y(), ny_) * nx_ + coord(p.x() - origin_.x(), nx_); }
+  int bucket(const Vector2d& p) const {
+    return coord(p.y() - origin_.y(), ny_) * nx_ + coord(p.x() - origin_.x(), nx_);
+  }
 
   void rebuild(const std::vector<Vector2d>& points) {  // counting sorts keep index order
     const int buckets = nx_ * ny_;
@@ -220,7 +222,7 @@ class Sampling {
   std::vector<double> weight_;
   std::optional<BucketGrid> buckets_;
   std::vector<int> sample_bucket_, owner_;
-  std::vector<double> bound_;        // per sample: lower bound of the distance to other generators
+  std::vector<double> bound_;       // per sample: lower bound of the distance to other generators
   std::vector<Vector2d> previous_;  // generators of the last partition
   std::vector<double> mass_;
   std::vector<Vector2d> moment_;
@@ -272,8 +274,7 @@ Cvt iterate(const Region& region, Sampling& sampling, std::vector<Vector2d> seed
 
 Cvt lloyd(const Region& region, int n, const LloydParams& params) {
   if (n < 1) throw FormationError("Lloyd needs at least one agent, got " + std::to_string(n));
-  if (params.samples_per_agent < 1 || params.min_samples < 1 || !(params.tolerance >= 0) ||
-      params.max_iterations < 0)
+  if (params.samples_per_agent < 1 || params.min_samples < 1 || !(params.tolerance >= 0) || params.max_iterations < 0)
     throw FormationError("Lloyd parameters: samples must be >= 1, tolerance and iterations >= 0");
   Sampling sampling(region, n, params);
   std::optional<Cvt> best;

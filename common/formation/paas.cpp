@@ -161,11 +161,11 @@ double min_spacing(const Formation& formation) {
   return d;
 }
 
-Assignment assign(Formation formation, const std::vector<int>& agents,
-                  const std::vector<Vector3d>& positions, const DvsState& dvs) {
+Assignment assign(Formation formation, const std::vector<int>& agents, const std::vector<Vector3d>& positions,
+                  const DvsState& dvs) {
   if (agents.size() != positions.size())
-    throw FormationError(std::to_string(agents.size()) + " agents but " +
-                         std::to_string(positions.size()) + " positions");
+    throw FormationError(std::to_string(agents.size()) + " agents but " + std::to_string(positions.size()) +
+                         " positions");
   check_ids(agents);
   for (std::size_t i = 0; i < agents.size(); ++i)
     if (!positions[i].allFinite())
@@ -192,9 +192,8 @@ Assignment assign(Formation formation, const std::vector<int>& agents,
   return out;
 }
 
-Assignment solve_paas(const Shape& shape, const std::vector<int>& agents,
-                      const std::vector<Vector3d>& positions, const DvsState& dvs,
-                      const FormationParams& params) {
+Assignment solve_paas(const Shape& shape, const std::vector<int>& agents, const std::vector<Vector3d>& positions,
+                      const DvsState& dvs, const FormationParams& params) {
   return assign(make_formation(shape, static_cast<int>(agents.size()), params), agents, positions, dvs);
 }
 
@@ -273,10 +272,12 @@ const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, cons
   std::string counts;
   for (const LayerSummary& l : assignment_->layers) counts += (counts.empty() ? "" : ", ") + std::to_string(l.count);
   double motion = 0;  // the minimized objective, Σ‖slot − p_i‖²
-  for (const Slot& s : assignment_->slots) motion += (slot_world(*assignment_, s, dvs) - agents_.at(s.agent)).squaredNorm();
-  spdlog::info("paas: assignment {}: {} agents on '{}', r = {:.3f} m, l_min = {:.4f}, agents per layer [{}], "
-               "total squared motion {:.3f} m²",
-               assignment_->seq, ids.size(), shape_.name(), assignment_->r, assignment_->l_min, counts, motion);
+  for (const Slot& s : assignment_->slots)
+    motion += (slot_world(*assignment_, s, dvs) - agents_.at(s.agent)).squaredNorm();
+  spdlog::info(
+      "paas: assignment {}: {} agents on '{}', r = {:.3f} m, l_min = {:.4f}, agents per layer [{}], "
+      "total squared motion {:.3f} m²",
+      assignment_->seq, ids.size(), shape_.name(), assignment_->r, assignment_->l_min, counts, motion);
   return *assignment_;
 }
 

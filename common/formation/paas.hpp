@@ -52,11 +52,11 @@ struct Slot {
 };
 
 struct Formation {
-  double r0 = 1.0;     // reference scale of the offsets
-  double r = 0.0;      // DVS scale for this count: circumscribed radius [m]
-  double l_min = 0.0;  // minimum (weighted) slot distance at scale r0
-  double l_s = 0.0;    // safety spacing [m]
-  double energy = 0.0; // total discrete CVT energy of the layers (unit-circumradius coordinates)
+  double r0 = 1.0;      // reference scale of the offsets
+  double r = 0.0;       // DVS scale for this count: circumscribed radius [m]
+  double l_min = 0.0;   // minimum (weighted) slot distance at scale r0
+  double l_s = 0.0;     // safety spacing [m]
+  double energy = 0.0;  // total discrete CVT energy of the layers (unit-circumradius coordinates)
   std::vector<LayerSummary> layers;
   std::vector<Slot> slots;  // layer by layer
 };
@@ -100,13 +100,12 @@ double min_spacing(const Formation& formation);
 // With more slots than agents some slots keep agent -1; with more agents some get no slot.
 // Slots are returned sorted by agent id (unassigned last). Throws FormationError on bad input
 // (non-finite position or DVS state, α or r ≤ 0, repeated or negative id, size mismatch).
-Assignment assign(Formation formation, const std::vector<int>& agents,
-                  const std::vector<Eigen::Vector3d>& positions, const DvsState& dvs = {});
+Assignment assign(Formation formation, const std::vector<int>& agents, const std::vector<Eigen::Vector3d>& positions,
+                  const DvsState& dvs = {});
 
 // Full PAAS for n = agents.size(): make_formation + assign.
-Assignment solve_paas(const Shape& shape, const std::vector<int>& agents,
-                      const std::vector<Eigen::Vector3d>& positions, const DvsState& dvs = {},
-                      const FormationParams& params = {});
+Assignment solve_paas(const Shape& shape, const std::vector<int>& agents, const std::vector<Eigen::Vector3d>& positions,
+                      const DvsState& dvs = {}, const FormationParams& params = {});
 
 struct SwarmEvent {
   enum class Kind { Join, Leave };
@@ -114,7 +113,7 @@ struct SwarmEvent {
   Kind kind = Kind::Join;
   std::vector<int> agents;
   std::vector<Eigen::Vector3d> positions;  // Join only: where each new agent is
-  std::string reason;                      // why, for people and for kReasonPlannerLost
+  std::string reason{};                    // why, for people and for kReasonPlannerLost
 };
 
 // SwarmEvent::reason of a LEAVE that dg-paas inferred from a drone's silence: the drone may still

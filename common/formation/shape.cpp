@@ -36,8 +36,7 @@ Ring heart() {  // the classic 16 sin^3 t heart curve; the notch at the top is a
   for (int k = 0; k < samples; ++k) {
     const double t = 2 * M_PI * k / samples;
     const double s = std::sin(t);
-    ring.emplace_back(16 * s * s * s,
-                      13 * std::cos(t) - 5 * std::cos(2 * t) - 2 * std::cos(3 * t) - std::cos(4 * t));
+    ring.emplace_back(16 * s * s * s, 13 * std::cos(t) - 5 * std::cos(2 * t) - 2 * std::cos(3 * t) - std::cos(4 * t));
   }
   return ring;
 }
@@ -70,8 +69,7 @@ Ring parse_ring(const util::Yaml& y) {
 Region parse_region(const util::Yaml& y) {
   Region region{parse_ring(y["polygon"]), {}};
   if (y.has("holes"))
-    for (std::size_t h = 0; h < y["holes"].size(); ++h)
-      region.holes.push_back(parse_ring(y["holes"].at(h)));
+    for (std::size_t h = 0; h < y["holes"].size(); ++h) region.holes.push_back(parse_ring(y["holes"].at(h)));
   try {
     validate(region);
   } catch (const FormationError& e) {
@@ -91,8 +89,7 @@ Shape make_shape(std::string name, std::vector<ShapeLayer> layers, const util::Y
 
 }  // namespace
 
-Shape::Shape(std::string name, std::vector<ShapeLayer> layers)
-    : name_(std::move(name)), layers_(std::move(layers)) {
+Shape::Shape(std::string name, std::vector<ShapeLayer> layers) : name_(std::move(name)), layers_(std::move(layers)) {
   if (layers_.empty()) throw FormationError("shape '" + name_ + "' has no layers");
   std::vector<Vector2d> vertices;
   double z_lo = layers_[0].z, z_hi = layers_[0].z;
@@ -122,7 +119,7 @@ Shape::Shape(std::string name, std::vector<ShapeLayer> layers)
 }
 
 const std::vector<std::string>& builtin_shape_names() {
-  static const std::vector<std::string> names{"triangle", "square",  "pentagram", "heart",
+  static const std::vector<std::string> names{"triangle", "square",   "pentagram", "heart",
                                               "hexagon",  "diamond4", "frustum"};
   return names;
 }
@@ -139,8 +136,7 @@ Shape builtin_shape(const std::string& name, double d_z) {
   throw FormationError("unknown built-in shape '" + name + "' (built-ins: " + builtin_list() + ")");
 }
 
-std::vector<ShapeLayer> slice_frustum(const Region& base, double top_scale, double height,
-                                      double d_z) {
+std::vector<ShapeLayer> slice_frustum(const Region& base, double top_scale, double height, double d_z) {
   if (!(d_z > 0) || !std::isfinite(d_z)) throw FormationError("layer spacing d_z must be > 0");
   if (!(height >= 0) || !std::isfinite(height)) throw FormationError("height must be >= 0");
   if (!(top_scale >= 0) || !std::isfinite(top_scale)) throw FormationError("top_scale must be >= 0");
@@ -179,8 +175,7 @@ Shape parse_shape(const util::Yaml& doc, double d_z) {
     solid["kind"].fail("expected frustum or prism, got '" + kind + "'");
   const double top_scale = kind == "frustum" ? solid["top_scale"].as<double>() : 1.0;
   try {
-    return make_shape(name, slice_frustum(parse_region(solid), top_scale,
-                                          solid["height"].as<double>(), d_z), solid);
+    return make_shape(name, slice_frustum(parse_region(solid), top_scale, solid["height"].as<double>(), d_z), solid);
   } catch (const FormationError& e) {
     solid.fail(e.what());
   }
@@ -188,8 +183,7 @@ Shape parse_shape(const util::Yaml& doc, double d_z) {
 
 Shape load_shape(const std::string& name_or_path, double d_z) {
   const auto& names = builtin_shape_names();
-  if (std::find(names.begin(), names.end(), name_or_path) != names.end())
-    return builtin_shape(name_or_path, d_z);
+  if (std::find(names.begin(), names.end(), name_or_path) != names.end()) return builtin_shape(name_or_path, d_z);
   if (!std::ifstream(name_or_path))
     throw FormationError("'" + name_or_path + "' is neither a built-in shape (" + builtin_list() +
                          ") nor a readable file");

@@ -48,11 +48,9 @@ class Shape {
   const std::string& name() const { return name_; }
   const std::vector<ShapeLayer>& layers() const { return layers_; }
   const Region& unit_region(std::size_t layer) const { return unit_[layer]; }  // normalized
-  const Circle& circumcircle() const { return circle_; }                      // shape units
+  const Circle& circumcircle() const { return circle_; }                       // shape units
   double z_centre() const { return z_centre_; }  // mid-height: layer offsets are z - z_centre
-  Eigen::Vector2d to_shape(const Eigen::Vector2d& unit) const {
-    return circle_.centre + circle_.radius * unit;
-  }
+  Eigen::Vector2d to_shape(const Eigen::Vector2d& unit) const { return circle_.centre + circle_.radius * unit; }
 
  private:
   std::string name_;
@@ -67,8 +65,7 @@ Shape builtin_shape(const std::string& name, double d_z = kDefaultLayerSpacing);
 
 // Slices of a solid whose cross-section at height t is `base` scaled by 1 + (top_scale - 1)·t/height
 // about the origin, taken at t = 0, d_z, 2·d_z, ... <= height. top_scale = 1 is a prism.
-std::vector<ShapeLayer> slice_frustum(const Region& base, double top_scale, double height,
-                                      double d_z);
+std::vector<ShapeLayer> slice_frustum(const Region& base, double top_scale, double height, double d_z);
 
 // A shape document as described above; geometry errors are reported as ConfigError at their key.
 Shape parse_shape(const util::Yaml& doc, double d_z = kDefaultLayerSpacing);

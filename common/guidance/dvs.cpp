@@ -49,12 +49,12 @@ Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Dvs
   return p;
 }
 
-Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs,
-                                std::int64_t t_ns) {
+Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs, std::int64_t t_ns) {
   return slot_positions(formation, formation::dvs_at(dvs, t_ns));
 }
 
-std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const std::map<int, Eigen::Vector3d>& positions) {
+std::optional<Vector5d> fit_sigma(const formation::Formation& formation,
+                                  const std::map<int, Eigen::Vector3d>& positions) {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;  // (position, offset p_ic)
   for (const auto& slot : formation.slots)
     if (auto it = positions.find(slot.agent); it != positions.end()) pairs.emplace_back(it->second, slot.offset);
@@ -117,8 +117,8 @@ std::vector<std::pair<int, int>> neighbour_pairs(const formation::Formation& for
   return pairs;
 }
 
-double slot_spacing(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs,
-                    double r, double alpha) {
+double slot_spacing(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs, double r,
+                    double alpha) {
   const Eigen::Vector3d gain = Dvs{Eigen::Vector3d::Zero(), r, alpha}.gain(formation.r0);
   double d = std::numeric_limits<double>::infinity();
   for (const auto& [i, j] : pairs)

@@ -16,7 +16,7 @@
 namespace dg::guidance {
 
 using formation::Dvs;
-using Vector5d = Dvs::Vector;                        // sigma, or one of its derivatives or gradients
+using Vector5d = Dvs::Vector;                         // sigma, or one of its derivatives or gradients
 using DvsHead = Eigen::Matrix<double, Dvs::kDim, 3>;  // columns sigma, sigma', sigma'' (a MINCO head/tail)
 // The rows of r and alpha, for the code that works on sigma and its gradients as vectors (the optimizer).
 inline constexpr int kR = Dvs::kR, kAlpha = Dvs::kAlpha;
@@ -51,14 +51,14 @@ Eigen::Matrix<double, 3, Dvs::kDim> slot_jacobian(const Dvs& dvs, const Eigen::V
 // All slots of the formation (in slot order), 3 x n.
 Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const Dvs& dvs);
 // All slots at the absolute time t_ns on a 5-D DVS trajectory (clamped to its time span).
-Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs,
-                                std::int64_t t_ns);
+Eigen::Matrix3Xd slot_positions(const formation::Formation& formation, const traj::Trajectory& dvs, std::int64_t t_ns);
 
 // Where the formation is before there is a DVS: sigma (p_W, r, alpha = 1) whose undeformed slots
 // best fit the agents' positions (agent id -> position) in least squares over x and y; z from the
 // mean offset. Empty if no assigned agent has a position; r falls back to the formation's own when
 // the positions carry no spread.
-std::optional<Vector5d> fit_sigma(const formation::Formation& formation, const std::map<int, Eigen::Vector3d>& positions);
+std::optional<Vector5d> fit_sigma(const formation::Formation& formation,
+                                  const std::map<int, Eigen::Vector3d>& positions);
 
 // Where the next plan starts: the last plan's state at t_ns (so the agents see no jump), or without
 // one the formation fitted to the agents' positions, moving at the mean of their `velocities` (at
@@ -82,7 +82,7 @@ std::vector<Eigen::Vector2d> hull_corners(const formation::Formation& formation)
 inline constexpr double kMaxStretch = 2.5;
 std::vector<std::pair<int, int>> neighbour_pairs(const formation::Formation& formation);
 // Smallest 3-D distance over the given slot pairs at scale r and stretch alpha; +inf without pairs.
-double slot_spacing(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs,
-                    double r, double alpha);
+double slot_spacing(const formation::Formation& formation, const std::vector<std::pair<int, int>>& pairs, double r,
+                    double alpha);
 
 }  // namespace dg::guidance

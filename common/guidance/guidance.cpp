@@ -53,12 +53,14 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
     const Eigen::Matrix3Xd slots = slot_positions(formation, sigma);
     for (int i = 0; i < n_slots; ++i) {
       if (env) c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
-      for (int j = i + 1; j < n_slots; ++j) c.min_spacing = std::min(c.min_spacing, (slots.col(i) - slots.col(j)).norm());
+      for (int j = i + 1; j < n_slots; ++j)
+        c.min_spacing = std::min(c.min_spacing, (slots.col(i) - slots.col(j)).norm());
     }
     const GainRates rx = gain_rates(gain_x(sigma.r, sigma.alpha), vel.r, vel.alpha, acc.r, acc.alpha);
     const GainRates ry = gain_rates(gain_y(sigma.r, sigma.alpha), vel.r, vel.alpha, acc.r, acc.alpha);
     for (const Eigen::Vector2d& corner : corners) {
-      c.max_speed = std::max(c.max_speed, (vel.p_W + Eigen::Vector3d(rx.d1 * corner.x(), ry.d1 * corner.y(), 0)).norm());
+      c.max_speed =
+          std::max(c.max_speed, (vel.p_W + Eigen::Vector3d(rx.d1 * corner.x(), ry.d1 * corner.y(), 0)).norm());
       c.max_acc = std::max(c.max_acc, (acc.p_W + Eigen::Vector3d(rx.d2 * corner.x(), ry.d2 * corner.y(), 0)).norm());
     }
   }
@@ -117,8 +119,7 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
                 std::to_string(st.rejected_sidestep) + " cannot step around them; " +
                 std::to_string(st.rejected_spacing) + " variants break l_s)");
   }
-  const double allowed =
-      in.env ? std::min(clearance - params_.graze_slack, slot_clearance(a, current, *in.env)) : 0.0;
+  const double allowed = in.env ? std::min(clearance - params_.graze_slack, slot_clearance(a, current, *in.env)) : 0.0;
   try {
     // The time weight sets how hard the plan pushes against the speed limit; while the formation
     // waits for a member it must not push against the lowered one.
@@ -147,7 +148,8 @@ DvsPlan Guidance::plan(const GuidanceInput& in) {
     // far below them (through zero, seen once in the gap benchmark) the plan is numerically broken.
     if (c.min_r < 0.25 * std::min(current.r, primitive->r) || c.min_alpha < 0.25 / kMaxStretch) {
       out.diagnostics = planned.diagnostics;
-      return hold("optimized DVS collapses (r " + std::to_string(c.min_r) + " m, alpha " + std::to_string(c.min_alpha) + ")");
+      return hold("optimized DVS collapses (r " + std::to_string(c.min_r) + " m, alpha " + std::to_string(c.min_alpha) +
+                  ")");
     }
     if (grazes(planned)) {
       out.diagnostics = planned.diagnostics;
@@ -190,8 +192,8 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
     q.col(k - 1) = Dvs{from.p_W + (to.p_W - from.p_W) * k / M, primitive.r, primitive.alpha}.to_vector();
   Eigen::VectorXd T = Eigen::VectorXd::Constant(M, std::max(0.3, length / M / (0.5 * v_max)));
   // Warm start: the rest of the last plan, resampled onto M pieces, when it followed the same primitive.
-  if (warm && last_ && last_->primitive && last_->primitive->yaw == primitive.yaw && last_->primitive->pitch == primitive.pitch &&
-      last_->primitive->variant == primitive.variant) {
+  if (warm && last_ && last_->primitive && last_->primitive->yaw == primitive.yaw &&
+      last_->primitive->pitch == primitive.pitch && last_->primitive->variant == primitive.variant) {
     const traj::Trajectory& prev = last_->trajectory;
     const double t0 = prev.local_time(in.start_ns), remaining = prev.duration() - t0;
     if (t0 >= 0.0 && remaining > 0.1 * M) {
@@ -230,7 +232,8 @@ DvsPlan Guidance::optimize(const GuidanceInput& in, const Primitive& primitive, 
   // The bounds are penalties: for a baseline's fixed degree of freedom, stiff enough that the time
   // weight in use (the launch gain raises it) cannot buy speed by bending it.
   OptimizerParams bounded = optimizer;
-  if (!deform.scale || !deform.affine) bounded.w_bounds *= 100.0 * std::max(1.0, optimizer.w_time / params_.optimizer.w_time);
+  if (!deform.scale || !deform.affine)
+    bounded.w_bounds *= 100.0 * std::max(1.0, optimizer.w_time / params_.optimizer.w_time);
   // The first guess's pieces take as long as a cruise at half the speed limit, which is many seconds
   // while the formation waits for a member (wait_floor). From a state that still accelerates, such
   // a long quintic swings r or alpha through zero, where the cost is undefined: up to 3 times, the

@@ -30,8 +30,8 @@ struct GuidanceParams {
   SearchParams search;
   Deformation deform;  // all on: DVS; off: the gap benchmark's baselines (search.hpp)
   OptimizerParams optimizer;
-  double r_agent = 0.2;          // r_a
-  double margin;           // slots keep r_a + margin from obstacles
+  double r_agent = 0.2;  // r_a
+  double margin;         // slots keep r_a + margin from obstacles
   // m a finished plan may dip under r_a + margin and still be flown (the agents keep r_a from
   // obstacles on their own). A DVS already under it must not get closer still.
   double graze_slack;
@@ -53,7 +53,7 @@ struct GuidanceParams {
 };
 
 struct GuidanceInput {
-  std::int64_t start_ns = 0;  // the plan starts here (slightly in the future: compute + link delay)
+  std::int64_t start_ns = 0;        // the plan starts here (slightly in the future: compute + link delay)
   DvsHead state = DvsHead::Zero();  // sigma, sigma', sigma'' at start_ns (e.g. state_at(last plan))
   const formation::Assignment* assignment = nullptr;
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
@@ -83,8 +83,8 @@ enum class PlanStatus {
 
 struct DvsPlan {
   PlanStatus status = PlanStatus::Hold;
-  std::string reason;             // why it holds
-  traj::Trajectory trajectory;    // 5-D sigma(t) from start_ns; empty only for a non-finite state
+  std::string reason;           // why it holds
+  traj::Trajectory trajectory;  // 5-D sigma(t) from start_ns; empty only for a non-finite state
   std::uint64_t assignment_seq = 0;
   std::optional<Primitive> primitive;
   struct Diagnostics {

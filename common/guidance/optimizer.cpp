@@ -46,8 +46,8 @@ double DvsObjective::Context::density(const traj::Sample& s, traj::SampleGrad& g
   const Gain gx = gain_x(r, alpha), gy = gain_y(r, alpha);
   double cost = 0.0;
 
-  // Contour points (the hull's corners) p_j = p_W + (g_x c_x, g_y c_y, z): velocity v_W + (g_x' c_x, g_y' c_y, 0), likewise
-  // acceleration. The partials w.r.t. the gains' rates are summed first and chained once.
+  // Contour points (the hull's corners) p_j = p_W + (g_x c_x, g_y c_y, z): velocity v_W + (g_x' c_x, g_y' c_y, 0),
+  // likewise acceleration. The partials w.r.t. the gains' rates are summed first and chained once.
   const GainRates rx = gain_rates(gx, rate.r, rate.alpha, accel.r, accel.alpha);
   const GainRates ry = gain_rates(gy, rate.r, rate.alpha, accel.r, accel.alpha);
   const double v2 = limits.v_max * limits.v_max, a2 = limits.a_max * limits.a_max, wd = params.w_dynamics;
@@ -119,21 +119,23 @@ double DvsObjective::Context::density(const traj::Sample& s, traj::SampleGrad& g
 }
 
 DvsObjective::DvsObjective(const DvsHead& head, const DvsHead& tail, int pieces, const DvsLimits& limits,
-                           const formation::Formation& formation, const Environment* env,
-                           const OptimizerParams& params)
+                           const formation::Formation& formation, const Environment* env, const OptimizerParams& params)
     : scale_(params.w_energy.cwiseSqrt()),
       context_([&] {
-        if (!(params.w_energy.array() > 0.0).all()) throw std::invalid_argument("DvsObjective: jerk weights must be > 0");
-        if (!(limits.v_max > 0.0) || !(limits.a_max > 0.0)) throw std::invalid_argument("DvsObjective: v_max, a_max must be > 0");
+        if (!(params.w_energy.array() > 0.0).all())
+          throw std::invalid_argument("DvsObjective: jerk weights must be > 0");
+        if (!(limits.v_max > 0.0) || !(limits.a_max > 0.0))
+          throw std::invalid_argument("DvsObjective: v_max, a_max must be > 0");
         if (!(formation.r0 > 0.0)) throw std::invalid_argument("DvsObjective: formation r0 must be > 0");
-        return std::make_shared<const Context>(Context{scale_, limits, params, &formation, env,
-                                                       limits.l_s > 0.0 ? neighbour_pairs(formation)
-                                                                        : std::vector<std::pair<int, int>>{},
-                                                       hull_corners(formation)});
+        return std::make_shared<const Context>(
+            Context{scale_, limits, params, &formation, env,
+                    limits.l_s > 0.0 ? neighbour_pairs(formation) : std::vector<std::pair<int, int>>{},
+                    hull_corners(formation)});
       }()),
       minco_(scale_.asDiagonal() * head, scale_.asDiagonal() * tail, pieces, params.w_time,
-             traj::SampledPenalty(params.samples_per_piece,
-                                  {[c = context_](const traj::Sample& s, traj::SampleGrad& g) { return c->density(s, g); }})) {}
+             traj::SampledPenalty(
+                 params.samples_per_piece,
+                 {[c = context_](const traj::Sample& s, traj::SampleGrad& g) { return c->density(s, g); }})) {}
 
 Eigen::VectorXd DvsObjective::pack(const Eigen::MatrixXd& q, const Eigen::VectorXd& T) const {
   return minco_.pack(scale_.asDiagonal() * q, T);
@@ -144,9 +146,8 @@ traj::Trajectory DvsObjective::trajectory(const Eigen::VectorXd& x, std::int64_t
   return traj::Trajectory(t0_ns, scaled.durations(), scaled.coeffs() * scale_.cwiseInverse().asDiagonal());
 }
 
-DvsSolution optimize_dvs(const DvsHead& head, const DvsHead& tail, const Eigen::MatrixXd& q0,
-                         const Eigen::VectorXd& T0, const DvsLimits& limits,
-                         const formation::Formation& formation, const Environment* env,
+DvsSolution optimize_dvs(const DvsHead& head, const DvsHead& tail, const Eigen::MatrixXd& q0, const Eigen::VectorXd& T0,
+                         const DvsLimits& limits, const formation::Formation& formation, const Environment* env,
                          const OptimizerParams& params, std::int64_t t0_ns) {
   DvsObjective f(head, tail, static_cast<int>(T0.size()), limits, formation, env, params);
   Eigen::VectorXd x = f.pack(q0, T0);

@@ -26,11 +26,11 @@ namespace dg::guidance {
 
 // The inequality constraints, in the values the penalties enforce (callers add their own slack).
 struct DvsLimits {
-  double v_max = 2.0, a_max = 7.0;     // contour points
-  double r_min = 0.0, r_max = 1e9;     // scale bounds
+  double v_max = 2.0, a_max = 7.0;  // contour points
+  double r_min = 0.0, r_max = 1e9;  // scale bounds
   double alpha_min = 1.0 / kMaxStretch, alpha_max = kMaxStretch;
-  double l_s = 0.0;                    // slot spacing (0: unchecked)
-  double clearance = 0.0;              // slot distance to obstacles (used only with an environment)
+  double l_s = 0.0;        // slot spacing (0: unchecked)
+  double clearance = 0.0;  // slot distance to obstacles (used only with an environment)
   // The shape (r, alpha) the DVS is pulled towards all along, by w_shape ((r / r* - 1)^2 + (alpha - alpha*)^2);
   // none: no pull.
   std::optional<Eigen::Vector2d> shape;
@@ -74,9 +74,8 @@ struct DvsSolution {
 
 // Minimizes from the initial waypoints q0 (5 x (M-1)) and durations T0 (M); the trajectory is
 // stamped t0_ns.
-DvsSolution optimize_dvs(const DvsHead& head, const DvsHead& tail, const Eigen::MatrixXd& q0,
-                         const Eigen::VectorXd& T0, const DvsLimits& limits,
-                         const formation::Formation& formation, const Environment* env,
+DvsSolution optimize_dvs(const DvsHead& head, const DvsHead& tail, const Eigen::MatrixXd& q0, const Eigen::VectorXd& T0,
+                         const DvsLimits& limits, const formation::Formation& formation, const Environment* env,
                          const OptimizerParams& params, std::int64_t t0_ns);
 
 }  // namespace dg::guidance

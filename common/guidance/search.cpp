@@ -62,13 +62,13 @@ double tightest_scale(const formation::Formation& formation, const std::vector<s
 }
 
 std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, const Eigen::Vector3d& goal,
-                                                 const formation::Formation& formation, double l_s,
-                                                 double clearance, const Environment* env) {
+                                                 const formation::Formation& formation, double l_s, double clearance,
+                                                 const Environment* env) {
   stats_ = {};
   const double goal_distance = (goal - p_W).norm();
   const double length = std::min(params_.horizon + params_.horizon_per_r * formation.r, goal_distance);
-  const Eigen::Vector3d goal_dir = goal_distance > 1e-9 ? Eigen::Vector3d((goal - p_W) / goal_distance)
-                                                        : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d goal_dir =
+      goal_distance > 1e-9 ? Eigen::Vector3d((goal - p_W) / goal_distance) : Eigen::Vector3d::UnitX();
   const double yaw0 = std::atan2(goal_dir.y(), goal_dir.x()), pitch0 = std::asin(std::clamp(goal_dir.z(), -1.0, 1.0));
 
   const std::vector<std::pair<int, int>> pairs = neighbour_pairs(formation);
@@ -77,7 +77,8 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
   for (double alpha : deform_.affine ? params_.alphas : undeformed) {
     for (double k : deform_.scale ? params_.scales : undeformed) variants.push_back({k * formation.r, alpha});
     if (deform_.scale)
-      variants.push_back({tightest_scale(formation, pairs, alpha, (1.0 + params_.spacing_slack) * l_s, formation.r), alpha});
+      variants.push_back(
+          {tightest_scale(formation, pairs, alpha, (1.0 + params_.spacing_slack) * l_s, formation.r), alpha});
   }
   double z_half = 0.5 * l_s;  // the body's vertical half-extent: z never scales
   for (const formation::Slot& slot : formation.slots) z_half = std::max(z_half, std::abs(slot.offset.z()) + 0.5 * l_s);
@@ -98,7 +99,8 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
   // Smallest slot distance to obstacles for the DVS `dvs`.
   auto slot_distance = [&](const Dvs& dvs) {
     double d = std::numeric_limits<double>::infinity();
-    for (const formation::Slot& slot : formation.slots) d = std::min(d, env->distance(dvs.slot(slot.offset, formation.r0)));
+    for (const formation::Slot& slot : formation.slots)
+      d = std::min(d, env->distance(dvs.slot(slot.offset, formation.r0)));
     return d;
   };
   // Slots keep clearance + clearance_slack along the primitive, or at least what they have at its
@@ -136,8 +138,8 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
   auto valid_sidestep = [&](const Primitive& c) {
     if (!env) return true;
     const Eigen::Vector3d flat(c.direction.x(), c.direction.y(), 0.0);
-    const Eigen::Vector3d side = flat.norm() > 1e-6 ? Eigen::Vector3d(-flat.y(), flat.x(), 0.0).normalized()
-                                                    : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d side =
+        flat.norm() > 1e-6 ? Eigen::Vector3d(-flat.y(), flat.x(), 0.0).normalized() : Eigen::Vector3d::UnitY();
     const int n = static_cast<int>(formation.slots.size());
     const int steps = std::max(1, static_cast<int>(std::ceil(length / params_.sidestep_sample)));
     double limit = params_.max_sidestep_fraction * n;
@@ -145,7 +147,8 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
     for (int k = 0; k <= steps; ++k) {
       const bool end = k == steps && c.to_goal;
       const Eigen::Vector3d centre = end ? c.end : Eigen::Vector3d(p_W + length * k / steps * c.direction);
-      const Eigen::Matrix3Xd slots = slot_positions(formation, end ? Dvs{centre, formation.r, 1.0} : Dvs{centre, c.r, c.alpha});
+      const Eigen::Matrix3Xd slots =
+          slot_positions(formation, end ? Dvs{centre, formation.r, 1.0} : Dvs{centre, c.r, c.alpha});
       blocked.clear();
       for (int i = 0; i < n; ++i)
         if (env->distance(slots.col(i)) < clearance) blocked.push_back(i);
@@ -178,7 +181,8 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
         c.yaw = static_cast<int>(i);
         c.pitch = static_cast<int>(j);
         c.variant = static_cast<int>(v);
-        c.direction = Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+        c.direction =
+            Eigen::Vector3d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
         c.to_goal = params_.yaw_deg[i] == 0.0 && params_.pitch_deg[j] == 0.0 && length == goal_distance;
         c.end = c.to_goal ? goal : Eigen::Vector3d(p_W + length * c.direction);
         c.r = var.r;

@@ -33,18 +33,18 @@ namespace dg::guidance {
 
 struct SearchParams {
   std::vector<double> yaw_deg, pitch_deg;  // the primitives' directions relative to the goal's, deg
-  std::vector<double> scales;  // r / r_a; the tightest spacing-safe r is added per alpha
+  std::vector<double> scales;              // r / r_a; the tightest spacing-safe r is added per alpha
   // alpha > 1 narrows the formation across y (x gain alpha s, y gain s / alpha), alpha < 1 along x.
   std::vector<double> alphas;
   double horizon;  // m, plus horizon_per_r * r: a large DVS needs longer to reshape
   double horizon_per_r;
-  double step;     // least advance of the slot check along a primitive, m: a dip below the
-                   // clearance shallower than step / 2 can slip between two checks
+  double step;  // least advance of the slot check along a primitive, m: a dip below the
+                // clearance shallower than step / 2 can slip between two checks
   double w_d, w_o, w_e;
   double hysteresis, hysteresis_floor;  // keep the last if cost <= best (1 + h) + floor
-  double clearance_slack;  // m the search adds to the slot clearance where it can
-  double spacing_slack;    // the tightest scale variant keeps (1 + this) l_s, capped at r_a
-  double sidestep;         // m, second tier (see above)
+  double clearance_slack;               // m the search adds to the slot clearance where it can
+  double spacing_slack;                 // the tightest scale variant keeps (1 + this) l_s, capped at r_a
+  double sidestep;                      // m, second tier (see above)
   double max_sidestep_fraction;
   double sidestep_spacing;
   double sidestep_sample;  // m between the second tier's checks along a primitive

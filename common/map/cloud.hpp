@@ -32,8 +32,7 @@ struct CloudStats {
 
   // Checks a cloud, counts the outcome and logs a rejection as a warning naming `who`: the first
   // one and then at every power-of-two count, so a faulty sender cannot flood the log.
-  CloudStatus admit(const Eigen::Vector3d& origin, const Points& points, std::size_t max_points,
-                    const char* who);
+  CloudStatus admit(const Eigen::Vector3d& origin, const Points& points, std::size_t max_points, const char* who);
 };
 
 }  // namespace dg::map

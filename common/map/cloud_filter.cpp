@@ -23,15 +23,14 @@ void check(const Eigen::Vector3d& origin, const Eigen::Vector3d& motion_dir, con
     throw std::invalid_argument("select_fov_cloud: fov_deg must be in (0, 360]");
   if (!(p.horizon > 0.0) || !std::isfinite(p.horizon) || !(p.voxel > 0.0) ||
       2.0 * p.horizon / p.voxel > kMaxVoxelsPerAxis)
-    throw std::invalid_argument(
-        "select_fov_cloud: need horizon > 0, voxel > 0 and 2 * horizon / voxel <= 1000");
+    throw std::invalid_argument("select_fov_cloud: need horizon > 0, voxel > 0 and 2 * horizon / voxel <= 1000");
   if (p.max_points == 0) throw std::invalid_argument("select_fov_cloud: max_points must be > 0");
 }
 
 }  // namespace
 
-Points select_fov_cloud(const Points& points, const Eigen::Vector3d& origin,
-                        const Eigen::Vector3d& motion_dir, const FovParams& params) {
+Points select_fov_cloud(const Points& points, const Eigen::Vector3d& origin, const Eigen::Vector3d& motion_dir,
+                        const FovParams& params) {
   check(origin, motion_dir, params);
   const Eigen::Vector3f o = origin.cast<float>();
   const Eigen::Vector3f axis = motion_dir.normalized().cast<float>();
@@ -61,8 +60,7 @@ Points select_fov_cloud(const Points& points, const Eigen::Vector3d& origin,
 
 CloudRateLimiter::CloudRateLimiter(const RateLimitParams& p) : params_(p) {
   if (p.min_interval_ns < 0 || p.window_ns <= 0 || p.window_points == 0)
-    throw std::invalid_argument(
-        "cloud rate limiter: need min_interval >= 0, window > 0 and window_points > 0");
+    throw std::invalid_argument("cloud rate limiter: need min_interval >= 0, window > 0 and window_points > 0");
 }
 
 bool CloudRateLimiter::admit(std::int64_t t_ns, std::size_t n) {

@@ -25,8 +25,8 @@ struct FovParams {
 // an even stride over the voxels so no part of the view is dropped wholesale. Deterministic;
 // non-finite points are dropped. Throws std::invalid_argument on a zero or non-finite motion_dir,
 // a non-finite origin or bad parameters.
-Points select_fov_cloud(const Points& points, const Eigen::Vector3d& origin,
-                        const Eigen::Vector3d& motion_dir, const FovParams& params);
+Points select_fov_cloud(const Points& points, const Eigen::Vector3d& origin, const Eigen::Vector3d& motion_dir,
+                        const FovParams& params);
 
 struct RateLimitParams {
   std::int64_t min_interval_ns = 100'000'000;  // 10 Hz

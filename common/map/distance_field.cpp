@@ -143,8 +143,8 @@ void envelopes(float* d, int lines, long s, int n, float far, Scratch& w) {
 
 // Squared distance to the nearest occupied centre, exact below `far` (cells²): an entry beyond it
 // cannot root a parabola that matters, and skipping those makes lines far from everything cheap.
-void outside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied,
-                 const std::vector<int>& count, float far, Scratch& w, std::vector<float>& d) {
+void outside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied, const std::vector<int>& count,
+                 float far, Scratch& w, std::vector<float>& d) {
   const int nx = g.size.x(), ny = g.size.y(), nz = g.size.z();
   const std::size_t plane = std::size_t(nx) * ny;
   x_pass(g, occupied, true, count, d);
@@ -156,8 +156,7 @@ void outside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupie
 }
 
 // Whether some occupied cell has all its face neighbours in the grid occupied.
-bool has_interior(const GridGeometry& g, const std::vector<std::uint8_t>& occupied,
-                  const std::vector<int>& count) {
+bool has_interior(const GridGeometry& g, const std::vector<std::uint8_t>& occupied, const std::vector<int>& count) {
   const int nx = g.size.x(), ny = g.size.y(), nz = g.size.z();
   const long step[3] = {1, nx, long(nx) * ny};
   for (int z = 0; z < nz; ++z)
@@ -182,8 +181,8 @@ bool has_interior(const GridGeometry& g, const std::vector<std::uint8_t>& occupi
 // neighbour, which makes its distance exactly 1. Otherwise the separable transform, by bounded
 // searches, skipping lines along y or z without an occupied cell (they are 0 throughout).
 // Returns false, leaving d as it was, when there is no interior: then every distance is 1.
-bool inside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied,
-                const std::vector<int>& count, Scratch& w, std::vector<float>& d) {
+bool inside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied, const std::vector<int>& count,
+                Scratch& w, std::vector<float>& d) {
   if (!has_interior(g, occupied, count)) return false;
   const int nx = g.size.x(), ny = g.size.y(), nz = g.size.z();
   const std::size_t plane = std::size_t(nx) * ny;
@@ -209,8 +208,7 @@ bool inside_edt(const GridGeometry& g, const std::vector<std::uint8_t>& occupied
 
 }  // namespace
 
-void DistanceField::compute(const GridGeometry& grid, const std::vector<std::uint8_t>& occupied,
-                            double max_distance) {
+void DistanceField::compute(const GridGeometry& grid, const std::vector<std::uint8_t>& occupied, double max_distance) {
   if ((grid.size.array() < 2).any() || (grid.size.array() > kMaxAxis).any() || !(grid.resolution > 0.0))
     throw std::invalid_argument("distance field: grid needs 2 to 4096 cells per axis and resolution > 0");
   if (occupied.size() != std::size_t(grid.cells()))
@@ -232,7 +230,8 @@ void DistanceField::compute(const GridGeometry& grid, const std::vector<std::uin
   const auto root = [&](float sq) { return sq < table ? root_[int(sq)] : res * std::sqrt(sq); };
   value_.resize(occupied.size());
   for (std::size_t i = 0; i < value_.size(); ++i)
-    value_[i] = occupied[i] ? -std::min(interior ? root(inside_[i]) - res : 0.f, cap) : std::min(root(outside_[i]), cap);
+    value_[i] =
+        occupied[i] ? -std::min(interior ? root(inside_[i]) - res : 0.f, cap) : std::min(root(outside_[i]), cap);
 }
 
 void DistanceField::clear(const GridGeometry& grid, double max_distance) {

@@ -31,7 +31,9 @@ class DistanceField {
   // Signed distance at p, m; writes d/dp to *gradient when given.
   double distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const;
   // Value at a cell centre (the grid must contain c).
-  double at(const Eigen::Vector3i& c) const { return value_.empty() ? max_distance_ : value_[std::size_t(grid_.index(c))]; }
+  double at(const Eigen::Vector3i& c) const {
+    return value_.empty() ? max_distance_ : value_[std::size_t(grid_.index(c))];
+  }
 
   const GridGeometry& grid() const { return grid_; }
   double max_distance() const { return max_distance_; }

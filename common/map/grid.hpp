@@ -33,12 +33,8 @@ struct GridGeometry {
 
   long cells() const { return long(size.x()) * size.y() * size.z(); }
   // x fastest, then y, then z.
-  long index(const Eigen::Vector3i& c) const {
-    return c.x() + long(size.x()) * (c.y() + long(size.y()) * c.z());
-  }
-  bool contains(const Eigen::Vector3i& c) const {
-    return (c.array() >= 0).all() && (c.array() < size.array()).all();
-  }
+  long index(const Eigen::Vector3i& c) const { return c.x() + long(size.x()) * (c.y() + long(size.y()) * c.z()); }
+  bool contains(const Eigen::Vector3i& c) const { return (c.array() >= 0).all() && (c.array() < size.array()).all(); }
   Eigen::Vector3i cell(const Eigen::Vector3d& p) const { return floor_cell((p - origin) / resolution); }
   Eigen::Vector3d center(const Eigen::Vector3i& c) const {
     return origin + resolution * (c.cast<double>().array() + 0.5).matrix();

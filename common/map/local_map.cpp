@@ -8,7 +8,7 @@
 namespace dg::map {
 namespace {
 
-constexpr float kLogOddsScale = 1024.f;  // log-odds steps of 0.001, far below any update
+constexpr float kLogOddsScale = 1024.f;    // log-odds steps of 0.001, far below any update
 constexpr std::uint16_t kScans = 1 << 15;  // scan numbers that fit a mark
 constexpr double kMaxCells = double(1 << 26);
 // The distance field's input per window cell (nonzero: an obstacle), and, while it is built, the
@@ -20,8 +20,8 @@ int mod(int a, int n) { return (a % n + n) % n; }
 }  // namespace
 
 LocalMap::LocalMap(const LocalMapParams& p) : params_(p) {
-  if (!p.size.allFinite() || !std::isfinite(p.resolution) || !std::isfinite(p.max_distance) ||
-      !(p.resolution > 0.0) || !(p.max_distance > 0.0))
+  if (!p.size.allFinite() || !std::isfinite(p.resolution) || !std::isfinite(p.max_distance) || !(p.resolution > 0.0) ||
+      !(p.max_distance > 0.0))
     throw std::invalid_argument("local map: size, resolution and max_distance must be finite and > 0");
   if (!(p.unknown_margin >= 0.0) || !(p.unknown_margin <= 1.0))
     throw std::invalid_argument("local map: unknown_margin must be within 0 to 1 m");

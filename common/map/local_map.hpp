@@ -95,15 +95,15 @@ class LocalMap {
   };
   static constexpr std::int16_t kUnknown = std::numeric_limits<std::int16_t>::min();
   std::int16_t hit_, miss_, clamp_min_, clamp_max_;  // the parameters in 1/kLogOddsScale
-  std::vector<Cell> cells_;              // by slot
-  Eigen::Vector3i offset_;               // min_cell_ mod size: the slot of window cell 0
+  std::vector<Cell> cells_;                          // by slot
+  Eigen::Vector3i offset_;                           // min_cell_ mod size: the slot of window cell 0
   std::vector<long> ring_[3];
-  std::vector<Eigen::Vector3i> shade_;  // cell offsets within unknown_margin
-  long occupied_ = 0;  // cells in the window: none, and the field needs no EDT
+  std::vector<Eigen::Vector3i> shade_;                 // cell offsets within unknown_margin
+  long occupied_ = 0;                                  // cells in the window: none, and the field needs no EDT
   mutable std::vector<std::uint8_t> window_occupied_;  // in window order: the distance field's input
   std::vector<long> hits_;
   std::vector<std::pair<float, std::uint32_t>> order_;  // (azimuth, point) of the scan's rays
-  std::uint16_t scan_ = 0;  // 1 … 2^15 - 1, then the marks are reset
+  std::uint16_t scan_ = 0;                              // 1 … 2^15 - 1, then the marks are reset
   mutable DistanceField field_;
   mutable bool field_stale_ = true;
   CloudStats stats_;

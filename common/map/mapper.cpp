@@ -17,8 +17,7 @@ Mapper::Mapper(const MapperParams& p) : params_(p) {
   const Eigen::AlignedBox3d& b = p.bounds;
   if (!b.min().allFinite() || !b.max().allFinite() || (b.max() - b.min()).minCoeff() <= 0.0)
     throw std::invalid_argument("mapper: bounds must be finite with min < max on every axis");
-  if (!std::isfinite(p.resolution) || !(p.resolution > 0.0) || !std::isfinite(p.max_range) ||
-      !(p.max_range > 0.0))
+  if (!std::isfinite(p.resolution) || !(p.resolution > 0.0) || !std::isfinite(p.max_range) || !(p.max_range > 0.0))
     throw std::invalid_argument("mapper: resolution and max_range must be finite and > 0");
   // OctoMap addresses 2^16 cells per axis around the origin.
   if (b.min().cwiseAbs().maxCoeff() >= 32000.0 * p.resolution ||

@@ -71,8 +71,7 @@ bool walk(const std::uint8_t*& p, const std::uint8_t* end, unsigned depth, long&
   p += 2;
   for (unsigned i = 0; i < 8; ++i) nodes += ((bits >> (2 * i)) & 3u) != 0;
   for (unsigned i = 0; i < 8; ++i)
-    if (((bits >> (2 * i)) & 3u) == 3u && (depth + 1 >= kTreeDepth || !walk(p, end, depth + 1, nodes)))
-      return false;
+    if (((bits >> (2 * i)) & 3u) == 3u && (depth + 1 >= kTreeDepth || !walk(p, end, depth + 1, nodes))) return false;
   return true;
 }
 
@@ -85,16 +84,14 @@ void check_nodes(const std::vector<std::uint8_t>& bytes, const Header& h) {
     if (!walk(p, end, 0, nodes)) fail("node stream truncated or deeper than the octree");
   }
   if (p != end) fail("trailing bytes after the node stream");
-  if (nodes != h.size)
-    fail("header says " + std::to_string(h.size) + " nodes, stream has " + std::to_string(nodes));
+  if (nodes != h.size) fail("header says " + std::to_string(h.size) + " nodes, stream has " + std::to_string(nodes));
 }
 
 }  // namespace
 
 OccupancyMap OccupancyMap::decode(const std::vector<std::uint8_t>& bytes, const Eigen::AlignedBox3d& bounds,
                                   double resolution, double max_distance) {
-  if (!bounds.min().allFinite() || !bounds.max().allFinite() ||
-      (bounds.max() - bounds.min()).minCoeff() <= 0.0)
+  if (!bounds.min().allFinite() || !bounds.max().allFinite() || (bounds.max() - bounds.min()).minCoeff() <= 0.0)
     fail("bounds must be finite with min < max on every axis");
   if (!(max_distance > 0.0)) fail("max_distance must be > 0");
   const Header header = parse_header(bytes);
@@ -141,8 +138,7 @@ OccupancyMap OccupancyMap::decode(const std::vector<std::uint8_t>& bytes, const 
     }
     for (int z = first.z(); z <= last.z(); ++z)
       for (int y = first.y(); y <= last.y(); ++y)
-        for (int x = first.x(); x <= last.x(); ++x)
-          map.cells_[std::size_t(map.grid_.index({x, y, z}))] = state;
+        for (int x = first.x(); x <= last.x(); ++x) map.cells_[std::size_t(map.grid_.index({x, y, z}))] = state;
   }
   map.bounds_ = bounds;
   std::vector<std::uint8_t> occupied(map.cells_.size());

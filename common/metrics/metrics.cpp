@@ -15,14 +15,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json number(const std::optional<double>& v) {
-  return v ? number(*v) : nlohmann::json(nullptr);
-}
+nlohmann::json number(const std::optional<double>& v) { return v ? number(*v) : nlohmann::json(nullptr); }
 
 }  // namespace
 
 MetricsRecorder::MetricsRecorder(sim::World world, double r_agent)
-    : world_(std::move(world)), r_agent_(r_agent), min_obstacle_(kInf), min_agent_(kInf), sample_obstacle_(kInf),
+    : world_(std::move(world)),
+      r_agent_(r_agent),
+      min_obstacle_(kInf),
+      min_agent_(kInf),
+      sample_obstacle_(kInf),
       sample_agent_(kInf) {
   if (!(r_agent > 0.0) || !std::isfinite(r_agent))
     throw std::invalid_argument("MetricsRecorder: agent radius must be > 0");
@@ -36,7 +38,8 @@ void MetricsRecorder::add_sample(double t, const std::map<int, Eigen::Vector3d>&
       throw std::invalid_argument("MetricsRecorder: samples must advance by at most 10 ms (>= 100 Hz)");
   }
   for (const auto& [id, p] : positions)
-    if (!p.allFinite()) throw std::invalid_argument("MetricsRecorder: non-finite position of agent " + std::to_string(id));
+    if (!p.allFinite())
+      throw std::invalid_argument("MetricsRecorder: non-finite position of agent " + std::to_string(id));
   last_t_ = t;
 
   sample_obstacle_ = sample_agent_ = kInf;
@@ -68,8 +71,7 @@ void MetricsRecorder::add_sample(double t, const std::map<int, Eigen::Vector3d>&
   min_agent_ = std::min(min_agent_, sample_agent_);
 }
 
-FormationFit formation_error(const std::vector<Eigen::Vector3d>& p,
-                             const std::vector<Eigen::Vector3d>& d) {
+FormationFit formation_error(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& d) {
   if (p.size() != d.size()) throw std::invalid_argument("formation_error: positions and offsets differ in size");
   if (p.empty()) throw std::invalid_argument("formation_error: no agents");
   const std::size_t n = p.size();
@@ -168,13 +170,20 @@ bool mission_success(const CollisionCounts& c, std::optional<double> t_goal, dou
 nlohmann::json to_json(const Summary& s) {
   nlohmann::json recovery = nlohmann::json::array();
   for (const Recovery& r : s.recovery)
-    recovery.push_back({{"t", r.t}, {"kind", r.kind}, {"n_before", r.n_before}, {"n_after", r.n_after},
-                        {"seconds", number(r.seconds)}, {"scale_seconds", number(r.scale_seconds)}});
+    recovery.push_back({{"t", r.t},
+                        {"kind", r.kind},
+                        {"n_before", r.n_before},
+                        {"n_after", r.n_after},
+                        {"seconds", number(r.seconds)},
+                        {"scale_seconds", number(r.scale_seconds)}});
   nlohmann::json scale = nlohmann::json::array();
   for (const ScaleSample& x : s.scale) scale.push_back({{"t", x.t}, {"r", x.r}, {"alpha", x.alpha}});
   nlohmann::json compute = nlohmann::json::object();
   for (const auto& [name, c] : s.compute)
-    compute[name] = {{"mean_ms", c.mean_ms}, {"median_ms", c.median_ms}, {"p99_ms", c.p99_ms}, {"max_ms", c.max_ms},
+    compute[name] = {{"mean_ms", c.mean_ms},
+                     {"median_ms", c.median_ms},
+                     {"p99_ms", c.p99_ms},
+                     {"max_ms", c.max_ms},
                      {"calls", c.calls}};
   return {{"success", s.success},
           {"collisions", {{"obstacle", s.collisions.obstacle}, {"agent", s.collisions.agent}}},

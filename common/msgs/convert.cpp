@@ -66,8 +66,12 @@ msg::Vec3 to_vec3(const Eigen::Vector3d& v) {
 }
 Eigen::Vector3d from_vec3(const msg::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-traj::Trajectory from_msg(const msg::AgentTrajectory& m) { return trajectory(m.start_ns(), m.durations(), m.coeffs(), 3); }
-traj::Trajectory from_msg(const msg::DvsTrajectory& m) { return trajectory(m.start_ns(), m.durations(), m.coeffs(), formation::Dvs::kDim); }
+traj::Trajectory from_msg(const msg::AgentTrajectory& m) {
+  return trajectory(m.start_ns(), m.durations(), m.coeffs(), 3);
+}
+traj::Trajectory from_msg(const msg::DvsTrajectory& m) {
+  return trajectory(m.start_ns(), m.durations(), m.coeffs(), formation::Dvs::kDim);
+}
 
 void to_msg(const traj::Trajectory& t, int agent, msg::AgentTrajectory& m) {
   m.agent(agent);

@@ -27,8 +27,9 @@ json ring(const msg::Ring& r) {
 }  // namespace
 
 json to_json(const msg::Odometry& m) {
-  return {{"header", header(m.header())}, {"agent", m.agent()},       {"position", vec(m.position())},
-          {"velocity", vec(m.velocity())}, {"acceleration", vec(m.acceleration())}, {"yaw", m.yaw()}};
+  return {{"header", header(m.header())},          {"agent", m.agent()},
+          {"position", vec(m.position())},         {"velocity", vec(m.velocity())},
+          {"acceleration", vec(m.acceleration())}, {"yaw", m.yaw()}};
 }
 
 json to_json(const msg::PointCloud& m) {
@@ -38,13 +39,19 @@ json to_json(const msg::PointCloud& m) {
 }
 
 json to_json(const msg::AgentTrajectory& m) {
-  return {{"header", header(m.header())}, {"agent", m.agent()}, {"start_ns", m.start_ns()},
-          {"durations", m.durations()},   {"coeffs", m.coeffs()}};
+  return {{"header", header(m.header())},
+          {"agent", m.agent()},
+          {"start_ns", m.start_ns()},
+          {"durations", m.durations()},
+          {"coeffs", m.coeffs()}};
 }
 
 json to_json(const msg::DvsTrajectory& m) {
-  return {{"header", header(m.header())}, {"assignment_seq", m.assignment_seq()}, {"start_ns", m.start_ns()},
-          {"durations", m.durations()},   {"coeffs", m.coeffs()}};
+  return {{"header", header(m.header())},
+          {"assignment_seq", m.assignment_seq()},
+          {"start_ns", m.start_ns()},
+          {"durations", m.durations()},
+          {"coeffs", m.coeffs()}};
 }
 
 json to_json(const msg::OccupancyMap& m) {
@@ -55,12 +62,9 @@ json to_json(const msg::OccupancyMap& m) {
 json to_json(const msg::SwarmEvent& m) {
   json positions = json::array();
   for (const auto& p : m.positions()) positions.push_back(vec(p));
-  return {{"header", header(m.header())},
-          {"event_id", m.event_id()},
-          {"kind", m.kind() == msg::JOIN ? "JOIN" : "LEAVE"},
-          {"agents", m.agents()},
-          {"positions", positions},
-          {"reason", m.reason().to_string()}};
+  return {
+      {"header", header(m.header())}, {"event_id", m.event_id()}, {"kind", m.kind() == msg::JOIN ? "JOIN" : "LEAVE"},
+      {"agents", m.agents()},         {"positions", positions},   {"reason", m.reason().to_string()}};
 }
 
 json to_json(const msg::FormationShape& m) {

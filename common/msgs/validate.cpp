@@ -45,9 +45,9 @@ class Check {
               std::size_t max_pieces) {
     require(!durations.empty(), "durations is empty");
     require(durations.size() <= max_pieces, "more than " + std::to_string(max_pieces) + " pieces");
-    require(coeffs.size() == durations.size() * 6 * dims,
-            "coeffs has " + std::to_string(coeffs.size()) + " values, expected " +
-                std::to_string(durations.size() * 6 * dims));
+    require(coeffs.size() == durations.size() * 6 * dims, "coeffs has " + std::to_string(coeffs.size()) +
+                                                              " values, expected " +
+                                                              std::to_string(durations.size() * 6 * dims));
     for (std::size_t i = 0; ok() && i < durations.size(); ++i)
       require(std::isfinite(durations[i]) && durations[i] > 0.0,
               "durations[" + std::to_string(i) + "] must be finite and > 0");

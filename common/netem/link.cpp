@@ -62,7 +62,8 @@ Link::Verdict Link::offer(std::int64_t now_ns, std::size_t bytes) {
     sent = std::max(now_ns, link_free_ns_) + tx_ns;
     link_free_ns_ = sent;
   }
-  const std::int64_t release = std::max(sent + static_cast<std::int64_t>(std::llround(delay_ms * 1e6)), last_release_ns_);
+  const std::int64_t release =
+      std::max(sent + static_cast<std::int64_t>(std::llround(delay_ms * 1e6)), last_release_ns_);
   last_release_ns_ = release;
   return {false, release};
 }

@@ -57,10 +57,10 @@ class Link {
 
   LinkProfile profile_;
   std::mt19937_64 rng_;
-  std::int64_t link_free_ns_;    // when the previous packet has been serialized
+  std::int64_t link_free_ns_;  // when the previous packet has been serialized
   std::int64_t last_release_ns_;
-  std::int64_t last_offer_ns_;   // when the previous packet (lost or not) was offered
-  double burst_delay_ms_ = 0;    // the delay of the current burst
+  std::int64_t last_offer_ns_;  // when the previous packet (lost or not) was offered
+  double burst_delay_ms_ = 0;   // the delay of the current burst
 };
 
 }  // namespace dg::netem

@@ -27,15 +27,21 @@ std::string script_path() {
                            ", /usr/share/deformguide/netem/dg-netns; set DG_NETNS)");
 }
 
-
 }  // namespace
 
 Netns::Netns(const std::string& stem, const std::string& profile, int drones, const std::string& log_dir)
     : script_(script_path()), prefix_(stem + std::to_string(getpid())) {
   // dg-netem from the same build as this binary.
   setenv("DG_BIN_DIR", std::filesystem::read_symlink("/proc/self/exe").parent_path().c_str(), 1);
-  std::vector<std::string> up{script_, "up", prefix_, "--drones", std::to_string(drones), "--profile", profile,
-                              "--owner", std::to_string(getpid())};
+  std::vector<std::string> up{script_,
+                              "up",
+                              prefix_,
+                              "--drones",
+                              std::to_string(drones),
+                              "--profile",
+                              profile,
+                              "--owner",
+                              std::to_string(getpid())};
   if (!log_dir.empty()) up.insert(up.end(), {"--log-dir", std::filesystem::absolute(log_dir).string()});
   const int code = util::run_command(up, true);
   if (code != 0)

@@ -364,7 +364,8 @@ Params parse_defaults() {
   };
   compare(written, doc);
   if (!missing.str().empty())
-    throw util::ConfigError("deploy/params/default.yaml: missing keys (every key needs a shipped value):" + missing.str());
+    throw util::ConfigError("deploy/params/default.yaml: missing keys (every key needs a shipped value):" +
+                            missing.str());
   return p;
 }
 

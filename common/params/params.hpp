@@ -23,8 +23,8 @@ class Yaml;
 namespace dg::params {
 
 struct Params {
-  formation::FormationParams paas;  // r_agent, h and width are the mission's
-  double paas_silent_s;             // dg-paas: a planner silent this long (mission s) is gone
+  formation::FormationParams paas;    // r_agent, h and width are the mission's
+  double paas_silent_s;               // dg-paas: a planner silent this long (mission s) is gone
   guidance::GuidanceParams guidance;  // r_agent is the mission's
   double guidance_rate_hz, guidance_lead_s;
   planner::AgentParams agent;  // r_a, v_max, a_max and ground_z are the mission's
@@ -32,9 +32,9 @@ struct Params {
   // m dg-agent adds to agent.planner.swarm_margin: between processes a neighbour's new plan arrives
   // a lead, a delivery and a solve later than in the runner, which hands it over at once.
   double swarm_margin_between_processes;
-  planner::GlobalPathParams global_path;  // the SF baseline; r_a is the mission's
+  planner::GlobalPathParams global_path;              // the SF baseline; r_a is the mission's
   double map_resolution, map_max_range, map_rate_hz;  // the swarm map (dg-mapper)
-  sim::LidarParams lidar;      // seed is per drone
+  sim::LidarParams lidar;                             // seed is per drone
   sim::VehicleParams vehicle;  // the second-order model's loop; model, noise and seed are per run
 };
 

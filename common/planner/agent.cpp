@@ -11,15 +11,15 @@ namespace dg::planner {
 Agent::Agent(int id, const AgentParams& params)
     : id_(id), params_(params), map_(params.map), planner_(params.planner) {}
 
-std::optional<map::Cloud> Agent::sense(std::int64_t now_ns, const Eigen::Vector3d& origin,
-                                           const map::Points& points, const Eigen::Vector3d& velocity,
-                                           bool on_outline) {
+std::optional<map::Cloud> Agent::sense(std::int64_t now_ns, const Eigen::Vector3d& origin, const map::Points& points,
+                                       const Eigen::Vector3d& velocity, bool on_outline) {
   const map::Points* scan = &points;
   if (params_.ground_z) {
     const float ground = float(*params_.ground_z + params_.map.resolution);
     scan_.clear();
     // A non-finite point stays in, for the map to reject the scan as it rejects any such scan.
-    std::copy_if(points.begin(), points.end(), std::back_inserter(scan_), [ground](const auto& p) { return !(p.z() <= ground); });
+    std::copy_if(points.begin(), points.end(), std::back_inserter(scan_),
+                 [ground](const auto& p) { return !(p.z() <= ground); });
     scan = &scan_;
   }
   map_.insert(origin, *scan);
@@ -55,9 +55,8 @@ double Agent::obstacle_distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradi
   return params_.ground_z ? map::above_ground(d, p, *params_.ground_z, gradient) : d;
 }
 
-PlanResult Agent::plan(std::int64_t t0_ns, const State& odom,
-                       const formation::Assignment* assignment, const traj::Trajectory* dvs,
-                       const std::map<int, traj::Trajectory>& trajectories) {
+PlanResult Agent::plan(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
+                       const traj::Trajectory* dvs, const std::map<int, traj::Trajectory>& trajectories) {
   PlanInput input = common_input(t0_ns, odom, trajectories);
   if (assignment && dvs) {
     for (const auto& s : assignment->slots)
@@ -90,8 +89,8 @@ PlanResult Agent::plan_to_goal(std::int64_t t0_ns, const State& odom, const form
       offsets.push_back(offset);
     }
     if (self >= 0 && all_heard && offsets.size() >= 2)
-      input.extra.push_back(laplacian_formation_term(std::move(others), normalized_laplacian(offsets), self, t0_ns,
-                                                     params_.w_laplacian));
+      input.extra.push_back(
+          laplacian_formation_term(std::move(others), normalized_laplacian(offsets), self, t0_ns, params_.w_laplacian));
   }
   return planner_.replan(input);
 }

@@ -45,7 +45,7 @@ class Agent {
   // A scan of its own LiDAR goes into the local map. On the outline the FoV cut along the direction
   // of flight comes back for the swarm map when the rate limiter admits it.
   std::optional<map::Cloud> sense(std::int64_t now_ns, const Eigen::Vector3d& origin, const map::Points& points,
-                                      const Eigen::Vector3d& velocity, bool on_outline);
+                                  const Eigen::Vector3d& velocity, bool on_outline);
 
   // One replan of a plan starting at t0_ns, from the state of the plan being flown (`odom` before
   // the first). No DVS or no slot in the assignment: the planner's fallback (fly the last plan,
@@ -77,7 +77,8 @@ class Agent {
 
  private:
   // What both kinds of replan share: the start state, the others' plans and the own distance field.
-  PlanInput common_input(std::int64_t t0_ns, const State& odom, const std::map<int, traj::Trajectory>& trajectories) const;
+  PlanInput common_input(std::int64_t t0_ns, const State& odom,
+                         const std::map<int, traj::Trajectory>& trajectories) const;
 
   int id_;
   AgentParams params_;

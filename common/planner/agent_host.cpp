@@ -39,7 +39,8 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
     if (event.kind == formation::SwarmEvent::Kind::Join) {
       left_.erase(id);
       if (!heard_.count(id) && i < event.positions.size())  // a brake from rest: held from now on (a_max is moot)
-        unheard_[id] = brake_trajectory({event.positions[i], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, 1.0, now_ns);
+        unheard_[id] =
+            brake_trajectory({event.positions[i], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, 1.0, now_ns);
       continue;
     }
     if (event.reason == formation::kReasonPlannerLost) continue;
@@ -102,7 +103,8 @@ std::vector<map::Cloud> AgentHost::sense(int id, std::int64_t now_ns) {
   std::vector<map::Cloud> out;
   const bool on_outline = outline_.count(id) > 0;
   for (const map::Cloud& scan : d.scans)
-    if (auto fov = d.agent.sense(now_ns, scan.origin, scan.points, d.odom ? d.odom->v : Eigen::Vector3d::Zero(), on_outline))
+    if (auto fov =
+            d.agent.sense(now_ns, scan.origin, scan.points, d.odom ? d.odom->v : Eigen::Vector3d::Zero(), on_outline))
       out.push_back(std::move(*fov));
   d.scans.clear();
   return out;
@@ -132,7 +134,8 @@ Replan AgentHost::replan_with(int id, std::int64_t now_ns, Plan&& plan) {
   published_[id] = out.result.trajectory;
   unheard_.erase(id);
   for (const auto& [other, p] : published_)
-    if (other != id && plans_conflict(p, out.result.trajectory, out.t0_ns, agent_params_.planner)) queue_.conflict(other);
+    if (other != id && plans_conflict(p, out.result.trajectory, out.t0_ns, agent_params_.planner))
+      queue_.conflict(other);
   return out;
 }
 

@@ -24,10 +24,14 @@ Eigen::Vector3d horizontal_side(const Eigen::Vector3d& d) {
 
 const char* to_string(PlanStatus status) {
   switch (status) {
-    case PlanStatus::Ok: return "ok";
-    case PlanStatus::KeptPrevious: return "kept previous";
-    case PlanStatus::Braking: return "braking";
-    case PlanStatus::Grazing: return "grazing";
+    case PlanStatus::Ok:
+      return "ok";
+    case PlanStatus::KeptPrevious:
+      return "kept previous";
+    case PlanStatus::Braking:
+      return "braking";
+    case PlanStatus::Grazing:
+      return "grazing";
   }
   return "unknown";
 }
@@ -39,11 +43,13 @@ AgentPlanner::AgentPlanner(const PlannerParams& params) : params_(params) {
   };
   auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
   require(positive(p.v_max) && positive(p.a_max) && positive(p.r_a), "v_max, a_max and r_a must be positive");
-  require(positive(p.horizon) && p.pieces >= 1 && p.samples_per_piece >= 1, "horizon, pieces and samples must be positive");
+  require(positive(p.horizon) && p.pieces >= 1 && p.samples_per_piece >= 1,
+          "horizon, pieces and samples must be positive");
   require(p.rho >= 0.0 && std::isfinite(p.rho), "rho must be >= 0");
   require(positive(p.formation_scale), "formation_scale must be positive");
-  require(positive(p.w_formation) && positive(p.w_obstacle) && positive(p.w_swarm) && positive(p.w_v) && positive(p.w_a),
-          "weights must be positive");
+  require(
+      positive(p.w_formation) && positive(p.w_obstacle) && positive(p.w_swarm) && positive(p.w_v) && positive(p.w_a),
+      "weights must be positive");
   require(p.obstacle_margin >= 0.0 && p.swarm_margin >= 0.0, "margins must be >= 0");
   require(p.downwash >= 1.0 && std::isfinite(p.downwash), "downwash must be >= 1");
   require(std::all_of(p.stop_offsets.begin(), p.stop_offsets.end(), [](double o) { return std::isfinite(o); }),
@@ -59,8 +65,8 @@ Clearance AgentPlanner::start_clearance(const PlanInput& input) const {
   if (input.distance) c.obstacle = input.distance(input.start.p, nullptr);
   for (const traj::Trajectory& other : input.others)
     if (!other.empty())
-      c.agents = std::min(c.agents, swarm_distance(input.start.p - motion(other, other.local_time(input.t0_ns)).p,
-                                                   params_.downwash));
+      c.agents = std::min(
+          c.agents, swarm_distance(input.start.p - motion(other, other.local_time(input.t0_ns)).p, params_.downwash));
   return c;
 }
 
@@ -126,12 +132,13 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, bool
   for (int k = 1; k < M; ++k) {
     const double t = k * step;
     const bool reaches = warm_start && !last_.empty() && warm + t <= last_.duration();
-    q.col(k - 1) = (reaches ? Eigen::Vector3d(last_.position(warm + t)) : reachable(t).p) +
-                   detour * std::sin(M_PI * k / M) * side;
+    q.col(k - 1) =
+        (reaches ? Eigen::Vector3d(last_.position(warm + t)) : reachable(t).p) + detour * std::sin(M_PI * k / M) * side;
   }
 
-  traj::SampledPenalty penalty(p.samples_per_piece, {traj::dynamic_limits(p.v_max, p.a_max, p.w_v, p.w_a),
-                                                     formation_term(input.slot, input.t0_ns, p.w_formation, p.formation_scale)});
+  traj::SampledPenalty penalty(p.samples_per_piece,
+                               {traj::dynamic_limits(p.v_max, p.a_max, p.w_v, p.w_a),
+                                formation_term(input.slot, input.t0_ns, p.w_formation, p.formation_scale)});
   if (input.distance) penalty.add(obstacle_term(input.distance, p.r_a + p.obstacle_margin, p.w_obstacle));
   if (!input.others.empty())
     penalty.add(swarm_term(input.others, input.t0_ns, 2.0 * p.r_a + p.swarm_margin, p.downwash, p.w_swarm));
@@ -205,7 +212,8 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
   if (!input.start.p.allFinite() || !input.start.v.allFinite() || !input.start.a.allFinite())
     throw std::invalid_argument("AgentPlanner::replan: non-finite start state");
   for (const traj::Trajectory& other : input.others)
-    if (!other.empty() && other.dim() != 3) throw std::invalid_argument("AgentPlanner::replan: other agents' trajectories must be 3-D");
+    if (!other.empty() && other.dim() != 3)
+      throw std::invalid_argument("AgentPlanner::replan: other agents' trajectories must be 3-D");
 
   PlanResult result;
   const Clearance start = start_clearance(input);

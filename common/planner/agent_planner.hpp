@@ -44,7 +44,7 @@ struct PlannerParams {
   double horizon;  // nominal plan length, s
   int pieces;
   int samples_per_piece;
-  double rho;  // time weight
+  double rho;              // time weight
   double formation_scale;  // m, delta of the pseudo-Huber J_f
   // Penalty weights of J_f, J_o, J_s and of J_d's velocity and acceleration parts.
   double w_formation, w_obstacle, w_swarm, w_v, w_a;
@@ -76,7 +76,7 @@ struct PlanInput {
   // The other agents' latest broadcast plans (3-D, absolute t0; not this agent's). Past its end a plan
   // is extrapolated at its final velocity, so the caller drops plans too stale to trust.
   std::vector<traj::Trajectory> others;
-  DistanceFunction distance;             // own local map; empty in free space
+  DistanceFunction distance;  // own local map; empty in free space
   // Further penalties of the solve, read as the agent's own terms (seconds since t0_ns): e.g. the
   // SF baseline's Laplacian formation cost (planner/laplacian.hpp). Not part of the safety check.
   std::vector<traj::PenaltyTerm> extra;
@@ -93,9 +93,9 @@ const char* to_string(PlanStatus status);
 struct PlanResult {
   traj::Trajectory trajectory;  // what to fly and publish: 3-D, absolute t0
   PlanStatus status = PlanStatus::Braking;
-  Clearance clearance;          // of `trajectory` from t0_ns on
-  bool solved = false;          // a fresh candidate was produced (false without a slot or if the solver failed)
-  Clearance candidate;          // of that candidate: why it was rejected, when it was
+  Clearance clearance;  // of `trajectory` from t0_ns on
+  bool solved = false;  // a fresh candidate was produced (false without a slot or if the solver failed)
+  Clearance candidate;  // of that candidate: why it was rejected, when it was
   traj::LbfgsStatus solver = traj::LbfgsStatus::NaN;
   int iterations = 0;
   double solve_ms = 0.0;  // wall time of the whole replan
@@ -117,10 +117,10 @@ class AgentPlanner {
   // changed its plan late) is safe when it gets no closer: otherwise no plan could ever pass again.
   Clearance start_clearance(const PlanInput& input) const;
   Clearance measured(const PlanInput& input, const traj::Trajectory& plan) const;  // from input.t0_ns on
-  double agents_bound(const Clearance& start) const;               // the check's least swarm distance
-  double obstacle_bound(const Clearance& start) const;             // the check's least obstacle distance
-  bool within_limits(const Clearance& c) const;                      // |v|, |a| within the check's tolerance
-  bool clear(const Clearance& c, const Clearance& start) const;     // the check but for the agents
+  double agents_bound(const Clearance& start) const;                               // the check's least swarm distance
+  double obstacle_bound(const Clearance& start) const;           // the check's least obstacle distance
+  bool within_limits(const Clearance& c) const;                  // |v|, |a| within the check's tolerance
+  bool clear(const Clearance& c, const Clearance& start) const;  // the check but for the agents
   // m by which c falls short of the check's obstacle or agent bound, the larger; 0 if it meets both
   double shortfall(const Clearance& c, const Clearance& start) const;
   bool safe(const Clearance& c, const Clearance& start) const;

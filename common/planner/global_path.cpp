@@ -84,7 +84,8 @@ bool GlobalPath::clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, doubl
 
 bool GlobalPath::blocked_ahead() const {
   Eigen::Vector3d from = at(progress_);
-  for (auto k = std::upper_bound(arc_.begin(), arc_.end(), progress_) - arc_.begin(); std::size_t(k) < path_.size(); ++k) {
+  for (auto k = std::upper_bound(arc_.begin(), arc_.end(), progress_) - arc_.begin(); std::size_t(k) < path_.size();
+       ++k) {
     if (!clear(from, path_[k], params_.r_a)) return true;
     from = path_[k];
   }

@@ -3,9 +3,9 @@
 // optimization for formation flight in dense environments"): a path of the formation's centre to the
 // goal from an A* search on the swarm map (map/path_search.hpp), and every drone's target along it
 // for Agent::plan_to_goal. Aimed at its slot at the goal instead, a drone of a formation wider than a
-// gap flies straight at the wall and stalls in front of it. SF has no virtual structure: the path only says where to go; the
-// graph-Laplacian cost (planner/laplacian.hpp), which ignores scale, and the swarm clearance keep the
-// shape, so the formation may shrink through a gap but is never told to.
+// gap flies straight at the wall and stalls in front of it. SF has no virtual structure: the path only says where to
+// go; the graph-Laplacian cost (planner/laplacian.hpp), which ignores scale, and the swarm clearance keep the shape, so
+// the formation may shrink through a gap but is never told to.
 //
 // The path and the targets keep `clearance` = r_a + margin + half a voxel diagonal from the map's
 // occupied voxels (the field runs through their centres, the surface may be that much nearer).
@@ -50,8 +50,8 @@ class GlobalPath {
   // formation's centre. The first call, and every call with a new field (another object than the
   // last one's) on which the path ahead of the progress comes within r_a of an occupied voxel
   // centre (blocked: the margins are what lets a path just found pass between its lattice points),
-  // search from the centre; with no field yet the path is the straight line. The field is kept for the targets. Throws std::invalid_argument on a non-finite
-  // centre, and as map::find_path when the centre lies outside the field.
+  // search from the centre; with no field yet the path is the straight line. The field is kept for the targets. Throws
+  // std::invalid_argument on a non-finite centre, and as map::find_path when the centre lies outside the field.
   Update update(std::shared_ptr<const map::DistanceField> field, const Eigen::Vector3d& centre);
 
   Eigen::Vector3d reference() const { return reference_; }

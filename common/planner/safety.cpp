@@ -31,7 +31,8 @@ double jumps(const traj::Trajectory& x) {
   double sum = 0.0;
   for (int i = 0; i + 1 < x.pieces(); ++i) {
     const auto c = x.coeffs().middleRows<traj::kCoeffs>(traj::kCoeffs * i);
-    sum += (c.transpose() * traj::basis(x.durations()(i), 0) - x.coeffs().row(traj::kCoeffs * (i + 1)).transpose()).norm();
+    sum +=
+        (c.transpose() * traj::basis(x.durations()(i), 0) - x.coeffs().row(traj::kCoeffs * (i + 1)).transpose()).norm();
   }
   return sum;
 }
@@ -67,7 +68,8 @@ bool visit_pair(const traj::Trajectory& plan, Position&& position, const Samples
 }
 
 void require_plan(const traj::Trajectory& plan, double dt, double window, const char* who) {
-  if (plan.empty() || plan.dim() != 3) throw std::invalid_argument(std::string(who) + ": expected a non-empty 3-D plan");
+  if (plan.empty() || plan.dim() != 3)
+    throw std::invalid_argument(std::string(who) + ": expected a non-empty 3-D plan");
   if (!(dt > 0.0)) throw std::invalid_argument(std::string(who) + ": dt must be positive");
   if (!(window > 0.0)) throw std::invalid_argument(std::string(who) + ": window must be positive");
 }

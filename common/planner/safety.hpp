@@ -14,8 +14,8 @@ namespace dg::planner {
 struct Clearance {
   double obstacle = std::numeric_limits<double>::infinity();  // min signed obstacle distance, m
   double agents = std::numeric_limits<double>::infinity();    // min swarm_distance to another agent at the same time, m
-  double speed = 0.0;                                          // max |v|, m/s
-  double accel = 0.0;                                          // max |a|, m/s^2
+  double speed = 0.0;                                         // max |v|, m/s
+  double accel = 0.0;                                         // max |a|, m/s^2
 };
 
 // Samples plan every dt seconds from max(from_ns, t0) for `window` seconds or to its end, and at the

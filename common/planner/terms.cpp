@@ -14,7 +14,8 @@ namespace dg::planner {
 namespace {
 
 void require_positive(double value, const char* what) {
-  if (!(value > 0.0) || !std::isfinite(value)) throw std::invalid_argument(std::string(what) + " must be positive and finite");
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw std::invalid_argument(std::string(what) + " must be positive and finite");
 }
 
 void require_3d(const traj::Trajectory& traj) {
@@ -54,11 +55,13 @@ double speed_bound(const traj::Trajectory& traj) {
 
 SlotFunction slot_of(traj::Trajectory traj) {
   require_3d(traj);
-  return [traj = std::move(traj)](std::int64_t epoch_ns, double t) { return motion(traj, traj.local_time(epoch_ns) + t); };
+  return
+      [traj = std::move(traj)](std::int64_t epoch_ns, double t) { return motion(traj, traj.local_time(epoch_ns) + t); };
 }
 
 SlotFunction dvs_slot(traj::Trajectory dvs, const Eigen::Vector3d& p_ic, double r0) {
-  if (dvs.empty() || dvs.dim() != formation::Dvs::kDim) throw std::invalid_argument("dvs_slot: expected a non-empty 5-D DVS trajectory");
+  if (dvs.empty() || dvs.dim() != formation::Dvs::kDim)
+    throw std::invalid_argument("dvs_slot: expected a non-empty 5-D DVS trajectory");
   if (!p_ic.allFinite()) throw std::invalid_argument("dvs_slot: non-finite offset");
   require_positive(r0, "dvs_slot: r0");
   return [dvs = std::move(dvs), p_ic, r0](std::int64_t epoch_ns, double t) {
@@ -125,8 +128,8 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
   };
   struct Slice {
     bool filled = false;
-    std::vector<Eigen::Vector2d> xy;                // of each other at plan time k kStep
-    std::vector<std::pair<double, int>> by_x;       // (x, other)
+    std::vector<Eigen::Vector2d> xy;           // of each other at plan time k kStep
+    std::vector<std::pair<double, int>> by_x;  // (x, other)
   };
   std::vector<Other> active;
   double max_reach = 0.0;
@@ -140,8 +143,8 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
   std::vector<Slice> slices(static_cast<std::size_t>(kWindow / kStep) + 1);
   const Eigen::Vector3d E2(1.0, 1.0, 1.0 / (downwash * downwash));  // E^2
   const double c2 = clearance * clearance;
-  return [active = std::move(active), slices = std::move(slices), near = std::vector<int>(), max_reach, E2, c2,
-          weight](const traj::Sample& s, traj::SampleGrad& g) mutable {
+  return [active = std::move(active), slices = std::move(slices), near = std::vector<int>(), max_reach, E2, c2, weight](
+             const traj::Sample& s, traj::SampleGrad& g) mutable {
     near.clear();
     const long k = std::lround(s.t / kStep);
     if (k >= 0 && k < static_cast<long>(slices.size())) {
@@ -157,7 +160,8 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
       auto it = std::lower_bound(slice.by_x.begin(), slice.by_x.end(), std::make_pair(s.p.x() - max_reach, -1));
       for (; it != slice.by_x.end() && it->first <= s.p.x() + max_reach; ++it) {
         const double reach = active[std::size_t(it->second)].reach;
-        if ((s.p.head<2>() - slice.xy[std::size_t(it->second)]).squaredNorm() <= reach * reach) near.push_back(it->second);
+        if ((s.p.head<2>() - slice.xy[std::size_t(it->second)]).squaredNorm() <= reach * reach)
+          near.push_back(it->second);
       }
       std::sort(near.begin(), near.end());
     } else {

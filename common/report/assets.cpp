@@ -19,7 +19,8 @@ std::string share_dir() {
 std::string read_asset(const std::string& name) {
   const std::string path = (std::filesystem::path(share_dir()) / name).string();
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": missing (build the dg-report target, which makes it, or set DG_SHARE_DIR)");
+  if (!in)
+    throw std::runtime_error(path + ": missing (build the dg-report target, which makes it, or set DG_SHARE_DIR)");
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

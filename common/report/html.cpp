@@ -12,11 +12,20 @@ std::string escape_html(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -46,9 +55,14 @@ std::string html_page(const nlohmann::json& data, const std::string& bundle) {
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
          "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
          "style-src 'unsafe-inline'; img-src data: blob:\">\n"
-         "<title>" + title + "</title>\n</head>\n<body>\n<div id=\"app\"></div>\n"
-         "<script id=\"dg-data\" type=\"application/json\">" + script_safe_json(data) + "</script>\n"
-         "<script>" + bundle + "</script>\n</body>\n</html>\n";
+         "<title>" +
+         title +
+         "</title>\n</head>\n<body>\n<div id=\"app\"></div>\n"
+         "<script id=\"dg-data\" type=\"application/json\">" +
+         script_safe_json(data) +
+         "</script>\n"
+         "<script>" +
+         bundle + "</script>\n</body>\n</html>\n";
 }
 
 }  // namespace dg::report

@@ -40,15 +40,15 @@ json agent_color(int id) {
 
 // Every field foxglove.SceneEntity requires, no primitives yet, kept until replaced (lifetime 0).
 json entity(std::uint64_t ns, const std::string& id) {
-  json e = {{"timestamp", stamp(ns)}, {"frame_id", "world"}, {"id", id}, {"lifetime", stamp(0)},
-            {"frame_locked", false},  {"metadata", json::array()}};
+  json e = {{"timestamp", stamp(ns)}, {"frame_id", "world"},   {"id", id},
+            {"lifetime", stamp(0)},   {"frame_locked", false}, {"metadata", json::array()}};
   for (const char* list : {"arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models"})
     e[list] = json::array();
   return e;
 }
 
 json line(int type, const json& points, const json& color, double thickness) {
-  return {{"type", type},     {"pose", pose(0, 0, 0)}, {"thickness", thickness}, {"scale_invariant", false},
+  return {{"type", type},     {"pose", pose(0, 0, 0)}, {"thickness", thickness},  {"scale_invariant", false},
           {"points", points}, {"color", color},        {"colors", json::array()}, {"indices", json::array()}};
 }
 constexpr int kLineStrip = 0, kLineList = 2;
@@ -99,13 +99,18 @@ void drone_messages(const Run& run, std::uint16_t channel, std::vector<Message>&
     for (const auto& [id, p] : drones) {
       json e = entity(ns, "drone/" + std::to_string(id));
       e["spheres"].push_back({{"pose", pose(p[0], p[1], p[2])}, {"size", xyz(d, d, d)}, {"color", agent_color(id)}});
-      e["texts"].push_back({{"pose", pose(p[0], p[1], p[2] + d)}, {"billboard", true}, {"font_size", 14},
-                            {"scale_invariant", true}, {"color", rgba(0, 0, 0, 1)}, {"text", std::to_string(id)}});
+      e["texts"].push_back({{"pose", pose(p[0], p[1], p[2] + d)},
+                            {"billboard", true},
+                            {"font_size", 14},
+                            {"scale_invariant", true},
+                            {"color", rgba(0, 0, 0, 1)},
+                            {"text", std::to_string(id)}});
       entities.push_back(std::move(e));
       now.insert(id);
     }
     for (int id : shown)
-      if (!now.count(id)) deletions.push_back({{"timestamp", stamp(ns)}, {"type", 0}, {"id", "drone/" + std::to_string(id)}});
+      if (!now.count(id))
+        deletions.push_back({{"timestamp", stamp(ns)}, {"type", 0}, {"id", "drone/" + std::to_string(id)}});
     shown = std::move(now);
     out.push_back({channel, ns, scene(entities, deletions).dump()});
   }
@@ -140,8 +145,7 @@ std::string base64(const std::string& bytes) {
   for (std::size_t i = 0; i < bytes.size(); i += 3) {
     const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
     std::uint32_t v = 0;
-    for (std::size_t k = 0; k < 3; ++k)
-      v = v << 8 | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 3; ++k) v = v << 8 | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
     for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kDigits[(v >> (18 - 6 * k)) & 63] : '=';
   }
   return out;
@@ -160,9 +164,10 @@ json point_cloud(std::uint64_t ns, const MapRecord& m) {
       for (int b = 0; b < 4; ++b) data += static_cast<char>((bits >> (8 * b)) & 0xff);
     }
   json fields = json::array();
-  for (int a = 0; a < 3; ++a) fields.push_back({{"name", std::string(1, char('x' + a))}, {"offset", 4 * a}, {"type", kFloat32}});
+  for (int a = 0; a < 3; ++a)
+    fields.push_back({{"name", std::string(1, char('x' + a))}, {"offset", 4 * a}, {"type", kFloat32}});
   return {{"timestamp", stamp(ns)}, {"frame_id", "world"}, {"pose", pose(0, 0, 0)},
-          {"point_stride", 12},     {"fields", fields},     {"data", base64(data)}};
+          {"point_stride", 12},     {"fields", fields},    {"data", base64(data)}};
 }
 
 json object_schema(const std::string& title, const json& properties) {
@@ -180,17 +185,22 @@ const json kVector = object_schema("deformguide.Vector3", {{"x", kNumber}, {"y",
 void write_mcap(const Run& run, const FoxgloveSchemas& schemas, const std::string& path) {
   std::ofstream file(path, std::ios::binary);
   if (!file) throw std::runtime_error(path + ": cannot write");
-  McapWriter mcap(file, "deformguide dg-report", 256 << 10);  // several chunks even for a short run: readers seek by chunk
+  McapWriter mcap(file, "deformguide dg-report",
+                  256 << 10);  // several chunks even for a short run: readers seek by chunk
   const auto scene_schema = mcap.add_schema("foxglove.SceneUpdate", "jsonschema", schemas.scene_update);
   const auto dvs_schema = mcap.add_schema(
       "deformguide.Dvs", "jsonschema",
-      object_schema("deformguide.Dvs", {{"t", kNumber}, {"position", kVector}, {"r", kNumber}, {"alpha", kNumber}}).dump());
-  const auto safety_schema = mcap.add_schema(
-      "deformguide.Safety", "jsonschema",
-      object_schema("deformguide.Safety", {{"t", kNumber}, {"e_dist", kNumberOrNull},
-                                           {"min_agent_distance", kNumberOrNull}, {"min_obstacle_clearance", kNumberOrNull},
-                                           {"agent_distance_limit", kNumber}, {"obstacle_clearance_limit", kNumber}})
+      object_schema("deformguide.Dvs", {{"t", kNumber}, {"position", kVector}, {"r", kNumber}, {"alpha", kNumber}})
           .dump());
+  const auto safety_schema =
+      mcap.add_schema("deformguide.Safety", "jsonschema",
+                      object_schema("deformguide.Safety", {{"t", kNumber},
+                                                           {"e_dist", kNumberOrNull},
+                                                           {"min_agent_distance", kNumberOrNull},
+                                                           {"min_obstacle_clearance", kNumberOrNull},
+                                                           {"agent_distance_limit", kNumber},
+                                                           {"obstacle_clearance_limit", kNumber}})
+                          .dump());
   const auto event_schema = mcap.add_schema(
       "deformguide.Event", "jsonschema",
       object_schema("deformguide.Event", {{"t", kNumber},
@@ -213,15 +223,17 @@ void write_mcap(const Run& run, const FoxgloveSchemas& schemas, const std::strin
   const auto &y = run.dvs.column("y"), &z = run.dvs.column("z");
   const auto &r = run.dvs.column("r"), &alpha = run.dvs.column("alpha");
   for (std::size_t i = 0; i < run.dvs.t.size(); ++i)
-    messages.push_back({dvs, to_ns(run.dvs.t[i]),
-                        json{{"t", run.dvs.t[i]}, {"position", xyz(x[i], y[i], z[i])}, {"r", r[i]}, {"alpha", alpha[i]}}
-                            .dump()});
+    messages.push_back(
+        {dvs, to_ns(run.dvs.t[i]),
+         json{{"t", run.dvs.t[i]}, {"position", xyz(x[i], y[i], z[i])}, {"r", r[i]}, {"alpha", alpha[i]}}.dump()});
   const auto& e_dist = run.safety.column("e_dist");
   const auto& agent_d = run.safety.column("min_agent_distance");
   const auto& clearance = run.safety.column("min_obstacle_clearance");
   for (std::size_t i = 0; i < run.safety.t.size(); ++i)
     messages.push_back({safety, to_ns(run.safety.t[i]),
-                        json{{"t", run.safety.t[i]}, {"e_dist", e_dist[i]}, {"min_agent_distance", agent_d[i]},
+                        json{{"t", run.safety.t[i]},
+                             {"e_dist", e_dist[i]},
+                             {"min_agent_distance", agent_d[i]},
                              {"min_obstacle_clearance", clearance[i]},
                              {"agent_distance_limit", 2 * run.world.agent_radius},
                              {"obstacle_clearance_limit", run.world.agent_radius}}
@@ -229,16 +241,17 @@ void write_mcap(const Run& run, const FoxgloveSchemas& schemas, const std::strin
   for (const auto& e : run.events) {
     json positions = json::array();
     for (const auto& p : e.positions) positions.push_back(xyz(p[0], p[1], p[2]));
-    messages.push_back({events, to_ns(e.t),
-                        json{{"t", e.t}, {"id", e.id}, {"kind", e.kind}, {"agents", e.agents}, {"positions", positions}}
-                            .dump()});
+    messages.push_back(
+        {events, to_ns(e.t),
+         json{{"t", e.t}, {"id", e.id}, {"kind", e.kind}, {"agents", e.agents}, {"positions", positions}}.dump()});
   }
   if (!run.maps.empty()) {
     const auto cloud_schema = mcap.add_schema("foxglove.PointCloud", "jsonschema", schemas.point_cloud);
     const auto map = mcap.add_channel(cloud_schema, "/map", "json");
     for (const auto& m : run.maps) messages.push_back({map, to_ns(m.t), point_cloud(to_ns(m.t), m).dump()});
   }
-  std::stable_sort(messages.begin(), messages.end(), [](const Message& a, const Message& b) { return a.t_ns < b.t_ns; });
+  std::stable_sort(messages.begin(), messages.end(),
+                   [](const Message& a, const Message& b) { return a.t_ns < b.t_ns; });
   for (const auto& m : messages) mcap.write(m.channel, m.t_ns, m.data);
   mcap.close();
   if (!file) throw std::runtime_error(path + ": cannot write");

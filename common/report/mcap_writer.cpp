@@ -143,16 +143,16 @@ void McapWriter::close() {
     if (contents.empty()) return;
     const std::uint64_t start = summary_start + summary.size();
     for (const auto& c : contents) summary += record(op, c);
-    offsets.push_back(record(McapOp::SummaryOffset, Bytes()
-                                                        .u8(static_cast<std::uint8_t>(op))
-                                                        .u64(start)
-                                                        .u64(summary_start + summary.size() - start)
-                                                        .s));
+    offsets.push_back(
+        record(McapOp::SummaryOffset,
+               Bytes().u8(static_cast<std::uint8_t>(op)).u64(start).u64(summary_start + summary.size() - start).s));
   };
   group(McapOp::Schema, schemas_);
   group(McapOp::Channel, channels_);
   Bytes stats;
-  stats.u64(messages_).u16(static_cast<std::uint16_t>(schemas_.size())).u32(static_cast<std::uint32_t>(channels_.size()));
+  stats.u64(messages_)
+      .u16(static_cast<std::uint16_t>(schemas_.size()))
+      .u32(static_cast<std::uint32_t>(channels_.size()));
   stats.u32(0).u32(0).u32(static_cast<std::uint32_t>(chunks_.size())).u64(start_time_).u64(end_time_);
   stats.u32(static_cast<std::uint32_t>(channel_counts_.size() * 10));
   for (const auto& [channel, n] : channel_counts_) stats.u16(channel).u64(n);

@@ -184,14 +184,16 @@ World read_world(const std::string& path) {
   w.bounds_max = vec3(bounds, "max", path + ", bounds");
   for (const auto* list : {"boxes", "cylinders"})
     if (!key(j, list, path).is_array()) fail(path, std::string("key '") + list + "' must be an array");
-  for (const auto& b : j["boxes"]) w.boxes.push_back({vec3(b, "min", path + ", boxes"), vec3(b, "max", path + ", boxes")});
+  for (const auto& b : j["boxes"])
+    w.boxes.push_back({vec3(b, "min", path + ", boxes"), vec3(b, "max", path + ", boxes")});
   for (const auto& c : j["cylinders"]) {
     const std::string where = path + ", cylinders";
     const auto& center = key(c, "center", where);
     const auto& z = key(c, "z", where);
     if (!center.is_array() || center.size() != 2 || !center[0].is_number() || !center[1].is_number())
       fail(where, "key 'center' must be [x, y]");
-    if (!z.is_array() || z.size() != 2 || !z[0].is_number() || !z[1].is_number()) fail(where, "key 'z' must be [z0, z1]");
+    if (!z.is_array() || z.size() != 2 || !z[0].is_number() || !z[1].is_number())
+      fail(where, "key 'z' must be [z0, z1]");
     w.cylinders.push_back({center[0].get<double>(), center[1].get<double>(), number(c, "radius", where),
                            z[0].get<double>(), z[1].get<double>()});
   }
@@ -208,7 +210,8 @@ nlohmann::json read_metrics(const std::string& path) {
   const auto& collisions = key(j, "collisions", path);
   number(collisions, "obstacle", path + ", collisions");
   number(collisions, "agent", path + ", collisions");
-  for (const char* k : {"min_obstacle_clearance", "min_agent_distance", "t_f", "e_dist_final"}) number_or_null(j, k, path);
+  for (const char* k : {"min_obstacle_clearance", "min_agent_distance", "t_f", "e_dist_final"})
+    number_or_null(j, k, path);
   for (const char* k : {"sim_seconds", "wall_seconds"}) number(j, k, path);
   const auto& recovery = key(j, "recovery", path);
   if (!recovery.is_array()) fail(path, "key 'recovery' must be an array");
@@ -254,7 +257,8 @@ Run read_run(const std::string& dir) {
   run.dir = dir;
   // metrics.json first: it is written last, so without it the run did not finish and the rest may be cut.
   const std::string metrics = path_in(dir, "metrics.json");
-  if (!std::filesystem::exists(metrics)) fail(metrics, "missing: the run did not finish (metrics.json is written last)");
+  if (!std::filesystem::exists(metrics))
+    fail(metrics, "missing: the run did not finish (metrics.json is written last)");
   run.metrics = read_metrics(metrics);
   const std::string world = path_in(dir, "world.json");
   if (!std::filesystem::exists(world))
@@ -266,7 +270,8 @@ Run read_run(const std::string& dir) {
   run.events = read_events(path_in(dir, "events.jsonl"));
   run.assignments = read_assignments(path_in(dir, "assignments.jsonl"));
   run.maps = read_maps(path_in(dir, "map.jsonl"));
-  if (const std::string params = path_in(dir, "params.yaml"); std::filesystem::exists(params)) run.params = read_file(params);
+  if (const std::string params = path_in(dir, "params.yaml"); std::filesystem::exists(params))
+    run.params = read_file(params);
   return run;
 }
 

@@ -78,8 +78,8 @@ struct Run {
   std::vector<Event> events;
   std::vector<AssignmentRecord> assignments;
   std::vector<MapRecord> maps;  // empty for a folder recorded before map.jsonl existed
-  nlohmann::json metrics;  // checked: the keys the report shows are there with the right types
-  std::string params;      // params.yaml as flown; empty for a folder recorded before it existed
+  nlohmann::json metrics;       // checked: the keys the report shows are there with the right types
+  std::string params;           // params.yaml as flown; empty for a folder recorded before it existed
 };
 
 // Throws InputError.

@@ -72,7 +72,8 @@ nlohmann::json dvs_json(const Series& dvs) {
   for (const auto& c : dvs.columns) out[c] = nlohmann::json::array();
   for (std::size_t i : thin(dvs.t)) {
     out["t"].push_back(mm(dvs.t[i]));
-    for (std::size_t c = 0; c < dvs.columns.size(); ++c) out[dvs.columns[c]].push_back(round_to(dvs.values[c][i], 1e-4));
+    for (std::size_t c = 0; c < dvs.columns.size(); ++c)
+      out[dvs.columns[c]].push_back(round_to(dvs.values[c][i], 1e-4));
   }
   return out;
 }
@@ -139,9 +140,11 @@ const std::vector<BenchKind> kBenches = {
      {"method", "formation", "width", "trials", "success_rate", "t_f_mean", "t_f_std", "min_clearance",
       "min_agent_distance"},
      {"width", "trials", "success_rate"}},
-    {"paas", {"shape", "n", "mean_ms", "max_ms", "min_spacing", "l_s", "inside", "energy", "energy_converged", "r"},
+    {"paas",
+     {"shape", "n", "mean_ms", "max_ms", "min_spacing", "l_s", "inside", "energy", "energy_converged", "r"},
      {"n", "mean_ms", "max_ms"}},
-    {"latency", {"points", "samples", "avg_ms", "min_ms", "max_ms", "p50_ms", "p99_ms"},
+    {"latency",
+     {"points", "samples", "avg_ms", "min_ms", "max_ms", "p50_ms", "p99_ms"},
      {"points", "samples", "avg_ms", "min_ms", "max_ms", "p50_ms", "p99_ms"}},
 };
 
@@ -150,13 +153,15 @@ const std::vector<BenchKind> kBenches = {
 nlohmann::json bench_view(const std::string& path) {
   const auto rows = parse_json(read_file(path), path);
   if (!rows.is_array() || rows.empty() || !rows[0].is_object())
-    throw InputError(path + ": expected a non-empty JSON list of records (dg-bench gap|paas --json, dg-latency --json)");
+    throw InputError(path +
+                     ": expected a non-empty JSON list of records (dg-bench gap|paas --json, dg-latency --json)");
   const BenchKind* kind = nullptr;
   for (const auto& k : kBenches)
     if (std::all_of(k.keys.begin(), k.keys.end(), [&](const char* key) { return rows[0].contains(key); })) kind = &k;
   if (!kind)
-    throw InputError(path + ": not the JSON of dg-bench gap, dg-bench paas or dg-latency (its first record has none of "
-                            "their key sets)");
+    throw InputError(path +
+                     ": not the JSON of dg-bench gap, dg-bench paas or dg-latency (its first record has none of "
+                     "their key sets)");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::string where = path + ", record " + std::to_string(i + 1);
     for (const char* key : kind->keys)

@@ -37,7 +37,8 @@ void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before,
   if (recording_) recording_->event(t, e);
 }
 
-double MissionMeter::sample(double t, const std::map<int, DroneState>& drones, const std::optional<formation::Dvs>& dvs) {
+double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
+                            const std::optional<formation::Dvs>& dvs) {
   std::map<int, Eigen::Vector3d> positions;
   for (const auto& [id, d] : drones) positions[id] = d.p;
   recorder_.add_sample(t, positions);

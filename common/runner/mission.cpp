@@ -27,7 +27,7 @@ namespace dg::runner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr std::int64_t kMs = 1'000'000;  // ns
+constexpr std::int64_t kMs = 1'000'000;   // ns
 constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, design.md §7
 // Ids of the LEAVEs the runner announces for a silent drone, apart from any scenario's.
 constexpr std::uint64_t kSilenceEventIds = 1ull << 62;
@@ -38,7 +38,8 @@ std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
 std::int64_t period_of(double rate_hz, const char* key) {
   const std::int64_t period = to_ns(1.0 / rate_hz);
   if (period < kTick || period % kTick != 0)
-    throw std::invalid_argument(std::string("dg-run --inproc: ") + key + " must give a period that is a multiple of 10 ms");
+    throw std::invalid_argument(std::string("dg-run --inproc: ") + key +
+                                " must give a period that is a multiple of 10 ms");
   return period;
 }
 double to_s(std::int64_t ns) { return static_cast<double>(ns) / 1e9; }  // 8.6e9 ns reads 8.6, not 8.600000000000001
@@ -86,7 +87,7 @@ class Mission {
 
   metrics::Summary run() {
     const auto wall0 = Clock::now();
-    formation::SwarmEvent start{0, formation::SwarmEvent::Kind::Join, {}, sc_.start};
+    formation::SwarmEvent start{0, formation::SwarmEvent::Kind::Join, {}, sc_.start, scenario::kReasonScenarioStart};
     for (int i = 0; i < sc_.agents.count; ++i) start.agents.push_back(i);
     apply(start, false);
     recompute();
@@ -141,9 +142,7 @@ class Mission {
     agent.ground_z = sc_.world.ground_z();
     return agent;
   }
-  planner::HostParams host_params() const {
-    return params_.host;
-  }
+  planner::HostParams host_params() const { return params_.host; }
 
   static double wall_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
   static double ms_since(Clock::time_point t0) { return 1e3 * wall_since(t0); }
@@ -199,8 +198,11 @@ class Mission {
     bool changed = false;
     for (int id : paas_.silent(now)) {
       spdlog::warn("t = {:.2f} s: agent {}: its planner is silent, it leaves the formation", to_s(now), id);
-      formation::SwarmEvent e{kSilenceEventIds + silence_events_++, formation::SwarmEvent::Kind::Leave,
-                              {id}, {}, formation::kReasonPlannerLost};
+      formation::SwarmEvent e{kSilenceEventIds + silence_events_++,
+                              formation::SwarmEvent::Kind::Leave,
+                              {id},
+                              {},
+                              formation::kReasonPlannerLost};
       changed = apply(e, true) || changed;
     }
     return changed;
@@ -305,7 +307,8 @@ class Mission {
     for (const auto& [id, p] : positions_at(now + to_ns(params_.host.lead_s) + plan_period_ / 2)) centre += p;
     centre /= static_cast<double>(drones_.size());
     // Aliasing: the field is the map's member, and the path keeps the whole map alive through it.
-    std::shared_ptr<const map::DistanceField> field = map_ ? std::shared_ptr<const map::DistanceField>(map_, &map_->field()) : nullptr;
+    std::shared_ptr<const map::DistanceField> field =
+        map_ ? std::shared_ptr<const map::DistanceField>(map_, &map_->field()) : nullptr;
     const auto status = timed("global_path", [&] { return global_path_->update(std::move(field), centre); });
     if (status == planner::GlobalPath::Update::NoPath && !path_lost_)
       spdlog::warn("t = {:.2f} s: no global path to the goal on the swarm map, the last one stays", to_s(now));
@@ -365,10 +368,11 @@ class Mission {
     const planner::PlanResult& result = replan.result;
     record("agent", result.solve_ms);
     if (result.status != planner::PlanStatus::Ok)
-      spdlog::debug("t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "
-                    "accel {:.2f})",
-                    to_s(now), d.id, planner::to_string(result.status), result.solved ? "rejected" : "none",
-                    result.candidate.obstacle, result.candidate.agents, result.candidate.speed, result.candidate.accel);
+      spdlog::debug(
+          "t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "
+          "accel {:.2f})",
+          to_s(now), d.id, planner::to_string(result.status), result.solved ? "rejected" : "none",
+          result.candidate.obstacle, result.candidate.agents, result.candidate.speed, result.candidate.accel);
     d.vehicle.set_plan(result.trajectory);
     paas_.on_trajectory(d.id, result.trajectory, now);
   }
@@ -402,7 +406,7 @@ class Mission {
   std::string last_hold_;
   std::optional<planner::GlobalPath> global_path_;  // Laplacian only
   bool path_lost_ = false;                          // the last update found no path
-  std::int64_t now_ = 0;  // mission clock, ns
+  std::int64_t now_ = 0;                            // mission clock, ns
   std::optional<Recording> recording_;
   MissionMeter meter_;
   planner::AgentHost host_;

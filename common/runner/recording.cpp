@@ -95,9 +95,9 @@ void Recording::event(double t, const formation::SwarmEvent& e) {
 void Recording::assignment(double t, const formation::Assignment& a) {
   nlohmann::json slots = nlohmann::json::array();
   for (const auto& s : a.slots) slots.push_back({{"agent", s.agent}, {"offset", vec(s.offset)}});
-  assignments_ << nlohmann::json{{"t", t}, {"seq", a.seq}, {"r", a.r}, {"r0", a.r0}, {"l_s", a.l_s}, {"slots", slots}}
-                      .dump()
-               << '\n';
+  assignments_
+      << nlohmann::json{{"t", t}, {"seq", a.seq}, {"r", a.r}, {"r0", a.r0}, {"l_s", a.l_s}, {"slots", slots}}.dump()
+      << '\n';
 }
 
 void Recording::map(double t, const map::OccupancyMap& m) {

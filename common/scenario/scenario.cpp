@@ -54,11 +54,10 @@ formation::FormationParams params_for(const formation::FormationParams& paas, do
 
 // A name that is not a built-in is a file relative to the scenario. Shape problems (including
 // ConfigErrors naming the shape file) are reported at the scenario key that named the shape.
-formation::Shape shape_at(const util::Yaml& key, const std::string& name_or_path,
-                          const std::string& base_dir) {
-  const std::string resolved =
-      is_builtin(name_or_path) || fs::path(name_or_path).is_absolute() ? name_or_path
-                                                       : (fs::path(base_dir) / name_or_path).string();
+formation::Shape shape_at(const util::Yaml& key, const std::string& name_or_path, const std::string& base_dir) {
+  const std::string resolved = is_builtin(name_or_path) || fs::path(name_or_path).is_absolute()
+                                   ? name_or_path
+                                   : (fs::path(base_dir) / name_or_path).string();
   try {
     return formation::load_shape(resolved);
   } catch (const std::exception& e) {
@@ -67,14 +66,14 @@ formation::Shape shape_at(const util::Yaml& key, const std::string& name_or_path
 }
 
 // Clear of every obstacle by more than the agent radius, inside the mission box.
-void require_free(const util::Yaml& key, const sim::World& world, const Eigen::Vector3d& p,
-                  double radius, const std::string& what) {
+void require_free(const util::Yaml& key, const sim::World& world, const Eigen::Vector3d& p, double radius,
+                  const std::string& what) {
   if (!world.bounds().contains(p)) key.fail(what + " " + describe(p) + " is outside the world bounds");
   const double d = world.distance(p);
   if (d < 0.0) key.fail(what + " " + describe(p) + " is inside an obstacle");
   if (!(d > radius))
-    key.fail(what + " " + describe(p) + " is " + num(d) +
-             " m from an obstacle, not more than the agent radius " + num(radius));
+    key.fail(what + " " + describe(p) + " is " + num(d) + " m from an obstacle, not more than the agent radius " +
+             num(radius));
 }
 
 AgentSpec parse_agents(const util::Yaml& y) {
@@ -90,8 +89,7 @@ AgentSpec parse_agents(const util::Yaml& y) {
 
 // Slot offsets of the start formation, scaled so the y-extent is `width`.
 std::vector<Eigen::Vector3d> start_positions(const util::Yaml& y, const AgentSpec& agents,
-                                             const formation::FormationParams& params,
-                                             const std::string& base_dir) {
+                                             const formation::FormationParams& params, const std::string& base_dir) {
   y.only_keys({"center", "formation", "width"});
   const Eigen::Vector3d center = vec3(y["center"]);
   const util::Yaml shape_key = y["formation"];
@@ -110,31 +108,28 @@ std::vector<Eigen::Vector3d> start_positions(const util::Yaml& y, const AgentSpe
   }
 }
 
-void check_start(const util::Yaml& start_key, const sim::World& world,
-                 const std::vector<Eigen::Vector3d>& start, double radius, double l_s) {
+void check_start(const util::Yaml& start_key, const sim::World& world, const std::vector<Eigen::Vector3d>& start,
+                 double radius, double l_s) {
   for (std::size_t i = 0; i < start.size(); ++i) {
     require_free(start_key, world, start[i], radius, "agent " + std::to_string(i) + " starts at");
     for (std::size_t j = 0; j < i; ++j) {
       const double d = (start[i] - start[j]).norm();
       if (d < l_s)
-        start_key["width"].fail("agents " + std::to_string(j) + " and " + std::to_string(i) +
-                                " start " + num(d) + " m apart, closer than l_s = 2·h·r_a = " +
-                                num(l_s) + " m; widen the start formation");
+        start_key["width"].fail("agents " + std::to_string(j) + " and " + std::to_string(i) + " start " + num(d) +
+                                " m apart, closer than l_s = 2·h·r_a = " + num(l_s) + " m; widen the start formation");
     }
   }
 }
 
 // Parses, orders and replays the events against the agent set.
-std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std::size_t layers,
-                                     double time_limit, const sim::World& world, double radius,
-                                     double l_s) {
+std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std::size_t layers, double time_limit,
+                                     const sim::World& world, double radius, double l_s) {
   std::vector<double> times;
   for (std::size_t i = 0; i < y.size(); ++i) {
     const util::Yaml e = y.at(i);
     e.only_keys({"t", "join", "leave"});
     const double t = e["t"].as<double>();
-    if (t < 0.0 || t > time_limit)
-      e["t"].fail("must be within [0, limits.time = " + num(time_limit) + "]");
+    if (t < 0.0 || t > time_limit) e["t"].fail("must be within [0, limits.time = " + num(time_limit) + "]");
     if (e.has("join") == e.has("leave")) e.fail("needs exactly one of 'join' or 'leave'");
     times.push_back(t);
   }
@@ -150,6 +145,7 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
     const util::Yaml key = y.at(i);
     TimedEvent te{times[i], {}};
     te.event.id = events.size() + 1;
+    te.event.reason = kReasonScenario;
     if (key.has("join")) {
       const util::Yaml join = key["join"];
       if (join.size() == 0) join.fail("empty join list");
@@ -160,14 +156,12 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
         const int id = j["id"].as<int>();
         if (id < 0) j["id"].fail("agent ids are >= 0");
         if (!present.insert(id).second)
-          j["id"].fail("agent " + std::to_string(id) + " is already in the swarm at t = " +
-                       num(te.t));
+          j["id"].fail("agent " + std::to_string(id) + " is already in the swarm at t = " + num(te.t));
         const Eigen::Vector3d at = vec3(j["at"]);
         require_free(j["at"], world, at, radius, "joining agent " + std::to_string(id) + " at");
         for (std::size_t m = 0; m < te.event.positions.size(); ++m)
           if ((te.event.positions[m] - at).norm() < l_s)
-            j["at"].fail("closer than l_s = " + num(l_s) + " m to joining agent " +
-                         std::to_string(te.event.agents[m]));
+            j["at"].fail("closer than l_s = " + num(l_s) + " m to joining agent " + std::to_string(te.event.agents[m]));
         te.event.agents.push_back(id);
         te.event.positions.push_back(at);
       }
@@ -178,13 +172,12 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
       for (std::size_t k = 0; k < leave.size(); ++k) {
         const int id = leave.at(k).as<int>();
         if (present.erase(id) == 0)
-          leave.at(k).fail("agent " + std::to_string(id) + " is not in the swarm at t = " +
-                           num(te.t));
+          leave.at(k).fail("agent " + std::to_string(id) + " is not in the swarm at t = " + num(te.t));
         te.event.agents.push_back(id);
       }
       if (present.size() < layers)
-        leave.fail("leaves " + std::to_string(present.size()) + " agents, fewer than the " +
-                   std::to_string(layers) + " layers of the formation shape");
+        leave.fail("leaves " + std::to_string(present.size()) + " agents, fewer than the " + std::to_string(layers) +
+                   " layers of the formation shape");
     }
     events.push_back(std::move(te));
   }
@@ -193,8 +186,8 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& formation,
-                                                 const Eigen::Vector3d& center, double width) {
+std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& formation, const Eigen::Vector3d& center,
+                                                 double width) {
   const double extent = formation::y_extent(formation);
   if (!(extent > 1e-9 * formation.r0) && formation.slots.size() > 1)
     throw std::invalid_argument("the start formation of " + std::to_string(formation.slots.size()) +
@@ -218,8 +211,10 @@ std::vector<int> Scenario::agents_at(double t) const {
   for (const TimedEvent& e : events) {
     if (e.t > t) break;
     for (int id : e.event.agents) {
-      if (e.event.kind == formation::SwarmEvent::Kind::Join) present.insert(id);
-      else present.erase(id);
+      if (e.event.kind == formation::SwarmEvent::Kind::Join)
+        present.insert(id);
+      else
+        present.erase(id);
     }
   }
   return {present.begin(), present.end()};
@@ -273,13 +268,23 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
 
   std::vector<TimedEvent> events;
   if (doc.has("events"))
-    events = parse_events(doc["events"], agents.count, shape.layers().size(), time_limit, world,
-                          agents.radius, 2.0 * h * agents.radius);
+    events = parse_events(doc["events"], agents.count, shape.layers().size(), time_limit, world, agents.radius,
+                          2.0 * h * agents.radius);
 
-  return Scenario{name,       doc.file(),     static_cast<std::uint64_t>(seed),
-                  time_scale, agents,         std::move(start),
-                  std::move(shape), h,        width, std::move(world),
-                  goal,       std::move(events), time_limit, std::move(params)};
+  return Scenario{name,
+                  doc.file(),
+                  static_cast<std::uint64_t>(seed),
+                  time_scale,
+                  agents,
+                  std::move(start),
+                  std::move(shape),
+                  h,
+                  width,
+                  std::move(world),
+                  goal,
+                  std::move(events),
+                  time_limit,
+                  std::move(params)};
 }
 
 }  // namespace dg::scenario

@@ -34,6 +34,10 @@ class Yaml;
 
 namespace dg::scenario {
 
+// SwarmEvent::reason of the events a scenario plays, and of its start JOIN.
+inline constexpr const char* kReasonScenario = "scenario";
+inline constexpr const char* kReasonScenarioStart = "scenario start";
+
 // The paper's safety factor h of l_s = 2 h r_a, where a scenario names none.
 inline constexpr double kDefaultSafetyFactor = 1.5;
 
@@ -75,8 +79,8 @@ struct Scenario {
 // The start rule above for a formation made elsewhere: agent i at slot i's offset, scaled in x and y
 // so the y-extent is `width`, around `center`. Throws std::invalid_argument when several slots have
 // no extent across y to scale.
-std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& formation,
-                                                 const Eigen::Vector3d& center, double width);
+std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& formation, const Eigen::Vector3d& center,
+                                                 double width);
 
 // Throws util::ConfigError naming the file, the key and the reason.
 Scenario load_scenario(const std::string& path);

@@ -15,13 +15,13 @@
 namespace dg::sim {
 
 struct LidarParams {
-  int rays;  // rays per scan (at most the scan message's cap)
-  double rate_hz;    // scans per second; the caller (dg-sim) schedules scans at this rate
-  double min_range;  // blind zone, m
-  double max_range;  // m; rays without a return within it give no point
+  int rays;                                     // rays per scan (at most the scan message's cap)
+  double rate_hz;                               // scans per second; the caller (dg-sim) schedules scans at this rate
+  double min_range;                             // blind zone, m
+  double max_range;                             // m; rays without a return within it give no point
   double elevation_min_deg, elevation_max_deg;  // the vertical field of view, deg
-  double range_noise;  // standard deviation, m
-  std::uint64_t seed = 1;     // noise
+  double range_noise;                           // standard deviation, m
+  std::uint64_t seed = 1;                       // noise
 };
 
 struct Scan {

@@ -41,7 +41,7 @@ struct VehicleParams {
   // random walk gaining accel_noise^2 m^2/s^2 of variance per second whatever the step. At hover the
   // stationary position error has per-axis variance accel_noise^2 / (4 zeta omega^3).
   double accel_noise = 0.0;
-  double step;  // s, the integration step
+  double step;             // s, the integration step
   std::uint64_t seed = 1;  // noise
 };
 

@@ -40,8 +40,7 @@ bool clip_slab(double o, double d, double lo, double hi, double& t0, double& t1)
   return t0 <= t1;
 }
 
-std::optional<double> box_entry(const Box& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                double max_range) {
+std::optional<double> box_entry(const Box& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range) {
   double t0 = 0.0, t1 = max_range;
   for (int i = 0; i < 3; ++i)
     if (!clip_slab(o[i], d[i], b.min[i], b.max[i], t0, t1)) return std::nullopt;
@@ -167,8 +166,7 @@ void World::add(const Cylinder& c) {
 
 void World::add(const GapWall& w) {
   const Eigen::Vector3d lo = bounds_.min(), hi = bounds_.max();
-  if (!std::isfinite(w.x) || !std::isfinite(w.width) || !std::isfinite(w.thickness) ||
-      !std::isfinite(w.center_y))
+  if (!std::isfinite(w.x) || !std::isfinite(w.width) || !std::isfinite(w.thickness) || !std::isfinite(w.center_y))
     invalid("gap_wall: non-finite value");
   if (w.width <= 0.0 || w.thickness <= 0.0) invalid("gap_wall: width and thickness must be > 0");
   if (w.x < lo.x() || w.x > hi.x()) invalid("gap_wall: x lies outside the world bounds");
@@ -218,8 +216,7 @@ double World::distance(const Eigen::Vector3d& p) const {
   return d;
 }
 
-std::optional<double> World::raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                     double max_range) const {
+std::optional<double> World::raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range) const {
   if (!finite(o) || !finite(d) || std::isnan(max_range)) return std::nullopt;
   double best = kInf;
   const double ground = ground_z();

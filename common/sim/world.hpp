@@ -77,8 +77,7 @@ class World {
   double distance(const Eigen::Vector3d& p) const;
   // Range along the unit direction `dir` to the first obstacle or ground hit within max_range;
   // 0 when the origin is inside an obstacle or below the ground; none for non-finite input.
-  std::optional<double> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
-                                double max_range) const;
+  std::optional<double> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range) const;
 
   const Eigen::AlignedBox3d& bounds() const { return bounds_; }
   double ground_z() const { return bounds_.min().z(); }

@@ -10,11 +10,16 @@ namespace dg::traj {
 
 const char* to_string(LbfgsStatus status) {
   switch (status) {
-    case LbfgsStatus::Converged: return "converged";
-    case LbfgsStatus::ConvergedDelta: return "converged (relative decrease)";
-    case LbfgsStatus::MaxIterations: return "max iterations";
-    case LbfgsStatus::LineSearchFailed: return "line search failed";
-    case LbfgsStatus::NaN: return "NaN";
+    case LbfgsStatus::Converged:
+      return "converged";
+    case LbfgsStatus::ConvergedDelta:
+      return "converged (relative decrease)";
+    case LbfgsStatus::MaxIterations:
+      return "max iterations";
+    case LbfgsStatus::LineSearchFailed:
+      return "line search failed";
+    case LbfgsStatus::NaN:
+      return "NaN";
   }
   return "?";
 }
@@ -23,8 +28,8 @@ namespace {
 
 void check(const LbfgsParams& p) {
   const bool ok = p.memory >= 1 && p.g_epsilon >= 0.0 && p.past >= 0 && p.delta >= 0.0 && p.max_iterations >= 1 &&
-                  p.max_linesearch >= 1 && 0.0 < p.c1 && p.c1 < p.c2 && p.c2 < 1.0 && p.cautious >= 0.0 && p.cost_noise >= 0.0 &&
-                  0.0 < p.min_step && p.min_step < p.max_step;
+                  p.max_linesearch >= 1 && 0.0 < p.c1 && p.c1 < p.c2 && p.c2 < 1.0 && p.cautious >= 0.0 &&
+                  p.cost_noise >= 0.0 && 0.0 < p.min_step && p.min_step < p.max_step;
   if (!ok)
     throw std::invalid_argument(
         "LbfgsParams: need memory, max_iterations, max_linesearch >= 1; g_epsilon, delta, past, cautious >= 0; "
@@ -74,7 +79,9 @@ LbfgsResult minimize(const LbfgsObjective& f, Eigen::VectorXd& x, const LbfgsPar
   LbfgsResult result{LbfgsStatus::NaN, 0, 1, fx};
   if (!std::isfinite(fx) || !g.allFinite()) return result;
 
-  auto converged = [&] { return g.lpNorm<Eigen::Infinity>() <= p.g_epsilon * std::max(1.0, x.lpNorm<Eigen::Infinity>()); };
+  auto converged = [&] {
+    return g.lpNorm<Eigen::Infinity>() <= p.g_epsilon * std::max(1.0, x.lpNorm<Eigen::Infinity>());
+  };
   if (converged()) {
     result.status = LbfgsStatus::Converged;
     return result;

@@ -23,16 +23,16 @@ enum class LbfgsStatus {
 const char* to_string(LbfgsStatus status);
 
 struct LbfgsParams {
-  int memory = 8;              // m, stored correction pairs
-  double g_epsilon = 1e-6;     // relative gradient-norm tolerance (0 disables)
-  int past = 3;                // distance for the relative-decrease test (0 disables)
-  double delta = 1e-6;         // relative-decrease tolerance
+  int memory = 8;           // m, stored correction pairs
+  double g_epsilon = 1e-6;  // relative gradient-norm tolerance (0 disables)
+  int past = 3;             // distance for the relative-decrease test (0 disables)
+  double delta = 1e-6;      // relative-decrease tolerance
   int max_iterations = 1000;
-  int max_linesearch = 60;     // cost evaluations per line search
-  double c1 = 1e-4;            // Armijo (sufficient decrease)
-  double c2 = 0.9;             // weak Wolfe curvature, c1 < c2 < 1
-  double cautious = 1e-6;      // Li-Fukushima threshold
-  double cost_noise = 1e-10;   // relative cost change below which rounding hides Armijo (0: never)
+  int max_linesearch = 60;    // cost evaluations per line search
+  double c1 = 1e-4;           // Armijo (sufficient decrease)
+  double c2 = 0.9;            // weak Wolfe curvature, c1 < c2 < 1
+  double cautious = 1e-6;     // Li-Fukushima threshold
+  double cost_noise = 1e-10;  // relative cost change below which rounding hides Armijo (0: never)
   double min_step = 1e-20, max_step = 1e20;
 };
 

@@ -58,8 +58,8 @@ class Minco {
   int pieces_ = 0;
   Eigen::MatrixXd head_, tail_;  // D x 3 each
   Eigen::VectorXd T_;
-  BandedSystem system_;     // M(T), factorized
-  Eigen::MatrixXd coeffs_;  // 6M x D
+  BandedSystem system_;      // M(T), factorized
+  Eigen::MatrixXd coeffs_;   // 6M x D
   Eigen::MatrixXd adjoint_;  // 6M x D: M(T)^-T gc
   bool solved_ = false;
 };

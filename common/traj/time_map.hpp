@@ -23,7 +23,8 @@ inline double time_from_tau_grad(double tau) {
 
 // Inverse of time_from_tau; throws std::invalid_argument unless T > 0 and finite.
 inline double tau_from_time(double T) {
-  if (!(T > 0.0) || !std::isfinite(T)) throw std::invalid_argument("tau_from_time: duration must be positive and finite");
+  if (!(T > 0.0) || !std::isfinite(T))
+    throw std::invalid_argument("tau_from_time: duration must be positive and finite");
   return T > 1.0 ? std::sqrt(2.0 * T - 1.0) - 1.0 : 1.0 - std::sqrt(2.0 / T - 1.0);
 }
 

@@ -22,9 +22,10 @@ constexpr int kCoeffs = 6;  // coefficients per piece and dimension (degree 5, M
 // beta^(order)(s): the order-th derivative of the natural basis [1, s, ..., s^5] at s. Inline: it
 // is in the inner loop of MINCO and of the penalty integration. Throws unless 0 <= order <= 5.
 inline Eigen::Matrix<double, kCoeffs, 1> basis(double s, int order) {
-  static constexpr double kFalling[kCoeffs][kCoeffs] = {  // k! / (k - order)!
-      {1, 1, 1, 1, 1, 1}, {0, 1, 2, 3, 4, 5}, {0, 0, 2, 6, 12, 20},
-      {0, 0, 0, 6, 24, 60}, {0, 0, 0, 0, 24, 120}, {0, 0, 0, 0, 0, 120}};
+  static constexpr double kFalling[kCoeffs][kCoeffs] = {// k! / (k - order)!
+                                                        {1, 1, 1, 1, 1, 1},    {0, 1, 2, 3, 4, 5},
+                                                        {0, 0, 2, 6, 12, 20},  {0, 0, 0, 6, 24, 60},
+                                                        {0, 0, 0, 0, 24, 120}, {0, 0, 0, 0, 0, 120}};
   if (order < 0 || order >= kCoeffs) throw std::invalid_argument("basis: derivative order must be in [0, 5]");
   Eigen::Matrix<double, kCoeffs, 1> b = Eigen::Matrix<double, kCoeffs, 1>::Zero();
   double power = 1.0;  // s^(k - order)

@@ -34,7 +34,8 @@ void add_params_option(CLI::App& app, std::string& file) {
 }
 
 void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& what) {
-  auto* one = app.add_option_function<int>("--id", [&ids](int id) { ids = {id}; }, "the drone this process " + what)
+  auto* one = app.add_option_function<int>(
+                     "--id", [&ids](int id) { ids = {id}; }, "the drone this process " + what)
                   ->check(CLI::NonNegativeNumber);
   auto* many = app.add_option_function<std::string>(
       "--ids",

@@ -34,7 +34,8 @@ std::set<std::string> shm_held(bool but_this_one) {
     const std::string pid = proc.path().filename().string();
     if (pid.find_first_not_of("0123456789") != std::string::npos || (but_this_one && pid == self)) continue;
     std::error_code fd_ec;
-    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec)) add(fs::read_symlink(fd.path(), fd_ec).string());
+    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec))
+      add(fs::read_symlink(fd.path(), fd_ec).string());
     std::ifstream maps(proc.path() / "maps");
     for (std::string line; std::getline(maps, line);)
       if (const auto at = line.find(dir); at != std::string::npos) add(line.substr(at));

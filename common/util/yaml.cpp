@@ -26,9 +26,7 @@ void Yaml::fail(const std::string& reason) const {
   throw ConfigError(file_ + ": " + (path_.empty() ? "(top level)" : path_) + ": " + reason);
 }
 
-bool Yaml::has(const std::string& key) const {
-  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
-}
+bool Yaml::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull(); }
 
 Yaml Yaml::operator[](const std::string& key) const {
   const std::string child = path_.empty() ? key : path_ + "." + key;
@@ -63,8 +61,7 @@ void Yaml::only_keys(const std::vector<std::string>& allowed) const {
     if (!ok) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      Yaml(node_[k], file_, path_.empty() ? k : path_ + "." + k)
-          .fail("unknown key (expected one of: " + list + ")");
+      Yaml(node_[k], file_, path_.empty() ? k : path_ + "." + k).fail("unknown key (expected one of: " + list + ")");
     }
   }
 }

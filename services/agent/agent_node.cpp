@@ -44,8 +44,7 @@ int run(const Options& options) {
   for (int id : options.ids) out[id] = node.writer(dds::topic::AgentTrajectory, id);
   auto clouds = node.writer(dds::topic::SwarmCloud);
 
-  auto assignments = node.reader(dds::topic::FormationAssignment,
-                                                           [&](const msg::FormationAssignment& m) {
+  auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
     in.push([a = msgs::from_msg(m)](planner::AgentHost& h) mutable { h.on_assignment(std::move(a)); });
   });
   auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
@@ -59,17 +58,24 @@ int run(const Options& options) {
       h.on_trajectory(id, std::move(t), at);
     });
   });
-  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
-    const planner::State s{msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity()), msgs::from_vec3(m.acceleration())};
-    in.push([id = static_cast<int>(m.agent()), s](planner::AgentHost& h) { h.on_odometry(id, s); });
-  }, options.ids);
-  auto scans = node.reader(dds::topic::Scan, [&](const msg::PointCloud& m) {
-    in.push([id = static_cast<int>(m.agent()), c = msgs::from_msg(m)](planner::AgentHost& h) mutable {
-      h.on_scan(id, std::move(c));
-    });
-  }, options.ids);
-  spdlog::info("hosting {} drone(s) from id {} on domain {} ({})", options.ids.size(), options.ids.front(), node.domain(),
-               node.profile());
+  auto odom = node.reader(
+      dds::topic::Odometry,
+      [&](const msg::Odometry& m) {
+        const planner::State s{msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity()),
+                               msgs::from_vec3(m.acceleration())};
+        in.push([id = static_cast<int>(m.agent()), s](planner::AgentHost& h) { h.on_odometry(id, s); });
+      },
+      options.ids);
+  auto scans = node.reader(
+      dds::topic::Scan,
+      [&](const msg::PointCloud& m) {
+        in.push([id = static_cast<int>(m.agent()), c = msgs::from_msg(m)](planner::AgentHost& h) mutable {
+          h.on_scan(id, std::move(c));
+        });
+      },
+      options.ids);
+  spdlog::info("hosting {} drone(s) from id {} on domain {} ({})", options.ids.size(), options.ids.front(),
+               node.domain(), node.profile());
 
   // The host's drones replan one at a time, each from a start taken just before its own replan and
   // against what arrived up to then: with one start for all, the last drones' plans started in the
@@ -96,8 +102,10 @@ int run(const Options& options) {
     }
   }
   const planner::HostStats& s = host.stats();
-  spdlog::info("{} plans, {} solved after their start (up to {:.3f} s of mission time late; lead {} s); {} scans "
-               "dropped unmapped behind a stall", s.plans, s.late_plans, s.latest_s, options.host.lead_s, s.scans_dropped);
+  spdlog::info(
+      "{} plans, {} solved after their start (up to {:.3f} s of mission time late; lead {} s); {} scans "
+      "dropped unmapped behind a stall",
+      s.plans, s.late_plans, s.latest_s, options.host.lead_s, s.scans_dropped);
   log_intervals(s.intervals_s, 1.0 / options.host.rate_hz);
   spdlog::info("dropped invalid samples: assignments {}, dvs {}, trajectories {}, odometry {}, scans {}, events {}",
                assignments->dropped(), dvs->dropped(), trajectories->dropped(), odom->dropped(), scans->dropped(),

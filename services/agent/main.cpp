@@ -24,9 +24,10 @@ int main(int argc, char** argv) {
   app.add_option("--ground-z", ground_z,
                  "height of a known flat ground, m: its returns stay out of the local map and plans keep above it "
                  "(default: the ground is mapped like any obstacle)");
-  app.add_option("--lead", lead_s,
-                 "s (mission time) a plan starts ahead of now, instead of the parameter file's agent.lead_s: its "
-                 "solve and its way to the other drones and the vehicle must fit in it (dg-launch adds the link's delay)")
+  app.add_option(
+         "--lead", lead_s,
+         "s (mission time) a plan starts ahead of now, instead of the parameter file's agent.lead_s: its "
+         "solve and its way to the other drones and the vehicle must fit in it (dg-launch adds the link's delay)")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   if (options.ids.empty()) {

@@ -52,7 +52,9 @@ int bench_gap(int argc, char** argv) {
   std::vector<std::string> methods = {"dg", "vrb", "scale", "sf"};
   std::string json_path;
   app.add_option("--widths", setup.widths, "gap widths, m")->delimiter(',')->capture_default_str();
-  app.add_option("--trials", setup.trials, "trials per width and method")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--trials", setup.trials, "trials per width and method")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--methods", methods, "dg, vrb (rigid), scale (alpha = 1), sf (Laplacian, no guidance)")
       ->delimiter(',')
       ->check(CLI::IsMember({"dg", "vrb", "scale", "sf"}))
@@ -62,7 +64,9 @@ int bench_gap(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--json", json_path, "write one record per width and method here");
   app.add_option("--out", setup.out_dir, "keep every mission's run folder in DIR/METHOD-SCENARIO (for dg-report)");
-  app.add_option("--jobs", setup.jobs, "missions flown at once, one thread each")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--jobs", setup.jobs, "missions flown at once, one thread each")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--seed", setup.seed, "seed of the trials (jitter, gap offset, wall thickness, sensor noise)")
       ->capture_default_str();
   std::string params_file;
@@ -110,11 +114,15 @@ int bench_gap(int argc, char** argv) {
       all = all && t.find("NOT MET") == std::string::npos;
     }
     auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
-    out.push_back({{"method", gapbench::to_string(c.method)}, {"formation", setup.formation}, {"width", c.width},
-                   {"trials", c.trials}, {"success_rate", c.success_rate()},
+    out.push_back({{"method", gapbench::to_string(c.method)},
+                   {"formation", setup.formation},
+                   {"width", c.width},
+                   {"trials", c.trials},
+                   {"success_rate", c.success_rate()},
                    {"t_f_mean", c.timed ? number(c.t_f_mean) : nlohmann::json()},
                    {"t_f_std", c.timed ? number(c.t_f_std) : nlohmann::json()},
-                   {"min_clearance", number(c.min_clearance)}, {"min_agent_distance", number(c.min_agent_distance)}});
+                   {"min_clearance", number(c.min_clearance)},
+                   {"min_agent_distance", number(c.min_agent_distance)}});
   }
   std::printf("%s\n", all ? "every target that applies is met" : "some targets are NOT MET");
   return write_json(json_path, out, "gap");

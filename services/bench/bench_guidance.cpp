@@ -4,9 +4,9 @@
 // otherwise) and the gap is 2.4 m, as in the issue's gap benchmark. PAAS packs larger counts exactly
 // at l_s, where no stretch keeps the spacing and r may not grow past the assignment's, so for 20
 // and 100 slots the start width is 1.5x the PAAS width, the gap the PAAS width + 0.9 m and start and
-// goal 2x the PAAS width from the wall: each flight must deform. Each cycle plans from the state the previous plan reached 0.2 s later, so
-// warm starts and hysteresis work as in dg-guidance. Also reports whether the flight got there and
-// what it flew (slot clearance and spacing, contour-point speed and acceleration).
+// goal 2x the PAAS width from the wall: each flight must deform. Each cycle plans from the state the previous plan
+// reached 0.2 s later, so warm starts and hysteresis work as in dg-guidance. Also reports whether the flight got there
+// and what it flew (slot clearance and spacing, contour-point speed and acceleration).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -32,8 +32,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr std::int64_t kCycleNs = 200'000'000;  // 5 Hz
-constexpr double kCycle = 0.2, kVmax = 2.0, kAmax = 7.0, kWidth = 3.5, kGap = 2.4, kDistance = 7.0,
-                 kGapMargin = 0.9;
+constexpr double kCycle = 0.2, kVmax = 2.0, kAmax = 7.0, kWidth = 3.5, kGap = 2.4, kDistance = 7.0, kGapMargin = 0.9;
 const std::map<int, double> kTargetMedianMs = {{20, 20.0}, {100, 50.0}};
 
 struct Case {
@@ -43,7 +42,7 @@ struct Case {
   bool reached = false;
   int holds = 0;
   guidance::PlanCheck flown{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), 0, 0,
-                           std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+                            std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double l_s = 0;
 
   double percentile(double q) const {
@@ -105,9 +104,12 @@ Case run(int n, bool gap, int max_cycles) {
     c.cycle_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
     c.holds += plan.status != guidance::PlanStatus::Ok;
     const guidance::PlanCheck f = guidance::check_plan(plan.trajectory, a, in.env, 0.02, kCycle);
-    c.flown = {std::min(c.flown.min_clearance, f.min_clearance), std::min(c.flown.min_spacing, f.min_spacing),
-               std::max(c.flown.max_speed, f.max_speed), std::max(c.flown.max_acc, f.max_acc),
-               std::min(c.flown.min_r, f.min_r), std::min(c.flown.min_alpha, f.min_alpha)};
+    c.flown = {std::min(c.flown.min_clearance, f.min_clearance),
+               std::min(c.flown.min_spacing, f.min_spacing),
+               std::max(c.flown.max_speed, f.max_speed),
+               std::max(c.flown.max_acc, f.max_acc),
+               std::min(c.flown.min_r, f.min_r),
+               std::min(c.flown.min_alpha, f.min_alpha)};
     in.state = guidance::state_at(plan.trajectory, in.start_ns + kCycleNs);
     if ((in.state.col(0).head<3>() - in.goal).norm() < 0.05 && in.state.col(1).norm() < 0.05) {
       c.reached = true;
@@ -122,9 +124,10 @@ const char* verdict(bool met) { return met ? "met" : "NOT MET"; }
 }  // namespace
 
 int bench_guidance(int argc, char** argv) {
-  CLI::App app{"DVS search + optimization cycle time (issue 6). 4 and 7 slots: formation 3.5 m wide, 2.4 m gap, "
-               "start and goal 7 m from the wall. 20 and 100 slots (PAAS packs them at l_s, leaving no room to "
-               "stretch): 1.5x the PAAS width, gap = PAAS width + 0.9 m, start and goal 2x the PAAS width away."};
+  CLI::App app{
+      "DVS search + optimization cycle time (issue 6). 4 and 7 slots: formation 3.5 m wide, 2.4 m gap, "
+      "start and goal 7 m from the wall. 20 and 100 slots (PAAS packs them at l_s, leaving no room to "
+      "stretch): 1.5x the PAAS width, gap = PAAS width + 0.9 m, start and goal 2x the PAAS width away."};
   std::string json_path;
   int max_cycles = 250;
   app.add_option("--json", json_path, "write the results as JSON to this file");
@@ -132,12 +135,13 @@ int bench_guidance(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const double clearance = params::defaults().guidance.r_agent + params::defaults().guidance.margin;
-  std::printf("DVS guidance cycle (search + optimization), closed loop at 5 Hz through a gap wall and in free space\n"
-              "(4, 7 slots: %.1f m wide, %.1f m gap, 14 m flight; 20, 100: see --help); flown: slot clearance\n"
-              "(>= %.2f m), spacing (>= l_s = 0.6 m), contour speed and acceleration (<= 1.02 x %.1f, %.1f)\n",
-              kWidth, kGap, clearance, kVmax, kAmax);
-  std::printf("%6s %5s %7s %11s %9s %8s %6s %10s %10s %7s %7s  %s\n", "slots", "world", "cycles", "median ms",
-              "p99 ms", "reached", "holds", "clearance", "spacing", "max v", "max a", "target (median)");
+  std::printf(
+      "DVS guidance cycle (search + optimization), closed loop at 5 Hz through a gap wall and in free space\n"
+      "(4, 7 slots: %.1f m wide, %.1f m gap, 14 m flight; 20, 100: see --help); flown: slot clearance\n"
+      "(>= %.2f m), spacing (>= l_s = 0.6 m), contour speed and acceleration (<= 1.02 x %.1f, %.1f)\n",
+      kWidth, kGap, clearance, kVmax, kAmax);
+  std::printf("%6s %5s %7s %11s %9s %8s %6s %10s %10s %7s %7s  %s\n", "slots", "world", "cycles", "median ms", "p99 ms",
+              "reached", "holds", "clearance", "spacing", "max v", "max a", "target (median)");
   nlohmann::json out;
   bool all_met = true;
   for (int n : {4, 7, 20, 100})

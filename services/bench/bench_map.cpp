@@ -124,8 +124,7 @@ std::vector<Cloud> formation_clouds(const dg::sim::World& world, double seconds,
       const Vector3d pos = a.offset + Vector3d(-15.0 + kSpeed * t, 0, 0);
       const auto scan = a.lidar.scan(world, pos, Eigen::Quaterniond::Identity());
       auto cloud = dg::map::select_fov_cloud(scan.points, pos, {1, 0, 0}, fov);
-      if (a.limiter.admit(std::int64_t(k) * 100'000'000, cloud.size()))
-        out.push_back({pos, std::move(cloud)});
+      if (a.limiter.admit(std::int64_t(k) * 100'000'000, cloud.size())) out.push_back({pos, std::move(cloud)});
     }
   }
   return out;
@@ -225,8 +224,8 @@ Timing run_open_ground(double seconds, bool ground_plane) {
 const char* verdict(bool met) { return met ? "met" : "NOT MET"; }
 
 void row(const char* what, const Timing& t, const char* target, const char* met) {
-  std::printf("%-38s %8.2f %8.2f %8.2f %8.2f %8.2f   %-10s %s\n", what, t.cpu.mean, t.cpu.p95, t.wall.mean,
-              t.wall.p95, t.wall.max, target, met);
+  std::printf("%-38s %8.2f %8.2f %8.2f %8.2f %8.2f   %-10s %s\n", what, t.cpu.mean, t.cpu.p95, t.wall.mean, t.wall.p95,
+              t.wall.max, target, met);
 }
 
 nlohmann::ordered_json to_json(const Timing& t) {
@@ -243,8 +242,7 @@ int bench_map(int argc, char** argv) {
   std::string json_path;
   double seconds = 10.0;
   app.add_option("--json", json_path, "write the results as JSON to this file");
-  app.add_option("--seconds", seconds, "simulated flight time per measurement, s")
-      ->check(CLI::Range(1.0, 60.0));
+  app.add_option("--seconds", seconds, "simulated flight time per measurement, s")->check(CLI::Range(1.0, 60.0));
   CLI11_PARSE(app, argc, argv);
 
   const dg::sim::World world = bench_world();
@@ -261,18 +259,17 @@ int bench_map(int argc, char** argv) {
   const bool esdf_met = esdf.update.cpu.mean <= kEsdfTargetMs;
   const bool insert_met = m500.insert.cpu.mean <= kInsert500TargetMs;
   const bool share_met = m500.cpu_share <= kCpuShareTarget;
-  std::printf("dg-bench map: %.0f s simulated flights at %.0f m/s through a gap wall and a forest\n", seconds,
-              kSpeed);
-  std::printf("%-38s %8s %8s %8s %8s %8s   %-10s %s\n", "ms", "cpu mean", "cpu p95", "wall", "wall p95",
-              "wall max", "target", "");
+  std::printf("dg-bench map: %.0f s simulated flights at %.0f m/s through a gap wall and a forest\n", seconds, kSpeed);
+  std::printf("%-38s %8s %8s %8s %8s %8s   %-10s %s\n", "ms", "cpu mean", "cpu p95", "wall", "wall p95", "wall max",
+              "target", "");
   row("local ESDF update, 2000-point scan", esdf.update, "<= 10", verdict(esdf_met));
   row("  of which the EDT", esdf.edt, "", "");
   row("open ground: update, ground mapped", ground_mapped, "", "");
   row("open ground: update, ground a plane", ground_plane, "", "");
   row("OctoMap insert, 500-point cloud", m500.insert, "<= 8", verdict(insert_met));
   row("OctoMap insert, 2000-point cloud", m2000.insert, "-", "");
-  std::printf("%-38s %8.3f %44s   %-10s %s\n", "mapper CPU share, 10 agents (cores)", m500.cpu_share, "",
-              "<= 1", verdict(share_met));
+  std::printf("%-38s %8.3f %44s   %-10s %s\n", "mapper CPU share, 10 agents (cores)", m500.cpu_share, "", "<= 1",
+              verdict(share_met));
   std::printf("\nlocal map 10 x 10 x 4 m at 0.1 m: %zu scans of %.0f points on average\n", esdf.scans,
               esdf.mean_points);
   std::printf(

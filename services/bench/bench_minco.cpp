@@ -20,8 +20,8 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kTargetM10Us = 20.0;    // M = 10 solve + gradient
-constexpr double kTargetGrowth = 1.5;    // per-piece cost, M = 500 over M = 10
+constexpr double kTargetM10Us = 20.0;  // M = 10 solve + gradient
+constexpr double kTargetGrowth = 1.5;  // per-piece cost, M = 500 over M = 10
 
 // Median over repeats of the mean time of one call of fn, in microseconds. A repeat lasts ~0.2 ms:
 // long against the clock resolution, short against a scheduler time slice, so on a loaded machine
@@ -129,8 +129,7 @@ int bench_minco(int argc, char** argv) {
 
   const int solves = std::max(1, repeats / 3);
   const LbfgsRun run = lbfgs_solve(solves);
-  std::printf("\nL-BFGS, 3-D 8-piece minimum jerk + v/a limits (3 m/s, 1.5 m/s^2), median of %d solves:\n",
-              solves);
+  std::printf("\nL-BFGS, 3-D 8-piece minimum jerk + v/a limits (3 m/s, 1.5 m/s^2), median of %d solves:\n", solves);
   std::printf("  status %s, %d iterations, %d evaluations, %.3f ms, cost %.3f\n",
               dg::traj::to_string(run.result.status), run.result.iterations, run.result.evaluations, run.ms,
               run.result.cost);

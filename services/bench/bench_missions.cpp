@@ -46,7 +46,8 @@ std::string scale_settling(const metrics::Summary& s) {
   std::string out;
   for (const auto& r : s.recovery) {
     char buf[24];
-    std::snprintf(buf, sizeof buf, r.scale_seconds ? "%s%.2f" : "%snever", out.empty() ? "" : "/", r.scale_seconds.value_or(0.0));
+    std::snprintf(buf, sizeof buf, r.scale_seconds ? "%s%.2f" : "%snever", out.empty() ? "" : "/",
+                  r.scale_seconds.value_or(0.0));
     out += buf;
   }
   return out.empty() ? "-" : out;
@@ -67,8 +68,9 @@ std::optional<bool> recovery_met(const std::string& name, const metrics::Summary
 int bench_missions(int argc, char** argv) {
   CLI::App app{"dg-bench missions: the shipped scenarios in the in-process runner"};
   std::string dir = "deploy/scenarios", json_path;
-  std::vector<std::string> names = {"triangle3-join", "diamond4-leave", "diamond4-gap1.7", "frustum12-two-gaps",
-                                    "forest-random", "heart20-join-leave", "pentagram80-join-leave"};
+  std::vector<std::string> names = {"triangle3-join",        "diamond4-leave", "diamond4-gap1.7",
+                                    "frustum12-two-gaps",    "forest-random",  "heart20-join-leave",
+                                    "pentagram80-join-leave"};
   app.add_option("--dir", dir, "scenario folder")->capture_default_str();
   app.add_option("--scenarios", names, "scenario names (files DIR/NAME.yaml)")->delimiter(',')->capture_default_str();
   app.add_option("--json", json_path, "write the metrics of every run here");
@@ -101,19 +103,19 @@ int bench_missions(int argc, char** argv) {
     std::printf("%-24s %-7s %4d/%-4d %6.3f %7.3f %6s  %-38s %-8s %-16s %8.2f %8.2f\n", name.c_str(),
                 s.success ? "yes" : "NO", s.collisions.obstacle, s.collisions.agent, s.min_obstacle_clearance,
                 s.min_agent_distance, t_f, recoveries(s).c_str(), paper ? (*paper ? "met" : "NOT MET") : "-",
-                scale_settling(s).c_str(), agent_median,
-                s.sim_seconds / s.wall_seconds);
+                scale_settling(s).c_str(), agent_median, s.sim_seconds / s.wall_seconds);
     std::fflush(stdout);
     nlohmann::json j = metrics::to_json(s);
     j["scenario"] = name;
     j["agents_max"] = static_cast<int>(scenario.agents_at(0).size());
     out.push_back(j);
   }
-  std::printf("\ncollide: obstacle/agent collisions. clear / spacing: min obstacle clearance / min agent distance (m;\n"
-              "collision below 0.2 / 0.4). vs paper: recovery no slower than the paper (pentagram 6.0/5.0/7.0 s, the\n"
-              "real-world join and leave 3 s). r within 2 %%: s from each event until the DVS scale first came within\n"
-              "2 %% of PAAS's r. agent md: median agent replan, ms (target <= 5 with 20 agents).\n"
-              "sim/wall > 1: faster than real time. %s\n",
-              all ? "all scenarios met their targets" : "some scenarios did NOT meet their targets");
+  std::printf(
+      "\ncollide: obstacle/agent collisions. clear / spacing: min obstacle clearance / min agent distance (m;\n"
+      "collision below 0.2 / 0.4). vs paper: recovery no slower than the paper (pentagram 6.0/5.0/7.0 s, the\n"
+      "real-world join and leave 3 s). r within 2 %%: s from each event until the DVS scale first came within\n"
+      "2 %% of PAAS's r. agent md: median agent replan, ms (target <= 5 with 20 agents).\n"
+      "sim/wall > 1: faster than real time. %s\n",
+      all ? "all scenarios met their targets" : "some scenarios did NOT meet their targets");
   return write_json(json_path, out, "missions");
 }

@@ -112,8 +112,8 @@ int bench_paas(int argc, char** argv) {
 
   std::vector<Case> cases;
   try {
-    std::printf("%-10s %5s %9s %9s %9s %8s %11s %8s %7s %6s %12s %8s\n", "shape", "n", "mean ms", "max ms",
-                "paper ms", "target", "min spacing", "l_s", "r m", "inside", "energy", "vs conv");
+    std::printf("%-10s %5s %9s %9s %9s %8s %11s %8s %7s %6s %12s %8s\n", "shape", "n", "mean ms", "max ms", "paper ms",
+                "target", "min spacing", "l_s", "r m", "inside", "energy", "vs conv");
     for (const std::string& name : shapes) {
       const Shape shape = load_shape(name, d_z);
       for (int n : counts) {
@@ -121,9 +121,8 @@ int bench_paas(int argc, char** argv) {
         const auto target = kTargetMaxMs.find(n);
         std::printf("%-10s %5d %9.2f %9.2f %s %8s %11.4f %8.3f %7.2f %6s %12.5e %+7.3f%%\n", c.shape.c_str(), n,
                     c.mean_ms, c.max_ms, cell(paper_ms(c.shape, n)).c_str(),
-                    target == kTargetMaxMs.end() ? "" : (c.max_ms <= target->second ? "met" : "MISSED"),
-                    c.min_spacing, c.l_s, c.r, c.inside ? "yes" : "NO", c.energy,
-                    100 * (c.energy / c.energy_converged - 1));
+                    target == kTargetMaxMs.end() ? "" : (c.max_ms <= target->second ? "met" : "MISSED"), c.min_spacing,
+                    c.l_s, c.r, c.inside ? "yes" : "NO", c.energy, 100 * (c.energy / c.energy_converged - 1));
         std::fflush(stdout);
         cases.push_back(c);
       }
@@ -159,8 +158,15 @@ int bench_paas(int argc, char** argv) {
 
   nlohmann::json out = nlohmann::json::array();
   for (const Case& c : cases)
-    out.push_back({{"shape", c.shape}, {"n", c.n}, {"mean_ms", c.mean_ms}, {"max_ms", c.max_ms},
-                   {"min_spacing", c.min_spacing}, {"l_s", c.l_s}, {"inside", c.inside}, {"energy", c.energy},
-                   {"energy_converged", c.energy_converged}, {"r", c.r}});
+    out.push_back({{"shape", c.shape},
+                   {"n", c.n},
+                   {"mean_ms", c.mean_ms},
+                   {"max_ms", c.max_ms},
+                   {"min_spacing", c.min_spacing},
+                   {"l_s", c.l_s},
+                   {"inside", c.inside},
+                   {"energy", c.energy},
+                   {"energy_converged", c.energy_converged},
+                   {"r", c.r}});
   return write_json(json_path, out, "paas");
 }

@@ -17,9 +17,9 @@ namespace dg::gapbench {
 
 namespace {
 
-constexpr double kStartWidth = 3.5;   // m, the formation's y-extent, desired and at the start
-constexpr double kRunUp = 7.0;        // m from the gap to the start and to the goal centroid
-constexpr double kHeight = 1.5;       // m, start and goal
+constexpr double kStartWidth = 3.5;  // m, the formation's y-extent, desired and at the start
+constexpr double kRunUp = 7.0;       // m from the gap to the start and to the goal centroid
+constexpr double kHeight = 1.5;      // m, start and goal
 constexpr double kJitter = 0.2, kGapOffset = 0.3, kThicknessMin = 0.3, kThicknessMax = 0.6;
 
 const std::map<std::string, int> kAgents = {{"diamond4", 4}, {"hexagon", 7}};
@@ -35,10 +35,14 @@ std::uint64_t trial_seed(std::uint64_t seed, double width, int trial) {
 
 const char* to_string(Method method) {
   switch (method) {
-    case Method::Dg: return "dg";
-    case Method::Scale: return "scale";
-    case Method::Vrb: return "vrb";
-    case Method::Sf: return "sf";
+    case Method::Dg:
+      return "dg";
+    case Method::Scale:
+      return "scale";
+    case Method::Vrb:
+      return "vrb";
+    case Method::Sf:
+      return "sf";
   }
   return "unknown";
 }
@@ -61,9 +65,20 @@ scenario::Scenario gap_scenario(const std::string& formation, double width, std:
 
   char name[64];
   std::snprintf(name, sizeof name, "%s-gap%.2f-trial%d", formation.c_str(), width, trial);
-  scenario::Scenario sc{name, "", seed_of_trial, 1.0, scenario::AgentSpec{count->second, 0.2, 2.0, 7.0}, {},
-                        formation::load_shape(formation), 1.5, kStartWidth, std::move(world), Eigen::Vector3d(kRunUp, 0.0, kHeight),
-                        {}, 30.0, params::defaults()};
+  scenario::Scenario sc{name,
+                        "",
+                        seed_of_trial,
+                        1.0,
+                        scenario::AgentSpec{count->second, 0.2, 2.0, 7.0},
+                        {},
+                        formation::load_shape(formation),
+                        1.5,
+                        kStartWidth,
+                        std::move(world),
+                        Eigen::Vector3d(kRunUp, 0.0, kHeight),
+                        {},
+                        30.0,
+                        params::defaults()};
   sc.start = scenario::formation_positions(formation::make_formation(sc.shape, sc.agents.count, sc.formation_params()),
                                            Eigen::Vector3d(-kRunUp, 0.0, kHeight), kStartWidth);
   for (Eigen::Vector3d& p : sc.start) p += Eigen::Vector3d(uniform(-kJitter, kJitter), uniform(-kJitter, kJitter), 0.0);
@@ -74,10 +89,17 @@ runner::RunOptions method_options(Method method) {
   runner::RunOptions o;
   o.threads = 1;  // the trials run side by side instead
   switch (method) {
-    case Method::Dg: break;
-    case Method::Scale: o.deform.affine = false; break;
-    case Method::Vrb: o.deform = {false, false}; break;
-    case Method::Sf: o.formation = runner::FormationMethod::Laplacian; break;
+    case Method::Dg:
+      break;
+    case Method::Scale:
+      o.deform.affine = false;
+      break;
+    case Method::Vrb:
+      o.deform = {false, false};
+      break;
+    case Method::Sf:
+      o.formation = runner::FormationMethod::Laplacian;
+      break;
   }
   return o;
 }
@@ -100,7 +122,8 @@ std::vector<Cell> run_gap(const GapSetup& setup, const std::function<void(int, i
     const auto sc = gap_scenario(setup.formation, setup.widths[job.width], setup.seed, job.trial);
     runner::RunOptions options = method_options(setup.methods[job.method]);
     options.params = setup.params;
-    if (!setup.out_dir.empty()) options.out_dir = setup.out_dir + "/" + to_string(setup.methods[job.method]) + "-" + sc.name;
+    if (!setup.out_dir.empty())
+      options.out_dir = setup.out_dir + "/" + to_string(setup.methods[job.method]) + "-" + sc.name;
     results[i] = runner::run_mission(sc, options);
     const std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;

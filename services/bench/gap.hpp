@@ -39,7 +39,7 @@ struct GapSetup {
   int trials = 50;
   std::vector<Method> methods = {Method::Dg, Method::Vrb, Method::Scale, Method::Sf};
   std::uint64_t seed = 1;
-  int jobs = 1;  // threads, each running whole missions
+  int jobs = 1;         // threads, each running whole missions
   std::string out_dir;  // non-empty: every mission's run folder (dg-run --out) in DIR/METHOD-SCENARIO
   params::Params params = params::defaults();  // what every trial flies (dg-bench gap --params)
 };

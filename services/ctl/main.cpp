@@ -29,8 +29,10 @@ int deliver(dds::TopicTag<M, T> topic, M& sample, double wait_s) {
   auto writer = node.writer(topic);
   const auto wait = std::chrono::milliseconds(static_cast<long>(1000 * wait_s));
   if (!writer->wait_for_readers(1, wait)) {
-    spdlog::error("no reader of {} appeared within {} s: nothing sent (is the mission running, same domain "
-                  "and profile?)", dds::info(topic).name, wait_s);
+    spdlog::error(
+        "no reader of {} appeared within {} s: nothing sent (is the mission running, same domain "
+        "and profile?)",
+        dds::info(topic).name, wait_s);
     return 1;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the other readers match too
@@ -68,11 +70,10 @@ int play(const std::string& file, double wait_s) {
     return 1;
   }
   const unsigned long long base = new_event_id() & ~0xFFFFull;  // ids unique to this run
-  formation::SwarmEvent start{base, formation::SwarmEvent::Kind::Join, {}, sc.start};
+  formation::SwarmEvent start{base, formation::SwarmEvent::Kind::Join, {}, sc.start, scenario::kReasonScenarioStart};
   for (int i = 0; i < sc.agents.count; ++i) start.agents.push_back(i);
   msg::SwarmEvent m;
   msgs::to_msg(start, m);
-  m.reason("scenario start");
   events->write(m);
   msg::MissionGoal goal;
   goal.position(msgs::to_vec3(sc.goal));
@@ -89,12 +90,12 @@ int play(const std::string& file, double wait_s) {
     formation::SwarmEvent ev = e.event;
     ev.id = base + e.event.id;
     msgs::to_msg(ev, m);
-    m.reason("scenario");
     events->write(m);
     spdlog::info("t = {:.2f} s: {} {} agent(s)", e.t, ev.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave",
                  ev.agents.size());
   }
-  while (util::running() && node.clock().now_ns() < at(sc.time_limit)) util::sleep_while_running(std::chrono::milliseconds(50));
+  while (util::running() && node.clock().now_ns() < at(sc.time_limit))
+    util::sleep_while_running(std::chrono::milliseconds(50));
   return 0;
 }
 
@@ -109,8 +110,9 @@ msg::Vec3 vec3(const std::vector<double>& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-ctl: send join/leave events and the mission goal, or echo any topic as JSON lines.\n"
-               "DDS domain and QoS profile come from DG_DOMAIN and DG_PROFILE (default 0, local)."};
+  CLI::App app{
+      "dg-ctl: send join/leave events and the mission goal, or echo any topic as JSON lines.\n"
+      "DDS domain and QoS profile come from DG_DOMAIN and DG_PROFILE (default 0, local)."};
   app.require_subcommand(1);
   util::ProcessOptions process;
   util::add_process_options(app, process);

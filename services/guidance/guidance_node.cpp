@@ -41,11 +41,10 @@ int run(const Options& options) {
   dds::Participant node(dds::NodeOptions("dg-guidance", msg::SENDER_GUIDANCE));
   Inbox in;
   auto out = node.writer(dds::topic::Dvs);
-  auto assignments = node.reader(dds::topic::FormationAssignment,
-                                                           [&](const msg::FormationAssignment& m) {
-                                                             std::lock_guard<std::mutex> lock(in.mutex);
-                                                             in.assignment = msgs::from_msg(m);
-                                                           });
+  auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
+    std::lock_guard<std::mutex> lock(in.mutex);
+    in.assignment = msgs::from_msg(m);
+  });
   auto goals = node.reader(dds::topic::MissionGoal, [&](const msg::MissionGoal& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     in.goal = m;
@@ -66,7 +65,8 @@ int run(const Options& options) {
   });
   auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
-    for (std::size_t i = 0; i < m.positions().size(); ++i) in.joined_at[m.agents()[i]] = msgs::from_vec3(m.positions()[i]);
+    for (std::size_t i = 0; i < m.positions().size(); ++i)
+      in.joined_at[m.agents()[i]] = msgs::from_vec3(m.positions()[i]);
   });
   // A DVS of another dg-guidance still running (a standby) arrives here (transient local) and the
   // new plan continues from it. A crashed instance's DVS dies with its writer: then the plan starts
@@ -93,8 +93,9 @@ int run(const Options& options) {
         // Every few seconds, with what has arrived: a reader that hears nothing at all while
         // writers are matched tells a deaf transport from a silent publisher.
         if (waited++ % (5 * static_cast<int>(options.rate_hz) + 1) == 0)
-          spdlog::info("waiting for an assignment ({} writers matched) and a goal ({}); heard so far: {} trajectories, {} maps",
-                       assignments->matched_writers(), goals->matched_writers(), trajectories->accepted(), maps->accepted());
+          spdlog::info(
+              "waiting for an assignment ({} writers matched) and a goal ({}); heard so far: {} trajectories, {} maps",
+              assignments->matched_writers(), goals->matched_writers(), trajectories->accepted(), maps->accepted());
         continue;
       }
       assignment = in.assignment;

@@ -10,7 +10,7 @@ namespace dg::guidance_node {
 struct Options {
   guidance::GuidanceParams params;
   double rate_hz;
-  double lead_s;  // a plan starts this far in the future: compute time + link delay
+  double lead_s;             // a plan starts this far in the future: compute time + link delay
   std::string delivery_out;  // non-empty: how the agents' trajectories arrived (dds/delivery.hpp), JSON at exit
 };
 

@@ -14,8 +14,9 @@ int main(int argc, char** argv) {
   dg::util::add_params_option(app, params_file);
   double r_a = 0.2;  // the mission's
   app.add_option("--r-agent", r_a, "agent radius r_a, m")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--delivery", options.delivery_out,
-                 "at exit, write how the agents' trajectories arrived here (received, lost, latency, stalls; JSON) to this file");
+  app.add_option(
+      "--delivery", options.delivery_out,
+      "at exit, write how the agents' trajectories arrived here (received, lost, latency, stalls; JSON) to this file");
   CLI11_PARSE(app, argc, argv);
   return dg::util::run_main("dg-guidance", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);

@@ -49,9 +49,10 @@ std::vector<int> parse_points(const std::string& list, std::string& error) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-latency: one-way DDS latency of point clouds, ping-pong with an echo peer.\n"
-               "One-way = round trip / 2 on the pinger's clock. DDS domain and QoS profile come from\n"
-               "DG_DOMAIN and DG_PROFILE (default 0, local)."};
+  CLI::App app{
+      "dg-latency: one-way DDS latency of point clouds, ping-pong with an echo peer.\n"
+      "One-way = round trip / 2 on the pinger's clock. DDS domain and QoS profile come from\n"
+      "DG_DOMAIN and DG_PROFILE (default 0, local)."};
   util::ProcessOptions process;
   util::add_process_options(app, process);
   latency::PingOptions options;
@@ -89,7 +90,8 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;  // every bad command line exits 2, as a bad --points does
   }
 
-  if (echo) return util::run_main("dg-latency-echo", process, [&] { return latency::echo(qos == "default", parent_pid); });
+  if (echo)
+    return util::run_main("dg-latency-echo", process, [&] { return latency::echo(qos == "default", parent_pid); });
 
   std::string error;
   options.points = parse_points(points, error);
@@ -130,8 +132,8 @@ int main(int argc, char** argv) {
     std::printf("%s; one-way latency = round trip / 2, ms; %d warm-up round trips per size not counted\n%s",
                 title.c_str(), options.warmup, latency::table(rows).c_str());
     if (emulated)
-      std::printf("link %s (%s), both directions; configured = delay + serialization at the rate, ms\n%s",
-                  link.c_str(), netem::describe(*profile).c_str(),
+      std::printf("link %s (%s), both directions; configured = delay + serialization at the rate, ms\n%s", link.c_str(),
+                  netem::describe(*profile).c_str(),
                   latency::link_table(rows, profile->delay_ms, profile->rate_mbit).c_str());
     int code = 0;
     for (const auto& r : rows) {

@@ -87,8 +87,8 @@ std::optional<PingResult> ping(const PingOptions& options) {
 
   std::optional<EchoPeer> peer;
   if (options.spawn_echo) {
-    peer.emplace(std::vector<std::string>{"--echo", "--qos", options.default_qos ? "default" : "tuned",
-                                          "--log-level", options.log_level},
+    peer.emplace(std::vector<std::string>{"--echo", "--qos", options.default_qos ? "default" : "tuned", "--log-level",
+                                          options.log_level},
                  options.echo_wrapper);
     spdlog::info("echo peer started as a separate process, pid {}", peer->pid());
   }

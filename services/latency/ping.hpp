@@ -14,12 +14,12 @@ struct PingOptions {
   // Cloud sizes, each in [1, kMaxPoints]. A cloud above msg::MAX_CLOUD_POINTS travels as several
   // PointCloud samples of at most that many points, and its latency is that of its last part.
   std::vector<int> points;
-  int samples = 20;         // measured round trips per size
-  int warmup = 3;           // round trips per size before those, not counted
-  double timeout_s = 2.0;   // a pong later than this is a lost sample
+  int samples = 20;        // measured round trips per size
+  int warmup = 3;          // round trips per size before those, not counted
+  double timeout_s = 2.0;  // a pong later than this is a lost sample
   double discovery_s = 15.0;
-  bool default_qos = false;  // Fast DDS default endpoint QoS instead of the topic table's
-  bool spawn_echo = true;    // false: an echo already runs elsewhere on the domain (another host)
+  bool default_qos = false;               // Fast DDS default endpoint QoS instead of the topic table's
+  bool spawn_echo = true;                 // false: an echo already runs elsewhere on the domain (another host)
   std::vector<std::string> echo_wrapper;  // the echo's command prefix, e.g. `ip netns exec NS`
   std::string log_level = "info";
 };

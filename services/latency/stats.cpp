@@ -28,10 +28,14 @@ std::string fmt(const char* format, double v) {
 std::string xml_text(const std::string& t) {
   std::string out;
   for (char c : t) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -131,9 +135,11 @@ std::string svg(const std::vector<Row>& rows, const std::string& title) {
   const auto Y = [&](double v) { return H - B - (H - T - B) * v / y_max; };
   const auto pt = [&](double x, double y) { return fmt("%.1f", X(x)) + "," + fmt("%.1f", Y(y)) + " "; };
 
-  std::string s = fmt("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\"", W) + fmt(" height=\"%.0f\"", H) +
-                  " font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s += "<text x=\"" + fmt("%.0f", W / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" + xml_text(title) + "</text>\n";
+  std::string s =
+      fmt("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\"", W) + fmt(" height=\"%.0f\"", H) +
+      " font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  s += "<text x=\"" + fmt("%.0f", W / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" + xml_text(title) +
+       "</text>\n";
   for (double v = 0; v <= x_max + 1e-9; v += x_step)
     s += "<line x1=\"" + fmt("%.1f", X(v)) + "\" y1=\"" + fmt("%.1f", Y(0)) + "\" x2=\"" + fmt("%.1f", X(v)) +
          "\" y2=\"" + fmt("%.1f", Y(y_max)) + "\" stroke=\"#eee\"/><text x=\"" + fmt("%.1f", X(v)) + "\" y=\"" +

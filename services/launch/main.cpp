@@ -127,9 +127,10 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-launch: flies a scenario as separate processes over DDS (dg-record, dg-mapper, dg-paas, "
-               "dg-guidance, dg-agent hosts each with its dg-sim, dg-ctl start), supervises them and writes a run folder.\n"
-               "Exit code: 0 success, 1 mission failed or a process failed, 2 bad input."};
+  CLI::App app{
+      "dg-launch: flies a scenario as separate processes over DDS (dg-record, dg-mapper, dg-paas, "
+      "dg-guidance, dg-agent hosts each with its dg-sim, dg-ctl start), supervises them and writes a run folder.\n"
+      "Exit code: 0 success, 1 mission failed or a process failed, 2 bad input."};
   Options o;
   util::add_process_options(app, o.process);
   app.add_option("scenario", o.scenario, "scenario YAML (design.md §6.2)")->required();
@@ -139,10 +140,12 @@ int main(int argc, char** argv) {
   app.add_option("--link", o.link,
                  std::string("link emulation (needs root): ") + netem::kProfileNames +
                      ". Not none: dg-mapper, dg-paas, dg-guidance, dg-record and dg-ctl in a ground-station "
-                     "network namespace, each agent host and its dg-sim in one of its own, over deploy/netem/dg-netns; profile local "
+                     "network namespace, each agent host and its dg-sim in one of its own, over deploy/netem/dg-netns; "
+                     "profile local "
                      "becomes lan, and 5g gets a discovery server on the ground station")
       ->capture_default_str();
-  app.add_option("--qos", o.qos, "endpoint QoS of every process: tuned (the topic table's, design.md §3) or default (Fast DDS's)")
+  app.add_option("--qos", o.qos,
+                 "endpoint QoS of every process: tuned (the topic table's, design.md §3) or default (Fast DDS's)")
       ->check(CLI::IsMember({"tuned", "default"}))
       ->capture_default_str();
   app.add_option("--out", o.out, "run folder (default run/<scenario>-<date>-<time>)");

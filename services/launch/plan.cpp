@@ -74,7 +74,8 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   plan.params_file = o.out + "/params.yaml";
   plan.env = {"DG_PROFILE=" + plan.profile, "DG_ENDPOINT_QOS=" + plan.qos, "DG_DOMAIN=" + std::to_string(plan.domain),
               "DG_TIME_SCALE=" + std::to_string(plan.time_scale)};
-  if (plan.discovery_server) plan.env.push_back(std::string("ROS_DISCOVERY_SERVER=") + netem::Netns::kGroundStation + ":11811");
+  if (plan.discovery_server)
+    plan.env.push_back(std::string("ROS_DISCOVERY_SERVER=") + netem::Netns::kGroundStation + ":11811");
   const auto hosts = agent_hosts(sc, o.agents_per_host);
   plan.agent_hosts = static_cast<int>(hosts.size());
 
@@ -115,9 +116,11 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   // a round trip), in wall time, so times k in mission time.
   const double lead =
       plan.params.host.lead_s + plan.time_scale * 1e-3 * (3 * (link->delay_ms + link->jitter_ms) + (linked ? 100 : 0));
-  const std::vector<std::string> limits = {"--r-agent", num(sc.agents.radius), "--v-max", num(sc.agents.v_max),
-                                           "--a-max", num(sc.agents.a_max), "--ground-z", num(sc.world.ground_z()),
-                                           "--lead", num(lead)};
+  const std::vector<std::string> limits = {"--r-agent",  num(sc.agents.radius),
+                                           "--v-max",    num(sc.agents.v_max),
+                                           "--a-max",    num(sc.agents.a_max),
+                                           "--ground-z", num(sc.world.ground_z()),
+                                           "--lead",     num(lead)};
   // Odometry at 50 Hz: dg-record carries each drone along its velocity between samples (a
   // millimetre over 20 ms at a_max), and at 100 Hz it was most of what the hosts sent over an
   // emulated link.
@@ -147,10 +150,11 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
       return fault && p.faultable && p.name == fault->process;
     });
     if (target == plan.processes.end() || fault->t >= sc.time_limit)
-      throw PlanError(fmt::format("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's "
-                                  "dg-mapper, dg-paas, dg-guidance, dg-agent or dg-sim hosts, and 0 <= T < the time "
-                                  "limit {} s",
-                                  text, sc.time_limit));
+      throw PlanError(
+          fmt::format("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's "
+                      "dg-mapper, dg-paas, dg-guidance, dg-agent or dg-sim hosts, and 0 <= T < the time "
+                      "limit {} s",
+                      text, sc.time_limit));
     plan.faults.push_back(*fault);
   }
   std::sort(plan.faults.begin(), plan.faults.end(), [](const Fault& a, const Fault& b) { return a.t < b.t; });

@@ -40,8 +40,8 @@ struct PlanOptions {
   std::string bin_dir;        // where dg-record, dg-agent, ... are (beside dg-launch)
   std::string out;            // the run folder, absolute
   std::string profile = "local", link = "none", qos = "tuned", log_level = "info";
-  std::vector<std::string> faults;  // --fault texts
-  int agents_per_host = 0;          // 0: as many as keep the agent processes at kMaxAgentProcesses
+  std::vector<std::string> faults;   // --fault texts
+  int agents_per_host = 0;           // 0: as many as keep the agent processes at kMaxAgentProcesses
   std::optional<double> time_scale;  // default: the scenario's
   int domain = 0;
   std::optional<params::Params> params;  // what every process flies; default: the scenario's
@@ -62,13 +62,13 @@ struct ProcessSpec {
 };
 
 struct Plan {
-  std::string name;  // the scenario's
-  std::string out;   // the run folder, absolute
+  std::string name;     // the scenario's
+  std::string out;      // the run folder, absolute
   std::string profile;  // the DDS profile the processes use: with --link, local becomes lan
   std::string link, qos;
   int domain = 0;
   double time_scale = 1.0;
-  double time_limit = 0.0;       // the scenario's, in mission seconds
+  double time_limit = 0.0;        // the scenario's, in mission seconds
   bool discovery_server = false;  // --link with 5g: dg-discovery runs on the ground station
   int agent_hosts = 0;            // with --link, namespaces d1..d<agent_hosts>
   // "KEY=VALUE" every process gets over the inherited environment; the mission clock's start is

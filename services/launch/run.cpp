@@ -47,8 +47,8 @@ nlohmann::json complete_metrics(const Plan& plan, bool& failed, double wall_seco
   if (failed) m["success"] = false;
   m["wall_seconds"] = wall_seconds;
   m["network"] = {{"profile", plan.profile}, {"link", plan.link}, {"qos", plan.qos}};
-  for (const auto& [key, path] : {std::pair<const char*, std::string>{"trajectories", plan.plans_delivery},
-                                  {"clouds", plan.clouds_delivery}})
+  for (const auto& [key, path] :
+       {std::pair<const char*, std::string>{"trajectories", plan.plans_delivery}, {"clouds", plan.clouds_delivery}})
     if (std::ifstream in(path); in) m["network"][key] = nlohmann::json::parse(in, nullptr, false);
   write_json(file, m);
   return m;
@@ -87,12 +87,13 @@ int fly(const Plan& plan) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<std::size_t> targets;  // of plan.faults, the index of the process each hits
   for (const Fault& f : plan.faults)
-    targets.push_back(static_cast<std::size_t>(
-        std::find_if(plan.processes.begin(), plan.processes.end(), [&](const ProcessSpec& p) { return p.name == f.process; }) -
-        plan.processes.begin()));
+    targets.push_back(static_cast<std::size_t>(std::find_if(plan.processes.begin(), plan.processes.end(),
+                                                            [&](const ProcessSpec& p) { return p.name == f.process; }) -
+                                               plan.processes.begin()));
   processes_json();  // the PIDs, for whoever watches the run
-  spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}, link {}), time scale {}; run folder {}", plan.name,
-               sup.processes().size(), plan.agent_hosts, plan.domain, plan.profile, plan.link, plan.time_scale, plan.out);
+  spdlog::info("{}: {} processes ({} agent host(s)) on domain {} ({}, link {}), time scale {}; run folder {}",
+               plan.name, sup.processes().size(), plan.agent_hosts, plan.domain, plan.profile, plan.link,
+               plan.time_scale, plan.out);
 
   // Until dg-ctl reaches the time limit, dg-record says the mission is done, a process fails or a
   // signal arrives.
@@ -118,7 +119,8 @@ int fly(const Plan& plan) {
       spdlog::info("t = {:.2f} s: fault: killed {} (pid {})", mission_t, fault.process, sup.processes()[i].pid);
       if (fault.restart) {
         const auto& again = start(restarted(plan.processes[i], static_cast<int>(specs.size())));
-        spdlog::info("t = {:.2f} s: fault: restarted {} as {} (pid {})", mission_t, fault.process, again.name, again.pid);
+        spdlog::info("t = {:.2f} s: fault: restarted {} as {} (pid {})", mission_t, fault.process, again.name,
+                     again.pid);
         processes_json();
       }
     }
@@ -164,11 +166,12 @@ int fly(const Plan& plan) {
   for (const auto& r : m["recovery"])
     recoveries += fmt::format(" {} {}->{} {} s;", r["kind"].get<std::string>(), r["n_before"].get<int>(),
                               r["n_after"].get<int>(), f(r["seconds"]));
-  spdlog::info("{}: {} ({}): collisions obstacle {} agent {}, min clearance {} m, min agent distance {} m, t_f {} s, "
-               "recovery{} {:.1f} s wall; run folder {}",
-               plan.name, success ? "success" : "FAILED", end, m["collisions"]["obstacle"].dump(),
-               m["collisions"]["agent"].dump(), f(m["min_obstacle_clearance"]), f(m["min_agent_distance"]), f(m["t_f"]),
-               recoveries.empty() ? " none;" : recoveries, wall_seconds, plan.out);
+  spdlog::info(
+      "{}: {} ({}): collisions obstacle {} agent {}, min clearance {} m, min agent distance {} m, t_f {} s, "
+      "recovery{} {:.1f} s wall; run folder {}",
+      plan.name, success ? "success" : "FAILED", end, m["collisions"]["obstacle"].dump(),
+      m["collisions"]["agent"].dump(), f(m["min_obstacle_clearance"]), f(m["min_agent_distance"]), f(m["t_f"]),
+      recoveries.empty() ? " none;" : recoveries, wall_seconds, plan.out);
   return success ? 0 : 1;
 }
 

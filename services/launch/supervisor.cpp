@@ -80,7 +80,9 @@ bool Supervisor::reap_one(std::size_t i, bool block) {
   if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
   p.exit = e;
   p.max_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
-  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
   p.cpu_seconds = seconds(usage.ru_utime) + seconds(usage.ru_stime);
   return true;
 }
@@ -121,8 +123,13 @@ nlohmann::json Supervisor::to_json() const {
   for (const auto& p : processes_) {
     nlohmann::json exit = nullptr;
     if (p.exit) exit = {{"code", p.exit->code}, {"signal", p.exit->signal}};
-    out.push_back({{"name", p.name}, {"pid", p.pid}, {"env", p.env}, {"exit", exit}, {"max_rss_mb", p.max_rss_mb},
-                   {"cpu_seconds", p.cpu_seconds}, {"log", p.log}});
+    out.push_back({{"name", p.name},
+                   {"pid", p.pid},
+                   {"env", p.env},
+                   {"exit", exit},
+                   {"max_rss_mb", p.max_rss_mb},
+                   {"cpu_seconds", p.cpu_seconds},
+                   {"log", p.log}});
   }
   return out;
 }

@@ -56,9 +56,10 @@ int run(const Options& options) {
     if (batch.empty()) util::sleep_while_running(std::chrono::milliseconds(10));
   }
   const auto& s = mapper.stats();
-  spdlog::info("clouds: {} inserted, {} rejected (non-finite {}, oversize {}), {} dropped by DDS validation, {} "
-               "dropped behind",
-               s.accepted, s.rejected(), s.non_finite, s.oversize, clouds->dropped(), overflow);
+  spdlog::info(
+      "clouds: {} inserted, {} rejected (non-finite {}, oversize {}), {} dropped by DDS validation, {} "
+      "dropped behind",
+      s.accepted, s.rejected(), s.non_finite, s.oversize, clouds->dropped(), overflow);
   if (!options.delivery_out.empty() &&
       !util::write_file(options.delivery_out, dds::to_json(clouds->delivery()).dump(2) + "\n"))
     return 1;

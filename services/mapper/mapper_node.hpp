@@ -9,7 +9,7 @@ namespace dg::mapper {
 
 struct Options {
   map::MapperParams map;
-  double rate_hz;  // map publications per second
+  double rate_hz;              // map publications per second
   std::size_t max_queue = 64;  // clouds waiting for insertion; the oldest is dropped beyond it
   std::string delivery_out;    // non-empty: how the clouds arrived (dds/delivery.hpp), JSON at exit
 };

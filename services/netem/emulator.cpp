@@ -18,11 +18,9 @@
 
 #include "util/process.hpp"
 
-
 namespace dg::netem {
 
 namespace {
-
 
 std::string num(double v) {
   char buf[32];
@@ -36,8 +34,9 @@ std::int64_t now_ns() {
 }
 
 std::vector<std::string> rule(const char* action, const std::string& dev, int queue) {
-  return {"iptables", "-w", "5",           action,      "OUTPUT", "-o", dev, "-j", "NFQUEUE", "--queue-num",
-          std::to_string(queue), "--queue-bypass"};
+  return {
+      "iptables",      "-w", "5", action, "OUTPUT", "-o", dev, "-j", "NFQUEUE", "--queue-num", std::to_string(queue),
+      "--queue-bypass"};
 }
 
 struct Held {
@@ -82,13 +81,15 @@ struct Queue {
     if (now - period.start_ns < Period::kLengthNs) return;
     const LinkProfile& p = link.profile();
     const double s = 1e-9 * static_cast<double>(now - period.start_ns);
-    const double hold_ms = 1e-6 * static_cast<double>(period.longest_hold_ns), late_ms = 1e-6 * static_cast<double>(period.latest_ns);
+    const double hold_ms = 1e-6 * static_cast<double>(period.longest_hold_ns),
+                 late_ms = 1e-6 * static_cast<double>(period.latest_ns);
     const bool stalled = hold_ms > p.delay_ms + p.jitter_ms + 100 || late_ms > 50 || period.overruns > 0;
-    spdlog::log(stalled ? spdlog::level::warn : spdlog::level::info,
-                "last {:.1f} s: {} packets, {:.2f} Mbit/s, {} dropped, longest hold {:.1f} ms, released up to {:.1f} ms "
-                "late, at most {} held, {} socket overruns",
-                s, period.packets, 8e-6 * static_cast<double>(period.bytes) / s, period.dropped, hold_ms, late_ms,
-                period.most_held, period.overruns);
+    spdlog::log(
+        stalled ? spdlog::level::warn : spdlog::level::info,
+        "last {:.1f} s: {} packets, {:.2f} Mbit/s, {} dropped, longest hold {:.1f} ms, released up to {:.1f} ms "
+        "late, at most {} held, {} socket overruns",
+        s, period.packets, 8e-6 * static_cast<double>(period.bytes) / s, period.dropped, hold_ms, late_ms,
+        period.most_held, period.overruns);
     period = Period{now};
   }
 };
@@ -143,8 +144,18 @@ bool drain(nfq_handle* h, int fd, std::vector<char>& buf, Queue& q) {
 }  // namespace
 
 bool tc_available(const std::string& dev, const LinkProfile& p) {
-  std::vector<std::string> args{"tc", "qdisc", "add", "dev", dev, "root", "netem", "delay", num(p.delay_ms) + "ms",
-                                num(p.jitter_ms) + "ms", "loss", num(p.loss * 100) + "%"};
+  std::vector<std::string> args{"tc",
+                                "qdisc",
+                                "add",
+                                "dev",
+                                dev,
+                                "root",
+                                "netem",
+                                "delay",
+                                num(p.delay_ms) + "ms",
+                                num(p.jitter_ms) + "ms",
+                                "loss",
+                                num(p.loss * 100) + "%"};
   if (p.rate_mbit > 0) args.insert(args.end(), {"rate", num(p.rate_mbit) + "mbit"});
   return util::run_command(args) == 0;
 }

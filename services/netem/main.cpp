@@ -14,16 +14,18 @@
 using namespace dg;
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-netem: emulate a link on DEV's outgoing IPv4 traffic (delay, jitter, loss, rate) with the\n"
-               "kernel's netem when it has one, else in userspace through NFQUEUE. Prints `ready` once the\n"
-               "link is emulated; SIGINT/SIGTERM removes what it installed and lets held packets go."};
+  CLI::App app{
+      "dg-netem: emulate a link on DEV's outgoing IPv4 traffic (delay, jitter, loss, rate) with the\n"
+      "kernel's netem when it has one, else in userspace through NFQUEUE. Prints `ready` once the\n"
+      "link is emulated; SIGINT/SIGTERM removes what it installed and lets held packets go."};
   util::ProcessOptions process;
   util::add_process_options(app, process);
   std::string profile_name = "none", dev = "eth0", backend = "auto";
   double delay = -1, jitter = -1, loss = -1, rate = -1;
   std::uint64_t seed = 1;
   int queue = 0;
-  app.add_option("--profile", profile_name, std::string("link profile: ") + netem::kProfileNames)->capture_default_str();
+  app.add_option("--profile", profile_name, std::string("link profile: ") + netem::kProfileNames)
+      ->capture_default_str();
   app.add_option("--delay", delay, "ms, mean one-way delay (overrides the profile's)");
   app.add_option("--jitter", jitter, "ms, delay uniform in delay ± jitter");
   app.add_option("--loss", loss, "%, packets dropped at random");
@@ -68,7 +70,8 @@ int main(int argc, char** argv) {
       spdlog::info("{} on {} with tc netem: {}", profile->name, dev, netem::describe(*profile));
       return netem::run_tc(dev);
     }
-    if (backend == "tc") throw std::runtime_error("tc qdisc add dev " + dev + " root netem failed (no netem in this kernel?)");
+    if (backend == "tc")
+      throw std::runtime_error("tc qdisc add dev " + dev + " root netem failed (no netem in this kernel?)");
     spdlog::info("{} on {} in userspace (NFQUEUE {}, seed {}): {}", profile->name, dev, queue, seed,
                  netem::describe(*profile));
     return netem::run_nfqueue(dev, queue, netem::Link(*profile, seed));

@@ -82,15 +82,16 @@ int main(int argc, char** argv) {
     std::vector<int> agents(positions.size());
     for (std::size_t i = 0; i < agents.size(); ++i) agents[i] = static_cast<int>(i);
     if (static_cast<int>(agents.size()) != n)
-      throw std::runtime_error(positions_file + ": " + std::to_string(agents.size()) +
-                               " positions for --n " + std::to_string(n));
+      throw std::runtime_error(positions_file + ": " + std::to_string(agents.size()) + " positions for --n " +
+                               std::to_string(n));
     const double spacing = min_spacing(formation);
     const Assignment a = assign(std::move(formation), agents, positions);
 
     if (!json) {
       std::printf("%s, %d agents: r0 = %g, r = %.4f m, l_min = %.5f, l_s = %.3f m, min spacing = %.4f m\n",
                   shape.name().c_str(), n, a.r0, a.r, a.l_min, a.l_s, spacing);
-      for (const LayerSummary& l : a.layers) std::printf("  layer z = %+.3f m  area %.6g  count %d\n", l.z, l.area, l.count);
+      for (const LayerSummary& l : a.layers)
+        std::printf("  layer z = %+.3f m  area %.6g  count %d\n", l.z, l.area, l.count);
       std::printf("%6s %5s %9s %9s %7s %11s %11s\n", "agent", "layer", "x", "y", "z", "shape_x", "shape_y");
       for (const Slot& sl : a.slots) {
         const Eigen::Vector3d p = slot_world(a, sl, {});  // undeformed, about the origin
@@ -99,15 +100,27 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    nlohmann::json out = {{"shape", shape.name()}, {"n", n},           {"r0", a.r0},
-                          {"r", a.r},              {"l_min", a.l_min}, {"l_s", a.l_s},
-                          {"d_z", d_z},            {"energy", a.energy}, {"min_spacing", spacing},
-                          {"layers", nlohmann::json::array()}, {"slots", nlohmann::json::array()}};
+    nlohmann::json out = {{"shape", shape.name()},
+                          {"n", n},
+                          {"r0", a.r0},
+                          {"r", a.r},
+                          {"l_min", a.l_min},
+                          {"l_s", a.l_s},
+                          {"d_z", d_z},
+                          {"energy", a.energy},
+                          {"min_spacing", spacing},
+                          {"layers", nlohmann::json::array()},
+                          {"slots", nlohmann::json::array()}};
     for (const LayerSummary& l : a.layers) out["layers"].push_back({{"z", l.z}, {"area", l.area}, {"count", l.count}});
     for (const Slot& sl : a.slots) {
       const Eigen::Vector3d p = slot_world(a, sl, {});
-      out["slots"].push_back({{"agent", sl.agent}, {"layer", sl.layer}, {"x", p.x()}, {"y", p.y()}, {"z", p.z()},
-                              {"shape_x", sl.shape_xy.x()}, {"shape_y", sl.shape_xy.y()}});
+      out["slots"].push_back({{"agent", sl.agent},
+                              {"layer", sl.layer},
+                              {"x", p.x()},
+                              {"y", p.y()},
+                              {"z", p.z()},
+                              {"shape_x", sl.shape_xy.x()},
+                              {"shape_y", sl.shape_xy.y()}});
     }
     std::printf("%s\n", out.dump(2).c_str());
   } catch (const std::exception& e) {

@@ -32,7 +32,9 @@ int run(const Options& options) {
   });
   auto shapes = node.reader(dds::topic::FormationShape, [&](const msg::FormationShape& m) {
     try {
-      in.push([s = msgs::from_msg(m), width = m.width()](formation::PaasHost& h) mutable { h.on_shape(std::move(s), width); });
+      in.push([s = msgs::from_msg(m), width = m.width()](formation::PaasHost& h) mutable {
+        h.on_shape(std::move(s), width);
+      });
     } catch (const formation::FormationError& e) {
       spdlog::warn("ignored shape '{}' from sender {}: {}", m.name().to_string(), m.header().sender(), e.what());
     }

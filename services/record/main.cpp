@@ -5,8 +5,9 @@
 #include "util/process.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-record: writes the drones' states, the DVS, assignments, events, the swarm map and the mission "
-               "metrics to a folder"};
+  CLI::App app{
+      "dg-record: writes the drones' states, the DVS, assignments, events, the swarm map and the mission "
+      "metrics to a folder"};
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
   dg::record::Options options;

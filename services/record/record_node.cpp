@@ -44,9 +44,9 @@ int run(const Options& options) {
   runner::Recording recording(options.out);
   if (sc) recording.world(sc->world, sc->goal, sc->agents.radius);
   // Without a scenario the meter still keeps the folder; its collision check then sees no obstacles.
-  runner::MissionMeter meter(sc ? sc->world : sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e6),
-                                                                              Eigen::Vector3d::Constant(1e6))),
-                             sc ? sc->agents.radius : 0.2, sc ? sc->goal : Eigen::Vector3d::Zero(), &recording);
+  runner::MissionMeter meter(
+      sc ? sc->world : sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e6), Eigen::Vector3d::Constant(1e6))),
+      sc ? sc->agents.radius : 0.2, sc ? sc->goal : Eigen::Vector3d::Zero(), &recording);
 
   dds::Participant node(dds::NodeOptions("dg-record", msg::SENDER_RECORD));
   Inbox in;
@@ -60,12 +60,11 @@ int run(const Options& options) {
     std::lock_guard<std::mutex> lock(in.mutex);
     in.dvs = std::move(t);
   });
-  auto assignments = node.reader(dds::topic::FormationAssignment,
-                                                           [&](const msg::FormationAssignment& m) {
-                                                             auto a = msgs::from_msg(m);
-                                                             std::lock_guard<std::mutex> lock(in.mutex);
-                                                             in.assignments.emplace_back(node.clock().now_ns(), std::move(a));
-                                                           });
+  auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
+    auto a = msgs::from_msg(m);
+    std::lock_guard<std::mutex> lock(in.mutex);
+    in.assignments.emplace_back(node.clock().now_ns(), std::move(a));
+  });
   auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     auto e = msgs::from_msg(m);
     const std::int64_t now = node.clock().now_ns();
@@ -146,10 +145,11 @@ int run(const Options& options) {
   metrics::Summary s = meter.summary(sc ? sc->time_limit : 0.0);
   s.sim_seconds = 1e-2 * static_cast<double>(tick);
   if (sc) recording.summary(s);
-  spdlog::info("recorded {:.1f} s of mission; dropped invalid samples: odometry {}, dvs {}, assignments {}, events {}, "
-               "maps {} (and {} not decoded)",
-               s.sim_seconds, odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped(), maps->dropped(),
-               undecoded_maps);
+  spdlog::info(
+      "recorded {:.1f} s of mission; dropped invalid samples: odometry {}, dvs {}, assignments {}, events {}, "
+      "maps {} (and {} not decoded)",
+      s.sim_seconds, odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped(), maps->dropped(),
+      undecoded_maps);
   return 0;
 }
 

@@ -25,8 +25,9 @@ void write_text(const std::string& path, const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-report: writes RUN_DIR/report.html (plots, snapshots, 3-D replay; offline), and with --mcap "
-               "RUN_DIR/run.mcap for Foxglove; with --bench, FILE.html from dg-bench gap|paas or dg-latency JSON"};
+  CLI::App app{
+      "dg-report: writes RUN_DIR/report.html (plots, snapshots, 3-D replay; offline), and with --mcap "
+      "RUN_DIR/run.mcap for Foxglove; with --bench, FILE.html from dg-bench gap|paas or dg-latency JSON"};
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
   std::string input, out;

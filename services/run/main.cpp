@@ -12,7 +12,8 @@
 #include "util/yaml.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"dg-run: flies a scenario in one process, deterministically, and prints the metrics of design.md §7 as JSON"};
+  CLI::App app{
+      "dg-run: flies a scenario in one process, deterministically, and prints the metrics of design.md §7 as JSON"};
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
   std::string file, json, vehicle = "ideal";
@@ -59,8 +60,8 @@ int main(int argc, char** argv) {
       if (bar.drawing())
         options.progress = [&bar](const dg::runner::Progress& p) {
           char detail[96];
-          std::snprintf(detail, sizeof detail, "t %.0f/%.0f s  agents %d  e_dist %.3f  wall %.0f s", p.t,
-                        p.time_limit, p.agents, p.e_dist, p.wall_seconds);
+          std::snprintf(detail, sizeof detail, "t %.0f/%.0f s  agents %d  e_dist %.3f  wall %.0f s", p.t, p.time_limit,
+                        p.agents, p.e_dist, p.wall_seconds);
           bar.update(p.t, p.time_limit, detail);
         };
       const auto summary = dg::runner::run_mission(scenario, options);

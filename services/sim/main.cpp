@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.lidar = p.lidar;
     options.vehicle = p.vehicle;
-    options.vehicle.model = vehicle == "ideal" ? dg::sim::VehicleParams::Model::Ideal : dg::sim::VehicleParams::Model::SecondOrder;
+    options.vehicle.model =
+        vehicle == "ideal" ? dg::sim::VehicleParams::Model::Ideal : dg::sim::VehicleParams::Model::SecondOrder;
     options.vehicle.accel_noise = accel_noise;
     return dg::sim_node::run(options);
   });

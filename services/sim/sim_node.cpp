@@ -55,8 +55,8 @@ struct LatePlans {
     largest_mps = std::max(largest_mps, jump_mps);
     if (jump_m < kWarnM && jump_mps < kWarnMps) return;
     ++warned;
-    spdlog::warn("drone {}: a plan arrived {:.3f} s after its start, {:.2f} m and {:.2f} m/s from the drone's state", id,
-                 late_s, jump_m, jump_mps);
+    spdlog::warn("drone {}: a plan arrived {:.3f} s after its start, {:.2f} m and {:.2f} m/s from the drone's state",
+                 id, late_s, jump_m, jump_mps);
   }
 };
 
@@ -92,14 +92,17 @@ int run(const Options& options) {
     }
   });
   LatePlans late;
-  auto plans = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    const auto it = drones.find(m.agent());
-    if (it == drones.end()) return;
-    auto plan = msgs::from_msg(m);
-    late.note(m.agent(), it->second.vehicle, plan);
-    it->second.vehicle.set_plan(std::move(plan));
-  }, options.ids);
+  auto plans = node.reader(
+      dds::topic::AgentTrajectory,
+      [&](const msg::AgentTrajectory& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        const auto it = drones.find(m.agent());
+        if (it == drones.end()) return;
+        auto plan = msgs::from_msg(m);
+        late.note(m.agent(), it->second.vehicle, plan);
+        it->second.vehicle.set_plan(std::move(plan));
+      },
+      options.ids);
   spdlog::info("world {} with {} boxes and {} cylinders; drones enter by JOIN events", options.scenario,
                world.boxes().size(), world.cylinders().size());
 
@@ -114,8 +117,7 @@ int run(const Options& options) {
     }
     // Outside the lock: creating a writer waits for Fast DDS's threads, which may be waiting for
     // the lock in a callback (the mission stopped at the first join).
-    for (int id : joined)
-      outputs[id] = {node.writer(dds::topic::Odometry, id), node.writer(dds::topic::Scan, id)};
+    for (int id : joined) outputs[id] = {node.writer(dds::topic::Odometry, id), node.writer(dds::topic::Scan, id)};
     std::lock_guard<std::mutex> lock(mutex);
     const std::int64_t now = node.clock().now_ns();
     for (auto& [id, drone] : drones) {
@@ -140,9 +142,10 @@ int run(const Options& options) {
   }
   spdlog::info("events: {} applied, {} dropped; trajectories: {} accepted, {} dropped", events->accepted(),
                events->dropped(), plans->accepted(), plans->dropped());
-  spdlog::info("{} new plans arrived after their start (up to {:.3f} s of mission time; the state jumped up to "
-               "{:.2f} m, {:.2f} m/s; {} warned)",
-               late.count, late.latest_s, late.largest_m, late.largest_mps, late.warned);
+  spdlog::info(
+      "{} new plans arrived after their start (up to {:.3f} s of mission time; the state jumped up to "
+      "{:.2f} m, {:.2f} m/s; {} warned)",
+      late.count, late.latest_s, late.largest_m, late.largest_mps, late.warned);
   return 0;
 }
 

@@ -69,10 +69,10 @@ TEST(Validate, SamplesAreValid) {
 }
 
 // The reason names the field, so a person reading the warning can find the sender's bug.
-#define EXPECT_REJECTED(sample, field)                       \
-  do {                                                       \
-    const std::string why = msgs::validate(sample);          \
-    EXPECT_NE(why.find(field), std::string::npos) << why;    \
+#define EXPECT_REJECTED(sample, field)                    \
+  do {                                                    \
+    const std::string why = msgs::validate(sample);       \
+    EXPECT_NE(why.find(field), std::string::npos) << why; \
   } while (0)
 
 TEST(Validate, RejectsNonFiniteNumbers) {

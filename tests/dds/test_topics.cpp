@@ -30,8 +30,9 @@ struct CanWriteAs<M, Tag, std::void_t<decltype(std::declval<Participant&>().writ
 template <class Tag, class Callback, class = void>
 struct CanRead : std::false_type {};
 template <class Tag, class Callback>
-struct CanRead<Tag, Callback,
-               std::void_t<decltype(std::declval<Participant&>().reader(std::declval<Tag>(), std::declval<Callback>()))>>
+struct CanRead<
+    Tag, Callback,
+    std::void_t<decltype(std::declval<Participant&>().reader(std::declval<Tag>(), std::declval<Callback>()))>>
     : std::true_type {};
 
 using Trajectories = decltype(topic::AgentTrajectory);
@@ -41,7 +42,8 @@ const auto on_odometry = [](const msg::Odometry&) {};
 const auto on_cloud = [](const msg::PointCloud&) {};
 
 static_assert(CanWriteAs<msg::AgentTrajectory, Trajectories>::value);
-static_assert(!CanWriteAs<msg::Odometry, Trajectories>::value, "a trajectory topic written as odometry must not compile");
+static_assert(!CanWriteAs<msg::Odometry, Trajectories>::value,
+              "a trajectory topic written as odometry must not compile");
 static_assert(CanWriteAs<msg::PointCloud, Scans>::value);
 static_assert(!CanWriteAs<msg::PointCloud, Odometry>::value);
 static_assert(CanRead<Odometry, decltype(on_odometry)>::value);

@@ -35,8 +35,8 @@ namespace {
 class Echo {
  public:
   Echo(const std::string& topic, int count, double timeout_s = 30) {
-    const std::string cmd = std::string("exec ") + DG_BIN_DIR + "/dg-ctl --log-level warn echo " + topic +
-                            " --count " + std::to_string(count) + " --timeout " + std::to_string(timeout_s);
+    const std::string cmd = std::string("exec ") + DG_BIN_DIR + "/dg-ctl --log-level warn echo " + topic + " --count " +
+                            std::to_string(count) + " --timeout " + std::to_string(timeout_s);
     pipe_ = popen(cmd.c_str(), "r");
   }
   ~Echo() {
@@ -165,10 +165,12 @@ void per_drone_reaches_only_its_hosts(dds::Participant& node, dds::TopicTag<M, T
   dds::Participant host(dds::NodeOptions("test-host", msg::SENDER_TEST));
   std::mutex mutex;
   std::set<int> hosted_heard, all_heard;
-  auto hosted = host.reader(topic, [&](const M& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    hosted_heard.insert(m.agent());
-  }, {2, 5});
+  auto hosted = host.reader(topic,
+                            [&](const M& m) {
+                              std::lock_guard<std::mutex> lock(mutex);
+                              hosted_heard.insert(m.agent());
+                            },
+                            {2, 5});
   auto all = host.reader(topic, [&](const M& m) {
     std::lock_guard<std::mutex> lock(mutex);
     all_heard.insert(m.agent());
@@ -198,8 +200,7 @@ TEST_F(Transport, PerDroneTopicReachesOnlyTheHostsOfThatDrone) {
   per_drone_reaches_only_its_hosts(node, dds::topic::Odometry, t::odometry());
   per_drone_reaches_only_its_hosts(node, dds::topic::AgentTrajectory, t::agent_trajectory());
   dds::Participant host(dds::NodeOptions("test-host", msg::SENDER_TEST));
-  EXPECT_THROW(host.reader(dds::topic::MissionGoal, [](const msg::MissionGoal&) {}, {1}),
-               std::logic_error);
+  EXPECT_THROW(host.reader(dds::topic::MissionGoal, [](const msg::MissionGoal&) {}, {1}), std::logic_error);
 }
 
 // Two missions on neighbouring domains stay apart: with the initial peers reaching past a domain's
@@ -271,10 +272,11 @@ TEST_F(Transport, ParticipantIdFixesThePorts) {
 // `dg-ctl echo dg/mission/goal` on a participant id of its own, its output in `log`.
 std::unique_ptr<t::Child> goal_echo(int participant_id, int count, double timeout_s, const std::string& log) {
   setenv("DG_PARTICIPANT_ID", std::to_string(participant_id).c_str(), 1);
-  auto child = std::make_unique<t::Child>("dg-ctl", std::vector<std::string>{"--log-level", "warn", "echo",
-                                          dds::info(dds::topic::MissionGoal).name, "--count", std::to_string(count),
-                                          "--timeout", std::to_string(timeout_s)},
-                                          log);
+  auto child = std::make_unique<t::Child>(
+      "dg-ctl",
+      std::vector<std::string>{"--log-level", "warn", "echo", dds::info(dds::topic::MissionGoal).name, "--count",
+                               std::to_string(count), "--timeout", std::to_string(timeout_s)},
+      log);
   unsetenv("DG_PARTICIPANT_ID");
   return child;
 }

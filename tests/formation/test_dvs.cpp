@@ -99,7 +99,8 @@ TEST(Dvs, SlotWorldPlacesTheSlotOnTheDvs) {
       EXPECT_EQ(slot_world(f, slot, DvsState{d.p_W, d.r, d.alpha}), old_slot(d.to_vector(), slot.offset, f.r0));
       // Without a scale, the formation's own.
       const Dvs own{d.p_W, f.r, d.alpha};
-      EXPECT_EQ(slot_world(f, slot, DvsState{d.p_W, std::nullopt, d.alpha}), old_slot(own.to_vector(), slot.offset, f.r0));
+      EXPECT_EQ(slot_world(f, slot, DvsState{d.p_W, std::nullopt, d.alpha}),
+                old_slot(own.to_vector(), slot.offset, f.r0));
     }
   }
 }

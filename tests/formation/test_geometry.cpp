@@ -100,7 +100,8 @@ TEST(Geometry, MinEnclosingCircleMatchesBruteForce) {
           const double d = 2 * (u.x() * w.y() - u.y() * w.x());
           if (std::abs(d) < 1e-12) continue;
           const Vector2d oc = pts[a] + Vector2d(w.y() * u.squaredNorm() - u.y() * w.squaredNorm(),
-                                                u.x() * w.squaredNorm() - w.x() * u.squaredNorm()) / d;
+                                                u.x() * w.squaredNorm() - w.x() * u.squaredNorm()) /
+                                           d;
           if (covers(oc, (pts[a] - oc).norm())) best = std::min(best, (pts[a] - oc).norm());
         }
       }

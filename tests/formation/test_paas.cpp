@@ -33,7 +33,8 @@ void expect_minimum_motion(const Assignment& a, const std::map<int, Vector3d>& w
   const auto n = static_cast<Eigen::Index>(a.slots.size());
   CostMatrix c(n, n);  // row i: the agent of slot i, so the assignment is the diagonal
   for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = 0; j < n; ++j) c(i, j) = (slot_world(a, a.slots[j], dvs) - where.at(a.slots[i].agent)).squaredNorm();
+    for (Eigen::Index j = 0; j < n; ++j)
+      c(i, j) = (slot_world(a, a.slots[j], dvs) - where.at(a.slots[i].agent)).squaredNorm();
   std::vector<int> diagonal(n);
   for (Eigen::Index i = 0; i < n; ++i) diagonal[i] = static_cast<int>(i);
   EXPECT_TRUE(test::no_improving_cycle(c, diagonal));
@@ -88,9 +89,9 @@ TEST(Paas, EventsAreAppliedExactlyOnceAndBadOnesChangeNothing) {
   EXPECT_FALSE(paas.apply(SwarmEvent{2, Kind::Join, {7}, {Vector3d::Zero()}}));  // id 2 was used
   EXPECT_EQ(paas.agents(), (std::vector<int>{1, 3}));
 
-  EXPECT_FALSE(paas.apply(SwarmEvent{3, Kind::Join, {1}, {Vector3d::Zero()}}));  // already present
+  EXPECT_FALSE(paas.apply(SwarmEvent{3, Kind::Join, {1}, {Vector3d::Zero()}}));                      // already present
   EXPECT_TRUE(paas.apply(SwarmEvent{4, Kind::Join, {3, 8}, {Vector3d::Zero(), Vector3d::Ones()}}));  // 8 joins
-  EXPECT_FALSE(paas.apply(SwarmEvent{5, Kind::Leave, {42}, {}}));  // unknown
+  EXPECT_FALSE(paas.apply(SwarmEvent{5, Kind::Leave, {42}, {}}));                                    // unknown
   EXPECT_EQ(paas.agents(), (std::vector<int>{1, 3, 8}));
 
   EXPECT_FALSE(paas.apply(SwarmEvent{6, Kind::Join, {9, 10}, {Vector3d::Zero(), Vector3d(0, kNaN, 0)}}));
@@ -116,7 +117,7 @@ TEST(Paas, AFailedRecomputeLeavesTheLastAssignment) {
   EXPECT_THROW(paas.recompute({}, DvsState{Vector3d(kNaN, 0, 0), std::nullopt, 1.0}), FormationError);
   EXPECT_EQ(paas.assignment()->seq, 1u);
   EXPECT_NO_THROW(paas.recompute({{999, Vector3d(kNaN, 0, 0)}}));  // not an agent: ignored
-  for (std::size_t i = 0; i < first.slots.size(); ++i)  // the NaN was never stored
+  for (std::size_t i = 0; i < first.slots.size(); ++i)             // the NaN was never stored
     EXPECT_EQ(paas.assignment()->slots[i].offset, first.slots[i].offset);
 
   paas.apply(SwarmEvent{3, Kind::Leave, {5, 6}, {}});
@@ -175,7 +176,8 @@ TEST(Paas, DesiredWidthSetsTheScaleButNeverBelowTheSafeOne) {
   EXPECT_THROW(make_formation(diamond, 4, bad), FormationError);
 
   Paas paas(diamond);
-  paas.apply({1, Kind::Join, {0, 1, 2, 3}, {Vector3d(0, 0, 1), Vector3d(1, 0, 1), Vector3d(0, 1, 1), Vector3d(1, 1, 1)}});
+  paas.apply(
+      {1, Kind::Join, {0, 1, 2, 3}, {Vector3d(0, 0, 1), Vector3d(1, 0, 1), Vector3d(0, 1, 1), Vector3d(1, 1, 1)}});
   EXPECT_EQ(paas.recompute().r, safe.r);
   paas.set_shape(diamond, 3.5);
   EXPECT_EQ(paas.recompute().r, f.r);

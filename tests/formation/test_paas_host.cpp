@@ -31,7 +31,7 @@ TEST(PaasHost, ANewAssignmentOnlyAfterAChangeAndEventsWaitForAShape) {
   const dg::formation::Assignment* a = host.step(0);
   ASSERT_NE(a, nullptr);
   EXPECT_EQ(a->slots.size(), 3u);
-  EXPECT_EQ(host.step(kS), nullptr);  // nothing changed since
+  EXPECT_EQ(host.step(kS), nullptr);          // nothing changed since
   EXPECT_FALSE(host.on_event(join(2, {3})));  // an event id seen before
   EXPECT_EQ(host.step(kS), nullptr);
 }

@@ -109,8 +109,8 @@ TEST(Partition, ScaleActsOnXyOnlyAndDoesNotDependOnR0) {
   const DvsState dvs{Vector3d(1, 2, 3), 2.5, 1.4};
   const Slot& s = fb.slots[5];
   const double k = 2.5 / 3.7;
-  EXPECT_TRUE(slot_world(fb, s, dvs).isApprox(
-      Vector3d(1 + 1.4 * k * s.offset.x(), 2 + k / 1.4 * s.offset.y(), 3 + s.offset.z()), 1e-14));
+  EXPECT_TRUE(slot_world(fb, s, dvs)
+                  .isApprox(Vector3d(1 + 1.4 * k * s.offset.x(), 2 + k / 1.4 * s.offset.y(), 3 + s.offset.z()), 1e-14));
 }
 
 TEST(Partition, CrossLayerPairsCountWhenLayersAreCloserThanLs) {
@@ -155,7 +155,8 @@ TEST(Partition, BadCountsAndParamsAreClearErrors) {
 }
 
 bool same_bits(const Formation& a, const Formation& b) {
-  if (a.slots.size() != b.slots.size() || std::memcmp(&a.r, &b.r, sizeof a.r) || std::memcmp(&a.energy, &b.energy, sizeof a.energy))
+  if (a.slots.size() != b.slots.size() || std::memcmp(&a.r, &b.r, sizeof a.r) ||
+      std::memcmp(&a.energy, &b.energy, sizeof a.energy))
     return false;
   for (std::size_t i = 0; i < a.slots.size(); ++i)
     if (std::memcmp(a.slots[i].offset.data(), b.slots[i].offset.data(), 3 * sizeof(double)) ||

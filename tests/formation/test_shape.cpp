@@ -73,23 +73,27 @@ layers:
   const Shape prism = parse("solid: {kind: prism, polygon: [[0, 0], [1, 0], [0, 1]], height: 2.0}", 0.8);
   EXPECT_EQ(prism.layers().size(), 3u);  // z = 0, 0.8, 1.6
   EXPECT_EQ(prism.name(), "shape.yaml");
-  const Shape frustum = parse("solid: {kind: frustum, polygon: [[-1, -1], [1, -1], [1, 1], [-1, 1]], height: 1, top_scale: 0.5}");
+  const Shape frustum =
+      parse("solid: {kind: frustum, polygon: [[-1, -1], [1, -1], [1, 1], [-1, 1]], height: 1, top_scale: 0.5}");
   EXPECT_NEAR(area(frustum.layers()[1].region), 1.0, 1e-12);
 }
 
 TEST(Shape, BadFilesNameTheFileTheKeyAndTheReason) {
   expect_config_error("name: x\n", {"shape.yaml", "exactly one of 'layers' or 'solid'"});
   expect_config_error("layers: [{z: 0}]\n", {"layers[0].polygon", "missing"});
-  expect_config_error("layers: [{polygon: [[0, 0], [1, 0], [0, 1]], colour: red}]\n", {"layers[0].colour", "unknown key"});
+  expect_config_error("layers: [{polygon: [[0, 0], [1, 0], [0, 1]], colour: red}]\n",
+                      {"layers[0].colour", "unknown key"});
   expect_config_error("layers: [{polygon: [[0, 0], [1, 0, 2], [0, 1]]}]\n", {"layers[0].polygon[1]", "[x, y]"});
   expect_config_error("layers: [{polygon: [[0, 0], [2, 2], [2, 0], [0, 2]]}]\n", {"layers[0]", "self-intersecting"});
   expect_config_error("layers: [{polygon: [[0, 0], [1, 1], [2, 2]]}]\n", {"layers[0]", "zero area"});
   expect_config_error("layers: [{polygon: [[0, 0], [4, 0], [4, 4]], holes: [[[5, 5], [6, 5], [6, 6]]]}]\n",
                       {"layers[0]", "outside the outer ring"});
-  expect_config_error("solid: {kind: cylinder, polygon: [[0, 0], [1, 0], [0, 1]], height: 1}\n", {"solid.kind", "frustum or prism"});
+  expect_config_error("solid: {kind: cylinder, polygon: [[0, 0], [1, 0], [0, 1]], height: 1}\n",
+                      {"solid.kind", "frustum or prism"});
   expect_config_error("solid: {kind: prism, polygon: [[0, 0], [1, 0], [0, 1]], height: 1, top_scale: 2}\n",
                       {"solid.top_scale", "unknown key"});
-  expect_config_error("solid: {kind: frustum, polygon: [[0, 0], [1, 0], [0, 1]], height: 2}\n", {"solid.top_scale", "missing"});
+  expect_config_error("solid: {kind: frustum, polygon: [[0, 0], [1, 0], [0, 1]], height: 2}\n",
+                      {"solid.top_scale", "missing"});
   expect_config_error("solid: {kind: frustum, polygon: [[0, 0], [1, 0], [0, 1]], height: 2, top_scale: 0}\n",
                       {"solid", "layer 2", "zero area"});
   expect_config_error("solid: {kind: prism, polygon: [[0, 0], [1, 0], [0, 1]], height: -1}\n", {"solid", "height"});

@@ -32,7 +32,8 @@ TEST(Dvs, SlotJacobianIsExact) {
     for (int d = 0; d < Dvs::kDim; ++d) {
       const Vector5d h = 1e-6 * Vector5d::Unit(d);
       const Eigen::Vector3d fd =
-          (Dvs::from_vector(sigma + h).slot(slot.offset, a.r0) - Dvs::from_vector(sigma - h).slot(slot.offset, a.r0)) / 2e-6;
+          (Dvs::from_vector(sigma + h).slot(slot.offset, a.r0) - Dvs::from_vector(sigma - h).slot(slot.offset, a.r0)) /
+          2e-6;
       EXPECT_LT((J.col(d) - fd).norm(), 1e-8) << "dimension " << d;
     }
   }
@@ -76,7 +77,9 @@ TEST(Dvs, HullCornersBoundEverySlotsSpeed) {
     const Eigen::Vector3d v_W(u(rng), u(rng), u(rng));
     const GainRates rx = gain_rates(gain_x(r, alpha), u(rng), u(rng), 0.0, 0.0);
     const GainRates ry = gain_rates(gain_y(r, alpha), u(rng), u(rng), 0.0, 0.0);
-    auto speed = [&](const Eigen::Vector2d& c) { return (v_W + Eigen::Vector3d(rx.d1 * c.x(), ry.d1 * c.y(), 0.0)).norm(); };
+    auto speed = [&](const Eigen::Vector2d& c) {
+      return (v_W + Eigen::Vector3d(rx.d1 * c.x(), ry.d1 * c.y(), 0.0)).norm();
+    };
     double corner_max = 0.0, slot_max = 0.0;
     for (const Eigen::Vector2d& c : corners) corner_max = std::max(corner_max, speed(c));
     for (const formation::Slot& slot : a.slots) slot_max = std::max(slot_max, speed(slot.offset.head<2>() / a.r0));
@@ -118,7 +121,8 @@ void expect_exact_gradient(DvsObjective& f, const Eigen::VectorXd& x) {
   Eigen::VectorXd g(x.size()), scratch(x.size());
   ASSERT_TRUE(std::isfinite(f(x, g)));
   EXPECT_GT(f.parts().penalty, 1.0);  // the penalties really are active
-  const Eigen::VectorXd fd = dg::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
+  const Eigen::VectorXd fd =
+      dg::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x, 1e-5);
   EXPECT_LT((g - fd).norm() / fd.norm(), 1e-5) << "analytic " << g.transpose() << "\nnumeric  " << fd.transpose();
 }
 

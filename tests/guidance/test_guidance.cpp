@@ -45,7 +45,7 @@ sim::World gap_world(double width, double center_y) {
 
 struct Flight {
   int cycles = 0, holds = 0;
-  int flickers = 0;  // the target of two cycles ago chosen again after a different one
+  int flickers = 0;                                   // the target of two cycles ago chosen again after a different one
   PlanCheck flown{kInf, kInf, 0.0, 0.0, kInf, kInf};  // over everything flown
   double min_alpha = kInf, max_alpha = 0.0, max_offset = 0.0;  // offset: centroid from the start-goal line
   DvsHead state;                                               // where the flight ended
@@ -91,9 +91,12 @@ Flight fly(Guidance& guidance, const formation::Assignment& a, const Vector5d& s
     before_last = last;
     last = now;
     const PlanCheck c = check_plan(plan.trajectory, a, truth, 0.01, kCycle);
-    f.flown = {std::min(f.flown.min_clearance, c.min_clearance), std::min(f.flown.min_spacing, c.min_spacing),
-               std::max(f.flown.max_speed, c.max_speed), std::max(f.flown.max_acc, c.max_acc),
-               std::min(f.flown.min_r, c.min_r), std::min(f.flown.min_alpha, c.min_alpha)};
+    f.flown = {std::min(f.flown.min_clearance, c.min_clearance),
+               std::min(f.flown.min_spacing, c.min_spacing),
+               std::max(f.flown.max_speed, c.max_speed),
+               std::max(f.flown.max_acc, c.max_acc),
+               std::min(f.flown.min_r, c.min_r),
+               std::min(f.flown.min_alpha, c.min_alpha)};
     for (int k = 0; k <= 20; ++k) {
       const Eigen::VectorXd s = plan.trajectory.position(kCycle * k / 20);
       f.min_alpha = std::min(f.min_alpha, s(kAlpha));
@@ -137,8 +140,8 @@ TEST(GuidanceGap, ThroughTheDecodedSwarmMap) {
   map::Mapper mapper(map::MapperParams{world.bounds()});
   sim::Lidar lidar(dg::params::defaults().lidar);
   for (int k = 0; k < 40; ++k) {
-    const auto scan = lidar.scan(world, Eigen::Vector3d(-7.0 + 0.15 * k, 0.3 * std::sin(k), 1.5),
-                                 Eigen::Quaterniond::Identity());
+    const auto scan =
+        lidar.scan(world, Eigen::Vector3d(-7.0 + 0.15 * k, 0.3 * std::sin(k), 1.5), Eigen::Quaterniond::Identity());
     ASSERT_EQ(mapper.insert(scan.origin, scan.points), map::CloudStatus::accepted);
   }
   const auto decoded = map::OccupancyMap::decode(mapper.serialize(), world.bounds(), mapper.params().resolution);
@@ -170,8 +173,8 @@ TEST(MapEnvironment, TheMissionBoxFloorIsAGroundPlane) {
   // Near the mapped point, the map's distance.
   EXPECT_LT(env.distance({-3.0, 0.0, 3.0}), 0.6);
   // A map with nothing occupied reads its clamp, and the environment the height.
-  const auto none = map::OccupancyMap::decode(map::Mapper(map::MapperParams{world.bounds()}).serialize(), world.bounds(),
-                                              mapper.params().resolution);
+  const auto none = map::OccupancyMap::decode(map::Mapper(map::MapperParams{world.bounds()}).serialize(),
+                                              world.bounds(), mapper.params().resolution);
   EXPECT_EQ(none.distance({-6.0, 0.0, 1.5}), none.field().max_distance());
   EXPECT_NEAR(MapEnvironment(none).distance({-6.0, 0.0, 1.5}), 1.5, 1e-12);
 }
@@ -321,7 +324,8 @@ TEST(GuidanceLaunch, TheFirstLaunchFromRestIsQuickALaterOneIsNot) {
   plain_params.launch_gain = 1.0;
   Guidance gained(dg::params::defaults().guidance), plain(plain_params), relaunched(dg::params::defaults().guidance);
   speed_at(relaunched, 1.5, 0.0);  // in flight: launched
-  const double first = speed_at(gained, 0.0, 0.4), without = speed_at(plain, 0.0, 0.4), later = speed_at(relaunched, 0.0, 0.4);
+  const double first = speed_at(gained, 0.0, 0.4), without = speed_at(plain, 0.0, 0.4),
+               later = speed_at(relaunched, 0.0, 0.4);
   EXPECT_GT(first, 1.5 * without) << "0.4 s after the first launch";
   EXPECT_NEAR(later, without, 0.05 * without) << "a later start from rest has no launch gain";
 }
@@ -356,8 +360,8 @@ void expect_scale_follows(int before, int after) {
   EXPECT_LT(r_max, hi + 0.25 * (hi - lo));
   EXPECT_LT(rate, kVmax);
   // Within two seconds of flight the scale has settled on the new r (no obstacle asks otherwise).
-  const Flight f = fly(guidance, new_a, Dvs{{0.0, 0.0, 1.5}, old_a.r, 1.0}.to_vector(), Eigen::Vector3d(6, 0, 1.5),
-                       nullptr, 10);
+  const Flight f =
+      fly(guidance, new_a, Dvs{{0.0, 0.0, 1.5}, old_a.r, 1.0}.to_vector(), Eigen::Vector3d(6, 0, 1.5), nullptr, 10);
   EXPECT_NEAR(f.state(kR, 0), new_a.r, 0.02 * new_a.r);
 }
 
@@ -382,7 +386,8 @@ TEST(GuidanceFeedback, WaitsForALaggingMember) {
     const DvsPlan plan = guidance.plan(in);
     EXPECT_EQ(plan.status, PlanStatus::Ok) << plan.reason;
     double v = 0.0;
-    for (int k = 0; k <= 200; ++k) v = std::max(v, plan.trajectory.velocity(plan.trajectory.duration() * k / 200).head<3>().norm());
+    for (int k = 0; k <= 200; ++k)
+      v = std::max(v, plan.trajectory.velocity(plan.trajectory.duration() * k / 200).head<3>().norm());
     return v;
   };
   const GuidanceParams p = dg::params::defaults().guidance;

@@ -151,7 +151,8 @@ TEST(LatencyStats, SvgHasTheBandTheMedianLineAndAMarkerPerSize) {
 TEST(LatencyTool, LoopbackPingPongMeasuresEverySizeAndLeavesNothingBehind) {
   test::private_domain(60);
   const auto shm_before = util::dds_shm_files();
-  const std::string json_path = std::filesystem::temp_directory_path() / ("dg-latency-" + std::to_string(getpid()) + ".json");
+  const std::string json_path =
+      std::filesystem::temp_directory_path() / ("dg-latency-" + std::to_string(getpid()) + ".json");
   Invocation run({"--points", "100,2000", "--samples", "10", "--json", json_path});
   ASSERT_EQ(run.wait(), 0) << run.err();
   const pid_t echo = run.echo_pid();
@@ -207,7 +208,8 @@ TEST(LatencyTool, UnknownLinksAndAnExternalEchoOverALinkExitWith2) {
 
 TEST(LatencyTool, CloudsAboveTheSampleCapTravelInPartsAndComeBackWhole) {
   test::private_domain(80);
-  const std::string json_path = std::filesystem::temp_directory_path() / ("dg-latency-parts-" + std::to_string(getpid()) + ".json");
+  const std::string json_path =
+      std::filesystem::temp_directory_path() / ("dg-latency-parts-" + std::to_string(getpid()) + ".json");
   Invocation run({"--points", "5000", "--samples", "5", "--json", json_path});
   ASSERT_EQ(run.wait(), 0) << run.err();
   const json rows = json::parse(slurp(json_path));

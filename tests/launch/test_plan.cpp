@@ -37,7 +37,8 @@ std::vector<std::string> names(const Plan& plan) {
 }
 
 const ProcessSpec& process(const Plan& plan, const std::string& name) {
-  const auto it = std::find_if(plan.processes.begin(), plan.processes.end(), [&](const ProcessSpec& p) { return p.name == name; });
+  const auto it =
+      std::find_if(plan.processes.begin(), plan.processes.end(), [&](const ProcessSpec& p) { return p.name == name; });
   if (it == plan.processes.end()) throw std::runtime_error("no process " + name);
   return *it;
 }
@@ -107,10 +108,10 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
   EXPECT_EQ(plan.clouds_delivery, "/tmp/run/logs/dg-mapper.delivery.json");
   EXPECT_EQ(plan.plans_delivery, "/tmp/run/logs/dg-guidance.delivery.json");
   EXPECT_EQ(args_of(process(plan, "dg-sim-2")), (Args{kDiamond, "--odom-rate", "50", "--id", "2"}));
-  EXPECT_EQ(args_of(process(plan, "dg-agent-2")),
-            (Args{"--id", "2", "--r-agent", r, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
-                  std::to_string(sc.agents.a_max), "--ground-z", std::to_string(sc.world.ground_z()), "--lead",
-                  "0.050000"}));
+  EXPECT_EQ(
+      args_of(process(plan, "dg-agent-2")),
+      (Args{"--id", "2", "--r-agent", r, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
+            std::to_string(sc.agents.a_max), "--ground-z", std::to_string(sc.world.ground_z()), "--lead", "0.050000"}));
   EXPECT_EQ(args_of(process(plan, "dg-ctl")), (Args{"start", kDiamond}));
   EXPECT_EQ(process(plan, "dg-agent-2").drones, std::vector<int>{2});
   EXPECT_EQ(process(plan, "dg-sim-2").drones, std::vector<int>{2});
@@ -190,9 +191,9 @@ TEST(LaunchPlan, RecorderAndCtlStopFirstCtlEndsTheMissionAndOnlyServicesAndHosts
   }
   EXPECT_EQ(first, (std::vector<std::string>{"dg-record", "dg-ctl"}));
   EXPECT_EQ(ends, std::vector<std::string>{"dg-ctl"});
-  EXPECT_EQ(faultable, (std::vector<std::string>{"dg-mapper", "dg-paas", "dg-guidance", "dg-sim-0", "dg-agent-0",
-                                                 "dg-sim-1", "dg-agent-1", "dg-sim-2", "dg-agent-2", "dg-sim-3",
-                                                 "dg-agent-3"}));
+  EXPECT_EQ(faultable,
+            (std::vector<std::string>{"dg-mapper", "dg-paas", "dg-guidance", "dg-sim-0", "dg-agent-0", "dg-sim-1",
+                                      "dg-agent-1", "dg-sim-2", "dg-agent-2", "dg-sim-3", "dg-agent-3"}));
 }
 
 TEST(LaunchPlan, FaultsAreSortedByTimeAndMustNameAFaultableProcessBeforeTheTimeLimit) {

@@ -29,8 +29,7 @@ Points ball(int n, float radius, unsigned seed) {
 
 bool in_cone(const Vector3f& p, const Vector3f& o, const Vector3f& axis, double fov_deg, double horizon) {
   const Vector3f d = p - o;
-  return d.norm() <= horizon + 1e-4 &&
-         d.dot(axis) >= std::cos(0.5 * fov_deg * M_PI / 180.0) * d.norm() - 1e-4;
+  return d.norm() <= horizon + 1e-4 && d.dot(axis) >= std::cos(0.5 * fov_deg * M_PI / 180.0) * d.norm() - 1e-4;
 }
 
 TEST(FovCloud, KeepsOnlyPointsAheadWithinTheHorizonAndCoversThem) {
@@ -108,7 +107,7 @@ constexpr std::int64_t kMs = 1'000'000;
 TEST(CloudRateLimiter, PassesThePapersRateAndCapsEveryWindow) {
   CloudRateLimiter paper;
   for (int i = 0; i < 50; ++i) EXPECT_TRUE(paper.admit(i * 100 * kMs, 500)) << i;  // 500 @ 10 Hz
-  EXPECT_FALSE(paper.admit(4950 * kMs, 500));  // 50 ms after the last: too soon
+  EXPECT_FALSE(paper.admit(4950 * kMs, 500));                                      // 50 ms after the last: too soon
 
   // Random senders: in no 0.2 s window more than 2000 points, never two sends 0.1 s apart.
   std::mt19937 rng(4);

@@ -31,8 +31,7 @@ std::vector<std::uint8_t> random_occupancy(const GridGeometry& g, double density
 
 // Definition of the field, by brute force: from a free cell centre to the nearest occupied centre;
 // from an occupied one minus (the distance to the nearest free centre - one cell); clamped.
-double brute_cell(const GridGeometry& g, const std::vector<std::uint8_t>& occ, const Vector3i& c,
-                  double cap) {
+double brute_cell(const GridGeometry& g, const std::vector<std::uint8_t>& occ, const Vector3i& c, double cap) {
   const bool self = occ[std::size_t(g.index(c))];
   double best = std::numeric_limits<double>::infinity();
   for (int z = 0; z < g.size.z(); ++z)
@@ -99,8 +98,7 @@ TEST(DistanceField, InterpolatedValueWithinOneCellOfBruteForce) {
   double worst = 0.0;
   for (int i = 0; i < 2000; ++i) {
     Vector3d p;
-    for (int a = 0; a < 3; ++a)
-      p[a] = std::uniform_real_distribution<double>(box.min()[a], box.max()[a])(rng);
+    for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(box.min()[a], box.max()[a])(rng);
     if (occ[std::size_t(g.index(g.cell(p)))]) continue;
     worst = std::max(worst, std::abs(f.distance(p) - brute_point(g, occ, p)));
   }

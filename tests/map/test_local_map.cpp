@@ -78,8 +78,7 @@ TEST(LocalMap, DistanceFieldEqualsBruteForceOverItsOwnOccupancy) {
                      std::uniform_int_distribution<int>(0, g.size.z() - 1)(rng));
     const Vector3d p = g.center(c);
     const bool occ = solid(c);
-    const double expected =
-        occ ? -std::min(nearest(free, p) - res, cap) : std::min(nearest(occupied, p), cap);
+    const double expected = occ ? -std::min(nearest(free, p) - res, cap) : std::min(nearest(occupied, p), cap);
     EXPECT_NEAR(map.field().at(c), expected, 1e-5);
     // Anywhere in the cell: within one cell of the exact distance to the occupied centres.
     const Vector3d q = p + 0.5 * res * Vector3d::Random();
@@ -182,8 +181,7 @@ TEST(LocalMap, RaysClearAnObstacleThatLeft) {
       if (on_box && map.occupancy(c) == Occupancy::occupied) face.push_back(c);
     }
   ASSERT_GT(face.size(), 100u);
-  for (int i = 0; i < 20; ++i)
-    map.insert(pos, lidar.scan(without, pos, Eigen::Quaterniond::Identity()).points);
+  for (int i = 0; i < 20; ++i) map.insert(pos, lidar.scan(without, pos, Eigen::Quaterniond::Identity()).points);
   for (const auto& c : face) EXPECT_EQ(map.occupancy(c), Occupancy::free) << c.transpose();
 }
 

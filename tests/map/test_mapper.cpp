@@ -87,8 +87,7 @@ TEST(Mapper, GapWallFlightMapsTheWallNearThePathAndKeepsTheOpeningFree) {
       for (int x = 0; x < g.size.x(); ++x) {
         const Vector3d c = g.center({x, y, z});
         const bool in_opening_y = std::abs(c.y() - kWall.center_y) < 0.5 * kWall.width - res;
-        if (std::abs(c.x() - (-0.1)) < 1e-6 && std::abs(c.y() - kWall.center_y) > 0.5 * kWall.width &&
-            near_path(c)) {
+        if (std::abs(c.x() - (-0.1)) < 1e-6 && std::abs(c.y() - kWall.center_y) > 0.5 * kWall.width && near_path(c)) {
           ++wall;
           wall_hit += map.occupied(c);
         }
@@ -167,8 +166,8 @@ TEST(Mapper, StreamIsOctoMapsWriteBinaryConstOfTheSameInsertions) {
   dg::sim::Lidar lidar(dg::params::defaults().lidar);
   for (int k = 0; k < 10; ++k) {
     const Vector3d pos(-4.0 + 0.3 * k, 0.2, 1.5);
-    const Points cloud =
-        dg::map::select_fov_cloud(lidar.scan(w, pos, Eigen::Quaterniond::Identity()).points, pos, {1, 0, 0}, dg::params::defaults().agent.fov);
+    const Points cloud = dg::map::select_fov_cloud(lidar.scan(w, pos, Eigen::Quaterniond::Identity()).points, pos,
+                                                   {1, 0, 0}, dg::params::defaults().agent.fov);
     ASSERT_EQ(mapper.insert(pos, cloud), CloudStatus::accepted);
     octomap::Pointcloud pc;
     for (const auto& p : cloud) pc.push_back(p.x(), p.y(), p.z());
@@ -197,8 +196,8 @@ TEST(Mapper, IsBoundedToItsBox) {
         const Vector3d c = g.center({x, y, z});
         const bool known = map.occupancy(c) != Occupancy::unknown;
         // OctoMap's box is the voxels holding its corners: allow one voxel of slack.
-        const bool within = (c.array() > kBounds.min().array() - 0.2).all() &&
-                            (c.array() < kBounds.max().array() + 0.2).all();
+        const bool within =
+            (c.array() > kBounds.min().array() - 0.2).all() && (c.array() < kBounds.max().array() + 0.2).all();
         if (known) {
           EXPECT_TRUE(within) << c.transpose();
         }

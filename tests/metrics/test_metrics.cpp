@@ -62,9 +62,8 @@ TEST(Collision, EachEpisodeCountsOnceNotPerSample) {
   // stay in contact with each other for all 12 samples: one episode.
   for (int k = 0; k < 12; ++k) {
     const bool touching = (k >= 2 && k < 7) || k >= 9;
-    rec.add_sample(0.01 * k, {{0, Vector3d(touching ? 0.1 : 1.0, 0, 2)},
-                              {1, Vector3d(5, 0, 2)},
-                              {2, Vector3d(5.3, 0, 2)}});
+    rec.add_sample(0.01 * k,
+                   {{0, Vector3d(touching ? 0.1 : 1.0, 0, 2)}, {1, Vector3d(5, 0, 2)}, {2, Vector3d(5.3, 0, 2)}});
   }
   EXPECT_EQ(rec.collisions().obstacle, 2);
   EXPECT_EQ(rec.collisions().agent, 1);
@@ -212,9 +211,9 @@ TEST(FormationError, EdgeCases) {
 
 TEST(FlightTime, NeedsGoalReachedAndFormed) {
   FlightTimer timer(Vector3d(7, 0, 1.5));
-  timer.add(1.0, Vector3d(0, 0, 1.5), 0.0);    // formed, far away
-  timer.add(2.0, Vector3d(6.6, 0, 1.5), 0.2);  // within 0.5 m, deformed
-  timer.add(2.5, Vector3d(6.8, 0, 1.5), 0.05); // exactly the threshold is not formed
+  timer.add(1.0, Vector3d(0, 0, 1.5), 0.0);     // formed, far away
+  timer.add(2.0, Vector3d(6.6, 0, 1.5), 0.2);   // within 0.5 m, deformed
+  timer.add(2.5, Vector3d(6.8, 0, 1.5), 0.05);  // exactly the threshold is not formed
   timer.add(3.0, Vector3d(6.9, 0, 1.5), 0.04);
   timer.add(4.0, Vector3d(7.0, 0, 1.5), 0.0);
   ASSERT_TRUE(timer.t_goal() && timer.t_f());
@@ -306,17 +305,20 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   EXPECT_EQ(keys, (std::vector<std::string>{"collisions", "compute", "e_dist_final", "min_agent_distance",
-                                            "min_obstacle_clearance", "recovery", "scale", "sim_seconds",
-                                            "success", "t_f", "wall_seconds"}));
+                                            "min_obstacle_clearance", "recovery", "scale", "sim_seconds", "success",
+                                            "t_f", "wall_seconds"}));
   EXPECT_EQ(j["collisions"], (nlohmann::json{{"obstacle", 1}, {"agent", 2}}));
   EXPECT_TRUE(j["min_obstacle_clearance"].is_null());
   EXPECT_TRUE(j["t_f"].is_null());
-  EXPECT_EQ(j["recovery"][0], (nlohmann::json{{"t", 5.0}, {"kind", "join"}, {"n_before", 7}, {"n_after", 8},
-                                              {"seconds", 1.25}, {"scale_seconds", 3.5}}));
+  EXPECT_EQ(
+      j["recovery"][0],
+      (nlohmann::json{
+          {"t", 5.0}, {"kind", "join"}, {"n_before", 7}, {"n_after", 8}, {"seconds", 1.25}, {"scale_seconds", 3.5}}));
   EXPECT_TRUE(j["recovery"][1]["seconds"].is_null());
   EXPECT_TRUE(j["recovery"][1]["scale_seconds"].is_null());
   EXPECT_EQ(j["scale"][0], (nlohmann::json{{"t", 0.0}, {"r", 1.2}, {"alpha", 1.0}}));
-  EXPECT_EQ(j["compute"]["paas"], (nlohmann::json{{"mean_ms", 1.0}, {"median_ms", 1.5}, {"p99_ms", 2.0}, {"max_ms", 3.0}, {"calls", 4}}));
+  EXPECT_EQ(j["compute"]["paas"],
+            (nlohmann::json{{"mean_ms", 1.0}, {"median_ms", 1.5}, {"p99_ms", 2.0}, {"max_ms", 3.0}, {"calls", 4}}));
   EXPECT_EQ(j["success"], true);
 }
 

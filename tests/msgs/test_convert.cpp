@@ -59,7 +59,7 @@ TEST(Convert, DvsTrajectoryRoundTripIsExact) {
 
 TEST(Convert, TrajectoryThatDoesNotFitTheMessageIsRefused) {
   msg::AgentTrajectory a;
-  EXPECT_THROW(msgs::to_msg(random_trajectory(5, 3, 3), 0, a), std::invalid_argument);  // wrong dimension
+  EXPECT_THROW(msgs::to_msg(random_trajectory(5, 3, 3), 0, a), std::invalid_argument);   // wrong dimension
   EXPECT_THROW(msgs::to_msg(random_trajectory(3, 65, 4), 0, a), std::invalid_argument);  // too many pieces
 }
 

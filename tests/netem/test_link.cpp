@@ -13,7 +13,9 @@ namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-LinkProfile custom(double delay, double jitter, double loss, double rate) { return {"custom", delay, jitter, loss, rate}; }
+LinkProfile custom(double delay, double jitter, double loss, double rate) {
+  return {"custom", delay, jitter, loss, rate};
+}
 
 // Delays (ms) of n packets 100 ms apart: far enough that order never holds one back.
 std::vector<double> spaced_delays(Link& link, int n) {

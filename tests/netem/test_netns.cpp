@@ -38,8 +38,9 @@ std::string netns() { return DG_NETNS; }
 
 // What the test must not change in the root namespace: interfaces, addresses, routes, rules.
 std::string root_state() {
-  return sh("ip -o link | sed 's/ qlen [0-9]*//'; ip -o addr; ip route; ip -6 route; "
-            "iptables-save 2>/dev/null | grep -v '^[#:]'; iptables-legacy-save 2>/dev/null | grep -v '^[#:]'");
+  return sh(
+      "ip -o link | sed 's/ qlen [0-9]*//'; ip -o addr; ip route; ip -6 route; "
+      "iptables-save 2>/dev/null | grep -v '^[#:]'; iptables-legacy-save 2>/dev/null | grep -v '^[#:]'");
 }
 
 std::string namespaces_with(const std::string& prefix) {
@@ -85,7 +86,8 @@ class Netem : public testing::Test {
 // dg-latency as a child of the test, its stderr in a file; `prefix` is the topology it brings up.
 struct Latency {
   explicit Latency(std::vector<std::string> args) {
-    err_path = (std::filesystem::temp_directory_path() / ("dg-netem-test-" + std::to_string(getpid()) + ".err")).string();
+    err_path =
+        (std::filesystem::temp_directory_path() / ("dg-netem-test-" + std::to_string(getpid()) + ".err")).string();
     const std::string exe = std::string(DG_BIN_DIR) + "/dg-latency";
     std::vector<char*> argv{const_cast<char*>(exe.c_str())};
     for (auto& a : args) argv.push_back(a.data());
@@ -136,7 +138,8 @@ struct Latency {
 }  // namespace
 
 TEST_F(Netem, FiveGGoodGivesTenMillisecondsOneWayAndLeavesNothing) {
-  const std::string json_path = std::filesystem::temp_directory_path() / ("dg-netem-" + std::to_string(getpid()) + ".json");
+  const std::string json_path =
+      std::filesystem::temp_directory_path() / ("dg-netem-" + std::to_string(getpid()) + ".json");
   int code = -1;
   const std::string out = sh(std::string(DG_BIN_DIR) + "/dg-latency --points 100 --samples 20 --link 5g-good --json " +
                                  json_path + " --log-level warn; echo exit=$?",
@@ -188,9 +191,8 @@ TEST_F(Netem, AfterASigkillCleanRemovesTheOrphans) {
 TEST_F(Netem, TopologyToolPrintsItsHostsAndTheEmulatorRemovesItsRuleOnSigterm) {
   const std::string prefix = "dgt" + std::to_string(getpid());
   int code = -1;
-  const std::string hosts = sh(netns() + " up " + prefix + " --drones 2 --profile 5g-busy --owner " +
-                                   std::to_string(getpid()),
-                               &code);
+  const std::string hosts =
+      sh(netns() + " up " + prefix + " --drones 2 --profile 5g-busy --owner " + std::to_string(getpid()), &code);
   ASSERT_EQ(code, 0);
   EXPECT_EQ(hosts, prefix + "-gs\n" + prefix + "-d1\n" + prefix + "-d2\n");
   const std::string rule = "iptables -S OUTPUT | grep -c NFQUEUE";
@@ -204,7 +206,8 @@ TEST_F(Netem, TopologyToolPrintsItsHostsAndTheEmulatorRemovesItsRuleOnSigterm) {
   EXPECT_FALSE(alive(pids[0]));
   EXPECT_EQ(sh(netns() + " exec " + prefix + " d2 " + rule), "0\n");
   EXPECT_NE(sh(std::string("cat /run/dg-netns/") + prefix + "/dg-netem-d2.log"), "");
-  EXPECT_NE(sh(std::string("cat /run/dg-netns/") + prefix + "/dg-netem-d2.log").find("packets passed"), std::string::npos);
+  EXPECT_NE(sh(std::string("cat /run/dg-netns/") + prefix + "/dg-netem-d2.log").find("packets passed"),
+            std::string::npos);
   sh(netns() + " down " + prefix, &code);
   EXPECT_EQ(code, 0);
   EXPECT_EQ(namespaces_with(prefix), "");

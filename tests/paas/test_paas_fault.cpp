@@ -61,11 +61,10 @@ TEST(PaasFault, APlannerKilledMidMissionLeavesTheFormation) {
   std::mutex mutex;
   std::optional<formation::Assignment> latest;
   std::optional<msg::SwarmEvent> leave;
-  auto assignments = node.reader(dds::topic::FormationAssignment,
-                                                           [&](const msg::FormationAssignment& m) {
-                                                             std::lock_guard<std::mutex> lock(mutex);
-                                                             latest = msgs::from_msg(m);
-                                                           });
+  auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    latest = msgs::from_msg(m);
+  });
   auto heard = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     std::lock_guard<std::mutex> lock(mutex);
     if (m.kind() == msg::LEAVE) leave = m;
@@ -78,9 +77,9 @@ TEST(PaasFault, APlannerKilledMidMissionLeavesTheFormation) {
   ASSERT_TRUE(shapes->write(shape));
   ASSERT_TRUE(shapes->wait_for_acks(5s));
   msg::SwarmEvent join;
-  msgs::to_msg(formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {0, 1, 2},
-                                     {{0, 0, 1.5}, {1, 0, 1.5}, {0, 1, 1.5}}},
-               join);
+  msgs::to_msg(
+      formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {0, 1, 2}, {{0, 0, 1.5}, {1, 0, 1.5}, {0, 1, 1.5}}},
+      join);
   ASSERT_TRUE(events->write(join));
 
   const auto slots_for = [&](std::size_t n, std::chrono::seconds within) {

@@ -25,16 +25,16 @@ class PaasService : public ::testing::Test {
  protected:
   void SetUp() override {
     test::private_domain(60);
-    paas_ = std::make_unique<test::Child>("dg-paas", std::vector<std::string>{"--shape", "hexagon", "--log-level", "warn"});
+    paas_ =
+        std::make_unique<test::Child>("dg-paas", std::vector<std::string>{"--shape", "hexagon", "--log-level", "warn"});
     ASSERT_TRUE(paas_->started());
     node_ = std::make_unique<dds::Participant>(dds::NodeOptions("test-paas", msg::SENDER_TEST));
     events_ = node_->writer(dds::topic::SwarmEvent);
     shapes_ = node_->writer(dds::topic::FormationShape);
-    assignments_ = node_->reader(
-        dds::topic::FormationAssignment, [this](const msg::FormationAssignment& a) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          received_.push_back(msgs::from_msg(a));
-        });
+    assignments_ = node_->reader(dds::topic::FormationAssignment, [this](const msg::FormationAssignment& a) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      received_.push_back(msgs::from_msg(a));
+    });
     ASSERT_TRUE(events_->wait_for_readers(1, 20s)) << "dg-paas did not come up";
   }
   void TearDown() override { EXPECT_TRUE(paas_->stop()) << "dg-paas did not stop cleanly"; }

@@ -16,7 +16,7 @@ using dg::params::Params;
 
 struct TempDir {
   fs::path path = fs::temp_directory_path() / ("dg-params-" + std::to_string(::getpid()) + "-" +
-                                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
   std::string write(const std::string& name, const std::string& text) const {
@@ -68,8 +68,8 @@ TEST(Params, AWrongTypeOrAValueOutOfItsRangeIsAnErrorThatNamesTheKey) {
 
 TEST(Params, AFileOverridesOnlyTheKeysItHolds) {
   const TempDir dir;
-  const Params p = dg::params::load(dg::params::defaults(),
-                                    dir.write("p.yaml", "agent:\n  planner:\n    swarm_margin: 0.3\nmap:\n  rate_hz: 4\n"));
+  const Params p = dg::params::load(
+      dg::params::defaults(), dir.write("p.yaml", "agent:\n  planner:\n    swarm_margin: 0.3\nmap:\n  rate_hz: 4\n"));
   EXPECT_EQ(p.agent.planner.swarm_margin, 0.3);
   EXPECT_EQ(p.map_rate_hz, 4.0);
   Params expected = dg::params::defaults();
@@ -82,7 +82,8 @@ TEST(Params, AScenariosSectionOverridesTheDefaultsAndAGivenFileOverridesTheScena
   const TempDir dir;
   std::ifstream in(DG_SCENARIOS_DIR "/diamond4-leave.yaml");
   const std::string scenario((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string file = dir.write("s.yaml", scenario + "\nparams:\n  agent:\n    planner:\n      swarm_margin: 0.25\n");
+  const std::string file =
+      dir.write("s.yaml", scenario + "\nparams:\n  agent:\n    planner:\n      swarm_margin: 0.25\n");
   const auto sc = dg::scenario::load_scenario(file);
   EXPECT_EQ(sc.params.agent.planner.swarm_margin, 0.25);
   EXPECT_EQ(sc.params.guidance.margin, dg::params::defaults().guidance.margin);
@@ -94,7 +95,8 @@ TEST(Params, AScenariosSectionOverridesTheDefaultsAndAGivenFileOverridesTheScena
     dg::scenario::load_scenario(bad);
     ADD_FAILURE() << "a scenario with an unknown parameter loaded";
   } catch (const dg::util::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml: params.guidance: unknown key 'margn'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.yaml: params.guidance: unknown key 'margn'"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -76,8 +76,8 @@ struct Agent {
   AgentPlanner planner;
   State initial;
   SlotFunction slot;
-  std::vector<std::int64_t> starts;        // replan times
-  std::vector<traj::Trajectory> flown;     // plan flown from starts[k] to starts[k + 1]
+  std::vector<std::int64_t> starts;     // replan times
+  std::vector<traj::Trajectory> flown;  // plan flown from starts[k] to starts[k + 1]
   std::vector<PlanStatus> statuses;
 
   const traj::Trajectory* flying(std::int64_t t_ns) const {
@@ -94,7 +94,8 @@ struct Agent {
 
 // Replans every agent at 5 Hz from `from` to `to` seconds, in order, each against the latest plans of
 // the others.
-inline void fly(std::vector<Agent>& agents, const DistanceFunction& distance, double from, double to, double period = 0.2) {
+inline void fly(std::vector<Agent>& agents, const DistanceFunction& distance, double from, double to,
+                double period = 0.2) {
   for (double t = from; t < to - 1e-9; t += period) {
     const std::int64_t now = at(t);
     for (std::size_t i = 0; i < agents.size(); ++i) {

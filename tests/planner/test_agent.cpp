@@ -65,7 +65,8 @@ TEST(Agent, WithoutAKnownGroundTheGroundIsMapped) {
 
 // A drone rounding a trunk sees its far side only at grazing angles, and that is where it flies next.
 // The distance its plans are checked against must not read further than the truth there.
-double worst_error_ahead(double R, const Eigen::Vector2d& c, double clearance, double speed, const AgentParams& params) {
+double worst_error_ahead(double R, const Eigen::Vector2d& c, double clearance, double speed,
+                         const AgentParams& params) {
   dg::sim::World w(Eigen::AlignedBox3d(Vector3d(-20, -20, 0), Vector3d(20, 20, 4)));
   const double rho = R + clearance, approach = 2.0;  // rho: the path's radius round the trunk
   w.add(dg::sim::Cylinder{c, R, 0, 4});
@@ -93,8 +94,9 @@ TEST(Agent, ItsObstacleDistanceIsNeverOptimisticWhereItRoundsATrunk) {
   AgentParams params = dg::planner::test::agent_params();
   params.ground_z = 0.0;
   // Trunks of the forests' radii, off the 0.1 m lattice.
-  for (const auto& [R, c] : {std::pair{0.28, Eigen::Vector2d(0.037, 0.513)}, std::pair{0.15, Eigen::Vector2d(0.071, -0.022)},
-                             std::pair{0.22, Eigen::Vector2d(-0.05, 0.05)}})
+  for (const auto& [R, c] :
+       {std::pair{0.28, Eigen::Vector2d(0.037, 0.513)}, std::pair{0.15, Eigen::Vector2d(0.071, -0.022)},
+        std::pair{0.22, Eigen::Vector2d(-0.05, 0.05)}})
     for (double clearance : {0.2, 0.3, 0.4})
       for (double speed : {1.0, 2.0})
         EXPECT_LE(worst_error_ahead(R, c, clearance, speed, params), 0.0)

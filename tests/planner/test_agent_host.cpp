@@ -113,12 +113,14 @@ struct Timed {
 void deliver(AgentHost& h, const Timed& in) {
   if (const auto* e = std::get_if<SwarmEvent>(&in.input)) h.on_event(*e, at(in.t));
   if (const auto* o = std::get_if<std::pair<int, State>>(&in.input)) h.on_odometry(o->first, o->second);
-  if (const auto* p = std::get_if<std::pair<int, dg::traj::Trajectory>>(&in.input)) h.on_trajectory(p->first, p->second, at(in.t));
+  if (const auto* p = std::get_if<std::pair<int, dg::traj::Trajectory>>(&in.input))
+    h.on_trajectory(p->first, p->second, at(in.t));
 }
 
 std::vector<Timed> recorded() {
   std::vector<Timed> seq;
-  for (int id : {0, 1, 2}) seq.push_back({0.0, std::pair<int, State>{id, {Vector3d(2.0 * id, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}}});
+  for (int id : {0, 1, 2})
+    seq.push_back({0.0, std::pair<int, State>{id, {Vector3d(2.0 * id, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}}});
   seq.push_back({0.05, SwarmEvent{1, SwarmEvent::Kind::Join, {8}, {Vector3d(1, 1.2, 1.5)}, ""}});
   seq.push_back({0.25, std::pair<int, dg::traj::Trajectory>{7, moving({2.5, 0, 1.5}, {3, 0, 0}, 0.25)}});
   seq.push_back({0.45, leave(2, 1)});

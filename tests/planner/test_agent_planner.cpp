@@ -17,7 +17,12 @@ const PlannerParams kParams = dg::planner::test::planner_params();  // what dg-a
 
 // An agent at rest at `start` with a default planner.
 Agent agent(const Eigen::Vector3d& start, SlotFunction slot) {
-  return Agent{AgentPlanner(kParams), State{start, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, std::move(slot), {}, {}, {}};
+  return Agent{AgentPlanner(kParams),
+               State{start, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
+               std::move(slot),
+               {},
+               {},
+               {}};
 }
 
 // Dynamic limits along what was flown, within the check's tolerance.
@@ -104,7 +109,8 @@ TEST(AgentPlanner, FourAgentsSwapPlacesSafely) {
   const double T = 4.0;
   std::vector<Agent> agents;
   for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3d from(3.0 * std::cos(M_PI_2 * i), 3.0 * std::sin(M_PI_2 * i), 1.0), to(-from.x(), -from.y(), 1.0);
+    const Eigen::Vector3d from(3.0 * std::cos(M_PI_2 * i), 3.0 * std::sin(M_PI_2 * i), 1.0),
+        to(-from.x(), -from.y(), 1.0);
     Eigen::MatrixXd c = Eigen::MatrixXd::Zero(12, 3);  // straight across in T, then hold
     c.row(0) = from.transpose();
     c.row(1) = ((to - from) / T).transpose();
@@ -133,8 +139,12 @@ TEST(AgentPlanner, KeepsOutOfAnotherAgentsDownwash) {
   Eigen::MatrixXd c = Eigen::MatrixXd::Zero(6, 3);
   c.row(0) = hover.transpose();
   std::vector<Agent> agents{agent({0, 0, 1}, test::line_slot({0, 0, 1}, {1.0, 0, 0})),
-                            Agent{AgentPlanner(kParams), State{hover, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
-                                  slot_of(traj::Trajectory(at(0.0), Eigen::VectorXd::Constant(1, 100.0), c)), {}, {}, {}}};
+                            Agent{AgentPlanner(kParams),
+                                  State{hover, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
+                                  slot_of(traj::Trajectory(at(0.0), Eigen::VectorXd::Constant(1, 100.0), c)),
+                                  {},
+                                  {},
+                                  {}}};
   test::fly(agents, {}, 0.0, 5.0);
   const PlannerParams& p = kParams;
   double closest = INFINITY;
@@ -161,7 +171,8 @@ TEST(AgentPlanner, UnsafeSolveKeepsPreviousThenBrakes) {
 
   auto from_previous = [&](double t) {
     const double s = previous.local_time(at(t));
-    return PlanInput{at(t), State{previous.position(s), previous.velocity(s), previous.acceleration(s)}, slot, {}, wall, {}};
+    return PlanInput{at(t), State{previous.position(s), previous.velocity(s), previous.acceleration(s)}, slot, {}, wall,
+                     {}};
   };
   const PlanResult kept = planner.replan(from_previous(0.9));
   EXPECT_EQ(kept.status, PlanStatus::KeptPrevious);
@@ -229,11 +240,14 @@ TEST(AgentPlanner, RejectsBadInput) {
   EXPECT_THROW(AgentPlanner{bad}, std::invalid_argument);
   AgentPlanner planner(kParams);
   const SlotFunction slot = test::line_slot({0, 0, 1}, {1, 0, 0});
-  EXPECT_THROW(planner.replan({at(0.0), State{Eigen::Vector3d::Constant(NAN), {}, {}}, slot, {}, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(planner.replan({at(0.0), State{Eigen::Vector3d::Constant(NAN), {}, {}}, slot, {}, {}, {}}),
+               std::invalid_argument);
   const traj::Trajectory planar(0, Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Zero(6, 2));
   EXPECT_THROW(planner.replan({at(0.0), State{}, slot, {planar}, {}, {}}), std::invalid_argument);
   // A slot that yields NaN is a bad DVS message, not a crash: the agent brakes.
-  const SlotFunction broken = [](std::int64_t, double) { return Motion{Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Zero()}; };
+  const SlotFunction broken = [](std::int64_t, double) {
+    return Motion{Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Zero()};
+  };
   const PlanResult r = planner.replan({at(0.0), State{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}}, broken, {}, {}, {}});
   EXPECT_EQ(r.status, PlanStatus::Braking);
   EXPECT_FALSE(r.solved);
@@ -264,8 +278,11 @@ TEST(AgentPlanner, FallbackStopsClearOfANeighbourFlyingThroughTheBrake) {
   const traj::Trajectory through(at(0.0), Eigen::VectorXd::Constant(1, 2.0), c);  // (0, 0, 1) at 1 s
   const PlanInput input{at(0.0), State{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}}, SlotFunction(), {through}, {}, {}};
   const PlannerParams& p = kParams;
-  ASSERT_LT(measure(brake_trajectory(input.start, p.a_max, input.t0_ns), input.t0_ns, {}, {through}, p.downwash,
-                    p.check_dt).agents, 2.0 * p.r_a) << "the brake must be hit: not a test";
+  ASSERT_LT(
+      measure(brake_trajectory(input.start, p.a_max, input.t0_ns), input.t0_ns, {}, {through}, p.downwash, p.check_dt)
+          .agents,
+      2.0 * p.r_a)
+      << "the brake must be hit: not a test";
 
   const PlanResult r = AgentPlanner(kParams).replan(input);
   EXPECT_EQ(r.status, PlanStatus::Braking);
@@ -299,11 +316,11 @@ TEST(AgentPlanner, BrakesGentlyWhenANeighbourCloseBehindMustReactFirst) {
   const PlanInput input{at(0.0), State{{0, 0, 1}, {2, 0, 0}, {0, 0, 0}}, SlotFunction(), {behind}, {}, {}};
   PlannerParams p = kParams;
   p.stop_offsets.clear();
-  constexpr double kReaction = 0.25;  // s
+  constexpr double kReaction = 0.25;       // s
   const traj::Trajectory reacting = [&] {  // the neighbour's plan up to kReaction, then its brake
     const double s = kReaction;
-    const traj::Trajectory brake =
-        brake_trajectory(State{behind.position(s), behind.velocity(s), Eigen::Vector3d::Zero()}, p.a_max, at(kReaction));
+    const traj::Trajectory brake = brake_trajectory(
+        State{behind.position(s), behind.velocity(s), Eigen::Vector3d::Zero()}, p.a_max, at(kReaction));
     Eigen::MatrixXd c(12, 3);
     c << behind.coeffs(), brake.coeffs().topRows<6>();
     Eigen::VectorXd d(2);
@@ -333,8 +350,9 @@ TEST(AgentPlanner, BrakesGentlyWhenANeighbourCloseBehindMustReactFirst) {
 // is how two drones collided behind a late host. With no one behind, the drone brakes as before.
 TEST(AgentPlanner, GrazesAnObstacleRatherThanBrakeInFrontOfANeighbour) {
   constexpr double kHalfSlit = 0.17;  // m
-  const DistanceFunction wall = test::boxes({{Eigen::Vector3d(2.0, kHalfSlit + 2.5, 1.0), Eigen::Vector3d(1.0, 2.5, 5.0)},
-                                             {Eigen::Vector3d(2.0, -kHalfSlit - 2.5, 1.0), Eigen::Vector3d(1.0, 2.5, 5.0)}});
+  const DistanceFunction wall =
+      test::boxes({{Eigen::Vector3d(2.0, kHalfSlit + 2.5, 1.0), Eigen::Vector3d(1.0, 2.5, 5.0)},
+                   {Eigen::Vector3d(2.0, -kHalfSlit - 2.5, 1.0), Eigen::Vector3d(1.0, 2.5, 5.0)}});
   const SlotFunction slot = test::line_slot({0, 0, 1}, {2, 0, 0});
   const traj::Trajectory behind = cruise(at(0.0), -0.6, 4.0);
   PlannerParams p = kParams;

@@ -75,7 +75,8 @@ TEST(NormalizedLaplacian, InvariantToTranslationRotationAndScale) {
   const std::vector<std::pair<const char*, Eigen::Affine3d>> moves = {
       {"translation", Eigen::Affine3d(Eigen::Translation3d(shift))},
       {"rotation about z", Eigen::Affine3d(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()))},
-      {"rotation about an oblique axis", Eigen::Affine3d(Eigen::AngleAxisd(2.3, Eigen::Vector3d(1, -2, 0.5).normalized()))},
+      {"rotation about an oblique axis",
+       Eigen::Affine3d(Eigen::AngleAxisd(2.3, Eigen::Vector3d(1, -2, 0.5).normalized()))},
       {"shrink", Eigen::Affine3d(Eigen::Scaling(0.01))},
       {"grow", Eigen::Affine3d(Eigen::Scaling(25.0))},
       {"all", Eigen::Translation3d(shift) * Eigen::AngleAxisd(-1.1, Eigen::Vector3d(0.3, 0.2, 1).normalized()) *
@@ -120,7 +121,8 @@ TEST(LaplacianError, GradientMatchesFiniteDifferences) {
       const Points p = random_points(n, rng);
       Eigen::MatrixXd desired = normalized_laplacian(random_points(n, rng));
       // An asymmetric L_des (say, rounded from a file) must still get the exact gradient.
-      if (trial == 0) desired += Eigen::MatrixXd::NullaryExpr(n, n, [&] { return 0.05 * std::normal_distribution<>()(rng); });
+      if (trial == 0)
+        desired += Eigen::MatrixXd::NullaryExpr(n, n, [&] { return 0.05 * std::normal_distribution<>()(rng); });
       const int self = std::uniform_int_distribution<int>(0, n - 1)(rng);
       Eigen::Vector3d grad;
       const double f = laplacian_error(p, self, desired, &grad);
@@ -164,8 +166,8 @@ TEST(LaplacianFormationTerm, SampleValueAndGradients) {
     };
     const Eigen::VectorXd dp =
         dg::test::numeric_gradient([&](const Eigen::VectorXd& x) { return value(x, t); }, Eigen::VectorXd(p));
-    const Eigen::VectorXd dt =
-        dg::test::numeric_gradient([&](const Eigen::VectorXd& x) { return value(p, x(0)); }, Eigen::VectorXd::Constant(1, t));
+    const Eigen::VectorXd dt = dg::test::numeric_gradient([&](const Eigen::VectorXd& x) { return value(p, x(0)); },
+                                                          Eigen::VectorXd::Constant(1, t));
     EXPECT_LE(dg::test::relative_error(gp - before, dp), 1e-7) << t;
     EXPECT_NEAR(gt - 1.5, dt(0), 1e-7 * std::max(1.0, std::abs(dt(0)))) << t;
   }
@@ -216,7 +218,8 @@ TEST(Laplacian, RejectsBadInput) {
   Eigen::MatrixXd still = Eigen::MatrixXd::Zero(6, 3);  // holds the origin for 10 s
   const traj::Trajectory hover(0, Eigen::VectorXd::Constant(1, 10.0), still);
   const traj::Trajectory planar(0, Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Zero(6, 2));
-  EXPECT_THROW(laplacian_formation_term({hover, hover}, Eigen::MatrixXd::Identity(4, 4), 0, 0, 1.0), std::invalid_argument);
+  EXPECT_THROW(laplacian_formation_term({hover, hover}, Eigen::MatrixXd::Identity(4, 4), 0, 0, 1.0),
+               std::invalid_argument);
   EXPECT_THROW(laplacian_formation_term({hover, hover}, L, 3, 0, 1.0), std::invalid_argument);
   EXPECT_THROW(laplacian_formation_term({hover, traj::Trajectory()}, L, 0, 0, 1.0), std::invalid_argument);
   EXPECT_THROW(laplacian_formation_term({hover, planar}, L, 0, 0, 1.0), std::invalid_argument);

@@ -32,8 +32,7 @@ TEST(BrakeTrajectory, StopsAlongVelocityAtAmaxAndHolds) {
   EXPECT_LE(c.accel, a_max + 1e-12);
   EXPECT_NEAR(c.speed, 2.0, 1e-12);
   // The path stays on the ray of the velocity: no overshoot past the stop point.
-  for (double t = 0; t < stop; t += 0.01)
-    EXPECT_LE((brake.position(t) - s.p).norm(), (rest - s.p).norm() + 1e-12);
+  for (double t = 0; t < stop; t += 0.01) EXPECT_LE((brake.position(t) - s.p).norm(), (rest - s.p).norm() + 1e-12);
 
   const traj::Trajectory hover = brake_trajectory(State{s.p, {0, 0, 0}, {0, 0, 0}}, a_max, 0);
   EXPECT_EQ(hover.pieces(), 1);
@@ -113,8 +112,10 @@ TEST(CloserThan, MeasureAndCloserThanMatchBruteForceOnRandomPlans) {
     EXPECT_EQ(measure(a, from, {}, {b}, 2.0, 0.01, 1.0).agents, closest_1s) << "pair " << pair;
     for (const double threshold : {0.2, 0.4, 0.8, 1.6, closest, std::nextafter(closest, 10.0)}) {
       const bool expected = closest < threshold;
-      EXPECT_EQ(closer_than(a, from, b, threshold, 2.0, 0.01), expected) << "pair " << pair << ", threshold " << threshold;
-      const auto first = std::find_if(samples.begin(), samples.end(), [&](const auto& s) { return s.second < threshold; });
+      EXPECT_EQ(closer_than(a, from, b, threshold, 2.0, 0.01), expected)
+          << "pair " << pair << ", threshold " << threshold;
+      const auto first =
+          std::find_if(samples.begin(), samples.end(), [&](const auto& s) { return s.second < threshold; });
       EXPECT_EQ(time_to_conflict(a, from, {b}, threshold, 2.0, 0.01),
                 first == samples.end() ? std::numeric_limits<double>::infinity() : first->first)
           << "pair " << pair << ", threshold " << threshold;

@@ -52,8 +52,11 @@ TEST(PlannerTerms, GradientsMatchFiniteDifferences) {
   const traj::PenaltyTerm obstacle = obstacle_term(ball(Eigen::Vector3d(0.5, -0.5, 0.2), 1.0), 3.5, 200.0);
   const traj::PenaltyTerm swarm = swarm_term({other_agent(rng, t0), traj::Trajectory()}, t0, 4.0, 2.0, 0.5);
   const std::vector<std::pair<const char*, std::vector<traj::PenaltyTerm>>> cases = {
-      {"dynamics", {dynamics}}, {"formation", {formation}}, {"obstacle", {obstacle}},
-      {"swarm", {swarm}},       {"all", {dynamics, formation, obstacle, swarm}}};
+      {"dynamics", {dynamics}},
+      {"formation", {formation}},
+      {"obstacle", {obstacle}},
+      {"swarm", {swarm}},
+      {"all", {dynamics, formation, obstacle, swarm}}};
   for (const auto& [name, terms] : cases) {
     const int M = 5;
     const traj::test::Problem p = traj::test::random_problem(3, M, rng, 0.8, 1.5);
@@ -61,7 +64,8 @@ TEST(PlannerTerms, GradientsMatchFiniteDifferences) {
     const Eigen::VectorXd x = f.pack(p.q, p.T);
     Eigen::VectorXd g, scratch;
     f(x, g);
-    EXPECT_GT(f.parts().penalty, 0.1 * f.parts().energy) << name << ": the term must be active for the check to mean much";
+    EXPECT_GT(f.parts().penalty, 0.1 * f.parts().energy)
+        << name << ": the term must be active for the check to mean much";
     const Eigen::VectorXd numeric =
         dg::test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x);
     const Eigen::Index nq = 3 * (M - 1);
@@ -106,7 +110,8 @@ TEST(DvsSlot, PositionFollowsDeformationAndVelocityIsItsDerivative) {
     const Eigen::VectorXd x = dvs.position(t);
     const double s = x(3) / 2.0, alpha = x(4);
     const Motion m = slot(at(5.0), t);
-    EXPECT_LE((m.p - (x.head<3>() + Eigen::Vector3d(alpha * s * p_ic.x(), s / alpha * p_ic.y(), p_ic.z()))).norm(), 1e-12);
+    EXPECT_LE((m.p - (x.head<3>() + Eigen::Vector3d(alpha * s * p_ic.x(), s / alpha * p_ic.y(), p_ic.z()))).norm(),
+              1e-12);
     const double h = 1e-5;
     const Eigen::Vector3d numeric = (slot(at(5.0), t + h).p - slot(at(5.0), t - h).p) / (2 * h);
     EXPECT_LE((m.v - numeric).norm(), 1e-7 * std::max(1.0, m.v.norm())) << t;

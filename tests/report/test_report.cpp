@@ -197,9 +197,11 @@ TEST(RunFolder, BadCsvLineNamesTheLine) {
 
 TEST(RunFolder, BadEventLineNamesTheLine) {
   const auto dir = write_run("bad-event");
-  std::ofstream(dir / "events.jsonl", std::ios::app) << R"({"t": 3, "id": 3, "kind": "hover", "agents": [], "positions": []})"
-                                                     << "\n";
-  EXPECT_NE(error_of(dir.string()).find("events.jsonl:3: key 'kind' must be"), std::string::npos) << error_of(dir.string());
+  std::ofstream(dir / "events.jsonl", std::ios::app)
+      << R"({"t": 3, "id": 3, "kind": "hover", "agents": [], "positions": []})"
+      << "\n";
+  EXPECT_NE(error_of(dir.string()).find("events.jsonl:3: key 'kind' must be"), std::string::npos)
+      << error_of(dir.string());
 }
 
 TEST(RunFolder, NotAFolder) {
@@ -233,7 +235,8 @@ std::size_t count(const std::string& text, const std::string& what) {
 }
 
 TEST(Html, DataCannotEndItsScriptAndTheTitleIsEscaped) {
-  const std::string page = html_page({{"title", "<b>run</b>"}, {"note", "</script><script>alert(1)</script>"}}, "go();");
+  const std::string page =
+      html_page({{"title", "<b>run</b>"}, {"note", "</script><script>alert(1)</script>"}}, "go();");
   EXPECT_EQ(count(page, "</script>"), 2u) << "the data's and the bundle's own";
   EXPECT_NE(page.find("<title>&lt;b&gt;run&lt;/b&gt;</title>"), std::string::npos);
   EXPECT_NE(page.find("default-src 'none'"), std::string::npos) << "nothing may be fetched";

@@ -128,9 +128,8 @@ TEST(Runner, RunFolderKeepsTheFlight) {
   RunOptions options;
   options.out_dir = dir.string();
   const auto s = fly("diamond4-leave", options);
-  for (const char* f :
-       {"states.csv", "dvs.csv", "safety.csv", "events.jsonl", "assignments.jsonl", "map.jsonl", "world.json",
-        "metrics.json"})
+  for (const char* f : {"states.csv", "dvs.csv", "safety.csv", "events.jsonl", "assignments.jsonl", "map.jsonl",
+                        "world.json", "metrics.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   std::ifstream metrics(dir / "metrics.json");
   EXPECT_EQ(nlohmann::json::parse(metrics), metrics::to_json(s));
@@ -179,10 +178,14 @@ TEST(MissionMeter, RecoveryWaitsForTheAssignmentThatFollowsTheEvent) {
   j.meter.assignment(0.0, j.three);
   for (int k = 0; k <= 250; ++k) {  // 10 ms samples
     const double t = k / 100.0;
-    if (k == 100) j.meter.event(t, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{20, 20, 1}}}, 3, 4);
+    if (k == 100)
+      j.meter.event(t, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{20, 20, 1}}}, 3, 4);
     if (k == 200) j.meter.assignment(t, j.four);
     // Until 2.5 s the joiner hovers far away: formed by the old count, not by the new one.
-    j.meter.sample(t, k < 100 ? DiamondJoin::at_slots(j.three) : k < 250 ? joined : DiamondJoin::at_slots(j.four),
+    j.meter.sample(t,
+                   k < 100   ? DiamondJoin::at_slots(j.three)
+                   : k < 250 ? joined
+                             : DiamondJoin::at_slots(j.four),
                    std::nullopt);
   }
   const auto s = j.meter.summary(60);
@@ -236,7 +239,9 @@ TEST(DgRun, BadScenarioNamesFileAndKey) {
 // time (the multi-process case of meter.hpp): taken as heard they look 0.27 m closer than they are.
 TEST(StatesAt, DronesHeardAtDifferentTimesAreComparedAtOneTime) {
   const Eigen::Vector3d v(2.0, 0.0, 0.0);
-  auto at = [&](double t, double y) { return StampedState{std::int64_t(t * 1e9), {Eigen::Vector3d(2.0 * t, y, 1.5), v}}; };
+  auto at = [&](double t, double y) {
+    return StampedState{std::int64_t(t * 1e9), {Eigen::Vector3d(2.0 * t, y, 1.5), v}};
+  };
   const std::map<int, StampedState> heard{{1, at(10.0, 0.0)}, {2, at(10.135, 0.6)}};
   const std::int64_t t_ns = 10'090'000'000;
   const std::map<int, DroneState> s = states_at(heard, t_ns);

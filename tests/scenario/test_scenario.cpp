@@ -132,8 +132,7 @@ TEST(ScenarioErrors, NameFileKeyAndReason) {
   EXPECT_CONFIG_ERROR(replaced(kBase, "width: 3.5", "width: 1.0"), "agents.start.width");  // < l_s apart
   EXPECT_CONFIG_ERROR(replaced(kBase, "formation: hexagon, width", "formation: hexagone, width"),
                       "agents.start.formation");
-  EXPECT_CONFIG_ERROR(replaced(kBase, "{shape: hexagon, h: 1.5}", "{shape: hexagon, shape_file: x.yaml}"),
-                      "formation");
+  EXPECT_CONFIG_ERROR(replaced(kBase, "{shape: hexagon, h: 1.5}", "{shape: hexagon, shape_file: x.yaml}"), "formation");
   EXPECT_CONFIG_ERROR(replaced(kBase, "{shape: hexagon, h: 1.5}", "{shape: shapes/ring.yaml}"), "formation.shape");
   EXPECT_CONFIG_ERROR(replaced(kBase, "h: 1.5", "h: 0.5"), "formation.h");
   EXPECT_CONFIG_ERROR(replaced(kBase, "h: 1.5", "h: 1.5, width: -2"), "formation.width");
@@ -149,10 +148,10 @@ TEST(ScenarioErrors, EventTimelineIsChecked) {
   // Join into an obstacle.
   EXPECT_CONFIG_ERROR(replaced(kBase, "at: [-10, 5, 1.5]", "at: [0, 5, 1.5]"), "events[1].join[0].at");
   // Two joiners at one spot.
-  EXPECT_CONFIG_ERROR(replaced(kBase, "{id: 20, at: [-10, 5, 1.5]}", "{id: 20, at: [-10, 5, 1.5]}, {id: 21, at: [-10, 5.3, 1.5]}"),
-                      "events[1].join[1].at");
-  EXPECT_CONFIG_ERROR(replaced(kBase, "{t: 12.0, leave: [3, 20]}", "{t: 12.0, leave: [3], join: []}"),
-                      "events[0]");
+  EXPECT_CONFIG_ERROR(
+      replaced(kBase, "{id: 20, at: [-10, 5, 1.5]}", "{id: 20, at: [-10, 5, 1.5]}, {id: 21, at: [-10, 5.3, 1.5]}"),
+      "events[1].join[1].at");
+  EXPECT_CONFIG_ERROR(replaced(kBase, "{t: 12.0, leave: [3, 20]}", "{t: 12.0, leave: [3], join: []}"), "events[0]");
   EXPECT_CONFIG_ERROR(replaced(kBase, "leave: [3, 20]", "leave: [0, 1, 2, 3, 4, 5, 6, 20]"), "events[0].leave");
   EXPECT_CONFIG_ERROR(replaced(kBase, "{t: 12.0, leave", "{t: 12.0, when: 1, leave"), "events[0].when");
 }
@@ -172,9 +171,8 @@ std::vector<std::string> shipped() {
 TEST(ShippedScenarios, AllIssue7ScenariosAreThere) {
   std::vector<std::string> names;
   for (const auto& f : shipped()) names.push_back(fs::path(f).stem().string());
-  EXPECT_EQ(names, (std::vector<std::string>{"diamond4-gap1.7", "diamond4-leave", "forest-random",
-                                             "frustum12-two-gaps", "heart20-join-leave",
-                                             "pentagram80-join-leave", "triangle3-join"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"diamond4-gap1.7", "diamond4-leave", "forest-random", "frustum12-two-gaps",
+                                             "heart20-join-leave", "pentagram80-join-leave", "triangle3-join"}));
 }
 
 TEST(ShippedScenarios, LoadAndAreSafeToStart) {
@@ -226,14 +224,14 @@ TEST(ShippedScenarios, MatchThePaperExperiments) {
   EXPECT_EQ(frustum.shape.layers().size(), 2u);
   int upper = 0;
   for (const Vector3d& p : frustum.start) upper += p.z() > 2.0;
-  EXPECT_EQ(upper, 4);  // 8 below, 4 above
+  EXPECT_EQ(upper, 4);                   // 8 below, 4 above
   EXPECT_GT(frustum.start[9].z(), 2.0);  // the leaver starts in the upper layer
 
   const Scenario gap = load_scenario(kScenarios + "/diamond4-gap1.7.yaml");
   double y_lo = 1e9, y_hi = -1e9;
   for (const Vector3d& p : gap.start) y_lo = std::min(y_lo, p.y()), y_hi = std::max(y_hi, p.y());
   EXPECT_NEAR(y_hi - y_lo, 3.5, 1e-9);
-  EXPECT_EQ(gap.formation_params().width, 3.5);  // and it stays that wide outside the gap
+  EXPECT_EQ(gap.formation_params().width, 3.5);             // and it stays that wide outside the gap
   EXPECT_GT(gap.world.distance(Vector3d(0, 0, 1.5)), 0.8);  // the opening is 1.7 m wide
   EXPECT_LT(gap.world.distance(Vector3d(0, 0.9, 1.5)), 0.0);
 }

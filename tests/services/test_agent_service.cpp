@@ -136,8 +136,8 @@ TEST(AgentService, ADroneThatHasPublishedNoPlanYetIsAvoidedWhereItJoined) {
   ASSERT_TRUE(dvs->wait_for_readers(1, 20s));
 
   const Eigen::Vector3d centre(0, 0, 1.5);
-  auto a = formation::solve_paas(formation::builtin_shape("hexagon"), {1, 2}, {centre, centre + Eigen::Vector3d(0, 2, 0)},
-                                 {centre, std::nullopt, 1.0});
+  auto a = formation::solve_paas(formation::builtin_shape("hexagon"), {1, 2},
+                                 {centre, centre + Eigen::Vector3d(0, 2, 0)}, {centre, std::nullopt, 1.0});
   a.seq = 1;
   const auto slot = std::find_if(a.slots.begin(), a.slots.end(), [](const formation::Slot& s) { return s.agent == 1; });
   const Eigen::Vector3d start = guidance::Dvs{centre, a.r, 1.0}.slot(slot->offset, a.r0);
@@ -161,7 +161,8 @@ TEST(AgentService, ADroneThatHasPublishedNoPlanYetIsAvoidedWhereItJoined) {
   double closest = INFINITY, furthest_x = -INFINITY;
   const auto fly_until = [&](double until) {
     const auto end = std::chrono::steady_clock::now() + 20s;
-    while (std::chrono::steady_clock::now() < end && node.clock().now_ns() < t0 + static_cast<std::int64_t>(1e9 * until)) {
+    while (std::chrono::steady_clock::now() < end &&
+           node.clock().now_ns() < t0 + static_cast<std::int64_t>(1e9 * until)) {
       odometry->write(om);  // only the first plan starts from it
       dvs->write(dm);       // a DVS not renewed within 1 s counts as lost
       std::this_thread::sleep_for(50ms);

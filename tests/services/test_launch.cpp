@@ -152,8 +152,8 @@ TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
     EXPECT_TRUE(fs::exists(p["log"].get<std::string>())) << p;
   }
   EXPECT_EQ(names, (std::set<std::string>{"dg-record", "dg-mapper", "dg-paas", "dg-guidance", "dg-sim-0", "dg-sim-1",
-                                          "dg-sim-2", "dg-sim-3", "dg-agent-0", "dg-agent-1", "dg-agent-2", "dg-agent-3",
-                                          "dg-ctl"}));
+                                          "dg-sim-2", "dg-sim-3", "dg-agent-0", "dg-agent-1", "dg-agent-2",
+                                          "dg-agent-3", "dg-ctl"}));
 
   // What each drone flew: at time t, its latest plan that had started by t.
   std::lock_guard<std::mutex> lock(mutex);
@@ -256,9 +256,10 @@ TEST(Launch, ScriptedFaultsMapperAndAnAgentHostKilledMidMission) {
   test::private_domain(90);
   const test::ShmCleanup cleanup;
   RunDir dir("faults");
-  test::Child launch("dg-launch", {kDiamond, "--fault", "kill:dg-agent-3@4.5", "--fault", "kill:dg-mapper@2.5", "--out",
-                                   dir.path.string()},
-                     dir.log());
+  test::Child launch(
+      "dg-launch",
+      {kDiamond, "--fault", "kill:dg-agent-3@4.5", "--fault", "kill:dg-mapper@2.5", "--out", dir.path.string()},
+      dir.log());
   const auto [metrics, log] = finished_mission(launch, dir, 60s);
   ASSERT_TRUE(metrics.is_object());
   ASSERT_EQ(metrics["recovery"].size(), 1u) << metrics.dump();
@@ -291,13 +292,15 @@ TEST(Launch, GuidanceKilledAndRestartedMidMissionPicksTheFormationUp) {
   test::private_domain(120);
   const test::ShmCleanup cleanup;
   RunDir dir("restart");
-  test::Child launch("dg-launch", {kDiamond, "--fault", "restart:dg-guidance@3", "--out", dir.path.string()}, dir.log());
+  test::Child launch("dg-launch", {kDiamond, "--fault", "restart:dg-guidance@3", "--out", dir.path.string()},
+                     dir.log());
   const auto [metrics, log] = finished_mission(launch, dir, 60s);
   ASSERT_TRUE(metrics.is_object());
   EXPECT_TRUE(metrics["t_f"].is_number()) << metrics.dump();
   std::map<std::string, json> by_name;
   for (const auto& p : json::parse(slurp(dir.path / "processes.json"))) by_name[p["name"]] = p;
-  ASSERT_TRUE(by_name.count("dg-guidance") && by_name.count("dg-guidance-restart")) << slurp(dir.path / "processes.json");
+  ASSERT_TRUE(by_name.count("dg-guidance") && by_name.count("dg-guidance-restart"))
+      << slurp(dir.path / "processes.json");
   EXPECT_EQ(by_name["dg-guidance"]["exit"]["signal"], SIGKILL);
   EXPECT_EQ(by_name["dg-guidance-restart"]["exit"]["code"], 0);
   // On a participant id of its own: on the killed one's it could miss every transient-local sample
@@ -334,11 +337,12 @@ TEST(Launch, Diamond4ThroughTheGapOverThe5gBusyLink) {
     EXPECT_GT(net[topic]["latency_p50_ms"].get<double>(), 15.0) << topic << " did not cross the link: " << net.dump();
     EXPECT_LT(net[topic]["latency_p50_ms"].get<double>(), 80.0) << topic << ": " << net.dump();
   }
-  std::printf("over 5g-busy: t_f %s s; trajectories p50 %.1f ms, p99 %.1f ms, delivered %.3f; clouds p50 %.1f ms, "
-              "delivered %.3f\n",
-              metrics["t_f"].dump().c_str(), net["trajectories"]["latency_p50_ms"].get<double>(),
-              net["trajectories"]["latency_p99_ms"].get<double>(), net["trajectories"]["delivery_rate"].get<double>(),
-              net["clouds"]["latency_p50_ms"].get<double>(), net["clouds"]["delivery_rate"].get<double>());
+  std::printf(
+      "over 5g-busy: t_f %s s; trajectories p50 %.1f ms, p99 %.1f ms, delivered %.3f; clouds p50 %.1f ms, "
+      "delivered %.3f\n",
+      metrics["t_f"].dump().c_str(), net["trajectories"]["latency_p50_ms"].get<double>(),
+      net["trajectories"]["latency_p99_ms"].get<double>(), net["trajectories"]["delivery_rate"].get<double>(),
+      net["clouds"]["latency_p50_ms"].get<double>(), net["clouds"]["delivery_rate"].get<double>());
   for (const auto& p : json::parse(slurp(dir.path / "processes.json"))) EXPECT_TRUE(gone(p["pid"].get<pid_t>())) << p;
   // Each host's emulator tells in the run folder what the link carried, so a stalled run can be read.
   for (const char* host : {"gs", "d1", "d2", "d3", "d4"}) {

@@ -40,14 +40,18 @@ TEST(SimService, JoinedDroneGetsOdometryAndScansOfTheWorld) {
   std::mutex mutex;
   std::optional<msg::Odometry> odom;
   std::optional<map::Cloud> scan;
-  auto odom_in = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    odom = m;
-  }, {4});
-  auto scan_in = node.reader(dds::topic::Scan, [&](const msg::PointCloud& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    scan = msgs::from_msg(m);
-  }, {4});
+  auto odom_in = node.reader(dds::topic::Odometry,
+                             [&](const msg::Odometry& m) {
+                               std::lock_guard<std::mutex> lock(mutex);
+                               odom = m;
+                             },
+                             {4});
+  auto scan_in = node.reader(dds::topic::Scan,
+                             [&](const msg::PointCloud& m) {
+                               std::lock_guard<std::mutex> lock(mutex);
+                               scan = msgs::from_msg(m);
+                             },
+                             {4});
   auto events = node.writer(dds::topic::SwarmEvent);
   ASSERT_TRUE(events->wait_for_readers(1, 20s));
   msg::SwarmEvent join;
@@ -99,22 +103,27 @@ TEST(MapperService, ForwardedCloudsBecomeAMapWithTheWallOccupiedAndTheGapFree) {
   const auto world = sim::World::from_yaml(util::Yaml::load_file(kWorld)["world"]);
   sim::Lidar lidar(dg::params::defaults().lidar);
   std::uint64_t sent = 0;
-  ASSERT_TRUE(eventually([&] {
-    const Eigen::Vector3d p(-6.0 + 0.1 * static_cast<double>(sent % 40), 0.0, 1.5);
-    const auto s = lidar.scan(world, p, Eigen::Quaterniond::Identity());
-    msg::PointCloud m;
-    msgs::to_msg(1, map::Cloud{s.origin, map::select_fov_cloud(s.points, s.origin, Eigen::Vector3d::UnitX(), dg::params::defaults().agent.fov)}, m);
-    clouds->write(m);
-    ++sent;
-    std::lock_guard<std::mutex> lock(mutex);
-    return latest && latest->insertions() >= 30;
-  }, 30s));
+  ASSERT_TRUE(eventually(
+      [&] {
+        const Eigen::Vector3d p(-6.0 + 0.1 * static_cast<double>(sent % 40), 0.0, 1.5);
+        const auto s = lidar.scan(world, p, Eigen::Quaterniond::Identity());
+        msg::PointCloud m;
+        msgs::to_msg(1,
+                     map::Cloud{s.origin, map::select_fov_cloud(s.points, s.origin, Eigen::Vector3d::UnitX(),
+                                                                dg::params::defaults().agent.fov)},
+                     m);
+        clouds->write(m);
+        ++sent;
+        std::lock_guard<std::mutex> lock(mutex);
+        return latest && latest->insertions() >= 30;
+      },
+      30s));
 
   std::lock_guard<std::mutex> lock(mutex);
   const auto decoded = map::OccupancyMap::decode(
       latest->octree(), Eigen::AlignedBox3d(msgs::from_vec3(latest->min()), msgs::from_vec3(latest->max())),
       latest->resolution());
-  EXPECT_TRUE(decoded.occupied({-0.1, 1.6, 1.5}));   // wall beside the opening
+  EXPECT_TRUE(decoded.occupied({-0.1, 1.6, 1.5}));  // wall beside the opening
   EXPECT_TRUE(decoded.occupied({-0.1, -1.6, 1.5}));
   EXPECT_FALSE(decoded.occupied({0.0, 0.0, 1.5}));   // the opening
   EXPECT_FALSE(decoded.occupied({-3.0, 0.0, 1.5}));  // space the drone flew through

@@ -82,8 +82,7 @@ TEST(Lidar, PatternIsNonRepetitiveSoCoverageGrows) {
   std::size_t after_one = 0;
   for (int s = 0; s < 10; ++s) {
     for (const auto& q : lidar.scan(w, {0, 0, 1.5}, Eigen::Quaterniond::Identity()).points)
-      if (std::abs(q.x() - 3.0f) < 1e-4f)
-        cells.emplace(int(std::floor(q.y() / 0.05)), int(std::floor(q.z() / 0.05)));
+      if (std::abs(q.x() - 3.0f) < 1e-4f) cells.emplace(int(std::floor(q.y() / 0.05)), int(std::floor(q.z() / 0.05)));
     if (s == 0) after_one = cells.size();
   }
   EXPECT_GT(after_one, 50u);

@@ -229,8 +229,7 @@ TEST(Vehicle, RejectsBadParametersAndPlans) {
 
   Vehicle v(hover, 0, dg::params::defaults().vehicle);
   EXPECT_THROW(v.set_plan(Trajectory()), std::invalid_argument);
-  EXPECT_THROW(v.set_plan(Trajectory(0, Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Zero(6, 5))),
-               std::invalid_argument);
+  EXPECT_THROW(v.set_plan(Trajectory(0, Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Zero(6, 5))), std::invalid_argument);
 }
 
 }  // namespace

@@ -15,9 +15,7 @@ using dg::sim::Cylinder;
 using dg::sim::World;
 using Eigen::Vector3d;
 
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
+double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 World random_world(std::mt19937& rng) {
   World w(Eigen::AlignedBox3d(Vector3d(-5, -5, 0), Vector3d(5, 5, 4)));
@@ -28,8 +26,8 @@ World random_world(std::mt19937& rng) {
   }
   for (int i = 0; i < 4; ++i) {
     const double z0 = uniform(rng, 0.0, 2.0);
-    w.add(Cylinder{
-        {uniform(rng, -3, 3), uniform(rng, -3, 3)}, uniform(rng, 0.1, 0.6), z0, z0 + uniform(rng, 0.5, 2.0)});
+    w.add(
+        Cylinder{{uniform(rng, -3, 3), uniform(rng, -3, 3)}, uniform(rng, 0.1, 0.6), z0, z0 + uniform(rng, 0.5, 2.0)});
   }
   return w;
 }
@@ -51,8 +49,7 @@ std::vector<Vector3d> surface(const Box& b, double h) {
       for (int k = 0; k <= n.z(); ++k) {
         const bool on_face = i == 0 || j == 0 || k == 0 || i == n.x() || j == n.y() || k == n.z();
         if (on_face)
-          out.push_back(b.min +
-                        e.cwiseProduct(Vector3d(double(i) / n.x(), double(j) / n.y(), double(k) / n.z())));
+          out.push_back(b.min + e.cwiseProduct(Vector3d(double(i) / n.x(), double(j) / n.y(), double(k) / n.z())));
       }
   return out;
 }
@@ -67,8 +64,8 @@ std::vector<Vector3d> surface(const Cylinder& c, double h) {
                      c.z0 + (c.z1 - c.z0) * k / nz});
     for (int r = 0; r < nr; ++r)
       for (const double z : {c.z0, c.z1})
-        out.push_back({c.center.x() + c.radius * r / nr * std::cos(th),
-                       c.center.y() + c.radius * r / nr * std::sin(th), z});
+        out.push_back(
+            {c.center.x() + c.radius * r / nr * std::cos(th), c.center.y() + c.radius * r / nr * std::sin(th), z});
   }
   return out;
 }
@@ -132,8 +129,7 @@ TEST(World, RaycastMatchesMarchingOnRandomWorlds) {
       for (double t = 0; t <= max_range && !marched; t += step)
         if (solid(o + t * d)) marched = t;
       const auto cast = w.raycast(o, d, max_range);
-      ASSERT_EQ(cast.has_value(), marched.has_value())
-          << "from " << o.transpose() << " along " << d.transpose();
+      ASSERT_EQ(cast.has_value(), marched.has_value()) << "from " << o.transpose() << " along " << d.transpose();
       if (cast) {
         EXPECT_NEAR(*cast, *marched, step + 1e-9);
         ++hits;

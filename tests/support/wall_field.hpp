@@ -32,9 +32,8 @@ inline map::DistanceField empty_field() {
 }
 
 inline map::DistanceField wall_field(double lo, double hi) {
-  return field_of([lo, hi](const Eigen::Vector3d& c) {
-    return c.x() > -0.2 && c.x() < 0.2 && !(c.y() > lo && c.y() < hi);
-  });
+  return field_of(
+      [lo, hi](const Eigen::Vector3d& c) { return c.x() > -0.2 && c.x() < 0.2 && !(c.y() > lo && c.y() < hi); });
 }
 
 }  // namespace dg::test

@@ -101,7 +101,8 @@ TEST(Minco, ContinuousUpToSnapAndThroughWaypoints) {
   for (int i = 0; i < 5; ++i) {
     EXPECT_LE((eval(i, p.T(i), 0) - p.q.col(i)).norm(), 1e-10 * scale) << "waypoint " << i;
     for (int k = 0; k <= 4; ++k)
-      EXPECT_LE((eval(i, p.T(i), k) - eval(i + 1, 0, k)).norm(), 1e-9 * scale) << "waypoint " << i << " derivative " << k;
+      EXPECT_LE((eval(i, p.T(i), k) - eval(i + 1, 0, k)).norm(), 1e-9 * scale)
+          << "waypoint " << i << " derivative " << k;
   }
 }
 
@@ -141,7 +142,8 @@ TEST(Minco, EnergyGradientMatchesFiniteDifferences) {
     minco.add_energy_grad(gc, gT);
     minco.propagate_grad(gc, gT, gq, gT_total);
     const Eigen::VectorXd numeric = test::numeric_gradient(energy, x, 1e-4);
-    EXPECT_LE(test::relative_error(Eigen::Map<const Eigen::VectorXd>(gq.data(), nq), numeric.head(nq)), 1e-6) << "D=" << D;
+    EXPECT_LE(test::relative_error(Eigen::Map<const Eigen::VectorXd>(gq.data(), nq), numeric.head(nq)), 1e-6)
+        << "D=" << D;
     EXPECT_LE(test::relative_error(gT_total, numeric.tail(M)), 1e-6) << "D=" << D;
   }
 }

@@ -78,10 +78,13 @@ TEST(MincoObjective, FullGradientMatchesFiniteDifferences) {
       f(x, g);
       EXPECT_GT(f.parts().penalty, 0.1 * f.parts().energy) << "the penalty must matter for the check to mean much";
       EXPECT_NEAR(f.parts().time, 7.0 * p.T.sum(), 1e-12);
-      const Eigen::VectorXd numeric = test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x);
+      const Eigen::VectorXd numeric =
+          test::numeric_gradient([&](const Eigen::VectorXd& y) { return f(y, scratch); }, x);
       const Eigen::Index nq = D * (M - 1);
-      EXPECT_LE(test::relative_error(g.head(nq), numeric.head(nq)), 1e-6) << "q, D=" << D << ", " << terms.size() << " terms";
-      EXPECT_LE(test::relative_error(g.tail(M), numeric.tail(M)), 1e-6) << "tau, D=" << D << ", " << terms.size() << " terms";
+      EXPECT_LE(test::relative_error(g.head(nq), numeric.head(nq)), 1e-6)
+          << "q, D=" << D << ", " << terms.size() << " terms";
+      EXPECT_LE(test::relative_error(g.tail(M), numeric.tail(M)), 1e-6)
+          << "tau, D=" << D << ", " << terms.size() << " terms";
     }
 }
 
