@@ -10,6 +10,7 @@
 // `spacing_slack`, whose pull at the undeformed end state is negligible.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -72,6 +73,16 @@ struct PlanCheck {
   double max_speed;      // of the slots (their hull's corners)
   double max_acc;
   double min_r, min_alpha;  // of the DVS itself
+
+  // The worst of both, field by field: what a series of plans flew at its worst.
+  PlanCheck worst(const PlanCheck& o) const {
+    return {std::min(min_clearance, o.min_clearance),
+            std::min(min_spacing, o.min_spacing),
+            std::max(max_speed, o.max_speed),
+            std::max(max_acc, o.max_acc),
+            std::min(min_r, o.min_r),
+            std::min(min_alpha, o.min_alpha)};
+  }
 };
 PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& formation, const Environment* env,
                      double dt, double span = std::numeric_limits<double>::infinity());

@@ -104,12 +104,7 @@ Case run(int n, bool gap, int max_cycles) {
     c.cycle_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
     c.holds += plan.status != guidance::PlanStatus::Ok;
     const guidance::PlanCheck f = guidance::check_plan(plan.trajectory, a, in.env, 0.02, kCycle);
-    c.flown = {std::min(c.flown.min_clearance, f.min_clearance),
-               std::min(c.flown.min_spacing, f.min_spacing),
-               std::max(c.flown.max_speed, f.max_speed),
-               std::max(c.flown.max_acc, f.max_acc),
-               std::min(c.flown.min_r, f.min_r),
-               std::min(c.flown.min_alpha, f.min_alpha)};
+    c.flown = c.flown.worst(f);
     in.state = guidance::state_at(plan.trajectory, in.start_ns + kCycleNs);
     if ((in.state.col(0).head<3>() - in.goal).norm() < 0.05 && in.state.col(1).norm() < 0.05) {
       c.reached = true;

@@ -91,12 +91,7 @@ Flight fly(Guidance& guidance, const formation::Assignment& a, const Vector5d& s
     before_last = last;
     last = now;
     const PlanCheck c = check_plan(plan.trajectory, a, truth, 0.01, kCycle);
-    f.flown = {std::min(f.flown.min_clearance, c.min_clearance),
-               std::min(f.flown.min_spacing, c.min_spacing),
-               std::max(f.flown.max_speed, c.max_speed),
-               std::max(f.flown.max_acc, c.max_acc),
-               std::min(f.flown.min_r, c.min_r),
-               std::min(f.flown.min_alpha, c.min_alpha)};
+    f.flown = f.flown.worst(c);
     for (int k = 0; k <= 20; ++k) {
       const Eigen::VectorXd s = plan.trajectory.position(kCycle * k / 20);
       f.min_alpha = std::min(f.min_alpha, s(kAlpha));
