@@ -3,7 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cmath>
+
+#include "util/clock.hpp"
 
 namespace dg::formation {
 
@@ -43,7 +44,7 @@ void PaasHost::on_lost(int id) {
 void PaasHost::on_dvs(traj::Trajectory dvs) { dvs_ = std::move(dvs); }
 
 std::vector<int> PaasHost::silent(std::int64_t now_ns) {
-  const auto silent_ns = std::llround(1e9 * silent_s_);
+  const std::int64_t silent_ns = util::to_ns(silent_s_);
   for (auto it = heard_ns_.begin(); it != heard_ns_.end();) {
     if (now_ns - it->second <= silent_ns) {
       ++it;

@@ -1,12 +1,9 @@
 #include "params/params.hpp"
 
 #include <charconv>
-#include <cmath>
-#include <functional>
 #include <set>
-#include <sstream>
+#include <type_traits>
 
-#include "util/file.hpp"
 #include "util/yaml.hpp"
 
 namespace dg::params {
@@ -227,17 +224,17 @@ bool in_range(double x, Range r) {
 
 const char* range_text(Range r) { return r == Range::positive ? "> 0" : ">= 0"; }
 
-// Applies the keys a document holds; every key of the document must be one of the list.
+// Applies the keys a document holds; every key of the document must be one of the list, and with
+// `complete` (the shipped file) every key of the list must be in the document.
 class Reader {
  public:
-  explicit Reader(const util::Yaml& node) : node_(node) {
+  Reader(const util::Yaml& node, bool complete) : node_(node), complete_(complete) {
     if (!node_.is_map()) node_.fail("expected a map of parameters");
   }
 
   template <class T>
   void operator()(const char* key, T& field, Range range) {
-    seen_.insert(key);
-    if (!node_.has(key)) return;
+    if (!present(key)) return;
     const util::Yaml n = node_[key];
     read(n, field);
     check(n, field, range);
@@ -248,9 +245,8 @@ class Reader {
   }
   template <class F>
   void section(const char* key, F&& f) {
-    seen_.insert(key);
-    if (!node_.has(key)) return;
-    Reader r(node_[key]);
+    if (!present(key)) return;
+    Reader r(node_[key], complete_);
     f(r);
     r.no_other_keys();
   }
@@ -264,6 +260,13 @@ class Reader {
   }
 
  private:
+  bool present(const char* key) {
+    seen_.insert(key);
+    if (node_.has(key)) return true;
+    if (complete_) node_.fail(std::string("missing key '") + key + "': every key needs a shipped value");
+    return false;
+  }
+
   static void read(const util::Yaml& n, double& x) { x = n.as<double>(); }
   static void read(const util::Yaml& n, float& x) { x = static_cast<float>(n.as<double>()); }
   static void read(const util::Yaml& n, int& x) { x = n.as<int>(); }
@@ -296,6 +299,7 @@ class Reader {
   }
 
   util::Yaml node_;
+  bool complete_;
   std::set<std::string> seen_;
 };
 
@@ -320,13 +324,9 @@ class Writer {
   }
 
  private:
-  // The shortest text that reads back as the same double: 0.2, not 0.20000000000000001.
-  void write(double x) {
-    char buf[32];
-    const auto end = std::to_chars(buf, buf + sizeof buf, x).ptr;
-    out_ << std::string(buf, end);
-  }
-  void write(float x) {
+  // The shortest text that reads back as the same number: 0.2, not 0.20000000000000001.
+  template <class F, std::enable_if_t<std::is_floating_point_v<F>, int> = 0>
+  void write(F x) {
     char buf[32];
     const auto end = std::to_chars(buf, buf + sizeof buf, x).ptr;
     out_ << std::string(buf, end);
@@ -346,44 +346,24 @@ class Writer {
   YAML::Emitter& out_;
 };
 
-Params parse_defaults() {
-  Params p{};
-  // Every key must be in the shipped file: a value the file forgets would fly as zero.
-  const util::Yaml doc = util::Yaml::parse(kDefaultYaml, "deploy/params/default.yaml");
-  p = apply(p, doc);
-  const util::Yaml written = util::Yaml::parse(to_yaml(p), "the defaults as written");
-  std::ostringstream missing;
-  const std::function<void(const util::Yaml&, const util::Yaml&)> compare = [&](const util::Yaml& all,
-                                                                                const util::Yaml& given) {
-    for (const std::string& k : all.keys()) {
-      if (!given.has(k))
-        missing << " " << (all.path().empty() ? k : all.path() + "." + k);
-      else if (all[k].is_map())
-        compare(all[k], given[k]);
-    }
-  };
-  compare(written, doc);
-  if (!missing.str().empty())
-    throw util::ConfigError("deploy/params/default.yaml: missing keys (every key needs a shipped value):" +
-                            missing.str());
+// Every key of the list from the shipped file: a value it forgot would fly as zero.
+Params read(const util::Yaml& doc, Params p, bool complete) {
+  if (doc.node().IsNull() && !complete) return p;
+  Reader r(doc, complete);
+  fields(r, p);
+  r.no_other_keys();
   return p;
 }
 
 }  // namespace
 
 const Params& defaults() {
-  static const Params p = parse_defaults();
+  static const Params p = read(util::Yaml::parse(kDefaultYaml, "deploy/params/default.yaml"), Params{}, true);
   return p;
 }
 
-Params apply(const Params& base, const util::Yaml& doc) {
-  if (doc.node().IsNull()) return base;
-  Params p = base;  // the copy is returned only whole: a file is applied entirely or not at all
-  Reader r(doc);
-  fields(r, p);
-  r.no_other_keys();
-  return p;
-}
+// A copy, returned only whole: a file is applied entirely or not at all.
+Params apply(const Params& base, const util::Yaml& doc) { return read(doc, base, false); }
 
 Params load(const Params& base, const std::string& file) {
   return file.empty() ? base : apply(base, util::Yaml::load_file(file));

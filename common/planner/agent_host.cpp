@@ -6,14 +6,11 @@
 
 #include "formation/outline.hpp"
 #include "planner/safety.hpp"
+#include "util/clock.hpp"
 
 namespace dg::planner {
 
-namespace {
-
-std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
-
-}  // namespace
+using util::to_ns;
 
 AgentHost::AgentHost(std::vector<int> ids, AgentParams agent, HostParams params)
     : ids_(std::move(ids)), agent_params_(std::move(agent)), params_(params) {

@@ -19,6 +19,7 @@
 #include "planner/agent_host.hpp"
 #include "runner/meter.hpp"
 #include "runner/recording.hpp"
+#include "util/clock.hpp"
 #include "util/parallel.hpp"
 #include "util/seed.hpp"
 
@@ -32,7 +33,7 @@ constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, design.md §7
 // Ids of the LEAVEs the runner announces for a silent drone, apart from any scenario's.
 constexpr std::uint64_t kSilenceEventIds = 1ull << 62;
 
-std::int64_t to_ns(double s) { return std::llround(1e9 * s); }
+using util::to_ns;
 
 // The lockstep period of a rate: a whole number of ticks, or the run cannot keep it.
 std::int64_t period_of(double rate_hz, const char* key) {
@@ -72,7 +73,7 @@ class Mission {
         mapper_(map::MapperParams{sc.world.bounds(), params_.map_resolution, params_.map_max_range}),
         recording_(options.out_dir.empty() ? std::nullopt : std::make_optional<Recording>(options.out_dir)),
         meter_(sc.world, sc.agents.radius, sc.goal, recording_ ? &*recording_ : nullptr),
-        host_(scenario_ids(sc), agent_params(), host_params()),
+        host_(sc.ids(), agent_params(), params_.host),  // one host of every drone: dg-agent's rules
         pool_(options.threads) {
     if (recording_) {
       recording_->world(sc.world, sc.goal, sc.agents.radius);
@@ -127,13 +128,6 @@ class Mission {
     return p;
   }
 
-  // One host of every drone the mission will ever fly, so every drone follows dg-agent's rules.
-  static std::vector<int> scenario_ids(const scenario::Scenario& sc) {
-    std::set<int> ids;
-    for (int i = 0; i < sc.agents.count; ++i) ids.insert(i);
-    for (const auto& e : sc.events) ids.insert(e.event.agents.begin(), e.event.agents.end());
-    return {ids.begin(), ids.end()};
-  }
   planner::AgentParams agent_params() const {
     planner::AgentParams agent = params_.agent;
     agent.planner.r_a = sc_.agents.radius;
@@ -142,8 +136,6 @@ class Mission {
     agent.ground_z = sc_.world.ground_z();
     return agent;
   }
-  planner::HostParams host_params() const { return params_.host; }
-
   static double wall_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
   static double ms_since(Clock::time_point t0) { return 1e3 * wall_since(t0); }
 

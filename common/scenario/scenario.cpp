@@ -205,6 +205,14 @@ formation::FormationParams Scenario::formation_params() const {
   return p;
 }
 
+std::vector<int> Scenario::ids() const {
+  std::set<int> all;
+  for (int i = 0; i < agents.count; ++i) all.insert(i);
+  for (const TimedEvent& e : events)
+    if (e.event.kind == formation::SwarmEvent::Kind::Join) all.insert(e.event.agents.begin(), e.event.agents.end());
+  return {all.begin(), all.end()};
+}
+
 std::vector<int> Scenario::agents_at(double t) const {
   std::set<int> present;
   for (int i = 0; i < agents.count; ++i) present.insert(i);

@@ -74,6 +74,8 @@ struct Scenario {
   double safety_spacing() const { return 2.0 * h * agents.radius; }  // l_s
   // Agent ids present after every event with t <= `t` has been applied (sorted).
   std::vector<int> agents_at(double t) const;
+  // Every id the mission ever flies: the start's and the joiners' (sorted).
+  std::vector<int> ids() const;
 };
 
 // The start rule above for a formation made elsewhere: agent i at slot i's offset, scaled in x and y

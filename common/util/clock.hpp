@@ -2,9 +2,13 @@
 // The mission clock (design.md §5): every process stamps and evaluates trajectories on it, so a delayed
 // message is still evaluated at the right instant. t = t0 + k * (wall - wall0), k = time scale <= 1
 // lets a large emulated swarm run slower than real time. Without a configuration it is wall time.
+#include <cmath>
 #include <cstdint>
 
 namespace dg::util {
+
+// Seconds (a parameter, a period) as the nanoseconds mission time is counted in, rounded.
+inline std::int64_t to_ns(double seconds) { return std::llround(1e9 * seconds); }
 
 class MissionClock {
  public:

@@ -37,10 +37,7 @@ std::optional<Fault> parse_fault(const std::string& text) {
 }
 
 std::vector<std::pair<int, int>> agent_hosts(const scenario::Scenario& sc, int per_host) {
-  std::set<int> ids;
-  for (int i = 0; i < sc.agents.count; ++i) ids.insert(i);
-  for (const auto& e : sc.events)
-    if (e.event.kind == formation::SwarmEvent::Kind::Join) ids.insert(e.event.agents.begin(), e.event.agents.end());
+  const std::vector<int> ids = sc.ids();
   if (per_host <= 0) per_host = (static_cast<int>(ids.size()) + kMaxAgentProcesses - 1) / kMaxAgentProcesses;
   std::vector<std::pair<int, int>> hosts;
   for (int id : ids) {
@@ -87,9 +84,13 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     ProcessSpec spec;
     spec.name = name;
     spec.argv = {o.bin_dir + "/" + exe, "--log-level", o.log_level};
-    if (exe != "dg-record" && exe != "dg-ctl") spec.argv.insert(spec.argv.end(), {"--params", plan.params_file});
     spec.argv.insert(spec.argv.end(), args.begin(), args.end());
     return spec;
+  };
+  // A process that flies a part of the mission flies the run's parameters.
+  const auto flying = [&](const std::string& name, const std::string& exe, std::vector<std::string> args) {
+    args.insert(args.begin(), {"--params", plan.params_file});
+    return service(name, exe, std::move(args));
   };
   if (plan.discovery_server) {
     ProcessSpec spec;
@@ -103,10 +104,10 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   add(record);
   plan.clouds_delivery = o.out + "/logs/dg-mapper.delivery.json";
   plan.plans_delivery = o.out + "/logs/dg-guidance.delivery.json";
-  ProcessSpec mapper = service("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", plan.clouds_delivery});
-  ProcessSpec paas = service("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
+  ProcessSpec mapper = flying("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", plan.clouds_delivery});
+  ProcessSpec paas = flying("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
   ProcessSpec guidance =
-      service("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius), "--delivery", plan.plans_delivery});
+      flying("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius), "--delivery", plan.plans_delivery});
   for (ProcessSpec* s : {&mapper, &paas, &guidance}) {
     s->faultable = true;
     add(*s);
@@ -130,8 +131,8 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     std::vector<std::string> sim_args = {file, "--odom-rate", "50"}, agent_args = drones;
     sim_args.insert(sim_args.end(), drones.begin(), drones.end());
     agent_args.insert(agent_args.end(), limits.begin(), limits.end());
-    ProcessSpec sim = service("dg-sim-" + range, "dg-sim", sim_args);
-    ProcessSpec agent = service("dg-agent-" + range, "dg-agent", agent_args);
+    ProcessSpec sim = flying("dg-sim-" + range, "dg-sim", sim_args);
+    ProcessSpec agent = flying("dg-agent-" + range, "dg-agent", agent_args);
     for (ProcessSpec* s : {&sim, &agent}) {
       s->host = "d" + std::to_string(h + 1);
       for (int id = hosts[h].first; id <= hosts[h].second; ++id) s->drones.push_back(id);
