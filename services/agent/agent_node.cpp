@@ -13,9 +13,9 @@
 #include "PointCloud.h"
 #include "SwarmEvent.h"
 #include "dds/node.hpp"
-#include "util/percentile.hpp"
 #include "msgs/convert.hpp"
 #include "util/inbox.hpp"
+#include "util/percentile.hpp"
 #include "util/process.hpp"
 
 namespace dg::agent_node {
