@@ -29,6 +29,7 @@ namespace {
 struct Options {
   std::string scenario, profile = "local", out, link = "none", qos = "tuned";
   std::vector<std::string> faults;
+  std::vector<std::string> respawn = {"dg-guidance"};
   int agents_per_host = 0;  // 0: auto
   std::optional<double> time_scale;
   std::optional<int> domain;
@@ -80,6 +81,10 @@ int run(const Options& o) {
   po.qos = o.qos;
   po.log_level = o.process.log_level;
   po.faults = o.faults;
+  if (o.respawn != std::vector<std::string>{"none"})
+    po.respawn = o.respawn;
+  else
+    po.respawn.clear();
   po.agents_per_host = o.agents_per_host;
   po.time_scale = o.time_scale;
   if (o.domain) {
@@ -157,7 +162,13 @@ int main(int argc, char** argv) {
   app.add_option("--fault", o.faults,
                  "kill:NAME@T: SIGKILL to process NAME (as in processes.json, e.g. dg-agent-3 or dg-mapper) at "
                  "mission time T s; restart:NAME@T: the same, then NAME started again at once as NAME-restart; "
-                 "repeatable. The run is judged as usual: the drones that remain must succeed");
+                 "stall:NAME@T+D: SIGSTOP at T, SIGCONT D s later; repeatable. The run is judged as usual: the drones "
+                 "that remain must succeed");
+  app.add_option("--respawn", o.respawn,
+                 "processes started again (as NAME-restart, up to 3 times) when they end during the mission, "
+                 "crashed or killed; 'none' for none")
+      ->delimiter(',')
+      ->capture_default_str();
   app.add_option("--domain", o.domain, "DDS domain (default: $DG_DOMAIN, else a free one in 1..99)")
       ->check(CLI::Range(0, 232));
   util::add_params_option(app, o.params_file);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <set>
 
 #include <spdlog/fmt/fmt.h>
@@ -29,11 +30,27 @@ std::optional<Fault> parse_fault(const std::string& text) {
   const auto at = text.rfind('@');
   if (colon == std::string::npos || at == std::string::npos || at <= colon + 1) return std::nullopt;
   const std::string kind = text.substr(0, colon);
-  if (kind != "kill" && kind != "restart") return std::nullopt;
-  char* end = nullptr;
-  const double t = std::strtod(text.c_str() + at + 1, &end);
-  if (end == text.c_str() + at + 1 || *end != '\0' || !std::isfinite(t) || t < 0.0) return std::nullopt;
-  return Fault{text.substr(colon + 1, at - colon - 1), t, kind == "restart"};
+  const std::map<std::string, Fault::Kind> kinds = {
+      {"kill", Fault::Kind::Kill}, {"restart", Fault::Kind::Restart}, {"stall", Fault::Kind::Stall}};
+  if (!kinds.count(kind)) return std::nullopt;
+  Fault fault{text.substr(colon + 1, at - colon - 1), 0.0, kinds.at(kind)};
+  // A non-negative finite number from `from`, ending at `stop` (or the text's end when stop is 0).
+  const auto number = [](const char* from, char stop) -> std::optional<double> {
+    char* end = nullptr;
+    const double x = std::strtod(from, &end);
+    if (end == from || *end != stop || !std::isfinite(x) || x < 0.0) return std::nullopt;
+    return x;
+  };
+  const bool stall = fault.kind == Fault::Kind::Stall;
+  const auto t = number(text.c_str() + at + 1, stall ? '+' : '\0');
+  if (!t) return std::nullopt;
+  fault.t = *t;
+  if (stall) {
+    const auto d = number(text.c_str() + text.find('+', at) + 1, '\0');
+    if (!d || *d <= 0.0) return std::nullopt;
+    fault.stall_s = *d;
+  }
+  return fault;
 }
 
 std::vector<std::pair<int, int>> agent_hosts(const scenario::Scenario& sc, int per_host) {
@@ -152,13 +169,23 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     });
     if (target == plan.processes.end() || fault->t >= sc.time_limit)
       throw PlanError(
-          fmt::format("--fault {}: expected kill:NAME@T or restart:NAME@T, NAME one of this run's "
+          fmt::format("--fault {}: expected kill:NAME@T, restart:NAME@T or stall:NAME@T+D, NAME one of this run's "
                       "dg-mapper, dg-paas, dg-guidance, dg-agent or dg-sim hosts, and 0 <= T < the time "
-                      "limit {} s",
+                      "limit {} s, D > 0",
                       text, sc.time_limit));
     plan.faults.push_back(*fault);
   }
   std::sort(plan.faults.begin(), plan.faults.end(), [](const Fault& a, const Fault& b) { return a.t < b.t; });
+  for (const std::string& name : o.respawn) {
+    const auto target = std::find_if(plan.processes.begin(), plan.processes.end(),
+                                     [&](const ProcessSpec& p) { return p.faultable && p.name == name; });
+    if (target == plan.processes.end())
+      throw PlanError(
+          fmt::format("--respawn {}: not one of this run's dg-mapper, dg-paas, dg-guidance, dg-agent "
+                      "or dg-sim hosts",
+                      name));
+    target->respawn = true;
+  }
   return plan;
 }
 

@@ -22,17 +22,24 @@ namespace dg::launch {
 // against 86 CPU-s in 6 hosts of 5, and only the latter kept up at time scale 0.5.
 constexpr int kMaxAgentProcesses = 6;
 
+constexpr int kMaxRespawns = 3;  // per process: a service that cannot start is not retried for ever
+
 constexpr const char* kDiscoveryServer = "/usr/bin/fast-discovery-server";  // --link with profile 5g
 
 // --fault kill:NAME@T: process NAME gets SIGKILL at mission time T (s); restart:NAME@T also
-// starts it again at once, with the same command line, as process NAME-restart.
+// starts it again at once, with the same command line, as process NAME-restart; stall:NAME@T+D
+// stops it (SIGSTOP) at T and lets it go on (SIGCONT) D s later, as a starved CPU or a swapping
+// machine would.
 struct Fault {
+  enum class Kind { Kill, Restart, Stall };
   std::string process;
   double t = 0.0;
-  bool restart = false;
+  Kind kind = Kind::Kill;
+  double stall_s = 0.0;  // Stall only
 };
 
-// "kill:dg-agent-3@4.5", "restart:dg-guidance@3"; nullopt when it is not of that form.
+// "kill:dg-agent-3@4.5", "restart:dg-guidance@3", "stall:dg-paas@3+3"; nullopt when it is not of
+// that form.
 std::optional<Fault> parse_fault(const std::string& text);
 
 struct PlanOptions {
@@ -40,9 +47,10 @@ struct PlanOptions {
   std::string bin_dir;        // where dg-record, dg-agent, ... are (beside dg-launch)
   std::string out;            // the run folder, absolute
   std::string profile = "local", link = "none", qos = "tuned", log_level = "info";
-  std::vector<std::string> faults;   // --fault texts
-  int agents_per_host = 0;           // 0: as many as keep the agent processes at kMaxAgentProcesses
-  std::optional<double> time_scale;  // default: the scenario's
+  std::vector<std::string> faults;                     // --fault texts
+  std::vector<std::string> respawn = {"dg-guidance"};  // names of faultable processes
+  int agents_per_host = 0;                             // 0: as many as keep the agent processes at kMaxAgentProcesses
+  std::optional<double> time_scale;                    // default: the scenario's
   int domain = 0;
   std::optional<params::Params> params;  // what every process flies; default: the scenario's
 };
@@ -54,6 +62,9 @@ struct ProcessSpec {
   std::string host = "gs";        // with --link: the network namespace host, "gs" or "d1", "d2", ...
   std::vector<int> drones;        // the drones an agent host or its dg-sim flies
   bool faultable = false;         // --fault may kill (and restart) it
+  // Started again (as NAME-restart, at most kMaxRespawns times) when it ends during the mission,
+  // whatever ended it: --respawn.
+  bool respawn = false;
   // Stopped before the others: dg-record writes metrics.json while every service is still up,
   // and it is not among those that see dozens of participants leave at once — there Fast DDS 2.9
   // now and then aborts (assertion in PDP::check_remote_participant_liveliness).

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -97,8 +99,11 @@ int fly(const Plan& plan) {
 
   // Until dg-ctl reaches the time limit, dg-record says the mission is done, a process fails or a
   // signal arrives.
-  std::size_t fired = 0;          // faults done so far
-  std::set<std::size_t> faulted;  // killed on purpose: their end fails nothing
+  std::size_t fired = 0;                       // faults done so far
+  std::set<std::size_t> faulted;               // killed on purpose: their end fails nothing
+  std::multimap<double, std::size_t> stalled;  // mission time to let each go on
+  std::set<std::size_t> replaced;              // started again already
+  std::map<std::string, int> respawns;         // per process name
   bool failed = false;
   std::set<std::size_t> crashed;  // ended on their own during the mission
   std::string end;
@@ -111,13 +116,26 @@ int fly(const Plan& plan) {
     }
     const double mission_t =
         plan.time_scale * std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    for (auto it = stalled.begin(); it != stalled.end() && it->first <= mission_t;) {
+      sup.signal(it->second, SIGCONT);
+      spdlog::info("t = {:.2f} s: fault: {} goes on", mission_t, sup.processes()[it->second].name);
+      it = stalled.erase(it);
+    }
     for (; fired < plan.faults.size() && plan.faults[fired].t <= mission_t; ++fired) {
       const Fault& fault = plan.faults[fired];
       const std::size_t i = targets[fired];
-      sup.kill(i);
+      if (fault.kind == Fault::Kind::Stall) {
+        sup.signal(i, SIGSTOP);
+        stalled.emplace(fault.t + fault.stall_s, i);
+        spdlog::info("t = {:.2f} s: fault: stalled {} (pid {}) for {} s", mission_t, fault.process,
+                     sup.processes()[i].pid, fault.stall_s);
+        continue;
+      }
+      sup.signal(i, SIGKILL);
       faulted.insert(i);
       spdlog::info("t = {:.2f} s: fault: killed {} (pid {})", mission_t, fault.process, sup.processes()[i].pid);
-      if (fault.restart) {
+      if (fault.kind == Fault::Kind::Restart) {
+        replaced.insert(i);
         const auto& again = start(restarted(plan.processes[i], static_cast<int>(specs.size())));
         spdlog::info("t = {:.2f} s: fault: restarted {} as {} (pid {})", mission_t, fault.process, again.name,
                      again.pid);
@@ -126,6 +144,16 @@ int fly(const Plan& plan) {
     }
     for (std::size_t i : sup.reap()) {
       const auto& p = sup.processes()[i];
+      const std::string root = specs[i].name.substr(0, specs[i].name.find("-restart"));
+      if (specs[i].respawn && !replaced.count(i) && respawns[root] < kMaxRespawns) {
+        ++respawns[root];
+        replaced.insert(i);
+        const std::string ended = fmt::format("{} (pid {}) ended: {}", p.name, p.pid, p.exit->describe());
+        const auto& again = start(restarted(specs[i], static_cast<int>(specs.size())));  // p is stale now
+        spdlog::warn("{}; started it again as {} (pid {})", ended, again.name, again.pid);
+        processes_json();
+        continue;
+      }
       if (faulted.count(i)) continue;
       if (specs[i].ends_mission && p.exit->clean()) {
         end = "time limit";
@@ -139,6 +167,7 @@ int fly(const Plan& plan) {
     if (end.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  for (const auto& [t, i] : stalled) sup.signal(i, SIGCONT);  // a stopped process would not hear SIGTERM
 
   const auto stop_begin = std::chrono::steady_clock::now();
   std::vector<std::size_t> first, rest;

@@ -94,8 +94,8 @@ std::vector<std::size_t> Supervisor::reap() {
   return ended;
 }
 
-void Supervisor::kill(std::size_t i) {
-  if (!processes_.at(i).exit) ::kill(-processes_[i].pid, SIGKILL);
+void Supervisor::signal(std::size_t i, int sig) {
+  if (!processes_.at(i).exit) ::kill(-processes_[i].pid, sig);
 }
 
 void Supervisor::stop(const std::vector<std::size_t>& indices, std::chrono::steady_clock::time_point deadline) {

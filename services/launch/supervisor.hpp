@@ -50,8 +50,9 @@ class Supervisor {
   // Reaps, without blocking, every child that ended since the last call; returns their indices
   // into processes().
   std::vector<std::size_t> reap();
-  // SIGKILL to process i's group, if it still runs (a scripted fault: what a power cut does).
-  void kill(std::size_t i);
+  // `sig` to process i's group, if it still runs: a scripted fault (SIGKILL: what a power cut
+  // does; SIGSTOP and SIGCONT: a stall).
+  void signal(std::size_t i, int sig);
   // SIGTERM to every still running process of `indices`, waits until `deadline`, SIGKILLs the
   // survivors and reaps them.
   void stop(const std::vector<std::size_t>& indices, std::chrono::steady_clock::time_point deadline);

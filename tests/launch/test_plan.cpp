@@ -199,17 +199,22 @@ TEST(LaunchPlan, RecorderAndCtlStopFirstCtlEndsTheMissionAndOnlyServicesAndHosts
 TEST(LaunchPlan, FaultsAreSortedByTimeAndMustNameAFaultableProcessBeforeTheTimeLimit) {
   const auto sc = scenario::load_scenario(kDiamond);
   auto o = options(kDiamond);
-  o.faults = {"restart:dg-guidance@3", "kill:dg-agent-3@1.5"};
+  o.faults = {"restart:dg-guidance@3", "kill:dg-agent-3@1.5", "stall:dg-paas@2+0.5"};
   const Plan plan = launch::make_plan(sc, o);
-  ASSERT_EQ(plan.faults.size(), 2u);
+  ASSERT_EQ(plan.faults.size(), 3u);
   EXPECT_EQ(plan.faults[0].process, "dg-agent-3");
   EXPECT_EQ(plan.faults[0].t, 1.5);
-  EXPECT_FALSE(plan.faults[0].restart);
-  EXPECT_EQ(plan.faults[1].process, "dg-guidance");
-  EXPECT_TRUE(plan.faults[1].restart);
+  EXPECT_EQ(plan.faults[0].kind, launch::Fault::Kind::Kill);
+  EXPECT_EQ(plan.faults[1].process, "dg-paas");
+  EXPECT_EQ(plan.faults[1].kind, launch::Fault::Kind::Stall);
+  EXPECT_EQ(plan.faults[1].t, 2.0);
+  EXPECT_EQ(plan.faults[1].stall_s, 0.5);
+  EXPECT_EQ(plan.faults[2].process, "dg-guidance");
+  EXPECT_EQ(plan.faults[2].kind, launch::Fault::Kind::Restart);
   const std::string late = "kill:dg-mapper@" + std::to_string(sc.time_limit);
   for (const std::string bad : {"kill:dg-agent-9@3", "kill:dg-record@3", "kill:dg-ctl@3", "stop:dg-mapper@3",
-                                "kill:dg-mapper", "kill:dg-mapper@-1", "kill:dg-mapper@soon", late.c_str()}) {
+                                "kill:dg-mapper", "kill:dg-mapper@-1", "kill:dg-mapper@soon", "kill:dg-mapper@3+1",
+                                "stall:dg-mapper@3", "stall:dg-mapper@3+0", "stall:dg-mapper@3+x", late.c_str()}) {
     o.faults = {bad};
     EXPECT_THROW(launch::make_plan(sc, o), launch::PlanError) << bad;
   }

@@ -202,11 +202,12 @@ TEST(Launch, SigintStopsEveryProcessWithinThreeSecondsAndLeavesNoSharedMemory) {
   EXPECT_FALSE(metrics["success"].get<bool>());
 }
 
+// Unless --respawn names it (dg-guidance by default).
 TEST(Launch, AKilledServiceIsReportedAndFailsTheRun) {
   test::private_domain(50);
   const auto shm_before = util::dds_shm_files();
   RunDir dir("crash");
-  test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string()}, dir.log());
+  test::Child launch("dg-launch", {kDiamond, "--respawn", "none", "--out", dir.path.string()}, dir.log());
   const json processes = wait_for_processes(dir, 10s);
   pid_t guidance = -1;
   for (const auto& p : processes)
