@@ -119,6 +119,15 @@ struct SwarmEvent {
 // SwarmEvent::reason of a LEAVE that dg-paas inferred from a drone's silence: the drone may still
 // fly (its host stalled), so unlike a commanded LEAVE it stays an obstacle while its plans come.
 inline constexpr const char* kReasonPlannerLost = "liveliness lost";
+// SwarmEvent::reason of the LEAVE dg-paas announces for a joiner that never sent a plan: as
+// kReasonPlannerLost, it may yet come.
+inline constexpr const char* kReasonNeverHeard = "never heard";
+// SwarmEvent::reason of the JOIN dg-paas announces when a drone so taken as gone is heard again.
+inline constexpr const char* kReasonPlannerBack = "planner back";
+// A LEAVE dg-paas inferred (kReasonPlannerLost, kReasonNeverHeard), not one commanded.
+inline bool inferred_leave(const SwarmEvent& e) {
+  return e.kind == SwarmEvent::Kind::Leave && (e.reason == kReasonPlannerLost || e.reason == kReasonNeverHeard);
+}
 
 // The stateful, transport-free step that dg-paas and the in-process runner wrap. Inputs (agent set,
 // shape) change through apply() and set_shape(); the output changes only through recompute(),

@@ -3,13 +3,14 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "util/clock.hpp"
 
 namespace dg::formation {
 
-PaasHost::PaasHost(std::optional<Shape> shape, FormationParams params, double silent_s)
-    : params_(std::move(params)), silent_s_(silent_s) {
+PaasHost::PaasHost(std::optional<Shape> shape, FormationParams params, Liveness liveness)
+    : params_(std::move(params)), liveness_(liveness) {
   if (shape) paas_.emplace(std::move(*shape), params_);
 }
 
@@ -20,6 +21,13 @@ bool PaasHost::on_event(const SwarmEvent& event) {
   }
   const bool applied = paas_->apply(event);
   changed_ = changed_ || applied;
+  if (applied && event.kind == SwarmEvent::Kind::Join)
+    for (int id : event.agents) {
+      lost_.erase(id);  // its writer's loss was of an earlier life
+      joined_awake_ns_[id] = awake_ns_;
+    }
+  if (applied && !inferred_leave(event))
+    for (int id : event.agents) gone_t0_ns_.erase(id);  // commanded: not for this host to bring back
   return applied;
 }
 
@@ -30,36 +38,48 @@ void PaasHost::on_shape(Shape shape, double width) {
   changed_ = true;
 }
 
-void PaasHost::on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns) {
+void PaasHost::on_trajectory(int id, traj::Trajectory plan) {
+  if (const auto it = plans_.find(id); it != plans_.end() && it->second.t0_ns() > plan.t0_ns()) return;  // late
   plans_.insert_or_assign(id, std::move(plan));
-  heard_ns_[id] = now_ns;
+  heard_awake_ns_[id] = awake_ns_;
+  lost_.erase(id);  // a writer heard again has its liveliness back
 }
 
-void PaasHost::on_lost(int id) {
-  lost_.insert(id);
-  plans_.erase(id);
-  heard_ns_.erase(id);
-}
+void PaasHost::on_lost(int id) { lost_.insert(id); }
 
 void PaasHost::on_dvs(traj::Trajectory dvs) { dvs_ = std::move(dvs); }
 
-std::vector<int> PaasHost::silent(std::int64_t now_ns) {
-  const std::int64_t silent_ns = util::to_ns(silent_s_);
-  for (auto it = heard_ns_.begin(); it != heard_ns_.end();) {
-    if (now_ns - it->second <= silent_ns) {
-      ++it;
+std::vector<SwarmEvent> PaasHost::liveness(std::int64_t now_ns) {
+  if (last_now_ns_) awake_ns_ += std::clamp<std::int64_t>(now_ns - *last_now_ns_, 0, kMaxAwakeStep);
+  last_now_ns_ = now_ns;
+  std::vector<SwarmEvent> out;
+  for (const auto& [id, t0] : gone_t0_ns_) {
+    const auto it = plans_.find(id);
+    if (it == plans_.end() || it->second.t0_ns() <= t0 || lost_.count(id)) continue;
+    const traj::Trajectory& plan = it->second;
+    out.push_back({0, SwarmEvent::Kind::Join, {id}, {plan.position(plan.local_time(now_ns))}, kReasonPlannerBack});
+  }
+  for (const SwarmEvent& e : out) gone_t0_ns_.erase(e.agents.front());
+  std::int64_t newest = std::numeric_limits<std::int64_t>::min();
+  for (const auto& [id, plan] : plans_) newest = std::max(newest, plan.t0_ns());
+  const std::int64_t silent_ns = util::to_ns(liveness_.silent_s), unheard_ns = util::to_ns(liveness_.unheard_s);
+  const std::vector<int> members = paas_ ? paas_->agents() : std::vector<int>{};
+  for (int id : members) {
+    if (gone_t0_ns_.count(id)) continue;  // its LEAVE is on its way
+    const auto it = plans_.find(id);
+    if (it == plans_.end()) {
+      const auto joined = joined_awake_ns_.find(id);
+      if (joined == joined_awake_ns_.end() || awake_ns_ - joined->second <= unheard_ns) continue;
+      gone_t0_ns_[id] = std::numeric_limits<std::int64_t>::min();  // any plan brings it back
+      out.push_back({0, SwarmEvent::Kind::Leave, {id}, {}, kReasonNeverHeard});
       continue;
     }
-    lost_.insert(it->first);
-    plans_.erase(it->first);
-    it = heard_ns_.erase(it);
+    const bool silent = newest - it->second.t0_ns() > silent_ns && awake_ns_ - heard_awake_ns_.at(id) > silent_ns;
+    if (!silent && !lost_.count(id)) continue;
+    gone_t0_ns_[id] = it->second.t0_ns();
+    out.push_back({0, SwarmEvent::Kind::Leave, {id}, {}, kReasonPlannerLost});
   }
-  std::vector<int> gone;
-  const std::vector<int> members = paas_ ? paas_->agents() : std::vector<int>{};
-  for (int id : lost_)
-    if (std::binary_search(members.begin(), members.end(), id)) gone.push_back(id);
-  lost_.clear();
-  return gone;
+  return out;
 }
 
 const Assignment* PaasHost::step(std::int64_t now_ns) {

@@ -15,26 +15,41 @@
 
 namespace dg::formation {
 
+// When dg-paas takes a member's planner as gone (PaasHost::liveness), in mission s.
+struct Liveness {
+  double silent_s;   // no plan for this long, while the others' plans came
+  double unheard_s;  // no plan at all this long after its JOIN
+};
+
 class PaasHost {
  public:
   // No shape: events wait for the first one (set_shape), and are dropped with a warning until then.
-  // silent_s: see silent().
-  PaasHost(std::optional<Shape> shape, FormationParams params, double silent_s);
+  PaasHost(std::optional<Shape> shape, FormationParams params, Liveness liveness);
 
   // Returns whether it was applied and changed the agent set.
   bool on_event(const SwarmEvent& event);
   void on_shape(Shape shape, double width);
-  void on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns);
-  void on_lost(int id);  // the drone's plan writer lost its liveliness
+  void on_trajectory(int id, traj::Trajectory plan);  // an older one than the latest is dropped
+  void on_lost(int id);                               // the drone's plan writer lost its liveliness
   void on_dvs(traj::Trajectory dvs);
 
-  // Current members whose planner is gone: its liveliness lapsed, or no plan came for silent_s
-  // (mission s). Each is returned once, for the caller to announce its LEAVE (kReasonPlannerLost).
-  // [decision] Both signals: under dg-launch a killed host's writers were reported only when its
-  // participant's lease ended (3 s on `local`), not at their 1 s liveliness lease (Fast DDS 2.9
-  // keeps one liveliness state per participant for several readers and writers: eProsima/Fast-DDS
-  // #4373, #4610). The price: a host starved of CPU for silent_s is taken as gone.
-  std::vector<int> silent(std::int64_t now_ns);
+  // The events the drones' own evidence calls for, for the caller to number (SwarmEvent::id) and
+  // announce, each once:
+  // - the LEAVE (kReasonPlannerLost) of a member whose plan writer lost its liveliness, or which is
+  //   silent: its latest plan starts silent_s before the newest plan of any drone (the senders'
+  //   clock), and this host has been awake silent_s since it last heard it; or of a joiner that
+  //   sent no plan in the unheard_s this host was awake since its JOIN (kReasonNeverHeard). A host that stalls
+  //   does not take the healthy for gone: the plans queued meanwhile are as current as ever, a stall
+  //   counts as awake for at most kMaxAwakeStep, and the caller reads its queue before it asks.
+  // - the JOIN (kReasonPlannerBack) of a drone so taken as gone that is heard again: a plan newer
+  //   than its last before, placed where that plan is at now_ns.
+  // [decision] Both signals for a LEAVE: under dg-launch a killed host's writers were reported only
+  // when its participant's lease ended (3 s on `local`), not at their 1 s liveliness lease (Fast DDS
+  // 2.9 keeps one liveliness state per participant for several readers and writers: eProsima/Fast-DDS
+  // #4373, #4610). The price: a host starved of CPU for silent_s leaves, and joins again once it
+  // plans.
+  std::vector<SwarmEvent> liveness(std::int64_t now_ns);
+  static constexpr std::int64_t kMaxAwakeStep = 100'000'000;  // ns: five of dg-paas's loops
 
   // A new assignment when an input changed the agent set or the shape since the last one, the
   // slots placed on the DVS where it is at now_ns, or on the swarm before there is one. A failure is
@@ -46,11 +61,15 @@ class PaasHost {
  private:
   std::optional<Paas> paas_;
   FormationParams params_;
-  double silent_s_;
+  Liveness liveness_;
   bool changed_ = false;
-  std::map<int, traj::Trajectory> plans_;  // every drone's latest
-  std::map<int, std::int64_t> heard_ns_;
-  std::set<int> lost_;
+  std::map<int, traj::Trajectory> plans_;        // every drone's latest
+  std::map<int, std::int64_t> heard_awake_ns_;   // awake_ns_ when it was last heard
+  std::set<int> lost_;                           // liveliness lost, not yet judged
+  std::map<int, std::int64_t> joined_awake_ns_;  // awake_ns_ at its JOIN
+  std::map<int, std::int64_t> gone_t0_ns_;       // taken as gone: the start of its last plan
+  std::optional<std::int64_t> last_now_ns_;
+  std::int64_t awake_ns_ = 0;
   std::optional<traj::Trajectory> dvs_;
 };
 

@@ -148,7 +148,7 @@ void fields(V& v, planner::HostParams& p) {
   v("rate_hz", p.rate_hz, Range::positive);
   v("lead_s", p.lead_s, Range::non_negative);
   v("dvs_timeout_s", p.dvs_timeout_s, Range::positive);
-  v("stale_others_s", p.stale_others_s, Range::positive);
+  v("vehicle_timeout_s", p.vehicle_timeout_s, Range::positive);
   v("max_pending_scans", p.max_pending_scans, Range::positive);
 }
 
@@ -191,7 +191,8 @@ void fields(V& v, sim::VehicleParams& p) {
 template <class V>
 void fields(V& v, Params& p) {
   v.section("paas", [&](V& s) {
-    s("silent_s", p.paas_silent_s, Range::positive);
+    s("silent_s", p.paas_liveness.silent_s, Range::positive);
+    s("unheard_s", p.paas_liveness.unheard_s, Range::positive);
     fields(s, p.paas);
   });
   v.section("guidance", [&](V& s) {

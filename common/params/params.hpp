@@ -9,7 +9,7 @@
 // typo), a wrong type, a value out of its range. A file is applied whole or not at all.
 #include <string>
 
-#include "formation/paas.hpp"
+#include "formation/paas_host.hpp"
 #include "guidance/guidance.hpp"
 #include "planner/agent_host.hpp"
 #include "planner/global_path.hpp"
@@ -24,7 +24,7 @@ namespace dg::params {
 
 struct Params {
   formation::FormationParams paas;    // r_agent, h and width are the mission's
-  double paas_silent_s;               // dg-paas: a planner silent this long (mission s) is gone
+  formation::Liveness paas_liveness;  // when dg-paas takes a drone as gone
   guidance::GuidanceParams guidance;  // r_agent is the mission's
   double guidance_rate_hz, guidance_lead_s;
   planner::AgentParams agent;  // r_a, v_max, a_max and ground_z are the mission's

@@ -17,12 +17,15 @@ AgentHost::AgentHost(std::vector<int> ids, AgentParams agent, HostParams params)
   if (!(params_.rate_hz > 0.0) || !(params_.lead_s >= 0.0) || params_.max_pending_scans < 1)
     throw std::invalid_argument("AgentHost: rate_hz must be > 0, lead_s >= 0 and max_pending_scans >= 1");
   std::sort(ids_.begin(), ids_.end());
-  for (int id : ids_) drones_.emplace(id, Drone{Agent(id, agent_params_), std::nullopt, {}, std::nullopt, 0});
+  for (int id : ids_)
+    drones_.emplace(id, Drone{Agent(id, agent_params_), std::nullopt, 0, nullptr, {}, std::nullopt, 0});
 }
 
 void AgentHost::on_assignment(formation::Assignment assignment) {
   outline_ = formation::outline_agents(assignment);
-  assignment_ = std::move(assignment);
+  assignment_ = std::make_shared<const formation::Assignment>(std::move(assignment));
+  for (const formation::Slot& slot : assignment_->slots)
+    if (const auto it = drones_.find(slot.agent); it != drones_.end()) it->second.slotted = assignment_;
 }
 
 void AgentHost::on_dvs(traj::Trajectory dvs, std::int64_t now_ns) {
@@ -40,16 +43,15 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
             brake_trajectory({event.positions[i], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, 1.0, now_ns);
       continue;
     }
-    if (event.reason == formation::kReasonPlannerLost) continue;
+    if (formation::inferred_leave(event)) continue;
     left_.insert(id);
     heard_.erase(id);
-    heard_ns_.erase(id);
     published_.erase(id);
     unheard_.erase(id);
     // A hosted leaver starts afresh if it rejoins: a new map, no odometry until its vehicle reports.
     if (auto it = drones_.find(id); it != drones_.end()) {
       const std::uint64_t dropped = it->second.scans_dropped;
-      it->second = Drone{Agent(id, agent_params_), std::nullopt, {}, std::nullopt, dropped};
+      it->second = Drone{Agent(id, agent_params_), std::nullopt, 0, nullptr, {}, std::nullopt, dropped};
     }
   }
 }
@@ -58,14 +60,16 @@ void AgentHost::on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns
   if (left_.count(id)) return;  // still in flight when its LEAVE came
   if (!hosted(id))
     for (const auto& [mine, p] : published_)
-      if (plans_conflict(p, plan, now_ns, agent_params_.planner)) queue_.conflict(mine);
+      if (plans_conflict(p, plan, now_ns, agent_params_.planner)) queue_.crossed_by_received(mine);
   heard_.insert_or_assign(id, std::move(plan));
-  heard_ns_[id] = now_ns;
   unheard_.erase(id);
 }
 
-void AgentHost::on_odometry(int id, const State& state) {
-  if (auto it = drones_.find(id); it != drones_.end() && !left_.count(id)) it->second.odom = state;
+void AgentHost::on_odometry(int id, const State& state, std::int64_t stamp_ns) {
+  const auto it = drones_.find(id);
+  if (it == drones_.end() || left_.count(id) || (it->second.odom && stamp_ns < it->second.odom_ns)) return;
+  it->second.odom = state;
+  it->second.odom_ns = stamp_ns;
 }
 
 void AgentHost::on_scan(int id, map::Cloud scan) {
@@ -89,9 +93,12 @@ void AgentHost::tick(std::int64_t now_ns) {
 
 void AgentHost::start_cycle(const std::set<int>& skipped) { queue_.start_cycle(ids_, skipped); }
 
-std::optional<int> AgentHost::next() {
-  while (const auto id = queue_.next())
-    if (!left_.count(*id) && drones_.at(*id).odom) return id;  // no odometry yet: it has not joined
+std::optional<int> AgentHost::next(std::int64_t now_ns) {
+  const std::int64_t timeout = to_ns(params_.vehicle_timeout_s);
+  while (const auto id = queue_.next()) {
+    const Drone& d = drones_.at(*id);
+    if (!left_.count(*id) && d.odom && now_ns - d.odom_ns <= timeout) return id;  // no odometry yet: not joined
+  }
   return std::nullopt;
 }
 
@@ -107,13 +114,11 @@ std::vector<map::Cloud> AgentHost::sense(int id, std::int64_t now_ns) {
   return out;
 }
 
-std::map<int, traj::Trajectory> AgentHost::others(std::int64_t now_ns) const {
-  std::map<int, traj::Trajectory> out;
-  const std::int64_t stale = to_ns(params_.stale_others_s);
-  for (const auto& [id, plan] : heard_)
-    if (now_ns - heard_ns_.at(id) < stale) out.emplace(id, plan);
+std::map<int, traj::Trajectory> AgentHost::others() const {
+  std::map<int, traj::Trajectory> out = heard_;
   for (const auto& [id, plan] : published_) out.insert_or_assign(id, plan);  // newer than their echo
-  for (const auto& [id, plan] : unheard_) out.emplace(id, plan);             // a plan heard comes first
+  for (const auto& [id, plan] : unheard_)
+    if (!hosted(id) || !drones_.at(id).odom) out.emplace(id, plan);  // a plan heard comes first
   return out;
 }
 
@@ -124,7 +129,7 @@ Replan AgentHost::replan_with(int id, std::int64_t now_ns, Plan&& plan) {
   out.id = id;
   out.clouds = sense(id, now_ns);
   out.t0_ns = now_ns + to_ns(params_.lead_s);
-  out.result = plan(d, out.t0_ns, others(now_ns));
+  out.result = plan(d, out.t0_ns, others());
   ++stats_.plans;
   if (d.last_t0) stats_.intervals_s.push_back(1e-9 * static_cast<double>(out.t0_ns - *d.last_t0));
   d.last_t0 = out.t0_ns;
@@ -132,21 +137,25 @@ Replan AgentHost::replan_with(int id, std::int64_t now_ns, Plan&& plan) {
   unheard_.erase(id);
   for (const auto& [other, p] : published_)
     if (other != id && plans_conflict(p, out.result.trajectory, out.t0_ns, agent_params_.planner))
-      queue_.conflict(other);
+      queue_.crossed_by_hosted(other);
   return out;
 }
 
 Replan AgentHost::replan(int id, std::int64_t now_ns) {
   const bool dvs_fresh = dvs_ && now_ns - dvs_received_ns_ < to_ns(params_.dvs_timeout_s);
   return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const std::map<int, traj::Trajectory>& others) {
-    return d.agent.plan(t0, *d.odom, assignment_ ? &*assignment_ : nullptr, dvs_fresh ? &*dvs_ : nullptr, others);
+    return d.agent.plan(t0, *d.odom, assignment_for(d), dvs_fresh ? &*dvs_ : nullptr, others);
   });
 }
 
 Replan AgentHost::replan_to_goal(int id, std::int64_t now_ns, const GlobalPath& path) {
   return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const std::map<int, traj::Trajectory>& others) {
-    return d.agent.plan_to_goal(t0, *d.odom, assignment_ ? &*assignment_ : nullptr, path, others);
+    return d.agent.plan_to_goal(t0, *d.odom, assignment_for(d), path, others);
   });
+}
+
+const formation::Assignment* AgentHost::assignment_for(const Drone& d) const {
+  return d.slotted ? d.slotted.get() : assignment_.get();
 }
 
 HostStats AgentHost::stats() const {

@@ -9,6 +9,7 @@
 // from one thread, except sense() and agent() for different drones, which may run side by side.
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <vector>
@@ -21,10 +22,12 @@
 namespace dg::planner {
 
 struct HostParams {
-  double rate_hz;         // due replans per drone per mission second
-  double lead_s;          // a plan starts this far ahead of its replan: solve, delivery, vehicle
-  double dvs_timeout_s;   // a DVS not renewed for this long is lost: fly the plan, then brake
-  double stale_others_s;  // another drone's plan not renewed for this long no longer counts
+  double rate_hz;        // due replans per drone per mission second
+  double lead_s;         // a plan starts this far ahead of its replan: solve, delivery, vehicle
+  double dvs_timeout_s;  // a DVS not renewed for this long is lost: fly the plan, then brake
+  // A hosted drone whose vehicle has not reported for this long is not replanned: its vehicle is
+  // gone (a crash, a dead autopilot link), so its plans stop and dg-paas takes it as gone.
+  double vehicle_timeout_s;
   int max_pending_scans;  // per drone; a stalled host drops the oldest beyond this
 };
 
@@ -55,8 +58,9 @@ class AgentHost {
   void on_event(const formation::SwarmEvent& event, std::int64_t now_ns);
   // Any drone's plan as broadcast, a hosted one's echo included.
   void on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns);
-  void on_odometry(int id, const State& state);  // hosted drones only; others are ignored
-  void on_scan(int id, map::Cloud scan);         // hosted drones only; others are ignored
+  // stamp_ns: when the vehicle measured it (mission time). Hosted drones only; others are ignored.
+  void on_odometry(int id, const State& state, std::int64_t stamp_ns);
+  void on_scan(int id, map::Cloud scan);  // hosted drones only; others are ignored
 
   // Starts a cycle when one is due at now_ns: every hosted drone replans once, in id order.
   void tick(std::int64_t now_ns);
@@ -64,8 +68,9 @@ class AgentHost {
   // host, as the runner's stress emulates).
   void start_cycle(const std::set<int>& skipped = {});
   // The hosted drone to replan now, if any: conflicts first, then the cycle's due ones. A drone
-  // that has left or whose vehicle has not reported yet is passed over.
-  std::optional<int> next();
+  // that has left, or whose vehicle has not reported yet or not for vehicle_timeout_s, is passed
+  // over.
+  std::optional<int> next(std::int64_t now_ns);
 
   // Senses the drone's pending scans into its local map; the forwarded cuts come back.
   std::vector<map::Cloud> sense(int id, std::int64_t now_ns);
@@ -77,9 +82,14 @@ class AgentHost {
   Replan replan_to_goal(int id, std::int64_t now_ns, const GlobalPath& path);
   void solved(const Replan& replan, std::int64_t solved_ns);
 
-  // The plans a replan at now_ns flies against: every drone heard within stale_others_s, the hosted
-  // drones' own latest, and the joiners not yet heard from, at rest where they joined.
-  std::map<int, traj::Trajectory> others(std::int64_t now_ns) const;
+  // The plans a replan flies against: every drone's latest heard, however old (its vehicle holds
+  // the plan's end: a drone whose host stalled 3 s, dropped after 1 s, was rammed where it hovered,
+  // 0.30 m), the hosted drones' own latest, and the joiners not yet heard from, at rest where they
+  // joined. Only a LEAVE on command takes a drone out. A hosted
+  // joiner whose vehicle reports is not held so: this cycle plans it, one after the other as any
+  // drone (held at rest instead, every drone of the runner's first cycle planned around statues:
+  // heart20 t_f +0.4 s, pentagram80 +0.8 s, docs/decisions.md D40).
+  std::map<int, traj::Trajectory> others() const;
 
   const Agent& agent(int id) const { return drones_.at(id).agent; }
   // The hosted drones' latest plans: what this host has sent.
@@ -91,12 +101,18 @@ class AgentHost {
   struct Drone {
     Agent agent;
     std::optional<State> odom;  // what the vehicle reports
+    std::int64_t odom_ns = 0;   // and when it measured it
+    // The latest assignment with a slot for it. A drone taken as gone for its silence, whose host
+    // goes on, keeps that slot until dg-paas has it back: with no slot it braked at a_max in front
+    // of a neighbour 0.5 m behind at 2 m/s (0.35 m).
+    std::shared_ptr<const formation::Assignment> slotted;
     std::vector<map::Cloud> scans;
     std::optional<std::int64_t> last_t0;
     std::uint64_t scans_dropped = 0;  // per drone, as sense() may run side by side
   };
 
   bool hosted(int id) const { return drones_.count(id) > 0; }
+  const formation::Assignment* assignment_for(const Drone& d) const;
   template <class Plan>
   Replan replan_with(int id, std::int64_t now_ns, Plan&& plan);
 
@@ -107,12 +123,11 @@ class AgentHost {
   ReplanQueue queue_;
   std::optional<std::int64_t> next_cycle_ns_;
 
-  std::optional<formation::Assignment> assignment_;
+  std::shared_ptr<const formation::Assignment> assignment_;
   std::set<int> outline_;  // of assignment_
   std::optional<traj::Trajectory> dvs_;
   std::int64_t dvs_received_ns_ = 0;
   std::map<int, traj::Trajectory> heard_;  // every drone's latest broadcast plan
-  std::map<int, std::int64_t> heard_ns_;
   std::map<int, traj::Trajectory> published_;
   // Drones that joined and have not been heard from since, as a plan at rest where they joined:
   // their vehicles hover until a first plan comes. Without them a drone flew into a neighbour whose
@@ -121,8 +136,8 @@ class AgentHost {
   // Drones that left on command (a LEAVE after their last JOIN, not one dg-paas inferred from their
   // silence): they are gone, so their plans are no obstacle to anyone, and a hosted one plans no
   // more. A leaver's plan kept as an obstacle had the others fly around a ghost. A drone taken as
-  // gone for its silence may still fly: its plans count while they come (a stalled host under
-  // 5g-busy was taken as gone and resumed).
+  // gone for its silence may still fly: its last plan counts (a stalled host under 5g-busy was
+  // taken as gone and resumed).
   std::set<int> left_;
   HostStats stats_;
 };

@@ -30,8 +30,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::int64_t kMs = 1'000'000;   // ns
 constexpr std::int64_t kTick = 10 * kMs;  // metrics sampling, design.md §7
-// Ids of the LEAVEs the runner announces for a silent drone, apart from any scenario's.
-constexpr std::uint64_t kSilenceEventIds = 1ull << 62;
+// Ids of the events the runner announces for a silent drone, apart from any scenario's.
+constexpr std::uint64_t kLivenessEventIds = 1ull << 62;
 
 using util::to_ns;
 
@@ -68,7 +68,7 @@ class Mission {
         guide_period_(period_of(params_.guidance_rate_hz, "guidance.rate_hz")),
         map_period_(period_of(params_.map_rate_hz, "map.rate_hz")),
         seed_(options.seed.value_or(sc.seed)),
-        paas_(sc.shape, sc.formation_params(), params_.paas_silent_s),
+        paas_(sc.shape, sc.formation_params(), params_.paas_liveness),
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), params_.map_resolution, params_.map_max_range}),
         recording_(options.out_dir.empty() ? std::nullopt : std::make_optional<Recording>(options.out_dir)),
@@ -100,7 +100,7 @@ class Mission {
       for (; next_event < sc_.events.size() && to_ns(sc_.events[next_event].t) <= now; ++next_event) {
         changed = apply(sc_.events[next_event].event, true) || changed;
       }
-      changed = announce_silent(now) || changed;
+      changed = announce_liveness(now) || changed;
       if (changed) recompute();
       for (auto& [id, d] : drones_) d.vehicle.advance(now);
       const bool replan = now % plan_period_ == plan_period_ / 2;
@@ -160,7 +160,7 @@ class Mission {
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
       const int id = e.agents[i];
       if (e.kind == formation::SwarmEvent::Kind::Leave) {
-        if (e.reason != formation::kReasonPlannerLost) drones_.erase(id);  // else it flies on, unheard
+        if (!formation::inferred_leave(e)) drones_.erase(id);  // else it flies on, unheard
         continue;
       }
       sim::VehicleParams vehicle = params_.vehicle;
@@ -185,16 +185,14 @@ class Mission {
     }
   }
 
-  // As dg-paas: a drone whose planner fell silent leaves the formation (it may still fly).
-  bool announce_silent(std::int64_t now) {
+  // As dg-paas: a drone whose planner fell silent leaves the formation (it may still fly), and
+  // joins again when it plans again.
+  bool announce_liveness(std::int64_t now) {
     bool changed = false;
-    for (int id : paas_.silent(now)) {
-      spdlog::warn("t = {:.2f} s: agent {}: its planner is silent, it leaves the formation", to_s(now), id);
-      formation::SwarmEvent e{kSilenceEventIds + silence_events_++,
-                              formation::SwarmEvent::Kind::Leave,
-                              {id},
-                              {},
-                              formation::kReasonPlannerLost};
+    for (formation::SwarmEvent e : paas_.liveness(now)) {
+      spdlog::warn("t = {:.2f} s: agent {}: {}, it {} the formation", to_s(now), e.agents.front(), e.reason,
+                   e.kind == formation::SwarmEvent::Kind::Leave ? "leaves" : "joins");
+      e.id = kLivenessEventIds + liveness_events_++;
       changed = apply(e, true) || changed;
     }
     return changed;
@@ -225,7 +223,7 @@ class Mission {
         Drone& d = *drones[k];
         const sim::VehicleState& x = d.vehicle.state();
         auto points = timed("lidar", [&] { return d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity()); });
-        host_.on_odometry(d.id, {x.p, x.v, x.a});
+        host_.on_odometry(d.id, {x.p, x.v, x.a}, now);
         host_.on_scan(d.id, {points.origin, std::move(points.points)});
         clouds_[k] = timed("local_map", [&] { return host_.sense(d.id, now); });
       });
@@ -322,7 +320,7 @@ class Mission {
       Drone& d = *drones[k];
       index[d.id] = k;
       const sim::VehicleState& x = d.vehicle.state();
-      host_.on_odometry(d.id, {x.p, x.v, x.a});
+      host_.on_odometry(d.id, {x.p, x.v, x.a}, now);
       if (d.late(options_.late_replans)) late.insert(d.id);
     }
     host_.start_cycle(late);
@@ -339,7 +337,7 @@ class Mission {
       }
     };
     const auto replans = [&] {
-      while (const std::optional<int> id = host_.next()) {
+      while (const std::optional<int> id = host_.next(now)) {
         Drone& d = *drones[index.at(*id)];
         {
           std::unique_lock<std::mutex> lock(mutex);
@@ -366,7 +364,7 @@ class Mission {
           to_s(now), d.id, planner::to_string(result.status), result.solved ? "rejected" : "none",
           result.candidate.obstacle, result.candidate.agents, result.candidate.speed, result.candidate.accel);
     d.vehicle.set_plan(result.trajectory);
-    paas_.on_trajectory(d.id, result.trajectory, now);
+    paas_.on_trajectory(d.id, result.trajectory);
   }
 
   std::vector<Drone*> drone_list() {
@@ -388,7 +386,7 @@ class Mission {
   const std::int64_t scan_period_, plan_period_, guide_period_, map_period_;  // ns
   std::uint64_t seed_;
   formation::PaasHost paas_;
-  std::uint64_t silence_events_ = 0;
+  std::uint64_t liveness_events_ = 0;
   guidance::Guidance guidance_;
   map::Mapper mapper_;
   std::shared_ptr<const map::OccupancyMap> map_;

@@ -9,6 +9,9 @@ paas:
   # so the LEAVE goes out within 1.5 s of a kill. At 1 s a loaded ctest run once took three healthy
   # drones as gone.
   silent_s: 1.25
+  # A joiner that has sent no plan this long after its JOIN (mission s) leaves: it never came up.
+  # dg-launch's hosts are up before the start JOIN; over 5g-busy a first plan took up to 1.6 s.
+  unheard_s: 5
   # Reference scale of the slot offsets (any value > 0: the DVS scale r does not depend on it).
   r0: 1
   # Lloyd partitioning: lattice samples per generator and the convergence rule.
@@ -100,10 +103,11 @@ agent:
   # Due replans per drone per mission second; a plan starts lead_s ahead of its replan.
   rate_hz: 5
   lead_s: 0.05
-  # A DVS not renewed for this long is lost (fly the plan, then brake); another drone's plan not
-  # renewed for stale_others_s no longer counts.
+  # A DVS not renewed for this long is lost (fly the plan, then brake); a hosted drone whose vehicle
+  # has not reported for vehicle_timeout_s is not replanned (its plans stop, and dg-paas takes it as
+  # gone). Odometry comes at 50 Hz: 0.5 s is 25 samples lost in a row.
   dvs_timeout_s: 1
-  stale_others_s: 1
+  vehicle_timeout_s: 0.5
   max_pending_scans: 10
   # m dg-agent adds to planner.swarm_margin. Between processes a drone hears a neighbour's new plan a
   # lead, a delivery and a solve later than in the runner: with 0.15 in all, a drone cruising 0.55 m

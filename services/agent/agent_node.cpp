@@ -63,7 +63,9 @@ int run(const Options& options) {
       [&](const msg::Odometry& m) {
         const planner::State s{msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity()),
                                msgs::from_vec3(m.acceleration())};
-        in.push([id = static_cast<int>(m.agent()), s](planner::AgentHost& h) { h.on_odometry(id, s); });
+        in.push([id = static_cast<int>(m.agent()), s, stamp = m.header().stamp_ns()](planner::AgentHost& h) {
+          h.on_odometry(id, s, stamp);
+        });
       },
       options.ids);
   auto scans = node.reader(
@@ -83,7 +85,7 @@ int run(const Options& options) {
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     in.drain(host);
     host.tick(now());
-    for (std::optional<int> id; (id = host.next()); in.drain(host)) {
+    for (std::optional<int> id; (id = host.next(now())); in.drain(host)) {
       const planner::Replan r = host.replan(*id, now());
       host.solved(r, now());
       for (const map::Cloud& fov : r.clouds) {

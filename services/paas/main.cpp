@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     options.params.r_agent = r_a;
     options.params.h = h;
     options.params.width = width;
-    options.silent_s = p.paas_silent_s;
+    options.liveness = p.paas_liveness;
     return dg::paas::run(options);
   });
 }

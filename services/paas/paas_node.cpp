@@ -21,7 +21,7 @@ namespace dg::paas {
 int run(const Options& options) {
   std::optional<formation::Shape> shape;
   if (!options.shape.empty()) shape = formation::load_shape(options.shape, options.d_z);
-  formation::PaasHost host(std::move(shape), options.params, options.silent_s);
+  formation::PaasHost host(std::move(shape), options.params, options.liveness);
   util::Inbox<formation::PaasHost> in;
 
   dds::Participant node(dds::NodeOptions("dg-paas", msg::SENDER_PAAS));
@@ -40,14 +40,14 @@ int run(const Options& options) {
     }
   });
   auto trajectories = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
-    in.push([id = static_cast<int>(m.agent()), t = msgs::from_msg(m), at = now()](formation::PaasHost& h) mutable {
-      h.on_trajectory(id, std::move(t), at);
+    in.push([id = static_cast<int>(m.agent()), t = msgs::from_msg(m)](formation::PaasHost& h) mutable {
+      h.on_trajectory(id, std::move(t));
     });
   });
   // A drone whose planner died leaves the formation, so the others close its slot instead of flying
   // around a hole. The LEAVE goes out on the event topic and is applied when it comes back, like
   // any other, so dg-record and the log see it.
-  auto leaves = node.writer(dds::topic::SwarmEvent);
+  auto events_out = node.writer(dds::topic::SwarmEvent);
   trajectories->on_instance_lost([&](int agent) { in.push([agent](formation::PaasHost& h) { h.on_lost(agent); }); });
   auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     in.push([t = msgs::from_msg(m)](formation::PaasHost& h) mutable { h.on_dvs(std::move(t)); });
@@ -57,15 +57,16 @@ int run(const Options& options) {
 
   while (util::sleep_while_running(std::chrono::milliseconds(20))) {
     in.drain(host);
-    for (int agent : host.silent(now())) {
-      spdlog::warn("agent {}: its planner is gone (liveliness lost, or silent for {} s): announcing its LEAVE", agent,
-                   options.silent_s);
-      msg::SwarmEvent e;
-      e.event_id(util::unique_event_id(static_cast<std::uint64_t>(agent)));
-      e.kind(msg::LEAVE);
-      e.agents().push_back(agent);
-      e.reason(formation::kReasonPlannerLost);
-      leaves->write(e);
+    for (const formation::SwarmEvent& e : host.liveness(now())) {
+      const int agent = e.agents.front();
+      if (e.kind == formation::SwarmEvent::Kind::Leave)
+        spdlog::warn("agent {}: its planner is gone ({}): announcing its LEAVE", agent, e.reason);
+      else
+        spdlog::warn("agent {}: its planner is back: announcing its JOIN", agent);
+      msg::SwarmEvent m;
+      msgs::to_msg(e, m);
+      m.event_id(util::unique_event_id(static_cast<std::uint64_t>(agent)));
+      events_out->write(m);
     }
     if (const formation::Assignment* a = host.step(now())) {
       msg::FormationAssignment m;

@@ -3,7 +3,7 @@
 // FormationAssignment out after every join, leave or shape change (design.md §2, §4.1).
 #include <memory>
 
-#include "formation/paas.hpp"
+#include "formation/paas_host.hpp"
 
 namespace dg::paas {
 
@@ -11,7 +11,7 @@ struct Options {
   std::string shape;  // built-in name or YAML file; empty: wait for dg/formation/shape
   formation::FormationParams params;
   double d_z = formation::kDefaultLayerSpacing;
-  double silent_s;  // a planner silent this long (mission s) is gone (formation::PaasHost::silent)
+  formation::Liveness liveness;  // when a planner is gone (formation::PaasHost::liveness)
 };
 
 // Runs until a signal. Throws on a bad --shape or when DDS cannot start.

@@ -74,6 +74,8 @@ int run(const Options& options) {
   std::map<int, Outputs> outputs;  // main loop only: DDS entities are not made in a callback
   const std::set<int> ours(options.ids.begin(), options.ids.end());
   auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+    // A drone dg-paas takes as gone for its planner's silence flies on: its vehicle is still there.
+    if (formation::inferred_leave(msgs::from_msg(m))) return;
     std::lock_guard<std::mutex> lock(mutex);
     for (std::size_t i = 0; i < m.agents().size(); ++i) {
       const int id = m.agents()[i];

@@ -2,6 +2,8 @@
 
 #include "formation/paas_host.hpp"
 
+#include <set>
+
 namespace {
 
 using dg::formation::PaasHost;
@@ -9,6 +11,7 @@ using dg::formation::SwarmEvent;
 using Eigen::Vector3d;
 
 constexpr std::int64_t kS = 1'000'000'000;
+constexpr dg::formation::Liveness kLiveness{1.25, 5.0};
 
 dg::traj::Trajectory hover(const Vector3d& p, std::int64_t t0) {
   Eigen::MatrixXd coeffs = Eigen::MatrixXd::Zero(dg::traj::kCoeffs, 3);
@@ -23,7 +26,7 @@ SwarmEvent join(std::uint64_t id, std::vector<int> agents) {
 }
 
 TEST(PaasHost, ANewAssignmentOnlyAfterAChangeAndEventsWaitForAShape) {
-  PaasHost host(std::nullopt, {}, 1.25);
+  PaasHost host(std::nullopt, {}, kLiveness);
   EXPECT_FALSE(host.on_event(join(1, {0, 1, 2})));  // no shape yet: dropped
   EXPECT_EQ(host.step(0), nullptr);
   host.on_shape(dg::formation::builtin_shape("triangle"), 0.0);
@@ -36,17 +39,105 @@ TEST(PaasHost, ANewAssignmentOnlyAfterAChangeAndEventsWaitForAShape) {
   EXPECT_EQ(host.step(kS), nullptr);
 }
 
-TEST(PaasHost, ASilentOrLostMemberIsAnnouncedOnceAndOthersAreNot) {
-  PaasHost host(dg::formation::builtin_shape("triangle"), {}, 1.25);
+// dg-paas's loop: every 20 ms, the plans heard since (each drone in `planning` replans every
+// 0.1 s), then the events its evidence calls for.
+struct Loop {
+  PaasHost& host;
+  std::int64_t now = 0;
+  std::vector<SwarmEvent> events;
+
+  void run_until(std::int64_t end, const std::set<int>& planning) {
+    for (; now < end; now += kS / 50) {
+      if (now % (kS / 10) == 0)
+        for (int id : planning) host.on_trajectory(id, hover(Vector3d(id, 0, 1.5), now));
+      for (SwarmEvent& e : host.liveness(now)) {
+        host.on_event({1000 + events.size(), e.kind, e.agents, e.positions, e.reason});
+        events.push_back(std::move(e));
+      }
+    }
+  }
+};
+
+PaasHost three_drones() {
+  PaasHost host(dg::formation::builtin_shape("triangle"), {}, kLiveness);
   host.on_event(join(1, {0, 1, 2}));
-  for (int id : {0, 1, 2, 9}) host.on_trajectory(id, hover(Vector3d(id, 0, 1.5), 0), 0);  // 9 is no member
-  host.on_trajectory(0, hover(Vector3d(0, 0, 1.5), kS), kS);
-  host.on_trajectory(1, hover(Vector3d(1, 0, 1.5), kS), kS);
-  EXPECT_TRUE(host.silent(kS).empty());
-  EXPECT_EQ(host.silent(kS + kS / 2), (std::vector<int>{2}));  // 1.5 s since its last plan
-  EXPECT_TRUE(host.silent(kS + kS / 2).empty());
+  return host;
+}
+
+TEST(PaasHost, ADroneWhosePlansStopLeavesOnceAndJoinsAgainWhereItIsWhenItPlansAgain) {
+  PaasHost host = three_drones();
+  Loop loop{host};
+  loop.run_until(kS, {0, 1, 2});
+  loop.run_until(3 * kS, {0, 1});  // drone 2's host stalls 2 s
+  ASSERT_EQ(loop.events.size(), 1u);
+  EXPECT_EQ(loop.events[0].kind, SwarmEvent::Kind::Leave);
+  EXPECT_EQ(loop.events[0].agents, std::vector<int>{2});
+  EXPECT_EQ(loop.events[0].reason, dg::formation::kReasonPlannerLost);
+  EXPECT_EQ(host.paas()->agents(), (std::vector<int>{0, 1}));
+  loop.run_until(4 * kS, {0, 1, 2});
+  ASSERT_EQ(loop.events.size(), 2u);
+  EXPECT_EQ(loop.events[1].kind, SwarmEvent::Kind::Join);
+  EXPECT_EQ(loop.events[1].reason, dg::formation::kReasonPlannerBack);
+  ASSERT_EQ(loop.events[1].positions.size(), 1u);
+  EXPECT_TRUE(loop.events[1].positions[0].isApprox(Vector3d(2, 0, 1.5)));
+  EXPECT_EQ(host.paas()->agents(), (std::vector<int>{0, 1, 2}));
+}
+
+// dg-paas stopped for 3 s (SIGSTOP, a starved CPU): when it runs again, its loop may judge before
+// the listeners have queued what came meanwhile, and then reads the plans in any order.
+TEST(PaasHost, AStalledJudgeTakesNoHealthyDroneForGone) {
+  PaasHost host = three_drones();
+  Loop loop{host};
+  loop.run_until(kS, {0, 1, 2});
+  loop.now = 4 * kS;
+  EXPECT_TRUE(host.liveness(loop.now).empty());
+  host.on_trajectory(0, hover(Vector3d(0, 0, 1.5), loop.now));  // drone 0's queued plans first
+  EXPECT_TRUE(host.liveness(loop.now + kS / 50).empty());
+  loop.run_until(6 * kS, {0, 1, 2});
+  EXPECT_TRUE(loop.events.empty());
+}
+
+// A judge cut off from every drone is no evidence against any of them.
+TEST(PaasHost, AJudgeThatHearsNoDroneTakesNoneForGone) {
+  PaasHost host = three_drones();
+  Loop loop{host};
+  loop.run_until(kS, {0, 1, 2});
+  loop.run_until(10 * kS, {});
+  EXPECT_TRUE(loop.events.empty());
+}
+
+// 500 JOINs of drones that never come up must not hold slots for ever; one that comes up late
+// joins again.
+TEST(PaasHost, AJoinerNeverHeardFromLeavesAndJoinsAgainIfItComesUp) {
+  PaasHost host = three_drones();
+  Loop loop{host};
+  loop.run_until(kS, {0, 1, 2});
+  std::vector<int> phantoms;
+  for (int id = 100; id < 600; ++id) phantoms.push_back(id);
+  host.on_event(join(2, phantoms));
+  loop.run_until(7 * kS, {0, 1, 2});
+  ASSERT_EQ(loop.events.size(), phantoms.size());
+  for (const SwarmEvent& e : loop.events) {
+    EXPECT_EQ(e.kind, SwarmEvent::Kind::Leave);
+    EXPECT_EQ(e.reason, dg::formation::kReasonNeverHeard);
+  }
+  EXPECT_EQ(host.paas()->agents(), (std::vector<int>{0, 1, 2}));
+  loop.run_until(8 * kS, {0, 1, 2, 100});
+  EXPECT_EQ(loop.events.back().kind, SwarmEvent::Kind::Join);
+  EXPECT_EQ(host.paas()->agents(), (std::vector<int>{0, 1, 2, 100}));
+}
+
+TEST(PaasHost, AMemberWhoseWriterLostItsLivelinessLeavesOnceAndNoOtherDoes) {
+  PaasHost host = three_drones();
+  Loop loop{host};
+  host.on_trajectory(9, hover(Vector3d(9, 0, 1.5), 0));  // no member
+  loop.run_until(kS, {0, 1, 2});
   host.on_lost(1);
-  EXPECT_EQ(host.silent(kS + kS / 2), (std::vector<int>{1}));
+  host.on_lost(9);
+  loop.run_until(2 * kS, {0, 2});
+  ASSERT_EQ(loop.events.size(), 1u);
+  EXPECT_EQ(loop.events[0].agents, std::vector<int>{1});
+  EXPECT_EQ(loop.events[0].kind, SwarmEvent::Kind::Leave);
 }
 
 }  // namespace

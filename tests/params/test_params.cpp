@@ -105,7 +105,7 @@ TEST(Params, TheRunFoldersParamsReloadToTheSameValues) {
   Params flown = dg::params::defaults();
   flown.agent.planner.gentle_brakes = {0.5, 1.0 / 3.0, 0.1};
   flown.agent.map.hit = 0.7f;
-  flown.host.stale_others_s = 0.8;
+  flown.host.vehicle_timeout_s = 0.8;
   dg::runner::Recording(dir.path.string()).params(flown);
   const Params back = dg::params::load(Params{}, (dir.path / "params.yaml").string());
   EXPECT_EQ(back.agent.planner.gentle_brakes, flown.agent.planner.gentle_brakes);

@@ -15,7 +15,7 @@ using dg::planner::State;
 using dg::planner::test::at;
 using Eigen::Vector3d;
 
-const dg::planner::HostParams kHost{5.0, 0.05, 1.0, 1.0, 10};
+const dg::planner::HostParams kHost{5.0, 0.05, 1.0, 10.0, 10};
 
 dg::traj::Trajectory moving(const Vector3d& p, const Vector3d& v, double t) {
   return dg::planner::brake_trajectory({p, v, Vector3d::Zero()}, 1.0, at(t));
@@ -29,7 +29,7 @@ SwarmEvent leave(std::uint64_t id, int agent, std::string reason = "") {
 
 std::vector<int> drain(AgentHost& host, double t) {
   std::vector<int> order;
-  while (const auto id = host.next()) {
+  while (const auto id = host.next(at(t))) {
     order.push_back(*id);
     host.replan(*id, at(t));
   }
@@ -38,7 +38,7 @@ std::vector<int> drain(AgentHost& host, double t) {
 
 AgentHost hovering(const std::vector<int>& ids) {
   AgentHost host(ids, dg::planner::test::agent_params(), kHost);
-  for (int id : ids) host.on_odometry(id, {Vector3d(2.0 * id, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()});
+  for (int id : ids) host.on_odometry(id, {Vector3d(2.0 * id, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(0.0));
   return host;
 }
 
@@ -46,32 +46,36 @@ TEST(AgentHost, ALeaverOnCommandIsNoObstacleButADroneTakenAsSilentStillIs) {
   AgentHost host({0}, dg::planner::test::agent_params(), kHost);
   host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.0), at(0.0));
   host.on_event(leave(1, 7, dg::formation::kReasonPlannerLost), at(0.1));
-  EXPECT_EQ(host.others(at(0.2)).count(7), 1u);  // its host stalled; it may still fly
+  EXPECT_EQ(host.others().count(7), 1u);  // its host stalled; it may still fly
   host.on_event(leave(2, 7), at(0.3));
-  EXPECT_EQ(host.others(at(0.3)).count(7), 0u);
+  EXPECT_EQ(host.others().count(7), 0u);
   host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.3), at(0.35));  // in flight when its LEAVE came
-  EXPECT_EQ(host.others(at(0.4)).count(7), 0u);
+  EXPECT_EQ(host.others().count(7), 0u);
 }
 
 TEST(AgentHost, AJoinerNotYetHeardFromIsAtRestWhereItJoinedUntilItsFirstPlan) {
   AgentHost host({0}, dg::planner::test::agent_params(), kHost);
   host.on_event({1, SwarmEvent::Kind::Join, {9}, {Vector3d(3, 4, 1.5)}, ""}, at(1.0));
-  ASSERT_EQ(host.others(at(1.0)).count(9), 1u);
-  EXPECT_TRUE(where(host.others(at(5.0)).at(9), 5.0).isApprox(Vector3d(3, 4, 1.5)));
+  ASSERT_EQ(host.others().count(9), 1u);
+  EXPECT_TRUE(where(host.others().at(9), 5.0).isApprox(Vector3d(3, 4, 1.5)));
   host.on_trajectory(9, moving({3, 4, 1.5}, {1, 0, 0}, 1.2), at(1.2));
-  EXPECT_GT(where(host.others(at(1.3)).at(9), 1.3).x(), 3.05);
+  EXPECT_GT(where(host.others().at(9), 1.3).x(), 3.05);
 }
 
-TEST(AgentHost, AnotherDronesPlanStopsCountingOnceItIsStale) {
+// A drone whose host stalls holds the end of its last plan: it is in the way however old that is.
+TEST(AgentHost, AnotherDronesLastPlanCountsHoweverOldUntilItLeavesOnCommand) {
   AgentHost host({0}, dg::planner::test::agent_params(), kHost);
   host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.0), at(0.0));
-  EXPECT_EQ(host.others(at(0.9)).count(7), 1u);
-  EXPECT_EQ(host.others(at(1.1)).count(7), 0u);
+  host.on_event(leave(1, 7, dg::formation::kReasonPlannerLost), at(1.5));
+  ASSERT_EQ(host.others().count(7), 1u);
+  EXPECT_TRUE(where(host.others().at(7), 60.0).isApprox(where(host.others().at(7), 30.0)));  // hovering
+  host.on_event(leave(2, 7), at(61.0));
+  EXPECT_EQ(host.others().count(7), 0u);
 }
 
 TEST(AgentHost, EveryJoinedDroneOncePerCycleAndACrossedOneFirst) {
   AgentHost host = hovering({0, 1, 2});
-  host.on_odometry(5, {});  // not hosted: ignored
+  host.on_odometry(5, {}, at(0.0));  // not hosted: ignored
   host.start_cycle();
   EXPECT_EQ(drain(host, 0.0), (std::vector<int>{0, 1, 2}));
   // A plan from elsewhere that flies through drone 2's spot (4, 0, 1.5) makes it replan first.
@@ -85,8 +89,8 @@ TEST(AgentHost, ADroneWithoutOdometryOrThatLeftOrThatMissesTheCycleDoesNotReplan
   host.start_cycle({1});
   EXPECT_EQ(drain(host, 0.0), (std::vector<int>{0}));
   dg::planner::AgentHost fresh({0, 1, 3}, dg::planner::test::agent_params(), kHost);
-  fresh.on_odometry(0, {});
-  fresh.on_odometry(3, {Vector3d(6, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()});
+  fresh.on_odometry(0, {}, at(0.0));
+  fresh.on_odometry(3, {Vector3d(6, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(0.0));
   fresh.on_event(leave(1, 3), at(0.0));
   fresh.start_cycle();
   EXPECT_EQ(drain(fresh, 0.0), (std::vector<int>{0}));
@@ -95,11 +99,27 @@ TEST(AgentHost, ADroneWithoutOdometryOrThatLeftOrThatMissesTheCycleDoesNotReplan
 TEST(AgentHost, TheCycleComesAtTheRateFromTheFirstTick) {
   AgentHost host = hovering({0});
   host.tick(at(0.0));
-  EXPECT_FALSE(host.next());
+  EXPECT_FALSE(host.next(at(0.0)));
   host.tick(at(0.19));
-  EXPECT_FALSE(host.next());
+  EXPECT_FALSE(host.next(at(0.19)));
   host.tick(at(0.2));
-  EXPECT_EQ(host.next(), 0);
+  EXPECT_EQ(host.next(at(0.2)), 0);
+}
+
+// Its vehicle is gone (a crash, a dead autopilot link): its plans must stop, so that dg-paas takes
+// it as gone and the others close its slot, and come again when the vehicle reports again.
+TEST(AgentHost, ADroneWhoseVehicleStoppedReportingIsNotReplannedUntilItReportsAgain) {
+  AgentHost host({0, 1}, dg::planner::test::agent_params(), {5.0, 0.05, 1.0, 0.5, 10});
+  const State hover{Vector3d(0, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()};
+  host.on_odometry(0, hover, at(0.0));
+  host.on_odometry(1, {Vector3d(2, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(0.0));
+  host.on_odometry(0, hover, at(1.0));
+  host.on_odometry(0, hover, at(0.2));  // older than the latest: no news
+  host.start_cycle();
+  EXPECT_EQ(drain(host, 1.0), (std::vector<int>{0}));
+  host.on_odometry(1, {Vector3d(2, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(1.1));
+  host.start_cycle();
+  EXPECT_EQ(drain(host, 1.2), (std::vector<int>{0, 1}));
 }
 
 // One recorded input sequence, delivered as dg-agent does (through its listeners' inbox, drained
@@ -112,7 +132,7 @@ struct Timed {
 
 void deliver(AgentHost& h, const Timed& in) {
   if (const auto* e = std::get_if<SwarmEvent>(&in.input)) h.on_event(*e, at(in.t));
-  if (const auto* o = std::get_if<std::pair<int, State>>(&in.input)) h.on_odometry(o->first, o->second);
+  if (const auto* o = std::get_if<std::pair<int, State>>(&in.input)) h.on_odometry(o->first, o->second, at(in.t));
   if (const auto* p = std::get_if<std::pair<int, dg::traj::Trajectory>>(&in.input))
     h.on_trajectory(p->first, p->second, at(in.t));
 }
@@ -152,7 +172,7 @@ TEST(AgentHost, FedThroughTheListenersInboxOrInLockstepItDecidesTheSame) {
           deliver(host, seq[k]);
       }
       inbox.drain(host);
-      for (std::optional<int> id; (id = host.next()); inbox.drain(host)) {
+      for (std::optional<int> id; (id = host.next(at(t + 0.1))); inbox.drain(host)) {
         const auto r = host.replan(*id, at(t + 0.1));
         out.push_back({*id, r.t0_ns, where(r.result.trajectory, t + 2.0)});
       }
