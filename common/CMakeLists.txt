@@ -1,3 +1,4 @@
+add_subdirectory(limits)
 add_subdirectory(util)
 add_subdirectory(msgs)
 add_subdirectory(dds)

@@ -1,10 +1,17 @@
 #include "util/yaml.hpp"
 
 #include <cmath>
+#include <filesystem>
+
+#include "limits/limits.hpp"
 
 namespace dg::util {
 
 Yaml Yaml::load_file(const std::string& path) {
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  if (!error && bytes > limits::kMaxFileBytes)
+    throw ConfigError(path + ": " + limits::too_many(double(bytes), double(limits::kMaxFileBytes), "bytes"));
   try {
     return Yaml(YAML::LoadFile(path), path, "");
   } catch (const YAML::BadFile&) {
@@ -45,6 +52,12 @@ Yaml Yaml::at(std::size_t i) const {
 std::size_t Yaml::size() const {
   if (!node_.IsSequence()) fail("expected a list");
   return node_.size();
+}
+
+std::size_t Yaml::size_at_most(std::size_t bound, const std::string& what) const {
+  const std::size_t n = size();
+  if (n > bound) fail(limits::too_many(double(n), double(bound), what));
+  return n;
 }
 
 std::vector<std::string> Yaml::keys() const {

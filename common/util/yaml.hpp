@@ -17,7 +17,8 @@ struct ConfigError : std::runtime_error {
 
 class Yaml {
  public:
-  // Throws ConfigError naming the file if it is missing or not valid YAML.
+  // Throws ConfigError naming the file if it is missing, larger than limits::kMaxFileBytes (checked
+  // before parsing: yaml-cpp takes about 100 bytes of memory per byte of list) or not valid YAML.
   static Yaml load_file(const std::string& path);
   static Yaml parse(const std::string& text, const std::string& name = "<string>");
 
@@ -26,6 +27,9 @@ class Yaml {
   Yaml operator[](const std::string& key) const;
   Yaml at(std::size_t i) const;
   std::size_t size() const;  // sequence length; throws if not a sequence
+  // The sequence length, refused above `bound` ("100000 vertices, more than the limit of 1024"),
+  // for a caller to check before it walks or builds anything from the list.
+  std::size_t size_at_most(std::size_t bound, const std::string& what) const;
   bool is_sequence() const { return node_.IsSequence(); }
   bool is_map() const { return node_.IsMap(); }
   std::vector<std::string> keys() const;  // map keys in file order
