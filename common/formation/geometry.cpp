@@ -6,8 +6,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
+#include <optional>
 #include <random>
+#include <set>
 #include <string>
+
+#include "limits/limits.hpp"
 
 namespace dg::formation {
 namespace {
@@ -51,18 +56,106 @@ void for_each_edge(const Region& region, F&& f) {
   for (const Ring& hole : region.holes) ring_edges(hole);
 }
 
+bool lex_less(const Vector2d& p, const Vector2d& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); }
+
+// An edge of a region: ring[index] -> ring[index + 1] of a ring of `size` vertices; lo and hi are its
+// ends in the sweep's order (x, then y).
 struct Edge {
-  std::size_t ring, index;
-  Vector2d a, b;
+  std::size_t ring, index, size;
+  Vector2d a, b, lo, hi;
 };
+
+// Whether two edges meet where they must not: edges of one ring that share a vertex may meet there
+// only (not fold back onto each other), any other two not at all (touching counts).
+bool conflict(const Edge& p, const Edge& q) {
+  const bool next = p.ring == q.ring && q.index == (p.index + 1) % p.size;
+  const bool prev = p.ring == q.ring && p.index == (q.index + 1) % p.size;
+  if (!next && !prev) return segments_meet(p.a, p.b, q.a, q.b);
+  const Vector2d& o = next ? p.b : p.a;
+  const Vector2d u = (next ? p.a : p.b) - o, w = (next ? q.b : q.a) - o;
+  return cross(u, w) == 0 && u.dot(w) > 0;
+}
+
+// The order in y of two edges the sweep holds at once, just past the sweep's position: the edge
+// whose left end came later lies on that end's side of the other's line or, with that end on the
+// line, on its right end's side. It holds while no two held edges cross, which the sweep ensures by
+// stopping at the first conflict. Collinear edges overlap (a conflict the sweep reports); the index
+// keeps their order strict.
+struct Below {
+  const std::vector<Edge>* edges;
+  bool operator()(std::size_t i, std::size_t j) const {
+    if (i == j) return false;
+    const Edge &a = (*edges)[i], &b = (*edges)[j];
+    const bool a_first = !lex_less(b.lo, a.lo);
+    const Edge &first = a_first ? a : b, &later = a_first ? b : a;
+    int side = later.lo == first.lo ? 0 : orientation(first.lo, first.hi, later.lo);
+    if (side == 0) side = orientation(first.lo, first.hi, later.hi);
+    if (side == 0) return i < j;
+    return a_first ? side > 0 : side < 0;  // side > 0: `later` lies above `first`
+  }
+};
+
+// Two edges in conflict, or nothing: Shamos–Hoey's sweep in O(E log E). A vertical line sweeps the
+// edges' ends in order, holding the edges it crosses sorted in y; the first place two edges meet lies
+// between two that were next to each other in that order before it, so each edge is tested only
+// against its neighbours when it is added and the two around it when it is removed. Vertices are
+// checked distinct first, so each event point is one vertex with its two edges.
+std::optional<std::pair<std::size_t, std::size_t>> find_conflict(const std::vector<Edge>& edges) {
+  std::vector<std::size_t> order(edges.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return lex_less(edges[i].a, edges[j].a); });
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (edges[order[k - 1]].a == edges[order[k]].a) return std::pair(order[k - 1], order[k]);
+
+  struct Event {
+    Vector2d at;
+    bool add;  // else remove: at one point removals go first
+    std::size_t edge;
+  };
+  std::vector<Event> events;
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    events.push_back({edges[i].lo, true, i});
+    events.push_back({edges[i].hi, false, i});
+  }
+  std::sort(events.begin(), events.end(), [](const Event& e, const Event& f) {
+    if (e.at != f.at) return lex_less(e.at, f.at);
+    return e.add != f.add ? f.add : e.edge < f.edge;
+  });
+  std::set<std::size_t, Below> held(Below{&edges});
+  std::vector<std::set<std::size_t, Below>::iterator> where(edges.size());
+  for (const Event& e : events) {
+    if (!e.add) {
+      const auto it = where[e.edge];
+      const auto after = std::next(it);
+      if (it != held.begin() && after != held.end() && conflict(edges[*std::prev(it)], edges[*after]))
+        return std::pair(*std::prev(it), *after);
+      held.erase(it);
+      continue;
+    }
+    const auto it = held.insert(e.edge).first;
+    where[e.edge] = it;
+    if (it != held.begin() && conflict(edges[*std::prev(it)], edges[e.edge])) return std::pair(*std::prev(it), e.edge);
+    if (std::next(it) != held.end() && conflict(edges[e.edge], edges[*std::next(it)]))
+      return std::pair(e.edge, *std::next(it));
+  }
+  return std::nullopt;
+}
 
 std::string ring_name(std::size_t ring) { return ring == 0 ? "outer ring" : "hole " + std::to_string(ring - 1); }
 
 void validate_ring(const Ring& ring, std::size_t r) {
   if (ring.size() < 3)
     throw FormationError(ring_name(r) + ": needs at least 3 vertices, has " + std::to_string(ring.size()));
-  for (std::size_t i = 0; i < ring.size(); ++i)
+  if (ring.size() > static_cast<std::size_t>(limits::kMaxVertices))
+    throw FormationError(ring_name(r) + ": " + limits::too_many(double(ring.size()), limits::kMaxVertices, "vertices"));
+  for (std::size_t i = 0; i < ring.size(); ++i) {
     if (!ring[i].allFinite()) throw FormationError(ring_name(r) + ": vertex " + std::to_string(i) + " is not finite");
+    for (int axis = 0; axis < 2; ++axis)
+      if (!limits::within(ring[i][axis], limits::kMaxShapeCoordinate))
+        throw FormationError(ring_name(r) + ": " +
+                             limits::outside("vertex " + std::to_string(i) + (axis ? ".y" : ".x"), ring[i][axis],
+                                             limits::kMaxShapeCoordinate, "shape units"));
+  }
   // All vertices on one line (or one point): nothing else can be said about such a ring.
   std::size_t far = 0;
   for (std::size_t i = 1; i < ring.size(); ++i)
@@ -106,34 +199,25 @@ double boundary_distance(const Region& region, const Vector2d& p) {
 }
 
 void validate(const Region& region) {
+  if (region.holes.size() > static_cast<std::size_t>(limits::kMaxHoles))
+    throw FormationError(limits::too_many(double(region.holes.size()), limits::kMaxHoles, "holes"));
   std::vector<const Ring*> rings{&region.outer};
   for (const Ring& hole : region.holes) rings.push_back(&hole);
   for (std::size_t r = 0; r < rings.size(); ++r) validate_ring(*rings[r], r);
 
   std::vector<Edge> edges;
-  for (std::size_t r = 0; r < rings.size(); ++r)
-    for (std::size_t i = 0; i < rings[r]->size(); ++i)
-      edges.push_back({r, i, (*rings[r])[i], (*rings[r])[(i + 1) % rings[r]->size()]});
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    for (std::size_t f = e + 1; f < edges.size(); ++f) {
-      const Edge &p = edges[e], &q = edges[f];
-      const std::size_t n = rings[p.ring]->size();
-      const bool next = p.ring == q.ring && (q.index == (p.index + 1) % n);
-      const bool prev = p.ring == q.ring && (p.index == (q.index + 1) % n);
-      bool bad;
-      if (next || prev) {  // adjacent edges share a vertex; they must not fold back onto each other
-        const Vector2d& o = next ? p.b : p.a;
-        const Vector2d u = (next ? p.a : p.b) - o, w = (next ? q.b : q.a) - o;
-        bad = cross(u, w) == 0 && u.dot(w) > 0;
-      } else {
-        bad = segments_meet(p.a, p.b, q.a, q.b);
-      }
-      if (bad)
-        throw FormationError(p.ring == q.ring
-                                 ? ring_name(p.ring) + ": self-intersecting (edges " + std::to_string(p.index) +
-                                       " and " + std::to_string(q.index) + " meet)"
-                                 : ring_name(p.ring) + " and " + ring_name(q.ring) + " intersect");
+  for (std::size_t r = 0; r < rings.size(); ++r) {
+    const Ring& ring = *rings[r];
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Vector2d &a = ring[i], &b = ring[(i + 1) % ring.size()];
+      edges.push_back({r, i, ring.size(), a, b, lex_less(a, b) ? a : b, lex_less(a, b) ? b : a});
     }
+  }
+  if (auto pair = find_conflict(edges)) {
+    const Edge &p = edges[std::min(pair->first, pair->second)], &q = edges[std::max(pair->first, pair->second)];
+    throw FormationError(p.ring == q.ring ? ring_name(p.ring) + ": self-intersecting (edges " +
+                                                std::to_string(p.index) + " and " + std::to_string(q.index) + " meet)"
+                                          : ring_name(p.ring) + " and " + ring_name(q.ring) + " intersect");
   }
   const Region outer_only{region.outer, {}};
   for (std::size_t h = 0; h < region.holes.size(); ++h) {
@@ -143,6 +227,14 @@ void validate(const Region& region) {
       if (k != h && contains(Region{region.holes[k], {}}, region.holes[h][0]))
         throw FormationError(ring_name(h + 1) + ": lies inside " + ring_name(k + 1));
   }
+  // A sliver (a strip 1 x 1e-9, or a ring of hair-thin wall) has room for no lattice PAAS could sample.
+  Eigen::AlignedBox2d box;
+  for (const Vector2d& p : region.outer) box.extend(p);
+  const double ratio = area(region) / box.diagonal().squaredNorm();
+  if (!(ratio >= limits::kMinAreaRatio))
+    throw FormationError("a sliver: its area is " + limits::number(ratio) +
+                         " of its bounding box's diagonal squared, below the limit of " +
+                         limits::number(limits::kMinAreaRatio));
 }
 
 std::vector<Vector2d> lattice_points(const Region& region, double h, double offset, double margin) {

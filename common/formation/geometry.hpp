@@ -35,9 +35,11 @@ double area(const Region& region);     // outer minus holes, orientation-free
 bool contains(const Region& region, const Eigen::Vector2d& p);
 double boundary_distance(const Region& region, const Eigen::Vector2d& p);
 
-// Throws FormationError naming the problem: fewer than 3 vertices, a non-finite coordinate, a
-// repeated vertex, zero area, self-intersection (including touching), a hole that crosses or lies
-// outside the outer ring or inside another hole.
+// Throws FormationError naming the problem: fewer than 3 vertices, more than limits::kMaxVertices
+// or limits::kMaxHoles, a non-finite coordinate or one beyond limits::kMaxShapeCoordinate, a
+// repeated vertex, zero area, self-intersection (including touching; found in O(E log E) for E
+// edges), a hole that crosses or lies outside the outer ring or inside another hole, or a sliver
+// (area below limits::kMinAreaRatio of the bounding box's diagonal squared).
 void validate(const Region& region);
 
 // Points c + ((i + offset)·h, (j + offset)·h) of the axis-aligned lattice centred on the region's

@@ -1,5 +1,6 @@
 #include "formation/shape.hpp"
 
+#include "limits/limits.hpp"
 #include "util/yaml.hpp"
 
 #include <algorithm>
@@ -56,6 +57,9 @@ Ring scaled(const Ring& ring, double k) {
 }
 
 Ring parse_ring(const util::Yaml& y) {
+  // One entry beyond the limit may be the closing repeat, dropped below; validate() counts the rest.
+  if (y.size() > limits::kMaxVertices + 1u)
+    y.fail(limits::too_many(double(y.size()), limits::kMaxVertices, "vertices"));
   Ring ring;
   for (std::size_t i = 0; i < y.size(); ++i) {
     const std::vector<double> xy = y.at(i).as<std::vector<double>>();
@@ -69,13 +73,18 @@ Ring parse_ring(const util::Yaml& y) {
 Region parse_region(const util::Yaml& y) {
   Region region{parse_ring(y["polygon"]), {}};
   if (y.has("holes"))
-    for (std::size_t h = 0; h < y["holes"].size(); ++h) region.holes.push_back(parse_ring(y["holes"].at(h)));
+    for (std::size_t h = 0, n = y["holes"].size_at_most(limits::kMaxHoles, "holes"); h < n; ++h)
+      region.holes.push_back(parse_ring(y["holes"].at(h)));
   try {
     validate(region);
   } catch (const FormationError& e) {
     y.fail(e.what());
   }
   return region;
+}
+
+bool identical(const ShapeLayer& a, const ShapeLayer& b) {
+  return a.z == b.z && a.region.outer == b.region.outer && a.region.holes == b.region.holes;
 }
 
 // Re-raises a Shape construction error at the key that produced it.
@@ -91,6 +100,8 @@ Shape make_shape(std::string name, std::vector<ShapeLayer> layers, const util::Y
 
 Shape::Shape(std::string name, std::vector<ShapeLayer> layers) : name_(std::move(name)), layers_(std::move(layers)) {
   if (layers_.empty()) throw FormationError("shape '" + name_ + "' has no layers");
+  if (layers_.size() > static_cast<std::size_t>(limits::kMaxLayers))
+    throw FormationError(limits::too_many(double(layers_.size()), limits::kMaxLayers, "layers"));
   std::vector<Vector2d> vertices;
   double z_lo = layers_[0].z, z_hi = layers_[0].z;
   for (std::size_t k = 0; k < layers_.size(); ++k) {
@@ -103,6 +114,10 @@ Shape::Shape(std::string name, std::vector<ShapeLayer> layers) : name_(std::move
     vertices.insert(vertices.end(), layers_[k].region.outer.begin(), layers_[k].region.outer.end());
     z_lo = std::min(z_lo, layers_[k].z);
     z_hi = std::max(z_hi, layers_[k].z);
+    for (std::size_t j = 0; j < k; ++j)
+      if (identical(layers_[j], layers_[k]))
+        throw FormationError("layers " + std::to_string(j) + " and " + std::to_string(k) +
+                             " are identical (same z and rings): their slots would coincide");
   }
   circle_ = min_enclosing_circle(vertices);
   z_centre_ = 0.5 * (z_lo + z_hi);
@@ -136,12 +151,20 @@ Shape builtin_shape(const std::string& name, double d_z) {
   throw FormationError("unknown built-in shape '" + name + "' (built-ins: " + builtin_list() + ")");
 }
 
-std::vector<ShapeLayer> slice_frustum(const Region& base, double top_scale, double height, double d_z) {
+int slice_count(double height, double d_z) {
   if (!(d_z > 0) || !std::isfinite(d_z)) throw FormationError("layer spacing d_z must be > 0");
   if (!(height >= 0) || !std::isfinite(height)) throw FormationError("height must be >= 0");
+  const double slices = std::floor(height / d_z * (1 + 1e-12)) + 1;
+  if (slices > limits::kMaxLayers)
+    throw FormationError("height " + limits::number(height) + " m at d_z = " + limits::number(d_z) + " m gives " +
+                         limits::too_many(slices, limits::kMaxLayers, "layers"));
+  return static_cast<int>(slices);
+}
+
+std::vector<ShapeLayer> slice_frustum(const Region& base, double top_scale, double height, double d_z) {
+  const int slices = slice_count(height, d_z);
   if (!(top_scale >= 0) || !std::isfinite(top_scale)) throw FormationError("top_scale must be >= 0");
   std::vector<ShapeLayer> layers;
-  const int slices = static_cast<int>(std::floor(height / d_z * (1 + 1e-12))) + 1;
   for (int k = 0; k < slices; ++k) {
     const double t = k * d_z, s = height > 0 ? 1 + (top_scale - 1) * t / height : 1.0;
     Region r{scaled(base.outer, s), {}};
@@ -158,7 +181,7 @@ Shape parse_shape(const util::Yaml& doc, double d_z) {
   if (doc.has("layers")) {
     const util::Yaml list = doc["layers"];
     std::vector<ShapeLayer> layers;
-    for (std::size_t k = 0; k < list.size(); ++k) {
+    for (std::size_t k = 0, n = list.size_at_most(limits::kMaxLayers, "layers"); k < n; ++k) {
       const util::Yaml y = list.at(k);
       y.only_keys({"z", "polygon", "holes"});
       layers.push_back({y.get<double>("z", 0.0), parse_region(y)});
@@ -174,8 +197,14 @@ Shape parse_shape(const util::Yaml& doc, double d_z) {
   else
     solid["kind"].fail("expected frustum or prism, got '" + kind + "'");
   const double top_scale = kind == "frustum" ? solid["top_scale"].as<double>() : 1.0;
+  const util::Yaml height = solid["height"];
   try {
-    return make_shape(name, slice_frustum(parse_region(solid), top_scale, solid["height"].as<double>(), d_z), solid);
+    slice_count(height.as<double>(), d_z);  // before anything is built
+  } catch (const FormationError& e) {
+    height.fail(e.what());
+  }
+  try {
+    return make_shape(name, slice_frustum(parse_region(solid), top_scale, height.as<double>(), d_z), solid);
   } catch (const FormationError& e) {
     solid.fail(e.what());
   }

@@ -42,7 +42,8 @@ struct ShapeLayer {
 
 class Shape {
  public:
-  // Validates every layer; throws FormationError("layer k: <problem>").
+  // Validates every layer (geometry.hpp's validate) and the whole: at most limits::kMaxLayers, no
+  // two identical (same z and rings). Throws FormationError("layer k: <problem>").
   Shape(std::string name, std::vector<ShapeLayer> layers);
 
   const std::string& name() const { return name_; }
@@ -63,8 +64,11 @@ class Shape {
 const std::vector<std::string>& builtin_shape_names();
 Shape builtin_shape(const std::string& name, double d_z = kDefaultLayerSpacing);
 
+// How many slices a solid of `height` has at spacing d_z: t = 0, d_z, 2·d_z, ... <= height. Throws
+// FormationError for a bad height or d_z, or more than limits::kMaxLayers slices.
+int slice_count(double height, double d_z);
 // Slices of a solid whose cross-section at height t is `base` scaled by 1 + (top_scale - 1)·t/height
-// about the origin, taken at t = 0, d_z, 2·d_z, ... <= height. top_scale = 1 is a prism.
+// about the origin, taken as slice_count says. top_scale = 1 is a prism.
 std::vector<ShapeLayer> slice_frustum(const Region& base, double top_scale, double height, double d_z);
 
 // A shape document as described above; geometry errors are reported as ConfigError at their key.

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
 #include <random>
 
 #include "checks.hpp"
 #include "formation/geometry.hpp"
+#include "limits/limits.hpp"
 
 namespace dg::formation {
 namespace {
@@ -109,6 +112,139 @@ TEST(Geometry, MinEnclosingCircleMatchesBruteForce) {
     EXPECT_TRUE(covers(c.centre, c.radius));
   }
   EXPECT_THROW(min_enclosing_circle({}), FormationError);
+}
+
+// validate()'s rule by brute force over every pair of edges: edges of one ring that share a vertex
+// may meet there only, any other two not at all (touching counts).
+bool meets_by_brute_force(const Region& region) {
+  struct Edge {
+    std::size_t ring, index, size;
+    Vector2d a, b;
+  };
+  std::vector<Edge> edges;
+  std::vector<const Ring*> rings{&region.outer};
+  for (const Ring& h : region.holes) rings.push_back(&h);
+  for (std::size_t r = 0; r < rings.size(); ++r)
+    for (std::size_t i = 0; i < rings[r]->size(); ++i)
+      edges.push_back({r, i, rings[r]->size(), (*rings[r])[i], (*rings[r])[(i + 1) % rings[r]->size()]});
+  const auto cross = [](const Vector2d& u, const Vector2d& w) { return u.x() * w.y() - u.y() * w.x(); };
+  const auto side = [&](const Vector2d& a, const Vector2d& b, const Vector2d& c) {
+    const double v = cross(b - a, c - a);
+    return (v > 0) - (v < 0);
+  };
+  const auto in_box = [](const Vector2d& a, const Vector2d& b, const Vector2d& p) {
+    return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= p.y() &&
+           p.y() <= std::max(a.y(), b.y());
+  };
+  for (std::size_t e = 0; e < edges.size(); ++e)
+    for (std::size_t f = e + 1; f < edges.size(); ++f) {
+      const Edge &p = edges[e], &q = edges[f];
+      const bool next = p.ring == q.ring && q.index == (p.index + 1) % p.size;
+      const bool prev = p.ring == q.ring && p.index == (q.index + 1) % p.size;
+      if (next || prev) {
+        const Vector2d o = next ? p.b : p.a, u = (next ? p.a : p.b) - o, w = (next ? q.b : q.a) - o;
+        if (cross(u, w) == 0 && u.dot(w) > 0) return true;
+        continue;
+      }
+      const int s1 = side(p.a, p.b, q.a), s2 = side(p.a, p.b, q.b), s3 = side(q.a, q.b, p.a), s4 = side(q.a, q.b, p.b);
+      if ((s1 != s2 && s3 != s4) || (s1 == 0 && in_box(p.a, p.b, q.a)) || (s2 == 0 && in_box(p.a, p.b, q.b)) ||
+          (s3 == 0 && in_box(q.a, q.b, p.a)) || (s4 == 0 && in_box(q.a, q.b, p.b)))
+        return true;
+    }
+  return false;
+}
+
+// What validate() says of a region: "meets" (rings cross or touch), "other" (a problem of one ring
+// found before the crossing test: a repeated vertex, zero area) or "clear" (valid, or a problem
+// found after it, such as a hole outside the outer ring).
+std::string verdict(const Region& region) {
+  try {
+    validate(region);
+  } catch (const FormationError& e) {
+    const std::string what = e.what();
+    if (what.find("intersect") != std::string::npos) return "meets";
+    if (what.find("repeats") != std::string::npos || what.find("zero area") != std::string::npos) return "other";
+  }
+  return "clear";
+}
+
+Ring random_ring(std::mt19937& rng, int grid, int max_vertices) {
+  std::uniform_int_distribution<int> coordinate(0, grid), count(3, max_vertices);
+  Ring ring(static_cast<std::size_t>(count(rng)));
+  for (auto& p : ring) p = Vector2d(coordinate(rng), coordinate(rng));
+  return ring;
+}
+
+// Small integer coordinates make touching, collinear and shared-vertex cases common, and keep every
+// orientation test exact.
+TEST(Geometry, CrossingTestMatchesBruteForceOnRandomPolygons) {
+  std::mt19937 rng(7);
+  int meets = 0, simple = 0;
+  for (int trial = 0; trial < 40000; ++trial) {
+    Region region{random_ring(rng, 6, 9), {}};
+    if (trial % 2) region.holes.push_back(random_ring(rng, 6, 5));
+    if (trial % 4 == 3) region.holes.push_back(random_ring(rng, 6, 4));
+    const std::string said = verdict(region);
+    if (said == "other") continue;
+    const bool brute = meets_by_brute_force(region);
+    ASSERT_EQ(said == "meets", brute) << "trial " << trial << ": validate says " << said;
+    (brute ? meets : simple) += 1;
+  }
+  EXPECT_GT(meets, 5000);
+  EXPECT_GT(simple, 1000);
+}
+
+// Star-shaped rings (vertices sorted by angle: simple) with two vertices swapped now and then.
+TEST(Geometry, CrossingTestMatchesBruteForceOnRandomFloatPolygons) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI), radius(0.2, 1.0);
+  std::uniform_int_distribution<int> count(3, 60);
+  int meets = 0, simple = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::vector<double> angles(static_cast<std::size_t>(count(rng)));
+    for (double& a : angles) a = angle(rng);
+    std::sort(angles.begin(), angles.end());
+    Ring ring;
+    for (double a : angles) ring.push_back(radius(rng) * Vector2d(std::cos(a), std::sin(a)));
+    if (trial % 2) std::swap(ring[0], ring[ring.size() / 2]);
+    const std::string said = verdict(Region{ring, {}});
+    if (said == "other") continue;
+    const bool brute = meets_by_brute_force(Region{ring, {}});
+    ASSERT_EQ(said == "meets", brute) << "trial " << trial;
+    (brute ? meets : simple) += 1;
+  }
+  EXPECT_GT(meets, 1000);
+  EXPECT_GT(simple, 1000);
+}
+
+Ring circle(Vector2d c, double r, int n) {
+  Ring ring;
+  for (int k = 0; k < n; ++k) ring.push_back(c + r * Vector2d(std::cos(2 * M_PI * k / n), std::sin(2 * M_PI * k / n)));
+  return ring;
+}
+
+// The largest region the limits allow: an outer ring and 16 holes of 1024 vertices each (17 408
+// edges, 1.5e8 pairs by brute force). Loose bound, to catch a return to testing every pair.
+TEST(Geometry, TheLargestRegionAllowedIsCheckedQuickly) {
+  Region region{circle({0, 0}, 100, limits::kMaxVertices), {}};
+  for (int h = 0; h < limits::kMaxHoles; ++h)
+    region.holes.push_back(circle({-60 + 40 * (h % 4), -60 + 40 * (h / 4)}, 15, limits::kMaxVertices));
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_NO_THROW(validate(region));
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("validate: %zu edges in %.1f ms\n", (region.holes.size() + 1) * region.outer.size(), ms);
+  EXPECT_LT(ms, 500.0);
+}
+
+TEST(Geometry, RefusesRingsBeyondTheLimits) {
+  expect_rejected(Region{circle({0, 0}, 1, limits::kMaxVertices + 1), {}},
+                  "1025 vertices, more than the limit of 1024");
+  Region many{box(0, 0, 100, 10), {}};
+  for (int h = 0; h <= limits::kMaxHoles; ++h) many.holes.push_back(box(1 + 5 * h, 1, 3 + 5 * h, 3));
+  expect_rejected(many, "17 holes, more than the limit of 16");
+  expect_rejected(Region{{{0, 0}, {2e6, 0}, {0, 1}}, {}}, "vertex 1.x = 2e+06 shape units is outside ±1e+06");
+  expect_rejected(Region{box(0, 0, 1, 1e-9), {}}, "a sliver");
+  EXPECT_NO_THROW(validate(Region{box(0, 0, 1, 1e-3), {}}));  // 1000 : 1 is a shape still
 }
 
 }  // namespace
