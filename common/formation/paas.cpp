@@ -1,6 +1,7 @@
 #include "formation/paas.hpp"
 
 #include "formation/assignment.hpp"
+#include "limits/limits.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -199,6 +200,33 @@ Assignment solve_paas(const Shape& shape, const std::vector<int>& agents, const 
 
 Paas::Paas(Shape shape, FormationParams params) : shape_(std::move(shape)), params_(std::move(params)) {}
 
+void Paas::check(const SwarmEvent& event) const {
+  const bool join = event.kind == SwarmEvent::Kind::Join;
+  if (event.agents.size() > static_cast<std::size_t>(limits::kMaxEventAgents))
+    throw FormationError(limits::too_many(double(event.agents.size()), limits::kMaxEventAgents, "agents"));
+  check_ids(event.agents);
+  for (int id : event.agents)
+    if (id > limits::kMaxAgentId)
+      throw FormationError("agent id " + std::to_string(id) + " is above the limit of " +
+                           std::to_string(limits::kMaxAgentId));
+  if (!join) return;
+  if (event.positions.size() != event.agents.size())
+    throw FormationError(std::to_string(event.agents.size()) + " agents but " + std::to_string(event.positions.size()) +
+                         " positions");
+  std::size_t members = agents_.size();
+  for (std::size_t i = 0; i < event.agents.size(); ++i) {
+    const std::string name = "position of agent " + std::to_string(event.agents[i]);
+    if (!event.positions[i].allFinite()) throw FormationError(name + " is not finite");
+    for (int axis = 0; axis < 3; ++axis)
+      if (!limits::within(event.positions[i][axis], limits::kMaxCoordinate))
+        throw FormationError(
+            limits::outside(name + "." + "xyz"[axis], event.positions[i][axis], limits::kMaxCoordinate));
+    members += agents_.count(event.agents[i]) == 0;
+  }
+  if (members > static_cast<std::size_t>(limits::kMaxAgents))
+    throw FormationError("the swarm would have " + limits::too_many(double(members), limits::kMaxAgents, "agents"));
+}
+
 bool Paas::apply(const SwarmEvent& event) {
   const bool join = event.kind == SwarmEvent::Kind::Join;
   const std::string what = "paas: event " + std::to_string(event.id) + " (" + (join ? "join" : "leave") + ")";
@@ -208,15 +236,10 @@ bool Paas::apply(const SwarmEvent& event) {
   }
   last_event_id_ = event.id;
   try {
-    check_ids(event.agents);
-    if (join && event.positions.size() != event.agents.size())
-      throw FormationError(std::to_string(event.agents.size()) + " agents but " +
-                           std::to_string(event.positions.size()) + " positions");
-    for (std::size_t i = 0; join && i < event.agents.size(); ++i)
-      if (!event.positions[i].allFinite())
-        throw FormationError("position of agent " + std::to_string(event.agents[i]) + " is not finite");
+    check(event);
   } catch (const FormationError& e) {
-    spdlog::warn("{}: rejected, nothing changed: {}", what, e.what());
+    ++refused_;
+    spdlog::warn("{}: refused, nothing changed: {}", what, e.what());
     return false;
   }
   std::vector<int> changed, ignored;
@@ -242,6 +265,9 @@ bool Paas::apply(const SwarmEvent& event) {
 
 void Paas::set_shape(Shape shape, double width) {
   if (!(width >= 0.0) || !std::isfinite(width)) throw FormationError("desired width must be >= 0");
+  if (width > limits::kMaxWidth)
+    throw FormationError("desired width " + limits::number(width) + " m is above the limit of " +
+                         limits::number(limits::kMaxWidth) + " m");
   spdlog::info("paas: shape '{}' -> '{}' ({} layers, width {} m)", shape_.name(), shape.name(), shape.layers().size(),
                width);
   shape_ = std::move(shape);

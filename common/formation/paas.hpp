@@ -128,8 +128,12 @@ class Paas {
   explicit Paas(Shape shape, FormationParams params = {});
 
   // Applies the event once, in the order given. Returns whether the agent set changed. Already
-  // present joiners, unknown leavers and repeated event ids change nothing and are logged; a
-  // malformed event (NaN position, size mismatch, negative or repeated id) is rejected whole.
+  // present joiners, unknown leavers and repeated event ids change nothing and are logged. An event
+  // that is malformed or beyond the limits (limits/limits.hpp: an id out of range or repeated, a
+  // position not finite or beyond the coordinate limit, a size mismatch, a JOIN that would make the
+  // swarm larger than the agent limit) is refused whole, logged with the reason and counted
+  // (refused()): it never enters the agent set, where it would fail every later recompute and with
+  // it every later LEAVE.
   bool apply(const SwarmEvent& event);
   // Takes effect at the next recompute(); width as in FormationParams.
   void set_shape(Shape shape, double width);
@@ -145,13 +149,17 @@ class Paas {
   const std::optional<Assignment>& assignment() const { return assignment_; }
   std::vector<int> agents() const;  // sorted ids
   const Shape& shape() const { return shape_; }
+  std::size_t refused() const { return refused_; }  // events refused by apply()
 
  private:
+  void check(const SwarmEvent& event) const;  // throws FormationError: why the event is refused
+
   Shape shape_;
   FormationParams params_;
   std::map<int, Eigen::Vector3d> agents_;  // id -> last known position
   std::set<std::uint64_t> applied_;        // event ids seen
   std::uint64_t last_event_id_ = 0;
+  std::size_t refused_ = 0;
   std::optional<Assignment> assignment_;
 };
 
