@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include "limits/limits.hpp"
+
 #include "AgentTrajectory.h"
 #include "DvsTrajectory.h"
 #include "FormationAssignment.h"
@@ -16,6 +18,8 @@
 namespace dg::msgs {
 
 namespace {
+
+static_assert(msg::MAX_AGENT_ID == limits::kMaxAgentId, "the wire's id bound is the limits table's");
 
 // Collects the first problem found; later checks are skipped once one failed.
 class Check {
@@ -31,12 +35,28 @@ class Check {
     finite(v.y(), name + ".y");
     finite(v.z(), name + ".z");
   }
+  // Finite and within the coordinate limit, which a reader knows without the mission's own box.
+  void coordinate(double v, const std::string& name, double bound, const std::string& unit = "m") {
+    finite(v, name);
+    require(limits::within(v, bound), limits::outside(name, v, bound, unit));
+  }
+  void position(const msg::Vec3& v, const std::string& name, double bound = limits::kMaxCoordinate) {
+    coordinate(v.x(), name + ".x", bound);
+    coordinate(v.y(), name + ".y", bound);
+    coordinate(v.z(), name + ".z", bound);
+  }
+  void at_most(double v, double bound, const std::string& name) {
+    require(v <= bound, name + " = " + limits::number(v) + " is above the limit of " + limits::number(bound));
+  }
+  void count(std::size_t n, int bound, const std::string& what) {
+    require(n <= static_cast<std::size_t>(bound), limits::too_many(double(n), bound, what));
+  }
   void agent_id(int id, const std::string& name) {
-    require(id >= 0 && id <= msg::MAX_AGENT_ID,
-            name + " = " + std::to_string(id) + " is outside [0, " + std::to_string(msg::MAX_AGENT_ID) + "]");
+    require(id >= 0 && id <= limits::kMaxAgentId,
+            name + " = " + std::to_string(id) + " is outside [0, " + std::to_string(limits::kMaxAgentId) + "]");
   }
   void header(const msg::Header& h) {
-    require(h.sender() >= msg::SENDER_MIN && h.sender() <= msg::MAX_AGENT_ID,
+    require(h.sender() >= msg::SENDER_MIN && h.sender() <= limits::kMaxAgentId,
             "header.sender = " + std::to_string(h.sender()) + " is not an agent or service id");
     require(h.seq() >= 1, "header.seq must start at 1");
   }
@@ -64,7 +84,7 @@ std::string validate(const msg::Odometry& m) {
   Check c;
   c.header(m.header());
   c.agent_id(m.agent(), "agent");
-  c.finite(m.position(), "position");
+  c.position(m.position(), "position");
   c.finite(m.velocity(), "velocity");
   c.finite(m.acceleration(), "acceleration");
   c.finite(m.yaw(), "yaw");
@@ -75,13 +95,14 @@ std::string validate(const msg::PointCloud& m) {
   Check c;
   c.header(m.header());
   c.agent_id(m.agent(), "agent");
-  c.finite(m.origin(), "origin");
+  c.position(m.origin(), "origin");
   c.require(m.points().size() <= static_cast<std::size_t>(msg::MAX_CLOUD_POINTS),
             std::to_string(m.points().size()) + " points, more than " + std::to_string(msg::MAX_CLOUD_POINTS));
   for (std::size_t i = 0; c.ok() && i < m.points().size(); ++i) {
     const auto& p = m.points()[i];
-    c.require(std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()),
-              "points[" + std::to_string(i) + "] is not finite");
+    const auto in = [](float v) { return limits::within(v, limits::kMaxCoordinate); };
+    c.require(in(p.x()) && in(p.y()) && in(p.z()), "points[" + std::to_string(i) + "] is not finite or outside ±" +
+                                                       limits::number(limits::kMaxCoordinate) + " m");
   }
   return c.reason();
 }
@@ -104,8 +125,8 @@ std::string validate(const msg::DvsTrajectory& m) {
 std::string validate(const msg::OccupancyMap& m) {
   Check c;
   c.header(m.header());
-  c.finite(m.min(), "min");
-  c.finite(m.max(), "max");
+  c.position(m.min(), "min", limits::kMaxWorldCoordinate);
+  c.position(m.max(), "max", limits::kMaxWorldCoordinate);
   c.require(m.min().x() < m.max().x() && m.min().y() < m.max().y() && m.min().z() < m.max().z(),
             "min must be below max on every axis");
   c.require(std::isfinite(m.resolution()) && m.resolution() > 0.0, "resolution must be finite and > 0");
@@ -119,7 +140,7 @@ std::string validate(const msg::SwarmEvent& m) {
   c.require(m.event_id() != 0, "event_id must not be 0");
   c.require(m.kind() == msg::JOIN || m.kind() == msg::LEAVE, "kind is neither JOIN nor LEAVE");
   c.require(!m.agents().empty(), "agents is empty");
-  c.require(m.agents().size() <= 256, "more than 256 agents");
+  c.count(m.agents().size(), limits::kMaxEventAgents, "agents");
   std::set<int> seen;
   for (std::size_t i = 0; c.ok() && i < m.agents().size(); ++i) {
     c.agent_id(m.agents()[i], "agents[" + std::to_string(i) + "]");
@@ -128,7 +149,7 @@ std::string validate(const msg::SwarmEvent& m) {
   if (m.kind() == msg::JOIN) {
     c.require(m.positions().size() == m.agents().size(), "JOIN needs one position per agent");
     for (std::size_t i = 0; c.ok() && i < m.positions().size(); ++i)
-      c.finite(m.positions()[i], "positions[" + std::to_string(i) + "]");
+      c.position(m.positions()[i], "positions[" + std::to_string(i) + "]");
   } else {
     c.require(m.positions().empty(), "LEAVE carries no positions");
   }
@@ -139,14 +160,17 @@ std::string validate(const msg::FormationShape& m) {
   Check c;
   c.header(m.header());
   c.require(!m.layers().empty(), "no layers");
-  c.require(m.layers().size() <= 32, "more than 32 layers");
+  c.count(m.layers().size(), limits::kMaxLayers, "layers");
   c.finite(m.width(), "width");
   c.require(!(m.width() < 0.0), "negative width");
+  c.at_most(m.width(), limits::kMaxWidth, "width");
   auto ring = [&c](const msg::Ring& r, const std::string& name) {
-    c.require(r.points().size() >= 3 && r.points().size() <= 1024, name + " needs 3 to 1024 points");
+    c.require(r.points().size() >= 3 && r.points().size() <= static_cast<std::size_t>(limits::kMaxVertices),
+              name + " needs 3 to " + std::to_string(limits::kMaxVertices) + " points");
     for (std::size_t i = 0; c.ok() && i < r.points().size(); ++i) {
-      c.finite(r.points()[i].x(), name + "[" + std::to_string(i) + "].x");
-      c.finite(r.points()[i].y(), name + "[" + std::to_string(i) + "].y");
+      const std::string point = name + "[" + std::to_string(i) + "]";
+      c.coordinate(r.points()[i].x(), point + ".x", limits::kMaxShapeCoordinate, "shape units");
+      c.coordinate(r.points()[i].y(), point + ".y", limits::kMaxShapeCoordinate, "shape units");
     }
   };
   for (std::size_t l = 0; c.ok() && l < m.layers().size(); ++l) {
@@ -154,7 +178,7 @@ std::string validate(const msg::FormationShape& m) {
     const std::string name = "layers[" + std::to_string(l) + "]";
     c.finite(layer.z(), name + ".z");
     ring(layer.outer(), name + ".outer");
-    c.require(layer.holes().size() <= 16, name + " has more than 16 holes");
+    c.count(layer.holes().size(), limits::kMaxHoles, name + " holes");
     for (std::size_t h = 0; c.ok() && h < layer.holes().size(); ++h)
       ring(layer.holes()[h], name + ".holes[" + std::to_string(h) + "]");
   }
@@ -167,14 +191,14 @@ std::string validate(const msg::FormationAssignment& m) {
   c.require(m.seq() >= 1, "seq must start at 1");
   for (double v : {m.r0(), m.r(), m.l_min(), m.l_s()})
     c.require(std::isfinite(v) && v > 0.0, "r0, r, l_min and l_s must be finite and > 0");
-  c.require(m.slots().size() <= 1024, "more than 1024 slots");
+  c.count(m.slots().size(), limits::kMaxAgents, "slots");
   std::set<int> seen;
   for (std::size_t i = 0; c.ok() && i < m.slots().size(); ++i) {
     const auto& s = m.slots()[i];
     const std::string name = "slots[" + std::to_string(i) + "]";
     c.agent_id(s.agent(), name + ".agent");
     c.require(seen.insert(s.agent()).second, "agent " + std::to_string(s.agent()) + " has two slots");
-    c.require(s.layer() >= 0 && s.layer() < 32, name + ".layer out of range");
+    c.require(s.layer() >= 0 && s.layer() < limits::kMaxLayers, name + ".layer out of range");
     c.finite(s.offset(), name + ".offset");
   }
   return c.reason();
@@ -183,9 +207,11 @@ std::string validate(const msg::FormationAssignment& m) {
 std::string validate(const msg::MissionGoal& m) {
   Check c;
   c.header(m.header());
-  c.finite(m.position(), "position");
+  c.position(m.position(), "position");
   c.require(std::isfinite(m.v_max()) && m.v_max() > 0.0, "v_max must be finite and > 0");
+  c.at_most(m.v_max(), limits::kMaxSpeed, "v_max");
   c.require(std::isfinite(m.a_max()) && m.a_max() > 0.0, "a_max must be finite and > 0");
+  c.at_most(m.a_max(), limits::kMaxAcceleration, "a_max");
   return c.reason();
 }
 

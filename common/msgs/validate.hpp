@@ -1,8 +1,11 @@
 #pragma once
 // Receive-side validation (design.md §3): every sample is checked before anyone acts on it. Each
 // function returns an empty string for a valid sample, else the reason it is rejected
-// ("points[12].x is not finite"). Bounds are those of the IDL; the numbers must be finite, sizes
-// must match, ids must be in range, durations positive.
+// ("points[12].x is not finite"). Bounds are those of the IDL and the limits table
+// (limits/limits.hpp): the numbers must be finite, sizes must match, ids, counts, speeds and
+// positions must be within the limits, durations positive. A reader knows no mission box, so a
+// position is checked against the coordinate limit (the largest world plus a margin); the scenario
+// loader checks the mission's own box.
 #include <string>
 
 #include "msgs/fwd.hpp"
