@@ -5,4 +5,4 @@ find_package(octomap REQUIRED)
 dg_add_library(dg_map
   SOURCES cloud.cpp distance_field.cpp local_map.cpp cloud_filter.cpp mapper.cpp occupancy_map.cpp path_search.cpp
   PUBLIC_LIBS Eigen3::Eigen
-  PRIVATE_LIBS pcl_common pcl_filters octomap spdlog::spdlog)
+  PRIVATE_LIBS dg_limits pcl_common pcl_filters octomap spdlog::spdlog)

@@ -7,12 +7,13 @@
 #include <sstream>
 #include <string>
 
+#include "limits/limits.hpp"
+
 namespace dg::map {
 namespace {
 
 constexpr const char* kFileHeader = "# Octomap OcTree binary file";
 constexpr unsigned kTreeDepth = 16;
-constexpr long kMaxCells = 1L << 24;
 
 [[noreturn]] void fail(const std::string& what) { throw MapDecodeError("occupancy map: " + what); }
 
@@ -89,10 +90,28 @@ void check_nodes(const std::vector<std::uint8_t>& bytes, const Header& h) {
 
 }  // namespace
 
+std::string grid_problem(const Eigen::AlignedBox3d& bounds, double resolution) {
+  if (!bounds.min().allFinite() || !bounds.max().allFinite() || (bounds.max() - bounds.min()).minCoeff() <= 0.0)
+    return "bounds must be finite with min < max on every axis";
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) return "resolution must be finite and > 0";
+  // The octree's keys span 2^16 voxels centred on 0.
+  const double reach = resolution * double(1 << (kTreeDepth - 1));
+  if (!(bounds.min().array() > -reach).all() || !(bounds.max().array() < reach).all())
+    return "bounds exceed the octree's extent of ±" + limits::number(reach) + " m at " + limits::number(resolution) +
+           " m voxels";
+  // A voxel more per axis than the box spans: the grid starts and ends on whole voxels.
+  const Eigen::Array3d voxels = ((bounds.max() - bounds.min()) / resolution).array().floor() + 2.0;
+  const std::string at = " voxels at " + limits::number(resolution) + " m";
+  if (voxels.maxCoeff() > limits::kMaxGridAxisCells)
+    return limits::too_many(voxels.maxCoeff(), limits::kMaxGridAxisCells, "voxels on an axis") + at;
+  if (voxels.prod() > double(limits::kMaxGridCells))
+    return limits::too_many(voxels.prod(), double(limits::kMaxGridCells), "voxels in all") + at;
+  return "";
+}
+
 OccupancyMap OccupancyMap::decode(const std::vector<std::uint8_t>& bytes, const Eigen::AlignedBox3d& bounds,
                                   double resolution, double max_distance) {
-  if (!bounds.min().allFinite() || !bounds.max().allFinite() || (bounds.max() - bounds.min()).minCoeff() <= 0.0)
-    fail("bounds must be finite with min < max on every axis");
+  if (const std::string why = grid_problem(bounds, resolution); !why.empty()) fail(why);
   if (!(max_distance > 0.0)) fail("max_distance must be > 0");
   const Header header = parse_header(bytes);
   if (!(std::abs(header.resolution - resolution) <= 1e-5 * resolution))
@@ -122,8 +141,6 @@ OccupancyMap OccupancyMap::decode(const std::vector<std::uint8_t>& bytes, const 
   }
   map.grid_.resolution = res;
   if ((map.grid_.size.array() < 2).any()) fail("bounds span fewer than 2 voxels on an axis");
-  if ((map.grid_.size.array() > 4096).any() || map.grid_.cells() > kMaxCells)
-    fail("bounds need more than 4096 voxels on an axis or 2^24 in all");
 
   map.cells_.assign(std::size_t(map.grid_.cells()), Occupancy::unknown);
   for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "map/distance_field.hpp"
@@ -19,13 +20,19 @@ struct MapDecodeError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Why the dense grid over `bounds` at `resolution` is refused, or "" when it is not: bounds not
+// finite, beyond the octree's extent, or more voxels than limits::kMaxGridAxisCells on an axis or
+// limits::kMaxGridCells in all (counted a voxel more per axis than the box spans, so never fewer
+// than decode() finds). The scenario loader asks it of a world before a mission flies.
+std::string grid_problem(const Eigen::AlignedBox3d& bounds, double resolution);
+
 class OccupancyMap {
  public:
   // `octree`, `bounds` and `resolution` as in msg::OccupancyMap. The bytes are checked before
   // OctoMap reads them (its reader trusts its input and recurses without limit on corrupt data).
   // Throws MapDecodeError naming the problem: not an OcTree binary, truncated or trailing data,
-  // a structure deeper than the octree, a resolution other than `resolution`, bad bounds, or a
-  // dense grid above 4096 cells on an axis or 2^24 in all.
+  // a structure deeper than the octree, a resolution other than `resolution`, or bounds that
+  // grid_problem refuses.
   static OccupancyMap decode(const std::vector<std::uint8_t>& octree, const Eigen::AlignedBox3d& bounds,
                              double resolution, double max_distance = 5.0);
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "limits/limits.hpp"
 #include "util/yaml.hpp"
 
 namespace dg::sim {
@@ -115,7 +116,8 @@ void add_obstacle(World& world, const util::Yaml& y) {
       f.min_gap = y.get<double>("min_gap", 0.0);
       if (y.has("keep_clear")) {
         const util::Yaml kc = y["keep_clear"];
-        for (std::size_t i = 0; i < kc.size(); ++i) f.keep_clear.push_back(vec3(kc.at(i)));
+        for (std::size_t i = 0, n = kc.size_at_most(limits::kMaxKeepClear, "keep_clear points"); i < n; ++i)
+          f.keep_clear.push_back(vec3(kc.at(i)));
       }
       world.add(f);
     } else {
@@ -131,6 +133,17 @@ void add_obstacle(World& world, const util::Yaml& y) {
 World::World(const Eigen::AlignedBox3d& bounds) : bounds_(bounds) {
   if (!finite(bounds.min()) || !finite(bounds.max()) || (bounds.max() - bounds.min()).minCoeff() <= 0.0)
     invalid("world bounds must be finite with min < max on every axis");
+  for (const Eigen::Vector3d& corner : {bounds.min(), bounds.max()})
+    for (int axis = 0; axis < 3; ++axis)
+      if (!limits::within(corner[axis], limits::kMaxWorldCoordinate))
+        invalid("world bounds: " +
+                limits::outside(std::string(1, "xyz"[axis]), corner[axis], limits::kMaxWorldCoordinate));
+}
+
+void World::make_room(std::size_t more) const {
+  const std::size_t total = boxes_.size() + cylinders_.size() + more;
+  if (total > static_cast<std::size_t>(limits::kMaxObstacles))
+    invalid("the world would hold " + limits::too_many(double(total), limits::kMaxObstacles, "obstacles"));
 }
 
 World World::from_yaml(const util::Yaml& y) {
@@ -145,7 +158,8 @@ World World::from_yaml(const util::Yaml& y) {
   }
   if (y.has("obstacles")) {
     const util::Yaml obs = y["obstacles"];
-    for (std::size_t i = 0; i < obs.size(); ++i) add_obstacle(*world, obs.at(i));
+    for (std::size_t i = 0, n = obs.size_at_most(limits::kMaxObstacles, "obstacles"); i < n; ++i)
+      add_obstacle(*world, obs.at(i));
   }
   return std::move(*world);
 }
@@ -153,6 +167,7 @@ World World::from_yaml(const util::Yaml& y) {
 void World::add(const Box& b) {
   if (!finite(b.min) || !finite(b.max) || (b.max - b.min).minCoeff() <= 0.0)
     invalid("box: min and max must be finite with min < max on every axis");
+  make_room(1);
   boxes_.push_back(b);
 }
 
@@ -161,6 +176,7 @@ void World::add(const Cylinder& c) {
     invalid("cylinder: non-finite value");
   if (c.radius <= 0.0) invalid("cylinder: radius must be > 0");
   if (c.z1 <= c.z0) invalid("cylinder: z must be [z0, z1] with z0 < z1");
+  make_room(1);
   cylinders_.push_back(c);
 }
 
@@ -173,6 +189,7 @@ void World::add(const GapWall& w) {
   const double y0 = w.center_y - 0.5 * w.width, y1 = w.center_y + 0.5 * w.width;
   if (y0 <= lo.y() || y1 >= hi.y()) invalid("gap_wall: the opening must lie inside the world's y extent");
   const double x0 = w.x - 0.5 * w.thickness, x1 = w.x + 0.5 * w.thickness;
+  make_room(2);
   add(Box{{x0, lo.y(), lo.z()}, {x1, y0, hi.z()}});
   add(Box{{x0, y1, lo.z()}, {x1, hi.y(), hi.z()}});
 }
@@ -187,8 +204,12 @@ void World::add(const Forest& f) {
   if ((f.region_max - f.region_min).minCoeff() <= 0.0)
     invalid("forest: region must be [[x, y], [x, y]] with min < max");
   if (f.min_gap < 0.0) invalid("forest: min_gap must be >= 0");
+  if (f.keep_clear.size() > static_cast<std::size_t>(limits::kMaxKeepClear))
+    invalid("forest: " + limits::too_many(double(f.keep_clear.size()), limits::kMaxKeepClear, "keep_clear points"));
   for (const auto& k : f.keep_clear)
     if (!k.allFinite() || k.z() < 0.0) invalid("forest: keep_clear entries are [x, y, r] with r >= 0");
+  // Each attempt tests the trees placed so far: bounded only with the count.
+  make_room(static_cast<std::size_t>(f.count));
 
   std::mt19937_64 rng(f.seed);
   std::vector<Cylinder> trees;

@@ -61,11 +61,14 @@ struct Forest {
 
 class World {
  public:
+  // Throws std::invalid_argument unless the bounds are finite, min < max, and within
+  // ±limits::kMaxWorldCoordinate.
   explicit World(const Eigen::AlignedBox3d& bounds);
   // Throws util::ConfigError naming the file, the key and the reason.
   static World from_yaml(const util::Yaml& world);
 
-  // Each add throws std::invalid_argument on degenerate or non-finite geometry.
+  // Each add throws std::invalid_argument on degenerate or non-finite geometry, or when the world
+  // would hold more than limits::kMaxObstacles boxes and cylinders (checked before a forest grows).
   void add(const Box& box);
   void add(const Cylinder& cylinder);
   void add(const GapWall& wall);
@@ -85,6 +88,7 @@ class World {
   const std::vector<Cylinder>& cylinders() const { return cylinders_; }
 
  private:
+  void make_room(std::size_t more) const;  // throws unless `more` obstacles fit the limit
   Eigen::AlignedBox3d bounds_;
   std::vector<Box> boxes_;
   std::vector<Cylinder> cylinders_;
