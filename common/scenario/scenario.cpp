@@ -1,5 +1,7 @@
 #include "scenario/scenario.hpp"
 
+#include "limits/limits.hpp"
+#include "map/occupancy_map.hpp"
 #include "util/yaml.hpp"
 
 #include <algorithm>
@@ -34,6 +36,13 @@ double positive(const util::Yaml& y) {
   return v;
 }
 
+// In (0, bound], the bound one of limits/limits.hpp.
+double positive_at_most(const util::Yaml& y, double bound) {
+  const double v = positive(y);
+  if (v > bound) y.fail(num(v) + " is above the limit of " + num(bound));
+  return v;
+}
+
 std::string describe(const Eigen::Vector3d& p) {
   std::ostringstream s;
   s << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
@@ -45,10 +54,12 @@ bool is_builtin(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-formation::FormationParams params_for(const formation::FormationParams& paas, double r_agent, double h) {
+formation::FormationParams params_for(const formation::FormationParams& paas, double r_agent, double h,
+                                      double width = 0.0) {
   formation::FormationParams p = paas;
   p.r_agent = r_agent;
   p.h = h;
+  p.width = width;
   return p;
 }
 
@@ -81,9 +92,10 @@ AgentSpec parse_agents(const util::Yaml& y) {
   AgentSpec a;
   a.count = y["count"].as<int>();
   if (a.count < 1) y["count"].fail("must be >= 1, got " + std::to_string(a.count));
+  if (a.count > limits::kMaxAgents) y["count"].fail(limits::too_many(a.count, limits::kMaxAgents, "agents"));
   a.radius = positive(y["radius"]);
-  a.v_max = positive(y["v_max"]);
-  a.a_max = positive(y["a_max"]);
+  a.v_max = positive_at_most(y["v_max"], limits::kMaxSpeed);
+  a.a_max = positive_at_most(y["a_max"], limits::kMaxAcceleration);
   return a;
 }
 
@@ -94,7 +106,7 @@ std::vector<Eigen::Vector3d> start_positions(const util::Yaml& y, const AgentSpe
   const Eigen::Vector3d center = vec3(y["center"]);
   const util::Yaml shape_key = y["formation"];
   const formation::Shape shape = shape_at(shape_key, shape_key.as<std::string>(), base_dir);
-  const double width = positive(y["width"]);
+  const double width = positive_at_most(y["width"], limits::kMaxWidth);
   formation::Formation f;
   try {
     f = formation::make_formation(shape, agents.count, params);
@@ -121,11 +133,32 @@ void check_start(const util::Yaml& start_key, const sim::World& world, const std
   }
 }
 
+// PAAS can form the shape for every agent count the mission reaches (a shape fine at one count may
+// be too thin for another, or two of its layers closer than l_s may put two slots on one spot), so
+// no event fails only in flight. Each count is solved once.
+class Formable {
+ public:
+  Formable(const formation::Shape& shape, const formation::FormationParams& params) : shape_(shape), params_(params) {}
+  void require(const util::Yaml& key, std::size_t n) {
+    if (!checked_.insert(n).second) return;
+    try {
+      formation::make_formation(shape_, static_cast<int>(n), params_);
+    } catch (const formation::FormationError& e) {
+      key.fail("the formation shape cannot be formed by " + std::to_string(n) + " agents: " + e.what());
+    }
+  }
+
+ private:
+  const formation::Shape& shape_;
+  formation::FormationParams params_;
+  std::set<std::size_t> checked_;
+};
+
 // Parses, orders and replays the events against the agent set.
-std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std::size_t layers, double time_limit,
+std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, Formable& formable, double time_limit,
                                      const sim::World& world, double radius, double l_s) {
   std::vector<double> times;
-  for (std::size_t i = 0; i < y.size(); ++i) {
+  for (std::size_t i = 0, n = y.size_at_most(limits::kMaxEvents, "events"); i < n; ++i) {
     const util::Yaml e = y.at(i);
     e.only_keys({"t", "join", "leave"});
     const double t = e["t"].as<double>();
@@ -148,13 +181,14 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
     te.event.reason = kReasonScenario;
     if (key.has("join")) {
       const util::Yaml join = key["join"];
-      if (join.size() == 0) join.fail("empty join list");
+      if (join.size_at_most(limits::kMaxEventAgents, "agents") == 0) join.fail("empty join list");
       te.event.kind = formation::SwarmEvent::Kind::Join;
       for (std::size_t k = 0; k < join.size(); ++k) {
         const util::Yaml j = join.at(k);
         j.only_keys({"id", "at"});
         const int id = j["id"].as<int>();
-        if (id < 0) j["id"].fail("agent ids are >= 0");
+        if (id < 0 || id > limits::kMaxAgentId)
+          j["id"].fail("agent ids are 0 to " + std::to_string(limits::kMaxAgentId) + ", got " + std::to_string(id));
         if (!present.insert(id).second)
           j["id"].fail("agent " + std::to_string(id) + " is already in the swarm at t = " + num(te.t));
         const Eigen::Vector3d at = vec3(j["at"]);
@@ -165,9 +199,12 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
         te.event.agents.push_back(id);
         te.event.positions.push_back(at);
       }
+      if (present.size() > static_cast<std::size_t>(limits::kMaxAgents))
+        join.fail("the swarm would have " + limits::too_many(double(present.size()), limits::kMaxAgents, "agents"));
+      formable.require(join, present.size());
     } else {
       const util::Yaml leave = key["leave"];
-      if (leave.size() == 0) leave.fail("empty leave list");
+      if (leave.size_at_most(limits::kMaxEventAgents, "agents") == 0) leave.fail("empty leave list");
       te.event.kind = formation::SwarmEvent::Kind::Leave;
       for (std::size_t k = 0; k < leave.size(); ++k) {
         const int id = leave.at(k).as<int>();
@@ -175,9 +212,7 @@ std::vector<TimedEvent> parse_events(const util::Yaml& y, int initial_count, std
           leave.at(k).fail("agent " + std::to_string(id) + " is not in the swarm at t = " + num(te.t));
         te.event.agents.push_back(id);
       }
-      if (present.size() < layers)
-        leave.fail("leaves " + std::to_string(present.size()) + " agents, fewer than the " + std::to_string(layers) +
-                   " layers of the formation shape");
+      formable.require(leave, present.size());
     }
     events.push_back(std::move(te));
   }
@@ -200,9 +235,7 @@ std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& for
 }
 
 formation::FormationParams Scenario::formation_params() const {
-  formation::FormationParams p = params_for(params.paas, agents.radius, h);
-  p.width = width;
-  return p;
+  return params_for(params.paas, agents.radius, h, width);
 }
 
 std::vector<int> Scenario::ids() const {
@@ -255,29 +288,31 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
   formation::Shape shape = shape_at(shape_key, shape_name, base_dir);
   const double h = form.get<double>("h", kDefaultSafetyFactor);
   if (!(h >= 1.0)) form["h"].fail("the safety factor must be >= 1");
-  const double width = form.has("width") ? positive(form["width"]) : 0.0;
+  const double width = form.has("width") ? positive_at_most(form["width"], limits::kMaxWidth) : 0.0;
 
-  const util::Yaml limits = doc["limits"];
-  limits.only_keys({"time"});
-  const double time_limit = positive(limits["time"]);
+  const util::Yaml limits_key = doc["limits"];
+  limits_key.only_keys({"time"});
+  const double time_limit = positive_at_most(limits_key["time"], limits::kMaxMissionTime);
 
   sim::World world = sim::World::from_yaml(doc["world"]);
+  // The swarm map's dense grid over the box (dg-guidance and the runner plan on it).
+  if (const std::string why = map::grid_problem(world.bounds(), params.map_resolution); !why.empty())
+    doc["world"]["bounds"].fail("the swarm map's grid (map.resolution " + num(params.map_resolution) + " m): " + why);
 
   const util::Yaml start_key = agents_key["start"];
   std::vector<Eigen::Vector3d> start =
       start_positions(start_key, agents, params_for(params.paas, agents.radius, h), base_dir);
   check_start(start_key, world, start, agents.radius, 2.0 * h * agents.radius);
-  if (static_cast<std::size_t>(agents.count) < shape.layers().size())
-    agents_key["count"].fail("fewer agents than the " + std::to_string(shape.layers().size()) +
-                             " layers of the formation shape");
+  Formable formable(shape, params_for(params.paas, agents.radius, h, width));
+  formable.require(agents_key["count"], static_cast<std::size_t>(agents.count));
 
   const Eigen::Vector3d goal = vec3(doc["goal"]);
   require_free(doc["goal"], world, goal, agents.radius, "the goal");
 
   std::vector<TimedEvent> events;
   if (doc.has("events"))
-    events = parse_events(doc["events"], agents.count, shape.layers().size(), time_limit, world, agents.radius,
-                          2.0 * h * agents.radius);
+    events =
+        parse_events(doc["events"], agents.count, formable, time_limit, world, agents.radius, 2.0 * h * agents.radius);
 
   return Scenario{name,
                   doc.file(),

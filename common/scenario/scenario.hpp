@@ -10,9 +10,13 @@
 //   - start.formation is a built-in shape name or a shape file; formation.shape_file and file names
 //     in start.formation are relative to the scenario file's directory.
 //   - events are sorted by t (stable, so same-time events keep file order) and replayed against the
-//     agent set: a join of a present id, a leave of an absent id, or a set smaller than the shape's
-//     layer count is an error at that event's key. Event ids (SwarmEvent::id) are 1, 2, ... in
-//     timeline order.
+//     agent set: a join of a present id, a leave of an absent id, or a set PAAS cannot form the
+//     shape for (fewer agents than layers, or a shape too thin for the count) is an error at that
+//     event's key; so is the start count. Event ids (SwarmEvent::id) are 1, 2, ... in timeline order.
+//   - limits (limits/limits.hpp, design.md §6.5), each checked before anything is built from the
+//     value: agent count and ids, v_max, a_max, widths, the time limit, the number of events and of
+//     agents per event, the world's bounds (and the swarm map's grid over them at map.resolution),
+//     obstacles and the formation shape's.
 //   - safety: start slots and join positions must be clear of obstacles by more than the agent
 //     radius and inside the bounds; start slots must be at least l_s = 2·h·r_a apart (closer than
 //     that the planner starts in violation of its own spacing); the goal must be inside the bounds
