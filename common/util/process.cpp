@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "limits/limits.hpp"
+
 extern char** environ;
 
 namespace dg::util {
@@ -33,17 +35,30 @@ void add_params_option(CLI::App& app, std::string& file) {
   app.add_option("--params", file, "parameter file whose keys override the shipped defaults (docs/design.md §6.4)");
 }
 
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  return std::nullopt;
+}
+
 void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& what) {
   auto* one = app.add_option_function<int>(
                      "--id", [&ids](int id) { ids = {id}; }, "the drone this process " + what)
-                  ->check(CLI::NonNegativeNumber);
+                  ->check(CLI::Range(0, limits::kMaxAgentId));
   auto* many = app.add_option_function<std::string>(
       "--ids",
       [&ids](const std::string& range) {
         int a = 0, b = -1;
         char end = 0;
-        if (std::sscanf(range.c_str(), "%d-%d%c", &a, &b, &end) != 2 || a < 0 || b < a)
-          throw CLI::ValidationError("--ids", "'" + range + "': expected A-B with 0 <= A <= B");
+        if (std::sscanf(range.c_str(), "%d-%d%c", &a, &b, &end) != 2 || a < 0 || b < a || b > limits::kMaxAgentId)
+          throw CLI::ValidationError(
+              "--ids", "'" + range + "': expected A-B with 0 <= A <= B <= " + std::to_string(limits::kMaxAgentId));
+        if (b - a + 1 > limits::kMaxAgents)
+          throw CLI::ValidationError("--ids",
+                                     "'" + range + "': " + limits::too_many(b - a + 1, limits::kMaxAgents, "drones"));
         ids.clear();
         for (int i = a; i <= b; ++i) ids.push_back(i);
       },

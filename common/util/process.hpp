@@ -3,6 +3,7 @@
 // an orderly stop on SIGINT/SIGTERM (the main loop polls `running()` and tears down its DDS entities).
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,12 @@ struct ProcessOptions {
 
 // Adds --log-level to `app`.
 void add_process_options(CLI::App& app, ProcessOptions& options);
+// Parses the command line: nothing to go on with, else the exit code: 0 after --help, 2 for a bad
+// command line (the message, naming the option, printed as CLI11 prints it).
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 // Adds `--id N` and `--ids A-B` (one or the other) for the drones a process serves, into `ids` in
-// increasing order; `what` says what it does with them. Bad values are parse errors.
+// increasing order; `what` says what it does with them. Ids beyond limits::kMaxAgentId, and more
+// than limits::kMaxAgents drones, are parse errors.
 void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& what);
 
 // Adds --params FILE: a parameter file over the shipped defaults (params/params.hpp) into `file`.

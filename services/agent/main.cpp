@@ -3,6 +3,7 @@
 
 #include <optional>
 
+#include "limits/limits.hpp"
 #include "agent/agent_node.hpp"
 #include "params/params.hpp"
 #include "util/process.hpp"
@@ -19,8 +20,14 @@ int main(int argc, char** argv) {
   double r_a = 0.2, v_max = 2.0, a_max = 7.0;
   std::optional<double> ground_z, lead_s;
   app.add_option("--r-agent", r_a, "drone radius r_a, m")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--v-max", v_max, "speed limit, m/s")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--a-max", a_max, "acceleration limit, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--v-max", v_max, "speed limit, m/s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.0, dg::limits::kMaxSpeed));
+  app.add_option("--a-max", a_max, "acceleration limit, m/s^2")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.0, dg::limits::kMaxAcceleration));
   app.add_option("--ground-z", ground_z,
                  "height of a known flat ground, m: its returns stay out of the local map and plans keep above it "
                  "(default: the ground is mapped like any obstacle)");
@@ -29,7 +36,7 @@ int main(int argc, char** argv) {
          "s (mission time) a plan starts ahead of now, instead of the parameter file's agent.lead_s: its "
          "solve and its way to the other drones and the vehicle must fit in it (dg-launch adds the link's delay)")
       ->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   if (options.ids.empty()) {
     std::fprintf(stderr, "dg-agent: give --id N or --ids A-B\n");
     return 2;

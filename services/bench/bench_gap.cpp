@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "limits/limits.hpp"
 #include "gap.hpp"
 #include "output.hpp"
 #include "util/process.hpp"
@@ -65,13 +66,13 @@ int bench_gap(int argc, char** argv) {
   app.add_option("--json", json_path, "write one record per width and method here");
   app.add_option("--out", setup.out_dir, "keep every mission's run folder in DIR/METHOD-SCENARIO (for dg-report)");
   app.add_option("--jobs", setup.jobs, "missions flown at once, one thread each")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, limits::kMaxThreads))
       ->capture_default_str();
   app.add_option("--seed", setup.seed, "seed of the trials (jitter, gap offset, wall thickness, sensor noise)")
       ->capture_default_str();
   std::string params_file;
   util::add_params_option(app, params_file);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   setup.params = params::load(params::defaults(), params_file);
   setup.methods.clear();
   for (const std::string& m : methods) setup.methods.push_back(*gapbench::parse_method(m));

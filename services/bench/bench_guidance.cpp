@@ -25,6 +25,7 @@
 #include "guidance/guidance.hpp"
 #include "params/params.hpp"
 #include "sim/world.hpp"
+#include "util/process.hpp"
 
 using namespace dg;
 
@@ -127,7 +128,7 @@ int bench_guidance(int argc, char** argv) {
   int max_cycles = 250;
   app.add_option("--json", json_path, "write the results as JSON to this file");
   app.add_option("--cycles", max_cycles, "most planning cycles per flight")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
 
   const double clearance = params::defaults().guidance.r_agent + params::defaults().guidance.margin;
   std::printf(

@@ -21,6 +21,7 @@
 #include "params/params.hpp"
 #include "planner/agent.hpp"
 #include "sim/lidar.hpp"
+#include "util/process.hpp"
 
 namespace {
 
@@ -243,7 +244,7 @@ int bench_map(int argc, char** argv) {
   double seconds = 10.0;
   app.add_option("--json", json_path, "write the results as JSON to this file");
   app.add_option("--seconds", seconds, "simulated flight time per measurement, s")->check(CLI::Range(1.0, 60.0));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
 
   const dg::sim::World world = bench_world();
   const EsdfRun esdf = run_esdf(world, seconds);

@@ -16,6 +16,7 @@
 #include "traj/minco.hpp"
 #include "traj/objective.hpp"
 #include "traj/penalty.hpp"
+#include "util/process.hpp"
 
 namespace {
 
@@ -108,7 +109,7 @@ int bench_minco(int argc, char** argv) {
   int repeats = 51;
   app.add_option("--json", json_path, "write the results as JSON to this file");
   app.add_option("--repeats", repeats, "repeats per measurement (median is reported)")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
 
   nlohmann::json out;
   double us10 = 0.0, us500 = 0.0;

@@ -76,7 +76,7 @@ int bench_missions(int argc, char** argv) {
   app.add_option("--json", json_path, "write the metrics of every run here");
   std::string params_file;
   util::add_params_option(app, params_file);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 
   std::printf("%-24s %-7s %-9s %6s %7s %6s  %-38s %-8s %-16s %8s %8s\n", "scenario", "success", "collide", "clear",

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "limits/limits.hpp"
 #include "output.hpp"
 
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <random>
 
 #include "formation/paas.hpp"
+#include "util/process.hpp"
 
 using namespace dg::formation;
 
@@ -98,13 +100,16 @@ int bench_paas(int argc, char** argv) {
   std::string json_path;
   FormationParams params;
   app.add_option("--shapes", shapes, "built-in names or YAML files")->delimiter(',')->capture_default_str();
-  app.add_option("--n", counts, "agent counts")->delimiter(',')->capture_default_str();
+  app.add_option("--n", counts, "agent counts")
+      ->delimiter(',')
+      ->check(CLI::Range(1, dg::limits::kMaxAgents))
+      ->capture_default_str();
   app.add_option("--repeat", repeat, "runs per case (different random positions)")->capture_default_str();
   app.add_option("--r-agent", params.r_agent, "agent radius r_a, m")->capture_default_str();
   app.add_option("--h", params.h, "spacing factor h >= 1")->capture_default_str();
   app.add_option("--d-z", d_z, "layer spacing of sliced solids, m")->capture_default_str();
   app.add_option("--json", json_path, "write the cases as JSON");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   if (repeat < 1) {
     std::fprintf(stderr, "dg-bench paas: --repeat must be >= 1\n");
     return 2;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <thread>
 
+#include "limits/limits.hpp"
 #include "FormationShape.h"
 #include "MissionGoal.h"
 #include "SwarmEvent.h"
@@ -123,23 +124,32 @@ int main(int argc, char** argv) {
   std::vector<std::vector<double>> at;
   std::string reason = "dg-ctl";
   auto* join = app.add_subcommand("join", "agents join the formation, hovering where they are");
-  join->add_option("--id", ids, "agent id (repeat for several)")->required();
+  const auto id_range = CLI::Range(0, limits::kMaxAgentId);
+  const auto coordinate_range = CLI::Range(-limits::kMaxCoordinate, limits::kMaxCoordinate);
+  join->add_option("--id", ids, "agent id (repeat for several)")->required()->check(id_range);
   join->add_option("--at", at, "x,y,z position of each joining agent, m (one per --id)")
       ->required()
       ->delimiter(',')
-      ->expected(1, 256);
+      ->expected(1, limits::kMaxEventAgents)
+      ->check(coordinate_range);
   join->add_option("--reason", reason, "why, for the log");
 
   auto* leave = app.add_subcommand("leave", "agents leave the formation");
-  leave->add_option("--id", ids, "agent id (repeat for several)")->required();
+  leave->add_option("--id", ids, "agent id (repeat for several)")->required()->check(id_range);
   leave->add_option("--reason", reason, "why, for the log");
 
   std::vector<double> goal_xyz;
   double v_max = 2.0, a_max = 7.0;
   auto* goal = app.add_subcommand("goal", "set the mission goal of the formation's centroid");
-  goal->add_option("position", goal_xyz, "x,y,z, m")->required()->delimiter(',')->expected(3);
-  goal->add_option("--v-max", v_max, "speed limit, m/s")->capture_default_str()->check(CLI::PositiveNumber);
-  goal->add_option("--a-max", a_max, "acceleration limit, m/s^2")->capture_default_str()->check(CLI::PositiveNumber);
+  goal->add_option("position", goal_xyz, "x,y,z, m")->required()->delimiter(',')->expected(3)->check(coordinate_range);
+  goal->add_option("--v-max", v_max, "speed limit, m/s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.0, limits::kMaxSpeed));
+  goal->add_option("--a-max", a_max, "acceleration limit, m/s^2")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(0.0, limits::kMaxAcceleration));
 
   std::string shape_file;
   double d_z = formation::kDefaultLayerSpacing;
@@ -149,7 +159,7 @@ int main(int argc, char** argv) {
   double width = 0.0;
   shape->add_option("--width", width, "desired y-extent of the formation, m (0: the smallest safe scale)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, limits::kMaxWidth));
 
   std::string scenario_file;
   auto* start = app.add_subcommand("start", "play a scenario: start JOIN, goal, then its events on time");
@@ -165,7 +175,7 @@ int main(int argc, char** argv) {
 
   auto* list = app.add_subcommand("topics", "list the topics with their types and QoS");
 
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   try {
     util::init_process("dg-ctl", process);
     if (*list) {

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   app.add_option(
       "--delivery", options.delivery_out,
       "at exit, write how the agents' trajectories arrived here (received, lost, latency, stalls; JSON) to this file");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-guidance", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.params = p.guidance;

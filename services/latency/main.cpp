@@ -84,11 +84,7 @@ int main(int argc, char** argv) {
   app.add_flag("--external-echo", external_echo,
                "do not start an echo peer; use the one already on the domain (e.g. on another host)");
   app.add_option("--parent-pid", parent_pid, "echo: exit when this process is gone")->group("");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // every bad command line exits 2, as a bad --points does
-  }
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
 
   if (echo)
     return util::run_main("dg-latency-echo", process, [&] { return latency::echo(qos == "default", parent_pid); });

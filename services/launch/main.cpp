@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "limits/limits.hpp"
 #include "dds/node.hpp"
 #include "launch/plan.hpp"
 #include "launch/run.hpp"
@@ -151,7 +152,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "run folder (default run/<scenario>-<date>-<time>)");
   app.add_option("--agents-per-host", o.agents_per_host,
                  "drones per dg-agent process (default: 1, or as many as keep the agent processes at 6)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, limits::kMaxAgents));
   app.add_option("--time-scale", o.time_scale, "mission seconds per wall second, in (0, 1] (default: the scenario's)")
       ->check(CLI::Range(1e-3, 1.0));
   app.add_option("--fault", o.faults,
@@ -161,12 +162,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain (default: $DG_DOMAIN, else a free one in 1..99)")
       ->check(CLI::Range(0, 232));
   util::add_params_option(app, o.params_file);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   try {
     util::init_process("dg-launch", o.process);
     return run(o);

@@ -1,6 +1,7 @@
 // dg-mapper: aggregates the outline agents' FoV clouds into the swarm's OctoMap (paper II-C).
 #include <CLI/CLI.hpp>
 
+#include "limits/limits.hpp"
 #include "params/params.hpp"
 #include "mapper/mapper_node.hpp"
 #include "sim/world.hpp"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   app.add_option("--bounds", bounds, "mapped box xmin,ymin,zmin,xmax,ymax,zmax, m")
       ->delimiter(',')
       ->expected(6)
+      ->check(CLI::Range(-dg::limits::kMaxWorldCoordinate, dg::limits::kMaxWorldCoordinate))
       ->capture_default_str();
   std::string scenario;
   app.add_option("--scenario", scenario, "take the bounds from this scenario's world (instead of --bounds)");
@@ -23,7 +25,7 @@ int main(int argc, char** argv) {
   dg::util::add_params_option(app, params_file);
   app.add_option("--delivery", options.delivery_out,
                  "at exit, write how the clouds arrived here (received, lost, latency, stalls; JSON) to this file");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   options.map.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(bounds[0], bounds[1], bounds[2]),
                                            Eigen::Vector3d(bounds[3], bounds[4], bounds[5]));
   return dg::util::run_main("dg-mapper", process, [&] {

@@ -39,11 +39,7 @@ int main(int argc, char** argv) {
   app.add_option("--backend", backend, "auto: tc netem if the kernel has it, else nfqueue")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "tc", "nfqueue"}));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
 
   auto profile = netem::find_profile(profile_name);
   if (!profile) {

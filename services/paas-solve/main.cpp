@@ -18,7 +18,9 @@
 #include <fstream>
 #include <random>
 
+#include "limits/limits.hpp"
 #include "formation/paas.hpp"
+#include "util/process.hpp"
 
 using namespace dg::formation;
 
@@ -65,14 +67,14 @@ int main(int argc, char** argv) {
   double d_z = kDefaultLayerSpacing;
   FormationParams params;
   app.add_option("--shape", shape_arg, "built-in shape (" + builtin_list() + ") or YAML shape file")->required();
-  app.add_option("--n", n, "number of agents")->required();
+  app.add_option("--n", n, "number of agents")->required()->check(CLI::Range(1, dg::limits::kMaxAgents));
   app.add_option("--r-agent", params.r_agent, "agent radius r_a, m")->capture_default_str();
   app.add_option("--h", params.h, "spacing factor h >= 1: l_s = 2 h r_a")->capture_default_str();
   app.add_option("--d-z", d_z, "layer spacing of sliced solids, m")->capture_default_str();
   app.add_option("--positions", positions_file, "JSON list of [x, y, z] current positions, one per agent");
   app.add_option("--seed", seed, "seed of the random positions")->capture_default_str();
   app.add_flag("--json", json, "print JSON");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
 
   try {
     const Shape shape = load_shape(shape_arg, d_z);

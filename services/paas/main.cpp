@@ -1,6 +1,7 @@
 // dg-paas: partitioning and assignment on every join, leave or shape change (paper III-A).
 #include <CLI/CLI.hpp>
 
+#include "limits/limits.hpp"
 #include "params/params.hpp"
 #include "paas/paas_node.hpp"
 #include "util/process.hpp"
@@ -18,9 +19,9 @@ int main(int argc, char** argv) {
   app.add_option("--h", h, "spacing factor h >= 1: l_s = 2 h r_a")->capture_default_str();
   app.add_option("--width", width, "desired y-extent of the --shape formation, m (0: smallest safe)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, dg::limits::kMaxWidth));
   app.add_option("--d-z", options.d_z, "layer spacing of sliced solids, m")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-paas", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.params = p.paas;

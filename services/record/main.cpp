@@ -13,6 +13,6 @@ int main(int argc, char** argv) {
   dg::record::Options options;
   app.add_option("--out", options.out, "run folder (created)")->required();
   app.add_option("--scenario", options.scenario, "scenario YAML: world, radius, goal and time limit for metrics.json");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-record", process, [&] { return dg::record::run(options); });
 }

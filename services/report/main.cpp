@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   app.callback([&] {
     if (mcap && bench) throw CLI::ValidationError("--mcap", "a benchmark has no MCAP: use --mcap with a run folder");
   });
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-report", process, [&] {
     try {
       if (bench) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "limits/limits.hpp"
 #include "runner/mission.hpp"
 #include "util/process.hpp"
 #include "util/progress.hpp"
@@ -39,8 +40,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 0.999))
       ->capture_default_str();
   app.add_option("--threads", options.threads, "drones sense and plan on this many threads (0: one per core)")
+      ->check(CLI::Range(0, dg::limits::kMaxThreads))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   if (!inproc && !print_params) {
     std::fprintf(stderr, "dg-run: give --inproc (dg-launch flies a scenario between processes)\n");
     return 2;

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   double accel_noise = 0.0;
   app.add_option("--accel-noise", accel_noise, "second-order: white acceleration noise density, m/s^2/sqrt(Hz)")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-sim", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.lidar = p.lidar;
