@@ -7,6 +7,7 @@ namespace dg::limits {
 
 std::string number(double v) {
   std::ostringstream s;
+  s.precision(15);  // whole counts and bounds in full ("1048576"), fractions as written ("0.15")
   s << v;
   return s.str();
 }

@@ -36,10 +36,10 @@ inline constexpr int kMaxKeepClear = 100;   // keep_clear points of one forest
 
 // Formation shapes (the bounds of idl/FormationShape.idl).
 inline constexpr int kMaxLayers = 32;
-inline constexpr int kMaxVertices = 1024;            // per ring
-inline constexpr int kMaxHoles = 16;                 // per layer
-inline constexpr double kMaxShapeCoordinate = 1e6;   // |x|, |y| of a vertex, in the shape's own units
-inline constexpr double kMinAreaRatio = 1e-4;        // a layer's area over its bounding box's diagonal²
+inline constexpr int kMaxVertices = 1024;           // per ring
+inline constexpr int kMaxHoles = 16;                // per layer
+inline constexpr double kMaxShapeCoordinate = 1e6;  // |x|, |y| of a vertex, in the shape's own units
+inline constexpr double kMinAreaRatio = 1e-4;       // a layer's area over its bounding box's diagonal²
 
 // Files and processes.
 inline constexpr std::size_t kMaxFileBytes = 1 << 20;  // a YAML file: scenario, shape or parameters

@@ -48,8 +48,9 @@ class Check {
   void at_most(double v, double bound, const std::string& name) {
     require(v <= bound, name + " = " + limits::number(v) + " is above the limit of " + limits::number(bound));
   }
-  void count(std::size_t n, int bound, const std::string& what) {
-    require(n <= static_cast<std::size_t>(bound), limits::too_many(double(n), bound, what));
+  void count(std::size_t n, int bound, const std::string& what, const std::string& where = "") {
+    require(n <= static_cast<std::size_t>(bound),
+            (where.empty() ? "" : where + ": ") + limits::too_many(double(n), bound, what));
   }
   void agent_id(int id, const std::string& name) {
     require(id >= 0 && id <= limits::kMaxAgentId,
@@ -178,7 +179,7 @@ std::string validate(const msg::FormationShape& m) {
     const std::string name = "layers[" + std::to_string(l) + "]";
     c.finite(layer.z(), name + ".z");
     ring(layer.outer(), name + ".outer");
-    c.count(layer.holes().size(), limits::kMaxHoles, name + " holes");
+    c.count(layer.holes().size(), limits::kMaxHoles, "holes", name);
     for (std::size_t h = 0; c.ok() && h < layer.holes().size(); ++h)
       ring(layer.holes()[h], name + ".holes[" + std::to_string(h) + "]");
   }
