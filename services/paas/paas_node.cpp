@@ -73,7 +73,8 @@ int run(const Options& options) {
       out->write(m);
     }
   }
-  spdlog::info("events: {} applied, {} invalid dropped", events->accepted(), events->dropped());
+  spdlog::info("events: {} accepted, {} invalid dropped, {} refused by PAAS", events->accepted(), events->dropped(),
+               host.paas() ? host.paas()->refused() : 0);
   return 0;
 }
 
