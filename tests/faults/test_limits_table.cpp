@@ -105,7 +105,8 @@ std::vector<Row> rows() {
       {"layers", kMaxLayers, kMaxLayers + 1,
        [](double v) {
          std::string text = "layers:\n";
-         for (int l = 0; l < int(v); ++l) text += "  - {z: " + std::to_string(l) + ", polygon: " + circle(0, 0, 1, 6) + "}\n";
+         for (int l = 0; l < int(v); ++l)
+           text += "  - {z: " + std::to_string(l) + ", polygon: " + circle(0, 0, 1, 6) + "}\n";
          return shape_error(text);
        },
        [](double v) { return msgs::validate(shape_of(int(v), 6, 0)); }},
@@ -128,7 +129,8 @@ std::vector<Row> rows() {
        }},
       {"formation width", limits::kMaxWidth, limits::kMaxWidth + 1,
        [](double v) {
-         return scenario_error(replaced(kScenario, "{shape: hexagon, h: 1.5}", "{shape: hexagon, width: " + number(v) + "}"));
+         return scenario_error(
+             replaced(kScenario, "{shape: hexagon, h: 1.5}", "{shape: hexagon, width: " + number(v) + "}"));
        },
        [](double v) {
          auto m = shape();
@@ -171,8 +173,8 @@ TEST(LimitsTable, TheLoadersAndTheValidatorsAgreeOnEveryLimit) {
     const std::string file = row.loader(row.beyond), sample = row.validator(row.beyond);
     EXPECT_NE(file, "") << row.limit << " = " << row.beyond;
     EXPECT_NE(sample, "") << row.limit << " = " << row.beyond;
-    std::printf("%s: %s accepted; %s refused:\n  file:   %s\n  sample: %s\n", row.limit.c_str(),
-                number(row.at).c_str(), number(row.beyond).c_str(), file.c_str(), sample.c_str());
+    std::printf("%s: %s accepted; %s refused:\n  file:   %s\n  sample: %s\n", row.limit.c_str(), number(row.at).c_str(),
+                number(row.beyond).c_str(), file.c_str(), sample.c_str());
   }
 }
 

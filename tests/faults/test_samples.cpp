@@ -48,7 +48,9 @@ TEST(FaultySamples, OdometryAndCloudsBeyondTheCoordinateLimitAreRefused) {
 // non-finite cost, and with it every later LEAVE.
 TEST(FaultyEvents, ARefusedJoinLeavesTheSwarmAsItWasAndLaterLeavesApply) {
   formation::PaasHost host(formation::builtin_shape("square"), {}, 1.25);
-  const SwarmEvent start{1, SwarmEvent::Kind::Join, {0, 1, 2, 3},
+  const SwarmEvent start{1,
+                         SwarmEvent::Kind::Join,
+                         {0, 1, 2, 3},
                          {Vector3d(0, 0, 1.5), Vector3d(1, 0, 1.5), Vector3d(0, 1, 1.5), Vector3d(1, 1, 1.5)}};
   ASSERT_TRUE(host.on_event(start));
   ASSERT_NE(host.step(0), nullptr);

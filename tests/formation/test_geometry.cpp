@@ -242,7 +242,7 @@ TEST(Geometry, RefusesRingsBeyondTheLimits) {
   Region many{box(0, 0, 100, 10), {}};
   for (int h = 0; h <= limits::kMaxHoles; ++h) many.holes.push_back(box(1 + 5 * h, 1, 3 + 5 * h, 3));
   expect_rejected(many, "17 holes, more than the limit of 16");
-  expect_rejected(Region{{{0, 0}, {2e6, 0}, {0, 1}}, {}}, "vertex 1.x = 2e+06 shape units is outside ±1e+06");
+  expect_rejected(Region{{{0, 0}, {2e6, 0}, {0, 1}}, {}}, "vertex 1.x = 2000000 shape units is outside ±1000000");
   expect_rejected(Region{box(0, 0, 1, 1e-9), {}}, "a sliver");
   EXPECT_NO_THROW(validate(Region{box(0, 0, 1, 1e-3), {}}));  // 1000 : 1 is a shape still
 }
