@@ -18,7 +18,7 @@ struct ConfigError : std::runtime_error {
 class Yaml {
  public:
   // Throws ConfigError naming the file if it is missing, larger than limits::kMaxFileBytes (checked
-  // before parsing: yaml-cpp takes about 100 bytes of memory per byte of list) or not valid YAML.
+  // before parsing: yaml-cpp takes 100 to 250 bytes of memory a byte of a list) or not valid YAML.
   static Yaml load_file(const std::string& path);
   static Yaml parse(const std::string& text, const std::string& name = "<string>");
 
