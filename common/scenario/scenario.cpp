@@ -39,7 +39,7 @@ double positive(const util::Yaml& y) {
 // In (0, bound], the bound one of limits/limits.hpp.
 double positive_at_most(const util::Yaml& y, double bound) {
   const double v = positive(y);
-  if (v > bound) y.fail(num(v) + " is above the limit of " + num(bound));
+  if (v > bound) y.fail(limits::number(v) + " is above the limit of " + limits::number(bound));
   return v;
 }
 

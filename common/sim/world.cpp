@@ -208,7 +208,8 @@ void World::add(const Forest& f) {
     invalid("forest: " + limits::too_many(double(f.keep_clear.size()), limits::kMaxKeepClear, "keep_clear points"));
   for (const auto& k : f.keep_clear)
     if (!k.allFinite() || k.z() < 0.0) invalid("forest: keep_clear entries are [x, y, r] with r >= 0");
-  // Each attempt tests the trees placed so far: bounded only with the count.
+  // Before any tree grows: each attempt tests the trees placed so far, so the work goes with the
+  // count squared.
   make_room(static_cast<std::size_t>(f.count));
 
   std::mt19937_64 rng(f.seed);
