@@ -17,15 +17,12 @@ AgentHost::AgentHost(std::vector<int> ids, AgentParams agent, HostParams params)
   if (!(params_.rate_hz > 0.0) || !(params_.lead_s >= 0.0) || params_.max_pending_scans < 1)
     throw std::invalid_argument("AgentHost: rate_hz must be > 0, lead_s >= 0 and max_pending_scans >= 1");
   std::sort(ids_.begin(), ids_.end());
-  for (int id : ids_)
-    drones_.emplace(id, Drone{Agent(id, agent_params_), std::nullopt, 0, nullptr, {}, std::nullopt, 0});
+  for (int id : ids_) drones_.emplace(id, Drone{Agent(id, agent_params_), std::nullopt, 0, {}, std::nullopt, 0});
 }
 
 void AgentHost::on_assignment(formation::Assignment assignment) {
   outline_ = formation::outline_agents(assignment);
-  assignment_ = std::make_shared<const formation::Assignment>(std::move(assignment));
-  for (const formation::Slot& slot : assignment_->slots)
-    if (const auto it = drones_.find(slot.agent); it != drones_.end()) it->second.slotted = assignment_;
+  assignment_ = std::move(assignment);
 }
 
 void AgentHost::on_dvs(traj::Trajectory dvs, std::int64_t now_ns) {
@@ -51,7 +48,7 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
     // A hosted leaver starts afresh if it rejoins: a new map, no odometry until its vehicle reports.
     if (auto it = drones_.find(id); it != drones_.end()) {
       const std::uint64_t dropped = it->second.scans_dropped;
-      it->second = Drone{Agent(id, agent_params_), std::nullopt, 0, nullptr, {}, std::nullopt, dropped};
+      it->second = Drone{Agent(id, agent_params_), std::nullopt, 0, {}, std::nullopt, dropped};
     }
   }
 }
@@ -85,6 +82,8 @@ void AgentHost::on_scan(int id, map::Cloud scan) {
 
 void AgentHost::tick(std::int64_t now_ns) {
   const std::int64_t period = to_ns(1.0 / params_.rate_hz);
+  if (last_tick_ns_ && now_ns - *last_tick_ns_ > 2 * period) settle_until_ns_ = now_ns + period;
+  last_tick_ns_ = now_ns;
   if (!next_cycle_ns_) next_cycle_ns_ = now_ns + period;
   if (now_ns < *next_cycle_ns_) return;
   next_cycle_ns_ = std::max(*next_cycle_ns_ + period, now_ns);
@@ -94,6 +93,7 @@ void AgentHost::tick(std::int64_t now_ns) {
 void AgentHost::start_cycle(const std::set<int>& skipped) { queue_.start_cycle(ids_, skipped); }
 
 std::optional<int> AgentHost::next(std::int64_t now_ns) {
+  if (now_ns < settle_until_ns_) return std::nullopt;
   const std::int64_t timeout = to_ns(params_.vehicle_timeout_s);
   while (const auto id = queue_.next()) {
     const Drone& d = drones_.at(*id);
@@ -144,18 +144,14 @@ Replan AgentHost::replan_with(int id, std::int64_t now_ns, Plan&& plan) {
 Replan AgentHost::replan(int id, std::int64_t now_ns) {
   const bool dvs_fresh = dvs_ && now_ns - dvs_received_ns_ < to_ns(params_.dvs_timeout_s);
   return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const std::map<int, traj::Trajectory>& others) {
-    return d.agent.plan(t0, *d.odom, assignment_for(d), dvs_fresh ? &*dvs_ : nullptr, others);
+    return d.agent.plan(t0, *d.odom, assignment_ ? &*assignment_ : nullptr, dvs_fresh ? &*dvs_ : nullptr, others);
   });
 }
 
 Replan AgentHost::replan_to_goal(int id, std::int64_t now_ns, const GlobalPath& path) {
   return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const std::map<int, traj::Trajectory>& others) {
-    return d.agent.plan_to_goal(t0, *d.odom, assignment_for(d), path, others);
+    return d.agent.plan_to_goal(t0, *d.odom, assignment_ ? &*assignment_ : nullptr, path, others);
   });
-}
-
-const formation::Assignment* AgentHost::assignment_for(const Drone& d) const {
-  return d.slotted ? d.slotted.get() : assignment_.get();
 }
 
 HostStats AgentHost::stats() const {

@@ -9,7 +9,6 @@
 // from one thread, except sense() and agent() for different drones, which may run side by side.
 #include <cstdint>
 #include <map>
-#include <memory>
 #include <optional>
 #include <set>
 #include <vector>
@@ -62,7 +61,8 @@ class AgentHost {
   void on_odometry(int id, const State& state, std::int64_t stamp_ns);
   void on_scan(int id, map::Cloud scan);  // hosted drones only; others are ignored
 
-  // Starts a cycle when one is due at now_ns: every hosted drone replans once, in id order.
+  // Starts a cycle when one is due at now_ns: every hosted drone replans once, in id order. After a
+  // stall of the host, none replans for a period.
   void tick(std::int64_t now_ns);
   // Starts a cycle now; the drones in `skipped` miss it and answer no conflict in it (a stalled
   // host, as the runner's stress emulates).
@@ -88,7 +88,7 @@ class AgentHost {
   // joined. Only a LEAVE on command takes a drone out. A hosted
   // joiner whose vehicle reports is not held so: this cycle plans it, one after the other as any
   // drone (held at rest instead, every drone of the runner's first cycle planned around statues:
-  // heart20 t_f +0.4 s, pentagram80 +0.8 s, docs/decisions.md D40).
+  // heart20 t_f +0.4 s, pentagram80 +0.8 s, docs/decisions.md D41).
   std::map<int, traj::Trajectory> others() const;
 
   const Agent& agent(int id) const { return drones_.at(id).agent; }
@@ -102,17 +102,12 @@ class AgentHost {
     Agent agent;
     std::optional<State> odom;  // what the vehicle reports
     std::int64_t odom_ns = 0;   // and when it measured it
-    // The latest assignment with a slot for it. A drone taken as gone for its silence, whose host
-    // goes on, keeps that slot until dg-paas has it back: with no slot it braked at a_max in front
-    // of a neighbour 0.5 m behind at 2 m/s (0.35 m).
-    std::shared_ptr<const formation::Assignment> slotted;
     std::vector<map::Cloud> scans;
     std::optional<std::int64_t> last_t0;
     std::uint64_t scans_dropped = 0;  // per drone, as sense() may run side by side
   };
 
   bool hosted(int id) const { return drones_.count(id) > 0; }
-  const formation::Assignment* assignment_for(const Drone& d) const;
   template <class Plan>
   Replan replan_with(int id, std::int64_t now_ns, Plan&& plan);
 
@@ -122,8 +117,13 @@ class AgentHost {
   std::map<int, Drone> drones_;
   ReplanQueue queue_;
   std::optional<std::int64_t> next_cycle_ns_;
+  // A host that stalled (stopped, starved of CPU) for two periods between ticks replans no drone for
+  // one more: the plans that came meanwhile are still on their way in, and a replan at once answered
+  // where the others had been 3 s before (0.18 m).
+  std::optional<std::int64_t> last_tick_ns_;
+  std::int64_t settle_until_ns_ = 0;
 
-  std::shared_ptr<const formation::Assignment> assignment_;
+  std::optional<formation::Assignment> assignment_;
   std::set<int> outline_;  // of assignment_
   std::optional<traj::Trajectory> dvs_;
   std::int64_t dvs_received_ns_ = 0;

@@ -8,7 +8,7 @@
 // - made by this host in this cycle: after the drones still due, so that the answer sees every new
 //   plan of the cycle, and not at all if the crossed drone is still due itself. Answered next
 //   instead, the in-process runner (one host, in lockstep) lost up to 1.5 s of t_f and 0.05 m of
-//   spacing (docs/decisions.md D40).
+//   spacing (docs/decisions.md D41).
 #include <deque>
 #include <map>
 #include <optional>

@@ -87,7 +87,8 @@ void Recording::event(double t, const formation::SwarmEvent& e) {
                             {"id", e.id},
                             {"kind", e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave"},
                             {"agents", e.agents},
-                            {"positions", positions}}
+                            {"positions", positions},
+                            {"reason", e.reason}}
                  .dump()
           << '\n';
 }

@@ -16,6 +16,7 @@ int bench_paas(int argc, char** argv);
 int bench_guidance(int argc, char** argv);
 int bench_missions(int argc, char** argv);
 int bench_gap(int argc, char** argv);
+int bench_soak(int argc, char** argv);
 
 static const std::vector<Bench> kBenches = {
     {"minco", "MINCO solve+gradient and L-BFGS timings (issue 4)", bench_minco},
@@ -24,6 +25,7 @@ static const std::vector<Bench> kBenches = {
     {"guidance", "DVS search + optimization cycle time (issue 6)", bench_guidance},
     {"missions", "every shipped scenario in the in-process runner (issue 7)", bench_missions},
     {"gap", "success rate and flight time through narrow gaps, per method (issue 8)", bench_gap},
+    {"soak", "missions between processes (dg-launch) under random stalls of a service or host", bench_soak},
 };
 
 static int usage(FILE* out) {

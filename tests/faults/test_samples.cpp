@@ -47,7 +47,7 @@ TEST(FaultySamples, OdometryAndCloudsBeyondTheCoordinateLimitAreRefused) {
 // The probe of issue 35: a JOIN at 1e300 was taken in, every later assignment then failed on a
 // non-finite cost, and with it every later LEAVE.
 TEST(FaultyEvents, ARefusedJoinLeavesTheSwarmAsItWasAndLaterLeavesApply) {
-  formation::PaasHost host(formation::builtin_shape("square"), {}, 1.25);
+  formation::PaasHost host(formation::builtin_shape("square"), {}, {1.25, 5.0});
   const SwarmEvent start{1,
                          SwarmEvent::Kind::Join,
                          {0, 1, 2, 3},

@@ -114,7 +114,8 @@ TEST(PaasHost, AJoinerNeverHeardFromLeavesAndJoinsAgainIfItComesUp) {
   loop.run_until(kS, {0, 1, 2});
   std::vector<int> phantoms;
   for (int id = 100; id < 600; ++id) phantoms.push_back(id);
-  host.on_event(join(2, phantoms));
+  host.on_event(join(2, {phantoms.begin(), phantoms.begin() + 250}));  // at most 256 drones per event
+  host.on_event(join(3, {phantoms.begin() + 250, phantoms.end()}));
   loop.run_until(7 * kS, {0, 1, 2});
   ASSERT_EQ(loop.events.size(), phantoms.size());
   for (const SwarmEvent& e : loop.events) {

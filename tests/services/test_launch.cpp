@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 #include "scenario/scenario.hpp"
 #include "support/child.hpp"
+#include "support/launch_run.hpp"
 #include "support/shm_cleanup.hpp"
 #include "util/shm.hpp"
 
@@ -29,17 +30,14 @@ using namespace dg;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test::finished_mission;
+using test::logged_at;
+using test::RunDir;
+using test::slurp;
 
 namespace {
 
 const std::string kDiamond = std::string(DG_SCENARIOS) + "/diamond4-gap1.7.yaml";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // What `command` prints on stdout.
 std::string output_of(const std::string& command) {
@@ -53,20 +51,6 @@ std::string output_of(const std::string& command) {
 }
 
 bool gone(pid_t pid) { return kill(pid, 0) == -1 && errno == ESRCH; }
-
-// A run folder of the test's own, removed afterwards.
-struct RunDir {
-  explicit RunDir(const std::string& tag)
-      : path(fs::temp_directory_path() / ("dg-launch-" + tag + "-" + std::to_string(getpid()))) {
-    fs::remove_all(path);
-  }
-  ~RunDir() {
-    fs::remove_all(path);
-    fs::remove(log());
-  }
-  std::string log() const { return path.string() + ".log"; }
-  fs::path path;
-};
 
 // processes.json once dg-launch has written it (right after starting everything).
 json wait_for_processes(const RunDir& dir, std::chrono::seconds timeout) {
@@ -82,24 +66,6 @@ json wait_for_processes(const RunDir& dir, std::chrono::seconds timeout) {
 // The shared-memory files of our domain that appeared since `before` and that nobody holds.
 std::set<std::string> stale_shm(const std::set<std::string>& before) {
   return util::stale_dds_shm(before, std::atoi(std::getenv("DG_DOMAIN")));
-}
-
-// Waits for a mission's dg-launch and checks what every mission run must show: exit code 0 and a
-// metrics.json with success and no collision. Returns the metrics (not an object when there are
-// none) and dg-launch's log.
-std::pair<json, std::string> finished_mission(test::Child& launch, const RunDir& dir, std::chrono::seconds timeout) {
-  const auto code = launch.wait(timeout);
-  const std::string log = slurp(dir.log());
-  EXPECT_TRUE(code) << "dg-launch still running:\n" << log;
-  EXPECT_EQ(code.value_or(-1), 0) << log;
-  const json metrics = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
-  EXPECT_TRUE(metrics.is_object()) << "no metrics.json:\n" << log;
-  if (metrics.is_object()) {
-    EXPECT_TRUE(metrics["success"].get<bool>()) << metrics.dump();
-    EXPECT_EQ(metrics["collisions"]["obstacle"], 0);
-    EXPECT_EQ(metrics["collisions"]["agent"], 0);
-  }
-  return {metrics, log};
 }
 
 }  // namespace
@@ -234,18 +200,6 @@ TEST(Launch, AKilledServiceIsReportedAndFailsTheRun) {
   }
   const auto left = stale_shm(shm_before);
   EXPECT_TRUE(left.empty()) << "shared memory left in /dev/shm: " << testing::PrintToString(left);
-}
-
-// The wall-clock time of the first log line containing `what` (spdlog's "[HH:MM:SS.mmm]"), in s.
-std::optional<double> logged_at(const std::string& log, const std::string& what) {
-  const auto at = log.find(what);
-  if (at == std::string::npos) return std::nullopt;
-  const auto line = log.rfind('\n', at);
-  int h = 0, m = 0;
-  double sec = 0.0;
-  if (std::sscanf(log.c_str() + (line == std::string::npos ? 0 : line + 1), "[%d:%d:%lf]", &h, &m, &sec) != 3)
-    return std::nullopt;
-  return 3600.0 * h + 60.0 * m + sec;
 }
 
 // Issue 9's scripted faults, in one mission through the gap: the swarm map's service dies once the

@@ -1,0 +1,71 @@
+#pragma once
+// A dg-launch mission run by a test: its run folder, its log, and what every mission must show.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "support/child.hpp"
+
+namespace dg::test {
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A run folder of the test's own, removed afterwards.
+struct RunDir {
+  explicit RunDir(const std::string& tag)
+      : path(std::filesystem::temp_directory_path() / ("dg-launch-" + tag + "-" + std::to_string(getpid()))) {
+    std::filesystem::remove_all(path);
+  }
+  ~RunDir() {
+    std::filesystem::remove_all(path);
+    std::filesystem::remove(log());
+  }
+  std::string log() const { return path.string() + ".log"; }
+  std::filesystem::path path;
+};
+
+// Waits for a mission's dg-launch and checks what every mission run must show: exit code 0 and a
+// metrics.json with success and no collision. Returns the metrics (not an object when there are
+// none) and dg-launch's log.
+inline std::pair<nlohmann::json, std::string> finished_mission(Child& launch, const RunDir& dir, std::chrono::seconds timeout) {
+  const auto code = launch.wait(timeout);
+  const std::string log = slurp(dir.log());
+  EXPECT_TRUE(code) << "dg-launch still running:\n" << log;
+  EXPECT_EQ(code.value_or(-1), 0) << log;
+  const nlohmann::json metrics = nlohmann::json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  EXPECT_TRUE(metrics.is_object()) << "no metrics.json:\n" << log;
+  if (metrics.is_object()) {
+    EXPECT_TRUE(metrics["success"].get<bool>()) << metrics.dump();
+    EXPECT_EQ(metrics["collisions"]["obstacle"], 0);
+    EXPECT_EQ(metrics["collisions"]["agent"], 0);
+  }
+  return {metrics, log};
+}
+
+// The wall-clock time of the first log line containing `what` (spdlog's "[HH:MM:SS.mmm]"), in s.
+inline std::optional<double> logged_at(const std::string& log, const std::string& what) {
+  const auto at = log.find(what);
+  if (at == std::string::npos) return std::nullopt;
+  const auto line = log.rfind('\n', at);
+  int h = 0, m = 0;
+  double sec = 0.0;
+  if (std::sscanf(log.c_str() + (line == std::string::npos ? 0 : line + 1), "[%d:%d:%lf]", &h, &m, &sec) != 3)
+    return std::nullopt;
+  return 3600.0 * h + 60.0 * m + sec;
+}
+
+}  // namespace dg::test
