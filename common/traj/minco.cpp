@@ -15,11 +15,24 @@ constexpr int kOrder[6] = {3, 4, 0, 0, 1, 2};
 constexpr int kWaypointRow = 2;  // row 6i+3+2 = 6i+5: sigma_i(T_i) = q_i
 constexpr double kFactorial[6] = {1, 1, 2, 6, 24, 120};
 
+// a . b summed in the order d = 0, 1, ...: Eigen sums a fixed-size row in another order than a
+// run-time sized one, and every MincoN is to agree with Minco to the last bit (which keeps the
+// missions of the planners that switched to a fixed size exactly as they were).
+template <class A, class B>
+double dot_in_order(const A& a, const B& b) {
+  double sum = a(0) * b(0);
+  for (Eigen::Index d = 1; d < a.size(); ++d) sum += a(d) * b(d);
+  return sum;
+}
+
 }  // namespace
 
-void Minco::set_conditions(const Eigen::MatrixXd& head, const Eigen::MatrixXd& tail, int pieces) {
+template <int Dim>
+void MincoN<Dim>::set_conditions(const Eigen::Ref<const Eigen::MatrixXd>& head,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& tail, int pieces) {
   if (pieces < 1) throw std::invalid_argument("Minco: need at least one piece, got " + std::to_string(pieces));
-  if (head.cols() != 3 || tail.cols() != 3 || head.rows() != tail.rows() || head.rows() < 1)
+  if (head.cols() != 3 || tail.cols() != 3 || head.rows() != tail.rows() || head.rows() < 1 ||
+      (Dim != Eigen::Dynamic && head.rows() != Dim))
     throw std::invalid_argument("Minco: head and tail must both be D x 3 (p, v, a), got " +
                                 std::to_string(head.rows()) + "x" + std::to_string(head.cols()) + " and " +
                                 std::to_string(tail.rows()) + "x" + std::to_string(tail.cols()));
@@ -35,7 +48,9 @@ void Minco::set_conditions(const Eigen::MatrixXd& head, const Eigen::MatrixXd& t
   solved_ = false;
 }
 
-void Minco::set_parameters(const Eigen::Ref<const Eigen::MatrixXd>& q, const Eigen::Ref<const Eigen::VectorXd>& T) {
+template <int Dim>
+void MincoN<Dim>::set_parameters(const Eigen::Ref<const Eigen::MatrixXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& T) {
   const int M = pieces_, D = dim();
   if (M == 0) throw std::logic_error("Minco: set_conditions() before set_parameters()");
   if (q.rows() != D || q.cols() != M - 1 || T.size() != M)
@@ -66,30 +81,33 @@ void Minco::set_parameters(const Eigen::Ref<const Eigen::MatrixXd>& q, const Eig
   A.factorize();
 
   coeffs_.setZero();
-  coeffs_.topRows<3>() = head_.transpose();
+  coeffs_.template topRows<3>() = head_.transpose();
   for (int i = 0; i + 1 < M; ++i) coeffs_.row(6 * i + 3 + kWaypointRow) = q.col(i).transpose();
-  coeffs_.bottomRows<3>() = tail_.transpose();
+  coeffs_.template bottomRows<3>() = tail_.transpose();
   A.solve(coeffs_);
   solved_ = true;
 }
 
-void Minco::require_solved() const {
+template <int Dim>
+void MincoN<Dim>::require_solved() const {
   if (!solved_) throw std::logic_error("Minco: no solution; call set_parameters() first");
 }
 
-double Minco::energy() const {
+template <int Dim>
+double MincoN<Dim>::energy() const {
   require_solved();
   double e = 0.0;
   for (int i = 0; i < pieces_; ++i) {
     const double t1 = T_(i), t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
     const auto c3 = coeffs_.row(6 * i + 3), c4 = coeffs_.row(6 * i + 4), c5 = coeffs_.row(6 * i + 5);
-    e += 36.0 * c3.squaredNorm() * t1 + 144.0 * c3.dot(c4) * t2 + 192.0 * c4.squaredNorm() * t3 +
-         240.0 * c3.dot(c5) * t3 + 720.0 * c4.dot(c5) * t4 + 720.0 * c5.squaredNorm() * t5;
+    e += 36.0 * dot_in_order(c3, c3) * t1 + 144.0 * dot_in_order(c3, c4) * t2 + 192.0 * dot_in_order(c4, c4) * t3 +
+         240.0 * dot_in_order(c3, c5) * t3 + 720.0 * dot_in_order(c4, c5) * t4 + 720.0 * dot_in_order(c5, c5) * t5;
   }
   return e;
 }
 
-void Minco::add_energy_grad(Eigen::MatrixXd& gc, Eigen::VectorXd& gT) const {
+template <int Dim>
+void MincoN<Dim>::add_energy_grad(Coeffs& gc, Eigen::VectorXd& gT) const {
   require_solved();
   if (gc.rows() != coeffs_.rows() || gc.cols() != coeffs_.cols() || gT.size() != pieces_)
     throw std::invalid_argument("Minco::add_energy_grad: gc must be 6M x D and gT of size M");
@@ -100,12 +118,14 @@ void Minco::add_energy_grad(Eigen::MatrixXd& gc, Eigen::VectorXd& gT) const {
     gc.row(6 * i + 4) += 144.0 * t2 * c3 + 384.0 * t3 * c4 + 720.0 * t4 * c5;
     gc.row(6 * i + 5) += 240.0 * t3 * c3 + 720.0 * t4 * c4 + 1440.0 * t5 * c5;
     // dE/dT_i at fixed c is the integrand at the end of the piece: the squared jerk there.
-    gT(i) += (6.0 * c3 + 24.0 * t1 * c4 + 60.0 * t2 * c5).squaredNorm();
+    const auto jerk = 6.0 * c3 + 24.0 * t1 * c4 + 60.0 * t2 * c5;
+    gT(i) += dot_in_order(jerk, jerk);
   }
 }
 
-void Minco::propagate_grad(const Eigen::MatrixXd& gc, const Eigen::VectorXd& gT, Eigen::MatrixXd& gq,
-                           Eigen::VectorXd& gT_total) {
+template <int Dim>
+void MincoN<Dim>::propagate_grad(const Coeffs& gc, const Eigen::VectorXd& gT, Waypoints& gq,
+                                 Eigen::VectorXd& gT_total) {
   require_solved();
   const int M = pieces_, D = dim();
   if (gc.rows() != coeffs_.rows() || gc.cols() != D || gT.size() != M)
@@ -117,7 +137,7 @@ void Minco::propagate_grad(const Eigen::MatrixXd& gc, const Eigen::VectorXd& gT,
   gq.resize(D, M - 1);
   gT_total = gT;
   for (int i = 0; i < M; ++i) {
-    const auto c = coeffs_.middleRows<kCoeffs>(6 * i);
+    const auto c = coeffs_.template middleRows<kCoeffs>(6 * i);
     const bool last = i + 1 == M;
     const int first_row = last ? 6 * M - 3 : 6 * i + 3, rows = last ? 3 : 6;
     for (int r = 0; r < rows; ++r) {
@@ -128,5 +148,9 @@ void Minco::propagate_grad(const Eigen::MatrixXd& gc, const Eigen::VectorXd& gT,
     if (!last) gq.col(i) = adjoint_.row(6 * i + 3 + kWaypointRow).transpose();
   }
 }
+
+template class MincoN<Eigen::Dynamic>;
+template class MincoN<3>;
+template class MincoN<5>;
 
 }  // namespace dg::traj

@@ -22,14 +22,26 @@
 
 namespace dg::traj {
 
-class Minco {
+// Dim: the dimension D at compile time (3 for an agent, 5 for the DVS: centroid xyz, r, alpha), or
+// Eigen::Dynamic for any D at run time (Minco, the reference the tests and dg-bench minco compare
+// with). A fixed D makes every block of the solve and of the gradients fixed-size, so that the row
+// operations unroll instead of looping over D; the arithmetic is the same. Instantiated for 3, 5 and
+// Eigen::Dynamic (minco.cpp).
+template <int Dim>
+class MincoN {
  public:
-  Minco() = default;
-  Minco(const Eigen::MatrixXd& head, const Eigen::MatrixXd& tail, int pieces) { set_conditions(head, tail, pieces); }
+  using Coeffs = Eigen::Matrix<double, Eigen::Dynamic, Dim>;     // 6M x D, the layout of Trajectory
+  using Waypoints = Eigen::Matrix<double, Dim, Eigen::Dynamic>;  // D x (M-1)
+
+  MincoN() = default;
+  MincoN(const Eigen::Ref<const Eigen::MatrixXd>& head, const Eigen::Ref<const Eigen::MatrixXd>& tail, int pieces) {
+    set_conditions(head, tail, pieces);
+  }
 
   // head, tail: D x 3, columns position, velocity, acceleration at the start and at the end.
-  // Throws std::invalid_argument on mismatched sizes, pieces < 1 or non-finite states.
-  void set_conditions(const Eigen::MatrixXd& head, const Eigen::MatrixXd& tail, int pieces);
+  // Throws std::invalid_argument on mismatched sizes (or D != Dim), pieces < 1 or non-finite states.
+  void set_conditions(const Eigen::Ref<const Eigen::MatrixXd>& head, const Eigen::Ref<const Eigen::MatrixXd>& tail,
+                      int pieces);
   // q: D x (M-1) interior waypoints, T: M durations (> 0, finite). Computes the coefficients.
   // Throws std::invalid_argument on bad input (the previous solution is then kept), and
   // std::runtime_error if durations are so extreme that the system is numerically singular (no
@@ -38,30 +50,35 @@ class Minco {
 
   int dim() const { return static_cast<int>(head_.rows()); }
   int pieces() const { return pieces_; }
-  // Coefficients (6M x D) in the layout of Trajectory, and the durations they were solved for.
-  const Eigen::MatrixXd& coeffs() const { return coeffs_; }
+  // Coefficients (6M x D) and the durations they were solved for.
+  const Coeffs& coeffs() const { return coeffs_; }
   const Eigen::VectorXd& durations() const { return T_; }
   Trajectory trajectory(std::int64_t t0_ns) const { return Trajectory(t0_ns, T_, coeffs_); }
 
   // Jerk energy: sum over pieces and dimensions of the integral of the squared jerk.
   double energy() const;
   // Adds dE/dc (6M x D) to gc and the explicit dE/dT (M) to gT.
-  void add_energy_grad(Eigen::MatrixXd& gc, Eigen::VectorXd& gT) const;
+  void add_energy_grad(Coeffs& gc, Eigen::VectorXd& gT) const;
   // From the partial gradients gc = dK/dc and gT = explicit dK/dT of a cost K(c(q, T), T), the total
   // gradients gq = dK/dq (D x (M-1)) and gT_total = dK/dT (M). Outputs are resized if needed.
-  void propagate_grad(const Eigen::MatrixXd& gc, const Eigen::VectorXd& gT, Eigen::MatrixXd& gq,
-                      Eigen::VectorXd& gT_total);
+  void propagate_grad(const Coeffs& gc, const Eigen::VectorXd& gT, Waypoints& gq, Eigen::VectorXd& gT_total);
 
  private:
   void require_solved() const;
 
   int pieces_ = 0;
-  Eigen::MatrixXd head_, tail_;  // D x 3 each
+  Eigen::Matrix<double, Dim, 3> head_, tail_;
   Eigen::VectorXd T_;
-  BandedSystem system_;      // M(T), factorized
-  Eigen::MatrixXd coeffs_;   // 6M x D
-  Eigen::MatrixXd adjoint_;  // 6M x D: M(T)^-T gc
+  BandedSystem system_;  // M(T), factorized
+  Coeffs coeffs_;
+  Coeffs adjoint_;  // M(T)^-T gc
   bool solved_ = false;
 };
+
+using Minco = MincoN<Eigen::Dynamic>;
+
+extern template class MincoN<Eigen::Dynamic>;
+extern template class MincoN<3>;
+extern template class MincoN<5>;
 
 }  // namespace dg::traj
