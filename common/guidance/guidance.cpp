@@ -74,7 +74,7 @@ traj::Trajectory hold_trajectory(const DvsHead& state, double a_max, std::int64_
   // Coming to rest from v within T under a quintic covers about v T / 2; r and alpha stop where
   // they are, so a hold never drives the scale through zero.
   const Dvs end{from.p_W + 0.5 * T * rate.p_W, from.r, from.alpha};
-  traj::Minco minco(state, rest_at(end), 1);
+  traj::MincoN<Dvs::kDim> minco(state, rest_at(end), 1);
   minco.set_parameters(Eigen::MatrixXd(Dvs::kDim, 0), Eigen::VectorXd::Constant(1, T));
   return minco.trajectory(t0_ns);
 }

@@ -45,7 +45,7 @@ struct OptimizerParams {
   traj::LbfgsParams lbfgs;
 };
 
-// The problem, with [q, tau] as decision vector exactly like traj::MincoObjective (q in sigma units).
+// The problem, with [q, tau] as decision vector exactly like traj::MincoObjectiveN (q in sigma units).
 class DvsObjective {
  public:
   // head, tail: sigma and its first two derivatives. The formation and the environment must outlive
@@ -57,14 +57,14 @@ class DvsObjective {
   Eigen::Index size() const { return minco_.size(); }
   Eigen::VectorXd pack(const Eigen::MatrixXd& q, const Eigen::VectorXd& T) const;
   traj::Trajectory trajectory(const Eigen::VectorXd& x, std::int64_t t0_ns);
-  const traj::MincoObjective::Parts& parts() const { return minco_.parts(); }
+  const traj::MincoObjectiveN<Dvs::kDim>::Parts& parts() const { return minco_.parts(); }
 
   struct Context;  // the penalty's data, shared with the term held by the MINCO objective
 
  private:
   Vector5d scale_;  // sqrt(w_energy)
   std::shared_ptr<const Context> context_;
-  traj::MincoObjective minco_;
+  traj::MincoObjectiveN<Dvs::kDim> minco_;
 };
 
 struct DvsSolution {

@@ -143,7 +143,7 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, bool
   if (!input.others.empty())
     penalty.add(swarm_term(input.others, input.t0_ns, 2.0 * p.r_a + p.swarm_margin, p.downwash, p.w_swarm));
   for (const traj::PenaltyTerm& term : input.extra) penalty.add(term);
-  traj::MincoObjective objective(head, tail, M, p.rho, std::move(penalty));
+  traj::MincoObjectiveN<3> objective(head, tail, M, p.rho, std::move(penalty));
   Eigen::VectorXd x = objective.pack(q, Eigen::VectorXd::Constant(M, step));
   const traj::LbfgsResult r = traj::minimize(std::ref(objective), x, p.lbfgs);
   result.solver = r.status;

@@ -10,8 +10,10 @@
 
 namespace dg::traj {
 
-MincoObjective::MincoObjective(const Eigen::MatrixXd& head, const Eigen::MatrixXd& tail, int pieces, double time_weight,
-                               SampledPenalty penalty, double sample_t0)
+template <int Dim>
+MincoObjectiveN<Dim>::MincoObjectiveN(const Eigen::Ref<const Eigen::MatrixXd>& head,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& tail, int pieces, double time_weight,
+                                      SampledPenalty penalty, double sample_t0)
     : minco_(head, tail, pieces), time_weight_(time_weight), penalty_(std::move(penalty)), sample_t0_(sample_t0) {
   if (!(time_weight >= 0.0) || !std::isfinite(time_weight))
     throw std::invalid_argument("MincoObjective: time_weight must be finite and >= 0");
@@ -21,13 +23,15 @@ MincoObjective::MincoObjective(const Eigen::MatrixXd& head, const Eigen::MatrixX
   gc_.resize(kCoeffs * pieces, dim());
 }
 
-void MincoObjective::check_size(const Eigen::VectorXd& x) const {
+template <int Dim>
+void MincoObjectiveN<Dim>::check_size(const Eigen::VectorXd& x) const {
   if (x.size() != size())
     throw std::invalid_argument("MincoObjective: decision vector has " + std::to_string(x.size()) +
                                 " entries, expected D*(M-1) + M = " + std::to_string(size()));
 }
 
-double MincoObjective::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+template <int Dim>
+double MincoObjectiveN<Dim>::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
   check_size(x);
   const int D = dim(), M = pieces();
   const Eigen::Index nq = static_cast<Eigen::Index>(D) * (M - 1);
@@ -57,7 +61,8 @@ double MincoObjective::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) 
   return parts_.energy + parts_.time + parts_.penalty;
 }
 
-Eigen::VectorXd MincoObjective::pack(const Eigen::MatrixXd& q, const Eigen::VectorXd& T) const {
+template <int Dim>
+Eigen::VectorXd MincoObjectiveN<Dim>::pack(const Eigen::MatrixXd& q, const Eigen::VectorXd& T) const {
   const int D = dim(), M = pieces();
   if (q.rows() != D || q.cols() != M - 1 || T.size() != M)
     throw std::invalid_argument("MincoObjective::pack: expected q " + std::to_string(D) + "x" + std::to_string(M - 1) +
@@ -68,19 +73,26 @@ Eigen::VectorXd MincoObjective::pack(const Eigen::MatrixXd& q, const Eigen::Vect
   return x;
 }
 
-Eigen::MatrixXd MincoObjective::waypoints(const Eigen::VectorXd& x) const {
+template <int Dim>
+Eigen::MatrixXd MincoObjectiveN<Dim>::waypoints(const Eigen::VectorXd& x) const {
   check_size(x);
   return Eigen::Map<const Eigen::MatrixXd>(x.data(), dim(), pieces() - 1);
 }
 
-Eigen::VectorXd MincoObjective::durations(const Eigen::VectorXd& x) const {
+template <int Dim>
+Eigen::VectorXd MincoObjectiveN<Dim>::durations(const Eigen::VectorXd& x) const {
   check_size(x);
   return x.tail(pieces()).unaryExpr([](double tau) { return time_from_tau(tau); });
 }
 
-Trajectory MincoObjective::trajectory(const Eigen::VectorXd& x, std::int64_t t0_ns) {
+template <int Dim>
+Trajectory MincoObjectiveN<Dim>::trajectory(const Eigen::VectorXd& x, std::int64_t t0_ns) {
   minco_.set_parameters(waypoints(x), durations(x));
   return minco_.trajectory(t0_ns);
 }
+
+template class MincoObjectiveN<Eigen::Dynamic>;
+template class MincoObjectiveN<3>;
+template class MincoObjectiveN<5>;
 
 }  // namespace dg::traj

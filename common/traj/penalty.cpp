@@ -40,8 +40,8 @@ void SampledPenalty::add(PenaltyTerm term) {
   terms_.push_back(std::move(term));
 }
 
-double SampledPenalty::accumulate(const Eigen::MatrixXd& coeffs, const Eigen::VectorXd& T, double t0,
-                                  Eigen::MatrixXd& gc, Eigen::VectorXd& gT) {
+double SampledPenalty::accumulate(const Eigen::Ref<const Eigen::MatrixXd>& coeffs, const Eigen::VectorXd& T, double t0,
+                                  Eigen::Ref<Eigen::MatrixXd> gc, Eigen::VectorXd& gT) {
   const Eigen::Index M = T.size(), D = coeffs.cols();
   if (coeffs.rows() != kCoeffs * M || gc.rows() != coeffs.rows() || gc.cols() != D || gT.size() != M)
     throw std::invalid_argument("SampledPenalty::accumulate: coeffs and gc must be 6M x D, gT of size M");

@@ -56,9 +56,9 @@ class SampledPenalty {
 
   // Integrates the sum of all terms over the trajectory (coeffs 6M x D as in Trajectory, durations
   // T, start at absolute time t0). Returns the cost, adds dcost/dc to gc and the explicit dcost/dT
-  // (at fixed c) to gT — ready for Minco::propagate_grad.
-  double accumulate(const Eigen::MatrixXd& coeffs, const Eigen::VectorXd& T, double t0, Eigen::MatrixXd& gc,
-                    Eigen::VectorXd& gT);
+  // (at fixed c) to gT — ready for MincoN::propagate_grad.
+  double accumulate(const Eigen::Ref<const Eigen::MatrixXd>& coeffs, const Eigen::VectorXd& T, double t0,
+                    Eigen::Ref<Eigen::MatrixXd> gc, Eigen::VectorXd& gT);
 
  private:
   int K_;
