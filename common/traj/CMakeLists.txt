@@ -1,3 +1,3 @@
 dg_add_library(dg_traj
-  SOURCES trajectory.cpp banded.cpp minco.cpp penalty.cpp objective.cpp lbfgs.cpp
+  SOURCES trajectory.cpp minco.cpp penalty.cpp objective.cpp lbfgs.cpp
   PUBLIC_LIBS Eigen3::Eigen)

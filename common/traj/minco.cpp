@@ -41,7 +41,7 @@ void MincoN<Dim>::set_conditions(const Eigen::Ref<const Eigen::MatrixXd>& head,
   tail_ = tail;
   pieces_ = pieces;
   const int n = kCoeffs * pieces;
-  system_.reset(n, 6, 6);
+  system_.reset(n);
   coeffs_.setZero(n, head.rows());
   adjoint_.setZero(n, head.rows());
   T_.setZero(pieces);
@@ -63,21 +63,20 @@ void MincoN<Dim>::set_parameters(const Eigen::Ref<const Eigen::MatrixXd>& q,
 
   solved_ = false;
   T_ = T;
-  system_.reset(kCoeffs * M, 6, 6);
-  BandedSystem& A = system_;
+  system_.reset(kCoeffs * M);
+  auto& A = system_;
   for (int k = 0; k < 3; ++k) A(k, k) = kFactorial[k];
   for (int i = 0; i + 1 < M; ++i) {
+    const auto beta = basis_all(T(i));
     for (int r = 0; r < 6; ++r) {
       const int row = 6 * i + 3 + r, order = kOrder[r];
-      const auto beta = basis(T(i), order);
-      for (int k = order; k < kCoeffs; ++k) A(row, 6 * i + k) = beta(k);
+      for (int k = order; k < kCoeffs; ++k) A(row, 6 * i + k) = beta(k, order);
       if (r != kWaypointRow) A(row, 6 * (i + 1) + order) = -kFactorial[order];
     }
   }
-  for (int k = 0; k < 3; ++k) {
-    const auto beta = basis(T(M - 1), k);
-    for (int j = k; j < kCoeffs; ++j) A(6 * M - 3 + k, 6 * (M - 1) + j) = beta(j);
-  }
+  const auto beta = basis_all(T(M - 1));
+  for (int k = 0; k < 3; ++k)
+    for (int j = k; j < kCoeffs; ++j) A(6 * M - 3 + k, 6 * (M - 1) + j) = beta(j, k);
   A.factorize();
 
   coeffs_.setZero();
@@ -138,12 +137,13 @@ void MincoN<Dim>::propagate_grad(const Coeffs& gc, const Eigen::VectorXd& gT, Wa
   gT_total = gT;
   for (int i = 0; i < M; ++i) {
     const auto c = coeffs_.template middleRows<kCoeffs>(6 * i);
+    const auto beta = basis_all(T_(i));
     const bool last = i + 1 == M;
     const int first_row = last ? 6 * M - 3 : 6 * i + 3, rows = last ? 3 : 6;
     for (int r = 0; r < rows; ++r) {
       const int order = last ? r : kOrder[r];
       const Eigen::Matrix<double, kCoeffs, 1> c_adj = c * adjoint_.row(first_row + r).transpose();
-      gT_total(i) -= basis(T_(i), order + 1).dot(c_adj);
+      gT_total(i) -= beta.col(order + 1).dot(c_adj);
     }
     if (!last) gq.col(i) = adjoint_.row(6 * i + 3 + kWaypointRow).transpose();
   }

@@ -69,7 +69,7 @@ class MincoN {
   int pieces_ = 0;
   Eigen::Matrix<double, Dim, 3> head_, tail_;
   Eigen::VectorXd T_;
-  BandedSystem system_;  // M(T), factorized
+  BandedSystem<6, 6> system_;  // M(T), factorized
   Coeffs coeffs_;
   Coeffs adjoint_;  // M(T)^-T gc
   bool solved_ = false;

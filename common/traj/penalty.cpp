@@ -56,7 +56,6 @@ double SampledPenalty::accumulate(const Eigen::Ref<const Eigen::MatrixXd>& coeff
   // T_j; instead of an O(M^2) loop, subtract the running sum here and add the grand total below:
   // gT(j) then receives the sum over pieces after j.
   double time_grad_total = 0.0;
-  Eigen::Matrix<double, kCoeffs, 5> B;  // columns beta^(r)(s), r = 0..4
   for (Eigen::Index i = 0; i < M; ++i) {
     const auto c = coeffs.middleRows<kCoeffs>(kCoeffs * i);
     auto gc_i = gc.middleRows<kCoeffs>(kCoeffs * i);
@@ -64,7 +63,7 @@ double SampledPenalty::accumulate(const Eigen::Ref<const Eigen::MatrixXd>& coeff
     for (int k = 0; k <= K_; ++k) {
       const double frac = static_cast<double>(k) / K_, s = frac * T(i);
       const double w = (k == 0 || k == K_) ? 0.5 * step : step;
-      for (int r = 0; r < 5; ++r) B.col(r) = basis(s, r);
+      const Eigen::Matrix<double, kCoeffs, 5> B = basis_all(s).leftCols<5>();  // columns beta^(r)(s), r = 0..4
       // Per dimension, so every product has fixed sizes (6 x 5, 6 x 4) and is unrolled.
       for (Eigen::Index d = 0; d < D; ++d) state_.row(d).noalias() = c.col(d).transpose() * B;
       grad_.setZero();

@@ -19,17 +19,30 @@ namespace dg::traj {
 
 constexpr int kCoeffs = 6;  // coefficients per piece and dimension (degree 5, MINCO s = 3)
 
+namespace detail {
+inline constexpr double kFalling[kCoeffs][kCoeffs] = {  // k! / (k - order)!
+    {1, 1, 1, 1, 1, 1},   {0, 1, 2, 3, 4, 5},    {0, 0, 2, 6, 12, 20},
+    {0, 0, 0, 6, 24, 60}, {0, 0, 0, 0, 24, 120}, {0, 0, 0, 0, 0, 120}};
+}  // namespace detail
+
 // beta^(order)(s): the order-th derivative of the natural basis [1, s, ..., s^5] at s. Inline: it
 // is in the inner loop of MINCO and of the penalty integration. Throws unless 0 <= order <= 5.
 inline Eigen::Matrix<double, kCoeffs, 1> basis(double s, int order) {
-  static constexpr double kFalling[kCoeffs][kCoeffs] = {// k! / (k - order)!
-                                                        {1, 1, 1, 1, 1, 1},    {0, 1, 2, 3, 4, 5},
-                                                        {0, 0, 2, 6, 12, 20},  {0, 0, 0, 6, 24, 60},
-                                                        {0, 0, 0, 0, 24, 120}, {0, 0, 0, 0, 0, 120}};
   if (order < 0 || order >= kCoeffs) throw std::invalid_argument("basis: derivative order must be in [0, 5]");
   Eigen::Matrix<double, kCoeffs, 1> b = Eigen::Matrix<double, kCoeffs, 1>::Zero();
   double power = 1.0;  // s^(k - order)
-  for (int k = order; k < kCoeffs; ++k, power *= s) b(k) = kFalling[order][k] * power;
+  for (int k = order; k < kCoeffs; ++k, power *= s) b(k) = detail::kFalling[order][k] * power;
+  return b;
+}
+
+// Every order at once: column r is basis(s, r), to the last bit (s^j by the same products), from
+// one set of powers of s. For loops that need several orders at one s.
+inline Eigen::Matrix<double, kCoeffs, kCoeffs> basis_all(double s) {
+  double power[kCoeffs] = {1.0};
+  for (int j = 1; j < kCoeffs; ++j) power[j] = power[j - 1] * s;
+  Eigen::Matrix<double, kCoeffs, kCoeffs> b;
+  for (int order = 0; order < kCoeffs; ++order)
+    for (int k = 0; k < kCoeffs; ++k) b(k, order) = k < order ? 0.0 : detail::kFalling[order][k] * power[k - order];
   return b;
 }
 

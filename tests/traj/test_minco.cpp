@@ -174,9 +174,9 @@ TEST(Minco, RejectsBadInputAndKeepsPreviousSolution) {
 TEST(BandedSystem, SolvesMatchDenseSolves) {
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const int n = 40, lower = 3, upper = 5;
-  BandedSystem banded;
-  banded.reset(n, lower, upper);
+  constexpr int n = 40, lower = 3, upper = 5;
+  BandedSystem<lower, upper> banded;
+  banded.reset(n);
   Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = std::max(0, i - lower); j <= std::min(n - 1, i + upper); ++j)
