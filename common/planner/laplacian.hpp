@@ -23,6 +23,27 @@ namespace dg::planner {
 // n >= 2 and the points are finite and not all coincident.
 Eigen::MatrixXd normalized_laplacian(const std::vector<Eigen::Vector3d>& p);
 
+// f and its gradient with every n x n intermediate kept from one call to the next, so that once it
+// has seen n an evaluation allocates nothing. The penalty term evaluates f at every sample; fresh
+// matrices each time cost more than the arithmetic above ~50 drones, where glibc hands the freed
+// heap top back to the kernel and the next call page-faults it in again.
+class LaplacianWorkspace {
+ public:
+  // f for the points p against desired = L_des (n x n), and into *grad when given df/dp_i for every
+  // i (n x 3, row i). Throws std::invalid_argument as normalized_laplacian, or unless desired is
+  // finite and n x n.
+  double error(const std::vector<Eigen::Vector3d>& p, const Eigen::MatrixXd& desired, Eigen::MatrixX3d* grad);
+  // L of the points, valid until the next call. Throws as normalized_laplacian.
+  const Eigen::MatrixXd& laplacian(const std::vector<Eigen::Vector3d>& p);
+
+ private:
+  void affinity(const std::vector<Eigen::Vector3d>& p);  // A_, d_, s_, ss_, N_
+
+  Eigen::MatrixXd A_, ss_, N_, R_, Rs_, C_;  // n x n; ss_ = s s^T
+  Eigen::VectorXd d_, s_, u_;                // n
+  Eigen::MatrixX3d P_, CP_;                  // n x 3
+};
+
 // f for the points p against desired = L_des (n x n), and df/dp_self into *grad_self when given: the
 // agent self moves, the others are fixed. Throws std::invalid_argument as normalized_laplacian, or
 // unless 0 <= self < n and desired is finite and n x n.

@@ -120,6 +120,7 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
   // whose entry lies within that plus the clearance of the sample horizontally (which the downwash
   // metric never exceeds) can have a penalty; they are summed in their order, so the skip changes
   // no bit of the result. Slices are filled when first needed: a plan samples well under the window.
+  // After that first touch a sample allocates nothing (near keeps its capacity).
   constexpr double kStep = 0.05, kWindow = 6.0;  // s
   struct Other {
     traj::Trajectory traj;
@@ -150,6 +151,8 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
     if (k >= 0 && k < static_cast<long>(slices.size())) {
       Slice& slice = slices[std::size_t(k)];
       if (!slice.filled) {
+        slice.xy.reserve(active.size());
+        slice.by_x.reserve(active.size());
         for (std::size_t j = 0; j < active.size(); ++j) {
           slice.xy.push_back(motion(active[j].traj, active[j].offset + k * kStep).p.head<2>());
           slice.by_x.emplace_back(slice.xy.back().x(), static_cast<int>(j));
