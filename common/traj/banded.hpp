@@ -10,6 +10,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace dg::traj {
@@ -21,6 +23,12 @@ class BandedSystem {
   // for the DVS) lets every row update unroll into straight-line multiply-adds.
   template <int Cols>
   using Rhs = Eigen::Matrix<double, Eigen::Dynamic, Cols>;
+  // A row of b as the substitutions hold it while they eliminate it from its neighbours: a copy when
+  // its size is fixed (it stays in registers across the updates), a view otherwise (a copy would
+  // allocate).
+  template <int Cols>
+  using Row =
+      std::conditional_t<Cols == Eigen::Dynamic, typename Rhs<Cols>::ConstRowXpr, Eigen::Matrix<double, 1, Cols>>;
 
   // n x n, zero-filled.
   void reset(int n);
@@ -79,13 +87,16 @@ template <int Lower, int Upper>
 template <int Cols>
 void BandedSystem<Lower, Upper>::solve(Rhs<Cols>& b) const {
   const BandedSystem& a = *this;
-  for (int k = 0; k < n_; ++k)
+  for (int k = 0; k < n_; ++k) {
+    const Row<Cols> bk = std::as_const(b).row(k);
     for (int i = k + 1, last = std::min(n_ - 1, k + Lower); i <= last; ++i)
-      if (const double l = a(i, k); l != 0.0) b.row(i) -= l * b.row(k);
+      if (const double l = a(i, k); l != 0.0) b.row(i) -= l * bk;
+  }
   for (int k = n_ - 1; k >= 0; --k) {
     b.row(k) *= inv_pivot_[k];
+    const Row<Cols> bk = std::as_const(b).row(k);
     for (int i = std::max(0, k - Upper); i < k; ++i)
-      if (const double u = a(i, k); u != 0.0) b.row(i) -= u * b.row(k);
+      if (const double u = a(i, k); u != 0.0) b.row(i) -= u * bk;
   }
 }
 
@@ -95,12 +106,15 @@ void BandedSystem<Lower, Upper>::solve_transposed(Rhs<Cols>& b) const {
   const BandedSystem& a = *this;
   for (int k = 0; k < n_; ++k) {
     b.row(k) *= inv_pivot_[k];
+    const Row<Cols> bk = std::as_const(b).row(k);
     for (int i = k + 1, last = std::min(n_ - 1, k + Upper); i <= last; ++i)
-      if (const double u = a(k, i); u != 0.0) b.row(i) -= u * b.row(k);
+      if (const double u = a(k, i); u != 0.0) b.row(i) -= u * bk;
   }
-  for (int k = n_ - 1; k > 0; --k)
+  for (int k = n_ - 1; k > 0; --k) {
+    const Row<Cols> bk = std::as_const(b).row(k);
     for (int i = std::max(0, k - Lower); i < k; ++i)
-      if (const double l = a(k, i); l != 0.0) b.row(i) -= l * b.row(k);
+      if (const double l = a(k, i); l != 0.0) b.row(i) -= l * bk;
+  }
 }
 
 }  // namespace dg::traj

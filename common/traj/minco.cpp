@@ -70,7 +70,8 @@ void MincoN<Dim>::set_parameters(const Eigen::Ref<const Eigen::MatrixXd>& q,
     const auto beta = basis_all(T(i));
     for (int r = 0; r < 6; ++r) {
       const int row = 6 * i + 3 + r, order = kOrder[r];
-      for (int k = order; k < kCoeffs; ++k) A(row, 6 * i + k) = beta(k, order);
+      for (int k = 0; k < kCoeffs; ++k)  // (from k = order on, the compiler makes a memcpy call of it)
+        if (k >= order) A(row, 6 * i + k) = beta(k, order);
       if (r != kWaypointRow) A(row, 6 * (i + 1) + order) = -kFactorial[order];
     }
   }
