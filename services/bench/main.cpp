@@ -16,14 +16,17 @@ int bench_paas(int argc, char** argv);
 int bench_guidance(int argc, char** argv);
 int bench_missions(int argc, char** argv);
 int bench_gap(int argc, char** argv);
+int bench_laplacian(int argc, char** argv);
 
 static const std::vector<Bench> kBenches = {
-    {"minco", "MINCO solve+gradient and L-BFGS timings (issue 4)", bench_minco},
+    {"minco", "MINCO solve+gradient, fixed-size and any-dimension, and L-BFGS timings (issues 4, 34)", bench_minco},
     {"map", "local ESDF, OctoMap insert and mapper load (issue 5)", bench_map},
     {"paas", "PAAS partition+scale+assign timings and quality (issue 3)", bench_paas},
     {"guidance", "DVS search + optimization cycle time (issue 6)", bench_guidance},
     {"missions", "every shipped scenario in the in-process runner (issue 7)", bench_missions},
     {"gap", "success rate and flight time through narrow gaps, per method (issue 8)", bench_gap},
+    {"laplacian", "the SF baseline's Laplacian formation cost per sample, 40 to 100 drones (issue 34)",
+     bench_laplacian},
 };
 
 static int usage(FILE* out) {
