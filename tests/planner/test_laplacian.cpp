@@ -139,6 +139,26 @@ TEST(LaplacianError, GradientMatchesFiniteDifferences) {
   }
 }
 
+// One workspace through growing and shrinking n gives what a fresh one gives, to the bit: its
+// buffers carry nothing from one call into the next.
+TEST(LaplacianWorkspace, ReusedAcrossSizesMatchesFreshEvaluations) {
+  std::mt19937 rng(19);
+  LaplacianWorkspace workspace;
+  for (int n : {5, 40, 3, 61, 5}) {
+    const Points p = random_points(n, rng);
+    const Eigen::MatrixXd desired = normalized_laplacian(random_points(n, rng));
+    Eigen::MatrixX3d grad, fresh_grad;
+    const double f = workspace.error(p, desired, &grad);
+    EXPECT_EQ(f, LaplacianWorkspace().error(p, desired, &fresh_grad)) << n;
+    EXPECT_TRUE(grad == fresh_grad) << n;
+    EXPECT_EQ(workspace.error(p, desired, nullptr), f) << n;
+    Eigen::Vector3d grad_last;
+    EXPECT_EQ(laplacian_error(p, n - 1, desired, &grad_last), f) << n;
+    EXPECT_TRUE(grad_last == grad.row(n - 1).transpose()) << n;
+    EXPECT_TRUE(workspace.laplacian(p) == normalized_laplacian(p)) << n;
+  }
+}
+
 // At one sample: the others taken in the documented order, dP/dp and dP/dt against finite
 // differences, both added to what the SampleGrad already holds.
 TEST(LaplacianFormationTerm, SampleValueAndGradients) {

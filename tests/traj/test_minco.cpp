@@ -171,6 +171,55 @@ TEST(Minco, RejectsBadInputAndKeepsPreviousSolution) {
   EXPECT_THROW(Minco(p.head, p.tail, 4).energy(), std::logic_error);
 }
 
+// |a - b| / |b| over all entries (0 for empty matrices).
+double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
+
+// MincoN<Dim> against the any-dimension Minco, the reference, on one random problem: coefficients,
+// energy, and the gradients of a cost made of the energy and random partials (as penalties add).
+template <int Dim>
+void expect_matches_any_dimension(int M, std::mt19937& rng) {
+  const Problem p = random_problem(Dim, M, rng);
+  Minco any(p.head, p.tail, M);
+  MincoN<Dim> fixed(p.head, p.tail, M);
+  any.set_parameters(p.q, p.T);
+  fixed.set_parameters(p.q, p.T);
+  EXPECT_LE(relative(fixed.coeffs(), any.coeffs()), 1e-10) << "D=" << Dim << " M=" << M;
+  EXPECT_NEAR(fixed.energy(), any.energy(), 1e-10 * any.energy()) << "D=" << Dim << " M=" << M;
+
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd gc = Eigen::MatrixXd::NullaryExpr(6 * M, Dim, [&] { return u(rng); }), gq;
+  Eigen::VectorXd gT = Eigen::VectorXd::NullaryExpr(M, [&] { return u(rng); }), gT_total;
+  typename MincoN<Dim>::Coeffs gc_fixed = gc;
+  typename MincoN<Dim>::Waypoints gq_fixed;
+  Eigen::VectorXd gT_fixed = gT, gT_total_fixed;
+  any.add_energy_grad(gc, gT);
+  fixed.add_energy_grad(gc_fixed, gT_fixed);
+  any.propagate_grad(gc, gT, gq, gT_total);
+  fixed.propagate_grad(gc_fixed, gT_fixed, gq_fixed, gT_total_fixed);
+  EXPECT_LE(relative(gc_fixed, gc), 1e-10) << "D=" << Dim << " M=" << M;
+  EXPECT_LE(relative(gq_fixed, gq), 1e-10) << "D=" << Dim << " M=" << M;
+  EXPECT_LE(relative(gT_total_fixed, gT_total), 1e-10) << "D=" << Dim << " M=" << M;
+}
+
+TEST(MincoN, MatchesAnyDimension) {
+  std::mt19937 rng(8);
+  for (int M : {1, 2, 5, 10, 50}) {
+    expect_matches_any_dimension<3>(M, rng);
+    expect_matches_any_dimension<5>(M, rng);
+  }
+}
+
+TEST(MincoN, RejectsOtherDimensions) {
+  std::mt19937 rng(9);
+  const Problem p = random_problem(5, 3, rng);
+  EXPECT_THROW(MincoN<3>(p.head, p.tail, 3), std::invalid_argument);
+  EXPECT_NO_THROW(MincoN<5>(p.head, p.tail, 3));
+  MincoN<5> minco(p.head, p.tail, 3);
+  EXPECT_THROW(minco.set_parameters(p.q.topRows(3), p.T), std::invalid_argument);
+}
+
 TEST(BandedSystem, SolvesMatchDenseSolves) {
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -88,6 +88,30 @@ TEST(MincoObjective, FullGradientMatchesFiniteDifferences) {
     }
 }
 
+// The planners' objectives at a fixed dimension against the any-dimension one: the same cost,
+// gradient and trajectory, penalties included.
+template <int Dim>
+void expect_objective_matches_any_dimension(const std::vector<PenaltyTerm>& terms, std::mt19937& rng) {
+  const int M = 6;
+  const test::Problem p = test::random_problem(Dim, M, rng);
+  MincoObjective any(p.head, p.tail, M, 7.0, SampledPenalty(10, terms), 1.25);
+  MincoObjectiveN<Dim> fixed(p.head, p.tail, M, 7.0, SampledPenalty(10, terms), 1.25);
+  const Eigen::VectorXd x = any.pack(p.q, p.T);
+  Eigen::VectorXd g_any, g_fixed;
+  const double cost = any(x, g_any);
+  EXPECT_NEAR(fixed(x, g_fixed), cost, 1e-10 * cost) << "D=" << Dim;
+  EXPECT_LE(test::relative_error(g_fixed, g_any), 1e-10) << "D=" << Dim;
+  const Eigen::MatrixXd c_any = any.trajectory(x, 0).coeffs(), c_fixed = fixed.trajectory(x, 0).coeffs();
+  EXPECT_LE((c_fixed - c_any).norm(), 1e-10 * c_any.norm()) << "D=" << Dim;
+}
+
+TEST(MincoObjectiveN, MatchesAnyDimension) {
+  std::mt19937 rng(23);
+  const std::vector<PenaltyTerm> terms = {dynamic_limits(2.0, 3.0, 5.0, 1.0), tracking(20.0)};
+  expect_objective_matches_any_dimension<3>(terms, rng);
+  expect_objective_matches_any_dimension<5>(terms, rng);
+}
+
 TEST(MincoObjective, PacksUnpacksAndRejectsBadInput) {
   std::mt19937 rng(23);
   const test::Problem p = test::random_problem(3, 4, rng);
