@@ -73,7 +73,8 @@ int bench_laplacian(int argc, char** argv) {
     if (n == 100) us100 = us;
   }
   const double growth = us100 / us50;
-  std::printf("n = 100 over n = 50: %.2fx   target <= %.0fx: %s\n", growth, kTargetGrowth, verdict(growth <= kTargetGrowth));
+  std::printf("n = 100 over n = 50: %.2fx   target <= %.0fx: %s\n", growth, kTargetGrowth,
+              verdict(growth <= kTargetGrowth));
   out["targets"] = {{"growth_100_50", growth}, {"growth_max", kTargetGrowth}, {"growth_met", growth <= kTargetGrowth}};
   return write_json(json_path, out, "laplacian");
 }

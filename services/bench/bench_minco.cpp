@@ -154,7 +154,7 @@ int bench_minco(int argc, char** argv) {
       "MINCO s = 3: the fixed-size MincoN<D> against the any-dimension Minco (D at run time) on the same\n"
       "problem, ns per call (median of %d repeats, the two alternating); ratio = any / fixed.\n",
       repeats);
-  std::printf("%10s | %-27s | %-27s | %-27s\n", "", "solve (set_parameters)", "propagate_grad",
+  std::printf("%10s | %-27s | %-27s | %s\n", "", "solve (set_parameters)", "propagate_grad",
               "solve + energy + gradients");
   std::printf("%3s %6s |", "D", "pieces");
   for (int k = 0; k < 3; ++k) std::printf(" %9s %9s %7s |", "fixed", "any", "ratio");
