@@ -29,9 +29,9 @@ Eigen::MatrixXd normalized_laplacian(const std::vector<Eigen::Vector3d>& p);
 // heap top back to the kernel and the next call page-faults it in again.
 class LaplacianWorkspace {
  public:
-  // f for the points p against desired = L_des (n x n), and into *grad when given df/dp_i for every
-  // i (n x 3, row i). Throws std::invalid_argument as normalized_laplacian, or unless desired is
-  // finite and n x n.
+  // f for the points p against desired = L_des, and into *grad when given df/dp_i for every i
+  // (n x 3, row i). desired must be n x n, as laplacian_error and the term check. Throws
+  // std::invalid_argument as normalized_laplacian.
   double error(const std::vector<Eigen::Vector3d>& p, const Eigen::MatrixXd& desired, Eigen::MatrixX3d* grad);
   // L of the points, valid until the next call. Throws as normalized_laplacian.
   const Eigen::MatrixXd& laplacian(const std::vector<Eigen::Vector3d>& p);
