@@ -114,8 +114,6 @@ Case run(int n, bool gap, int max_cycles) {
   return c;
 }
 
-const char* verdict(bool met) { return met ? "met" : "NOT MET"; }
-
 }  // namespace
 
 int bench_guidance(int argc, char** argv) {

@@ -49,8 +49,6 @@ double time_laplacian_us(int n, int repeats) {
       repeats);
 }
 
-const char* verdict(bool met) { return met ? "met" : "NOT MET"; }
-
 }  // namespace
 
 int bench_laplacian(int argc, char** argv) {

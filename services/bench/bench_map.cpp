@@ -221,8 +221,6 @@ Timing run_open_ground(double seconds, bool ground_plane) {
   return timer.result();
 }
 
-const char* verdict(bool met) { return met ? "met" : "NOT MET"; }
-
 void row(const char* what, const Timing& t, const char* target, const char* met) {
   std::printf("%-38s %8.2f %8.2f %8.2f %8.2f %8.2f   %-10s %s\n", what, t.cpu.mean, t.cpu.p95, t.wall.mean, t.wall.p95,
               t.wall.max, target, met);

@@ -133,8 +133,6 @@ LbfgsRun lbfgs_solve(int repeats) {
   return run;
 }
 
-const char* verdict(bool met) { return met ? "met" : "NOT MET"; }
-
 nlohmann::json to_json(const Pair& p) { return {{"fixed_ns", p.fixed}, {"any_ns", p.any}, {"ratio", p.ratio()}}; }
 
 void print(const Pair& p) { std::printf(" %9.0f %9.0f %6.2fx |", p.fixed, p.any, p.ratio()); }

@@ -1,9 +1,12 @@
 #pragma once
-// What every dg-bench subcommand does the same way at the end: the JSON file asked for with --json.
+// What every dg-bench subcommand does the same way: a target's verdict, and at the end the JSON file
+// asked for with --json.
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+
+inline const char* verdict(bool met) { return met ? "met" : "NOT MET"; }
 
 // Writes `out` to `path` (nothing for an empty path). Returns the exit code: 0, or 1 with a message.
 inline int write_json(const std::string& path, const nlohmann::json& out, const char* bench) {
