@@ -88,7 +88,7 @@ class AgentHost {
   // joined. Only a LEAVE on command takes a drone out. A hosted
   // joiner whose vehicle reports is not held so: this cycle plans it, one after the other as any
   // drone (held at rest instead, every drone of the runner's first cycle planned around statues:
-  // heart20 t_f +0.4 s, pentagram80 +0.8 s, docs/decisions.md D41).
+  // heart20 t_f +0.4 s, pentagram80 +0.8 s, docs/decisions.md D42).
   std::map<int, traj::Trajectory> others() const;
 
   const Agent& agent(int id) const { return drones_.at(id).agent; }

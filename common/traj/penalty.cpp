@@ -40,8 +40,8 @@ void SampledPenalty::add(PenaltyTerm term) {
   terms_.push_back(std::move(term));
 }
 
-double SampledPenalty::accumulate(const Eigen::MatrixXd& coeffs, const Eigen::VectorXd& T, double t0,
-                                  Eigen::MatrixXd& gc, Eigen::VectorXd& gT) {
+double SampledPenalty::accumulate(const Eigen::Ref<const Eigen::MatrixXd>& coeffs, const Eigen::VectorXd& T, double t0,
+                                  Eigen::Ref<Eigen::MatrixXd> gc, Eigen::VectorXd& gT) {
   const Eigen::Index M = T.size(), D = coeffs.cols();
   if (coeffs.rows() != kCoeffs * M || gc.rows() != coeffs.rows() || gc.cols() != D || gT.size() != M)
     throw std::invalid_argument("SampledPenalty::accumulate: coeffs and gc must be 6M x D, gT of size M");
@@ -56,7 +56,6 @@ double SampledPenalty::accumulate(const Eigen::MatrixXd& coeffs, const Eigen::Ve
   // T_j; instead of an O(M^2) loop, subtract the running sum here and add the grand total below:
   // gT(j) then receives the sum over pieces after j.
   double time_grad_total = 0.0;
-  Eigen::Matrix<double, kCoeffs, 5> B;  // columns beta^(r)(s), r = 0..4
   for (Eigen::Index i = 0; i < M; ++i) {
     const auto c = coeffs.middleRows<kCoeffs>(kCoeffs * i);
     auto gc_i = gc.middleRows<kCoeffs>(kCoeffs * i);
@@ -64,7 +63,7 @@ double SampledPenalty::accumulate(const Eigen::MatrixXd& coeffs, const Eigen::Ve
     for (int k = 0; k <= K_; ++k) {
       const double frac = static_cast<double>(k) / K_, s = frac * T(i);
       const double w = (k == 0 || k == K_) ? 0.5 * step : step;
-      for (int r = 0; r < 5; ++r) B.col(r) = basis(s, r);
+      const Eigen::Matrix<double, kCoeffs, 5> B = basis_all(s).leftCols<5>();  // columns beta^(r)(s), r = 0..4
       // Per dimension, so every product has fixed sizes (6 x 5, 6 x 4) and is unrolled.
       for (Eigen::Index d = 0; d < D; ++d) state_.row(d).noalias() = c.col(d).transpose() * B;
       grad_.setZero();
