@@ -1,5 +1,5 @@
 // dg-bench soak: missions between processes under random stalls. Each run is one dg-launch of the
-// scenario with one process stopped (SIGSTOP) for a random 0.5-3 s at a random time: a service
+// scenario with one process stopped (SIGSTOP) for a random 0.5-3 s at a random 1-6 s: a service
 // (dg-mapper, dg-paas, dg-guidance) or a drone's host (dg-agent). Per run: the verdict, collisions,
 // the closest pair, every LEAVE, and whether a drone not on the stopped host was taken as gone (a
 // healthy eviction) or any process crashed.
@@ -65,12 +65,15 @@ int bench_soak(int argc, char** argv) {
   std::string scenario_file = "deploy/scenarios/diamond4-gap1.7.yaml", json_path, out_dir;
   int runs = 30;
   unsigned seed = 1;
-  double stall_min = 0.5, stall_max = 3.0;
+  double stall_min = 0.5, stall_max = 3.0, latest = 6.0;
   app.add_option("--scenario", scenario_file, "scenario YAML")->capture_default_str();
   app.add_option("--runs", runs, "missions")->capture_default_str()->check(CLI::Range(1, 1000));
   app.add_option("--seed", seed, "of the stalls' process, time and length")->capture_default_str();
   app.add_option("--stall-min", stall_min, "shortest stall, s")->capture_default_str()->check(CLI::Range(0.01, 60.0));
   app.add_option("--stall-max", stall_max, "longest stall, s")->capture_default_str()->check(CLI::Range(0.01, 60.0));
+  app.add_option("--latest", latest, "stalls start between 1 s and this mission time, s (diamond4 is done by 9 s)")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 3600.0));
   app.add_option("--out", out_dir, "keep each run's folder and log here (default: a temporary folder, removed)");
   app.add_option("--json", json_path, "write every run here");
   if (const auto code = util::parse_command_line(app, argc, argv)) return *code;
@@ -89,7 +92,7 @@ int bench_soak(int argc, char** argv) {
   fs::create_directories(root);
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> which(0, targets.size() - 1);
-  std::uniform_real_distribution<double> when(1.0, std::max(1.5, 0.6 * sc.time_limit)), length(stall_min, stall_max);
+  std::uniform_real_distribution<double> when(1.0, std::min(latest, sc.time_limit)), length(stall_min, stall_max);
 
   std::printf("%-4s %-28s %-8s %-7s %-8s %-6s %-22s %s\n", "run", "fault", "verdict", "collide", "spacing", "t_f",
               "leaves", "healthy evicted");
@@ -118,14 +121,20 @@ int bench_soak(int argc, char** argv) {
     successes += ok;
     crashes += crashed;
     healthy_evictions += !evicted.empty();
-    const std::string collide = m.is_object() ? m["collisions"]["obstacle"].dump() + "/" + m["collisions"]["agent"].dump() : "-";
+    const std::string collide =
+        m.is_object() ? m["collisions"]["obstacle"].dump() + "/" + m["collisions"]["agent"].dump() : "-";
     const auto num = [&](const char* key) { return m.is_object() && m[key].is_number() ? m[key].get<double>() : -1.0; };
     std::printf("%-4d %-28s %-8s %-7s %-8.3f %-6.2f %-22s %s%s\n", k, fault, ok ? "success" : "FAILED", collide.c_str(),
                 num("min_agent_distance"), num("t_f"), json(leaves).dump().c_str(), json(evicted).dump().c_str(),
                 crashed ? " CRASH" : "");
     std::fflush(stdout);
-    out.push_back({{"fault", fault}, {"exit_code", code}, {"success", ok}, {"crashed", crashed}, {"leaves", leaves},
-                   {"healthy_evicted", evicted}, {"metrics", m}});
+    out.push_back({{"fault", fault},
+                   {"exit_code", code},
+                   {"success", ok},
+                   {"crashed", crashed},
+                   {"leaves", leaves},
+                   {"healthy_evicted", evicted},
+                   {"metrics", m}});
   }
   if (!keep) fs::remove_all(root);
   std::printf("\n%d/%d missions succeeded; %d with a healthy drone taken as gone; %d with a crash (seed %u)\n",

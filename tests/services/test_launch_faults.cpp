@@ -69,7 +69,8 @@ TEST(LaunchFaults, AKilledGuidanceIsStartedAgainAndTheMissionSucceeds) {
   const RunDir dir("kill-guidance");
   mission_with(dir, {"--fault", "kill:dg-guidance@3"}, 13);
   bool again = false;
-  for (const json& p : json::parse(slurp(dir.path / "processes.json"))) again = again || p["name"] == "dg-guidance-restart";
+  for (const json& p : json::parse(slurp(dir.path / "processes.json")))
+    again = again || p["name"] == "dg-guidance-restart";
   EXPECT_TRUE(again) << slurp(dir.path / "processes.json");
 }
 

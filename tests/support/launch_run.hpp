@@ -41,7 +41,8 @@ struct RunDir {
 // Waits for a mission's dg-launch and checks what every mission run must show: exit code 0 and a
 // metrics.json with success and no collision. Returns the metrics (not an object when there are
 // none) and dg-launch's log.
-inline std::pair<nlohmann::json, std::string> finished_mission(Child& launch, const RunDir& dir, std::chrono::seconds timeout) {
+inline std::pair<nlohmann::json, std::string> finished_mission(Child& launch, const RunDir& dir,
+                                                               std::chrono::seconds timeout) {
   const auto code = launch.wait(timeout);
   const std::string log = slurp(dir.log());
   EXPECT_TRUE(code) << "dg-launch still running:\n" << log;
