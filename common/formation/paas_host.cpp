@@ -74,8 +74,11 @@ std::vector<SwarmEvent> PaasHost::liveness(std::int64_t now_ns) {
       out.push_back({0, SwarmEvent::Kind::Leave, {id}, {}, kReasonNeverHeard});
       continue;
     }
-    const bool silent = newest - it->second.t0_ns() > silent_ns && awake_ns_ - heard_awake_ns_.at(id) > silent_ns;
-    if (!silent && !lost_.count(id)) continue;
+    const std::int64_t unheard_for = awake_ns_ - heard_awake_ns_.at(id);
+    const bool silent = newest - it->second.t0_ns() > silent_ns && unheard_for > silent_ns;
+    // A lease that ran out while this host stalled says nothing: its timer is this host's.
+    const bool lost = lost_.count(id) && unheard_for > silent_ns / 2;
+    if (!silent && !lost) continue;
     gone_t0_ns_[id] = it->second.t0_ns();
     out.push_back({0, SwarmEvent::Kind::Leave, {id}, {}, kReasonPlannerLost});
   }

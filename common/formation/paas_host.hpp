@@ -35,7 +35,9 @@ class PaasHost {
 
   // The events the drones' own evidence calls for, for the caller to number (SwarmEvent::id) and
   // announce, each once:
-  // - the LEAVE (kReasonPlannerLost) of a member whose plan writer lost its liveliness, or which is
+  // - the LEAVE (kReasonPlannerLost) of a member whose plan writer lost its liveliness (and this
+  //   host has been awake silent_s / 2 since it heard it: a lease also runs out in a stall of this
+  //   host, which took a healthy drone as gone in 1 of 30 soak runs), or which is
   //   silent: its latest plan starts silent_s before the newest plan of any drone (the senders'
   //   clock), and this host has been awake silent_s since it last heard it; or of a joiner that
   //   sent no plan in the unheard_s this host was awake since its JOIN (kReasonNeverHeard). A host that stalls

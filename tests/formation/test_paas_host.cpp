@@ -92,6 +92,7 @@ TEST(PaasHost, AStalledJudgeTakesNoHealthyDroneForGone) {
   loop.now = 4 * kS;
   EXPECT_TRUE(host.liveness(loop.now).empty());
   host.on_trajectory(0, hover(Vector3d(0, 0, 1.5), loop.now));  // drone 0's queued plans first
+  host.on_lost(1);  // drone 1's lease ran out meanwhile, on this host's clock
   EXPECT_TRUE(host.liveness(loop.now + kS / 50).empty());
   loop.run_until(6 * kS, {0, 1, 2});
   EXPECT_TRUE(loop.events.empty());
