@@ -53,13 +53,17 @@ std::vector<SwarmEvent> PaasHost::liveness(std::int64_t now_ns) {
   if (last_now_ns_) awake_ns_ += std::clamp<std::int64_t>(now_ns - *last_now_ns_, 0, kMaxAwakeStep);
   last_now_ns_ = now_ns;
   std::vector<SwarmEvent> out;
-  for (const auto& [id, t0] : gone_t0_ns_) {
-    const auto it = plans_.find(id);
-    if (it == plans_.end() || it->second.t0_ns() <= t0 || lost_.count(id)) continue;
+  for (auto gone = gone_t0_ns_.begin(); gone != gone_t0_ns_.end();) {
+    const auto it = plans_.find(gone->first);
+    if (it == plans_.end() || it->second.t0_ns() <= gone->second || lost_.count(gone->first)) {
+      ++gone;
+      continue;
+    }
     const traj::Trajectory& plan = it->second;
-    out.push_back({0, SwarmEvent::Kind::Join, {id}, {plan.position(plan.local_time(now_ns))}, kReasonPlannerBack});
+    out.push_back(
+        {0, SwarmEvent::Kind::Join, {gone->first}, {plan.position(plan.local_time(now_ns))}, kReasonPlannerBack});
+    gone = gone_t0_ns_.erase(gone);
   }
-  for (const SwarmEvent& e : out) gone_t0_ns_.erase(e.agents.front());
   std::int64_t newest = std::numeric_limits<std::int64_t>::min();
   for (const auto& [id, plan] : plans_) newest = std::max(newest, plan.t0_ns());
   const std::int64_t silent_ns = util::to_ns(liveness_.silent_s), unheard_ns = util::to_ns(liveness_.unheard_s);

@@ -15,6 +15,10 @@ void ReplanQueue::start_cycle(const std::vector<int>& ids, const std::set<int>& 
       due_.push_back(id);
 }
 
+namespace {
+bool pending(const std::deque<int>& queue, int id) { return std::find(queue.begin(), queue.end(), id) != queue.end(); }
+}  // namespace
+
 bool ReplanQueue::extra_allowed(int id) {
   if (extra_[id] == kMaxConflictReplans) return false;
   ++extra_[id];
@@ -22,7 +26,7 @@ bool ReplanQueue::extra_allowed(int id) {
 }
 
 void ReplanQueue::crossed_by_received(int id) {
-  if (std::find(conflicted_.begin(), conflicted_.end(), id) != conflicted_.end()) return;
+  if (pending(conflicted_, id)) return;
   if (const auto it = std::find(due_.begin(), due_.end(), id); it != due_.end())
     due_.erase(it);  // its due replan, only sooner
   else if (!extra_allowed(id))
@@ -31,8 +35,7 @@ void ReplanQueue::crossed_by_received(int id) {
 }
 
 void ReplanQueue::crossed_by_hosted(int id) {
-  const auto pending = [&](const std::deque<int>& q) { return std::find(q.begin(), q.end(), id) != q.end(); };
-  if (pending(conflicted_) || pending(due_) || !extra_allowed(id)) return;
+  if (pending(conflicted_, id) || pending(due_, id) || !extra_allowed(id)) return;
   due_.push_back(id);
 }
 

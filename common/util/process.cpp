@@ -108,14 +108,17 @@ bool sleep_while_running(std::chrono::nanoseconds d) {
   return false;
 }
 
-int run_command(std::vector<std::string> args, bool keep_stderr) {
+namespace {
+
+// stdout to `out`; stderr there too when `err_too`.
+int spawn_and_wait(std::vector<std::string> args, const char* out, bool err_too) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  if (!keep_stderr) posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (err_too) posix_spawn_file_actions_adddup2(&fa, 1, 2);
   posix_spawn_file_actions_addclosefrom_np(&fa, 3);
   pid_t pid = -1;
   const int err = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
@@ -125,6 +128,16 @@ int run_command(std::vector<std::string> args, bool keep_stderr) {
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+int run_command(std::vector<std::string> args, bool keep_stderr) {
+  return spawn_and_wait(std::move(args), "/dev/null", !keep_stderr);
+}
+
+int run_command_logged(std::vector<std::string> args, const std::string& log) {
+  return spawn_and_wait(std::move(args), log.c_str(), true);
 }
 
 }  // namespace dg::util

@@ -48,5 +48,7 @@ bool sleep_while_running(std::chrono::nanoseconds d);
 // unless `keep_stderr`, sent to /dev/null and none of our other descriptors. Its exit code, or -1 when
 // it could not start or died of a signal.
 int run_command(std::vector<std::string> args, bool keep_stderr = false);
+// The same with stdout and stderr written to the file `log` (truncated).
+int run_command_logged(std::vector<std::string> args, const std::string& log);
 
 }  // namespace dg::util

@@ -5,9 +5,6 @@
 // healthy eviction) or any process crashed.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <csignal>
 #include <cstdio>
@@ -24,32 +21,11 @@
 #include "scenario/scenario.hpp"
 #include "util/process.hpp"
 
-extern char** environ;
-
 using namespace dg;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// dg-launch's exit code, with its output in `log`; -1 if it could not be run.
-int run_launch(const fs::path& bin, const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> argv = {(bin / "dg-launch").string()};
-  argv.insert(argv.end(), args.begin(), args.end());
-  std::vector<char*> c_argv;
-  for (auto& a : argv) c_argv.push_back(a.data());
-  c_argv.push_back(nullptr);
-  posix_spawn_file_actions_t io;
-  posix_spawn_file_actions_init(&io);
-  posix_spawn_file_actions_addopen(&io, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&io, 1, 2);
-  pid_t pid = -1;
-  const int err = posix_spawn(&pid, c_argv[0], &io, nullptr, c_argv.data(), environ);
-  posix_spawn_file_actions_destroy(&io);
-  int status = 0;
-  if (err != 0 || waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 std::vector<json> lines_of(const fs::path& file) {
   std::vector<json> out;
@@ -103,7 +79,8 @@ int bench_soak(int argc, char** argv) {
     char fault[128];
     std::snprintf(fault, sizeof fault, "stall:%s@%.2f+%.2f", target.name.c_str(), when(rng), length(rng));
     const fs::path dir = root / ("run-" + std::to_string(k));
-    const int code = run_launch(bin, {scenario_file, "--fault", fault, "--out", dir.string()}, dir.string() + ".log");
+    const int code = util::run_command_logged(
+        {(bin / "dg-launch").string(), scenario_file, "--fault", fault, "--out", dir.string()}, dir.string() + ".log");
     const json m = json::parse(std::ifstream(dir / "metrics.json"), nullptr, false);
     const bool ok = code == 0 && m.is_object() && m["success"].get<bool>();
     const std::set<int> stopped(target.drones.begin(), target.drones.end());
@@ -114,7 +91,7 @@ int bench_soak(int argc, char** argv) {
           leaves.push_back(id);
           if (!stopped.count(id)) evicted.push_back(id);
         }
-    bool crashed = code != 0 && code != 1;
+    bool crashed = code != 0 && code != 1;  // -1: dg-launch itself died
     for (const json& p : json::parse(std::ifstream(dir / "processes.json"), nullptr, false))
       crashed = crashed || (p.is_object() && p["exit"].is_object() && p["exit"]["signal"].is_number() &&
                             p["exit"]["signal"].get<int>() != 0 && p["exit"]["signal"].get<int>() != SIGTERM);
