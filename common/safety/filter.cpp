@@ -1,0 +1,97 @@
+#include "safety/filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace dg::safety {
+namespace {
+
+// n.a >= b
+struct HalfSpace {
+  Eigen::Vector3d n;
+  double b;
+};
+
+void check(const FilterParams& p) {
+  const double positive[] = {p.swarm_distance, p.obstacle_distance, p.brake_accel, p.gamma, p.range};
+  for (double x : positive)
+    if (!std::isfinite(x) || x <= 0.0) throw std::invalid_argument("safety filter: distances, brake_accel, gamma and range must be finite and > 0");
+  if (!std::isfinite(p.accel_margin) || p.accel_margin < 0.0)
+    throw std::invalid_argument("safety filter: accel_margin must be finite and >= 0");
+  if (p.max_points < 0) throw std::invalid_argument("safety filter: max_points must be >= 0");
+}
+
+// The constraint that keeps `self` at least D from a threat at q moving at v_q; none when out of range.
+bool constraint(const Mover& self, const Eigen::Vector3d& q, const Eigen::Vector3d& v_q, double D,
+                const FilterParams& p, HalfSpace& out) {
+  const Eigen::Vector3d d = self.p - q;
+  const double s = d.norm();
+  if (s > p.range || s < 1e-9) return false;  // coincident: no direction to push in
+  const Eigen::Vector3d n = d / s;
+  const Eigen::Vector3d w = self.v - v_q;
+  const double closing = n.dot(w);  // > 0: moving apart
+  const double A = p.brake_accel;
+  if (s <= D) {
+    out = {n, A};
+    return true;
+  }
+  const double root = std::sqrt(2.0 * A * (s - D));
+  const double h = root + closing;
+  // dh/dt = A closing / root + (|w|^2 - closing^2) / s + n.a
+  const double drift = A * closing / root + (w.squaredNorm() - closing * closing) / s;
+  out = {n, -p.gamma * h - drift + p.accel_margin};
+  return true;
+}
+
+}  // namespace
+
+Filtered filter(const Mover& self, const Eigen::Vector3d& commanded, const std::vector<Mover>& neighbours,
+                const std::vector<Eigen::Vector3d>& points, const FilterParams& params) {
+  check(params);
+  std::vector<HalfSpace> constraints;
+  HalfSpace c;
+  for (const Mover& o : neighbours)
+    if (constraint(self, o.p, o.v, params.swarm_distance, params, c)) constraints.push_back(c);
+  std::vector<std::pair<double, const Eigen::Vector3d*>> near;
+  for (const Eigen::Vector3d& q : points)
+    if (const double s2 = (q - self.p).squaredNorm(); s2 <= params.range * params.range) near.emplace_back(s2, &q);
+  const std::size_t keep = std::min(near.size(), static_cast<std::size_t>(params.max_points));
+  std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(keep), near.end(),
+                    [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (std::size_t i = 0; i < keep; ++i)
+    if (constraint(self, *near[i].second, Eigen::Vector3d::Zero(), params.obstacle_distance, params, c))
+      constraints.push_back(c);
+
+  Filtered out{commanded, 0.0};
+  bool active = false;
+  for (const HalfSpace& k : constraints) active = active || k.n.dot(commanded) < k.b;
+  if (!active) return out;
+  // Dykstra's projections: converges to the nearest point of the intersection when there is one;
+  // when there is none (boxed in) the last iterate still leans on every constraint.
+  std::vector<Eigen::Vector3d> y(constraints.size(), Eigen::Vector3d::Zero());
+  Eigen::Vector3d x = commanded;
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    double moved = 0.0;
+    for (std::size_t k = 0; k < constraints.size(); ++k) {
+      const Eigen::Vector3d z = x + y[k];
+      const double gap = constraints[k].b - constraints[k].n.dot(z);
+      const Eigen::Vector3d next = gap > 0.0 ? Eigen::Vector3d(z + gap * constraints[k].n) : z;
+      y[k] = z - next;
+      moved = std::max(moved, (next - x).cwiseAbs().maxCoeff());
+      x = next;
+    }
+    if (moved < 1e-9) break;
+  }
+  out.a = x;
+  out.correction = (x - commanded).norm();
+  return out;
+}
+
+void FilterStats::add(const Filtered& f) {
+  ++calls;
+  if (f.correction > 0.0) ++activations;
+  max_correction = std::max(max_correction, f.correction);
+}
+
+}  // namespace dg::safety

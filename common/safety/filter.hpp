@@ -1,0 +1,58 @@
+#pragma once
+// A control-barrier-function filter on a drone's commanded acceleration: the last line between a
+// plan and its vehicle, for when tracking error, a late plan or a neighbour that does not keep to
+// its plan would bring two drones, or a drone and an obstacle, closer than they may come.
+//
+// For each threat q (a neighbour's estimated position and velocity, or a point of the drone's own
+// latest scan) with d = p - q at distance s along n = d / s, closing velocity n.(v - v_q), the
+// barrier is the braking certificate of Wang, Ames and Egerstedt (IEEE T-RO 2017) for one drone
+// braking alone at `brake_accel` (A), the threat keeping its velocity:
+//   h = sqrt(2 A (s - D)) + n.(v - v_q)   >= 0: braking at A stops the approach before distance D.
+// The filter returns the acceleration nearest the commanded one with dh/dt >= -gamma h -
+// accel_margin for every threat, linear in the acceleration (a point, then the projection onto an
+// intersection of half-spaces, Dykstra's algorithm). The drone takes the whole avoidance on itself:
+// a neighbour may be late, misbehaving or not filtering at all; two filtering drones are then
+// doubly safe. Inside D (the certificate has no value there) it pushes straight away at A.
+//
+// The distances D are where the error budget goes: the estimates the filter sees are off by up to
+// the localisation budget each, so D = 2 r_a + 2 e between drones and r_a + e from obstacles (the
+// caller's choice, params `safety`).
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace dg::safety {
+
+struct FilterParams {
+  double swarm_distance;     // m, D between two drones' estimated centres
+  double obstacle_distance;  // m, D between a drone's estimated centre and a scan point
+  double brake_accel;        // m/s^2, A: the braking the certificate counts on
+  double gamma;              // 1/s: how fast h may fall toward 0
+  double accel_margin;       // m/s^2: a disturbance the constraint must beat (wind the loop has not rejected)
+  double range;              // m: threats farther than this are not considered
+  int max_points;            // the nearest scan points considered
+};
+
+struct Mover {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
+};
+
+struct Filtered {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  double correction = 0.0;  // m/s^2, |a - commanded|; 0 when no constraint was active
+};
+
+// self: the drone's own estimate; points: its latest scan in the world frame (as it registers
+// them). Throws std::invalid_argument on params that are not finite and positive (accel_margin >= 0).
+Filtered filter(const Mover& self, const Eigen::Vector3d& commanded, const std::vector<Mover>& neighbours,
+                const std::vector<Eigen::Vector3d>& points, const FilterParams& params);
+
+// What the filter did over a mission: how many of its calls changed the command, and by how much at most.
+struct FilterStats {
+  long calls = 0;
+  long activations = 0;
+  double max_correction = 0.0;  // m/s^2
+  void add(const Filtered& f);
+};
+
+}  // namespace dg::safety

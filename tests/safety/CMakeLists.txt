@@ -1,0 +1,1 @@
+dg_add_test(test_safety SOURCES test_filter.cpp LIBS dg_safety LABELS safety)
