@@ -16,7 +16,8 @@ struct HalfSpace {
 void check(const FilterParams& p) {
   const double positive[] = {p.swarm_distance, p.obstacle_distance, p.brake_accel, p.gamma, p.range};
   for (double x : positive)
-    if (!std::isfinite(x) || x <= 0.0) throw std::invalid_argument("safety filter: distances, brake_accel, gamma and range must be finite and > 0");
+    if (!std::isfinite(x) || x <= 0.0)
+      throw std::invalid_argument("safety filter: distances, brake_accel, gamma and range must be finite and > 0");
   if (!std::isfinite(p.accel_margin) || p.accel_margin < 0.0)
     throw std::invalid_argument("safety filter: accel_margin must be finite and >= 0");
   if (p.max_points < 0) throw std::invalid_argument("safety filter: max_points must be >= 0");
@@ -92,6 +93,28 @@ void FilterStats::add(const Filtered& f) {
   ++calls;
   if (f.correction > 0.0) ++activations;
   max_correction = std::max(max_correction, f.correction);
+}
+
+Guard::Guard(FilterParams params, double max_carry_s) : params_(params), max_carry_s_(max_carry_s) { check(params_); }
+
+void Guard::on_neighbour(int id, const Mover& estimate, std::int64_t stamp_ns) {
+  auto [it, fresh] = neighbours_.try_emplace(id, Heard{estimate, stamp_ns});
+  if (!fresh && stamp_ns >= it->second.stamp_ns) it->second = {estimate, stamp_ns};
+}
+
+void Guard::forget(int id) { neighbours_.erase(id); }
+
+void Guard::on_scan(std::vector<Eigen::Vector3d> points) { scan_ = std::move(points); }
+
+Eigen::Vector3d Guard::operator()(const Mover& self, const Eigen::Vector3d& commanded, std::int64_t t_ns) {
+  now_.clear();
+  for (const auto& [id, h] : neighbours_) {
+    const double dt = std::clamp(1e-9 * static_cast<double>(t_ns - h.stamp_ns), 0.0, max_carry_s_);
+    now_.push_back({h.m.p + dt * h.m.v, h.m.v});
+  }
+  const Filtered f = filter(self, commanded, now_, scan_, params_);
+  stats_.add(f);
+  return f.a;
 }
 
 }  // namespace dg::safety

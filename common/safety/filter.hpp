@@ -19,6 +19,8 @@
 // caller's choice, params `safety`).
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <map>
 #include <vector>
 
 namespace dg::safety {
@@ -53,6 +55,34 @@ struct FilterStats {
   long activations = 0;
   double max_correction = 0.0;  // m/s^2
   void add(const Filtered& f);
+};
+
+// One drone's filter with what it last heard: the neighbours' odometry (carried along their
+// velocity to the time asked, over at most max_carry_s) and its own latest scan. The runner and
+// dg-sim each keep one per vehicle and call it from the vehicle's control loop.
+class Guard {
+ public:
+  explicit Guard(FilterParams params, double max_carry_s = 0.2);
+
+  void on_neighbour(int id, const Mover& estimate, std::int64_t stamp_ns);
+  void forget(int id);  // gone on command
+  void on_scan(std::vector<Eigen::Vector3d> points);
+
+  // The acceleration to fly at t_ns instead of `commanded`, from the drone's own estimate.
+  Eigen::Vector3d operator()(const Mover& self, const Eigen::Vector3d& commanded, std::int64_t t_ns);
+  const FilterStats& stats() const { return stats_; }
+
+ private:
+  struct Heard {
+    Mover m;
+    std::int64_t stamp_ns;
+  };
+  FilterParams params_;
+  double max_carry_s_;
+  std::map<int, Heard> neighbours_;
+  std::vector<Eigen::Vector3d> scan_;
+  std::vector<Mover> now_;  // scratch
+  FilterStats stats_;
 };
 
 }  // namespace dg::safety

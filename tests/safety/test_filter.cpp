@@ -13,12 +13,10 @@ using Eigen::Vector3d;
 
 namespace {
 
-constexpr double kRa = 0.2;     // m, the drones' radius
+constexpr double kRa = 0.2;      // m, the drones' radius
 constexpr double kError = 0.05;  // m, the localisation budget the distances allow for
 
-FilterParams params() {
-  return {2 * kRa + 2 * kError, kRa + kError, 5.0, 2.0, 0.0, 3.0, 16};
-}
+FilterParams params() { return {2 * kRa + 2 * kError, kRa + kError, 5.0, 2.0, 0.0, 3.0, 16}; }
 
 // A multirotor's position loop (omega 4 rad/s, zeta 0.9) tracking p_ref + t v_ref.
 struct Drone {
@@ -119,4 +117,18 @@ TEST(FilterStats, CountsTheCallsThatChangedTheCommand) {
   EXPECT_EQ(s.calls, 3);
   EXPECT_EQ(s.activations, 2);
   EXPECT_EQ(s.max_correction, 1.5);
+}
+
+// The guard carries a neighbour heard 0.1 s ago along its velocity: where it is now, not where it was.
+TEST(Guard, CarriesANeighbourAlongItsVelocityToTheTimeAsked) {
+  dg::safety::Guard guard(params());
+  const Mover self{{0, 0, 2}, {0, 0, 0}};
+  // Heard at 1.0 m, closing at 2 m/s: at 1.1 s it is at 0.8 m, already under D + braking room.
+  guard.on_neighbour(7, {{1.0, 0, 2}, {-2, 0, 0}}, 1'000'000'000);
+  const Vector3d a = guard(self, Vector3d::Zero(), 1'000'000'000);
+  const Vector3d later = guard(self, Vector3d::Zero(), 1'100'000'000);
+  EXPECT_LT(later.x(), a.x());  // pushed away harder
+  EXPECT_EQ(guard.stats().calls, 2);
+  guard.forget(7);
+  EXPECT_EQ(guard(self, Vector3d::Zero(), 1'100'000'000), Vector3d::Zero());
 }
