@@ -1,6 +1,9 @@
 #include "params/params.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <charconv>
+#include <map>
 #include <set>
 #include <type_traits>
 
@@ -12,7 +15,7 @@ extern const char* const kDefaultYaml;  // deploy/params/default.yaml, generated
 
 namespace {
 
-enum class Range { any, positive, non_negative };
+enum class Range { any, positive, non_negative, unit };
 
 // Each struct's keys, once: the reader and the writer walk the same list.
 template <class V>
@@ -187,6 +190,30 @@ void fields(V& v, sim::VehicleParams& p) {
   v("step", p.step, Range::positive);
 }
 
+template <class V>
+void fields(V& v, sim::WindParams& p) {
+  v("sigma", p.sigma, Range::non_negative);
+  v("tau", p.tau, Range::non_negative);
+  v("shared", p.shared, Range::unit);
+}
+
+template <class V>
+void fields(V& v, sim::LocalisationParams& p) {
+  v("position_noise", p.position_noise, Range::non_negative);
+  v("velocity_noise", p.velocity_noise, Range::non_negative);
+  v("drift", p.drift, Range::non_negative);
+  v("drift_tau", p.drift_tau, Range::non_negative);
+}
+
+template <class V>
+void fields(V& v, sim::LevelParams& p) {
+  v("vehicle", p.model, Range::any);
+  v("accel_noise", p.accel_noise, Range::non_negative);
+  v.nest("wind", p.disturbance.wind);
+  v.nest("localisation", p.disturbance.localisation);
+  v("delay", p.disturbance.delay, Range::non_negative);
+}
+
 // The file's sections. A section with several structs lists their keys side by side.
 template <class V>
 void fields(V& v, Params& p) {
@@ -209,6 +236,9 @@ void fields(V& v, Params& p) {
   });
   v.nest("lidar", p.lidar);
   v.nest("vehicle", p.vehicle);
+  v.section("disturbance", [&](V& s) {
+    for (const sim::Level l : sim::kLevels) s.nest(sim::to_string(l), p.disturbance[static_cast<std::size_t>(l)]);
+  });
 }
 
 bool in_range(double x, Range r) {
@@ -217,13 +247,15 @@ bool in_range(double x, Range r) {
       return x > 0.0;
     case Range::non_negative:
       return x >= 0.0;
+    case Range::unit:
+      return x >= 0.0 && x <= 1.0;
     case Range::any:
       break;
   }
   return true;
 }
 
-const char* range_text(Range r) { return r == Range::positive ? "> 0" : ">= 0"; }
+const char* range_text(Range r) { return r == Range::positive ? "> 0" : r == Range::unit ? "in [0, 1]" : ">= 0"; }
 
 // Applies the keys a document holds; every key of the document must be one of the list, and with
 // `complete` (the shipped file) every key of the list must be in the document.
@@ -242,7 +274,10 @@ class Reader {
   }
   template <class S>
   void nest(const char* key, S& s) {
-    section(key, [&](Reader& r) { fields(r, s); });
+    section(key, [&](Reader& r) {
+      fields(r, s);
+      r.validate(s);
+    });
   }
   template <class F>
   void section(const char* key, F&& f) {
@@ -277,6 +312,11 @@ class Reader {
     x = static_cast<std::size_t>(v);
   }
   static void read(const util::Yaml& n, std::vector<double>& x) { x = n.as<std::vector<double>>(); }
+  static void read(const util::Yaml& n, sim::VehicleParams::Model& x) {
+    const auto m = sim::parse_model(n.as<std::string>());
+    if (!m) n.fail("expected ideal or second-order");
+    x = *m;
+  }
   template <int N>
   static void read(const util::Yaml& n, Eigen::Matrix<double, N, 1>& x) {
     const std::vector<double> v = n.as<std::vector<double>>();
@@ -288,6 +328,7 @@ class Reader {
   static void check(const util::Yaml& n, const T& x, Range r) {
     if (!in_range(static_cast<double>(x), r)) n.fail(std::string("must be ") + range_text(r));
   }
+  static void check(const util::Yaml&, sim::VehicleParams::Model, Range) {}
   static void check(const util::Yaml& n, const std::vector<double>& x, Range r) {
     if (x.empty()) n.fail("expected a non-empty list");
     for (double v : x)
@@ -297,6 +338,14 @@ class Reader {
   static void check(const util::Yaml& n, const Eigen::Matrix<double, N, 1>& x, Range r) {
     for (int i = 0; i < N; ++i)
       if (!in_range(x(i), r)) n.fail(std::string("every entry must be ") + range_text(r));
+  }
+
+  // What one key's range cannot say: a structure whose keys only make sense together.
+  template <class S>
+  void validate(const S&) const {}
+  void validate(const sim::LevelParams& p) const {
+    // A level given in part is checked whole: its other keys are the base's, read before.
+    if (const std::string why = sim::problem(p.disturbance); !why.empty()) node_.fail(why);
   }
 
   util::Yaml node_;
@@ -333,6 +382,7 @@ class Writer {
     out_ << std::string(buf, end);
   }
   void write(int x) { out_ << x; }
+  void write(sim::VehicleParams::Model x) { out_ << sim::to_string(x); }
   void write(std::size_t x) { out_ << x; }
   void write(const std::vector<double>& x) {
     out_ << YAML::Flow << YAML::BeginSeq;
@@ -368,6 +418,21 @@ Params apply(const Params& base, const util::Yaml& doc) { return read(doc, base,
 
 Params load(const Params& base, const std::string& file) {
   return file.empty() ? base : apply(base, util::Yaml::load_file(file));
+}
+
+void add_disturbance_option(CLI::App& app, std::optional<sim::Level>& level, const std::string& default_text) {
+  std::map<std::string, sim::Level> names;
+  std::string list;
+  for (const sim::Level l : sim::kLevels) {
+    names.emplace(sim::to_string(l), l);
+    list += std::string(list.empty() ? "" : " | ") + sim::to_string(l);
+  }
+  app.add_option("--disturbance", level,
+                 list +
+                     ": tracking, wind, localisation error and odometry delay of the simulated drones, the "
+                     "parameter file's disturbance levels (default: " +
+                     default_text + ")")
+      ->transform(CLI::CheckedTransformer(names));
 }
 
 std::string to_yaml(const Params& params) {

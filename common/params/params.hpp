@@ -7,14 +7,21 @@
 //
 // Every error is a util::ConfigError naming the file, the key and the reason: an unknown key (a
 // typo), a wrong type, a value out of its range. A file is applied whole or not at all.
+#include <array>
+#include <optional>
 #include <string>
 
 #include "formation/paas_host.hpp"
 #include "guidance/guidance.hpp"
 #include "planner/agent_host.hpp"
 #include "planner/global_path.hpp"
+#include "sim/disturbance.hpp"
 #include "sim/lidar.hpp"
 #include "sim/vehicle.hpp"
+
+namespace CLI {
+class App;
+}
 
 namespace dg::util {
 class Yaml;
@@ -36,6 +43,10 @@ struct Params {
   double map_resolution, map_max_range, map_rate_hz;  // the swarm map (dg-mapper)
   sim::LidarParams lidar;                             // seed is per drone
   sim::VehicleParams vehicle;  // the second-order model's loop; model, noise and seed are per run
+  // The named levels, in sim::kLevels order: sim::flight puts one on `vehicle`.
+  std::array<sim::LevelParams, sim::kLevels.size()> disturbance;
+
+  const sim::LevelParams& level(sim::Level l) const { return disturbance[static_cast<std::size_t>(l)]; }
 };
 
 // The shipped defaults.
@@ -47,5 +58,9 @@ Params apply(const Params& base, const util::Yaml& doc);
 Params load(const Params& base, const std::string& file);
 // The whole value as a parameter file: load(defaults(), a file holding it) gives it back.
 std::string to_yaml(const Params& params);
+
+// Adds --disturbance LEVEL (a name of sim::kLevels) into `level`; `default_text` says what flies
+// without it.
+void add_disturbance_option(CLI::App& app, std::optional<sim::Level>& level, const std::string& default_text);
 
 }  // namespace dg::params

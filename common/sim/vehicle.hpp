@@ -1,10 +1,17 @@
 #pragma once
-// Simulated drone flying its latest plan (design.md §2). Two tracking models:
+// Simulated drone flying its latest plan (design.md §2, §4.8). Two tracking models:
 //   Ideal        the state is the reference at the current time, exactly: a perfect vehicle. It
-//                ignores the SecondOrder parameters (they are still checked).
+//                ignores the SecondOrder parameters (they are still checked) and the wind.
 //   SecondOrder  a position/velocity loop with acceleration feed-forward, as a multirotor's
 //                cascaded controller behaves to first approximation, following the reference `lag`
-//                seconds late and shaken by white acceleration noise (gusts, thrust ripple).
+//                seconds late and shaken by white acceleration noise (thrust ripple, turbulence)
+//                and by the gusts of DisturbanceParams.
+//
+// Beside its true state the vehicle has an estimate of it, as its autopilot and LiDAR odometry
+// would: off by a slow drift and by white noise, and reported `delay` late (DisturbanceParams). The
+// autopilot flies on the estimate, so a drifting drone truly flies off its plan by the drift; the
+// white noise is the scatter of single samples, which the autopilot's filter smooths away. The
+// planners get the estimate (odometry, scan registration), the metrics the truth.
 //
 // The reference is the latest plan that has started: a plan received before its t0 takes over at
 // t0, and until then the plans received before it (or the hover point) still apply. Past a plan's
@@ -17,9 +24,14 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <deque>
+#include <optional>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "sim/gauss_markov.hpp"
 #include "traj/trajectory.hpp"
 
 namespace dg::sim {
@@ -45,6 +57,35 @@ struct VehicleParams {
   std::uint64_t seed = 1;  // noise
 };
 
+// What pushes a vehicle and what its estimate is off by; the numbers of each level are in the
+// parameter file (`disturbance:`, design.md §4.8). All zero, as by default: the vehicle is exact and
+// so is its estimate.
+struct WindParams {
+  double sigma = 0.0;  // m/s^2: the gust acceleration's stationary standard deviation per axis
+  double tau = 0.0;    // s: its correlation time (GaussMarkov); > 0 when sigma is
+  // In [0, 1]: the share of the variance that is the swarm's, the same for every drone at a time.
+  double shared = 0.0;
+};
+
+struct LocalisationParams {
+  double position_noise = 0.0;  // m per axis, white: each odometry sample and scan registration its own
+  double velocity_noise = 0.0;  // m/s per axis, white, odometry only
+  double drift = 0.0;           // m per axis: the slow error's stationary standard deviation
+  double drift_tau = 0.0;       // s: its correlation time (GaussMarkov); > 0 when drift is
+};
+
+struct DisturbanceParams {
+  WindParams wind;
+  LocalisationParams localisation;
+  double delay = 0.0;            // s: odometry reports the estimate of this long ago
+  std::uint64_t seed = 1;        // this drone's gusts, drift and noise
+  std::uint64_t swarm_seed = 1;  // the shared gust: the same for every drone of a run
+};
+
+// Why `p` cannot be flown ("wind.tau must be > 0 when wind.sigma is"), or "" when it can: the
+// parameter file reports it at the level's key, the Vehicle throws it.
+std::string problem(const DisturbanceParams& p);
+
 struct VehicleState {
   // a: for SecondOrder the loop's commanded acceleration without the noise w, which being white has
   // no value at an instant (a sample would scale with 1 / sqrt(step)).
@@ -55,8 +96,9 @@ class Vehicle {
  public:
   // Starts hovering at `hover` (at rest) at mission time t_ns. Throws std::invalid_argument on bad
   // params: non-finite values, hover included; omega, zeta or step <= 0; lag or accel_noise < 0;
-  // step or lag not representable in nanoseconds; an unstable step for omega and zeta (see above).
-  Vehicle(const Eigen::Vector3d& hover, std::int64_t t_ns, VehicleParams params);
+  // step or lag not representable in nanoseconds; an unstable step for omega and zeta (see above);
+  // a problem() of the disturbance.
+  Vehicle(const Eigen::Vector3d& hover, std::int64_t t_ns, VehicleParams params, DisturbanceParams disturbance = {});
 
   // Latest plan (3-D, absolute t0_ns, see traj/trajectory.hpp). Before a plan's t0 the reference is
   // the previous plan (or the hover point); past its end the plan's final state is held (Trajectory
@@ -66,33 +108,49 @@ class Vehicle {
   // exactly. Calling it at time_ns() again refreshes the state for a plan set since.
   void advance(std::int64_t t_ns);
 
+  // The truth: what the metrics measure.
   const VehicleState& state() const { return state_; }
   std::int64_t time_ns() const { return time_ns_; }
+  // What the odometry reports now: the true state `delay` ago (interpolated between the times the
+  // vehicle was advanced to; held at its start before that), plus the drift and the white noise of
+  // that time. Without a disturbance, state() exactly.
+  VehicleState estimate() const;
+  // The error of the position a scan taken now is registered with: the drift and the position noise
+  // now (the estimate's at zero delay). None without either.
+  std::optional<Eigen::Vector3d> registration_error() const;
 
  private:
   VehicleState reference(std::int64_t t_ns) const;
-  // The SecondOrder loop's acceleration without noise at position p, velocity v, time t_ns.
+  // The SecondOrder loop's acceleration without noise at true position p, velocity v, time t_ns: it
+  // closes on the estimate, the truth plus the drift.
   Eigen::Vector3d command(const Eigen::Vector3d& p, const Eigen::Vector3d& v, std::int64_t t_ns) const;
-  // Semi-implicit Euler from the integrator state over dt_ns, with the current noise sample.
+  // Semi-implicit Euler from the integrator state over dt_ns, with the current noise and gust.
   VehicleState integrate(std::int64_t dt_ns) const;
   std::int64_t next_grid_ns(std::int64_t t_ns) const;
   void draw_noise();
   void drop_finished_plans();
+  void remember();  // the true state now, for the delayed estimate
 
   VehicleParams params_;
-  std::int64_t step_ns_, lag_ns_;
+  DisturbanceParams disturbance_;
+  std::int64_t step_ns_, lag_ns_, delay_ns_;
   Eigen::Vector3d hover_;
   // Plans by increasing t0; the reference at t is the last with t0 <= t. A plan starting no later
   // than a previously received one replaces it, since it covers all of its times.
   std::vector<traj::Trajectory> plans_;
 
-  // SecondOrder integrator: p, v at x_ns_ (the start time or a grid point) and the noise
+  // SecondOrder integrator: p, v at x_ns_ (the start time or a grid point) and the noise and gust
   // acceleration for the step from there to the next grid point.
   VehicleState x_;
   std::int64_t x_ns_;
   Eigen::Vector3d noise_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;
+  // Each absent when its sigma is zero, so that no zero is added anywhere.
+  std::optional<GaussMarkov> gust_, shared_gust_, drift_;
+  std::uint64_t position_noise_seed_, velocity_noise_seed_;
+  // The true states over the last `delay` (and the one before), by time: delay > 0 only.
+  std::deque<std::pair<std::int64_t, VehicleState>> history_;
 
   VehicleState state_;  // at time_ns_
   std::int64_t time_ns_;

@@ -17,6 +17,9 @@ inline std::uint64_t splitmix64(std::uint64_t z) {
 inline std::uint64_t stream_seed(std::uint64_t seed, int id, std::uint64_t salt) {
   return splitmix64(seed + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(id) * 4 + salt));
 }
-inline constexpr std::uint64_t kVehicleStream = 0, kLidarStream = 1, kLateStream = 2;
+inline constexpr std::uint64_t kVehicleStream = 0, kLidarStream = 1, kLateStream = 2, kDisturbanceStream = 3;
+// The seed of the swarm's stream `salt` under `seed`, one for all drones: stream_seed's at id -1,
+// which no drone has.
+inline std::uint64_t swarm_stream_seed(std::uint64_t seed, std::uint64_t salt) { return stream_seed(seed, -1, salt); }
 
 }  // namespace dg::util

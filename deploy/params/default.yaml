@@ -219,3 +219,44 @@ vehicle:
   lag: 0.04
   # s: at omega * step = 0.01 the semi-implicit Euler's error is far below the model's own.
   step: 0.002
+# Disturbance levels (--disturbance LEVEL, a scenario's `disturbance:` key; ideal when neither names
+# one). Each puts a tracking model on the vehicle: loop above (one airframe and autopilot everywhere)
+# with white acceleration noise, gusts, a localisation error and an odometry delay on it. Which real
+# set-up each stands for, the figures behind the numbers and the hover error each gives:
+# docs/design.md §4.8 (measured with `dg-bench disturbance`).
+#   vehicle       ideal (the plan exactly) or second-order; --vehicle overrides it
+#   accel_noise   m/s^2/sqrt(Hz), white (thrust ripple, turbulence); --accel-noise overrides it
+#   wind          a Gauss-Markov gust acceleration: sigma m/s^2 per axis, correlation time tau s, and
+#                 the share of its variance the whole swarm feels at once
+#   localisation  the estimate the planners get (odometry, scan registration): white position and
+#                 velocity noise per sample, and a Gauss-Markov drift of sigma `drift` m per axis and
+#                 correlation time drift_tau s, which the autopilot flies on too
+#   delay         s: the odometry is the estimate of this long ago
+disturbance:
+  ideal:
+    vehicle: ideal
+    accel_noise: 0
+    wind: {sigma: 0, tau: 0, shared: 0}
+    localisation: {position_noise: 0, velocity_noise: 0, drift: 0, drift_tau: 0}
+    delay: 0
+  # A motion-capture lab in still air: sub-millimetre poses 10 ms late, propwash only.
+  indoor:
+    vehicle: second-order
+    accel_noise: 0.15
+    wind: {sigma: 0, tau: 0, shared: 0}
+    localisation: {position_noise: 0.001, velocity_noise: 0.01, drift: 0.002, drift_tau: 60}
+    delay: 0.01
+  # Light to moderate wind (2-5 m/s gusts) on a LiDAR-inertial odometry: ~3 cm of drift a minute.
+  outdoor:
+    vehicle: second-order
+    accel_noise: 0.3
+    wind: {sigma: 0.6, tau: 2, shared: 0.5}
+    localisation: {position_noise: 0.01, velocity_noise: 0.02, drift: 0.03, drift_tau: 100}
+    delay: 0.02
+  # Strong, quick gusts (8-12 m/s wind), a LIO drifting twice as fast, 30 ms of delay.
+  gusty:
+    vehicle: second-order
+    accel_noise: 0.5
+    wind: {sigma: 1.5, tau: 1.5, shared: 0.5}
+    localisation: {position_noise: 0.02, velocity_noise: 0.05, drift: 0.06, drift_tau: 100}
+    delay: 0.03
