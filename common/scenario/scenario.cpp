@@ -266,7 +266,8 @@ Scenario load_scenario(const std::string& path) {
 }
 
 Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
-  doc.only_keys({"name", "seed", "time_scale", "agents", "formation", "world", "goal", "events", "limits", "params"});
+  doc.only_keys({"name", "seed", "time_scale", "agents", "formation", "world", "goal", "events", "limits", "params",
+                 "disturbance"});
   const std::string name = doc["name"].as<std::string>();
   const int seed = doc.get<int>("seed", 0);
   if (seed < 0) doc["seed"].fail("expected a non-negative integer");
@@ -274,6 +275,12 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
   if (!(time_scale > 0.0 && time_scale <= 1.0)) doc["time_scale"].fail("must be in (0, 1]");
 
   params::Params params = doc.has("params") ? params::apply(params::defaults(), doc["params"]) : params::defaults();
+  sim::Level disturbance = sim::kDefaultLevel;
+  if (doc.has("disturbance")) {
+    const auto level = sim::parse_level(doc["disturbance"].as<std::string>());
+    if (!level) doc["disturbance"].fail("expected ideal, indoor, outdoor or gusty (the parameter file's levels)");
+    disturbance = *level;
+  }
 
   const util::Yaml agents_key = doc["agents"];
   const AgentSpec agents = parse_agents(agents_key);
@@ -327,7 +334,8 @@ Scenario parse_scenario(const util::Yaml& doc, const std::string& base_dir) {
                   goal,
                   std::move(events),
                   time_limit,
-                  std::move(params)};
+                  std::move(params),
+                  disturbance};
 }
 
 }  // namespace dg::scenario

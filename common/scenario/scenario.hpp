@@ -24,6 +24,7 @@
 #include "formation/paas.hpp"
 #include "formation/shape.hpp"
 #include "params/params.hpp"
+#include "sim/disturbance.hpp"
 #include "sim/world.hpp"
 
 #include <Eigen/Core>
@@ -73,6 +74,8 @@ struct Scenario {
   double time_limit = 0.0;         // [s]
   // The shipped parameters with the file's `params:` section applied (params/params.hpp).
   params::Params params;
+  // What the drones fly unless a command line says (`disturbance:`; sim::kDefaultLevel without it).
+  sim::Level disturbance = sim::kDefaultLevel;
 
   formation::FormationParams formation_params() const;
   double safety_spacing() const { return 2.0 * h * agents.radius; }  // l_s

@@ -96,6 +96,13 @@ TEST(Scenario, EventsAreSortedIdentifiedAndReplayed) {
   EXPECT_EQ(s.agents_at(60.0), (std::vector<int>{0, 1, 2, 4, 5, 6}));
 }
 
+TEST(Scenario, TheDisturbanceIsTheDefaultLevelUnlessTheFileNamesOne) {
+  EXPECT_EQ(parse(kBase).disturbance, sim::kDefaultLevel);
+  EXPECT_EQ(parse(kBase + "disturbance: gusty\n").disturbance, sim::Level::Gusty);
+  const std::string msg = error_of(kBase + "disturbance: windy\n");
+  EXPECT_NE(msg.find("mem.yaml: disturbance: expected ideal, indoor, outdoor or gusty"), std::string::npos) << msg;
+}
+
 TEST(Scenario, OneAgentStartsAtTheCentre) {
   const Scenario s = parse(replaced(replaced(kBase, "count: 7", "count: 1"), "leave: [3, 20]", "leave: [20]"));
   ASSERT_EQ(s.start.size(), 1u);
