@@ -68,6 +68,8 @@ class Mission {
         guide_period_(period_of(params_.guidance_rate_hz, "guidance.rate_hz")),
         map_period_(period_of(params_.map_rate_hz, "map.rate_hz")),
         seed_(options.seed.value_or(sc.seed)),
+        flight_(sim::flight(params_.vehicle, params_.level(options.disturbance.value_or(sc.disturbance)),
+                            options.vehicle, options.accel_noise)),
         paas_(sc.shape, sc.formation_params(), params_.paas_liveness),
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), params_.map_resolution, params_.map_max_range}),
@@ -163,13 +165,9 @@ class Mission {
         if (!formation::inferred_leave(e)) drones_.erase(id);  // else it flies on, unheard
         continue;
       }
-      sim::VehicleParams vehicle = params_.vehicle;
-      vehicle.model = options_.vehicle;
-      vehicle.accel_noise = options_.accel_noise;
-      vehicle.seed = util::stream_seed(seed_, id, util::kVehicleStream);
       sim::LidarParams lidar = params_.lidar;
       lidar.seed = util::stream_seed(seed_, id, util::kLidarStream);
-      drones_.emplace(id, Drone{id, sim::Vehicle(e.positions[i], now_, vehicle), sim::Lidar(lidar),
+      drones_.emplace(id, Drone{id, sim::make_vehicle(flight_, seed_, id, e.positions[i], now_), sim::Lidar(lidar),
                                 util::stream_seed(seed_, id, util::kLateStream)});
     }
     host_.on_event(e, now_);
@@ -221,8 +219,8 @@ class Mission {
     for (std::size_t k = 0; k < drones.size(); ++k)
       tasks.emplace_back([&, k] {
         Drone& d = *drones[k];
-        const sim::VehicleState& x = d.vehicle.state();
-        auto points = timed("lidar", [&] { return d.lidar.scan(sc_.world, x.p, Eigen::Quaterniond::Identity()); });
+        const sim::VehicleState x = d.vehicle.estimate();
+        auto points = timed("lidar", [&] { return sim::registered_scan(d.lidar, sc_.world, d.vehicle); });
         host_.on_odometry(d.id, {x.p, x.v, x.a}, now);
         host_.on_scan(d.id, {points.origin, std::move(points.points)});
         clouds_[k] = timed("local_map", [&] { return host_.sense(d.id, now); });
@@ -250,12 +248,12 @@ class Mission {
     clouds_.clear();
   }
 
-  // Where every drone will be at t_ns: on its plan, or where it is before it has one.
+  // Where every drone will be at t_ns: on its plan, or where its odometry says it is before it has one.
   std::map<int, Eigen::Vector3d> positions_at(std::int64_t t_ns) const {
     std::map<int, Eigen::Vector3d> positions;
     for (const auto& [id, d] : drones_) {
       const auto t = host_.published().find(id);
-      positions[id] = t == host_.published().end() ? d.vehicle.state().p
+      positions[id] = t == host_.published().end() ? d.vehicle.estimate().p
                                                    : Eigen::Vector3d(t->second.position(t->second.local_time(t_ns)));
     }
     return positions;
@@ -319,7 +317,7 @@ class Mission {
     for (std::size_t k = 0; k < drones.size(); ++k) {
       Drone& d = *drones[k];
       index[d.id] = k;
-      const sim::VehicleState& x = d.vehicle.state();
+      const sim::VehicleState x = d.vehicle.estimate();
       host_.on_odometry(d.id, {x.p, x.v, x.a}, now);
       if (d.late(options_.late_replans)) late.insert(d.id);
     }
@@ -373,7 +371,7 @@ class Mission {
     return out;
   }
 
-  // One 10 ms sample of design.md §7; returns e_dist against the current assignment.
+  // One 10 ms sample of design.md §7 on the true states; returns e_dist against the current assignment.
   double measure(std::int64_t now) {
     std::map<int, DroneState> states;
     for (const auto& [id, d] : drones_) states[id] = {d.vehicle.state().p, d.vehicle.state().v};
@@ -385,6 +383,7 @@ class Mission {
   const params::Params params_;
   const std::int64_t scan_period_, plan_period_, guide_period_, map_period_;  // ns
   std::uint64_t seed_;
+  const sim::Flight flight_;  // every drone's, seeded per drone
   formation::PaasHost paas_;
   std::uint64_t liveness_events_ = 0;
   guidance::Guidance guidance_;

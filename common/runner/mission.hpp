@@ -22,6 +22,7 @@
 #include "params/params.hpp"
 #include "planner/agent_host.hpp"
 #include "scenario/scenario.hpp"
+#include "sim/disturbance.hpp"
 #include "sim/lidar.hpp"
 #include "sim/vehicle.hpp"
 
@@ -41,12 +42,17 @@ struct Progress {
 enum class FormationMethod { Dvs, Laplacian };
 
 struct RunOptions {
-  std::optional<std::uint64_t> seed;  // LiDAR and vehicle noise; default: the scenario's seed
+  std::optional<std::uint64_t> seed;  // LiDAR noise and the disturbance; default: the scenario's seed
   // What the run flies; default: the scenario's (its params: section on the shipped defaults).
   // The rates must give whole 10 ms ticks.
   std::optional<params::Params> params;
-  sim::VehicleParams::Model vehicle = sim::VehicleParams::Model::Ideal;
-  double accel_noise = 0.0;  // second-order only: acceleration noise sigma, m/s^2
+  // What the drones fly (sim/disturbance.hpp): the planners get each vehicle's estimate (odometry,
+  // scan registration), the metrics its truth. Default: the scenario's level.
+  std::optional<sim::Level> disturbance;
+  // Over the level's tracking (--vehicle, --accel-noise): ideal, or second-order on the parameters'
+  // `vehicle:` loop; the white acceleration noise density, m/s^2/sqrt(Hz).
+  std::optional<sim::VehicleParams::Model> vehicle;
+  std::optional<double> accel_noise;
   FormationMethod formation = FormationMethod::Dvs;
   guidance::Deformation deform;  // Dvs only: all on; off: the gap benchmark's baselines
   std::string out_dir;           // non-empty: keep the run there (runner/recording.hpp)

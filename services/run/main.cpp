@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       "dg-run: flies a scenario in one process, deterministically, and prints the metrics of design.md §7 as JSON"};
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
-  std::string file, json, vehicle = "ideal";
+  std::string file, json, vehicle;
   bool inproc = false;
   std::uint64_t seed = 0;
   dg::runner::RunOptions options;
@@ -29,12 +29,16 @@ int main(int argc, char** argv) {
   app.add_flag("--inproc", inproc, "compose every service in this process (the only mode; dg-launch runs processes)");
   app.add_option("--json", json, "also write the metrics to this file");
   app.add_option("--out", options.out_dir, "keep the run in this folder (states, DVS, events, assignments, metrics)");
-  auto* seed_opt = app.add_option("--seed", seed, "noise seed of the LiDARs and vehicles (default: the scenario's)");
-  app.add_option("--vehicle", vehicle, "ideal | second-order tracking of the planned trajectories")
-      ->check(CLI::IsMember({"ideal", "second-order"}))
-      ->capture_default_str();
-  app.add_option("--accel-noise", options.accel_noise, "second-order: acceleration noise sigma, m/s^2")
-      ->capture_default_str();
+  auto* seed_opt =
+      app.add_option("--seed", seed, "seed of the LiDARs' noise and the disturbance (default: the scenario's)");
+  dg::params::add_disturbance_option(app, options.disturbance, "the scenario's disturbance: key, else ideal");
+  app.add_option("--vehicle", vehicle,
+                 "ideal | second-order tracking of the planned trajectories, over the level's (default: the level's)")
+      ->check(CLI::IsMember({"ideal", "second-order"}));
+  app.add_option("--accel-noise", options.accel_noise,
+                 "second-order: white acceleration noise density, m/s^2/sqrt(Hz), over the level's (default: the "
+                 "level's)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--late-replans", options.late_replans,
                  "stress: the probability that a drone misses a replan, per drone and cycle, as behind a late host")
       ->check(CLI::Range(0.0, 0.999))
@@ -48,7 +52,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (*seed_opt) options.seed = seed;
-  if (vehicle == "second-order") options.vehicle = dg::sim::VehicleParams::Model::SecondOrder;
+  if (!vehicle.empty()) options.vehicle = dg::sim::parse_model(vehicle);
 
   return dg::util::run_main("dg-run", process, [&] {
     try {

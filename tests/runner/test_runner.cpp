@@ -98,6 +98,61 @@ TEST(Runner, SecondOrderVehicleFliesTheMissionToo) {
   EXPECT_NE(s.min_agent_distance, fly("diamond4-leave").min_agent_distance) << "not the ideal flight";
 }
 
+// A disturbance level flies the same for a seed, and another flight for another seed.
+TEST(Runner, ADisturbanceLevelIsDeterministicForASeed) {
+  RunOptions outdoor;
+  outdoor.disturbance = sim::Level::Outdoor;
+  outdoor.threads = 1;
+  const auto a = fly("triangle3-join", outdoor);
+  outdoor.threads = 3;
+  EXPECT_EQ(without_wall_times(fly("triangle3-join", outdoor)), without_wall_times(a));
+  EXPECT_NE(without_wall_times(a), without_wall_times(fly("triangle3-join"))) << "not the ideal flight";
+  outdoor.seed = 12345;
+  EXPECT_NE(without_wall_times(fly("triangle3-join", outdoor)), without_wall_times(a));
+}
+
+// Only a large drift, on ideal tracking: the planners fly on their estimates, so every drone truly
+// flies off its plan by its drift, and the metrics measure where the drones truly are.
+TEST(Runner, TheMetricsMeasureTheTruthNotTheDriftingEstimate) {
+  const auto sc = scenario::load_scenario(kScenarios + "/diamond4-leave.yaml");
+  params::Params p = sc.params;
+  sim::LevelParams& level = p.disturbance[static_cast<std::size_t>(sim::Level::Outdoor)];
+  level = p.level(sim::Level::Ideal);
+  level.disturbance.localisation.drift = 0.3;
+  level.disturbance.localisation.drift_tau = 30.0;
+  const auto dir = std::filesystem::temp_directory_path() / ("dg-run-drift-" + std::to_string(getpid()));
+  RunOptions options;
+  options.params = p;
+  options.disturbance = sim::Level::Outdoor;
+  options.out_dir = dir.string();
+  const auto s = run_mission(sc, options);
+  // The recorded states at t = 0 are the true ones: the start, where each odometry says the drone
+  // is, less that drone's drift.
+  std::ifstream states(dir / "states.csv");
+  std::string line;
+  std::getline(states, line);
+  const sim::Flight flight = sim::flight(p.vehicle, level);
+  for (int id = 0; id < sc.agents.count; ++id) {
+    ASSERT_TRUE(std::getline(states, line));
+    std::istringstream row(line);
+    std::array<double, 5> v{};
+    for (double& x : v) {
+      std::string cell;
+      std::getline(row, cell, ',');
+      x = std::stod(cell);
+    }
+    ASSERT_EQ(v[0], 0.0);
+    ASSERT_EQ(v[1], id);
+    const Eigen::Vector3d truth = sim::make_vehicle(flight, sc.seed, id, sc.start[id], 0).state().p;
+    EXPECT_LT((Eigen::Vector3d(v[2], v[3], v[4]) - truth).norm(), 1e-6) << id;
+    EXPECT_GT((truth - sc.start[id]).norm(), 0.05) << id << ": its drift";
+  }
+  // In their estimates the drones form as ever; truly they do not.
+  EXPECT_LT(fly("diamond4-leave").e_dist_final, metrics::kFormedError);
+  EXPECT_GT(s.e_dist_final, metrics::kFormedError);
+  std::filesystem::remove_all(dir);
+}
+
 // The late-host stress: drones miss about that share of their replans, the same ones whatever the
 // threads, and this mission is still flown safely with 30 % of them missed.
 TEST(Runner, LateReplansAreMissedReproduciblyAndTheMissionStaysSafe) {
