@@ -96,6 +96,7 @@ void topic_qos(Topic t, Q& q) {
   q.data_sharing().off();
   switch (t) {
     case Topic::Odometry:
+    case Topic::Truth:
     case Topic::Scan:
     // Measured as the project's clouds travel: a lost cloud is superseded, never retransmitted.
     case Topic::LatencyPing:

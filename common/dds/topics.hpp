@@ -14,6 +14,7 @@
 #define DG_DDS_TOPICS(X)                                                                                           \
   X(Odometry, Odometry, "dg/agent/odom", "best effort, keep last 1, a partition per drone", true)                  \
   X(Scan, PointCloud, "dg/agent/scan", "best effort, keep last 1, a partition per drone", true)                    \
+  X(Truth, Odometry, "dg/sim/truth", "best effort, keep last 1, a partition per drone", true)                      \
   X(AgentTrajectory, AgentTrajectory, "dg/agent/trajectory",                                                       \
     "reliable, keep last 1, deadline 0.5 s, liveliness automatic with 1 s lease, a partition per drone", true)     \
   X(SwarmCloud, PointCloud, "dg/swarm/cloud", "best effort, keep last 1, lifespan 0.3 s", false)                   \

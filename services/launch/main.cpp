@@ -35,6 +35,7 @@ struct Options {
   std::optional<double> time_scale;
   std::optional<int> domain;
   std::string params_file;
+  std::optional<sim::Level> disturbance;
   util::ProcessOptions process;
 };
 
@@ -88,6 +89,7 @@ int run(const Options& o) {
     po.respawn.clear();
   po.agents_per_host = o.agents_per_host;
   po.time_scale = o.time_scale;
+  po.disturbance = o.disturbance;
   if (o.domain) {
     po.domain = *o.domain;
   } else if (const char* d = std::getenv("DG_DOMAIN"); d && *d) {
@@ -173,6 +175,8 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain (default: $DG_DOMAIN, else a free one in 1..99)")
       ->check(CLI::Range(0, 232));
   util::add_params_option(app, o.params_file);
+  params::add_disturbance_option(app, o.disturbance,
+                                 "the scenario's disturbance: key, else ideal; given to every dg-sim");
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   try {
     util::init_process("dg-launch", o.process);

@@ -52,7 +52,8 @@ struct PlanOptions {
   int agents_per_host = 0;                             // 0: as many as keep the agent processes at kMaxAgentProcesses
   std::optional<double> time_scale;                    // default: the scenario's
   int domain = 0;
-  std::optional<params::Params> params;  // what every process flies; default: the scenario's
+  std::optional<params::Params> params;   // what every process flies; default: the scenario's
+  std::optional<sim::Level> disturbance;  // what the dg-sims fly; default: the scenario's
 };
 
 struct ProcessSpec {

@@ -50,7 +50,8 @@ int run(const Options& options) {
 
   dds::Participant node(dds::NodeOptions("dg-record", msg::SENDER_RECORD));
   Inbox in;
-  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
+  // The truth, not the odometry: the planners' estimate is off by the localisation error.
+  auto odom = node.reader(dds::topic::Truth, [&](const msg::Odometry& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     if (in.present.count(m.agent()))
       in.drones[m.agent()] = {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}};

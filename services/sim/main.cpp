@@ -15,21 +15,24 @@ int main(int argc, char** argv) {
   std::string params_file;
   dg::util::add_params_option(app, params_file);
   app.add_option("--odom-rate", options.odom_hz, "odometry samples per second")->capture_default_str();
-  std::string vehicle = "ideal";
-  app.add_option("--vehicle", vehicle, "tracking model: ideal (exactly the trajectory) or second-order")
-      ->check(CLI::IsMember({"ideal", "second-order"}))
-      ->capture_default_str();
-  double accel_noise = 0.0;
-  app.add_option("--accel-noise", accel_noise, "second-order: white acceleration noise density, m/s^2/sqrt(Hz)")
-      ->capture_default_str();
+  std::optional<dg::sim::Level> level;
+  dg::params::add_disturbance_option(app, level, "ideal; dg-launch passes the scenario's");
+  std::string vehicle;
+  app.add_option("--vehicle", vehicle,
+                 "tracking model over the level's: ideal (exactly the trajectory) or second-order (default: the "
+                 "level's)")
+      ->check(CLI::IsMember({"ideal", "second-order"}));
+  std::optional<double> accel_noise;
+  app.add_option("--accel-noise", accel_noise,
+                 "second-order: white acceleration noise density, m/s^2/sqrt(Hz), over the level's (default: the "
+                 "level's)")
+      ->check(CLI::NonNegativeNumber);
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-sim", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.lidar = p.lidar;
-    options.vehicle = p.vehicle;
-    options.vehicle.model =
-        vehicle == "ideal" ? dg::sim::VehicleParams::Model::Ideal : dg::sim::VehicleParams::Model::SecondOrder;
-    options.vehicle.accel_noise = accel_noise;
+    options.flight = dg::sim::flight(p.vehicle, p.level(level.value_or(dg::sim::kDefaultLevel)),
+                                     vehicle.empty() ? std::nullopt : dg::sim::parse_model(vehicle), accel_noise);
     return dg::sim_node::run(options);
   });
 }

@@ -28,11 +28,21 @@ struct Drone {
   std::int64_t next_scan_ns = 0;
 };
 
-// A drone's own writers: odometry and scans travel in its partition (dds::TopicInfo::per_drone).
+// A drone's own writers: odometry, truth and scans travel in its partition (dds::TopicInfo::per_drone).
 struct Outputs {
-  std::unique_ptr<dds::Writer<msg::Odometry>> odom;
+  std::unique_ptr<dds::Writer<msg::Odometry>> odom, truth;
   std::unique_ptr<dds::Writer<msg::PointCloud>> scan;
 };
+
+msg::Odometry odometry(int id, const sim::VehicleState& x) {
+  msg::Odometry m;
+  m.agent(id);
+  m.position(msgs::to_vec3(x.p));
+  m.velocity(msgs::to_vec3(x.v));
+  m.acceleration(msgs::to_vec3(x.a));
+  m.yaw(0.0);
+  return m;
+}
 
 // Plans that reach dg-sim after their start and change what the drone flies: it flew the previous
 // plan until then, so it switches mid-flight, and the ideal vehicle jumps by the two plans'
@@ -66,7 +76,7 @@ int run(const Options& options) {
   const auto world = sim::World::from_yaml(util::Yaml::load_file(options.scenario)["world"]);
   // Bad parameters fail here rather than in the first JOIN's callback.
   sim::Lidar{options.lidar};
-  sim::Vehicle{Eigen::Vector3d::Zero(), 0, options.vehicle};
+  sim::make_vehicle(options.flight, options.lidar.seed, 0, Eigen::Vector3d::Zero(), 0);
   dds::Participant node(dds::NodeOptions("dg-sim", msg::SENDER_SIM));
   std::mutex mutex;
   std::map<int, Drone> drones;
@@ -83,12 +93,12 @@ int run(const Options& options) {
       if (m.kind() == msg::LEAVE) {
         drones.erase(id);
       } else if (!drones.count(id)) {
-        // Independent noise per drone, seeded as in dg-run: the same whatever the join order.
+        // Independent noise per drone, seeded as in dg-run: the same whatever the join order. The
+        // shared gust is a function of mission time: the same in every dg-sim of a run.
         sim::LidarParams lidar = options.lidar;
-        sim::VehicleParams vehicle = options.vehicle;
         lidar.seed = util::stream_seed(options.lidar.seed, id, util::kLidarStream);
-        vehicle.seed = util::stream_seed(options.lidar.seed, id, util::kVehicleStream);
-        drones.emplace(id, Drone{sim::Vehicle(msgs::from_vec3(m.positions()[i]), node.clock().now_ns(), vehicle),
+        drones.emplace(id, Drone{sim::make_vehicle(options.flight, options.lidar.seed, id,
+                                                   msgs::from_vec3(m.positions()[i]), node.clock().now_ns()),
                                  sim::Lidar(lidar), 0});
       }
     }
@@ -119,24 +129,21 @@ int run(const Options& options) {
     }
     // Outside the lock: creating a writer waits for Fast DDS's threads, which may be waiting for
     // the lock in a callback (the mission stopped at the first join).
-    for (int id : joined) outputs[id] = {node.writer(dds::topic::Odometry, id), node.writer(dds::topic::Scan, id)};
+    for (int id : joined)
+      outputs[id] = {node.writer(dds::topic::Odometry, id), node.writer(dds::topic::Truth, id),
+                     node.writer(dds::topic::Scan, id)};
     std::lock_guard<std::mutex> lock(mutex);
     const std::int64_t now = node.clock().now_ns();
     for (auto& [id, drone] : drones) {
       const auto out = outputs.find(id);
       if (out == outputs.end()) continue;  // joined just now: next period
       drone.vehicle.advance(now);
-      const sim::VehicleState& x = drone.vehicle.state();
-      msg::Odometry odom;
-      odom.agent(id);
-      odom.position(msgs::to_vec3(x.p));
-      odom.velocity(msgs::to_vec3(x.v));
-      odom.acceleration(msgs::to_vec3(x.a));
-      odom.yaw(0.0);
-      out->second.odom->write(odom);
+      msg::Odometry estimate = odometry(id, drone.vehicle.estimate()), truth = odometry(id, drone.vehicle.state());
+      out->second.odom->write(estimate);
+      out->second.truth->write(truth);
       if (now < drone.next_scan_ns) continue;
       drone.next_scan_ns = now + scan_period_ns;
-      const auto scan = drone.lidar.scan(world, x.p, Eigen::Quaterniond::Identity());
+      const auto scan = sim::registered_scan(drone.lidar, world, drone.vehicle);
       msg::PointCloud cloud;
       msgs::to_msg(id, map::Cloud{scan.origin, scan.points}, cloud);
       out->second.scan->write(cloud);

@@ -1,20 +1,21 @@
 #pragma once
 // dg-sim's DDS adapter: the emulated world, one vehicle and one LiDAR per drone (design.md §2).
 // Drones enter with a JOIN event (hovering at its position) and leave with a LEAVE. A drone flies
-// its latest dg/agent/trajectory through a sim::Vehicle: ideal tracking (its state is the
-// trajectory's at mission time now) or the second-order model with lag and acceleration noise.
+// its latest dg/agent/trajectory through a sim::Vehicle at a disturbance level (sim/disturbance.hpp),
+// as the runner's do: its estimate goes out on dg/agent/odom and registers its scans, for the
+// planners; its truth on dg/sim/truth, which only dg-record hears, for the metrics.
 #include <string>
 #include <vector>
 
+#include "sim/disturbance.hpp"
 #include "sim/lidar.hpp"
-#include "sim/vehicle.hpp"
 
 namespace dg::sim_node {
 
 struct Options {
   std::string scenario;  // YAML file whose `world:` section is simulated
   sim::LidarParams lidar;
-  sim::VehicleParams vehicle;  // its seed is set per drone
+  sim::Flight flight;  // seeded per drone from lidar.seed
   double odom_hz = 50.0;
   // The drones simulated here (empty: all). dg-launch runs one dg-sim per agent host, beside it:
   // on a real drone the autopilot and the LiDAR are on board, so a plan and the odometry never cross

@@ -78,7 +78,8 @@ TEST(Topics, TheRowsSayTheTagsTypesAndWhichTopicsArePerDrone) {
   std::set<std::string> per_drone;
   for (const TopicInfo& t : topics())
     if (t.per_drone) per_drone.insert(t.name);
-  EXPECT_EQ(per_drone, (std::set<std::string>{"dg/agent/odom", "dg/agent/scan", "dg/agent/trajectory"}));
+  EXPECT_EQ(per_drone,
+            (std::set<std::string>{"dg/agent/odom", "dg/agent/scan", "dg/sim/truth", "dg/agent/trajectory"}));
 }
 
 }  // namespace

@@ -107,7 +107,8 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
             (Args{"--r-agent", r, "--delivery", "/tmp/run/logs/dg-guidance.delivery.json"}));
   EXPECT_EQ(plan.clouds_delivery, "/tmp/run/logs/dg-mapper.delivery.json");
   EXPECT_EQ(plan.plans_delivery, "/tmp/run/logs/dg-guidance.delivery.json");
-  EXPECT_EQ(args_of(process(plan, "dg-sim-2")), (Args{kDiamond, "--odom-rate", "50", "--id", "2"}));
+  EXPECT_EQ(args_of(process(plan, "dg-sim-2")),
+            (Args{kDiamond, "--odom-rate", "50", "--disturbance", "ideal", "--id", "2"}));
   EXPECT_EQ(
       args_of(process(plan, "dg-agent-2")),
       (Args{"--id", "2", "--r-agent", r, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
