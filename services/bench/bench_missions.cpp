@@ -76,6 +76,8 @@ int bench_missions(int argc, char** argv) {
   app.add_option("--json", json_path, "write the metrics of every run here");
   std::string params_file;
   util::add_params_option(app, params_file);
+  std::optional<sim::Level> disturbance;
+  params::add_disturbance_option(app, disturbance, "each scenario's disturbance: key, else ideal");
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 
@@ -87,6 +89,7 @@ int bench_missions(int argc, char** argv) {
     const auto scenario = scenario::load_scenario(dir + "/" + name + ".yaml");
     runner::RunOptions options;
     options.params = params::load(scenario.params, params_file);
+    options.disturbance = disturbance;
     util::ProgressBar bar(name);
     if (bar.drawing())
       options.progress = [&bar](const runner::Progress& p) {

@@ -122,6 +122,7 @@ std::vector<Cell> run_gap(const GapSetup& setup, const std::function<void(int, i
     const auto sc = gap_scenario(setup.formation, setup.widths[job.width], setup.seed, job.trial);
     runner::RunOptions options = method_options(setup.methods[job.method]);
     options.params = setup.params;
+    options.disturbance = setup.disturbance;
     if (!setup.out_dir.empty())
       options.out_dir = setup.out_dir + "/" + to_string(setup.methods[job.method]) + "-" + sc.name;
     results[i] = runner::run_mission(sc, options);

@@ -18,6 +18,7 @@ int bench_missions(int argc, char** argv);
 int bench_gap(int argc, char** argv);
 int bench_soak(int argc, char** argv);
 int bench_laplacian(int argc, char** argv);
+int bench_disturbance(int argc, char** argv);
 
 static const std::vector<Bench> kBenches = {
     {"minco", "MINCO solve+gradient, fixed-size and any-dimension, and L-BFGS timings (issues 4, 34)", bench_minco},
@@ -29,6 +30,7 @@ static const std::vector<Bench> kBenches = {
     {"soak", "missions between processes (dg-launch) under random stalls of a service or host", bench_soak},
     {"laplacian", "the SF baseline's Laplacian formation cost per sample, 40 to 100 drones (issue 34)",
      bench_laplacian},
+    {"disturbance", "hover and localisation error of each disturbance level (issue 29)", bench_disturbance},
 };
 
 static int usage(FILE* out) {
