@@ -3,7 +3,6 @@
 #include <CLI/CLI.hpp>
 
 #include <charconv>
-#include <map>
 #include <set>
 #include <type_traits>
 
@@ -421,18 +420,14 @@ Params load(const Params& base, const std::string& file) {
 }
 
 void add_disturbance_option(CLI::App& app, std::optional<sim::Level>& level, const std::string& default_text) {
-  std::map<std::string, sim::Level> names;
-  std::string list;
-  for (const sim::Level l : sim::kLevels) {
-    names.emplace(sim::to_string(l), l);
-    list += std::string(list.empty() ? "" : " | ") + sim::to_string(l);
-  }
-  app.add_option("--disturbance", level,
-                 list +
-                     ": tracking, wind, localisation error and odometry delay of the simulated drones, the "
-                     "parameter file's disturbance levels (default: " +
-                     default_text + ")")
-      ->transform(CLI::CheckedTransformer(names));
+  std::vector<std::string> names;
+  for (const sim::Level l : sim::kLevels) names.emplace_back(sim::to_string(l));
+  app.add_option_function<std::string>(
+         "--disturbance", [&level](const std::string& name) { level = sim::parse_level(name); },
+         "tracking, wind, localisation error and odometry delay of the simulated drones: one of the parameter "
+         "file's disturbance levels (default: " +
+             default_text + ")")
+      ->check(CLI::IsMember(names));
 }
 
 std::string to_yaml(const Params& params) {

@@ -82,8 +82,8 @@ struct DisturbanceParams {
   std::uint64_t swarm_seed = 1;  // the shared gust: the same for every drone of a run
 };
 
-// Why `p` cannot be flown ("wind.tau must be > 0 when wind.sigma is"), or "" when it can: the
-// parameter file reports it at the level's key, the Vehicle throws it.
+// Why `p` cannot be flown ("wind.shared must be in [0, 1]: ..."), or "" when it can: the parameter
+// file reports it at the level's key, the Vehicle throws it.
 std::string problem(const DisturbanceParams& p);
 
 struct VehicleState {
