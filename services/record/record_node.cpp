@@ -29,6 +29,7 @@ struct Inbox {
   std::mutex mutex;
   std::optional<std::int64_t> t0_ns;           // the first JOIN
   std::map<int, runner::StampedState> drones;  // every drone heard; the meter picks who is flying
+  std::set<int> true_state;                    // drones whose truth dg-sim publishes
   std::optional<traj::Trajectory> dvs;
   std::vector<std::pair<std::int64_t, formation::Assignment>> assignments;
   std::vector<std::pair<std::int64_t, formation::SwarmEvent>> events;
@@ -49,11 +50,16 @@ int run(const Options& options) {
 
   dds::Participant node(dds::NodeOptions("dg-record", msg::SENDER_RECORD));
   Inbox in;
-  // The truth, not the odometry: the planners' estimate is off by the localisation error.
-  auto odom = node.reader(dds::topic::Truth, [&](const msg::Odometry& m) {
+  // The truth where dg-sim emulates the drone, since the planners' estimate is off by the
+  // localisation error; a real drone has only its odometry to go by.
+  const auto heard = [&](const msg::Odometry& m, bool truth) {
     std::lock_guard<std::mutex> lock(in.mutex);
-    in.drones[m.agent()] = {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}};
-  });
+    if (truth) in.true_state.insert(m.agent());
+    if (truth || !in.true_state.count(m.agent()))
+      in.drones[m.agent()] = {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}};
+  };
+  auto truth = node.reader(dds::topic::Truth, [&](const msg::Odometry& m) { heard(m, true); });
+  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) { heard(m, false); });
   auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) {
     auto t = msgs::from_msg(m);
     std::lock_guard<std::mutex> lock(in.mutex);
@@ -136,10 +142,10 @@ int run(const Options& options) {
   s.sim_seconds = 1e-2 * static_cast<double>(tick);
   if (sc) recording.summary(s);
   spdlog::info(
-      "recorded {:.1f} s of mission; dropped invalid samples: odometry {}, dvs {}, assignments {}, events {}, "
-      "maps {} (and {} not decoded)",
-      s.sim_seconds, odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped(), maps->dropped(),
-      undecoded_maps);
+      "recorded {:.1f} s of mission; dropped invalid samples: truth {}, odometry {}, dvs {}, assignments {}, "
+      "events {}, maps {} (and {} not decoded)",
+      s.sim_seconds, truth->dropped(), odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped(),
+      maps->dropped(), undecoded_maps);
   return 0;
 }
 
