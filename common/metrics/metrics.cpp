@@ -185,6 +185,11 @@ nlohmann::json to_json(const Summary& s) {
                      {"p99_ms", c.p99_ms},
                      {"max_ms", c.max_ms},
                      {"calls", c.calls}};
+  nlohmann::json filter = nullptr;
+  if (s.safety_filter)
+    filter = {{"calls", s.safety_filter->calls},
+              {"activations", s.safety_filter->activations},
+              {"max_correction", s.safety_filter->max_correction}};
   return {{"success", s.success},
           {"collisions", {{"obstacle", s.collisions.obstacle}, {"agent", s.collisions.agent}}},
           {"min_obstacle_clearance", number(s.min_obstacle_clearance)},
@@ -194,6 +199,7 @@ nlohmann::json to_json(const Summary& s) {
           {"e_dist_final", number(s.e_dist_final)},
           {"scale", scale},
           {"compute", compute},
+          {"safety_filter", filter},
           {"sim_seconds", s.sim_seconds},
           {"wall_seconds", s.wall_seconds}};
 }

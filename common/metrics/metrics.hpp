@@ -142,6 +142,13 @@ struct ScaleSample {
 };
 
 // Exactly the JSON the runner prints.
+// What the last-line filter did (safety::Guard), over every drone of a run.
+struct FilterSummary {
+  long calls = 0;               // control steps it saw
+  long activations = 0;         // steps whose command it changed
+  double max_correction = 0.0;  // m/s^2
+};
+
 struct Summary {
   bool success = false;
   CollisionCounts collisions;
@@ -152,6 +159,7 @@ struct Summary {
   double e_dist_final = 0.0;
   std::vector<ScaleSample> scale;
   std::map<std::string, ComputeStats> compute;
+  std::optional<FilterSummary> safety_filter;  // none: no filter flew (ideal vehicles, or switched off)
   double sim_seconds = 0.0, wall_seconds = 0.0;
 };
 

@@ -190,6 +190,15 @@ void fields(V& v, sim::VehicleParams& p) {
 }
 
 template <class V>
+void fields(V& v, safety::Sizing& p) {
+  v("sigmas", p.sigmas, Range::non_negative);
+  v("gamma", p.gamma, Range::positive);
+  v("brake_fraction", p.brake_fraction, Range::positive);
+  v("range", p.range, Range::positive);
+  v("max_points", p.max_points, Range::non_negative);
+}
+
+template <class V>
 void fields(V& v, sim::WindParams& p) {
   v("sigma", p.sigma, Range::non_negative);
   v("tau", p.tau, Range::non_negative);
@@ -235,6 +244,7 @@ void fields(V& v, Params& p) {
   });
   v.nest("lidar", p.lidar);
   v.nest("vehicle", p.vehicle);
+  v.nest("safety", p.safety);
   v.section("disturbance", [&](V& s) {
     for (const sim::Level l : sim::kLevels) s.nest(sim::to_string(l), p.disturbance[static_cast<std::size_t>(l)]);
   });

@@ -16,6 +16,7 @@
 #include "planner/agent_host.hpp"
 #include "planner/global_path.hpp"
 #include "sim/disturbance.hpp"
+#include "safety/filter.hpp"
 #include "sim/lidar.hpp"
 #include "sim/vehicle.hpp"
 
@@ -43,6 +44,7 @@ struct Params {
   double map_resolution, map_max_range, map_rate_hz;  // the swarm map (dg-mapper)
   sim::LidarParams lidar;                             // seed is per drone
   sim::VehicleParams vehicle;  // the second-order model's loop; model, noise and seed are per run
+  safety::Sizing safety;       // the last-line filter; distances, braking and gust are the mission's and level's
   // The named levels, in sim::kLevels order: sim::flight puts one on `vehicle`.
   std::array<sim::LevelParams, sim::kLevels.size()> disturbance;
 

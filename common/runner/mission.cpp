@@ -19,6 +19,7 @@
 #include "planner/agent_host.hpp"
 #include "runner/meter.hpp"
 #include "runner/recording.hpp"
+#include "safety/filter.hpp"
 #include "util/clock.hpp"
 #include "util/parallel.hpp"
 #include "util/seed.hpp"
@@ -50,6 +51,9 @@ struct Drone {
   sim::Vehicle vehicle;
   sim::Lidar lidar;
   std::uint64_t late_state;  // RunOptions::late_replans' stream
+  // Between its plans and its vehicle (RunOptions::safety_filter); on the heap, where the vehicle's
+  // control loop finds it however the map moves this Drone.
+  std::unique_ptr<safety::Guard> guard;
   // Whether this cycle's replan is missed: true with probability p (splitmix64's next output).
   bool late(double p) {
     late_state += 0x9E3779B97F4A7C15ull;
@@ -70,6 +74,7 @@ class Mission {
         seed_(options.seed.value_or(sc.seed)),
         flight_(sim::flight(params_.vehicle, params_.level(options.disturbance.value_or(sc.disturbance)),
                             options.vehicle, options.accel_noise)),
+        filter_(filter_params()),
         paas_(sc.shape, sc.formation_params(), params_.paas_liveness),
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), params_.map_resolution, params_.map_max_range}),
@@ -104,6 +109,7 @@ class Mission {
       }
       changed = announce_liveness(now) || changed;
       if (changed) recompute();
+      feed_guards(now);
       for (auto& [id, d] : drones_) d.vehicle.advance(now);
       const bool replan = now % plan_period_ == plan_period_ / 2;
       sense_and_guide(now, now % scan_period_ == 0, now % map_period_ == 0, now % guide_period_ == 0, replan);
@@ -116,6 +122,11 @@ class Mission {
 
     metrics::Summary s = meter_.summary(sc_.time_limit);
     s.compute = compute_.stats();
+    if (filter_) {
+      safety::FilterStats f = filter_stats_;
+      for (const auto& [id, d] : drones_) f.add(d.guard->stats());
+      s.safety_filter = metrics::FilterSummary{f.calls, f.activations, f.max_correction};
+    }
     s.sim_seconds = to_s(now_);
     s.wall_seconds = wall_since(wall0);
     if (recording_) recording_->summary(s);
@@ -123,6 +134,13 @@ class Mission {
   }
 
  private:
+  // Second-order vehicles only: the ideal one flies the plan exactly, with no loop to correct.
+  std::optional<safety::FilterParams> filter_params() const {
+    if (!options_.safety_filter || flight_.vehicle.model != sim::VehicleParams::Model::SecondOrder) return std::nullopt;
+    return safety::size_filter(params_.safety, sc_.agents.radius, sc_.agents.a_max,
+                               sim::position_sigma(flight_.disturbance), flight_.disturbance.wind.sigma);
+  }
+
   guidance::GuidanceParams guidance_params() const {
     guidance::GuidanceParams p = params_.guidance;
     p.deform = options_.deform;
@@ -161,17 +179,55 @@ class Mission {
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
       const int id = e.agents[i];
       if (e.kind == formation::SwarmEvent::Kind::Leave) {
-        if (!formation::inferred_leave(e)) drones_.erase(id);  // else it flies on, unheard
+        if (!formation::inferred_leave(e)) leave(id);  // else it flies on, unheard
         continue;
       }
       sim::LidarParams lidar = params_.lidar;
       lidar.seed = util::stream_seed(seed_, id, util::kLidarStream);
-      drones_.emplace(id, Drone{id, sim::make_vehicle(flight_, seed_, id, e.positions[i], now_), sim::Lidar(lidar),
-                                util::stream_seed(seed_, id, util::kLateStream)});
+      auto [it, fresh] =
+          drones_.emplace(id, Drone{id, sim::make_vehicle(flight_, seed_, id, e.positions[i], now_), sim::Lidar(lidar),
+                                    util::stream_seed(seed_, id, util::kLateStream), nullptr});
+      if (fresh && filter_) {
+        it->second.guard = std::make_unique<safety::Guard>(*filter_);
+        it->second.vehicle.set_guard(
+            [g = it->second.guard.get()](const sim::VehicleState& x, const Eigen::Vector3d& a, std::int64_t t) {
+              return (*g)({x.p, x.v}, a, t);
+            });
+      }
     }
     host_.on_event(e, now_);
     meter_.event(to_s(now_), e, starts_recovery);
     return true;
+  }
+
+  void leave(int id) {
+    const auto it = drones_.find(id);
+    if (it == drones_.end()) return;
+    if (it->second.guard) filter_stats_.add(it->second.guard->stats());
+    drones_.erase(it);
+    for (auto& [other, d] : drones_)
+      if (d.guard) d.guard->forget(id);
+  }
+
+  // Every guard hears the odometry of the neighbours within its reach, as a drone would over the
+  // link: their estimates, measured the level's delay ago.
+  void feed_guards(std::int64_t now) {
+    if (!filter_) return;
+    std::vector<std::pair<int, sim::VehicleState>> odometry;
+    for (const auto& [id, d] : drones_) odometry.emplace_back(id, d.vehicle.estimate());
+    const std::int64_t stamp = now - to_ns(flight_.disturbance.delay);
+    const double reach = filter_->range + 1.0;  // 1 m: what a neighbour closes until the next tick, and more
+    auto self = odometry.begin();
+    for (auto& [id, d] : drones_) {
+      for (const auto& [other, x] : odometry) {
+        if (other == id) continue;
+        if ((x.p - self->second.p).squaredNorm() <= reach * reach)
+          d.guard->on_neighbour(other, {x.p, x.v}, stamp);
+        else
+          d.guard->forget(other);
+      }
+      ++self;
+    }
   }
 
   // As dg-paas: the slots placed on the DVS where it is now, or on the swarm before there is one.
@@ -221,6 +277,7 @@ class Mission {
         const sim::VehicleState x = d.vehicle.estimate();
         auto points = timed("lidar", [&] { return sim::registered_scan(d.lidar, sc_.world, d.vehicle); });
         host_.on_odometry(d.id, {x.p, x.v, x.a}, now);
+        if (d.guard) d.guard->on_scan(points.origin, points.points);
         host_.on_scan(d.id, {points.origin, std::move(points.points)});
         clouds_[k] = timed("local_map", [&] { return host_.sense(d.id, now); });
       });
@@ -382,7 +439,9 @@ class Mission {
   const params::Params params_;
   const std::int64_t scan_period_, plan_period_, guide_period_, map_period_;  // ns
   std::uint64_t seed_;
-  const sim::Flight flight_;  // every drone's, seeded per drone
+  const sim::Flight flight_;                          // every drone's, seeded per drone
+  const std::optional<safety::FilterParams> filter_;  // none: no guard flies
+  safety::FilterStats filter_stats_;                  // of the drones gone
   formation::PaasHost paas_;
   std::uint64_t liveness_events_ = 0;
   guidance::Guidance guidance_;

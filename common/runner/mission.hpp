@@ -53,6 +53,8 @@ struct RunOptions {
   // `vehicle:` loop; the white acceleration noise density, m/s^2/sqrt(Hz).
   std::optional<sim::VehicleParams::Model> vehicle;
   std::optional<double> accel_noise;
+  // The last-line filter between each plan and its vehicle (safety::Guard; second-order vehicles).
+  bool safety_filter = true;
   FormationMethod formation = FormationMethod::Dvs;
   guidance::Deformation deform;  // Dvs only: all on; off: the gap benchmark's baselines
   std::string out_dir;           // non-empty: keep the run there (runner/recording.hpp)

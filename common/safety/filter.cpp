@@ -41,11 +41,21 @@ bool constraint(const Mover& self, const Eigen::Vector3d& q, const Eigen::Vector
   const double h = root + closing;
   // dh/dt = A closing / root + (|w|^2 - closing^2) / s + n.a
   const double drift = A * closing / root + (w.squaredNorm() - closing * closing) / s;
-  out = {n, -p.gamma * h - drift + p.accel_margin};
+  // No more than the braking counted on: a demand beyond it is one the airframe cannot meet.
+  out = {n, std::min(A, -p.gamma * h - drift + p.accel_margin)};
   return true;
 }
 
 }  // namespace
+
+FilterParams size_filter(const Sizing& sizing, double r_a, double a_max, double position_sigma, double accel_sigma) {
+  const double e = sizing.sigmas * position_sigma;
+  FilterParams p{
+      2.0 * (r_a + e), r_a + e,          sizing.brake_fraction * a_max, sizing.gamma, sizing.sigmas * accel_sigma,
+      sizing.range,    sizing.max_points};
+  check(p);
+  return p;
+}
 
 Filtered filter(const Mover& self, const Eigen::Vector3d& commanded, const std::vector<Mover>& neighbours,
                 const std::vector<Eigen::Vector3d>& points, const FilterParams& params) {
@@ -89,6 +99,12 @@ Filtered filter(const Mover& self, const Eigen::Vector3d& commanded, const std::
   return out;
 }
 
+void FilterStats::add(const FilterStats& other) {
+  calls += other.calls;
+  activations += other.activations;
+  max_correction = std::max(max_correction, other.max_correction);
+}
+
 void FilterStats::add(const Filtered& f) {
   ++calls;
   if (f.correction > 0.0) ++activations;
@@ -104,7 +120,18 @@ void Guard::on_neighbour(int id, const Mover& estimate, std::int64_t stamp_ns) {
 
 void Guard::forget(int id) { neighbours_.erase(id); }
 
-void Guard::on_scan(std::vector<Eigen::Vector3d> points) { scan_ = std::move(points); }
+void Guard::on_scan(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3f>& points) {
+  scan_.clear();
+  for (const Eigen::Vector3f& q : points)
+    if (const Eigen::Vector3d x = q.cast<double>(); (x - origin).norm() <= params_.range) scan_.push_back(x);
+  // Eight times what one call considers: the nearest points move as the drone flies between scans.
+  const std::size_t keep = std::min(scan_.size(), 8 * static_cast<std::size_t>(params_.max_points));
+  std::partial_sort(scan_.begin(), scan_.begin() + static_cast<std::ptrdiff_t>(keep), scan_.end(),
+                    [&](const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
+                      return (x - origin).squaredNorm() < (y - origin).squaredNorm();
+                    });
+  scan_.resize(keep);
+}
 
 Eigen::Vector3d Guard::operator()(const Mover& self, const Eigen::Vector3d& commanded, std::int64_t t_ns) {
   now_.clear();

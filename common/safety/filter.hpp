@@ -35,6 +35,19 @@ struct FilterParams {
   int max_points;            // the nearest scan points considered
 };
 
+// How the filter is sized for a mission and its disturbance level (parameter file, `safety:`).
+struct Sizing {
+  double sigmas;          // the error budget, in standard deviations of the level's errors
+  double gamma;           // 1/s, FilterParams::gamma
+  double brake_fraction;  // of the mission's a_max: the braking the certificate counts on
+  double range;           // m
+  int max_points;
+};
+// position_sigma: the level's localisation error per drone and axis (drift and white noise, m);
+// accel_sigma: its gust (m/s^2). The budget e = sigmas position_sigma widens both distances, and
+// sigmas accel_sigma is the disturbance each constraint must beat.
+FilterParams size_filter(const Sizing& sizing, double r_a, double a_max, double position_sigma, double accel_sigma);
+
 struct Mover {
   Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
 };
@@ -55,6 +68,7 @@ struct FilterStats {
   long activations = 0;
   double max_correction = 0.0;  // m/s^2
   void add(const Filtered& f);
+  void add(const FilterStats& other);
 };
 
 // One drone's filter with what it last heard: the neighbours' odometry (carried along their
@@ -66,7 +80,8 @@ class Guard {
 
   void on_neighbour(int id, const Mover& estimate, std::int64_t stamp_ns);
   void forget(int id);  // gone on command
-  void on_scan(std::vector<Eigen::Vector3d> points);
+  // Keeps the scan's points nearest `origin` (the drone moves little before the next one).
+  void on_scan(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3f>& points);
 
   // The acceleration to fly at t_ns instead of `commanded`, from the drone's own estimate.
   Eigen::Vector3d operator()(const Mover& self, const Eigen::Vector3d& commanded, std::int64_t t_ns);

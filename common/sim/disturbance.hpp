@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -33,6 +34,12 @@ struct LevelParams {
   double accel_noise;             // m/s^2/sqrt(Hz), VehicleParams::accel_noise
   DisturbanceParams disturbance;  // its seeds are the run's (make_vehicle)
 };
+
+// A drone's localisation error per axis, drift and white noise together (m): what the safety
+// filter's distances allow for (safety::size_filter).
+inline double position_sigma(const DisturbanceParams& d) {
+  return std::hypot(d.localisation.drift, d.localisation.position_noise);
+}
 
 // What every drone of a run flies; its seeds are set per drone by make_vehicle.
 struct Flight {

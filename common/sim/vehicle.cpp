@@ -112,9 +112,10 @@ void Vehicle::advance(std::int64_t t_ns) {
       x_ = integrate(next - x_ns_);
       x_ns_ = next;
       draw_noise();
+      guard_step();
     }
     state_ = integrate(t_ns - x_ns_);
-    state_.a = command(state_.p, state_.v, t_ns);
+    state_.a = command(state_.p, state_.v, t_ns) + correction_;
   }
   drop_finished_plans();
   remember();
@@ -188,7 +189,7 @@ Eigen::Vector3d Vehicle::command(const Eigen::Vector3d& p, const Eigen::Vector3d
 VehicleState Vehicle::integrate(std::int64_t dt_ns) const {
   const double h = 1e-9 * static_cast<double>(dt_ns);
   VehicleState y;
-  y.v = x_.v + h * (command(x_.p, x_.v, x_ns_) + noise_);
+  y.v = x_.v + h * (command(x_.p, x_.v, x_ns_) + correction_ + noise_);
   y.p = x_.p + h * y.v;
   return y;
 }
@@ -210,6 +211,17 @@ void Vehicle::draw_noise() {
   if (gust_) w += gust_->value(x_ns_);
   if (shared_gust_) w += shared_gust_->value(x_ns_);
   noise_ = w;
+}
+
+void Vehicle::guard_step() {
+  if (!guard_) return;
+  VehicleState own = x_;
+  if (drift_) {
+    own.p += drift_->value(x_ns_);
+    own.v += drift_->rate(x_ns_);
+  }
+  const Eigen::Vector3d commanded = command(x_.p, x_.v, x_ns_);
+  correction_ = guard_(own, commanded, x_ns_) - commanded;
 }
 
 void Vehicle::drop_finished_plans() {

@@ -25,6 +25,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <random>
 #include <string>
@@ -108,6 +109,13 @@ class Vehicle {
   // exactly. Calling it at time_ns() again refreshes the state for a plan set since.
   void advance(std::int64_t t_ns);
 
+  // The last line between the plan and the motors (safety::Guard): given the autopilot's own
+  // estimate (the truth plus the drift) and the loop's command at a grid point, the acceleration to
+  // fly over that step instead. SecondOrder only: the ideal vehicle has no loop to correct.
+  using Guard =
+      std::function<Eigen::Vector3d(const VehicleState& estimate, const Eigen::Vector3d& commanded, std::int64_t t_ns)>;
+  void set_guard(Guard guard) { guard_ = std::move(guard); }
+
   // The truth: what the metrics measure.
   const VehicleState& state() const { return state_; }
   std::int64_t time_ns() const { return time_ns_; }
@@ -128,6 +136,7 @@ class Vehicle {
   VehicleState integrate(std::int64_t dt_ns) const;
   std::int64_t next_grid_ns(std::int64_t t_ns) const;
   void draw_noise();
+  void guard_step();  // the guard's correction for the step from x_ns_
   void drop_finished_plans();
   void remember();  // the true state now, for the delayed estimate
 
@@ -144,6 +153,8 @@ class Vehicle {
   VehicleState x_;
   std::int64_t x_ns_;
   Eigen::Vector3d noise_ = Eigen::Vector3d::Zero();
+  Guard guard_;
+  Eigen::Vector3d correction_ = Eigen::Vector3d::Zero();  // the guard's, held over the step as the noise is
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;
   // Each absent when its sigma is zero, so that no zero is added anywhere.

@@ -219,6 +219,19 @@ vehicle:
   lag: 0.04
   # s: at omega * step = 0.01 the semi-implicit Euler's error is far below the model's own.
   step: 0.002
+# The last-line filter between each plan and its second-order vehicle (safety::Guard, design.md
+# §4.6): from the drone's own estimate, its neighbours' odometry and its latest scan, it keeps the
+# commanded acceleration within a braking certificate of 2 (r_a + e) from every neighbour and r_a + e
+# from every scan point, e = sigmas x the level's localisation error (drift and white noise per
+# axis), against a gust of sigmas x the level's wind sigma.
+safety:
+  sigmas: 1
+  gamma: 2
+  # Of the mission's a_max: the braking the certificate counts on.
+  brake_fraction: 0.8
+  # m, and the nearest scan points each control step considers.
+  range: 3
+  max_points: 16
 # Disturbance levels (--disturbance LEVEL, a scenario's `disturbance:` key; ideal when neither names
 # one). Each puts a tracking model on the vehicle: loop above (one airframe and autopilot everywhere)
 # with white acceleration noise, gusts, a localisation error and an odometry delay on it. Which real

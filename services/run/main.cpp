@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   auto* seed_opt =
       app.add_option("--seed", seed, "seed of the LiDARs' noise and the disturbance (default: the scenario's)");
   dg::params::add_disturbance_option(app, options.disturbance, "the scenario's disturbance: key, else ideal");
+  app.add_flag(
+      "--no-safety-filter", [&](std::int64_t) { options.safety_filter = false; },
+      "fly without the last-line filter between the plans and the vehicles (design.md §4.6)");
   app.add_option("--vehicle", vehicle,
                  "ideal | second-order tracking of the planned trajectories, over the level's (default: the level's)")
       ->check(CLI::IsMember({"ideal", "second-order"}));

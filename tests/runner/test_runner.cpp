@@ -111,6 +111,19 @@ TEST(Runner, ADisturbanceLevelIsDeterministicForASeed) {
   EXPECT_NE(without_wall_times(fly("triangle3-join", outdoor)), without_wall_times(a));
 }
 
+// The forest at `outdoor`: without the last-line filter a pair came 0.382 m close (seed 3 of the
+// scenario, 2026-12-23); with it, no collision, and the filter says what it did.
+TEST(Runner, TheForestAtOutdoorHasNoCollisionWithTheSafetyFilter) {
+  RunOptions outdoor;
+  outdoor.disturbance = sim::Level::Outdoor;
+  const auto s = fly("forest-random", outdoor);
+  expect_safe_success(s, "forest-random, outdoor");
+  ASSERT_TRUE(s.safety_filter);
+  EXPECT_GT(s.safety_filter->activations, 0);
+  EXPECT_LT(s.safety_filter->activations, s.safety_filter->calls / 2) << "a filter that flies the mission itself";
+  EXPECT_FALSE(fly("triangle3-join").safety_filter) << "the ideal vehicle has no loop to filter";
+}
+
 // Only a large drift, on ideal tracking: the planners fly on their estimates, so every drone truly
 // flies off its plan by its drift, and the metrics measure where the drones truly are.
 TEST(Runner, TheMetricsMeasureTheTruthNotTheDriftingEstimate) {
