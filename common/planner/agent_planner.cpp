@@ -141,7 +141,8 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, bool
                                 formation_term(input.slot, input.t0_ns, p.w_formation, p.formation_scale)});
   if (input.distance) penalty.add(obstacle_term(input.distance, p.r_a + p.obstacle_margin, p.w_obstacle));
   if (!input.others.empty())
-    penalty.add(swarm_term(input.others, input.t0_ns, 2.0 * p.r_a + p.swarm_margin, p.downwash, p.w_swarm));
+    penalty.add(swarm_term(input.others, input.t0_ns, 2.0 * p.r_a + p.swarm_margin, p.downwash, p.w_swarm,
+                           &result.swarm_evaluations));
   for (const traj::PenaltyTerm& term : input.extra) penalty.add(term);
   traj::MincoObjectiveN<3> objective(head, tail, M, p.rho, std::move(penalty));
   Eigen::VectorXd x = objective.pack(q, Eigen::VectorXd::Constant(M, step));
@@ -197,6 +198,7 @@ bool AgentPlanner::stop_aside(const PlanInput& input, const Clearance& start, Pl
     to_stop.slot = [point](std::int64_t, double) { return Motion{point, Eigen::Vector3d::Zero()}; };
     PlanResult scratch;
     traj::Trajectory plan = solve(to_stop, 0.0, false, scratch);
+    result.swarm_evaluations += scratch.swarm_evaluations;
     if (plan.empty()) continue;
     if (const Clearance c = measured(input, plan); safe(c, start)) {
       result.trajectory = std::move(plan);

@@ -99,6 +99,9 @@ struct PlanResult {
   traj::LbfgsStatus solver = traj::LbfgsStatus::NaN;
   int iterations = 0;
   double solve_ms = 0.0;  // wall time of the whole replan
+  // Positions of the other agents' plans its solves' swarm terms computed (planner/terms.hpp): how
+  // many of the others a replan could not rule out, over every sample of every solve.
+  std::uint64_t swarm_evaluations = 0;
 };
 
 class AgentPlanner {

@@ -110,7 +110,7 @@ traj::PenaltyTerm obstacle_term(DistanceFunction distance, double clearance, dou
 }
 
 traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t t0_ns, double clearance,
-                             double downwash, double weight) {
+                             double downwash, double weight, std::uint64_t* evaluations) {
   require_positive(clearance, "swarm_term: clearance");
   require_positive(weight, "swarm_term: weight");
   if (!(downwash >= 1.0) || !std::isfinite(downwash)) throw std::invalid_argument("swarm_term: downwash must be >= 1");
@@ -144,8 +144,8 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
   std::vector<Slice> slices(static_cast<std::size_t>(kWindow / kStep) + 1);
   const Eigen::Vector3d E2(1.0, 1.0, 1.0 / (downwash * downwash));  // E^2
   const double c2 = clearance * clearance;
-  return [active = std::move(active), slices = std::move(slices), near = std::vector<int>(), max_reach, E2, c2, weight](
-             const traj::Sample& s, traj::SampleGrad& g) mutable {
+  return [active = std::move(active), slices = std::move(slices), near = std::vector<int>(), max_reach, E2, c2, weight,
+          evaluations](const traj::Sample& s, traj::SampleGrad& g) mutable {
     near.clear();
     const long k = std::lround(s.t / kStep);
     if (k >= 0 && k < static_cast<long>(slices.size())) {
@@ -159,6 +159,7 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
         }
         std::sort(slice.by_x.begin(), slice.by_x.end());
         slice.filled = true;
+        if (evaluations) *evaluations += active.size();
       }
       auto it = std::lower_bound(slice.by_x.begin(), slice.by_x.end(), std::make_pair(s.p.x() - max_reach, -1));
       for (; it != slice.by_x.end() && it->first <= s.p.x() + max_reach; ++it) {
@@ -170,6 +171,7 @@ traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t 
     } else {
       for (std::size_t j = 0; j < active.size(); ++j) near.push_back(static_cast<int>(j));
     }
+    if (evaluations) *evaluations += near.size();
     double density = 0.0;
     for (const int j : near) {
       const Motion o = motion(active[std::size_t(j)].traj, active[std::size_t(j)].offset + s.t);

@@ -71,7 +71,9 @@ traj::PenaltyTerm obstacle_term(DistanceFunction distance, double clearance, dou
 // same absolute time, E = diag(1, 1, 1/downwash), c = 2 r_a + margin. The squared form has no
 // singularity at coincidence. The other agents move with t, so the term reports dP/dt (exact chain
 // rule through the durations). Empty trajectories are ignored; any other non-3-D one throws.
+// Every position of another agent's plan the term computes adds one to *evaluations when given: the
+// work of the term, which grows with the agents it cannot rule out.
 traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t t0_ns, double clearance,
-                             double downwash, double weight);
+                             double downwash, double weight, std::uint64_t* evaluations = nullptr);
 
 }  // namespace dg::planner

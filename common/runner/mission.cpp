@@ -356,6 +356,7 @@ class Mission {
   void adopt(std::int64_t now, Drone& d, const planner::Replan& replan) {
     const planner::PlanResult& result = replan.result;
     record("agent", result.solve_ms);
+    if (options_.replanned) options_.replanned(result);
     if (result.status != planner::PlanStatus::Ok)
       spdlog::debug(
           "t = {:.2f} s: agent {}: {} (candidate: {}, obstacle {:.2f} m, agents {:.2f} m, speed {:.2f}, "

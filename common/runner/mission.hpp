@@ -58,6 +58,9 @@ struct RunOptions {
   // not depend on it.
   int threads = 0;
   std::function<void(const Progress&)> progress;  // once per simulated second
+  // Every agent replan's outcome as it is flown, on the thread that planned it, one at a time
+  // (dg-bench scale counts the swarm term's work per replan).
+  std::function<void(const planner::PlanResult&)> replanned;
 };
 
 // Throws std::runtime_error when the run folder cannot be written; a scenario is valid by
