@@ -18,6 +18,7 @@ int bench_missions(int argc, char** argv);
 int bench_gap(int argc, char** argv);
 int bench_soak(int argc, char** argv);
 int bench_laplacian(int argc, char** argv);
+int bench_scale(int argc, char** argv);
 
 static const std::vector<Bench> kBenches = {
     {"minco", "MINCO solve+gradient, fixed-size and any-dimension, and L-BFGS timings (issues 4, 34)", bench_minco},
@@ -29,6 +30,7 @@ static const std::vector<Bench> kBenches = {
     {"soak", "missions between processes (dg-launch) under random stalls of a service or host", bench_soak},
     {"laplacian", "the SF baseline's Laplacian formation cost per sample, 40 to 100 drones (issue 34)",
      bench_laplacian},
+    {"scale", "cost per drone against swarm size, 10 to 1000 drones, in the in-process runner (issue 34)", bench_scale},
 };
 
 static int usage(FILE* out) {
