@@ -14,7 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,10 +28,10 @@ using namespace dg;
 namespace {
 
 constexpr double kRadius = 0.2, kVMax = 2.0, kAMax = 7.0;  // m, m/s, m/s^2: the shipped scenarios'
-constexpr double kGrid = 1.5;       // m between start positions: well over l_s = 0.6 m
-constexpr double kHeight = 2.0;     // m, start and goal
-constexpr double kAhead = 60.0;     // m from the start grid's centre to the goal: still on the way at the end
-constexpr double kTreeArea = 40.0;  // m^2 of forest per tree: a sparse forest, gaps of several metres
+constexpr double kGrid = 1.5;                              // m between start positions: well over l_s = 0.6 m
+constexpr double kHeight = 2.0;                            // m, start and goal
+constexpr double kAhead = 60.0;       // m from the start grid's centre to the goal: still on the way at the end
+constexpr double kTreeArea = 40.0;    // m^2 of forest per tree: a sparse forest, gaps of several metres
 constexpr double kLeaveShare = 0.05;  // of the drones, leaving half-way
 
 scenario::Scenario scale_scenario(int n, bool forest, double sim_seconds) {
@@ -57,7 +57,7 @@ scenario::Scenario scale_scenario(int n, bool forest, double sim_seconds) {
                         "",
                         1,
                         1.0,
-                        scenario::AgentSpec{n, kRadius, kVMax, kAMax},
+                        scenario::AgentSpec{std::min(n, limits::kMaxEventAgents), kRadius, kVMax, kAMax},
                         {},
                         formation::load_shape("pentagram"),
                         scenario::kDefaultSafetyFactor,
@@ -67,9 +67,21 @@ scenario::Scenario scale_scenario(int n, bool forest, double sim_seconds) {
                         {},
                         sim_seconds,
                         params::defaults()};
-  for (int i = 0; i < n; ++i)
-    sc.start.emplace_back((i % columns) * kGrid - side / 2, (i / columns) * kGrid - side / 2, kHeight);
-  formation::SwarmEvent leave{1, formation::SwarmEvent::Kind::Leave, {}, {}, scenario::kReasonScenario};
+  // One event names at most kMaxEventAgents drones, the start JOIN too: the rest join at once after it.
+  std::uint64_t event_id = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d at((i % columns) * kGrid - side / 2, (i / columns) * kGrid - side / 2, kHeight);
+    if (i < sc.agents.count) {
+      sc.start.push_back(at);
+      continue;
+    }
+    if (i % limits::kMaxEventAgents == 0)
+      sc.events.push_back({0.0, formation::SwarmEvent{
+                                    ++event_id, formation::SwarmEvent::Kind::Join, {}, {}, scenario::kReasonScenario}});
+    sc.events.back().event.agents.push_back(i);
+    sc.events.back().event.positions.push_back(at);
+  }
+  formation::SwarmEvent leave{++event_id, formation::SwarmEvent::Kind::Leave, {}, {}, scenario::kReasonScenario};
   const int leavers = std::max(1, static_cast<int>(kLeaveShare * n));
   for (int k = 0; k < leavers; ++k) leave.agents.push_back(k * n / leavers);  // spread over the grid
   sc.events.push_back({sim_seconds / 2, std::move(leave)});
@@ -92,6 +104,7 @@ nlohmann::json fly(int n, bool forest, double sim_seconds) {
     evaluations += r.swarm_evaluations;
   };
   const metrics::Summary s = runner::run_mission(sc, options);
+  if (replans == 0) throw std::runtime_error("no drone flew: the mission did not start");
   const auto stat = [&](const char* component) {
     const auto it = s.compute.find(component);
     return it == s.compute.end() ? metrics::ComputeStats{} : it->second;
@@ -107,7 +120,7 @@ nlohmann::json fly(int n, bool forest, double sim_seconds) {
   j["replan_median_ms"] = agent.median_ms;
   j["replan_p99_ms"] = agent.p99_ms;
   j["guidance_ms"] = guidance.median_ms;
-  j["paas_ms_per_event"] = paas.mean_ms;  // the start and the LEAVE
+  j["paas_ms_per_event"] = paas.mean_ms;  // the start (with its joins) and the LEAVE
   j["paas_events"] = paas.calls;
   j["swarm_evaluations_per_replan"] = replans ? static_cast<double>(evaluations) / static_cast<double>(replans) : 0.0;
   j["max_rss_mb"] = max_rss_mb();
@@ -130,7 +143,9 @@ int bench_scale(int argc, char** argv) {
   std::vector<int> sizes = {10, 30, 100, 300, 1000};
   std::string world = "free", json_path, child_json;
   double sim_seconds = 6.0;
-  app.add_option("--agents", sizes, "swarm sizes")->delimiter(',')->check(CLI::Range(1, limits::kMaxAgents))
+  app.add_option("--agents", sizes, "swarm sizes")
+      ->delimiter(',')
+      ->check(CLI::Range(1, limits::kMaxAgents))
       ->capture_default_str();
   app.add_option("--world", world, "free: open space; forest: a sparse forest between start and goal")
       ->check(CLI::IsMember({"free", "forest"}))
@@ -144,7 +159,14 @@ int bench_scale(int argc, char** argv) {
   if (const auto code = util::parse_command_line(app, argc, argv)) return *code;
   spdlog::set_level(spdlog::level::err);  // the table is the output
   const bool forest = world == "forest";
-  if (!child_json.empty()) return write_json(child_json, fly(sizes.front(), forest, sim_seconds), "scale");
+  if (!child_json.empty()) {
+    try {
+      return write_json(child_json, fly(sizes.front(), forest, sim_seconds), "scale");
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "dg-bench scale: %d drones: %s\n", sizes.front(), e.what());
+      return 1;
+    }
+  }
 
   std::printf("%6s %-6s %6s %9s %8s %8s %9s %9s %12s %8s %7s\n", "agents", "world", "sim s", "wall/sim", "replan md",
               "p99", "guidance", "paas/evt", "swarm evals", "RSS MB", "collide");
@@ -157,9 +179,9 @@ int bench_scale(int argc, char** argv) {
                                  .string();
     char seconds[32];
     std::snprintf(seconds, sizeof seconds, "%g", sim_seconds);
-    const int rc = util::run_command(
-        {self, "scale", "--agents", std::to_string(n), "--world", world, "--sim-seconds", seconds, "--child-json", file},
-        true);
+    const int rc = util::run_command({self, "scale", "--agents", std::to_string(n), "--world", world, "--sim-seconds",
+                                      seconds, "--child-json", file},
+                                     true);
     std::ifstream in(file);
     nlohmann::json r;
     if (rc != 0 || !(in >> r)) {
@@ -170,10 +192,9 @@ int bench_scale(int argc, char** argv) {
     std::filesystem::remove(file);
     std::printf("%6d %-6s %6.1f %9.2f %8.2f %8.2f %9.2f %9.2f %12.0f %8.0f %3d/%-3d\n", n, world.c_str(),
                 r["sim_s"].get<double>(), r["wall_per_sim_s"].get<double>(), r["replan_median_ms"].get<double>(),
-                r["replan_p99_ms"].get<double>(), r["guidance_ms"].get<double>(),
-                r["paas_ms_per_event"].get<double>(), r["swarm_evaluations_per_replan"].get<double>(),
-                r["max_rss_mb"].get<double>(), r["collisions"]["agent"].get<int>(),
-                r["collisions"]["obstacle"].get<int>());
+                r["replan_p99_ms"].get<double>(), r["guidance_ms"].get<double>(), r["paas_ms_per_event"].get<double>(),
+                r["swarm_evaluations_per_replan"].get<double>(), r["max_rss_mb"].get<double>(),
+                r["collisions"]["agent"].get<int>(), r["collisions"]["obstacle"].get<int>());
     std::fflush(stdout);
     out.push_back(std::move(r));
   }
