@@ -31,8 +31,7 @@ std::optional<map::Cloud> Agent::sense(std::int64_t now_ns, const Eigen::Vector3
   return fov;
 }
 
-PlanInput Agent::common_input(std::int64_t t0_ns, const State& odom,
-                              const std::map<int, traj::Trajectory>& trajectories) const {
+PlanInput Agent::common_input(std::int64_t t0_ns, const State& odom, const SwarmIndex& others) const {
   PlanInput input;
   input.t0_ns = t0_ns;
   // Replan from the state of the trajectory being flown, not from noisy odometry.
@@ -43,8 +42,8 @@ PlanInput Agent::common_input(std::int64_t t0_ns, const State& odom,
     const double t = flying.local_time(t0_ns);
     input.start = {flying.position(t), flying.velocity(t), flying.acceleration(t)};
   }
-  for (const auto& [id, t] : trajectories)
-    if (id != id_ && !t.empty()) input.others.push_back(t);
+  input.others = &others;
+  input.self = id_;
   input.distance = [this](const Eigen::Vector3d& p, Eigen::Vector3d* g) { return obstacle_distance(p, g); };
   return input;
 }
@@ -56,8 +55,8 @@ double Agent::obstacle_distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradi
 }
 
 PlanResult Agent::plan(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
-                       const traj::Trajectory* dvs, const std::map<int, traj::Trajectory>& trajectories) {
-  PlanInput input = common_input(t0_ns, odom, trajectories);
+                       const traj::Trajectory* dvs, const SwarmIndex& others) {
+  PlanInput input = common_input(t0_ns, odom, others);
   if (assignment && dvs) {
     for (const auto& s : assignment->slots)
       if (s.agent == id_) input.slot = dvs_slot(*dvs, s.offset, assignment->r0);
@@ -66,8 +65,9 @@ PlanResult Agent::plan(std::int64_t t0_ns, const State& odom, const formation::A
 }
 
 PlanResult Agent::plan_to_goal(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
-                               const GlobalPath& path, const std::map<int, traj::Trajectory>& trajectories) {
-  PlanInput input = common_input(t0_ns, odom, trajectories);
+                               const GlobalPath& path, const SwarmIndex& others) {
+  PlanInput input = common_input(t0_ns, odom, others);
+  const std::map<int, traj::Trajectory>& trajectories = others.plans();
   if (assignment) {
     std::vector<Eigen::Vector3d> offsets;  // of the members, in id order (assign() sorts the slots so)
     std::vector<traj::Trajectory> others;

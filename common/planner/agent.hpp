@@ -6,7 +6,6 @@
 #include <Eigen/Core>
 
 #include <cstdint>
-#include <map>
 #include <optional>
 
 #include "formation/paas.hpp"
@@ -14,6 +13,7 @@
 #include "map/local_map.hpp"
 #include "planner/agent_planner.hpp"
 #include "planner/global_path.hpp"
+#include "planner/swarm_index.hpp"
 
 namespace dg::planner {
 
@@ -49,10 +49,10 @@ class Agent {
 
   // One replan of a plan starting at t0_ns, from the state of the plan being flown (`odom` before
   // the first). No DVS or no slot in the assignment: the planner's fallback (fly the last plan,
-  // brake). `trajectories` are the latest plans of every drone still heard from (its own is
-  // skipped): a drone that keeps an old plan and hovers at its end is still there.
+  // brake). `others` holds the latest plans of every drone still heard from (its own is skipped): a
+  // drone that keeps an old plan and hovers at its end is still there.
   PlanResult plan(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
-                  const traj::Trajectory* dvs, const std::map<int, traj::Trajectory>& trajectories);
+                  const traj::Trajectory* dvs, const SwarmIndex& others);
 
   // The SF baseline of the gap benchmark (Quan et al., ICRA 2022) instead of the DVS: the same
   // replan toward a fixed point, this drone's target on the global path (GlobalPath::target of its
@@ -64,7 +64,7 @@ class Agent {
   // assignment has broadcast a plan (it needs them all); no slot for this drone: the planner's
   // fallback, as in plan().
   PlanResult plan_to_goal(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,
-                          const GlobalPath& path, const std::map<int, traj::Trajectory>& trajectories);
+                          const GlobalPath& path, const SwarmIndex& others);
 
   // plans_conflict(its current plan, other): see below.
   bool conflicts(std::int64_t now_ns, const traj::Trajectory& other) const;
@@ -77,8 +77,7 @@ class Agent {
 
  private:
   // What both kinds of replan share: the start state, the others' plans and the own distance field.
-  PlanInput common_input(std::int64_t t0_ns, const State& odom,
-                         const std::map<int, traj::Trajectory>& trajectories) const;
+  PlanInput common_input(std::int64_t t0_ns, const State& odom, const SwarmIndex& others) const;
 
   int id_;
   AgentParams params_;

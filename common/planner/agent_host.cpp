@@ -31,6 +31,7 @@ void AgentHost::on_dvs(traj::Trajectory dvs, std::int64_t now_ns) {
 }
 
 void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns) {
+  index_.cover(now_ns);
   for (std::size_t i = 0; i < event.agents.size(); ++i) {
     const int id = event.agents[i];
     if (event.kind == formation::SwarmEvent::Kind::Join) {
@@ -38,6 +39,7 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
       if (!heard_.count(id) && i < event.positions.size())  // a brake from rest: held from now on (a_max is moot)
         unheard_[id] =
             brake_trajectory({event.positions[i], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, 1.0, now_ns);
+      refresh(id);
       continue;
     }
     if (formation::inferred_leave(event)) continue;
@@ -50,23 +52,27 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
       const std::uint64_t dropped = it->second.scans_dropped;
       it->second = Drone{Agent(id, agent_params_), std::nullopt, 0, {}, std::nullopt, dropped};
     }
+    refresh(id);
   }
 }
 
 void AgentHost::on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns) {
   if (left_.count(id)) return;  // still in flight when its LEAVE came
+  index_.cover(now_ns);
   if (!hosted(id))
-    for (const auto& [mine, p] : published_)
-      if (plans_conflict(p, plan, now_ns, agent_params_.planner)) queue_.crossed_by_received(mine);
+    for (const int mine : crossed(id, plan, now_ns)) queue_.crossed_by_received(mine);
   heard_.insert_or_assign(id, std::move(plan));
   unheard_.erase(id);
+  refresh(id);
 }
 
 void AgentHost::on_odometry(int id, const State& state, std::int64_t stamp_ns) {
   const auto it = drones_.find(id);
   if (it == drones_.end() || left_.count(id) || (it->second.odom && stamp_ns < it->second.odom_ns)) return;
+  const bool first = !it->second.odom;
   it->second.odom = state;
   it->second.odom_ns = stamp_ns;
+  if (first) refresh(id);  // a joiner's plan at rest gives way to its own
 }
 
 void AgentHost::on_scan(int id, map::Cloud scan) {
@@ -114,11 +120,26 @@ std::vector<map::Cloud> AgentHost::sense(int id, std::int64_t now_ns) {
   return out;
 }
 
-std::map<int, traj::Trajectory> AgentHost::others() const {
-  std::map<int, traj::Trajectory> out = heard_;
-  for (const auto& [id, plan] : published_) out.insert_or_assign(id, plan);  // newer than their echo
-  for (const auto& [id, plan] : unheard_)
-    if (!hosted(id) || !drones_.at(id).odom) out.emplace(id, plan);  // a plan heard comes first
+void AgentHost::refresh(int id) {
+  traj::Trajectory plan;
+  if (const auto p = published_.find(id); p != published_.end())
+    plan = p->second;  // newer than its echo
+  else if (const auto h = heard_.find(id); h != heard_.end())
+    plan = h->second;  // a plan heard comes before one at rest
+  else if (const auto u = unheard_.find(id); u != unheard_.end() && (!hosted(id) || !drones_.at(id).odom))
+    plan = u->second;
+  index_.set(id, std::move(plan));
+}
+
+std::vector<int> AgentHost::crossed(int id, const traj::Trajectory& plan, std::int64_t now_ns) const {
+  // plans_conflict samples each plan from now_ns to its end, or at its end once it is over.
+  std::vector<int> near, out;
+  index_.near(plan, 2.0 * agent_params_.planner.r_a, std::min(now_ns, index_.first_end_ns()),
+              std::max(now_ns, index_.last_end_ns()), id, near);
+  for (const int other : near)
+    if (const auto it = published_.find(other);
+        it != published_.end() && plans_conflict(it->second, plan, now_ns, agent_params_.planner))
+      out.push_back(other);
   return out;
 }
 
@@ -129,27 +150,27 @@ Replan AgentHost::replan_with(int id, std::int64_t now_ns, Plan&& plan) {
   out.id = id;
   out.clouds = sense(id, now_ns);
   out.t0_ns = now_ns + to_ns(params_.lead_s);
-  out.result = plan(d, out.t0_ns, others());
+  index_.cover(now_ns);
+  out.result = plan(d, out.t0_ns, index_);
   ++stats_.plans;
   if (d.last_t0) stats_.intervals_s.push_back(1e-9 * static_cast<double>(out.t0_ns - *d.last_t0));
   d.last_t0 = out.t0_ns;
   published_[id] = out.result.trajectory;
   unheard_.erase(id);
-  for (const auto& [other, p] : published_)
-    if (other != id && plans_conflict(p, out.result.trajectory, out.t0_ns, agent_params_.planner))
-      queue_.crossed_by_hosted(other);
+  refresh(id);
+  for (const int other : crossed(id, out.result.trajectory, out.t0_ns)) queue_.crossed_by_hosted(other);
   return out;
 }
 
 Replan AgentHost::replan(int id, std::int64_t now_ns) {
   const bool dvs_fresh = dvs_ && now_ns - dvs_received_ns_ < to_ns(params_.dvs_timeout_s);
-  return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const std::map<int, traj::Trajectory>& others) {
+  return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const SwarmIndex& others) {
     return d.agent.plan(t0, *d.odom, assignment_ ? &*assignment_ : nullptr, dvs_fresh ? &*dvs_ : nullptr, others);
   });
 }
 
 Replan AgentHost::replan_to_goal(int id, std::int64_t now_ns, const GlobalPath& path) {
-  return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const std::map<int, traj::Trajectory>& others) {
+  return replan_with(id, now_ns, [&](Drone& d, std::int64_t t0, const SwarmIndex& others) {
     return d.agent.plan_to_goal(t0, *d.odom, assignment_ ? &*assignment_ : nullptr, path, others);
   });
 }

@@ -17,6 +17,7 @@
 #include "map/cloud.hpp"
 #include "planner/agent.hpp"
 #include "planner/replan_queue.hpp"
+#include "planner/swarm_index.hpp"
 
 namespace dg::planner {
 
@@ -88,8 +89,9 @@ class AgentHost {
   // joined. Only a LEAVE on command takes a drone out. A hosted
   // joiner whose vehicle reports is not held so: this cycle plans it, one after the other as any
   // drone (held at rest instead, every drone of the runner's first cycle planned around statues:
-  // heart20 t_f +0.4 s, pentagram80 +0.8 s, docs/decisions.md D42).
-  std::map<int, traj::Trajectory> others() const;
+  // heart20 t_f +0.4 s, pentagram80 +0.8 s, docs/decisions.md D42). Kept indexed as they change
+  // (planner::SwarmIndex), so that a replan and a conflict check look only at the drones in reach.
+  const std::map<int, traj::Trajectory>& others() const { return index_.plans(); }
 
   const Agent& agent(int id) const { return drones_.at(id).agent; }
   // The hosted drones' latest plans: what this host has sent.
@@ -108,6 +110,12 @@ class AgentHost {
   };
 
   bool hosted(int id) const { return drones_.count(id) > 0; }
+  // Puts id's plan as others() holds it into the index, after any of heard_, published_, unheard_ or
+  // its odometry changed.
+  void refresh(int id);
+  // The hosted drones but `id` whose published plan comes closer than 2 r_a to `plan` (id's, newer)
+  // from now_ns on (plans_conflict), in id order.
+  std::vector<int> crossed(int id, const traj::Trajectory& plan, std::int64_t now_ns) const;
   template <class Plan>
   Replan replan_with(int id, std::int64_t now_ns, Plan&& plan);
 
@@ -139,6 +147,7 @@ class AgentHost {
   // gone for its silence may still fly: its last plan counts (a stalled host under 5g-busy was
   // taken as gone and resumed).
   std::set<int> left_;
+  SwarmIndex index_;  // of others()
   HostStats stats_;
 };
 

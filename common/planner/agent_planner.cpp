@@ -8,6 +8,7 @@
 #include <string>
 
 #include "traj/objective.hpp"
+#include "util/clock.hpp"
 
 namespace dg::planner {
 namespace {
@@ -63,15 +64,39 @@ AgentPlanner::AgentPlanner(const PlannerParams& params) : params_(params) {
 Clearance AgentPlanner::start_clearance(const PlanInput& input) const {
   Clearance c;
   if (input.distance) c.obstacle = input.distance(input.start.p, nullptr);
-  for (const traj::Trajectory& other : input.others)
-    if (!other.empty())
-      c.agents = std::min(
-          c.agents, swarm_distance(input.start.p - motion(other, other.local_time(input.t0_ns)).p, params_.downwash));
+  if (!input.others) return c;
+  std::vector<int> near;
+  input.others->near(input.start.p.head<2>(), agents_reach(), input.t0_ns, input.self, near);
+  for (const int id : near) {
+    const traj::Trajectory& other = input.others->plan(id);
+    c.agents = std::min(
+        c.agents, swarm_distance(input.start.p - motion(other, other.local_time(input.t0_ns)).p, params_.downwash));
+  }
   return c;
 }
 
+double AgentPlanner::agents_reach() const {
+  // The check compares agent distances with at most 2 r_a, and the start's with 2 r_a + kRounding
+  // (agents_bound): an agent further than that from every sample changes no answer.
+  return 2.0 * params_.r_a + kRounding;
+}
+
+std::vector<const traj::Trajectory*> AgentPlanner::in_reach(const PlanInput& input,
+                                                            const traj::Trajectory& plan) const {
+  std::vector<const traj::Trajectory*> out;
+  if (!input.others) return out;
+  // measure()'s sample span: from the plan's state at t0 (its end, once it is over) for check_window.
+  const double begin = std::clamp(plan.local_time(input.t0_ns), 0.0, plan.duration());
+  const double end = std::min(plan.duration(), begin + params_.check_window);
+  std::vector<int> near;
+  input.others->near(plan, agents_reach(), plan.t0_ns() + util::to_ns(begin), plan.t0_ns() + util::to_ns(end),
+                     input.self, near);
+  for (const int id : near) out.push_back(&input.others->plan(id));
+  return out;
+}
+
 Clearance AgentPlanner::measured(const PlanInput& input, const traj::Trajectory& plan) const {
-  return measure(plan, input.t0_ns, input.distance, input.others, params_.downwash, params_.check_dt,
+  return measure(plan, input.t0_ns, input.distance, in_reach(input, plan), params_.downwash, params_.check_dt,
                  params_.check_window);
 }
 
@@ -140,8 +165,9 @@ traj::Trajectory AgentPlanner::solve(const PlanInput& input, double detour, bool
                                {traj::dynamic_limits(p.v_max, p.a_max, p.w_v, p.w_a),
                                 formation_term(input.slot, input.t0_ns, p.w_formation, p.formation_scale)});
   if (input.distance) penalty.add(obstacle_term(input.distance, p.r_a + p.obstacle_margin, p.w_obstacle));
-  if (!input.others.empty())
-    penalty.add(swarm_term(input.others, input.t0_ns, 2.0 * p.r_a + p.swarm_margin, p.downwash, p.w_swarm,
+  // Only with another plan to keep from: a term that adds nothing still adds 0.0, and a sign of zero.
+  if (input.others && input.others->plans().size() > input.others->plans().count(input.self))
+    penalty.add(swarm_term(*input.others, input.self, input.t0_ns, 2.0 * p.r_a + p.swarm_margin, p.downwash, p.w_swarm,
                            &result.swarm_evaluations));
   for (const traj::PenaltyTerm& term : input.extra) penalty.add(term);
   traj::MincoObjectiveN<3> objective(head, tail, M, p.rho, std::move(penalty));
@@ -166,7 +192,7 @@ void AgentPlanner::stop(const PlanInput& input, const Clearance& start, PlanResu
   // through every stopping point ahead. It will brake too once it hears of this one, a replan or two
   // late; braking gentler gives it that time, and braking straight on steers into no one.
   const auto conflict = [&](const traj::Trajectory& brake) {
-    return time_to_conflict(brake, input.t0_ns, input.others, agents_bound(start), p.downwash, p.check_dt,
+    return time_to_conflict(brake, input.t0_ns, in_reach(input, brake), agents_bound(start), p.downwash, p.check_dt,
                             p.check_window);
   };
   double latest = conflict(result.trajectory);
@@ -213,9 +239,6 @@ PlanResult AgentPlanner::replan(const PlanInput& input) {
   const auto started = std::chrono::steady_clock::now();
   if (!input.start.p.allFinite() || !input.start.v.allFinite() || !input.start.a.allFinite())
     throw std::invalid_argument("AgentPlanner::replan: non-finite start state");
-  for (const traj::Trajectory& other : input.others)
-    if (!other.empty() && other.dim() != 3)
-      throw std::invalid_argument("AgentPlanner::replan: other agents' trajectories must be 3-D");
 
   PlanResult result;
   const Clearance start = start_clearance(input);

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "planner/safety.hpp"
+#include "planner/swarm_index.hpp"
 #include "planner/terms.hpp"
 #include "traj/lbfgs.hpp"
 #include "traj/trajectory.hpp"
@@ -73,13 +74,15 @@ struct PlanInput {
   std::int64_t t0_ns = 0;  // start of the new plan, mission clock
   State start;             // state of the trajectory being flown at t0_ns
   SlotFunction slot;       // p_{i,f}; empty when the DVS stream is lost
-  // The other agents' latest broadcast plans (3-D, absolute t0; not this agent's). Past its end a plan
-  // is extrapolated at its final velocity, so the caller drops plans too stale to trust.
-  std::vector<traj::Trajectory> others;
+  // The other agents' latest broadcast plans (3-D, absolute t0), indexed: every plan in it but
+  // `self`'s. Past its end a plan is extrapolated at its final velocity, so the caller drops plans
+  // too stale to trust. Null: no others. It outlives the replan.
+  const SwarmIndex* others = nullptr;
   DistanceFunction distance;  // own local map; empty in free space
   // Further penalties of the solve, read as the agent's own terms (seconds since t0_ns): e.g. the
   // SF baseline's Laplacian formation cost (planner/laplacian.hpp). Not part of the safety check.
   std::vector<traj::PenaltyTerm> extra;
+  int self = -1;  // this agent's id in `others`
 };
 
 enum class PlanStatus {
@@ -93,7 +96,9 @@ const char* to_string(PlanStatus status);
 struct PlanResult {
   traj::Trajectory trajectory;  // what to fly and publish: 3-D, absolute t0
   PlanStatus status = PlanStatus::Braking;
-  Clearance clearance;  // of `trajectory` from t0_ns on
+  // Of `trajectory` from t0_ns on. Its agent distance is measured to the agents the index cannot rule
+  // out within reach of the check's bound (2 r_a): above that it may read more, up to infinity.
+  Clearance clearance;
   bool solved = false;  // a fresh candidate was produced (false without a slot or if the solver failed)
   Clearance candidate;  // of that candidate: why it was rejected, when it was
   traj::LbfgsStatus solver = traj::LbfgsStatus::NaN;
@@ -108,8 +113,8 @@ class AgentPlanner {
  public:
   explicit AgentPlanner(const PlannerParams& params);  // throws std::invalid_argument on bad params
 
-  // Throws std::invalid_argument on a non-finite start state or a non-3-D trajectory in others;
-  // everything else ends in one of the three statuses.
+  // Throws std::invalid_argument on a non-finite start state; everything else ends in one of the
+  // statuses.
   PlanResult replan(const PlanInput& input);
 
   const PlannerParams& params() const { return params_; }
@@ -120,7 +125,11 @@ class AgentPlanner {
   // changed its plan late) is safe when it gets no closer: otherwise no plan could ever pass again.
   Clearance start_clearance(const PlanInput& input) const;
   Clearance measured(const PlanInput& input, const traj::Trajectory& plan) const;  // from input.t0_ns on
-  double agents_bound(const Clearance& start) const;                               // the check's least swarm distance
+  // The others' plans that may come within agents_reach() of plan's samples in measured(): the only
+  // ones whose distance any bound of the check can see.
+  std::vector<const traj::Trajectory*> in_reach(const PlanInput& input, const traj::Trajectory& plan) const;
+  double agents_reach() const;
+  double agents_bound(const Clearance& start) const;             // the check's least swarm distance
   double obstacle_bound(const Clearance& start) const;           // the check's least obstacle distance
   bool within_limits(const Clearance& c) const;                  // |v|, |a| within the check's tolerance
   bool clear(const Clearance& c, const Clearance& start) const;  // the check but for the agents

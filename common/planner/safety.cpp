@@ -25,18 +25,6 @@ struct Samples {
   int last;  // samples 0 … last
 };
 
-// Sum of the position jumps between consecutive pieces: none in a MINCO plan, but a received plan
-// is not trusted to be continuous.
-double jumps(const traj::Trajectory& x) {
-  double sum = 0.0;
-  for (int i = 0; i + 1 < x.pieces(); ++i) {
-    const auto c = x.coeffs().middleRows<traj::kCoeffs>(traj::kCoeffs * i);
-    sum +=
-        (c.transpose() * traj::basis(x.durations()(i), 0) - x.coeffs().row(traj::kCoeffs * (i + 1)).transpose()).norm();
-  }
-  return sum;
-}
-
 // Visits the pair's swarm distances at the samples, visit(k, distance), a block of kBlock at a time:
 // first the middle one, then — unless skip(middle, slack) says no sample of the block can matter —
 // every sample.
@@ -53,8 +41,8 @@ bool visit_pair(const traj::Trajectory& plan, Position&& position, const Samples
   const auto distance = [&](int k) {
     return swarm_distance(position(k) - motion(other, offset + samples.t(k)).p, downwash);
   };
-  const double slack =
-      (speed_bound(plan) + speed_bound(other)) * (kBlock / 2) * samples.dt + jumps(plan) + jumps(other);
+  const double slack = (speed_bound(plan) + speed_bound(other)) * (kBlock / 2) * samples.dt + position_jumps(plan) +
+                       position_jumps(other);
   for (int first = 0; first <= samples.last; first += kBlock) {
     const int last = std::min(first + kBlock - 1, samples.last);
     const int middle = std::min(first + kBlock / 2, last);
@@ -77,7 +65,7 @@ void require_plan(const traj::Trajectory& plan, double dt, double window, const 
 }  // namespace
 
 Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const DistanceFunction& distance,
-                  const std::vector<traj::Trajectory>& others, double downwash, double dt, double window) {
+                  const std::vector<const traj::Trajectory*>& others, double downwash, double dt, double window) {
   require_plan(plan, dt, window, "measure");
   const Samples samples(plan, from_ns, dt, window);
   std::vector<Eigen::Vector3d> p(std::size_t(samples.last) + 1);
@@ -90,10 +78,10 @@ Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const Dist
     if (distance) c.obstacle = std::min(c.obstacle, distance(p[std::size_t(k)], nullptr));
   }
   // A block that cannot come below the closest distance found so far is left out: the same minimum.
-  for (const traj::Trajectory& other : others)
-    if (!other.empty())
+  for (const traj::Trajectory* other : others)
+    if (!other->empty())
       visit_pair(
-          plan, [&](int k) { return p[std::size_t(k)]; }, samples, other, downwash,
+          plan, [&](int k) { return p[std::size_t(k)]; }, samples, *other, downwash,
           [&](double d, double slack) { return d - slack >= c.agents; },
           [&](int, double d) {
             c.agents = std::min(c.agents, d);
@@ -112,15 +100,16 @@ bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj:
       [&](double d, double slack) { return d - slack >= threshold; }, [&](int, double d) { return d < threshold; });
 }
 
-double time_to_conflict(const traj::Trajectory& plan, std::int64_t from_ns, const std::vector<traj::Trajectory>& others,
-                        double threshold, double downwash, double dt, double window) {
+double time_to_conflict(const traj::Trajectory& plan, std::int64_t from_ns,
+                        const std::vector<const traj::Trajectory*>& others, double threshold, double downwash,
+                        double dt, double window) {
   require_plan(plan, dt, window, "time_to_conflict");
   const Samples samples(plan, from_ns, dt, window);
   int first = samples.last + 1;
-  for (const traj::Trajectory& other : others)
-    if (!other.empty())
+  for (const traj::Trajectory* other : others)
+    if (!other->empty())
       visit_pair(
-          plan, [&](int k) { return Eigen::Vector3d(plan.position(samples.t(k))); }, samples, other, downwash,
+          plan, [&](int k) { return Eigen::Vector3d(plan.position(samples.t(k))); }, samples, *other, downwash,
           [&](double d, double slack) { return d - slack >= threshold; },
           [&](int k, double d) {
             if (d < threshold) first = std::min(first, k);

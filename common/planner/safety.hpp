@@ -20,10 +20,11 @@ struct Clearance {
 
 // Samples plan every dt seconds from max(from_ns, t0) for `window` seconds or to its end, and at the
 // last of these; a plan that has already ended is measured at its final, held state. distance may be
-// empty (free space); empty trajectories in others are ignored. Throws std::invalid_argument on an
+// empty (free space); others are not null, and empty trajectories among them are ignored (the
+// planner passes those a planner::SwarmIndex cannot rule out). Throws std::invalid_argument on an
 // empty or non-3-D plan, dt <= 0 or window <= 0.
 Clearance measure(const traj::Trajectory& plan, std::int64_t from_ns, const DistanceFunction& distance,
-                  const std::vector<traj::Trajectory>& others, double downwash, double dt,
+                  const std::vector<const traj::Trajectory*>& others, double downwash, double dt,
                   double window = std::numeric_limits<double>::infinity());
 
 // Whether, at the samples of measure(), plan comes closer than `threshold` (swarm_distance) to
@@ -34,9 +35,9 @@ bool closer_than(const traj::Trajectory& plan, std::int64_t from_ns, const traj:
 
 // Seconds from the first sample of measure(…, window) to the first at which plan comes closer than
 // `threshold` (swarm_distance) to any of others; infinity if none does. Throws as measure().
-double time_to_conflict(const traj::Trajectory& plan, std::int64_t from_ns, const std::vector<traj::Trajectory>& others,
-                        double threshold, double downwash, double dt,
-                        double window = std::numeric_limits<double>::infinity());
+double time_to_conflict(const traj::Trajectory& plan, std::int64_t from_ns,
+                        const std::vector<const traj::Trajectory*>& others, double threshold, double downwash,
+                        double dt, double window = std::numeric_limits<double>::infinity());
 
 // Constant deceleration a_max along the current velocity down to hover, then a 1 s hover piece so
 // that evaluating past the end holds v = a = 0. The start acceleration is not matched: braking is

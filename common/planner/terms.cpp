@@ -1,6 +1,8 @@
 #include "planner/terms.hpp"
 
 #include "formation/dvs.hpp"
+#include "planner/swarm_index.hpp"
+#include "util/clock.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -51,6 +53,16 @@ double speed_bound(const traj::Trajectory& traj) {
     bound = std::max(bound, v);
   }
   return bound;
+}
+
+double position_jumps(const traj::Trajectory& x) {
+  double sum = 0.0;
+  for (int i = 0; i + 1 < x.pieces(); ++i) {
+    const auto c = x.coeffs().middleRows<traj::kCoeffs>(traj::kCoeffs * i);
+    sum +=
+        (c.transpose() * traj::basis(x.durations()(i), 0) - x.coeffs().row(traj::kCoeffs * (i + 1)).transpose()).norm();
+  }
+  return sum;
 }
 
 SlotFunction slot_of(traj::Trajectory traj) {
@@ -109,72 +121,22 @@ traj::PenaltyTerm obstacle_term(DistanceFunction distance, double clearance, dou
   };
 }
 
-traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t t0_ns, double clearance,
-                             double downwash, double weight, std::uint64_t* evaluations) {
+traj::PenaltyTerm swarm_term(const SwarmIndex& others, int self, std::int64_t t0_ns, double clearance, double downwash,
+                             double weight, std::uint64_t* evaluations) {
   require_positive(clearance, "swarm_term: clearance");
   require_positive(weight, "swarm_term: weight");
   if (!(downwash >= 1.0) || !std::isfinite(downwash)) throw std::invalid_argument("swarm_term: downwash must be >= 1");
-  // A cheap exact skip, since most pairs of a formation never come near each other: every kStep
-  // seconds of the plan's time the others' horizontal positions are tabulated in a slice sorted by
-  // x, and an agent lies within speed_bound * kStep / 2 of its entry nearest in time. Only others
-  // whose entry lies within that plus the clearance of the sample horizontally (which the downwash
-  // metric never exceeds) can have a penalty; they are summed in their order, so the skip changes
-  // no bit of the result. Slices are filled when first needed: a plan samples well under the window.
-  // After that first touch a sample allocates nothing (near keeps its capacity).
-  constexpr double kStep = 0.05, kWindow = 6.0;  // s
-  struct Other {
-    traj::Trajectory traj;
-    double offset;  // the plan start t0_ns on this trajectory's clock, s
-    double reach;   // clearance + speed bound * kStep / 2
-  };
-  struct Slice {
-    bool filled = false;
-    std::vector<Eigen::Vector2d> xy;           // of each other at plan time k kStep
-    std::vector<std::pair<double, int>> by_x;  // (x, other)
-  };
-  std::vector<Other> active;
-  double max_reach = 0.0;
-  for (traj::Trajectory& traj : others) {
-    if (traj.empty()) continue;
-    require_3d(traj);
-    const double offset = traj.local_time(t0_ns), reach = clearance + 0.5 * kStep * speed_bound(traj);
-    max_reach = std::max(max_reach, reach);
-    active.push_back({std::move(traj), offset, reach});
-  }
-  std::vector<Slice> slices(static_cast<std::size_t>(kWindow / kStep) + 1);
   const Eigen::Vector3d E2(1.0, 1.0, 1.0 / (downwash * downwash));  // E^2
   const double c2 = clearance * clearance;
-  return [active = std::move(active), slices = std::move(slices), near = std::vector<int>(), max_reach, E2, c2, weight,
-          evaluations](const traj::Sample& s, traj::SampleGrad& g) mutable {
-    near.clear();
-    const long k = std::lround(s.t / kStep);
-    if (k >= 0 && k < static_cast<long>(slices.size())) {
-      Slice& slice = slices[std::size_t(k)];
-      if (!slice.filled) {
-        slice.xy.reserve(active.size());
-        slice.by_x.reserve(active.size());
-        for (std::size_t j = 0; j < active.size(); ++j) {
-          slice.xy.push_back(motion(active[j].traj, active[j].offset + k * kStep).p.head<2>());
-          slice.by_x.emplace_back(slice.xy.back().x(), static_cast<int>(j));
-        }
-        std::sort(slice.by_x.begin(), slice.by_x.end());
-        slice.filled = true;
-        if (evaluations) *evaluations += active.size();
-      }
-      auto it = std::lower_bound(slice.by_x.begin(), slice.by_x.end(), std::make_pair(s.p.x() - max_reach, -1));
-      for (; it != slice.by_x.end() && it->first <= s.p.x() + max_reach; ++it) {
-        const double reach = active[std::size_t(it->second)].reach;
-        if ((s.p.head<2>() - slice.xy[std::size_t(it->second)]).squaredNorm() <= reach * reach)
-          near.push_back(it->second);
-      }
-      std::sort(near.begin(), near.end());
-    } else {
-      for (std::size_t j = 0; j < active.size(); ++j) near.push_back(static_cast<int>(j));
-    }
+  // After the first samples a sample allocates nothing: near keeps its capacity.
+  return [&others, self, t0_ns, clearance, E2, c2, weight, evaluations, near = std::vector<int>()](
+             const traj::Sample& s, traj::SampleGrad& g) mutable {
+    others.near(s.p.head<2>(), clearance, t0_ns + util::to_ns(s.t), self, near);
     if (evaluations) *evaluations += near.size();
     double density = 0.0;
-    for (const int j : near) {
-      const Motion o = motion(active[std::size_t(j)].traj, active[std::size_t(j)].offset + s.t);
+    for (const int id : near) {
+      const traj::Trajectory& other = others.plan(id);
+      const Motion o = motion(other, other.local_time(t0_ns) + s.t);
       const Eigen::Vector3d d = s.p - o.p, E2d = E2.cwiseProduct(d);
       const traj::Penalty1D pen = traj::cubic_penalty(c2 - d.dot(E2d));
       if (pen.value == 0.0) continue;

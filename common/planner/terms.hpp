@@ -14,6 +14,8 @@
 
 namespace dg::planner {
 
+class SwarmIndex;  // planner/swarm_index.hpp
+
 // Position and velocity at one instant.
 struct Motion {
   Eigen::Vector3d p, v;
@@ -42,6 +44,9 @@ Motion motion(const traj::Trajectory& traj, double t);
 
 // An upper bound of |v| over the whole trajectory (and past its ends), from the coefficients.
 double speed_bound(const traj::Trajectory& traj);
+// Sum of the position jumps between consecutive pieces: none in a MINCO plan, but a received plan
+// is not trusted to be continuous. With speed_bound, how far the trajectory can be from a sample.
+double position_jumps(const traj::Trajectory& traj);
 
 // A slot that is a 3-D trajectory with an absolute t0 (tests, or a slot path sampled by the caller).
 SlotFunction slot_of(traj::Trajectory traj);
@@ -67,13 +72,15 @@ traj::PenaltyTerm formation_term(SlotFunction slot, std::int64_t t0_ns, double w
 // J_o density w_o cubic(clearance - d(p)), clearance = r_a + margin.
 traj::PenaltyTerm obstacle_term(DistanceFunction distance, double clearance, double weight);
 
-// J_s density w_s sum_k cubic(c^2 - |E (p(t) - p_k(t))|^2) over the other agents' trajectories at the
-// same absolute time, E = diag(1, 1, 1/downwash), c = 2 r_a + margin. The squared form has no
-// singularity at coincidence. The other agents move with t, so the term reports dP/dt (exact chain
-// rule through the durations). Empty trajectories are ignored; any other non-3-D one throws.
-// Every position of another agent's plan the term computes adds one to *evaluations when given: the
-// work of the term, which grows with the agents it cannot rule out.
-traj::PenaltyTerm swarm_term(std::vector<traj::Trajectory> others, std::int64_t t0_ns, double clearance,
-                             double downwash, double weight, std::uint64_t* evaluations = nullptr);
+// J_s density w_s sum_k cubic(c^2 - |E (p(t) - p_k(t))|^2) over the other agents' plans at the same
+// absolute time, E = diag(1, 1, 1/downwash), c = 2 r_a + margin: every plan in `others` but self's.
+// The squared form has no singularity at coincidence. The other agents move with t, so the term
+// reports dP/dt (exact chain rule through the durations). Each sample asks `others`, which must
+// outlive the term, for the plans within c of it horizontally (the downwash metric never exceeds
+// that), and sums them in id order, the order of others.plans(): the same bits as over every plan,
+// as the rest add exactly nothing. Every position of another agent's plan the term computes adds one
+// to *evaluations when given: the work of the term, which grows with the agents it cannot rule out.
+traj::PenaltyTerm swarm_term(const SwarmIndex& others, int self, std::int64_t t0_ns, double clearance, double downwash,
+                             double weight, std::uint64_t* evaluations = nullptr);
 
 }  // namespace dg::planner

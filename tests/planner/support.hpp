@@ -99,9 +99,10 @@ inline void fly(std::vector<Agent>& agents, const DistanceFunction& distance, do
   for (double t = from; t < to - 1e-9; t += period) {
     const std::int64_t now = at(t);
     for (std::size_t i = 0; i < agents.size(); ++i) {
-      PlanInput input{now, agents[i].state(now), agents[i].slot, {}, distance, {}};
+      SwarmIndex others(now);
       for (std::size_t j = 0; j < agents.size(); ++j)
-        if (j != i && !agents[j].flown.empty()) input.others.push_back(agents[j].flown.back());
+        if (!agents[j].flown.empty()) others.set(static_cast<int>(j), agents[j].flown.back());
+      PlanInput input{now, agents[i].state(now), agents[i].slot, &others, distance, {}, static_cast<int>(i)};
       const PlanResult r = agents[i].planner.replan(input);
       agents[i].starts.push_back(now);
       agents[i].flown.push_back(r.trajectory);

@@ -243,7 +243,7 @@ TEST(AgentPlanner, RejectsBadInput) {
   EXPECT_THROW(planner.replan({at(0.0), State{Eigen::Vector3d::Constant(NAN), {}, {}}, slot, {}, {}, {}}),
                std::invalid_argument);
   const traj::Trajectory planar(0, Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Zero(6, 2));
-  EXPECT_THROW(planner.replan({at(0.0), State{}, slot, {planar}, {}, {}}), std::invalid_argument);
+  EXPECT_THROW(SwarmIndex({planar}, at(0.0)), std::invalid_argument) << "the others' plans are 3-D";
   // A slot that yields NaN is a bad DVS message, not a crash: the agent brakes.
   const SlotFunction broken = [](std::int64_t, double) {
     return Motion{Eigen::Vector3d::Constant(NAN), Eigen::Vector3d::Zero()};
@@ -276,17 +276,18 @@ TEST(AgentPlanner, FallbackStopsClearOfANeighbourFlyingThroughTheBrake) {
   c.row(0) = Eigen::RowVector3d(-2.0, 0.0, 1.0);
   c.row(1) = Eigen::RowVector3d(2.0, 0.0, 0.0);
   const traj::Trajectory through(at(0.0), Eigen::VectorXd::Constant(1, 2.0), c);  // (0, 0, 1) at 1 s
-  const PlanInput input{at(0.0), State{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}}, SlotFunction(), {through}, {}, {}};
+  const SwarmIndex others({through}, at(0.0));
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {0, 0, 0}, {0, 0, 0}}, SlotFunction(), &others, {}, {}};
   const PlannerParams& p = kParams;
   ASSERT_LT(
-      measure(brake_trajectory(input.start, p.a_max, input.t0_ns), input.t0_ns, {}, {through}, p.downwash, p.check_dt)
+      measure(brake_trajectory(input.start, p.a_max, input.t0_ns), input.t0_ns, {}, {&through}, p.downwash, p.check_dt)
           .agents,
       2.0 * p.r_a)
       << "the brake must be hit: not a test";
 
   const PlanResult r = AgentPlanner(kParams).replan(input);
   EXPECT_EQ(r.status, PlanStatus::Braking);
-  const Clearance flown = measure(r.trajectory, input.t0_ns, {}, {through}, p.downwash, p.check_dt);
+  const Clearance flown = measure(r.trajectory, input.t0_ns, {}, {&through}, p.downwash, p.check_dt);
   EXPECT_GE(flown.agents, 2.0 * p.r_a);
   EXPECT_LE(flown.speed, p.limit_tolerance * p.v_max);
   EXPECT_LE(flown.accel, p.limit_tolerance * p.a_max);
@@ -313,7 +314,8 @@ traj::Trajectory cruise(std::int64_t t0, double x0, double duration) {
 // gives it the room, and that is the brake flown.
 TEST(AgentPlanner, BrakesGentlyWhenANeighbourCloseBehindMustReactFirst) {
   const traj::Trajectory behind = cruise(at(0.0), -0.6, 3.0);
-  const PlanInput input{at(0.0), State{{0, 0, 1}, {2, 0, 0}, {0, 0, 0}}, SlotFunction(), {behind}, {}, {}};
+  const SwarmIndex others({behind}, at(0.0));
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {2, 0, 0}, {0, 0, 0}}, SlotFunction(), &others, {}, {}};
   PlannerParams p = kParams;
   p.stop_offsets.clear();
   constexpr double kReaction = 0.25;       // s
@@ -328,7 +330,7 @@ TEST(AgentPlanner, BrakesGentlyWhenANeighbourCloseBehindMustReactFirst) {
     return traj::Trajectory(at(0.0), d, c);
   }();
   const auto gap = [&](const traj::Trajectory& flown) {
-    return measure(flown, input.t0_ns, {}, {reacting}, p.downwash, p.check_dt).agents;
+    return measure(flown, input.t0_ns, {}, {&reacting}, p.downwash, p.check_dt).agents;
   };
   ASSERT_LT(gap(brake_trajectory(input.start, p.a_max, input.t0_ns)), 2.0 * p.r_a) << "a hard brake is hit: not a test";
 
@@ -357,10 +359,11 @@ TEST(AgentPlanner, GrazesAnObstacleRatherThanBrakeInFrontOfANeighbour) {
   const traj::Trajectory behind = cruise(at(0.0), -0.6, 4.0);
   PlannerParams p = kParams;
   p.stop_offsets.clear();  // no stop aside that dodges the neighbour: only brakes are left
-  const PlanInput input{at(0.0), State{{0, 0, 1}, {2, 0, 0}, {0, 0, 0}}, slot, {behind}, wall, {}};
+  const SwarmIndex others({behind}, at(0.0));
+  const PlanInput input{at(0.0), State{{0, 0, 1}, {2, 0, 0}, {0, 0, 0}}, slot, &others, wall, {}};
   const PlanResult r = AgentPlanner(p).replan(input);
   EXPECT_EQ(r.status, PlanStatus::Grazing);
-  const Clearance flown = measure(r.trajectory, input.t0_ns, wall, {behind}, p.downwash, p.check_dt, p.check_window);
+  const Clearance flown = measure(r.trajectory, input.t0_ns, wall, {&behind}, p.downwash, p.check_dt, p.check_window);
   EXPECT_GE(flown.agents, 2.0 * p.r_a);
   EXPECT_LT(flown.obstacle, p.r_a) << "it does pass the slit";
   EXPECT_GE(flown.obstacle, kHalfSlit - 0.01);
@@ -369,7 +372,7 @@ TEST(AgentPlanner, GrazesAnObstacleRatherThanBrakeInFrontOfANeighbour) {
   EXPECT_GT(r.trajectory.position(r.trajectory.duration()).x(), 3.0) << "and flies on past it";
 
   PlanInput alone = input;
-  alone.others.clear();
+  alone.others = nullptr;
   const PlanResult brake = AgentPlanner(p).replan(alone);
   EXPECT_EQ(brake.status, PlanStatus::Braking);
   EXPECT_GE(brake.clearance.obstacle, p.r_a);

@@ -56,11 +56,11 @@ TEST(Measure, WorstObstacleAndAgentDistanceAtTheSameTimes) {
   const traj::Trajectory ours = line(at(10.0), 0.0, 1.0, 4.0);
   const traj::Trajectory theirs = line(at(10.5), 4.5, -1.0, 4.0);
   const DistanceFunction wall = test::boxes({{Eigen::Vector3d(3.0, 2.0, 1.0), Eigen::Vector3d(0.5, 0.5, 5.0)}});
-  const Clearance all = measure(ours, at(0.0), wall, {theirs}, 2.0, 0.01);
+  const Clearance all = measure(ours, at(0.0), wall, {&theirs}, 2.0, 0.01);
   EXPECT_NEAR(all.agents, 0.0, 0.02);
   EXPECT_NEAR(all.obstacle, 1.5, 1e-9);
   EXPECT_NEAR(all.speed, 1.0, 1e-12);
-  const Clearance late = measure(ours, at(13.0), wall, {theirs}, 2.0, 0.01);
+  const Clearance late = measure(ours, at(13.0), wall, {&theirs}, 2.0, 0.01);
   EXPECT_NEAR(late.agents, 2.0 * 3.0 - 5.0, 1e-9) << "from t = 3 s on, the closest instant is t = 3 s";
   const Clearance ended = measure(ours, at(20.0), {}, {}, 2.0, 0.01);
   EXPECT_EQ(ended.speed, 1.0) << "an ended plan is measured at its held final state";
@@ -108,15 +108,15 @@ TEST(CloserThan, MeasureAndCloserThanMatchBruteForceOnRandomPlans) {
       const double t = std::min(begin + k * 0.01, end_1s);
       closest_1s = std::min(closest_1s, swarm_distance(a.position(t) - motion(b, b.local_time(a.t0_ns()) + t).p, 2.0));
     }
-    EXPECT_EQ(measure(a, from, {}, {b}, 2.0, 0.01).agents, closest) << "pair " << pair;
-    EXPECT_EQ(measure(a, from, {}, {b}, 2.0, 0.01, 1.0).agents, closest_1s) << "pair " << pair;
+    EXPECT_EQ(measure(a, from, {}, {&b}, 2.0, 0.01).agents, closest) << "pair " << pair;
+    EXPECT_EQ(measure(a, from, {}, {&b}, 2.0, 0.01, 1.0).agents, closest_1s) << "pair " << pair;
     for (const double threshold : {0.2, 0.4, 0.8, 1.6, closest, std::nextafter(closest, 10.0)}) {
       const bool expected = closest < threshold;
       EXPECT_EQ(closer_than(a, from, b, threshold, 2.0, 0.01), expected)
           << "pair " << pair << ", threshold " << threshold;
       const auto first =
           std::find_if(samples.begin(), samples.end(), [&](const auto& s) { return s.second < threshold; });
-      EXPECT_EQ(time_to_conflict(a, from, {b}, threshold, 2.0, 0.01),
+      EXPECT_EQ(time_to_conflict(a, from, {&b}, threshold, 2.0, 0.01),
                 first == samples.end() ? std::numeric_limits<double>::infinity() : first->first)
           << "pair " << pair << ", threshold " << threshold;
       conflicts += expected;

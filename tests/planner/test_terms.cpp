@@ -1,4 +1,5 @@
 #include "planner/terms.hpp"
+#include "planner/swarm_index.hpp"
 
 #include <gtest/gtest.h>
 
@@ -50,7 +51,8 @@ TEST(PlannerTerms, GradientsMatchFiniteDifferences) {
   const traj::PenaltyTerm dynamics = traj::dynamic_limits(1.0, 2.0, 50.0, 5.0);
   const traj::PenaltyTerm formation = formation_term(helix_slot(), t0, 300.0, 0.7);
   const traj::PenaltyTerm obstacle = obstacle_term(ball(Eigen::Vector3d(0.5, -0.5, 0.2), 1.0), 3.5, 200.0);
-  const traj::PenaltyTerm swarm = swarm_term({other_agent(rng, t0), traj::Trajectory()}, t0, 4.0, 2.0, 0.5);
+  const SwarmIndex others({other_agent(rng, t0), traj::Trajectory()}, t0);
+  const traj::PenaltyTerm swarm = swarm_term(others, -1, t0, 4.0, 2.0, 0.5);
   const std::vector<std::pair<const char*, std::vector<traj::PenaltyTerm>>> cases = {
       {"dynamics", {dynamics}},
       {"formation", {formation}},
@@ -84,11 +86,12 @@ TEST(PlannerTerms, ActiveOnlyWhenViolatedInDownwashMetric) {
   Eigen::MatrixXd hover = Eigen::MatrixXd::Zero(6, 3);
   hover(0, 2) = 1.5;
   const traj::Trajectory above(at(0.0), Eigen::VectorXd::Constant(1, 10.0), hover);
-  EXPECT_EQ(swarm_term({above}, at(0.0), 0.7, 2.0, 1.0)(s, g), 0.0);
+  const SwarmIndex one({above}, at(0.0));
+  EXPECT_EQ(swarm_term(one, -1, at(0.0), 0.7, 2.0, 1.0)(s, g), 0.0);
   EXPECT_TRUE(gp.isZero());
   // 1.5 m straight above is 0.75 m in the downwash metric: inside a 1 m clearance although 1.5 m
   // away, and the gradient pushes down, away from the other agent.
-  EXPECT_GT(swarm_term({above}, at(0.0), 1.0, 2.0, 1.0)(s, g), 0.0);
+  EXPECT_GT(swarm_term(one, -1, at(0.0), 1.0, 2.0, 1.0)(s, g), 0.0);
   EXPECT_GT(gp.z(), 0.0);
   EXPECT_NEAR(swarm_distance(Eigen::Vector3d(0, 0, 1.5), 2.0), 0.75, 1e-15);
   EXPECT_NEAR(swarm_distance(Eigen::Vector3d(0.3, 0.4, 0), 2.0), 0.5, 1e-15);
@@ -142,9 +145,9 @@ TEST(PlannerTerms, RejectsBadInput) {
   EXPECT_THROW(formation_term(SlotFunction(), 0, 1.0, 1.0), std::invalid_argument);
   EXPECT_THROW(formation_term(helix_slot(), 0, -1.0, 1.0), std::invalid_argument);
   EXPECT_THROW(obstacle_term(DistanceFunction(), 0.3, 1.0), std::invalid_argument);
-  EXPECT_THROW(swarm_term({}, 0, 0.4, 0.5, 1.0), std::invalid_argument) << "downwash < 1 would shrink z";
+  EXPECT_THROW(swarm_term(SwarmIndex(), -1, 0, 0.4, 0.5, 1.0), std::invalid_argument) << "downwash < 1 would shrink z";
   const traj::Trajectory planar(0, Eigen::VectorXd::Ones(1), Eigen::MatrixXd::Zero(6, 2));
-  EXPECT_THROW(swarm_term({planar}, 0, 0.4, 2.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(SwarmIndex({planar}, 0), std::invalid_argument);
   EXPECT_THROW(motion(traj::Trajectory(), 0.0), std::invalid_argument);
   EXPECT_THROW(slot_of(planar), std::invalid_argument);
 }
