@@ -58,8 +58,8 @@ class SwarmIndex {
  private:
   struct Entry {
     const traj::Trajectory* plan = nullptr;  // in plans_
-    double speed = 0.0;  // speed_bound of the plan
-    double jumps = 0.0;  // position_jumps of the plan
+    double speed = 0.0;                      // speed_bound of the plan
+    double jumps = 0.0;                      // position_jumps of the plan
     std::vector<Eigen::AlignedBox2d> boxes;  // per covered slice
   };
   struct Cells {
@@ -82,7 +82,7 @@ class SwarmIndex {
   std::map<int, traj::Trajectory> plans_;
   std::unordered_map<int, Entry> entries_;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;  // (slice, cell) -> ids
-  std::vector<std::vector<int>> wide_;                        // per slice
+  std::vector<std::vector<int>> wide_;                         // per slice
   std::multiset<std::int64_t> ends_;
 };
 

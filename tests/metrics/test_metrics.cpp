@@ -306,15 +306,13 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   EXPECT_EQ(keys, (std::vector<std::string>{"collisions", "compute", "e_dist_final", "min_agent_distance",
                                             "min_obstacle_clearance", "recovery", "safety_filter", "scale",
-                                            "sim_seconds", "success",
-                                            "t_f", "wall_seconds"}));
+                                            "sim_seconds", "success", "t_f", "wall_seconds"}));
   EXPECT_EQ(j["collisions"], (nlohmann::json{{"obstacle", 1}, {"agent", 2}}));
   EXPECT_TRUE(j["min_obstacle_clearance"].is_null());
   EXPECT_TRUE(j["t_f"].is_null());
   EXPECT_TRUE(j["safety_filter"].is_null());
   s.safety_filter = FilterSummary{100, 7, 2.5};
-  EXPECT_EQ(to_json(s)["safety_filter"],
-            (nlohmann::json{{"calls", 100}, {"activations", 7}, {"max_correction", 2.5}}));
+  EXPECT_EQ(to_json(s)["safety_filter"], (nlohmann::json{{"calls", 100}, {"activations", 7}, {"max_correction", 2.5}}));
   EXPECT_EQ(
       j["recovery"][0],
       (nlohmann::json{
