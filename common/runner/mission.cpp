@@ -269,15 +269,19 @@ class Mission {
               map::OccupancyMap::decode(mapper_.serialize(), sc_.world.bounds(), params_.map_resolution));
         });
       });
-    // Each scan reaches its drone's host at once, as if dg-agent replanned on every scan.
+    // Each scan reaches its drone's host at once, as if dg-agent replanned on every scan. The
+    // odometry goes in first, one drone after another: a drone's first odometry re-indexes the
+    // swarm, which the hosts share.
     const std::vector<Drone*> drones = scan ? drone_list() : std::vector<Drone*>{};
+    for (Drone* d : drones) {
+      const sim::VehicleState x = d->vehicle.estimate();
+      host_.on_odometry(d->id, {x.p, x.v, x.a}, now);
+    }
     clouds_.assign(drones.size(), {});
     for (std::size_t k = 0; k < drones.size(); ++k)
       tasks.emplace_back([&, k] {
         Drone& d = *drones[k];
-        const sim::VehicleState x = d.vehicle.estimate();
         auto points = timed("lidar", [&] { return sim::registered_scan(d.lidar, sc_.world, d.vehicle); });
-        host_.on_odometry(d.id, {x.p, x.v, x.a}, now);
         if (d.guard) d.guard->on_scan(points.origin, points.points);
         host_.on_scan(d.id, {points.origin, std::move(points.points)});
         clouds_[k] = timed("local_map", [&] { return host_.sense(d.id, now); });
