@@ -220,6 +220,7 @@ void fields(V& v, sim::LevelParams& p) {
   v.nest("wind", p.disturbance.wind);
   v.nest("localisation", p.disturbance.localisation);
   v("delay", p.disturbance.delay, Range::non_negative);
+  v("margin", p.margin, Range::non_negative);
 }
 
 // The file's sections. A section with several structs lists their keys side by side.

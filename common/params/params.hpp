@@ -49,6 +49,9 @@ struct Params {
   std::array<sim::LevelParams, sim::kLevels.size()> disturbance;
 
   const sim::LevelParams& level(sim::Level l) const { return disturbance[static_cast<std::size_t>(l)]; }
+  // The radius every planner (PAAS's spacing, the DVS, each drone's plan) keeps around a drone of
+  // radius r_a flying at `l`; the metrics count collisions at r_a itself.
+  double planning_radius(double r_a, sim::Level l) const { return r_a + level(l).margin; }
 };
 
 // The shipped defaults.

@@ -74,8 +74,9 @@ class Mission {
         seed_(options.seed.value_or(sc.seed)),
         flight_(sim::flight(params_.vehicle, params_.level(options.disturbance.value_or(sc.disturbance)),
                             options.vehicle, options.accel_noise)),
+        r_plan_(params_.planning_radius(sc.agents.radius, options.disturbance.value_or(sc.disturbance))),
         filter_(filter_params()),
-        paas_(sc.shape, sc.formation_params(), params_.paas_liveness),
+        paas_(sc.shape, sc.formation_params(r_plan_), params_.paas_liveness),
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), params_.map_resolution, params_.map_max_range}),
         recording_(options.out_dir.empty() ? std::nullopt : std::make_optional<Recording>(options.out_dir)),
@@ -88,7 +89,7 @@ class Mission {
     }
     if (options.formation == FormationMethod::Laplacian) {
       planner::GlobalPathParams p = params_.global_path;
-      p.r_a = sc.agents.radius;
+      p.r_a = r_plan_;
       global_path_.emplace(p, sc.goal);
     }
   }
@@ -144,13 +145,13 @@ class Mission {
   guidance::GuidanceParams guidance_params() const {
     guidance::GuidanceParams p = params_.guidance;
     p.deform = options_.deform;
-    p.r_agent = sc_.agents.radius;
+    p.r_agent = r_plan_;
     return p;
   }
 
   planner::AgentParams agent_params() const {
     planner::AgentParams agent = params_.agent;
-    agent.planner.r_a = sc_.agents.radius;
+    agent.planner.r_a = r_plan_;
     agent.planner.v_max = sc_.agents.v_max;
     agent.planner.a_max = sc_.agents.a_max;
     agent.ground_z = sc_.world.ground_z();
@@ -446,6 +447,7 @@ class Mission {
   const std::int64_t scan_period_, plan_period_, guide_period_, map_period_;  // ns
   std::uint64_t seed_;
   const sim::Flight flight_;                          // every drone's, seeded per drone
+  const double r_plan_;                               // m, every planner's r_a; the meter's is the drone's
   const std::optional<safety::FilterParams> filter_;  // none: no guard flies
   safety::FilterStats filter_stats_;                  // of the drones gone
   formation::PaasHost paas_;

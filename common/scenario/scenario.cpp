@@ -234,8 +234,8 @@ std::vector<Eigen::Vector3d> formation_positions(const formation::Formation& for
   return positions;
 }
 
-formation::FormationParams Scenario::formation_params() const {
-  return params_for(params.paas, agents.radius, h, width);
+formation::FormationParams Scenario::formation_params(double radius) const {
+  return params_for(params.paas, radius, h, width);
 }
 
 std::vector<int> Scenario::ids() const {

@@ -77,7 +77,8 @@ struct Scenario {
   // What the drones fly unless a command line says (`disturbance:`; sim::kDefaultLevel without it).
   sim::Level disturbance = sim::kDefaultLevel;
 
-  formation::FormationParams formation_params() const;
+  // PAAS's parameters with `radius` as r_a: the planners' (params::Params::planning_radius).
+  formation::FormationParams formation_params(double radius) const;
   double safety_spacing() const { return 2.0 * h * agents.radius; }  // l_s
   // Agent ids present after every event with t <= `t` has been applied (sorted).
   std::vector<int> agents_at(double t) const;

@@ -33,6 +33,8 @@ struct LevelParams {
   VehicleParams::Model model;
   double accel_noise;             // m/s^2/sqrt(Hz), VehicleParams::accel_noise
   DisturbanceParams disturbance;  // its seeds are the run's (make_vehicle)
+  // m the planners add to r_a at this level (params::Params::planning_radius): the error budget.
+  double margin;
 };
 
 // A drone's localisation error per axis, drift and white noise together (m): what the safety

@@ -245,6 +245,8 @@ safety:
 #                 velocity noise per sample, and a Gauss-Markov drift of sigma `drift` m per axis and
 #                 correlation time drift_tau s, which the autopilot flies on too
 #   delay         s: the odometry is the estimate of this long ago
+#   margin        m the planners add to r_a (PAAS's spacing, the DVS, every drone's plan): the error
+#                 budget; the metrics count collisions at r_a itself (docs/decisions.md D46)
 disturbance:
   ideal:
     vehicle: ideal
@@ -252,6 +254,7 @@ disturbance:
     wind: {sigma: 0, tau: 0, shared: 0}
     localisation: {position_noise: 0, velocity_noise: 0, drift: 0, drift_tau: 0}
     delay: 0
+    margin: 0
   # A motion-capture lab in still air: sub-millimetre poses 10 ms late, propwash only.
   indoor:
     vehicle: second-order
@@ -259,6 +262,7 @@ disturbance:
     wind: {sigma: 0, tau: 0, shared: 0}
     localisation: {position_noise: 0.001, velocity_noise: 0.01, drift: 0.002, drift_tau: 60}
     delay: 0.01
+    margin: 0.02
   # Light to moderate wind (2-5 m/s gusts) on a LiDAR-inertial odometry: ~3 cm of drift a minute.
   outdoor:
     vehicle: second-order
@@ -266,6 +270,7 @@ disturbance:
     wind: {sigma: 0.6, tau: 2, shared: 0.5}
     localisation: {position_noise: 0.01, velocity_noise: 0.02, drift: 0.03, drift_tau: 100}
     delay: 0.02
+    margin: 0.05
   # Strong, quick gusts (8-12 m/s wind), a LIO drifting twice as fast, 30 ms of delay.
   gusty:
     vehicle: second-order
@@ -273,3 +278,4 @@ disturbance:
     wind: {sigma: 1.5, tau: 1.5, shared: 0.5}
     localisation: {position_noise: 0.02, velocity_noise: 0.05, drift: 0.06, drift_tau: 100}
     delay: 0.03
+    margin: 0.1

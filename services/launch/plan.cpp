@@ -122,9 +122,11 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   plan.clouds_delivery = o.out + "/logs/dg-mapper.delivery.json";
   plan.plans_delivery = o.out + "/logs/dg-guidance.delivery.json";
   ProcessSpec mapper = flying("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", plan.clouds_delivery});
-  ProcessSpec paas = flying("dg-paas", "dg-paas", {"--r-agent", num(sc.agents.radius), "--h", num(sc.h)});
-  ProcessSpec guidance =
-      flying("dg-guidance", "dg-guidance", {"--r-agent", num(sc.agents.radius), "--delivery", plan.plans_delivery});
+  // The planners keep the level's error budget around each drone; dg-record counts at r_a itself.
+  const sim::Level level = o.disturbance.value_or(sc.disturbance);
+  const std::string r_plan = num(plan.params.planning_radius(sc.agents.radius, level));
+  ProcessSpec paas = flying("dg-paas", "dg-paas", {"--r-agent", r_plan, "--h", num(sc.h)});
+  ProcessSpec guidance = flying("dg-guidance", "dg-guidance", {"--r-agent", r_plan, "--delivery", plan.plans_delivery});
   for (ProcessSpec* s : {&mapper, &paas, &guidance}) {
     s->faultable = true;
     add(*s);
@@ -134,7 +136,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   // a round trip), in wall time, so times k in mission time.
   const double lead =
       plan.params.host.lead_s + plan.time_scale * 1e-3 * (3 * (link->delay_ms + link->jitter_ms) + (linked ? 100 : 0));
-  const std::vector<std::string> limits = {"--r-agent",  num(sc.agents.radius),
+  const std::vector<std::string> limits = {"--r-agent",  r_plan,
                                            "--v-max",    num(sc.agents.v_max),
                                            "--a-max",    num(sc.agents.a_max),
                                            "--ground-z", num(sc.world.ground_z()),
@@ -145,8 +147,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   for (std::size_t h = 0; h < hosts.size(); ++h) {
     const std::string range = id_range(hosts[h]);
     const std::vector<std::string> drones = {hosts[h].first == hosts[h].second ? "--id" : "--ids", range};
-    std::vector<std::string> sim_args = {file, "--odom-rate", "50", "--disturbance",
-                                         sim::to_string(o.disturbance.value_or(sc.disturbance))},
+    std::vector<std::string> sim_args = {file, "--odom-rate", "50", "--disturbance", sim::to_string(level)},
                              agent_args = drones;
     sim_args.insert(sim_args.end(), drones.begin(), drones.end());
     agent_args.insert(agent_args.end(), limits.begin(), limits.end());
