@@ -1,7 +1,7 @@
 #pragma once
 // The deformable virtual structure (DVS) [paper III-B, design.md §4.2]: the body the guidance plans and
 // whose slots the agents fly. Its state sigma = (p_W, r, alpha) is
-//   p_W    the centroid (world frame, m),
+//   p_W    the centroid of the slots (world frame, m; paas.hpp),
 //   r      the DVS scale: the formation's circumscribed radius (m),
 //   alpha  the affine stretch (> 0; 1 is undeformed): x grows by alpha while y shrinks by it.
 // A slot with undeformed offset p_ic, given at the reference scale r0 (paas.hpp), sits at

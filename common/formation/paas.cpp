@@ -98,7 +98,7 @@ Formation make_formation(const Shape& shape, int n, const FormationParams& param
   f.r0 = params.r0;
   f.l_s = 2 * params.h * params.r_agent;
   for (std::size_t k = 0; k < layers.size(); ++k) {
-    const double z = layers[k].z - shape.z_centre();
+    const double z = layers[k].z;
     Cvt cvt;
     try {
       cvt = lloyd(shape.unit_region(k), counts[k], params.lloyd);
@@ -110,6 +110,16 @@ Formation make_formation(const Shape& shape, int n, const FormationParams& param
     f.layers.push_back({z, areas[k], counts[k]});
     f.energy += cvt.energy;
   }
+  // The DVS centre p_W is the slots' centroid (decisions.md D44): the metrics, the start formation
+  // and PAAS's first placement all take a swarm's place as its drones' centroid, so a DVS at the
+  // goal is a swarm at the goal whatever the shape. Taken about the circumscribed circle's centre
+  // and mid-height, the offsets put the drones' centroid 0.64 m beside the DVS centre for a half
+  // disc of 8, and 0.17 m below it for the frustum of 12.
+  Vector3d centroid = Vector3d::Zero();
+  for (const Slot& slot : f.slots) centroid += slot.offset;
+  centroid /= static_cast<double>(f.slots.size());
+  for (Slot& slot : f.slots) slot.offset -= centroid;
+  for (LayerSummary& layer : f.layers) layer.z -= centroid.z();
   f.l_min = weighted_min_distance(f.slots, f.l_s, f.r0);
   if (!(f.l_min > 1e-12 * f.r0))
     throw FormationError("shape '" + shape.name() + "': two slots coincide in xy on layers closer than l_s = " +

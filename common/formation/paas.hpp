@@ -3,9 +3,10 @@
 // and which agent flies which slot.
 //
 // Notation (DVS, paper III-B): dvs.hpp, where the DVS (p_W, r, α) places a slot's undeformed offset
-// p_ic, given at the reference scale r0. Offsets are p_ic = (r0·u_x, r0·u_y, z − z_centre) with u the
-// Lloyd point in the unit-circumradius shape (shape.hpp); the layer heights (downwash slices,
-// metres) never scale.
+// p_ic, given at the reference scale r0. Offsets are p_ic = (r0·u_x, r0·u_y, z) − c with u the Lloyd
+// point in the unit-circumradius shape (shape.hpp), z the layer's height and c the mean of those
+// points over every slot: the slots' centroid is the DVS centre p_W (decisions.md D44), where the
+// metrics find the swarm. The layer heights (downwash slices, metres) never scale.
 //
 // Scale. l_s = 2·h·r_a is the safety spacing and r = r0·l_s/l_min, so r does not depend on r0: it is
 // the formation's circumscribed radius in metres for this count. l_min is the minimum over slot pairs
@@ -39,7 +40,7 @@ struct FormationParams {
 };
 
 struct LayerSummary {
-  double z;     // offset of the layer [m], as in Slot::offset.z()
+  double z;     // offset of the layer from the slots' centroid [m], as in Slot::offset.z()
   double area;  // in the shape's own units²
   int count;    // agents on the layer
 };
@@ -47,7 +48,7 @@ struct LayerSummary {
 struct Slot {
   int agent = -1;            // agent id; -1 until assigned
   int layer = 0;             // index into layers
-  Eigen::Vector3d offset;    // p_ic: undeformed offset at scale r0
+  Eigen::Vector3d offset;    // p_ic: undeformed offset from the slots' centroid at scale r0
   Eigen::Vector2d shape_xy;  // the same point in the shape's own coordinates
 };
 

@@ -103,7 +103,6 @@ Shape::Shape(std::string name, std::vector<ShapeLayer> layers) : name_(std::move
   if (layers_.size() > static_cast<std::size_t>(limits::kMaxLayers))
     throw FormationError(limits::too_many(double(layers_.size()), limits::kMaxLayers, "layers"));
   std::vector<Vector2d> vertices;
-  double z_lo = layers_[0].z, z_hi = layers_[0].z;
   for (std::size_t k = 0; k < layers_.size(); ++k) {
     try {
       if (!std::isfinite(layers_[k].z)) throw FormationError("z is not finite");
@@ -112,15 +111,12 @@ Shape::Shape(std::string name, std::vector<ShapeLayer> layers) : name_(std::move
       throw FormationError("layer " + std::to_string(k) + ": " + e.what());
     }
     vertices.insert(vertices.end(), layers_[k].region.outer.begin(), layers_[k].region.outer.end());
-    z_lo = std::min(z_lo, layers_[k].z);
-    z_hi = std::max(z_hi, layers_[k].z);
     for (std::size_t j = 0; j < k; ++j)
       if (identical(layers_[j], layers_[k]))
         throw FormationError("layers " + std::to_string(j) + " and " + std::to_string(k) +
                              " are identical (same z and rings): their slots would coincide");
   }
   circle_ = min_enclosing_circle(vertices);
-  z_centre_ = 0.5 * (z_lo + z_hi);
   auto unit = [&](const Ring& ring) {
     Ring out;
     for (const Vector2d& p : ring) out.push_back((p - circle_.centre) / circle_.radius);

@@ -4,8 +4,10 @@
 // Units. x and y are in the shape's own units (any: a file may be drawn in pixels); PAAS normalizes
 // them so the shape's circumscribed xy radius about its centre is 1, where "centre" and "radius" are
 // those of the minimum enclosing circle of all layers' vertices — the DVS circumsphere of the paper
-// (III-B), so p_W is that centre and r is that radius in metres. z is in metres and never scales:
-// layers are the downwash slices and their spacing must survive any scaling or deformation.
+// (III-B), so r is that radius in metres. The DVS centre p_W is not that circle's centre but the
+// slots' centroid (paas.hpp, decisions.md D44), so where a shape is drawn, and where its origin,
+// change nothing. z is in metres and never scales: layers are the downwash slices and their spacing
+// must survive any scaling or deformation.
 //
 // Built-ins (in code, so they need no install path): triangle, square, pentagram, heart, hexagon
 // (natural count 7, with a centre slot), diamond4 (natural count 4), frustum (a cone frustum whose
@@ -50,7 +52,6 @@ class Shape {
   const std::vector<ShapeLayer>& layers() const { return layers_; }
   const Region& unit_region(std::size_t layer) const { return unit_[layer]; }  // normalized
   const Circle& circumcircle() const { return circle_; }                       // shape units
-  double z_centre() const { return z_centre_; }  // mid-height: layer offsets are z - z_centre
   Eigen::Vector2d to_shape(const Eigen::Vector2d& unit) const { return circle_.centre + circle_.radius * unit; }
 
  private:
@@ -58,7 +59,6 @@ class Shape {
   std::vector<ShapeLayer> layers_;
   std::vector<Region> unit_;
   Circle circle_;
-  double z_centre_;
 };
 
 const std::vector<std::string>& builtin_shape_names();

@@ -85,7 +85,9 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
 
   auto occupied_fraction = [&](const Variant& v, const Eigen::Vector3d& end) {
     if (!env) return 0.0;
-    // The circumscribed circle (radius r, at unit reference scale) under the variant's slot map.
+    // A circle of radius r (at unit reference scale) about p_W under the variant's slot map: the
+    // circumscribed circle for a centred shape, shifted to the slots' centroid for another
+    // (decisions.md D44). It only scores; valid() checks every slot's clearance.
     Eigen::Vector3d axes = Dvs{Eigen::Vector3d::Zero(), v.r, v.alpha}.gain(1.0);
     axes.z() = z_half;
     const int n = std::max(2, static_cast<int>(std::ceil(length / 0.75))) + 1;

@@ -34,14 +34,27 @@ void expect_quality(const Shape& shape, int n, const FormationParams& params = {
     total += l.count;
   }
   EXPECT_EQ(total, n);
+  // The offsets are taken from the slots' centroid (decisions.md D44): the centroid in the
+  // normalized shape, found here from the slots' own shape coordinates, maps each back.
+  const Circle& circle = shape.circumcircle();
+  Vector2d centroid = Vector2d::Zero();
+  Vector3d mean = Vector3d::Zero();
+  for (const Slot& s : f.slots) {
+    centroid += (s.shape_xy - circle.centre) / (circle.radius * n);
+    mean += s.offset / n;
+  }
+  EXPECT_LT(mean.norm(), 1e-12 * f.r0);
   for (const Slot& s : f.slots) {
     const Region& region = shape.layers()[s.layer].region;
     // Inside its polygon and outside its holes, in the shape's own coordinates, by winding number.
     EXPECT_TRUE(test::inside_region(region, s.shape_xy)) << s.shape_xy.transpose();
     EXPECT_GT(boundary_distance(region, s.shape_xy), 0.0);
-    EXPECT_LT((shape.to_shape(s.offset.head<2>() / f.r0) - s.shape_xy).norm(), 1e-9 * shape.circumcircle().radius);
-    EXPECT_LE(s.offset.head<2>().norm(), f.r0 * (1 + 1e-12));  // within the circumscribed circle
+    const Vector2d unit = s.offset.head<2>() / f.r0 + centroid;
+    EXPECT_LT((shape.to_shape(unit) - s.shape_xy).norm(), 1e-9 * circle.radius);
+    EXPECT_LE(unit.norm(), 1 + 1e-9);  // within the circumscribed circle
     EXPECT_DOUBLE_EQ(s.offset.z(), f.layers[s.layer].z);
+    // Heights keep the shape's spacing, in metres.
+    EXPECT_NEAR(s.offset.z() - f.layers[0].z, shape.layers()[s.layer].z - shape.layers()[0].z, 1e-12);
   }
   EXPECT_DOUBLE_EQ(f.l_s, 2 * params.h * params.r_agent);
   EXPECT_NEAR(f.r, f.r0 * f.l_s / f.l_min, 1e-12 * f.r);
@@ -104,8 +117,8 @@ TEST(Partition, ScaleActsOnXyOnlyAndDoesNotDependOnR0) {
   for (std::size_t i = 0; i < fa.slots.size(); ++i) {
     EXPECT_NEAR((fb.slots[i].offset.head<2>() - 3.7 * fa.slots[i].offset.head<2>()).norm(), 0.0, 1e-12);
     EXPECT_EQ(fb.slots[i].offset.z(), fa.slots[i].offset.z());
-    EXPECT_DOUBLE_EQ(std::abs(fa.slots[i].offset.z()), 0.6);  // layers d_z apart about mid-height
   }
+  EXPECT_NEAR(fa.layers[1].z - fa.layers[0].z, 1.2, 1e-12);  // d_z apart, never scaled
   const DvsState dvs{Vector3d(1, 2, 3), 2.5, 1.4};
   const Slot& s = fb.slots[5];
   const double k = 2.5 / 3.7;

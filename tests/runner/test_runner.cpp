@@ -68,6 +68,17 @@ TEST(Runner, GapIsPassedClearOfTheWall) {
   ASSERT_FALSE(s.scale.empty());
 }
 
+// decisions.md D44: eight drones in a half disc, whose slot centroid is 0.64 m from its circumscribed
+// circle's centre, fly to the goal in the open. They count as arrived only if the DVS puts there
+// the point the metrics take for the swarm's place; when the two differed the mission ran its 20 s
+// formed 0.64 m beside the goal and failed.
+TEST(Runner, OffCentreShapeArrives) {
+  const auto sc = scenario::load_scenario(std::string(DG_TEST_DATA) + "/half-disc8.yaml");
+  const auto s = run_mission(sc);
+  expect_safe_success(s, "half-disc8");
+  EXPECT_LT(s.sim_seconds, sc.time_limit) << "the mission ends once formed at the goal";
+}
+
 nlohmann::json without_wall_times(const metrics::Summary& s) {
   nlohmann::json j = metrics::to_json(s);
   j.erase("compute");
