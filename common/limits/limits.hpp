@@ -44,6 +44,9 @@ inline constexpr double kMinAreaRatio = 1e-4;       // a layer's area over its b
 // Files and processes.
 inline constexpr std::size_t kMaxFileBytes = 1 << 20;  // a YAML file: scenario, shape or parameters
 inline constexpr int kMaxThreads = 256;
+// Missions a benchmark flies per scenario or per cell (dg-bench --seeds, gap --trials): at a few
+// seconds each, more is days of machine time.
+inline constexpr int kMaxBenchRuns = 10000;
 
 // Short form of a number ("1024", "0.0001", "1e+300"), as every limit message prints it.
 std::string number(double v);

@@ -67,6 +67,19 @@ void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& 
   many->excludes(one);
 }
 
+CLI::Option* add_seeds_option(CLI::App& app, std::optional<SeedRange>& seeds, const std::string& what) {
+  return app.add_option_function<std::string>(
+      "--seeds",
+      [&seeds](const std::string& text) {
+        try {
+          seeds = parse_seed_range(text);
+        } catch (const std::invalid_argument& e) {
+          throw CLI::ValidationError("--seeds", e.what());
+        }
+      },
+      "A-B or N: " + what);
+}
+
 void init_process(const std::string& name, const ProcessOptions& options) {
   auto logger = spdlog::stderr_color_mt(name);
   logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");

@@ -7,9 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "util/seed.hpp"
+
 namespace CLI {
 class App;
-}
+class Option;
+}  // namespace CLI
 
 namespace dg::util {
 
@@ -26,6 +29,10 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv);
 // increasing order; `what` says what it does with them. Ids beyond limits::kMaxAgentId, and more
 // than limits::kMaxAgents drones, are parse errors.
 void add_drone_options(CLI::App& app, std::vector<int>& ids, const std::string& what);
+
+// Adds `--seeds A-B` (or `N`): the seeds a benchmark flies, into `seeds`; `what` says what each
+// seed is flown as. What parse_seed_range refuses is a parse error naming --seeds.
+CLI::Option* add_seeds_option(CLI::App& app, std::optional<SeedRange>& seeds, const std::string& what);
 
 // Adds --params FILE: a parameter file over the shipped defaults (params/params.hpp) into `file`.
 void add_params_option(CLI::App& app, std::string& file);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,9 +54,13 @@ int bench_gap(int argc, char** argv) {
   std::vector<std::string> methods = {"dg", "vrb", "scale", "sf"};
   std::string json_path;
   app.add_option("--widths", setup.widths, "gap widths, m")->delimiter(',')->capture_default_str();
-  app.add_option("--trials", setup.trials, "trials per width and method")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  auto* trials = app.add_option("--trials", setup.trials, "trials per width and method: trials 0..N-1")
+                     ->check(CLI::Range(1, limits::kMaxBenchRuns))
+                     ->capture_default_str();
+  std::optional<util::SeedRange> seeds;
+  util::add_seeds_option(app, seeds,
+                         "fly trials A..B (each seeded by --seed, the width and its number) instead of 0..N-1")
+      ->excludes(trials);
   app.add_option("--methods", methods, "dg, vrb (rigid), scale (alpha = 1), sf (Laplacian, no guidance)")
       ->delimiter(',')
       ->check(CLI::IsMember({"dg", "vrb", "scale", "sf"}))
@@ -74,6 +79,10 @@ int bench_gap(int argc, char** argv) {
   util::add_params_option(app, params_file);
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   setup.params = params::load(params::defaults(), params_file);
+  if (seeds) {
+    setup.first_trial = seeds->first;
+    setup.trials = static_cast<int>(seeds->count());
+  }
   setup.methods.clear();
   for (const std::string& m : methods) setup.methods.push_back(*gapbench::parse_method(m));
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
@@ -85,8 +94,9 @@ int bench_gap(int argc, char** argv) {
   bar.finish();
 
   const std::size_t n_methods = setup.methods.size();
-  std::printf("%s, %d trials per cell: r_s %% and t_f s (mean±std over the successes)\n%-6s", setup.formation.c_str(),
-              setup.trials, "width");
+  const std::string which = seeds ? " (seeds " + util::to_string(*seeds) + ")" : "";
+  std::printf("%s, %d trials per cell%s: r_s %% and t_f s (mean±std over the successes)\n%-6s", setup.formation.c_str(),
+              setup.trials, which.c_str(), "width");
   for (const auto m : setup.methods) std::printf(" | %-15s", gapbench::to_string(m));
   std::printf("\n");
   for (std::size_t row = 0; row < cells.size(); row += n_methods) {
@@ -119,6 +129,7 @@ int bench_gap(int argc, char** argv) {
                    {"formation", setup.formation},
                    {"width", c.width},
                    {"trials", c.trials},
+                   {"seeds", {setup.first_trial, setup.first_trial + setup.trials - 1}},
                    {"success_rate", c.success_rate()},
                    {"t_f_mean", c.timed ? number(c.t_f_mean) : nlohmann::json()},
                    {"t_f_std", c.timed ? number(c.t_f_std) : nlohmann::json()},

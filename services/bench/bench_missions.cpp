@@ -2,6 +2,8 @@
 // with the targets beside the numbers: success with no collision, recovery no slower than
 // the paper, the replan time of an agent (median, 20 agents: <= 5 ms), and for the large swarm the
 // ratio of simulated to wall time (faster than real time). The same runs as `dg-run --inproc`.
+// With --seeds each scenario flies once per seed (dg-run --seed), one row of the worst and the
+// median over its runs: a number tuned on one seed shows here whether it holds on others.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -9,13 +11,16 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "runner/mission.hpp"
+#include "util/percentile.hpp"
 #include "util/process.hpp"
 #include "util/progress.hpp"
 
@@ -63,6 +68,64 @@ std::optional<bool> recovery_met(const std::string& name, const metrics::Summary
   return true;
 }
 
+// One row per run: the table without --seeds.
+void print_run_header() {
+  std::printf("%-24s %-7s %-9s %6s %7s %6s  %-38s %-8s %-16s %8s %8s\n", "scenario", "success", "collide", "clear",
+              "spacing", "t_f", "recovery per event", "vs paper", "r within 2 %", "agent md", "sim/wall");
+}
+
+// Success with no collision, and every recovery no slower than the paper where it gives one.
+bool met_targets(const std::string& name, const metrics::Summary& s) {
+  return s.success && recovery_met(name, s).value_or(true);
+}
+
+void print_run(const std::string& name, const metrics::Summary& s) {
+  const auto paper = recovery_met(name, s);
+  const double agent_median = s.compute.count("agent") ? s.compute.at("agent").median_ms : 0.0;
+  char t_f[16] = "-";
+  if (s.t_f) std::snprintf(t_f, sizeof t_f, "%.2f", *s.t_f);
+  std::printf("%-24s %-7s %4d/%-4d %6.3f %7.3f %6s  %-38s %-8s %-16s %8.2f %8.2f\n", name.c_str(),
+              s.success ? "yes" : "NO", s.collisions.obstacle, s.collisions.agent, s.min_obstacle_clearance,
+              s.min_agent_distance, t_f, recoveries(s).c_str(), paper ? verdict(*paper) : "-",
+              scale_settling(s).c_str(), agent_median, s.sim_seconds / s.wall_seconds);
+}
+
+// One row per scenario over its runs: the table with --seeds.
+void print_seeds_header() {
+  std::printf("%-24s %5s %7s %-9s %6s %7s %7s %9s %8s\n", "scenario", "runs", "success", "collide", "clear", "spacing",
+              "t_f md", "recovery", "vs paper");
+}
+
+void print_seeds(const std::string& name, const std::vector<metrics::Summary>& runs) {
+  int successes = 0, obstacle = 0, agent = 0, met = 0;
+  double clear = std::numeric_limits<double>::infinity(), spacing = clear, slowest = 0.0;
+  bool events = false, never = false;
+  std::vector<double> t_f;
+  for (const metrics::Summary& s : runs) {
+    successes += s.success;
+    obstacle += s.collisions.obstacle;
+    agent += s.collisions.agent;
+    clear = std::min(clear, s.min_obstacle_clearance);
+    spacing = std::min(spacing, s.min_agent_distance);
+    if (s.t_f) t_f.push_back(*s.t_f);
+    for (const auto& r : s.recovery) {
+      events = true;
+      never = never || !r.seconds;
+      slowest = std::max(slowest, r.seconds.value_or(0.0));
+    }
+    met += recovery_met(name, s).value_or(false);
+  }
+  char median[16] = "-", recovery[16] = "-", vs_paper[16] = "-";
+  if (!t_f.empty()) {
+    std::sort(t_f.begin(), t_f.end());
+    std::snprintf(median, sizeof median, "%.2f", util::nearest_rank(t_f, 0.5));
+  }
+  if (events) std::snprintf(recovery, sizeof recovery, never ? "never" : "%.2f s", slowest);
+  if (kPaperRecovery.count(name)) std::snprintf(vs_paper, sizeof vs_paper, "%d/%zu", met, runs.size());
+  std::printf("%-24s %5zu %7d %4d/%-4d %6.3f %7.3f %7s %9s %8s\n", name.c_str(), runs.size(), successes, obstacle,
+              agent, clear, spacing, median, recovery, vs_paper);
+}
+
 }  // namespace
 
 int bench_missions(int argc, char** argv) {
@@ -74,48 +137,61 @@ int bench_missions(int argc, char** argv) {
   app.add_option("--dir", dir, "scenario folder")->capture_default_str();
   app.add_option("--scenarios", names, "scenario names (files DIR/NAME.yaml)")->delimiter(',')->capture_default_str();
   app.add_option("--json", json_path, "write the metrics of every run here");
+  std::optional<util::SeedRange> seeds;
+  util::add_seeds_option(app, seeds, "fly each scenario once per seed (its noise seed, as dg-run --seed)");
   std::string params_file;
   util::add_params_option(app, params_file);
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 
-  std::printf("%-24s %-7s %-9s %6s %7s %6s  %-38s %-8s %-16s %8s %8s\n", "scenario", "success", "collide", "clear",
-              "spacing", "t_f", "recovery per event", "vs paper", "r within 2 %", "agent md", "sim/wall");
+  if (seeds) std::printf("each scenario flown once per seed %s\n", util::to_string(*seeds).c_str());
+  seeds ? print_seeds_header() : print_run_header();
   nlohmann::json out = nlohmann::json::array();
   bool all = true;
   for (const std::string& name : names) {
     const auto scenario = scenario::load_scenario(dir + "/" + name + ".yaml");
-    runner::RunOptions options;
-    options.params = params::load(scenario.params, params_file);
-    util::ProgressBar bar(name);
-    if (bar.drawing())
-      options.progress = [&bar](const runner::Progress& p) {
-        bar.update(p.t, p.time_limit, std::to_string(p.agents) + " agents");
-      };
-    const auto s = runner::run_mission(scenario, options);
-    bar.finish();
-    const double agent_median = s.compute.count("agent") ? s.compute.at("agent").median_ms : 0.0;
-    const auto paper = recovery_met(name, s);
-    const bool ok = s.success && paper.value_or(true);
-    all = all && ok;
-    char t_f[16] = "-";
-    if (s.t_f) std::snprintf(t_f, sizeof t_f, "%.2f", *s.t_f);
-    std::printf("%-24s %-7s %4d/%-4d %6.3f %7.3f %6s  %-38s %-8s %-16s %8.2f %8.2f\n", name.c_str(),
-                s.success ? "yes" : "NO", s.collisions.obstacle, s.collisions.agent, s.min_obstacle_clearance,
-                s.min_agent_distance, t_f, recoveries(s).c_str(), paper ? (*paper ? "met" : "NOT MET") : "-",
-                scale_settling(s).c_str(), agent_median, s.sim_seconds / s.wall_seconds);
+    const util::SeedRange flown = seeds.value_or(util::SeedRange{scenario.seed, scenario.seed});
+    std::vector<metrics::Summary> runs;
+    for (std::uint64_t seed = flown.first;; ++seed) {
+      runner::RunOptions options;
+      options.params = params::load(scenario.params, params_file);
+      options.seed = seed;
+      util::ProgressBar bar(seeds ? name + " seed " + std::to_string(seed) : name);
+      if (bar.drawing())
+        options.progress = [&bar](const runner::Progress& p) {
+          bar.update(p.t, p.time_limit, std::to_string(p.agents) + " agents");
+        };
+      runs.push_back(runner::run_mission(scenario, options));
+      bar.finish();
+      const metrics::Summary& s = runs.back();
+      all = all && met_targets(name, s);
+      if (!seeds) print_run(name, s);
+      std::fflush(stdout);
+      nlohmann::json j = metrics::to_json(s);
+      j["scenario"] = name;
+      j["seed"] = seed;
+      j["agents_max"] = static_cast<int>(scenario.agents_at(0).size());
+      out.push_back(j);
+      if (seed == flown.last) break;  // not seed <= last: the last seed may be the largest there is
+    }
+    if (seeds) print_seeds(name, runs);
     std::fflush(stdout);
-    nlohmann::json j = metrics::to_json(s);
-    j["scenario"] = name;
-    j["agents_max"] = static_cast<int>(scenario.agents_at(0).size());
-    out.push_back(j);
   }
-  std::printf(
-      "\ncollide: obstacle/agent collisions. clear / spacing: min obstacle clearance / min agent distance (m;\n"
-      "collision below 0.2 / 0.4). vs paper: recovery no slower than the paper (pentagram 6.0/5.0/7.0 s, the\n"
-      "real-world join and leave 3 s). r within 2 %%: s from each event until the DVS scale first came within\n"
-      "2 %% of PAAS's r. agent md: median agent replan, ms (target <= 5 with 20 agents).\n"
-      "sim/wall > 1: faster than real time. %s\n",
-      all ? "all scenarios met their targets" : "some scenarios did NOT meet their targets");
+  if (seeds)
+    std::printf(
+        "\nruns: one per seed. success: runs without a collision that reached the goal. collide: obstacle/agent\n"
+        "collisions over all runs. clear / spacing: the least obstacle clearance / agent distance of any run (m;\n"
+        "collision below 0.2 / 0.4). t_f md: median t_f over the runs formed at the goal. recovery: the slowest\n"
+        "recovery of any event in any run (never: one did not recover). vs paper: runs whose every recovery was\n"
+        "no slower than the paper (pentagram 6.0/5.0/7.0 s, the real-world join and leave 3 s). %s\n",
+        all ? "every run met its targets" : "some runs did NOT meet their targets");
+  else
+    std::printf(
+        "\ncollide: obstacle/agent collisions. clear / spacing: min obstacle clearance / min agent distance (m;\n"
+        "collision below 0.2 / 0.4). vs paper: recovery no slower than the paper (pentagram 6.0/5.0/7.0 s, the\n"
+        "real-world join and leave 3 s). r within 2 %%: s from each event until the DVS scale first came within\n"
+        "2 %% of PAAS's r. agent md: median agent replan, ms (target <= 5 with 20 agents).\n"
+        "sim/wall > 1: faster than real time. %s\n",
+        all ? "all scenarios met their targets" : "some scenarios did NOT meet their targets");
   return write_json(json_path, out, "missions");
 }

@@ -25,10 +25,9 @@ constexpr double kJitter = 0.2, kGapOffset = 0.3, kThicknessMin = 0.3, kThicknes
 const std::map<std::string, int> kAgents = {{"diamond4", 4}, {"hexagon", 7}};
 
 // The width enters in mm so that 1.6 from a command line and 1.6 from code give one trial.
-std::uint64_t trial_seed(std::uint64_t seed, double width, int trial) {
+std::uint64_t trial_seed(std::uint64_t seed, double width, std::uint64_t trial) {
   using util::splitmix64;
-  return splitmix64(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(std::llround(1e3 * width))) ^
-                    static_cast<std::uint64_t>(trial));
+  return splitmix64(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(std::llround(1e3 * width))) ^ trial);
 }
 
 }  // namespace
@@ -53,7 +52,7 @@ std::optional<Method> parse_method(const std::string& name) {
   return std::nullopt;
 }
 
-scenario::Scenario gap_scenario(const std::string& formation, double width, std::uint64_t seed, int trial) {
+scenario::Scenario gap_scenario(const std::string& formation, double width, std::uint64_t seed, std::uint64_t trial) {
   const auto count = kAgents.find(formation);
   if (count == kAgents.end()) throw std::invalid_argument("gap benchmark: no formation '" + formation + "'");
   const std::uint64_t seed_of_trial = trial_seed(seed, width, trial);
@@ -63,8 +62,9 @@ scenario::Scenario gap_scenario(const std::string& formation, double width, std:
   const double thickness = uniform(kThicknessMin, kThicknessMax);
   world.add(sim::GapWall{0.0, width, thickness, uniform(-kGapOffset, kGapOffset)});
 
-  char name[64];
-  std::snprintf(name, sizeof name, "%s-gap%.2f-trial%d", formation.c_str(), width, trial);
+  char name[80];
+  std::snprintf(name, sizeof name, "%s-gap%.2f-trial%llu", formation.c_str(), width,
+                static_cast<unsigned long long>(trial));
   scenario::Scenario sc{name,
                         "",
                         seed_of_trial,
@@ -107,12 +107,12 @@ runner::RunOptions method_options(Method method) {
 std::vector<Cell> run_gap(const GapSetup& setup, const std::function<void(int, int)>& progress) {
   struct Job {
     std::size_t width, method;
-    int trial;
+    std::uint64_t trial;
   };
   std::vector<Job> jobs;
   for (std::size_t w = 0; w < setup.widths.size(); ++w)
     for (int t = 0; t < setup.trials; ++t)
-      for (std::size_t m = 0; m < setup.methods.size(); ++m) jobs.push_back({w, m, t});
+      for (std::size_t m = 0; m < setup.methods.size(); ++m) jobs.push_back({w, m, setup.first_trial + t});
 
   std::vector<metrics::Summary> results(jobs.size());
   std::mutex progress_mutex;

@@ -4,8 +4,9 @@
 // runner, under each formation method on the very same trials.
 //
 // A trial is seeded from (seed, width, trial) alone, so every method meets the same worlds and
-// starts: start jitter uniform ±0.2 m per agent in x and y, the gap centre uniform ±0.3 m in y, wall
-// thickness uniform 0.3–0.6 m. Fixed: the wall at x = 0, the start centroid (-7, 0, 1.5), the goal
+// starts, and trial k of a cell is the same whichever trials fly beside it (`--seeds A-B` flies
+// trials A..B, `--trials N` trials 0..N-1): start jitter uniform ±0.2 m per agent in x and y, the gap centre uniform
+// ±0.3 m in y, wall thickness uniform 0.3–0.6 m. Fixed: the wall at x = 0, the start centroid (-7, 0, 1.5), the goal
 // (7, 0, 1.5) (the wall spans z 0..4 m, so flying over it is no way out), r_a 0.2 m, h 1.5,
 // v_max 2 m/s, a_max 7 m/s², a 30 s limit. Success and t_f are design.md §7's (runner Summary).
 #include <cstdint>
@@ -30,13 +31,14 @@ const char* to_string(Method method);
 std::optional<Method> parse_method(const std::string& name);
 
 // "diamond4" (4 agents) or "hexagon" (7); throws std::invalid_argument for another name.
-scenario::Scenario gap_scenario(const std::string& formation, double width, std::uint64_t seed, int trial);
+scenario::Scenario gap_scenario(const std::string& formation, double width, std::uint64_t seed, std::uint64_t trial);
 runner::RunOptions method_options(Method method);
 
 struct GapSetup {
   std::string formation = "diamond4";
   std::vector<double> widths = {3.2, 2.8, 2.4, 2.0, 1.6, 1.4, 1.2};
   int trials = 50;
+  std::uint64_t first_trial = 0;  // the trials flown are first_trial .. first_trial + trials - 1
   std::vector<Method> methods = {Method::Dg, Method::Vrb, Method::Scale, Method::Sf};
   std::uint64_t seed = 1;
   int jobs = 1;         // threads, each running whole missions

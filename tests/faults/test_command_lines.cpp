@@ -2,35 +2,16 @@
 // anything (the threads, the drones or the DDS participant the value would ask for).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <string>
+
+#include "support/command.hpp"
 
 namespace {
 
 const std::string kDiamond = std::string(DG_SCENARIOS_DIR) + "/diamond4-leave.yaml";
 
-struct Run {
-  int code;
-  std::string printed;
-};
-
-Run run(const std::string& binary, const std::string& args) {
-  const std::string cmd = std::string(DG_BIN_DIR) + "/" + binary + " " + args + " 2>&1";
-  Run r{-1, ""};
-  FILE* out = popen(cmd.c_str(), "r");
-  if (!out) return r;
-  std::array<char, 256> buf;
-  while (fgets(buf.data(), buf.size(), out)) r.printed += buf.data();
-  const int status = pclose(out);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
 void expect_refused(const std::string& binary, const std::string& args, const std::string& flag) {
-  const Run r = run(binary, args);
+  const auto r = dg::test::run_command_line(std::string(DG_BIN_DIR) + "/" + binary + " " + args);
   EXPECT_EQ(r.code, 2) << binary << " " << args << ": " << r.printed;
   EXPECT_NE(r.printed.find(flag), std::string::npos) << binary << " " << args << ": " << r.printed;
 }
@@ -51,6 +32,14 @@ TEST(FaultyFlags, PositionsSpeedsAndCountsBeyondTheLimitsAreRefused) {
   expect_refused("dg-ctl", "goal 0,1e300,1.5", "position: Value 1e300 not in range");
   expect_refused("dg-ctl", "goal 0,0,1.5 --v-max 1000", "--v-max: Value 1000 not in range");
   expect_refused("dg-paas-solve", "--shape square --n 100000", "--n: Value 100000 not in range 1 to 1024");
+}
+
+TEST(FaultyFlags, BadSeedRangesAreRefusedBeforeAnyMissionFlies) {
+  expect_refused("dg-bench", "missions --seeds 4-3", "--seeds: '4-3': the range ends before it starts");
+  expect_refused("dg-bench", "missions --seeds 1-", "--seeds: '1-': expected N or A-B with A <= B");
+  expect_refused("dg-bench", "gap --seeds 1-20000", "--seeds: '1-20000': 20000 seeds, more than the limit of 10000");
+  expect_refused("dg-bench", "gap --seeds 1-2 --trials 3", "--trials excludes --seeds");
+  expect_refused("dg-bench", "gap --trials 20000", "--trials: Value 20000 not in range 1 to 10000");
 }
 
 TEST(FaultyFlags, AnUnknownFlagExits2Everywhere) {

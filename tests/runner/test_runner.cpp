@@ -3,10 +3,8 @@
 // what flew.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
+#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -17,6 +15,7 @@
 #include "runner/meter.hpp"
 #include "runner/mission.hpp"
 #include "scenario/scenario.hpp"
+#include "support/command.hpp"
 
 namespace dg::runner {
 namespace {
@@ -233,15 +232,9 @@ TEST(DgRun, BadScenarioNamesFileAndKey) {
   std::string yaml = text.str();
   yaml.replace(yaml.find("radius: 0.2"), 11, "radius: -1");
   std::ofstream(file) << yaml;
-  const std::string cmd = std::string(DG_RUN) + " " + file.string() + " --inproc 2>&1";
-  FILE* out = popen(cmd.c_str(), "r");
-  ASSERT_NE(out, nullptr);
-  std::string printed;
-  std::array<char, 256> buf;
-  while (fgets(buf.data(), buf.size(), out)) printed += buf.data();
-  const int status = pclose(out);
+  const auto [code, printed] = test::run_command_line(std::string(DG_RUN) + " " + file.string() + " --inproc");
   std::filesystem::remove(file);
-  EXPECT_EQ(WEXITSTATUS(status), 2) << printed;
+  EXPECT_EQ(code, 2) << printed;
   EXPECT_NE(printed.find(file.string()), std::string::npos) << printed;
   EXPECT_NE(printed.find("agents.radius"), std::string::npos) << printed;
 }

@@ -1,1 +1,2 @@
 dg_add_test(test_parallel SOURCES test_parallel.cpp LIBS dg_util LABELS util)
+dg_add_test(test_seed SOURCES test_seed.cpp LIBS dg_util LABELS util)
