@@ -31,8 +31,8 @@ SeedRange parse_seed_range(const std::string& text) {
   seeds.last = dash == std::string::npos ? seeds.first : parse_seed(text, text.substr(dash + 1));
   if (seeds.last < seeds.first) throw std::invalid_argument("'" + text + "': the range ends before it starts");
   if (seeds.last - seeds.first >= static_cast<std::uint64_t>(limits::kMaxBenchRuns))
-    throw std::invalid_argument("'" + text + "': " +
-                                limits::too_many(double(seeds.last - seeds.first) + 1, limits::kMaxBenchRuns, "seeds"));
+    throw std::invalid_argument(
+        "'" + text + "': " + limits::too_many(double(seeds.last - seeds.first) + 1, limits::kMaxBenchRuns, "seeds"));
   return seeds;
 }
 

@@ -31,8 +31,8 @@ struct Scratch {
 TEST(BenchSeeds, MissionsFliesEachScenarioOncePerSeed) {
   const Scratch scratch;
   const fs::path json = scratch.dir / "missions.json";
-  const auto r = bench("missions --dir " DG_SCENARIOS_DIR " --scenarios diamond4-gap1.7 --seeds 3-4 --json " +
-                       json.string());
+  const auto r =
+      bench("missions --dir " DG_SCENARIOS_DIR " --scenarios diamond4-gap1.7 --seeds 3-4 --json " + json.string());
   ASSERT_EQ(r.code, 0) << r.printed;
   EXPECT_NE(r.printed.find("each scenario flown once per seed 3-4"), std::string::npos) << r.printed;
   // The row: 2 runs, 2 successes, no collision.
