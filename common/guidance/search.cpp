@@ -80,8 +80,15 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
       variants.push_back(
           {tightest_scale(formation, pairs, alpha, (1.0 + params_.spacing_slack) * l_s, formation.r), alpha});
   }
-  double z_half = 0.5 * l_s;  // the body's vertical half-extent: z never scales
-  for (const formation::Slot& slot : formation.slots) z_half = std::max(z_half, std::abs(slot.offset.z()) + 0.5 * l_s);
+  // The body's vertical extent: the slots' layers and l_s / 2 beyond them (z never scales), about
+  // their middle, which is off p_W when the layers hold unequal counts (decisions.md D44).
+  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+  for (const formation::Slot& slot : formation.slots) {
+    z_lo = std::min(z_lo, slot.offset.z());
+    z_hi = std::max(z_hi, slot.offset.z());
+  }
+  const Eigen::Vector3d body_centre(0.0, 0.0, 0.5 * (z_lo + z_hi));
+  const double z_half = 0.5 * (z_hi - z_lo + l_s);
 
   auto occupied_fraction = [&](const Variant& v, const Eigen::Vector3d& end) {
     if (!env) return 0.0;
@@ -93,7 +100,7 @@ std::optional<Primitive> PrimitiveSearch::search(const Eigen::Vector3d& p_W, con
     const int n = std::max(2, static_cast<int>(std::ceil(length / 0.75))) + 1;
     int hits = 0;
     for (int k = 0; k < n; ++k) {
-      const Eigen::Vector3d c = p_W + (end - p_W) * (static_cast<double>(k) / (n - 1));
+      const Eigen::Vector3d c = p_W + body_centre + (end - p_W) * (static_cast<double>(k) / (n - 1));
       for (const Eigen::Vector3d& u : unit_body_samples()) hits += env->occupied(c + axes.cwiseProduct(u));
     }
     return static_cast<double>(hits) / (n * unit_body_samples().size());

@@ -251,6 +251,27 @@ TEST(GuidanceSearch, AFormationWithMoreSlotsAmongTreesThanTheSecondTierAllowsSti
   EXPECT_TRUE(p->sidestep);
   EXPECT_GT(p->direction.x(), 0.5);
 }
+// The frustum of 12 has 8 slots below and 4 above, so its layers sit 1/3 m below and 2/3 m above
+// p_W, the slots' centroid (decisions.md D44). The body c_o scores spans the layers about their
+// middle: a thin slab midway between them, 0.48 m from every slot, is inside it. A body about p_W
+// sampled past the slab, under the bottom layer, where the formation is not.
+TEST(GuidanceSearch, TheBodySpansTheLayersAboutTheirMiddle) {
+  const formation::Assignment a = paas("frustum", 12);
+  const Eigen::Vector3d p_W(-3.0, 0.0, 2.0), goal(7.0, 0.0, 2.0);
+  const double middle = p_W.z() + 1.0 / 6.0;
+  for (const formation::Slot& slot : a.slots) ASSERT_NEAR(std::abs(p_W.z() + slot.offset.z() - middle), 0.5, 1e-9);
+  const sim::World open(Eigen::AlignedBox3d(Eigen::Vector3d(-20, -10, 0), Eigen::Vector3d(20, 10, 5)));
+  sim::World slab = open;
+  slab.add(sim::Box{Eigen::Vector3d(-20, -10, middle - 0.02), Eigen::Vector3d(20, 10, middle + 0.02)});
+  const WorldEnvironment open_env(open), slab_env(slab);
+  PrimitiveSearch search(dg::params::defaults().guidance.search);
+  const std::optional<Primitive> free = search.search(p_W, goal, a, a.l_s, 0.3, &open_env);
+  search.reset();
+  const std::optional<Primitive> inside = search.search(p_W, goal, a, a.l_s, 0.3, &slab_env);
+  ASSERT_TRUE(free && inside);
+  EXPECT_FALSE(inside->sidestep) << "every slot keeps its clearance";
+  EXPECT_GT(inside->cost, free->cost + 0.1) << "the slab is scored as inside the body";
+}
 TEST(GuidanceGap, OffsetLeft) { expect_through_gap(2.4, 1.5); }
 // A quarter metre off the line the DVS flies a 2 deg primitive with a mild stretch through the gap.
 // The hysteresis kept that stretch over the undeformed primitive to the goal, and the DVS came to

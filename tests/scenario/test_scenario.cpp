@@ -226,6 +226,14 @@ TEST(ShippedScenarios, MatchThePaperExperiments) {
   for (const Vector3d& p : frustum.start) upper += p.z() > 2.0;
   EXPECT_EQ(upper, 4);                   // 8 below, 4 above
   EXPECT_GT(frustum.start[9].z(), 2.0);  // the leaver starts in the upper layer
+  // start.center is the drones' centroid (decisions.md D44), set so that the layers fly at 1.5 m
+  // and 2.5 m.
+  Vector3d centroid = Vector3d::Zero();
+  for (const Vector3d& p : frustum.start) {
+    centroid += p / double(frustum.start.size());
+    EXPECT_NEAR(p.z(), p.z() > 2.0 ? 2.5 : 1.5, 1e-4);
+  }
+  EXPECT_LT((centroid - Vector3d(-10, 0, 1.8333)).norm(), 1e-9);
 
   const Scenario gap = load_scenario(kScenarios + "/diamond4-gap1.7.yaml");
   double y_lo = 1e9, y_hi = -1e9;
