@@ -141,6 +141,8 @@ int bench_missions(int argc, char** argv) {
   util::add_seeds_option(app, seeds, "fly each scenario once per seed (its noise seed, as dg-run --seed)");
   std::string params_file;
   util::add_params_option(app, params_file);
+  std::optional<sim::Level> disturbance;
+  params::add_disturbance_option(app, disturbance, "each scenario's disturbance: key, else ideal");
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 
@@ -156,6 +158,7 @@ int bench_missions(int argc, char** argv) {
       runner::RunOptions options;
       options.params = params::load(scenario.params, params_file);
       options.seed = seed;
+      options.disturbance = disturbance;
       util::ProgressBar bar(seeds ? name + " seed " + std::to_string(seed) : name);
       if (bar.drawing())
         options.progress = [&bar](const runner::Progress& p) {
