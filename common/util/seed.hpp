@@ -2,6 +2,7 @@
 // Seeds for independent, reproducible random streams (per drone, per trial) derived from one seed:
 // splitmix64 (Steele, Lea & Flood 2014), whose outputs of nearby inputs are uncorrelated.
 #include <cstdint>
+#include <string>
 
 namespace dg::util {
 
@@ -21,5 +22,16 @@ inline constexpr std::uint64_t kVehicleStream = 0, kLidarStream = 1, kLateStream
 // The seed of the swarm's stream `salt` under `seed`, one for all drones: stream_seed's at id -1,
 // which no drone has.
 inline std::uint64_t swarm_stream_seed(std::uint64_t seed, std::uint64_t salt) { return stream_seed(seed, -1, salt); }
+
+// The seeds first..last, both included: what `dg-bench --seeds` flies.
+struct SeedRange {
+  std::uint64_t first = 0, last = 0;
+  std::uint64_t count() const { return last - first + 1; }
+};
+// "A-B" (A <= B) or "N" for N-N, in decimal digits and nothing else, with at most
+// limits::kMaxBenchRuns seeds. Throws std::invalid_argument saying what is wrong with `text`.
+SeedRange parse_seed_range(const std::string& text);
+// "1001-1030", or "7" for one seed.
+std::string to_string(const SeedRange& seeds);
 
 }  // namespace dg::util

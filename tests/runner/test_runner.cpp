@@ -3,10 +3,8 @@
 // what flew.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
+#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -17,6 +15,7 @@
 #include "runner/meter.hpp"
 #include "runner/mission.hpp"
 #include "scenario/scenario.hpp"
+#include "support/command.hpp"
 
 namespace dg::runner {
 namespace {
@@ -66,6 +65,17 @@ TEST(Runner, GapIsPassedClearOfTheWall) {
   expect_safe_success(s, "diamond4-gap1.7");
   EXPECT_GE(s.min_obstacle_clearance, 0.2) << "r_a";
   ASSERT_FALSE(s.scale.empty());
+}
+
+// decisions.md D44: eight drones in a half disc, whose slot centroid is 0.64 m from its circumscribed
+// circle's centre, fly to the goal in the open. They count as arrived only if the DVS puts there
+// the point the metrics take for the swarm's place; when the two differed the mission ran its 20 s
+// formed 0.64 m beside the goal and failed.
+TEST(Runner, OffCentreShapeArrives) {
+  const auto sc = scenario::load_scenario(std::string(DG_TEST_DATA) + "/half-disc8.yaml");
+  const auto s = run_mission(sc);
+  expect_safe_success(s, "half-disc8");
+  EXPECT_LT(s.sim_seconds, sc.time_limit) << "the mission ends once formed at the goal";
 }
 
 nlohmann::json without_wall_times(const metrics::Summary& s) {
@@ -290,15 +300,9 @@ TEST(DgRun, BadScenarioNamesFileAndKey) {
   std::string yaml = text.str();
   yaml.replace(yaml.find("radius: 0.2"), 11, "radius: -1");
   std::ofstream(file) << yaml;
-  const std::string cmd = std::string(DG_RUN) + " " + file.string() + " --inproc 2>&1";
-  FILE* out = popen(cmd.c_str(), "r");
-  ASSERT_NE(out, nullptr);
-  std::string printed;
-  std::array<char, 256> buf;
-  while (fgets(buf.data(), buf.size(), out)) printed += buf.data();
-  const int status = pclose(out);
+  const auto [code, printed] = test::run_command_line(std::string(DG_RUN) + " " + file.string() + " --inproc");
   std::filesystem::remove(file);
-  EXPECT_EQ(WEXITSTATUS(status), 2) << printed;
+  EXPECT_EQ(code, 2) << printed;
   EXPECT_NE(printed.find(file.string()), std::string::npos) << printed;
   EXPECT_NE(printed.find("agents.radius"), std::string::npos) << printed;
 }
