@@ -2,6 +2,7 @@
 // finds them all with `dg-bench --help`. Each subcommand prints a table and can write JSON.
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <vector>
 
 struct Bench {
@@ -45,7 +46,15 @@ int main(int argc, char** argv) {
   if (argc < 2) return usage(stderr);
   if (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) return usage(stdout);
   for (const Bench& b : kBenches)
-    if (!std::strcmp(argv[1], b.name)) return b.run(argc - 1, argv + 1);
+    if (!std::strcmp(argv[1], b.name)) {
+      // A bad scenario file or parameter is the user's input: say which, and exit 2, rather than abort.
+      try {
+        return b.run(argc - 1, argv + 1);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "dg-bench %s: %s\n", b.name, e.what());
+        return 2;
+      }
+    }
   std::fprintf(stderr, "dg-bench: unknown subcommand '%s'\n", argv[1]);
   return usage(stderr);
 }

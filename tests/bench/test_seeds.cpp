@@ -47,6 +47,13 @@ TEST(BenchSeeds, MissionsFliesEachScenarioOncePerSeed) {
   EXPECT_NE(runs[0]["min_obstacle_clearance"], runs[1]["min_obstacle_clearance"]) << "the seed reached the runner";
 }
 
+// A scenario that is not there is named, and the benchmark exits 2 instead of aborting.
+TEST(BenchSeeds, AMissingScenarioIsNamedAndExits2) {
+  const auto r = bench("missions --dir /nonexistent-dg --scenarios triangle3-join");
+  EXPECT_EQ(r.code, 2) << r.printed;
+  EXPECT_NE(r.printed.find("dg-bench missions: /nonexistent-dg/triangle3-join.yaml"), std::string::npos) << r.printed;
+}
+
 // Without --seeds a scenario flies once, on its own seed, in the per-run table.
 TEST(BenchSeeds, MissionsWithoutSeedsFliesTheScenarioSeedOnce) {
   const Scratch scratch;
