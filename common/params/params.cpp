@@ -451,4 +451,9 @@ std::string to_yaml(const Params& params) {
   return std::string(out.c_str()) + "\n";
 }
 
+std::optional<safety::FilterParams> Params::guard(const sim::Flight& flight, double r_a, double a_max) const {
+  if (flight.vehicle.model != sim::VehicleParams::Model::SecondOrder) return std::nullopt;
+  return safety::size_filter(safety, r_a, a_max, sim::position_sigma(flight.disturbance), flight.disturbance.wind.sigma);
+}
+
 }  // namespace dg::params

@@ -52,6 +52,10 @@ struct Params {
   // The radius every planner (PAAS's spacing, the DVS, each drone's plan) keeps around a drone of
   // radius r_a flying at `l`; the metrics count collisions at r_a itself.
   double planning_radius(double r_a, sim::Level l) const { return r_a + level(l).margin; }
+  // The last-line filter of a drone of radius r_a and acceleration limit a_max on `flight`: none
+  // for the ideal vehicle, which flies the plan exactly with no loop to correct. The runner and
+  // dg-sim size theirs here.
+  std::optional<safety::FilterParams> guard(const sim::Flight& flight, double r_a, double a_max) const;
 };
 
 // The shipped defaults.

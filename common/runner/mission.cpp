@@ -75,7 +75,7 @@ class Mission {
         flight_(sim::flight(params_.vehicle, params_.level(options.disturbance.value_or(sc.disturbance)),
                             options.vehicle, options.accel_noise)),
         r_plan_(params_.planning_radius(sc.agents.radius, options.disturbance.value_or(sc.disturbance))),
-        filter_(filter_params()),
+        filter_(options.safety_filter ? params_.guard(flight_, sc.agents.radius, sc.agents.a_max) : std::nullopt),
         paas_(sc.shape, sc.formation_params(r_plan_), params_.paas_liveness),
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), params_.map_resolution, params_.map_max_range}),
@@ -135,13 +135,6 @@ class Mission {
   }
 
  private:
-  // Second-order vehicles only: the ideal one flies the plan exactly, with no loop to correct.
-  std::optional<safety::FilterParams> filter_params() const {
-    if (!options_.safety_filter || flight_.vehicle.model != sim::VehicleParams::Model::SecondOrder) return std::nullopt;
-    return safety::size_filter(params_.safety, sc_.agents.radius, sc_.agents.a_max,
-                               sim::position_sigma(flight_.disturbance), flight_.disturbance.wind.sigma);
-  }
-
   guidance::GuidanceParams guidance_params() const {
     guidance::GuidanceParams p = params_.guidance;
     p.deform = options_.deform;
@@ -191,10 +184,7 @@ class Mission {
                                     util::stream_seed(seed_, id, util::kLateStream), nullptr});
       if (fresh && filter_) {
         it->second.guard = std::make_unique<safety::Guard>(*filter_);
-        it->second.vehicle.set_guard(
-            [g = it->second.guard.get()](const sim::VehicleState& x, const Eigen::Vector3d& a, std::int64_t t) {
-              return (*g)({x.p, x.v}, a, t);
-            });
+        it->second.vehicle.set_guard(it->second.guard.get());
       }
     }
     host_.on_event(e, now_);
@@ -218,18 +208,9 @@ class Mission {
     std::vector<std::pair<int, sim::VehicleState>> odometry;
     for (const auto& [id, d] : drones_) odometry.emplace_back(id, d.vehicle.estimate());
     const std::int64_t stamp = now - to_ns(flight_.disturbance.delay);
-    const double reach = filter_->range + 1.0;  // 1 m: what a neighbour closes until the next tick, and more
-    auto self = odometry.begin();
-    for (auto& [id, d] : drones_) {
-      for (const auto& [other, x] : odometry) {
-        if (other == id) continue;
-        if ((x.p - self->second.p).squaredNorm() <= reach * reach)
-          d.guard->on_neighbour(other, {x.p, x.v}, stamp);
-        else
-          d.guard->forget(other);
-      }
-      ++self;
-    }
+    for (auto& [id, d] : drones_)
+      for (const auto& [other, x] : odometry)
+        if (other != id) d.guard->on_neighbour(other, {x.p, x.v}, stamp);
   }
 
   // As dg-paas: the slots placed on the DVS where it is now, or on the swarm before there is one.

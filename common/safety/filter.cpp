@@ -114,6 +114,12 @@ void FilterStats::add(const Filtered& f) {
 Guard::Guard(FilterParams params, double max_carry_s) : params_(params), max_carry_s_(max_carry_s) { check(params_); }
 
 void Guard::on_neighbour(int id, const Mover& estimate, std::int64_t stamp_ns) {
+  // 1 m past the range: what a neighbour may close in before it is heard again, and more.
+  const double reach = params_.range + 1.0;
+  if (self_ && (estimate.p - self_->p).squaredNorm() > reach * reach) {
+    neighbours_.erase(id);
+    return;
+  }
   auto [it, fresh] = neighbours_.try_emplace(id, Heard{estimate, stamp_ns});
   if (!fresh && stamp_ns >= it->second.stamp_ns) it->second = {estimate, stamp_ns};
 }
@@ -134,6 +140,7 @@ void Guard::on_scan(const Eigen::Vector3d& origin, const std::vector<Eigen::Vect
 }
 
 Eigen::Vector3d Guard::operator()(const Mover& self, const Eigen::Vector3d& commanded, std::int64_t t_ns) {
+  self_ = self;
   now_.clear();
   for (const auto& [id, h] : neighbours_) {
     const double dt = std::clamp(1e-9 * static_cast<double>(t_ns - h.stamp_ns), 0.0, max_carry_s_);

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <vector>
 
 namespace dg::safety {
@@ -78,6 +79,7 @@ class Guard {
  public:
   explicit Guard(FilterParams params, double max_carry_s = 0.2);
 
+  // A neighbour out of reach of where the drone last was (range + 1 m) is forgotten instead.
   void on_neighbour(int id, const Mover& estimate, std::int64_t stamp_ns);
   void forget(int id);  // gone on command
   // Keeps the scan's points nearest `origin` (the drone moves little before the next one).
@@ -95,6 +97,7 @@ class Guard {
   FilterParams params_;
   double max_carry_s_;
   std::map<int, Heard> neighbours_;
+  std::optional<Mover> self_;  // at the last control step
   std::vector<Eigen::Vector3d> scan_;
   std::vector<Mover> now_;  // scratch
   FilterStats stats_;

@@ -221,7 +221,7 @@ void Vehicle::guard_step() {
     own.v += drift_->rate(x_ns_);
   }
   const Eigen::Vector3d commanded = command(x_.p, x_.v, x_ns_);
-  correction_ = guard_(own, commanded, x_ns_) - commanded;
+  correction_ = (*guard_)({own.p, own.v}, commanded, x_ns_) - commanded;
 }
 
 void Vehicle::drop_finished_plans() {

@@ -32,6 +32,7 @@
 #include <utility>
 #include <vector>
 
+#include "safety/filter.hpp"
 #include "sim/gauss_markov.hpp"
 #include "traj/trajectory.hpp"
 
@@ -112,9 +113,8 @@ class Vehicle {
   // The last line between the plan and the motors (safety::Guard): given the autopilot's own
   // estimate (the truth plus the drift) and the loop's command at a grid point, the acceleration to
   // fly over that step instead. SecondOrder only: the ideal vehicle has no loop to correct.
-  using Guard =
-      std::function<Eigen::Vector3d(const VehicleState& estimate, const Eigen::Vector3d& commanded, std::int64_t t_ns)>;
-  void set_guard(Guard guard) { guard_ = std::move(guard); }
+  // The guard is the caller's and outlives the vehicle's flight.
+  void set_guard(safety::Guard* guard) { guard_ = guard; }
 
   // The truth: what the metrics measure.
   const VehicleState& state() const { return state_; }
@@ -153,7 +153,7 @@ class Vehicle {
   VehicleState x_;
   std::int64_t x_ns_;
   Eigen::Vector3d noise_ = Eigen::Vector3d::Zero();
-  Guard guard_;
+  safety::Guard* guard_ = nullptr;
   Eigen::Vector3d correction_ = Eigen::Vector3d::Zero();  // the guard's, held over the step as the noise is
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_;

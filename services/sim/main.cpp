@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include "params/params.hpp"
+#include "scenario/scenario.hpp"
 #include "sim/sim_node.hpp"
 #include "util/process.hpp"
 
@@ -27,12 +28,19 @@ int main(int argc, char** argv) {
                  "second-order: white acceleration noise density, m/s^2/sqrt(Hz), over the level's (default: the "
                  "level's)")
       ->check(CLI::NonNegativeNumber);
+  bool no_filter = false;
+  app.add_flag("--no-safety-filter", no_filter,
+               "fly every plan unfiltered (default: the last-line filter on every second-order vehicle, as dg-run)");
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-sim", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.lidar = p.lidar;
     options.flight = dg::sim::flight(p.vehicle, p.level(level.value_or(dg::sim::kDefaultLevel)),
                                      vehicle.empty() ? std::nullopt : dg::sim::parse_model(vehicle), accel_noise);
+    if (!no_filter) {
+      const auto sc = dg::scenario::load_scenario(options.scenario);
+      options.filter = p.guard(options.flight, sc.agents.radius, sc.agents.a_max);
+    }
     return dg::sim_node::run(options);
   });
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <tuple>
 
 #include "AgentTrajectory.h"
 #include "Odometry.h"
@@ -26,6 +27,7 @@ struct Drone {
   sim::Vehicle vehicle;  // flies the latest trajectory
   sim::Lidar lidar;
   std::int64_t next_scan_ns = 0;
+  std::unique_ptr<safety::Guard> guard;  // where the vehicle finds it however the map moves this Drone
 };
 
 // A drone's own writers: odometry, truth and scans travel in its partition (dds::TopicInfo::per_drone).
@@ -80,6 +82,7 @@ int run(const Options& options) {
   dds::Participant node(dds::NodeOptions("dg-sim", msg::SENDER_SIM));
   std::mutex mutex;
   std::map<int, Drone> drones;
+  safety::FilterStats filtered;  // of the drones gone
 
   std::map<int, Outputs> outputs;  // main loop only: DDS entities are not made in a callback
   const std::set<int> ours(options.ids.begin(), options.ids.end());
@@ -89,17 +92,28 @@ int run(const Options& options) {
     std::lock_guard<std::mutex> lock(mutex);
     for (std::size_t i = 0; i < m.agents().size(); ++i) {
       const int id = m.agents()[i];
+      if (m.kind() == msg::LEAVE)
+        for (auto& [other, d] : drones)
+          if (d.guard) d.guard->forget(id);
       if (!ours.empty() && !ours.count(id)) continue;
       if (m.kind() == msg::LEAVE) {
+        if (const auto it = drones.find(id); it != drones.end() && it->second.guard)
+          filtered.add(it->second.guard->stats());
         drones.erase(id);
       } else if (!drones.count(id)) {
         // Independent noise per drone, seeded as in dg-run: the same whatever the join order. The
         // shared gust is a function of mission time: the same in every dg-sim of a run.
         sim::LidarParams lidar = options.lidar;
         lidar.seed = util::stream_seed(options.lidar.seed, id, util::kLidarStream);
-        drones.emplace(id, Drone{sim::make_vehicle(options.flight, options.lidar.seed, id,
-                                                   msgs::from_vec3(m.positions()[i]), node.clock().now_ns()),
-                                 sim::Lidar(lidar), 0});
+        auto& d = drones
+                      .emplace(id, Drone{sim::make_vehicle(options.flight, options.lidar.seed, id,
+                                                           msgs::from_vec3(m.positions()[i]), node.clock().now_ns()),
+                                         sim::Lidar(lidar), 0, nullptr})
+                      .first->second;
+        if (options.filter) {
+          d.guard = std::make_unique<safety::Guard>(*options.filter);
+          d.vehicle.set_guard(d.guard.get());
+        }
       }
     }
   });
@@ -115,6 +129,20 @@ int run(const Options& options) {
         it->second.vehicle.set_plan(std::move(plan));
       },
       options.ids);
+  // Every drone's odometry, this process's own included (it comes back through DDS): what each of
+  // its drones' guards hears of the others, the estimate of the level's delay ago. Kept aside under
+  // a lock of its own: the main loop writes odometry holding `mutex`, and Fast DDS delivers a
+  // process's own samples on the writing thread.
+  const std::int64_t delay_ns = static_cast<std::int64_t>(1e9 * options.flight.disturbance.delay);
+  std::mutex heard_mutex;
+  std::vector<std::tuple<int, safety::Mover, std::int64_t>> heard;
+  std::unique_ptr<dds::Reader<msg::Odometry>> neighbours;
+  if (options.filter)
+    neighbours = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
+      std::lock_guard<std::mutex> lock(heard_mutex);
+      heard.emplace_back(m.agent(), safety::Mover{msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())},
+                         m.header().stamp_ns() - delay_ns);
+    });
   spdlog::info("world {} with {} boxes and {} cylinders; drones enter by JOIN events", options.scenario,
                world.boxes().size(), world.cylinders().size());
 
@@ -132,7 +160,15 @@ int run(const Options& options) {
     for (int id : joined)
       outputs[id] = {node.writer(dds::topic::Odometry, id), node.writer(dds::topic::Truth, id),
                      node.writer(dds::topic::Scan, id)};
+    std::vector<std::tuple<int, safety::Mover, std::int64_t>> news;
+    {
+      std::lock_guard<std::mutex> lock(heard_mutex);
+      news.swap(heard);
+    }
     std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& [other, m, stamp] : news)
+      for (auto& [id, d] : drones)
+        if (id != other && d.guard) d.guard->on_neighbour(other, m, stamp);
     const std::int64_t now = node.clock().now_ns();
     for (auto& [id, drone] : drones) {
       const auto out = outputs.find(id);
@@ -144,11 +180,17 @@ int run(const Options& options) {
       if (now < drone.next_scan_ns) continue;
       drone.next_scan_ns = now + scan_period_ns;
       const auto scan = sim::registered_scan(drone.lidar, world, drone.vehicle);
+      if (drone.guard) drone.guard->on_scan(scan.origin, scan.points);
       msg::PointCloud cloud;
       msgs::to_msg(id, map::Cloud{scan.origin, scan.points}, cloud);
       out->second.scan->write(cloud);
     }
   }
+  for (const auto& [id, d] : drones)
+    if (d.guard) filtered.add(d.guard->stats());
+  if (options.filter)
+    spdlog::info("safety filter: {} of {} control steps changed, by up to {:.2f} m/s^2", filtered.activations,
+                 filtered.calls, filtered.max_correction);
   spdlog::info("events: {} applied, {} dropped; trajectories: {} accepted, {} dropped", events->accepted(),
                events->dropped(), plans->accepted(), plans->dropped());
   spdlog::info(

@@ -3,7 +3,10 @@
 // Drones enter with a JOIN event (hovering at its position) and leave with a LEAVE. A drone flies
 // its latest dg/agent/trajectory through a sim::Vehicle at a disturbance level (sim/disturbance.hpp),
 // as the runner's do: its estimate goes out on dg/agent/odom and registers its scans, for the
-// planners; its truth on dg/sim/truth, which only dg-record hears, for the metrics.
+// planners; its truth on dg/sim/truth, which only dg-record hears, for the metrics. Between each
+// plan and its vehicle flies the runner's last-line filter (safety::Guard), on what the drone has on
+// board: its own estimate and scans, and every drone's odometry on dg/agent/odom.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +19,7 @@ struct Options {
   std::string scenario;  // YAML file whose `world:` section is simulated
   sim::LidarParams lidar;
   sim::Flight flight;  // seeded per drone from lidar.seed
+  std::optional<safety::FilterParams> filter;  // none: the vehicles fly the plans unfiltered
   double odom_hz = 50.0;
   // The drones simulated here (empty: all). dg-launch runs one dg-sim per agent host, beside it:
   // on a real drone the autopilot and the LiDAR are on board, so a plan and the odometry never cross
