@@ -2,7 +2,6 @@
 #include <CLI/CLI.hpp>
 
 #include "params/params.hpp"
-#include "scenario/scenario.hpp"
 #include "sim/sim_node.hpp"
 #include "util/process.hpp"
 
@@ -28,6 +27,13 @@ int main(int argc, char** argv) {
                  "second-order: white acceleration noise density, m/s^2/sqrt(Hz), over the level's (default: the "
                  "level's)")
       ->check(CLI::NonNegativeNumber);
+  double r_a = 0.2, a_max = 7.0;
+  app.add_option("--r-agent", r_a, "drone radius r_a the safety filter keeps, m")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--a-max", a_max, "acceleration limit, m/s^2 (the filter brakes at safety.brake_fraction of it)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   bool no_filter = false;
   app.add_flag("--no-safety-filter", no_filter,
                "fly every plan unfiltered (default: the last-line filter on every second-order vehicle, as dg-run)");
@@ -37,10 +43,7 @@ int main(int argc, char** argv) {
     options.lidar = p.lidar;
     options.flight = dg::sim::flight(p.vehicle, p.level(level.value_or(dg::sim::kDefaultLevel)),
                                      vehicle.empty() ? std::nullopt : dg::sim::parse_model(vehicle), accel_noise);
-    if (!no_filter) {
-      const auto sc = dg::scenario::load_scenario(options.scenario);
-      options.filter = p.guard(options.flight, sc.agents.radius, sc.agents.a_max);
-    }
+    if (!no_filter) options.filter = p.guard(options.flight, r_a, a_max);
     return dg::sim_node::run(options);
   });
 }

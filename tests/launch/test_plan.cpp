@@ -108,7 +108,8 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
   EXPECT_EQ(plan.clouds_delivery, "/tmp/run/logs/dg-mapper.delivery.json");
   EXPECT_EQ(plan.plans_delivery, "/tmp/run/logs/dg-guidance.delivery.json");
   EXPECT_EQ(args_of(process(plan, "dg-sim-2")),
-            (Args{kDiamond, "--odom-rate", "50", "--disturbance", "ideal", "--id", "2"}));
+            (Args{kDiamond, "--odom-rate", "50", "--r-agent", r, "--a-max", std::to_string(sc.agents.a_max),
+                  "--disturbance", "ideal", "--id", "2"}));
   EXPECT_EQ(
       args_of(process(plan, "dg-agent-2")),
       (Args{"--id", "2", "--r-agent", r, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
@@ -116,6 +117,26 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
   EXPECT_EQ(args_of(process(plan, "dg-ctl")), (Args{"start", kDiamond}));
   EXPECT_EQ(process(plan, "dg-agent-2").drones, std::vector<int>{2});
   EXPECT_EQ(process(plan, "dg-sim-2").drones, std::vector<int>{2});
+}
+
+// At a level with an error budget the planners keep it around every drone, while dg-sim's filter
+// and dg-record keep the drone's own radius.
+TEST(LaunchPlan, ThePlannersKeepTheLevelsErrorBudgetAroundEachDrone) {
+  const auto sc = scenario::load_scenario(kDiamond);
+  auto o = options(kDiamond);
+  o.disturbance = sim::Level::Outdoor;
+  const Plan plan = launch::make_plan(sc, o);
+  const double margin = plan.params.level(sim::Level::Outdoor).margin;
+  ASSERT_GT(margin, 0.0);
+  const std::string r = std::to_string(sc.agents.radius), r_plan = std::to_string(sc.agents.radius + margin);
+  const auto value = [&](const std::string& process_name, const std::string& flag) {
+    const Args a = args_of(process(plan, process_name));
+    const auto it = std::find(a.begin(), a.end(), flag);
+    return it == a.end() || it + 1 == a.end() ? std::string("(none)") : *(it + 1);
+  };
+  for (const char* planner : {"dg-paas", "dg-guidance", "dg-agent-2"}) EXPECT_EQ(value(planner, "--r-agent"), r_plan);
+  EXPECT_EQ(value("dg-sim-2", "--r-agent"), r);
+  EXPECT_EQ(value("dg-sim-2", "--disturbance"), "outdoor");
 }
 
 TEST(LaunchPlan, TheEnvironmentSaysProfileQosDomainAndTimeScale) {
