@@ -453,7 +453,8 @@ std::string to_yaml(const Params& params) {
 
 std::optional<safety::FilterParams> Params::guard(const sim::Flight& flight, double r_a, double a_max) const {
   if (flight.vehicle.model != sim::VehicleParams::Model::SecondOrder) return std::nullopt;
-  return safety::size_filter(safety, r_a, a_max, sim::position_sigma(flight.disturbance), flight.disturbance.wind.sigma);
+  return safety::size_filter(safety, r_a, a_max, sim::position_sigma(flight.disturbance),
+                             flight.disturbance.wind.sigma);
 }
 
 }  // namespace dg::params

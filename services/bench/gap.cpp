@@ -79,8 +79,9 @@ scenario::Scenario gap_scenario(const std::string& formation, double width, std:
                         {},
                         30.0,
                         params::defaults()};
-  sc.start = scenario::formation_positions(formation::make_formation(sc.shape, sc.agents.count, sc.formation_params(sc.agents.radius)),
-                                           Eigen::Vector3d(-kRunUp, 0.0, kHeight), kStartWidth);
+  sc.start = scenario::formation_positions(
+      formation::make_formation(sc.shape, sc.agents.count, sc.formation_params(sc.agents.radius)),
+      Eigen::Vector3d(-kRunUp, 0.0, kHeight), kStartWidth);
   for (Eigen::Vector3d& p : sc.start) p += Eigen::Vector3d(uniform(-kJitter, kJitter), uniform(-kJitter, kJitter), 0.0);
   return sc;
 }

@@ -147,9 +147,15 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   for (std::size_t h = 0; h < hosts.size(); ++h) {
     const std::string range = id_range(hosts[h]);
     const std::vector<std::string> drones = {hosts[h].first == hosts[h].second ? "--id" : "--ids", range};
-    std::vector<std::string> sim_args = {file,        "--odom-rate",          "50",
-                                         "--r-agent", num(sc.agents.radius), "--a-max",
-                                         num(sc.agents.a_max), "--disturbance", sim::to_string(level)},
+    std::vector<std::string> sim_args = {file,
+                                         "--odom-rate",
+                                         "50",
+                                         "--r-agent",
+                                         num(sc.agents.radius),
+                                         "--a-max",
+                                         num(sc.agents.a_max),
+                                         "--disturbance",
+                                         sim::to_string(level)},
                              agent_args = drones;
     sim_args.insert(sim_args.end(), drones.begin(), drones.end());
     agent_args.insert(agent_args.end(), limits.begin(), limits.end());

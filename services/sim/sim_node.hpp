@@ -18,7 +18,7 @@ namespace dg::sim_node {
 struct Options {
   std::string scenario;  // YAML file whose `world:` section is simulated
   sim::LidarParams lidar;
-  sim::Flight flight;  // seeded per drone from lidar.seed
+  sim::Flight flight;                          // seeded per drone from lidar.seed
   std::optional<safety::FilterParams> filter;  // none: the vehicles fly the plans unfiltered
   double odom_hz = 50.0;
   // The drones simulated here (empty: all). dg-launch runs one dg-sim per agent host, beside it:

@@ -246,8 +246,8 @@ TEST(ShippedScenarios, MatchThePaperExperiments) {
   double y_lo = 1e9, y_hi = -1e9;
   for (const Vector3d& p : gap.start) y_lo = std::min(y_lo, p.y()), y_hi = std::max(y_hi, p.y());
   EXPECT_NEAR(y_hi - y_lo, 3.5, 1e-9);
-  EXPECT_EQ(gap.formation_params(gap.agents.radius).width, 3.5);             // and it stays that wide outside the gap
-  EXPECT_GT(gap.world.distance(Vector3d(0, 0, 1.5)), 0.8);  // the opening is 1.7 m wide
+  EXPECT_EQ(gap.formation_params(gap.agents.radius).width, 3.5);  // and it stays that wide outside the gap
+  EXPECT_GT(gap.world.distance(Vector3d(0, 0, 1.5)), 0.8);        // the opening is 1.7 m wide
   EXPECT_LT(gap.world.distance(Vector3d(0, 0.9, 1.5)), 0.0);
 }
 

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -146,6 +147,31 @@ TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
   EXPECT_GE(recorder.min_agent_distance(), 2 * sc.agents.radius);
   std::printf("flown %.1f s: min obstacle clearance %.3f m, min agent distance %.3f m\n", 1e-9 * (t_end - t_begin),
               recorder.min_obstacle_clearance(), recorder.min_agent_distance());
+}
+
+// At `outdoor` every drone flies its second-order vehicle behind dg-sim's last-line filter, and the
+// planners keep the level's error budget: the swarm passes the gap with no collision.
+TEST(Launch, AtOutdoorEveryDgSimFiltersAndNoDroneCollides) {
+  const auto sc = scenario::load_scenario(kDiamond);
+  test::private_domain(100);
+  const test::ShmCleanup cleanup;
+  RunDir dir("outdoor");
+  test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string(), "--disturbance", "outdoor"}, dir.log());
+  const auto code = launch.wait(std::chrono::seconds(static_cast<int>(sc.time_limit) + 30));
+  ASSERT_TRUE(code) << slurp(dir.log());
+  EXPECT_EQ(*code, 0) << slurp(dir.log());
+  const json recorded = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  ASSERT_TRUE(recorded.is_object()) << slurp(dir.log());
+  EXPECT_TRUE(recorded["success"].get<bool>()) << recorded.dump();
+  EXPECT_EQ(recorded["collisions"]["obstacle"], 0);
+  EXPECT_EQ(recorded["collisions"]["agent"], 0);
+  EXPECT_GE(recorded["min_agent_distance"].get<double>(), 2 * sc.agents.radius);
+  for (int id = 0; id < sc.agents.count; ++id) {
+    const std::string log = slurp(dir.path / "logs" / ("dg-sim-" + std::to_string(id) + ".log"));
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(log, m, std::regex("safety filter: (\\d+) of (\\d+) control steps"))) << log;
+    EXPECT_GT(std::stol(m[2]), 1000) << "the filter ran at every control step of the flight";
+  }
 }
 
 TEST(Launch, SigintStopsEveryProcessWithinThreeSecondsAndLeavesNoSharedMemory) {
