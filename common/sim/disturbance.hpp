@@ -19,8 +19,9 @@ namespace dg::sim {
 
 enum class Level { Ideal, Indoor, Outdoor, Gusty };
 inline constexpr std::array<Level, 4> kLevels = {Level::Ideal, Level::Indoor, Level::Outdoor, Level::Gusty};
-// What flies when nothing names a level: ideal until a safety layer holds under outdoor (issue 29).
-inline constexpr Level kDefaultLevel = Level::Ideal;
+// What flies when nothing names a level: a real vehicle outdoors, which the planners' error budget
+// and the last-line filter are sized for (design.md §4.6). `ideal` is the plan exactly.
+inline constexpr Level kDefaultLevel = Level::Outdoor;
 
 const char* to_string(Level level);  // "ideal", "indoor", "outdoor", "gusty"
 std::optional<Level> parse_level(const std::string& name);

@@ -232,7 +232,7 @@ safety:
   # m, and the nearest scan points each control step considers.
   range: 3
   max_points: 16
-# Disturbance levels (--disturbance LEVEL, a scenario's `disturbance:` key; ideal when neither names
+# Disturbance levels (--disturbance LEVEL, a scenario's `disturbance:` key; outdoor when neither names
 # one). Each puts a tracking model on the vehicle: loop above (one airframe and autopilot everywhere)
 # with white acceleration noise, gusts, a localisation error and an odometry delay on it. Which real
 # set-up each stands for, the figures behind the numbers and the hover error each gives:

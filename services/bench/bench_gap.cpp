@@ -77,7 +77,7 @@ int bench_gap(int argc, char** argv) {
       ->capture_default_str();
   std::string params_file;
   util::add_params_option(app, params_file);
-  params::add_disturbance_option(app, setup.disturbance, "ideal");
+  params::add_disturbance_option(app, setup.disturbance, sim::to_string(sim::kDefaultLevel));
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   setup.params = params::load(params::defaults(), params_file);
   if (seeds) {

@@ -142,7 +142,8 @@ int bench_missions(int argc, char** argv) {
   std::string params_file;
   util::add_params_option(app, params_file);
   std::optional<sim::Level> disturbance;
-  params::add_disturbance_option(app, disturbance, "each scenario's disturbance: key, else ideal");
+  params::add_disturbance_option(
+      app, disturbance, std::string("each scenario's disturbance: key, else ") + sim::to_string(sim::kDefaultLevel));
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   spdlog::set_level(spdlog::level::err);  // the table is the output; dg-run shows a run's log
 

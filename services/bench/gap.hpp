@@ -44,7 +44,7 @@ struct GapSetup {
   int jobs = 1;         // threads, each running whole missions
   std::string out_dir;  // non-empty: every mission's run folder (dg-run --out) in DIR/METHOD-SCENARIO
   params::Params params = params::defaults();  // what every trial flies (dg-bench gap --params)
-  std::optional<sim::Level> disturbance;       // dg-bench gap --disturbance; default ideal
+  std::optional<sim::Level> disturbance;       // dg-bench gap --disturbance; default sim::kDefaultLevel
 };
 
 // One method at one width over all trials.

@@ -176,7 +176,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 232));
   util::add_params_option(app, o.params_file);
   params::add_disturbance_option(app, o.disturbance,
-                                 "the scenario's disturbance: key, else ideal; given to every dg-sim");
+                                 std::string("the scenario's disturbance: key, else ") +
+                                     sim::to_string(sim::kDefaultLevel) + "; given to every dg-sim");
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   try {
     util::init_process("dg-launch", o.process);

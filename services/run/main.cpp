@@ -31,7 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", options.out_dir, "keep the run in this folder (states, DVS, events, assignments, metrics)");
   auto* seed_opt =
       app.add_option("--seed", seed, "seed of the LiDARs' noise and the disturbance (default: the scenario's)");
-  dg::params::add_disturbance_option(app, options.disturbance, "the scenario's disturbance: key, else ideal");
+  dg::params::add_disturbance_option(
+      app, options.disturbance,
+      std::string("the scenario's disturbance: key, else ") + dg::sim::to_string(dg::sim::kDefaultLevel));
   app.add_flag(
       "--no-safety-filter", [&](std::int64_t) { options.safety_filter = false; },
       "fly without the last-line filter between the plans and the vehicles (design.md §4.6)");

@@ -1,6 +1,8 @@
 // dg-sim: the emulated world, vehicles and LiDAR (design.md §2).
 #include <CLI/CLI.hpp>
 
+#include <string>
+
 #include "params/params.hpp"
 #include "sim/sim_node.hpp"
 #include "util/process.hpp"
@@ -16,7 +18,8 @@ int main(int argc, char** argv) {
   dg::util::add_params_option(app, params_file);
   app.add_option("--odom-rate", options.odom_hz, "odometry samples per second")->capture_default_str();
   std::optional<dg::sim::Level> level;
-  dg::params::add_disturbance_option(app, level, "ideal; dg-launch passes the scenario's");
+  dg::params::add_disturbance_option(
+      app, level, std::string(dg::sim::to_string(dg::sim::kDefaultLevel)) + "; dg-launch passes the scenario's");
   std::string vehicle;
   app.add_option("--vehicle", vehicle,
                  "tracking model over the level's: ideal (exactly the trajectory) or second-order (default: the "

@@ -98,21 +98,23 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
         << p.name;
   }
   EXPECT_EQ(plan.params_file, "/tmp/run/params.yaml");
-  const std::string r = std::to_string(sc.agents.radius);
+  // The drone's own radius for dg-sim's filter, the default level's planning radius for the planners.
+  const std::string r = std::to_string(sc.agents.radius),
+                    r_plan = std::to_string(plan.params.planning_radius(sc.agents.radius, sim::kDefaultLevel));
   EXPECT_EQ(args_of(process(plan, "dg-record")), (Args{"--out", "/tmp/run", "--scenario", kDiamond}));
   EXPECT_EQ(args_of(process(plan, "dg-mapper")),
             (Args{"--scenario", kDiamond, "--delivery", "/tmp/run/logs/dg-mapper.delivery.json"}));
-  EXPECT_EQ(args_of(process(plan, "dg-paas")), (Args{"--r-agent", r, "--h", std::to_string(sc.h)}));
+  EXPECT_EQ(args_of(process(plan, "dg-paas")), (Args{"--r-agent", r_plan, "--h", std::to_string(sc.h)}));
   EXPECT_EQ(args_of(process(plan, "dg-guidance")),
-            (Args{"--r-agent", r, "--delivery", "/tmp/run/logs/dg-guidance.delivery.json"}));
+            (Args{"--r-agent", r_plan, "--delivery", "/tmp/run/logs/dg-guidance.delivery.json"}));
   EXPECT_EQ(plan.clouds_delivery, "/tmp/run/logs/dg-mapper.delivery.json");
   EXPECT_EQ(plan.plans_delivery, "/tmp/run/logs/dg-guidance.delivery.json");
   EXPECT_EQ(args_of(process(plan, "dg-sim-2")),
             (Args{kDiamond, "--odom-rate", "50", "--r-agent", r, "--a-max", std::to_string(sc.agents.a_max),
-                  "--disturbance", "ideal", "--id", "2"}));
+                  "--disturbance", sim::to_string(sim::kDefaultLevel), "--id", "2"}));
   EXPECT_EQ(
       args_of(process(plan, "dg-agent-2")),
-      (Args{"--id", "2", "--r-agent", r, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
+      (Args{"--id", "2", "--r-agent", r_plan, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
             std::to_string(sc.agents.a_max), "--ground-z", std::to_string(sc.world.ground_z()), "--lead", "0.050000"}));
   EXPECT_EQ(args_of(process(plan, "dg-ctl")), (Args{"start", kDiamond}));
   EXPECT_EQ(process(plan, "dg-agent-2").drones, std::vector<int>{2});

@@ -26,6 +26,13 @@ metrics::Summary fly(const std::string& name, RunOptions options = {}) {
   return run_mission(scenario::load_scenario(kScenarios + "/" + name + ".yaml"), options);
 }
 
+// The plan flown exactly, where a test compares against it (the default is sim::kDefaultLevel).
+RunOptions ideal() {
+  RunOptions o;
+  o.disturbance = sim::Level::Ideal;
+  return o;
+}
+
 void expect_safe_success(const metrics::Summary& s, const char* name) {
   EXPECT_TRUE(s.success) << name;
   EXPECT_EQ(s.collisions.obstacle, 0) << name;
@@ -105,7 +112,7 @@ TEST(Runner, SecondOrderVehicleFliesTheMissionToo) {
   options.accel_noise = 0.2;
   const auto s = fly("diamond4-leave", options);
   expect_safe_success(s, "diamond4-leave, second order");
-  EXPECT_NE(s.min_agent_distance, fly("diamond4-leave").min_agent_distance) << "not the ideal flight";
+  EXPECT_NE(s.min_agent_distance, fly("diamond4-leave", ideal()).min_agent_distance) << "not the ideal flight";
 }
 
 // A disturbance level flies the same for a seed, and another flight for another seed.
@@ -116,7 +123,7 @@ TEST(Runner, ADisturbanceLevelIsDeterministicForASeed) {
   const auto a = fly("triangle3-join", outdoor);
   outdoor.threads = 3;
   EXPECT_EQ(without_wall_times(fly("triangle3-join", outdoor)), without_wall_times(a));
-  EXPECT_NE(without_wall_times(a), without_wall_times(fly("triangle3-join"))) << "not the ideal flight";
+  EXPECT_NE(without_wall_times(a), without_wall_times(fly("triangle3-join", ideal()))) << "not the ideal flight";
   outdoor.seed = 12345;
   EXPECT_NE(without_wall_times(fly("triangle3-join", outdoor)), without_wall_times(a));
 }
@@ -131,7 +138,7 @@ TEST(Runner, TheForestAtOutdoorHasNoCollisionWithTheSafetyFilter) {
   ASSERT_TRUE(s.safety_filter);
   EXPECT_GT(s.safety_filter->activations, 0);
   EXPECT_LT(s.safety_filter->activations, s.safety_filter->calls / 2) << "a filter that flies the mission itself";
-  EXPECT_FALSE(fly("triangle3-join").safety_filter) << "the ideal vehicle has no loop to filter";
+  EXPECT_FALSE(fly("triangle3-join", ideal()).safety_filter) << "the ideal vehicle has no loop to filter";
 }
 
 // Only a large drift, on ideal tracking: the planners fly on their estimates, so every drone truly

@@ -34,7 +34,8 @@ using test::eventually;
 
 TEST(SimService, JoinedDroneGetsOdometryAndScansOfTheWorld) {
   test::private_domain(20);
-  test::Child sim("dg-sim", {kWorld, "--log-level", "warn"});
+  // The plan exactly: the odometry and the scan origin are where the drone joined.
+  test::Child sim("dg-sim", {kWorld, "--log-level", "warn", "--disturbance", "ideal"});
   ASSERT_TRUE(sim.started());
   dds::Participant node(dds::NodeOptions("test-sim", msg::SENDER_TEST));
   std::mutex mutex;
