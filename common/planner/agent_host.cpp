@@ -42,7 +42,13 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
       refresh(id);
       continue;
     }
-    if (formation::inferred_leave(event)) continue;
+    if (formation::inferred_leave(event)) {
+      // Its planner fell silent and its vehicle flies on: on the last plan, then still at its end.
+      for (auto* plans : {&published_, &heard_})
+        if (const auto it = plans->find(id); it != plans->end()) it->second = held_at_end(it->second);
+      refresh(id);
+      continue;
+    }
     left_.insert(id);
     heard_.erase(id);
     published_.erase(id);

@@ -139,4 +139,16 @@ traj::Trajectory brake_trajectory(const State& state, double a_max, std::int64_t
   return traj::Trajectory(t0_ns, durations, coeffs);
 }
 
+traj::Trajectory held_at_end(const traj::Trajectory& plan) {
+  if (plan.empty() || plan.dim() != 3) throw std::invalid_argument("held_at_end: expected a 3-D plan");
+  constexpr double kHover = 1.0;  // s, as brake_trajectory's
+  const int n = plan.pieces();
+  Eigen::VectorXd durations(n + 1);
+  durations << plan.durations(), kHover;
+  Eigen::MatrixXd coeffs = Eigen::MatrixXd::Zero(traj::kCoeffs * (n + 1), 3);
+  coeffs.topRows(traj::kCoeffs * n) = plan.coeffs();
+  coeffs.row(traj::kCoeffs * n) = plan.position(plan.duration()).transpose();
+  return traj::Trajectory(plan.t0_ns(), durations, coeffs);
+}
+
 }  // namespace dg::planner

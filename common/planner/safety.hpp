@@ -45,4 +45,10 @@ double time_to_conflict(const traj::Trajectory& plan, std::int64_t from_ns,
 // a_max <= 0.
 traj::Trajectory brake_trajectory(const State& state, double a_max, std::int64_t t0_ns);
 
+// `plan`, then a 1 s hover piece at its end point, so that evaluating past the end holds still
+// there: what the vehicle of a drone whose planner fell silent flies (its autopilot holds the last
+// setpoint, sim::Vehicle as well). Without it the others would take the drone as flying on at its
+// final velocity. Throws std::invalid_argument on an empty or non-3-D plan.
+traj::Trajectory held_at_end(const traj::Trajectory& plan);
+
 }  // namespace dg::planner

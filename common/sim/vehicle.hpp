@@ -15,7 +15,7 @@
 //
 // The reference is the latest plan that has started: a plan received before its t0 takes over at
 // t0, and until then the plans received before it (or the hover point) still apply. Past a plan's
-// end its final state is held.
+// end its end point is held, at rest, as an autopilot holds its last setpoint.
 //
 // Integration runs on a fixed grid of `step` in integer mission nanoseconds shared by every
 // vehicle (the multiples of step), so the state at a time does not depend on how advance() calls
@@ -103,8 +103,7 @@ class Vehicle {
   Vehicle(const Eigen::Vector3d& hover, std::int64_t t_ns, VehicleParams params, DisturbanceParams disturbance = {});
 
   // Latest plan (3-D, absolute t0_ns, see traj/trajectory.hpp). Before a plan's t0 the reference is
-  // the previous plan (or the hover point); past its end the plan's final state is held (Trajectory
-  // clamps). Throws std::invalid_argument unless the trajectory is 3-D and non-empty.
+  // the previous plan (or the hover point); past its end its end point, at rest. Throws std::invalid_argument unless the trajectory is 3-D and non-empty.
   void set_plan(traj::Trajectory plan);
   // Advances to mission time t_ns >= time_ns() (earlier: no-op). Ideal: state = reference at t_ns
   // exactly. Calling it at time_ns() again refreshes the state for a plan set since.
