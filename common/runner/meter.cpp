@@ -28,10 +28,21 @@ void MissionMeter::assignment(double t, const formation::Assignment& a) {
   if (recording_) recording_->assignment(t, a);
 }
 
-void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before, int n_after, bool starts_recovery) {
+void MissionMeter::event(double t, const formation::SwarmEvent& e, bool starts_recovery) {
   ++events_;
+  const int n_before = static_cast<int>(members_.size());
+  const bool join = e.kind == formation::SwarmEvent::Kind::Join;
+  for (int id : e.agents) {
+    if (join) {
+      members_.insert(id);
+      flying_.insert(id);
+    } else {
+      members_.erase(id);
+      if (!formation::inferred_leave(e)) flying_.erase(id);
+    }
+  }
   if (starts_recovery) {
-    recovery_.event(t, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", n_before, n_after);
+    recovery_.event(t, join ? "join" : "leave", n_before, static_cast<int>(members_.size()));
     awaiting_assignment_ = true;
   }
   if (recording_) recording_->event(t, e);
@@ -40,7 +51,8 @@ void MissionMeter::event(double t, const formation::SwarmEvent& e, int n_before,
 double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
                             const std::optional<formation::Dvs>& dvs) {
   std::map<int, Eigen::Vector3d> positions;
-  for (const auto& [id, d] : drones) positions[id] = d.p;
+  for (const auto& [id, d] : drones)
+    if (flying_.count(id)) positions[id] = d.p;
   recorder_.add_sample(t, positions);
   // e_dist against the offsets at the assignment's own scale r (metrics.hpp says why).
   std::vector<Eigen::Vector3d> p, offsets;
@@ -74,7 +86,8 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
   if (recording_) {
     recording_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());
     if (samples_ % kRecordEvery == 0) {
-      for (const auto& [id, d] : drones) recording_->state(t, id, d.p, d.v);
+      for (const auto& [id, d] : drones)
+        if (flying_.count(id)) recording_->state(t, id, d.p, d.v);
       if (dvs) recording_->dvs(t, *dvs);
     }
   }

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "formation/dvs.hpp"
 #include "formation/paas.hpp"
@@ -45,9 +46,14 @@ class MissionMeter {
   MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, Recording* recording = nullptr);
 
   void assignment(double t, const formation::Assignment& assignment);
-  // starts_recovery: false for the mission's start JOIN, which is no join into a formation.
-  void event(double t, const formation::SwarmEvent& event, int n_before, int n_after, bool starts_recovery = true);
-  // dvs: the DVS at t, if there is one. Returns e_dist against the assignment.
+  // starts_recovery: false for the mission's start JOIN, which is no join into a formation. The
+  // events say who is measured: a JOIN adds its drones, a LEAVE on command takes them out, and a
+  // LEAVE dg-paas inferred from a planner's silence (formation::inferred_leave) takes them out of
+  // the formation only: their vehicles fly on, and a collision with one is a collision (dg-record
+  // stopped watching such a drone until its JOIN back).
+  void event(double t, const formation::SwarmEvent& event, bool starts_recovery = true);
+  // drones: every drone's state that is known; those not flying (see event) are not measured. dvs:
+  // the DVS at t, if there is one. Returns e_dist against the assignment.
   double sample(double t, const std::map<int, DroneState>& drones, const std::optional<formation::Dvs>& dvs);
 
   double e_dist() const { return e_dist_; }
@@ -73,6 +79,8 @@ class MissionMeter {
   bool awaiting_assignment_ = false;  // an event happened, its assignment has not come yet
   long samples_ = 0;
   std::size_t events_ = 0;  // told through event()
+  std::set<int> members_;   // of the formation: a recovery's counts
+  std::set<int> flying_;    // measured
 };
 
 }  // namespace dg::runner

@@ -169,7 +169,6 @@ class Mission {
   // The event reaches PAAS, the simulator (a joiner hovers at its position, a leaver is gone) and the
   // agents at once. Returns whether the agent set changed.
   bool apply(const formation::SwarmEvent& e, bool starts_recovery) {
-    const int before = static_cast<int>(drones_.size());
     if (!paas_.on_event(e)) return false;
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
       const int id = e.agents[i];
@@ -188,7 +187,7 @@ class Mission {
       }
     }
     host_.on_event(e, now_);
-    meter_.event(to_s(now_), e, before, static_cast<int>(drones_.size()), starts_recovery);
+    meter_.event(to_s(now_), e, starts_recovery);
     return true;
   }
 

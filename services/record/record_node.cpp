@@ -27,10 +27,9 @@ namespace {
 // What the DDS threads hand over; the 100 Hz loop applies it in mission time order.
 struct Inbox {
   std::mutex mutex;
-  std::optional<std::int64_t> t0_ns;  // the first JOIN
-  std::map<int, runner::StampedState> drones;
-  std::set<int> present;
-  std::set<int> true_state;  // drones whose truth dg-sim publishes
+  std::optional<std::int64_t> t0_ns;           // the first JOIN
+  std::map<int, runner::StampedState> drones;  // every drone heard; the meter picks who is flying
+  std::set<int> true_state;                    // drones whose truth dg-sim publishes
   std::optional<traj::Trajectory> dvs;
   std::vector<std::pair<std::int64_t, formation::Assignment>> assignments;
   std::vector<std::pair<std::int64_t, formation::SwarmEvent>> events;
@@ -56,7 +55,7 @@ int run(const Options& options) {
   const auto heard = [&](const msg::Odometry& m, bool truth) {
     std::lock_guard<std::mutex> lock(in.mutex);
     if (truth) in.true_state.insert(m.agent());
-    if (in.present.count(m.agent()) && (truth || !in.true_state.count(m.agent())))
+    if (truth || !in.true_state.count(m.agent()))
       in.drones[m.agent()] = {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}};
   };
   auto truth = node.reader(dds::topic::Truth, [&](const msg::Odometry& m) { heard(m, true); });
@@ -105,16 +104,7 @@ int run(const Options& options) {
       std::size_t e = 0, a = 0;
       for (; e < in.events.size() && in.events[e].first <= t_ns; ++e) {
         const auto& [ns, event] = in.events[e];
-        const int before = static_cast<int>(in.present.size());
-        for (int id : event.agents) {
-          if (event.kind == formation::SwarmEvent::Kind::Join) {
-            in.present.insert(id);
-          } else {
-            in.present.erase(id);
-            in.drones.erase(id);
-          }
-        }
-        meter.event(t_of(ns), event, before, static_cast<int>(in.present.size()), !first_event);
+        meter.event(t_of(ns), event, !first_event);
         first_event = false;
       }
       in.events.erase(in.events.begin(), in.events.begin() + static_cast<long>(e));

@@ -248,6 +248,8 @@ struct DiamondJoin {
     for (const auto& slot : a.slots) drones[slot.agent].p = formation::slot_world(a, slot, {});
     return drones;
   }
+  // The mission's start JOIN of the first three, told as the runner and dg-record tell it.
+  DiamondJoin() { meter.event(0.0, formation::SwarmEvent{0, formation::SwarmEvent::Kind::Join, {0, 1, 2}, {}}, false); }
   const formation::Assignment three = diamond(3), four = diamond(4);
   MissionMeter meter{sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50))),
                      0.2, Eigen::Vector3d(40, 0, 1)};
@@ -263,8 +265,7 @@ TEST(MissionMeter, RecoveryWaitsForTheAssignmentThatFollowsTheEvent) {
   j.meter.assignment(0.0, j.three);
   for (int k = 0; k <= 250; ++k) {  // 10 ms samples
     const double t = k / 100.0;
-    if (k == 100)
-      j.meter.event(t, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{20, 20, 1}}}, 3, 4);
+    if (k == 100) j.meter.event(t, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{20, 20, 1}}});
     if (k == 200) j.meter.assignment(t, j.four);
     // Until 2.5 s the joiner hovers far away: formed by the old count, not by the new one.
     j.meter.sample(t,
@@ -289,13 +290,32 @@ TEST(MissionMeter, AnAssignedDroneNotYetHeardFromKeepsTheSwarmUnformed) {
   std::map<int, DroneState> without_joiner = drones;
   without_joiner.erase(3);
   j.meter.assignment(0.0, j.three);
-  j.meter.event(1.0, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{1, 1, 1}}}, 3, 4);
+  j.meter.event(1.0, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{1, 1, 1}}});
   j.meter.assignment(1.0, j.four);
   for (int k = 100; k <= 250; ++k) j.meter.sample(k / 100.0, k < 200 ? without_joiner : drones, std::nullopt);
   const auto s = j.meter.summary(60);
   ASSERT_EQ(s.recovery.size(), 1u);
   ASSERT_TRUE(s.recovery[0].seconds);
   EXPECT_NEAR(*s.recovery[0].seconds, 1.0, 1e-9);
+}
+
+// A drone dg-paas takes as gone for its planner's silence still flies, and flying into it is a
+// collision; one that left on command is gone, and where its last odometry put it counts no more.
+TEST(MissionMeter, ADroneTakenAsGoneForItsSilenceIsStillMeasured) {
+  const auto rammed = [](const char* reason) {
+    DiamondJoin j;
+    j.meter.assignment(0.0, j.three);
+    formation::SwarmEvent leave{1, formation::SwarmEvent::Kind::Leave, {2}, {}};
+    leave.reason = reason;
+    j.meter.event(1.0, leave);
+    std::map<int, DroneState> drones = DiamondJoin::at_slots(j.three);
+    drones[1].p = drones[2].p + Eigen::Vector3d(0.1, 0, 0);  // 0.1 m apart, under 2 r_a
+    for (int k = 100; k <= 150; ++k) j.meter.sample(k / 100.0, drones, std::nullopt);
+    return j.meter.summary(60).collisions.agent;
+  };
+  EXPECT_GT(rammed(formation::kReasonPlannerLost), 0);
+  EXPECT_GT(rammed(formation::kReasonNeverHeard), 0);
+  EXPECT_EQ(rammed("operator"), 0);
 }
 
 // dg-run as a user meets it: a bad file is an error naming the file and the key, exit code 2.
