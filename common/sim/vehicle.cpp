@@ -171,7 +171,8 @@ VehicleState Vehicle::reference(std::int64_t t_ns) const {
     if (plan->t0_ns() > t_ns) continue;
     const double t = plan->local_time(t_ns);
     // Past its end an autopilot holds the last setpoint, at rest.
-    if (t > plan->duration()) return {plan->position(plan->duration()), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    if (t > plan->duration())
+      return {plan->position(plan->duration()), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     return {plan->position(t), plan->velocity(t), plan->acceleration(t)};
   }
   return {hover_, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};

@@ -103,7 +103,8 @@ class Vehicle {
   Vehicle(const Eigen::Vector3d& hover, std::int64_t t_ns, VehicleParams params, DisturbanceParams disturbance = {});
 
   // Latest plan (3-D, absolute t0_ns, see traj/trajectory.hpp). Before a plan's t0 the reference is
-  // the previous plan (or the hover point); past its end its end point, at rest. Throws std::invalid_argument unless the trajectory is 3-D and non-empty.
+  // the previous plan (or the hover point); past its end its end point, at rest. Throws std::invalid_argument unless
+  // the trajectory is 3-D and non-empty.
   void set_plan(traj::Trajectory plan);
   // Advances to mission time t_ns >= time_ns() (earlier: no-op). Ideal: state = reference at t_ns
   // exactly. Calling it at time_ns() again refreshes the state for a plan set since.

@@ -4,6 +4,7 @@
 
 #include "planner/agent_host.hpp"
 #include "planner/safety.hpp"
+#include "planner/terms.hpp"
 #include "support.hpp"
 #include "util/inbox.hpp"
 
@@ -51,6 +52,23 @@ TEST(AgentHost, ALeaverOnCommandIsNoObstacleButADroneTakenAsSilentStillIs) {
   EXPECT_EQ(host.others().count(7), 0u);
   host.on_trajectory(7, moving({5, 0, 1.5}, {1, 0, 0}, 0.3), at(0.35));  // in flight when its LEAVE came
   EXPECT_EQ(host.others().count(7), 0u);
+}
+
+// A silent drone's vehicle flies its last plan and then holds still at its end (an autopilot
+// holds its last setpoint): the others must expect it there, not flying on at its final velocity.
+TEST(AgentHost, ADroneTakenAsSilentIsExpectedStillAtItsLastPlansEnd) {
+  AgentHost host({0}, dg::planner::test::agent_params(), kHost);
+  Eigen::MatrixXd coeffs = Eigen::MatrixXd::Zero(dg::traj::kCoeffs, 3);
+  coeffs.row(0) = Vector3d(5, 0, 1.5).transpose();
+  coeffs.row(1) = Vector3d(1, 0, 0).transpose();  // 1 m/s along x for 1 s, still moving at its end
+  host.on_trajectory(7, dg::traj::Trajectory(at(0.0), Eigen::VectorXd::Constant(1, 1.0), coeffs), at(0.0));
+  const auto past_end = [&] {
+    const auto& plan = host.others().at(7);
+    return dg::planner::motion(plan, plan.local_time(at(3.0))).p;
+  };
+  EXPECT_NEAR(past_end().x(), 8.0, 1e-9) << "a live drone's plan runs on at its final velocity";
+  host.on_event(leave(1, 7, dg::formation::kReasonPlannerLost), at(1.5));
+  EXPECT_TRUE(past_end().isApprox(Vector3d(6, 0, 1.5), 1e-12)) << past_end().transpose();
 }
 
 TEST(AgentHost, AJoinerNotYetHeardFromIsAtRestWhereItJoinedUntilItsFirstPlan) {

@@ -61,13 +61,17 @@ TEST(Vehicle, IdealHoversWithoutAPlanThenIsThePlanAtAnyTime) {
 
   const Trajectory plan = curvy(at(0.2));
   v.set_plan(plan);
-  for (const double s : {0.5, 0.6123456789, 1.0, 2.1, 2.999999999, 3.5 /* past the end: held */}) {
+  for (const double s : {0.5, 0.6123456789, 1.0, 2.1, 2.999999999}) {
     v.advance(at(s));
     const double t = plan.local_time(at(s));
     EXPECT_EQ(v.state().p, Vector3d(plan.position(t))) << s;
     EXPECT_EQ(v.state().v, Vector3d(plan.velocity(t))) << s;
     EXPECT_EQ(v.state().a, Vector3d(plan.acceleration(t))) << s;
   }
+  v.advance(at(3.5));  // past the end: still at its end point, as an autopilot holds its last setpoint
+  EXPECT_EQ(v.state().p, Vector3d(plan.position(plan.duration())));
+  EXPECT_EQ(v.state().v, Vector3d::Zero());
+  EXPECT_EQ(v.state().a, Vector3d::Zero());
   const Vector3d held = v.state().p;
   v.advance(at(1.0));  // backwards: nothing happens
   EXPECT_EQ(v.state().p, held);
@@ -111,6 +115,17 @@ TEST(Vehicle, SecondOrderSettlesOnAHoverSetpoint) {
   EXPECT_GT((v.state().p - goal).norm(), 0.1);
   v.advance(at(3.0));
   EXPECT_LT((v.state().p - goal).norm(), 1e-3);
+  EXPECT_LT(v.state().v.norm(), 1e-2);
+}
+
+// A plan that ends in motion (its planner fell silent): the loop brings the drone back to the
+// end point and holds it there, rather than chasing the final velocity's setpoint ahead of it.
+TEST(Vehicle, SecondOrderHoldsAPlansEndPointOnceItIsOver) {
+  const Vector3d p0(0, 0, 1), vel(1, 0, 0);
+  Vehicle v(p0, at(0), second_order());
+  v.set_plan(line(at(0), p0, vel, 1.0));
+  v.advance(at(5.0));
+  EXPECT_LT((v.state().p - (p0 + vel)).norm(), 1e-3) << v.state().p.transpose();
   EXPECT_LT(v.state().v.norm(), 1e-2);
 }
 
