@@ -220,6 +220,10 @@ nlohmann::json read_metrics(const std::string& path) {
     if (!key(r, "kind", path + ", recovery").is_string()) fail(path + ", recovery", "key 'kind' must be a string");
     number_or_null(r, "seconds", path + ", recovery");
   }
+  // null unless the run's vehicles flew the last-line filter.
+  if (j.contains("safety_filter") && !j["safety_filter"].is_null())
+    for (const char* k : {"calls", "activations", "max_correction"})
+      number(j["safety_filter"], k, path + ", safety_filter");
   const auto& compute = key(j, "compute", path);
   if (!compute.is_object()) fail(path, "key 'compute' must be an object");
   for (const auto& [name, c] : compute.items())

@@ -105,6 +105,10 @@ test("a run's report shows every plot with its data", async () => {
   assert.equal(names.length, expected.length, `exactly the expected plots: ${names.join(", ")}`);
   const metrics = JSON.parse(fs.readFileSync(path.join(dir, "metrics.json"), "utf8"));
   assert.match(await opened.page.locator("h1").innerText(), metrics.success ? /success/ : /FAILED/);
+  // The run flew the default level's second-order vehicles: what their filters did is in the summary.
+  assert.ok(metrics.safety_filter, "the fixture run flies the last-line filter");
+  const filter = `${metrics.safety_filter.activations} / ${metrics.safety_filter.calls}`;
+  assert.ok((await opened.page.locator("table").first().innerText()).includes(filter), `the summary shows ${filter}`);
   // The parameters the run flew are on the page, as the run folder has them.
   const params = fs.readFileSync(path.join(dir, "params.yaml"), "utf8");
   assert.equal(await opened.page.locator("details pre").textContent(), params);

@@ -185,6 +185,15 @@ TEST(RunFolder, WrongTypeNamesTheKey) {
       << error_of(dir.string());
 }
 
+TEST(RunFolder, AFilterCountThatIsNoNumberNamesTheKey) {
+  const auto dir = write_run("bad-filter");
+  auto metrics = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
+  metrics["safety_filter"] = {{"calls", 10}, {"activations", "many"}, {"max_correction", 1.0}};
+  write(dir / "metrics.json", metrics.dump());
+  EXPECT_NE(error_of(dir.string()).find("metrics.json, safety_filter: key 'activations'"), std::string::npos)
+      << error_of(dir.string());
+}
+
 TEST(RunFolder, BadCsvLineNamesTheLine) {
   const auto dir = write_run("bad-line");
   std::ofstream(dir / "states.csv", std::ios::app) << "2.05,0,1.0,abc,1.5,0,0,0\n2.1,0,1\n";

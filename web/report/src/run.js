@@ -22,6 +22,8 @@ function summary(parent, data) {
       el("span", {}, `${fmt(m.min_obstacle_clearance)} m `, m.min_obstacle_clearance === null ? "" : ok(m.min_obstacle_clearance >= th.obstacle_clearance))],
     [`min agent distance (limit ${th.agent_distance} m)`,
       el("span", {}, `${fmt(m.min_agent_distance)} m `, m.min_agent_distance === null ? "" : ok(m.min_agent_distance >= th.agent_distance))],
+    ...(m.safety_filter ? [["last-line filter: control steps changed / all, largest change",
+      `${m.safety_filter.activations} / ${m.safety_filter.calls}, ${fmt(m.safety_filter.max_correction, 2)} m/s²`]] : []),
     ["drones", String(data.agents.length)],
     ["simulated / wall time", `${fmt(m.sim_seconds, 1)} s / ${fmt(m.wall_seconds, 1)} s`],
   ];
