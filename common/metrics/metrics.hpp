@@ -141,7 +141,6 @@ struct ScaleSample {
   double t = 0.0, r = 0.0, alpha = 1.0;
 };
 
-// Exactly the JSON the runner prints.
 // What the last-line filter did (safety::Guard), over every drone of a run.
 struct FilterSummary {
   long calls = 0;               // control steps it saw
@@ -149,6 +148,7 @@ struct FilterSummary {
   double max_correction = 0.0;  // m/s^2
 };
 
+// Exactly the JSON the runner prints.
 struct Summary {
   bool success = false;
   CollisionCounts collisions;

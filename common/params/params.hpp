@@ -15,8 +15,8 @@
 #include "guidance/guidance.hpp"
 #include "planner/agent_host.hpp"
 #include "planner/global_path.hpp"
-#include "sim/disturbance.hpp"
 #include "safety/filter.hpp"
+#include "sim/disturbance.hpp"
 #include "sim/lidar.hpp"
 #include "sim/vehicle.hpp"
 

@@ -11,6 +11,9 @@ namespace dg::planner {
 
 namespace {
 
+// s of hover a plan ends with where evaluating past its end must hold still.
+constexpr double kHoverPiece = 1.0;
+
 // The sample times of measure(): every dt from max(from, t0) for `window` seconds or to the end of
 // the plan, and the last.
 struct Samples {
@@ -122,7 +125,6 @@ traj::Trajectory brake_trajectory(const State& state, double a_max, std::int64_t
   if (!state.p.allFinite() || !state.v.allFinite() || !state.a.allFinite())
     throw std::invalid_argument("brake_trajectory: non-finite state");
   if (!(a_max > 0.0) || !std::isfinite(a_max)) throw std::invalid_argument("brake_trajectory: a_max must be positive");
-  constexpr double kHover = 1.0;  // s
   const double speed = state.v.norm(), t_stop = speed / a_max;
   const Eigen::Vector3d stop = state.p + (0.5 * t_stop) * state.v;  // v^2 / (2 a_max) along v
   const bool moving = t_stop > 1e-6;
@@ -134,17 +136,16 @@ traj::Trajectory brake_trajectory(const State& state, double a_max, std::int64_t
     coeffs.row(1) = state.v.transpose();
     coeffs.row(2) = (-0.5 * a_max / speed) * state.v.transpose();
   }
-  durations(durations.size() - 1) = kHover;
+  durations(durations.size() - 1) = kHoverPiece;
   coeffs.row(traj::kCoeffs * (durations.size() - 1)) = (moving ? stop : state.p).transpose();
   return traj::Trajectory(t0_ns, durations, coeffs);
 }
 
 traj::Trajectory held_at_end(const traj::Trajectory& plan) {
   if (plan.empty() || plan.dim() != 3) throw std::invalid_argument("held_at_end: expected a 3-D plan");
-  constexpr double kHover = 1.0;  // s, as brake_trajectory's
   const int n = plan.pieces();
   Eigen::VectorXd durations(n + 1);
-  durations << plan.durations(), kHover;
+  durations << plan.durations(), kHoverPiece;
   Eigen::MatrixXd coeffs = Eigen::MatrixXd::Zero(traj::kCoeffs * (n + 1), 3);
   coeffs.topRows(traj::kCoeffs * n) = plan.coeffs();
   coeffs.row(traj::kCoeffs * n) = plan.position(plan.duration()).transpose();

@@ -51,15 +51,19 @@ struct Drone {
   sim::Vehicle vehicle;
   sim::Lidar lidar;
   std::uint64_t late_state;  // RunOptions::late_replans' stream
-  // Between its plans and its vehicle (RunOptions::safety_filter); on the heap, where the vehicle's
-  // control loop finds it however the map moves this Drone.
-  std::unique_ptr<safety::Guard> guard;
+  // Between its plans and its vehicle (RunOptions::safety_filter): the mission's guards_'s.
+  safety::Guard* guard = nullptr;
   // Whether this cycle's replan is missed: true with probability p (splitmix64's next output).
   bool late(double p) {
     late_state += 0x9E3779B97F4A7C15ull;
     return p > 0.0 && static_cast<double>(util::splitmix64(late_state) >> 11) * 0x1.0p-53 < p;
   }
 };
+
+std::optional<safety::GuardSet> guards_for(const std::optional<safety::FilterParams>& filter) {
+  if (!filter) return std::nullopt;
+  return safety::GuardSet(*filter);
+}
 
 class Mission {
  public:
@@ -75,7 +79,8 @@ class Mission {
         flight_(sim::flight(params_.vehicle, params_.level(options.disturbance.value_or(sc.disturbance)),
                             options.vehicle, options.accel_noise)),
         r_plan_(params_.planning_radius(sc.agents.radius, options.disturbance.value_or(sc.disturbance))),
-        filter_(options.safety_filter ? params_.guard(flight_, sc.agents.radius, sc.agents.a_max) : std::nullopt),
+        guards_(guards_for(options.safety_filter ? params_.guard(flight_, sc.agents.radius, sc.agents.a_max)
+                                                 : std::nullopt)),
         paas_(sc.shape, sc.formation_params(r_plan_), params_.paas_liveness),
         guidance_(guidance_params()),
         mapper_(map::MapperParams{sc.world.bounds(), params_.map_resolution, params_.map_max_range}),
@@ -123,9 +128,8 @@ class Mission {
 
     metrics::Summary s = meter_.summary(sc_.time_limit);
     s.compute = compute_.stats();
-    if (filter_) {
-      safety::FilterStats f = filter_stats_;
-      for (const auto& [id, d] : drones_) f.add(d.guard->stats());
+    if (guards_) {
+      const safety::FilterStats f = guards_->stats();
       s.safety_filter = metrics::FilterSummary{f.calls, f.activations, f.max_correction};
     }
     s.sim_seconds = to_s(now_);
@@ -173,7 +177,10 @@ class Mission {
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
       const int id = e.agents[i];
       if (e.kind == formation::SwarmEvent::Kind::Leave) {
-        if (!formation::inferred_leave(e)) leave(id);  // else it flies on, unheard
+        if (!formation::inferred_leave(e)) {  // else it flies on, unheard
+          drones_.erase(id);
+          if (guards_) guards_->remove(id);
+        }
         continue;
       }
       sim::LidarParams lidar = params_.lidar;
@@ -181,9 +188,9 @@ class Mission {
       auto [it, fresh] =
           drones_.emplace(id, Drone{id, sim::make_vehicle(flight_, seed_, id, e.positions[i], now_), sim::Lidar(lidar),
                                     util::stream_seed(seed_, id, util::kLateStream), nullptr});
-      if (fresh && filter_) {
-        it->second.guard = std::make_unique<safety::Guard>(*filter_);
-        it->second.vehicle.set_guard(it->second.guard.get());
+      if (fresh && guards_) {
+        it->second.guard = &guards_->add(id);
+        it->second.vehicle.set_guard(it->second.guard);
       }
     }
     host_.on_event(e, now_);
@@ -191,25 +198,15 @@ class Mission {
     return true;
   }
 
-  void leave(int id) {
-    const auto it = drones_.find(id);
-    if (it == drones_.end()) return;
-    if (it->second.guard) filter_stats_.add(it->second.guard->stats());
-    drones_.erase(it);
-    for (auto& [other, d] : drones_)
-      if (d.guard) d.guard->forget(id);
-  }
-
-  // Every guard hears the odometry of the neighbours within its reach, as a drone would over the
-  // link: their estimates, measured the level's delay ago.
+  // Every guard hears the others' odometry, as a drone would over the link: their estimates,
+  // measured the level's delay ago.
   void feed_guards(std::int64_t now) {
-    if (!filter_) return;
-    std::vector<std::pair<int, sim::VehicleState>> odometry;
-    for (const auto& [id, d] : drones_) odometry.emplace_back(id, d.vehicle.estimate());
+    if (!guards_) return;
     const std::int64_t stamp = now - to_ns(flight_.disturbance.delay);
-    for (auto& [id, d] : drones_)
-      for (const auto& [other, x] : odometry)
-        if (other != id) d.guard->on_neighbour(other, {x.p, x.v}, stamp);
+    for (const auto& [id, d] : drones_) {
+      const sim::VehicleState x = d.vehicle.estimate();
+      guards_->on_odometry(id, {x.p, x.v}, stamp);
+    }
   }
 
   // As dg-paas: the slots placed on the DVS where it is now, or on the swarm before there is one.
@@ -426,10 +423,9 @@ class Mission {
   const params::Params params_;
   const std::int64_t scan_period_, plan_period_, guide_period_, map_period_;  // ns
   std::uint64_t seed_;
-  const sim::Flight flight_;                          // every drone's, seeded per drone
-  const double r_plan_;                               // m, every planner's r_a; the meter's is the drone's
-  const std::optional<safety::FilterParams> filter_;  // none: no guard flies
-  safety::FilterStats filter_stats_;                  // of the drones gone
+  const sim::Flight flight_;                // every drone's, seeded per drone
+  const double r_plan_;                     // m, every planner's r_a; the meter's is the drone's
+  std::optional<safety::GuardSet> guards_;  // none: no guard flies
   formation::PaasHost paas_;
   std::uint64_t liveness_events_ = 0;
   guidance::Guidance guidance_;

@@ -151,4 +151,29 @@ Eigen::Vector3d Guard::operator()(const Mover& self, const Eigen::Vector3d& comm
   return f.a;
 }
 
+Guard& GuardSet::add(int id) {
+  auto& guard = guards_[id];
+  if (!guard) guard = std::make_unique<Guard>(params_);
+  return *guard;
+}
+
+void GuardSet::remove(int id) {
+  if (const auto it = guards_.find(id); it != guards_.end()) {
+    gone_.add(it->second->stats());
+    guards_.erase(it);
+  }
+  for (auto& [other, guard] : guards_) guard->forget(id);
+}
+
+void GuardSet::on_odometry(int id, const Mover& estimate, std::int64_t stamp_ns) {
+  for (auto& [other, guard] : guards_)
+    if (other != id) guard->on_neighbour(id, estimate, stamp_ns);
+}
+
+FilterStats GuardSet::stats() const {
+  FilterStats s = gone_;
+  for (const auto& [id, guard] : guards_) s.add(guard->stats());
+  return s;
+}
+
 }  // namespace dg::safety

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -101,6 +102,25 @@ class Guard {
   std::vector<Eigen::Vector3d> scan_;
   std::vector<Mover> now_;  // scratch
   FilterStats stats_;
+};
+
+// The guards of the drones one process flies (the runner's, or a dg-sim's): each hears every other
+// drone's odometry, a drone gone on command is forgotten by all, and what they did adds up over the
+// drones gone too. A guard stays where it is while its drone flies: its vehicle holds a pointer.
+class GuardSet {
+ public:
+  explicit GuardSet(FilterParams params) : params_(params) {}
+
+  Guard& add(int id);   // id's guard, new if it had none
+  void remove(int id);  // id is gone on command: its guard goes, every other forgets it
+  // Every guard but id's hears id's estimate of stamp_ns.
+  void on_odometry(int id, const Mover& estimate, std::int64_t stamp_ns);
+  FilterStats stats() const;  // over every drone flown, the gone ones included
+
+ private:
+  FilterParams params_;
+  std::map<int, std::unique_ptr<Guard>> guards_;
+  FilterStats gone_;
 };
 
 }  // namespace dg::safety

@@ -138,10 +138,7 @@ VehicleState Vehicle::estimate() const {
     }
   }
   const LocalisationParams& l = disturbance_.localisation;
-  if (drift_) {
-    e.p += drift_->value(t);
-    e.v += drift_->rate(t);
-  }
+  add_drift(e.p, e.v, t);
   if (l.position_noise > 0.0) e.p += l.position_noise * counter_normals(position_noise_seed_, std::uint64_t(t));
   if (l.velocity_noise > 0.0) e.v += l.velocity_noise * counter_normals(velocity_noise_seed_, std::uint64_t(t));
   return e;
@@ -181,10 +178,7 @@ VehicleState Vehicle::reference(std::int64_t t_ns) const {
 Eigen::Vector3d Vehicle::command(const Eigen::Vector3d& p, const Eigen::Vector3d& v, std::int64_t t_ns) const {
   const VehicleState r = reference(t_ns - lag_ns_);
   Eigen::Vector3d p_est = p, v_est = v;
-  if (drift_) {
-    p_est += drift_->value(t_ns);
-    v_est += drift_->rate(t_ns);
-  }
+  add_drift(p_est, v_est, t_ns);
   const double w = params_.omega;
   return r.a + w * w * (r.p - p_est) + 2.0 * params_.zeta * w * (r.v - v_est);
 }
@@ -216,13 +210,16 @@ void Vehicle::draw_noise() {
   noise_ = w;
 }
 
+void Vehicle::add_drift(Eigen::Vector3d& p, Eigen::Vector3d& v, std::int64_t t_ns) const {
+  if (!drift_) return;
+  p += drift_->value(t_ns);
+  v += drift_->rate(t_ns);
+}
+
 void Vehicle::guard_step() {
   if (!guard_) return;
   VehicleState own = x_;
-  if (drift_) {
-    own.p += drift_->value(x_ns_);
-    own.v += drift_->rate(x_ns_);
-  }
+  add_drift(own.p, own.v, x_ns_);
   const Eigen::Vector3d commanded = command(x_.p, x_.v, x_ns_);
   correction_ = (*guard_)({own.p, own.v}, commanded, x_ns_) - commanded;
 }

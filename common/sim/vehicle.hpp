@@ -25,7 +25,6 @@
 
 #include <cstdint>
 #include <deque>
-#include <functional>
 #include <optional>
 #include <random>
 #include <string>
@@ -103,8 +102,8 @@ class Vehicle {
   Vehicle(const Eigen::Vector3d& hover, std::int64_t t_ns, VehicleParams params, DisturbanceParams disturbance = {});
 
   // Latest plan (3-D, absolute t0_ns, see traj/trajectory.hpp). Before a plan's t0 the reference is
-  // the previous plan (or the hover point); past its end its end point, at rest. Throws std::invalid_argument unless
-  // the trajectory is 3-D and non-empty.
+  // the previous plan (or the hover point); past its end its end point, at rest. Throws
+  // std::invalid_argument unless the trajectory is 3-D and non-empty.
   void set_plan(traj::Trajectory plan);
   // Advances to mission time t_ns >= time_ns() (earlier: no-op). Ideal: state = reference at t_ns
   // exactly. Calling it at time_ns() again refreshes the state for a plan set since.
@@ -137,6 +136,8 @@ class Vehicle {
   std::int64_t next_grid_ns(std::int64_t t_ns) const;
   void draw_noise();
   void guard_step();  // the guard's correction for the step from x_ns_
+  // A true p, v at t_ns as the autopilot believes them: off by the localisation drift.
+  void add_drift(Eigen::Vector3d& p, Eigen::Vector3d& v, std::int64_t t_ns) const;
   void drop_finished_plans();
   void remember();  // the true state now, for the delayed estimate
 

@@ -27,7 +27,7 @@ struct Drone {
   sim::Vehicle vehicle;  // flies the latest trajectory
   sim::Lidar lidar;
   std::int64_t next_scan_ns = 0;
-  std::unique_ptr<safety::Guard> guard;  // where the vehicle finds it however the map moves this Drone
+  safety::Guard* guard = nullptr;  // guards' own, between its plans and its vehicle
 };
 
 // A drone's own writers: odometry, truth and scans travel in its partition (dds::TopicInfo::per_drone).
@@ -82,7 +82,8 @@ int run(const Options& options) {
   dds::Participant node(dds::NodeOptions("dg-sim", msg::SENDER_SIM));
   std::mutex mutex;
   std::map<int, Drone> drones;
-  safety::FilterStats filtered;  // of the drones gone
+  std::optional<safety::GuardSet> guards;  // none: the vehicles fly the plans unfiltered
+  if (options.filter) guards.emplace(*options.filter);
 
   std::map<int, Outputs> outputs;  // main loop only: DDS entities are not made in a callback
   const std::set<int> ours(options.ids.begin(), options.ids.end());
@@ -92,15 +93,11 @@ int run(const Options& options) {
     std::lock_guard<std::mutex> lock(mutex);
     for (std::size_t i = 0; i < m.agents().size(); ++i) {
       const int id = m.agents()[i];
-      if (m.kind() == msg::LEAVE)
-        for (auto& [other, d] : drones)
-          if (d.guard) d.guard->forget(id);
-      if (!ours.empty() && !ours.count(id)) continue;
+      const bool our = ours.empty() || ours.count(id);
       if (m.kind() == msg::LEAVE) {
-        if (const auto it = drones.find(id); it != drones.end() && it->second.guard)
-          filtered.add(it->second.guard->stats());
-        drones.erase(id);
-      } else if (!drones.count(id)) {
+        if (our) drones.erase(id);
+        if (guards) guards->remove(id);
+      } else if (our && !drones.count(id)) {
         // Independent noise per drone, seeded as in dg-run: the same whatever the join order. The
         // shared gust is a function of mission time: the same in every dg-sim of a run.
         sim::LidarParams lidar = options.lidar;
@@ -110,9 +107,9 @@ int run(const Options& options) {
                                                            msgs::from_vec3(m.positions()[i]), node.clock().now_ns()),
                                          sim::Lidar(lidar), 0, nullptr})
                       .first->second;
-        if (options.filter) {
-          d.guard = std::make_unique<safety::Guard>(*options.filter);
-          d.vehicle.set_guard(d.guard.get());
+        if (guards) {
+          d.guard = &guards->add(id);
+          d.vehicle.set_guard(d.guard);
         }
       }
     }
@@ -137,7 +134,7 @@ int run(const Options& options) {
   std::mutex heard_mutex;
   std::vector<std::tuple<int, safety::Mover, std::int64_t>> heard;
   std::unique_ptr<dds::Reader<msg::Odometry>> neighbours;
-  if (options.filter)
+  if (guards)
     neighbours = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) {
       std::lock_guard<std::mutex> lock(heard_mutex);
       heard.emplace_back(m.agent(), safety::Mover{msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())},
@@ -166,9 +163,7 @@ int run(const Options& options) {
       news.swap(heard);
     }
     std::lock_guard<std::mutex> lock(mutex);
-    for (const auto& [other, m, stamp] : news)
-      for (auto& [id, d] : drones)
-        if (id != other && d.guard) d.guard->on_neighbour(other, m, stamp);
+    for (const auto& [id, m, stamp] : news) guards->on_odometry(id, m, stamp);
     const std::int64_t now = node.clock().now_ns();
     for (auto& [id, drone] : drones) {
       const auto out = outputs.find(id);
@@ -186,11 +181,11 @@ int run(const Options& options) {
       out->second.scan->write(cloud);
     }
   }
-  for (const auto& [id, d] : drones)
-    if (d.guard) filtered.add(d.guard->stats());
-  if (options.filter)
-    spdlog::info("safety filter: {} of {} control steps changed, by up to {:.2f} m/s^2", filtered.activations,
-                 filtered.calls, filtered.max_correction);
+  if (guards) {
+    const safety::FilterStats f = guards->stats();
+    spdlog::info("safety filter: {} of {} control steps changed, by up to {:.2f} m/s^2", f.activations, f.calls,
+                 f.max_correction);
+  }
   spdlog::info("events: {} applied, {} dropped; trajectories: {} accepted, {} dropped", events->accepted(),
                events->dropped(), plans->accepted(), plans->dropped());
   spdlog::info(

@@ -52,6 +52,25 @@ double head_on(bool filtered, const Vector3d& bias) {
   return least;
 }
 
+// The guards of one process: each hears the others' odometry but not its own drone's, a drone gone
+// on command is avoided no more, and what the gone drone's guard did still counts.
+TEST(GuardSet, EachHearsTheOthersAndTheGoneStillCount) {
+  dg::safety::GuardSet guards(params());
+  dg::safety::Guard& a = guards.add(1);
+  guards.add(2);
+  const Mover self{{0, 0, 2}, {0, 0, 0}};
+  guards.on_odometry(1, self, 0);  // its own: not a threat to itself
+  EXPECT_EQ(a(self, Vector3d::Zero(), 0), Vector3d::Zero());
+  guards.on_odometry(2, {{0.3, 0, 2}, {0, 0, 0}}, 0);  // within D of drone 1
+  EXPECT_LT(a(self, Vector3d::Zero(), 0).x(), 0.0);
+  guards.remove(2);
+  EXPECT_EQ(a(self, Vector3d::Zero(), 0), Vector3d::Zero());
+  EXPECT_EQ(&guards.add(1), &a) << "a drone flying keeps its guard";
+  guards.remove(1);
+  EXPECT_EQ(guards.stats().calls, 3);
+  EXPECT_EQ(guards.stats().activations, 1);
+}
+
 }  // namespace
 
 TEST(SafetyFilter, KeepsTwoDronesFlyingHeadOnWithLatePlansApart) {
