@@ -19,13 +19,13 @@ constexpr long kRecordEvery = 5;  // samples: states and DVS at 20 Hz
 constexpr long kScaleEvery = 10;  // samples: the summary's r(t), alpha(t) at 10 Hz
 }  // namespace
 
-MissionMeter::MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, Recording* recording)
-    : recorder_(std::move(world), r_agent), flight_(goal), recording_(recording), goal_(std::move(goal)) {}
+MissionMeter::MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, MeterSink* sink)
+    : recorder_(std::move(world), r_agent), flight_(goal), sink_(sink), goal_(std::move(goal)) {}
 
 void MissionMeter::assignment(double t, const formation::Assignment& a) {
   assignment_ = a;
   awaiting_assignment_ = false;
-  if (recording_) recording_->assignment(t, a);
+  if (sink_) sink_->assignment(t, a);
 }
 
 void MissionMeter::event(double t, const formation::SwarmEvent& e, bool starts_recovery) {
@@ -45,7 +45,7 @@ void MissionMeter::event(double t, const formation::SwarmEvent& e, bool starts_r
     recovery_.event(t, join ? "join" : "leave", n_before, static_cast<int>(members_.size()));
     awaiting_assignment_ = true;
   }
-  if (recording_) recording_->event(t, e);
+  if (sink_) sink_->event(t, e);
 }
 
 double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
@@ -83,12 +83,12 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
   }
   at_goal_ = whole && (centroid - goal_).norm() <= metrics::kGoalTolerance;
   if (dvs && samples_ % kScaleEvery == 0) scale_.push_back({t, dvs->r, dvs->alpha});
-  if (recording_) {
-    recording_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());
+  if (sink_) {
+    sink_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());
     if (samples_ % kRecordEvery == 0) {
       for (const auto& [id, d] : drones)
-        if (flying_.count(id)) recording_->state(t, id, d.p, d.v);
-      if (dvs) recording_->dvs(t, *dvs);
+        if (flying_.count(id)) sink_->state(t, id, d.p, d.v);
+      if (dvs) sink_->dvs(t, *dvs);
     }
   }
   ++samples_;

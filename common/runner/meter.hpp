@@ -1,7 +1,7 @@
 #pragma once
 // The measurements of design.md §7 over one mission, whatever flies it: the in-process runner feeds
 // its simulated states, dg-record the odometry it hears over DDS. Either way the same summary comes
-// out (the JSON of dg-run), and with a Recording the same run folder.
+// out (the JSON of dg-run), and with a Recording the same run folder (or with dg-viz's sink, a live view).
 //
 // Feed, in time order: the assignments and the events as they happen, and a sample every 10 ms
 // (metrics::kMaxSamplePeriod) with every flying drone's state and the DVS at that time.
@@ -19,7 +19,7 @@
 #include "formation/dvs.hpp"
 #include "formation/paas.hpp"
 #include "metrics/metrics.hpp"
-#include "runner/recording.hpp"
+#include "runner/meter_sink.hpp"
 #include "sim/world.hpp"
 
 namespace dg::runner {
@@ -42,8 +42,8 @@ std::map<int, DroneState> states_at(const std::map<int, StampedState>& heard, st
 
 class MissionMeter {
  public:
-  // recording may be null; it must outlive the meter.
-  MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, Recording* recording = nullptr);
+  // sink may be null; it must outlive the meter.
+  MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, MeterSink* sink = nullptr);
 
   void assignment(double t, const formation::Assignment& assignment);
   // starts_recovery: false for the mission's start JOIN, which is no join into a formation. The
@@ -72,7 +72,7 @@ class MissionMeter {
   metrics::RecoveryTimer recovery_;
   std::optional<formation::Assignment> assignment_;
   std::vector<metrics::ScaleSample> scale_;
-  Recording* recording_;
+  MeterSink* sink_;
   Eigen::Vector3d goal_;
   double e_dist_ = 0.0;
   bool at_goal_ = false;

@@ -48,18 +48,22 @@ void Recording::params(const params::Params& params) {
     throw std::runtime_error(dir_ + "/params.yaml: cannot write the parameters");
 }
 
-void Recording::world(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius) {
+nlohmann::json world_json(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius) {
   nlohmann::json boxes = nlohmann::json::array(), cylinders = nlohmann::json::array();
   for (const auto& b : world.boxes()) boxes.push_back({{"min", vec(b.min)}, {"max", vec(b.max)}});
   for (const auto& c : world.cylinders())
     cylinders.push_back({{"center", {c.center.x(), c.center.y()}}, {"radius", c.radius}, {"z", {c.z0, c.z1}}});
-  const nlohmann::json out = {{"bounds", {{"min", vec(world.bounds().min())}, {"max", vec(world.bounds().max())}}},
-                              {"boxes", boxes},
-                              {"cylinders", cylinders},
-                              {"goal", vec(goal)},
-                              {"agent_radius", agent_radius}};
+  return {{"bounds", {{"min", vec(world.bounds().min())}, {"max", vec(world.bounds().max())}}},
+          {"boxes", boxes},
+          {"cylinders", cylinders},
+          {"goal", vec(goal)},
+          {"agent_radius", agent_radius}};
+}
+
+void Recording::world(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius) {
   std::ofstream file(dir_ + "/world.json");
-  if (!(file << out.dump(1) << '\n')) throw std::runtime_error(dir_ + "/world.json: cannot write");
+  if (!(file << world_json(world, goal, agent_radius).dump(1) << '\n'))
+    throw std::runtime_error(dir_ + "/world.json: cannot write");
 }
 
 void Recording::state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {

@@ -19,15 +19,21 @@
 #include <fstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "params/params.hpp"
 #include "formation/paas.hpp"
 #include "map/occupancy_map.hpp"
 #include "metrics/metrics.hpp"
+#include "runner/meter_sink.hpp"
 #include "sim/world.hpp"
 
 namespace dg::runner {
 
-class Recording {
+// world.json: the obstacles as flown, the mission box, the goal and r_a.
+nlohmann::json world_json(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius);
+
+class Recording : public MeterSink {
  public:
   // Creates `dir` (and parents). Throws std::runtime_error naming the path when it cannot.
   explicit Recording(const std::string& dir);
@@ -35,11 +41,11 @@ class Recording {
   // What the report draws and measures against; written at once, whole.
   void world(const sim::World& world, const Eigen::Vector3d& goal, double agent_radius);
   void params(const params::Params& params);  // written at once, whole
-  void state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d& v);
-  void dvs(double t, const formation::Dvs& dvs);
-  void safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance);
-  void event(double t, const formation::SwarmEvent& event);
-  void assignment(double t, const formation::Assignment& assignment);
+  void state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d& v) override;
+  void dvs(double t, const formation::Dvs& dvs) override;
+  void safety(double t, double e_dist, double min_agent_distance, double min_obstacle_clearance) override;
+  void event(double t, const formation::SwarmEvent& event) override;
+  void assignment(double t, const formation::Assignment& assignment) override;
   void map(double t, const map::OccupancyMap& m);
   void summary(const metrics::Summary& summary);  // flushes every stream
 
