@@ -48,13 +48,15 @@ bool contains_script_end(std::string text) {
 
 }  // namespace
 
-std::string html_page(const nlohmann::json& data, const std::string& bundle) {
+std::string html_page(const nlohmann::json& data, const std::string& bundle, const std::string& connect_src) {
   if (contains_script_end(bundle)) throw std::runtime_error("the viewer bundle contains '</script': cannot inline it");
   const std::string title = escape_html(data.value("title", std::string("deformguide report")));
   return "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
          "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; script-src 'unsafe-inline'; "
-         "style-src 'unsafe-inline'; img-src data: blob:\">\n"
+         "style-src 'unsafe-inline'; img-src data: blob:" +
+         (connect_src.empty() ? "" : "; connect-src " + connect_src) +
+         "\">\n"
          "<title>" +
          title +
          "</title>\n</head>\n<body>\n<div id=\"app\"></div>\n"

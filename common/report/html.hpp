@@ -8,7 +8,9 @@
 
 namespace dg::report {
 
-// data["title"] is the page title. std::runtime_error if the bundle could end its own script tag.
-std::string html_page(const nlohmann::json& data, const std::string& bundle);
+// data["title"] is the page title. connect_src: where the page may connect (CSP connect-src), e.g.
+// "'self'" for dg-viz's live page and its WebSocket; empty: nowhere. std::runtime_error if the
+// bundle could end its own script tag.
+std::string html_page(const nlohmann::json& data, const std::string& bundle, const std::string& connect_src = {});
 
 }  // namespace dg::report

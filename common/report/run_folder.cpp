@@ -132,7 +132,10 @@ std::vector<Event> read_events(const std::string& path) {
   for_each_jsonl(path, [&](const nlohmann::json& j, const std::string& where) {
     Event e;
     e.t = number(j, "t", where);
-    e.id = static_cast<int>(number(j, "id", where));
+    // Event ids are 64-bit (util::unique_event_id): a double would round them.
+    const auto& id = key(j, "id", where);
+    if (!id.is_number_unsigned()) fail(where, "key 'id' must be a non-negative integer");
+    e.id = id.get<std::uint64_t>();
     const auto& kind = key(j, "kind", where);
     if (kind != "join" && kind != "leave") fail(where, "key 'kind' must be \"join\" or \"leave\"");
     e.kind = kind.get<std::string>();
@@ -176,33 +179,6 @@ std::vector<MapRecord> read_maps(const std::string& path) {
   return out;
 }
 
-World read_world(const std::string& path) {
-  const auto j = parse_json(read_file(path), path);
-  World w;
-  const auto& bounds = key(j, "bounds", path);
-  w.bounds_min = vec3(bounds, "min", path + ", bounds");
-  w.bounds_max = vec3(bounds, "max", path + ", bounds");
-  for (const auto* list : {"boxes", "cylinders"})
-    if (!key(j, list, path).is_array()) fail(path, std::string("key '") + list + "' must be an array");
-  for (const auto& b : j["boxes"])
-    w.boxes.push_back({vec3(b, "min", path + ", boxes"), vec3(b, "max", path + ", boxes")});
-  for (const auto& c : j["cylinders"]) {
-    const std::string where = path + ", cylinders";
-    const auto& center = key(c, "center", where);
-    const auto& z = key(c, "z", where);
-    if (!center.is_array() || center.size() != 2 || !center[0].is_number() || !center[1].is_number())
-      fail(where, "key 'center' must be [x, y]");
-    if (!z.is_array() || z.size() != 2 || !z[0].is_number() || !z[1].is_number())
-      fail(where, "key 'z' must be [z0, z1]");
-    w.cylinders.push_back({center[0].get<double>(), center[1].get<double>(), number(c, "radius", where),
-                           z[0].get<double>(), z[1].get<double>()});
-  }
-  w.goal = vec3(j, "goal", path);
-  w.agent_radius = number(j, "agent_radius", path);
-  if (!(w.agent_radius > 0)) fail(path, "key 'agent_radius' must be > 0");
-  return w;
-}
-
 // The keys the report and the export read, so that a wrong file fails here and not in the browser.
 nlohmann::json read_metrics(const std::string& path) {
   auto j = parse_json(read_file(path), path);
@@ -231,7 +207,35 @@ nlohmann::json read_metrics(const std::string& path) {
   return j;
 }
 
+World read_world(const std::string& path) { return parse_world(parse_json(read_file(path), path), path); }
+
 }  // namespace
+
+World parse_world(const nlohmann::json& j, const std::string& path) {
+  World w;
+  const auto& bounds = key(j, "bounds", path);
+  w.bounds_min = vec3(bounds, "min", path + ", bounds");
+  w.bounds_max = vec3(bounds, "max", path + ", bounds");
+  for (const auto* list : {"boxes", "cylinders"})
+    if (!key(j, list, path).is_array()) fail(path, std::string("key '") + list + "' must be an array");
+  for (const auto& b : j["boxes"])
+    w.boxes.push_back({vec3(b, "min", path + ", boxes"), vec3(b, "max", path + ", boxes")});
+  for (const auto& c : j["cylinders"]) {
+    const std::string where = path + ", cylinders";
+    const auto& center = key(c, "center", where);
+    const auto& z = key(c, "z", where);
+    if (!center.is_array() || center.size() != 2 || !center[0].is_number() || !center[1].is_number())
+      fail(where, "key 'center' must be [x, y]");
+    if (!z.is_array() || z.size() != 2 || !z[0].is_number() || !z[1].is_number())
+      fail(where, "key 'z' must be [z0, z1]");
+    w.cylinders.push_back({center[0].get<double>(), center[1].get<double>(), number(c, "radius", where),
+                           z[0].get<double>(), z[1].get<double>()});
+  }
+  w.goal = vec3(j, "goal", path);
+  w.agent_radius = number(j, "agent_radius", path);
+  if (!(w.agent_radius > 0)) fail(path, "key 'agent_radius' must be > 0");
+  return w;
+}
 
 const std::vector<double>& Series::column(const std::string& name) const {
   for (std::size_t i = 0; i < columns.size(); ++i)

@@ -3,6 +3,7 @@
 // is missing or malformed is an InputError naming the file, the line or key, and the reason, so a
 // half-written or hand-edited folder gives one clear message instead of a wrong report.
 #include <array>
+#include <cstdint>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -50,7 +51,7 @@ struct Series {
 
 struct Event {
   double t = 0.0;
-  int id = 0;
+  std::uint64_t id = 0;
   std::string kind;  // join | leave
   std::vector<int> agents;
   std::vector<Vec3> positions;
@@ -84,6 +85,9 @@ struct Run {
 
 // Throws InputError.
 Run read_run(const std::string& dir);
+
+// world.json's content (runner::world_json); InputError naming `where` and the key otherwise.
+World parse_world(const nlohmann::json& j, const std::string& where);
 
 // Read whole, or InputError "PATH: cannot read" (what names a missing file in a run folder).
 std::string read_file(const std::string& path);

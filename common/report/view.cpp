@@ -52,6 +52,9 @@ nlohmann::json map_json(const Run& run) {
   return {{"t", m.t}, {"resolution", m.resolution}, {"cells", cells}};
 }
 
+// design.md §7: a collision is a centre closer than r_a to an obstacle, or 2 r_a to another agent.
+nlohmann::json thresholds(double r) { return {{"obstacle_clearance", r}, {"agent_distance", 2 * r}}; }
+
 nlohmann::json tracks_json(const std::map<int, Track>& agents) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& [id, track] : agents) {
@@ -116,14 +119,18 @@ nlohmann::json run_view(const Run& run, const std::string& title) {
           {"metrics", run.metrics},
           {"world", world_json(run.world)},
           {"map", map_json(run)},
-          // design.md §7: a collision is a centre closer than r_a to an obstacle, or 2 r_a to another agent.
-          {"thresholds", {{"obstacle_clearance", r}, {"agent_distance", 2 * r}}},
+          {"thresholds", thresholds(r)},
           {"agents", tracks_json(run.agents)},
           {"dvs", dvs_json(run.dvs)},
           {"safety", safety_json(run.safety)},
           {"events", events},
           {"assignments", assignments},
           {"params", run.params}};
+}
+
+nlohmann::json live_view(const World& world, const std::string& title) {
+  const double r = world.agent_radius;
+  return {{"kind", "live"}, {"title", title}, {"world", world_json(world)}, {"thresholds", thresholds(r)}};
 }
 
 namespace {

@@ -14,6 +14,9 @@ namespace dg::report {
 // points keeping each bucket's worst value (max e_dist, min distances), so no dip disappears.
 nlohmann::json run_view(const Run& run, const std::string& title);
 
+// {"kind": "live", title, world, thresholds}: dg-viz's page, which gets the rest from its WebSocket.
+nlohmann::json live_view(const World& world, const std::string& title);
+
 // {"kind": "bench", "bench": "gap" | "paas" | "latency", title, rows} from the JSON of dg-bench gap,
 // dg-bench paas or dg-latency, told apart by their keys. InputError naming the file otherwise.
 nlohmann::json bench_view(const std::string& path);
