@@ -24,7 +24,7 @@ install(FILES docs/deploy.md docs/cli.md DESTINATION ${CMAKE_INSTALL_DATADIR}/do
 install(TARGETS dg-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT agent)
 install(FILES deploy/systemd/dg-agent@.service DESTINATION ${dg_units} COMPONENT agent)
 
-install(TARGETS dg-mapper dg-paas dg-guidance dg-record dg-report
+install(TARGETS dg-mapper dg-paas dg-guidance dg-record dg-report dg-viz
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ground)
 install(FILES deploy/systemd/dg-mapper.service deploy/systemd/dg-paas.service deploy/systemd/dg-guidance.service
   deploy/systemd/dg-record.service deploy/systemd/dg-discovery.service DESTINATION ${dg_units} COMPONENT ground)

@@ -39,6 +39,11 @@ std::optional<double> SwarmIntake::mission_time(std::int64_t ns) const {
   return static_cast<double>(ns - *t0_ns_) / 1e9;
 }
 
+std::map<int, DroneState> SwarmIntake::states(std::int64_t now_ns) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return states_at(drones_, now_ns);
+}
+
 std::int64_t SwarmIntake::samples() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return tick_;

@@ -35,6 +35,8 @@ class SwarmIntake {
   // early when the process is told to stop (a starved machine's backlog still ends). Returns the
   // mission time of the last sample, nullopt before the first JOIN.
   std::optional<double> advance(std::int64_t now_ns, const std::function<void(double t)>& after_sample = {});
+  // Every drone heard, where it is at now_ns (carried along its velocity, runner::states_at).
+  std::map<int, DroneState> states(std::int64_t now_ns) const;
   // Mission seconds of a time on the mission clock; nullopt before the first JOIN.
   std::optional<double> mission_time(std::int64_t ns) const;
   // Samples fed so far (10 ms each).

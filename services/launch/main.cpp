@@ -36,6 +36,7 @@ struct Options {
   std::optional<int> domain;
   std::string params_file;
   std::optional<sim::Level> disturbance;
+  std::optional<int> viz_port;
   util::ProcessOptions process;
 };
 
@@ -90,6 +91,7 @@ int run(const Options& o) {
   po.agents_per_host = o.agents_per_host;
   po.time_scale = o.time_scale;
   po.disturbance = o.disturbance;
+  po.viz_port = o.viz_port;
   if (o.domain) {
     po.domain = *o.domain;
   } else if (const char* d = std::getenv("DG_DOMAIN"); d && *d) {
@@ -129,6 +131,9 @@ int run(const Options& o) {
     spdlog::error("{}: cannot write the parameters", plan.params_file);
     return 2;
   }
+  if (o.viz_port)
+    spdlog::info("live view: open http://127.0.0.1:{}/ (or ws://127.0.0.1:{}/ in Foxglove){}", *o.viz_port, *o.viz_port,
+                 plan.link == "none" ? "" : ", inside the ground-station namespace");
   return launch::fly(plan);
 }
 
@@ -174,6 +179,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--domain", o.domain, "DDS domain (default: $DG_DOMAIN, else a free one in 1..99)")
       ->check(CLI::Range(0, 232));
+  app.add_option("--viz", o.viz_port,
+                 "also run dg-viz on 127.0.0.1:PORT: the mission live in a browser or Foxglove (docs/viz.md)")
+      ->expected(0, 1)
+      ->default_str("8765")
+      ->check(CLI::Range(1, 65535));
   util::add_params_option(app, o.params_file);
   params::add_disturbance_option(app, o.disturbance,
                                  std::string("the scenario's disturbance: key, else ") +

@@ -119,6 +119,13 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   ProcessSpec record = service("dg-record", "dg-record", {"--out", o.out, "--scenario", file});
   record.stops_first = true;
   add(record);
+  if (o.viz_port) {
+    ProcessSpec viz = service(
+        "dg-viz", "dg-viz",
+        {"--scenario", file, "--port", std::to_string(*o.viz_port), "--stats", o.out + "/logs/dg-viz.stats.json"});
+    viz.stops_first = true;  // as dg-record: it ends while the swarm it watches is still there
+    add(viz);
+  }
   plan.clouds_delivery = o.out + "/logs/dg-mapper.delivery.json";
   plan.plans_delivery = o.out + "/logs/dg-guidance.delivery.json";
   ProcessSpec mapper = flying("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", plan.clouds_delivery});

@@ -54,6 +54,7 @@ struct PlanOptions {
   int domain = 0;
   std::optional<params::Params> params;   // what every process flies; default: the scenario's
   std::optional<sim::Level> disturbance;  // what the dg-sims fly; default: the scenario's
+  std::optional<int> viz_port;            // dg-viz's, when it runs
 };
 
 struct ProcessSpec {

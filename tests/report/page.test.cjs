@@ -6,14 +6,11 @@
 const { test, before, after } = require("node:test");
 const assert = require("node:assert/strict");
 const fs = require("node:fs");
-const os = require("node:os");
 const path = require("node:path");
 const { spawnSync } = require("node:child_process");
 const { pathToFileURL } = require("node:url");
-const { chromium } = require("playwright-core");
-const { decodePng } = require("./png.cjs");
+const { launch, plotPixels } = require("./browser.cjs");
 
-const CHROMIUM = "/usr/bin/chromium";
 const MIN_COLOURED = 150;  // pixels; a plot with its data has thousands, one without has none
 
 function env(name) {
@@ -26,27 +23,16 @@ function dgReport(args) {
   assert.equal(r.status, 0, `dg-report ${args.join(" ")}: ${r.stderr}`);
 }
 
-let browser, profile;
+let browser;
 before(async () => {
-  assert.ok(fs.existsSync(CHROMIUM), `${CHROMIUM} is missing: install Debian's chromium (deploy/dg setup does)`);
-  profile = fs.mkdtempSync(path.join(os.tmpdir(), "dg-chromium-"));
-  browser = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    headless: true,
-    viewport: { width: 1200, height: 900 },
-    args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-      "--disable-component-update", "--disable-sync",
-      // WebGL without a GPU, for the 3-D replay: SwiftShader, which Chromium no longer picks by itself.
-      "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
-  });
+  browser = await launch();
 });
 after(async () => {
   if (browser) await browser.close();
-  if (profile) fs.rmSync(profile, { recursive: true, force: true });
 });
 
 async function open(file) {
-  const page = await browser.newPage();
+  const page = await browser.context.newPage();
   const problems = [], requests = [];
   page.on("console", (m) => m.type() === "error" && problems.push(`console error: ${m.text()}`));
   page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
@@ -55,20 +41,6 @@ async function open(file) {
   await page.goto(url, { waitUntil: "load" });
   await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
   return { page, problems, requests, url };
-}
-
-function colouredPixels(png) {
-  let n = 0;
-  for (let i = 0; i < png.px.length; i += 4) {
-    const r = png.px[i], g = png.px[i + 1], b = png.px[i + 2];
-    if (Math.max(r, g, b) - Math.min(r, g, b) >= 50) n++;
-  }
-  return n;
-}
-
-async function plotPixels(page, name) {
-  const canvas = page.locator(`[data-plot="${name}"] canvas`).first();
-  return colouredPixels(decodePng(await canvas.screenshot()));
 }
 
 // Every expected plot exists, and every plot on the page drew data.

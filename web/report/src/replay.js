@@ -1,6 +1,7 @@
 // The 3-D replay (three.js, z up): obstacles, the mission box, the goal, every drone as a sphere of
 // radius r_a with its trail, and a time slider with play at 1x, 2x or 4x. It renders on demand
-// (slider, orbit, playback), so an idle page costs nothing.
+// (slider, orbit, playback), so an idle page costs nothing. Live (dg-viz's page), there is no slider:
+// the returned update() takes in the drones and samples that arrived and shows the latest time.
 import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 import { agentColor, GOAL, OBSTACLE } from "./colors.js";
@@ -16,7 +17,7 @@ function webglAvailable() {
   }
 }
 
-export function replay(parent, data) {
+export function replay(parent, data, { live = false } = {}) {
   const wrap = document.createElement("div");
   wrap.className = "replay";
   parent.append(wrap);
@@ -74,18 +75,26 @@ export function replay(parent, data) {
   scene.add(goal);
 
   const sphere = new THREE.SphereGeometry(world.agent_radius, 24, 16);
-  const drones = data.agents.map((a) => {
-    const color = new THREE.Color(agentColor(a.id));
-    const body = new THREE.Mesh(sphere, new THREE.MeshStandardMaterial({ color }));
-    scene.add(body);
-    const points = new Float32Array(a.t.length * 3);
-    a.t.forEach((_, i) => points.set([a.x[i], a.y[i], a.z[i]], 3 * i));
-    const geometry = new THREE.BufferGeometry();
-    geometry.setAttribute("position", new THREE.BufferAttribute(points, 3));
-    const trail = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color }));
-    scene.add(trail);
-    return { track: a, body, trail };
-  });
+  const drones = new Map();  // id -> { track, body, trail, samples }
+  const sync = () => {
+    for (const a of data.agents) {
+      let d = drones.get(a.id);
+      if (!d) {
+        const color = new THREE.Color(agentColor(a.id));
+        d = { track: a, body: new THREE.Mesh(sphere, new THREE.MeshStandardMaterial({ color })), samples: -1 };
+        d.trail = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color }));
+        scene.add(d.body, d.trail);
+        drones.set(a.id, d);
+      }
+      if (d.samples === a.t.length) continue;
+      const points = new Float32Array(a.t.length * 3);
+      a.t.forEach((_, i) => points.set([a.x[i], a.y[i], a.z[i]], 3 * i));
+      d.trail.geometry.setAttribute("position", new THREE.BufferAttribute(points, 3));
+      d.trail.geometry.computeBoundingSphere();
+      d.samples = a.t.length;
+    }
+  };
+  sync();
 
   const camera = new THREE.PerspectiveCamera(45, width() / HEIGHT, 0.1, 500);
   camera.up.set(0, 0, 1);
@@ -94,10 +103,9 @@ export function replay(parent, data) {
   controls.target.copy(center);
   controls.update();
 
-  const tEnd = endTime(data);
-  let t = tEnd;
+  let t = endTime(data);
   const render = () => {
-    for (const d of drones) {
+    for (const d of drones.values()) {
       const p = positionAt(d.track, t);
       d.body.visible = !!p;
       if (p) d.body.position.set(...p);
@@ -106,6 +114,25 @@ export function replay(parent, data) {
     renderer.render(scene, camera);
   };
   controls.addEventListener("change", render);
+  const resize = () => {
+    camera.aspect = width() / HEIGHT;
+    camera.updateProjectionMatrix();
+    renderer.setSize(width(), HEIGHT);
+    render();
+  };
+  new ResizeObserver(resize).observe(view);
+  if (live) {
+    render();
+    return {
+      update() {
+        sync();
+        t = endTime(data);
+        render();
+      },
+    };
+  }
+
+  const tEnd = t;
 
   const bar = document.createElement("div");
   bar.className = "controls";
@@ -146,11 +173,6 @@ export function replay(parent, data) {
   play.addEventListener("click", toggle);
   bar.append(play, slider, speed, label);
   wrap.append(bar);
-  new ResizeObserver(() => {
-    camera.aspect = width() / HEIGHT;
-    camera.updateProjectionMatrix();
-    renderer.setSize(width(), HEIGHT);
-    render();
-  }).observe(view);
   show();
+  return null;
 }

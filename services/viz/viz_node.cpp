@@ -1,0 +1,147 @@
+#include "viz/viz_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <utility>
+#include <vector>
+
+#include "DvsTrajectory.h"
+#include "FormationAssignment.h"
+#include "OccupancyMap.h"
+#include "Odometry.h"
+#include "SwarmEvent.h"
+#include "dds/node.hpp"
+#include "map/occupancy_map.hpp"
+#include "msgs/convert.hpp"
+#include "report/assets.hpp"
+#include "report/html.hpp"
+#include "report/view.hpp"
+#include "runner/intake.hpp"
+#include "runner/recording.hpp"
+#include "scenario/scenario.hpp"
+#include "util/process.hpp"
+#include "viz/live.hpp"
+#include "viz/server.hpp"
+
+namespace dg::viz {
+
+namespace {
+
+namespace fg = report::foxglove;
+
+void write_stats(const std::string& path, const ServerStats& s) {
+  const nlohmann::json j = {{"clients_total", s.clients_total},
+                            {"frames_sent", s.frames_sent},
+                            {"frames_dropped", s.frames_dropped},
+                            {"clients_closed_for_bad_input", s.clients_closed_for_bad_input},
+                            {"queued_bytes_max", s.queued_bytes_max},
+                            {"latency_samples", s.latency_samples},
+                            {"latency_p50_ms", s.latency_p50_ms},
+                            {"latency_p99_ms", s.latency_p99_ms},
+                            {"latency_max_ms", s.latency_max_ms}};
+  std::ofstream out(path);
+  if (!(out << j.dump(2) << '\n')) spdlog::error("cannot write {}", path);
+}
+
+}  // namespace
+
+int run(const NodeOptions& options) {
+  const scenario::Scenario sc = scenario::load_scenario(options.scenario);
+  const report::World world =
+      report::parse_world(runner::world_json(sc.world, sc.goal, sc.agents.radius), options.scenario);
+
+  ServerOptions server_options;
+  server_options.bind = options.bind;
+  server_options.port = options.port;
+  server_options.client_buffer_bytes = options.client_buffer_mib << 20;
+  server_options.max_clients = options.max_clients;
+  server_options.page = report::html_page(report::live_view(world, sc.name), report::read_asset("report.js"), "'self'");
+  // /world and /map: a client subscribing late still gets the latest; the events: every one.
+  std::vector<Keep> keep(fg::kMap + 1, Keep::None);
+  keep[fg::kWorld] = keep[fg::kMap] = Keep::Last;
+  keep[fg::kEvents] = Keep::All;
+  Server server(server_options,
+                fg::channels({report::read_asset("foxglove/SceneUpdate.json"),
+                              report::read_asset("foxglove/PointCloud.json")}),
+                keep);
+
+  LiveChannels live(sc.agents.radius, [&](std::size_t c, std::uint64_t t, std::string j, std::int64_t origin) {
+    server.publish(c, t, std::move(j), origin);
+  });
+  live.world(world);
+  runner::MissionMeter meter(sc.world, sc.agents.radius, sc.goal, &live);
+  runner::SwarmIntake intake(meter);
+
+  dds::Participant node(dds::NodeOptions("dg-viz", msg::SENDER_RECORD));
+  std::atomic<std::int64_t> last_odometry_wall{0};  // the newest sample a /drones frame can show
+  const auto heard = [&](const msg::Odometry& m, bool truth) {
+    intake.state(m.agent(), {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}},
+                 truth);
+    last_odometry_wall = util::MissionClock::wall_ns();
+  };
+  auto truth = node.reader(dds::topic::Truth, [&](const msg::Odometry& m) { heard(m, true); });
+  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) { heard(m, false); });
+  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) { intake.dvs(msgs::from_msg(m)); });
+  auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
+    intake.assignment(node.clock().now_ns(), msgs::from_msg(m));
+  });
+  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+    intake.event(node.clock().now_ns(), msgs::from_msg(m));
+  });
+  std::mutex map_mutex;
+  std::optional<std::pair<std::int64_t, msg::OccupancyMap>> latest_map;  // each map is the whole map so far
+  auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
+    std::lock_guard<std::mutex> lock(map_mutex);
+    latest_map.emplace(node.clock().now_ns(), m);
+  });
+  spdlog::info("dg-viz: http://{}:{}/ (live page), ws://{}:{}/ (Foxglove) for {} on domain {} ({})", options.bind,
+               server.port(), options.bind, server.port(), sc.name, node.domain(), node.profile());
+
+  std::uint64_t undecoded_maps = 0;
+  // /drones and the Time frames at 20 Hz of wall time, whatever the mission's time scale.
+  const auto period = std::chrono::milliseconds(50);
+  auto next_frame = std::chrono::steady_clock::now();
+  while (util::sleep_while_running(std::chrono::milliseconds(10))) {
+    const std::int64_t now = node.clock().now_ns();
+    if (!intake.advance(now)) continue;
+    if (std::chrono::steady_clock::now() >= next_frame) {
+      next_frame = std::max(next_frame + period, std::chrono::steady_clock::now());
+      const double t = *intake.mission_time(now);
+      live.drones(t, intake.states(now), last_odometry_wall);
+      server.time(fg::to_ns(t));
+    }
+    std::optional<std::pair<std::int64_t, msg::OccupancyMap>> m;
+    {
+      std::lock_guard<std::mutex> lock(map_mutex);
+      m.swap(latest_map);
+    }
+    if (!m) continue;
+    try {
+      live.map(*intake.mission_time(m->first),
+               map::OccupancyMap::decode(m->second.octree(),
+                                         Eigen::AlignedBox3d(msgs::from_vec3(m->second.min()),
+                                                             msgs::from_vec3(m->second.max())),
+                                         m->second.resolution()));
+    } catch (const map::MapDecodeError& e) {
+      ++undecoded_maps;
+      spdlog::warn("map from sender {} not shown: {}", m->second.header().sender(), e.what());
+    }
+  }
+  const ServerStats s = server.stats();
+  spdlog::info(
+      "dg-viz: {} clients; {} frames sent, {} dropped for slow clients; {} clients closed for bad input; sample to "
+      "frame p50 {:.1f} ms, p99 {:.1f} ms; dropped invalid samples: truth {}, odometry {}, dvs {}, assignments {}, "
+      "events {}, maps {} (and {} not decoded)",
+      s.clients_total, s.frames_sent, s.frames_dropped, s.clients_closed_for_bad_input, s.latency_p50_ms,
+      s.latency_p99_ms, truth->dropped(), odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped(),
+      maps->dropped(), undecoded_maps);
+  if (!options.stats.empty()) write_stats(options.stats, s);
+  return 0;
+}
+
+}  // namespace dg::viz
