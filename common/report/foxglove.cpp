@@ -142,7 +142,8 @@ json drones_scene(std::uint64_t ns, const std::vector<std::pair<int, Vec3>>& dro
                           {"text", std::to_string(id)}});
     entities.push_back(std::move(e));
   }
-  for (int id : gone) deletions.push_back({{"timestamp", stamp(ns)}, {"type", 0}, {"id", "drone/" + std::to_string(id)}});
+  for (int id : gone)
+    deletions.push_back({{"timestamp", stamp(ns)}, {"type", 0}, {"id", "drone/" + std::to_string(id)}});
   return scene(entities, deletions);
 }
 
