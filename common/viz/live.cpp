@@ -28,8 +28,11 @@ void LiveChannels::map(double t, const map::OccupancyMap& m) {
 }
 
 void LiveChannels::state(double t, int agent, const Eigen::Vector3d& p, const Eigen::Vector3d&) {
-  if (frame_t_ != t) flying_.clear(), frame_t_ = t;
-  flying_.insert(agent);
+  {
+    std::lock_guard<std::mutex> lock(drones_mutex_);
+    if (frame_t_ != t) flying_.clear(), frame_t_ = t;
+    flying_.insert(agent);
+  }
   // A finished second: every drone's strip of it, in one scene.
   const long second = static_cast<long>(std::floor(t));
   if (second > second_) {
@@ -49,6 +52,7 @@ void LiveChannels::state(double t, int agent, const Eigen::Vector3d& p, const Ei
 }
 
 void LiveChannels::drones(double t, const std::map<int, runner::DroneState>& states, std::int64_t origin_wall_ns) {
+  std::lock_guard<std::mutex> lock(drones_mutex_);
   std::vector<std::pair<int, report::Vec3>> shown;
   std::set<int> now, gone;
   for (const auto& [id, s] : states)
@@ -78,8 +82,7 @@ void LiveChannels::safety(double t, double e_dist, double min_agent_distance, do
 }
 
 void LiveChannels::event(double t, const formation::SwarmEvent& e) {
-  report::Event out{t, e.id, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave",
-                    e.agents, {}};
+  report::Event out{t, e.id, e.kind == formation::SwarmEvent::Kind::Join ? "join" : "leave", e.agents, {}};
   for (const auto& p : e.positions) out.positions.push_back(vec(p));
   publish_(fg::kEvents, fg::to_ns(t), fg::event_message(out).dump(), 0);
 }

@@ -8,11 +8,12 @@
 //   /dvs     20 Hz; /safety 20 Hz, each message the worst of its five samples (max e_dist, min
 //            distances), so no dip is lost between messages
 //   /events  each event; /world once; /map each swarm map
-// Times are mission seconds (0 at the first JOIN), as in run.mcap. Not thread-safe: the meter's
-// thread calls it.
+// Times are mission seconds (0 at the first JOIN), as in run.mcap. drones() may run on a thread of
+// its own, beside the meter's calls; the rest is the meter's thread's.
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -52,6 +53,7 @@ class LiveChannels : public runner::MeterSink {
 
   double agent_radius_;
   Publish publish_;
+  std::mutex drones_mutex_;                          // of the three below
   std::optional<double> frame_t_;                    // the meter's latest state time
   std::set<int> flying_;                             // the drones it gave then
   std::set<int> shown_;                              // in the last /drones

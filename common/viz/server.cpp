@@ -98,7 +98,7 @@ struct Server::Impl {
   std::thread thread;
   std::atomic<bool> stopping{false};
   // The io thread's alone.
-  std::vector<std::shared_ptr<Session>> sessions;  // open WebSockets
+  std::vector<std::shared_ptr<Session>> sessions;   // open WebSockets
   std::vector<std::weak_ptr<Session>> connections;  // every connection, the HTTP ones too, for the shutdown
   asio::steady_timer deadline{ioc};
   std::size_t closing = 0;  // WebSockets whose close handshake the shutdown waits for
@@ -131,7 +131,7 @@ struct Session : std::enable_shared_from_this<Session> {
   struct Out {
     std::string data;
     bool text = false;
-    bool message = false;       // a Message Data frame (counted as sent)
+    bool message = false;        // a Message Data frame (counted as sent)
     std::int64_t origin_ns = 0;  // wall ns, for the latency
   };
 
@@ -157,8 +157,8 @@ struct Session : std::enable_shared_from_this<Session> {
     if (ec) return;
     if (!websocket::is_upgrade(request)) return reply_http();
     if (!offers_subprotocol(request[http::field::sec_websocket_protocol]))
-      return reply_http(http::status::bad_request, std::string("this server speaks the WebSocket subprotocol ") +
-                                                       kSubprotocol + " only\n");
+      return reply_http(http::status::bad_request,
+                        std::string("this server speaks the WebSocket subprotocol ") + kSubprotocol + " only\n");
     if (server.sessions.size() >= server.options.max_clients)
       return reply_http(http::status::service_unavailable, "too many clients\n");
     beast::get_lowest_layer(ws).expires_never();
@@ -172,8 +172,7 @@ struct Session : std::enable_shared_from_this<Session> {
 
   void reply_http(http::status status = http::status::ok, std::string body = {}) {
     const bool page = status == http::status::ok && request.method() == http::verb::get &&
-                      (request.target() == "/" || request.target() == "/index.html") &&
-                      !server.options.page.empty();
+                      (request.target() == "/" || request.target() == "/index.html") && !server.options.page.empty();
     if (status == http::status::ok && !page) status = http::status::not_found, body = "not found\n";
     response = http::response<http::string_body>(status, request.version());
     response.set(http::field::server, "dg-viz");

@@ -35,7 +35,7 @@ struct ServerStats {
   std::uint64_t clients_total = 0, clients_now = 0;
   std::uint64_t frames_sent = 0, frames_dropped = 0;  // Message Data frames, all clients
   std::uint64_t clients_closed_for_bad_input = 0;
-  std::size_t queued_bytes_max = 0;                   // the fullest any client's queue has been
+  std::size_t queued_bytes_max = 0;  // the fullest any client's queue has been
   // Wall time from a message's origin (Server::publish) to its frame written to the socket, over
   // the frames that carried an origin: milliseconds, -1 when there were none.
   double latency_p50_ms = -1, latency_p99_ms = -1, latency_max_ms = -1;

@@ -13,14 +13,16 @@ int main(int argc, char** argv) {
   dg::viz::NodeOptions options;
   app.add_option("--scenario", options.scenario, "scenario YAML: world, radius and goal")->required();
   app.add_option("--bind", options.bind, "address to listen at")->capture_default_str();
-  app.add_option("--port", options.port, "port (0: any free one, printed)")->capture_default_str()->check(
-      CLI::Range(0, 65535));
+  app.add_option("--port", options.port, "port (0: any free one, printed)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
   app.add_option("--client-buffer", options.client_buffer_mib,
                  "MiB queued per client at most; a slower client loses messages")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
-  app.add_option("--max-clients", options.max_clients, "clients at once")->capture_default_str()->check(
-      CLI::Range(1, 256));
+  app.add_option("--max-clients", options.max_clients, "clients at once")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   app.add_option("--stats", options.stats, "write the server's statistics as JSON here at exit");
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-viz", process, [&] { return dg::viz::run(options); });

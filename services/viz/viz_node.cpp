@@ -6,6 +6,7 @@
 #include <atomic>
 #include <fstream>
 #include <mutex>
+#include <thread>
 #include <nlohmann/json.hpp>
 #include <utility>
 #include <vector>
@@ -35,15 +36,12 @@ namespace {
 namespace fg = report::foxglove;
 
 void write_stats(const std::string& path, const ServerStats& s) {
-  const nlohmann::json j = {{"clients_total", s.clients_total},
-                            {"frames_sent", s.frames_sent},
-                            {"frames_dropped", s.frames_dropped},
-                            {"clients_closed_for_bad_input", s.clients_closed_for_bad_input},
-                            {"queued_bytes_max", s.queued_bytes_max},
-                            {"latency_samples", s.latency_samples},
-                            {"latency_p50_ms", s.latency_p50_ms},
-                            {"latency_p99_ms", s.latency_p99_ms},
-                            {"latency_max_ms", s.latency_max_ms}};
+  const nlohmann::json j = {
+      {"clients_total", s.clients_total},       {"frames_sent", s.frames_sent},
+      {"frames_dropped", s.frames_dropped},     {"clients_closed_for_bad_input", s.clients_closed_for_bad_input},
+      {"queued_bytes_max", s.queued_bytes_max}, {"latency_samples", s.latency_samples},
+      {"latency_p50_ms", s.latency_p50_ms},     {"latency_p99_ms", s.latency_p99_ms},
+      {"latency_max_ms", s.latency_max_ms}};
   std::ofstream out(path);
   if (!(out << j.dump(2) << '\n')) spdlog::error("cannot write {}", path);
 }
@@ -65,10 +63,10 @@ int run(const NodeOptions& options) {
   std::vector<Keep> keep(fg::kMap + 1, Keep::None);
   keep[fg::kWorld] = keep[fg::kMap] = Keep::Last;
   keep[fg::kEvents] = Keep::All;
-  Server server(server_options,
-                fg::channels({report::read_asset("foxglove/SceneUpdate.json"),
-                              report::read_asset("foxglove/PointCloud.json")}),
-                keep);
+  Server server(
+      server_options,
+      fg::channels({report::read_asset("foxglove/SceneUpdate.json"), report::read_asset("foxglove/PointCloud.json")}),
+      keep);
 
   LiveChannels live(sc.agents.radius, [&](std::size_t c, std::uint64_t t, std::string j, std::int64_t origin) {
     server.publish(c, t, std::move(j), origin);
@@ -90,9 +88,8 @@ int run(const NodeOptions& options) {
   auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
     intake.assignment(node.clock().now_ns(), msgs::from_msg(m));
   });
-  auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
-    intake.event(node.clock().now_ns(), msgs::from_msg(m));
-  });
+  auto events = node.reader(dds::topic::SwarmEvent,
+                            [&](const msg::SwarmEvent& m) { intake.event(node.clock().now_ns(), msgs::from_msg(m)); });
   std::mutex map_mutex;
   std::optional<std::pair<std::int64_t, msg::OccupancyMap>> latest_map;  // each map is the whole map so far
   auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
@@ -102,19 +99,23 @@ int run(const NodeOptions& options) {
   spdlog::info("dg-viz: http://{}:{}/ (live page), ws://{}:{}/ (Foxglove) for {} on domain {} ({})", options.bind,
                server.port(), options.bind, server.port(), sc.name, node.domain(), node.profile());
 
-  std::uint64_t undecoded_maps = 0;
-  // /drones and the Time frames at 20 Hz of wall time, whatever the mission's time scale.
-  const auto period = std::chrono::milliseconds(50);
-  auto next_frame = std::chrono::steady_clock::now();
-  while (util::sleep_while_running(std::chrono::milliseconds(10))) {
-    const std::int64_t now = node.clock().now_ns();
-    if (!intake.advance(now)) continue;
-    if (std::chrono::steady_clock::now() >= next_frame) {
-      next_frame = std::max(next_frame + period, std::chrono::steady_clock::now());
-      const double t = *intake.mission_time(now);
-      live.drones(t, intake.states(now), last_odometry_wall);
-      server.time(fg::to_ns(t));
+  // /drones and the Time frames at 20 Hz of wall time, whatever the mission's time scale, on a thread
+  // of their own: the meter's samples and a map's decoding do not hold them up.
+  std::thread frames([&] {
+    const auto period = std::chrono::milliseconds(50);
+    for (auto next = std::chrono::steady_clock::now(); util::running();) {
+      next = std::max(next + period, std::chrono::steady_clock::now());
+      std::this_thread::sleep_until(next);
+      const std::int64_t now = node.clock().now_ns();
+      const auto t = intake.mission_time(now);
+      if (!t) continue;
+      live.drones(*t, intake.states(now), last_odometry_wall);
+      server.time(fg::to_ns(*t));
     }
+  });
+  std::uint64_t undecoded_maps = 0;
+  while (util::sleep_while_running(std::chrono::milliseconds(10))) {
+    if (!intake.advance(node.clock().now_ns())) continue;
     std::optional<std::pair<std::int64_t, msg::OccupancyMap>> m;
     {
       std::lock_guard<std::mutex> lock(map_mutex);
@@ -123,15 +124,16 @@ int run(const NodeOptions& options) {
     if (!m) continue;
     try {
       live.map(*intake.mission_time(m->first),
-               map::OccupancyMap::decode(m->second.octree(),
-                                         Eigen::AlignedBox3d(msgs::from_vec3(m->second.min()),
-                                                             msgs::from_vec3(m->second.max())),
-                                         m->second.resolution()));
+               map::OccupancyMap::decode(
+                   m->second.octree(),
+                   Eigen::AlignedBox3d(msgs::from_vec3(m->second.min()), msgs::from_vec3(m->second.max())),
+                   m->second.resolution()));
     } catch (const map::MapDecodeError& e) {
       ++undecoded_maps;
       spdlog::warn("map from sender {} not shown: {}", m->second.header().sender(), e.what());
     }
   }
+  frames.join();
   const ServerStats s = server.stats();
   spdlog::info(
       "dg-viz: {} clients; {} frames sent, {} dropped for slow clients; {} clients closed for bad input; sample to "

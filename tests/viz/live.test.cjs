@@ -27,8 +27,10 @@ async function livePage(browser, firstDrones) {
   page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
   await page.goto(`http://127.0.0.1:${PORT}/`, { waitUntil: "load" });
   await page.locator('[data-plot="topview"] canvas').waitFor({ timeout: 10000 });
+  // The top view is drawn anew each second: its section stays.
+  const topSection = page.locator("section", { has: page.locator('[data-plot="topview"]') });
   const shot = async () => ({
-    top: await page.locator('[data-plot="topview"] canvas').screenshot(),
+    top: await topSection.screenshot(),
     view: await page.locator('[data-plot="replay"] canvas').screenshot(),
     replayPixels: await plotPixels(page, "replay"),
   });

@@ -120,9 +120,9 @@ TEST(LiveChannels, DronesPathsAndTheWorstSafety) {
   EXPECT_NEAR(drones.back().message["entities"][0]["spheres"][0]["pose"]["position"]["x"].get<double>(), 2.21, 1e-9);
   EXPECT_NEAR(drones.back().message["entities"][0]["spheres"][0]["size"]["x"].get<double>(), 0.4, 1e-12);
   const auto paths = capture.on(fg::kPaths);
-  ASSERT_EQ(paths.size(), 2u);                          // seconds 0 and 1 are over, 2 is not
-  EXPECT_EQ(paths[0].message["entities"].size(), 2u);   // both drones flew in second 0
-  EXPECT_EQ(paths[1].message["entities"].size(), 1u);   // only drone 0 in second 1
+  ASSERT_EQ(paths.size(), 2u);                         // seconds 0 and 1 are over, 2 is not
+  EXPECT_EQ(paths[0].message["entities"].size(), 2u);  // both drones flew in second 0
+  EXPECT_EQ(paths[1].message["entities"].size(), 1u);  // only drone 0 in second 1
   const auto& strip = paths[1].message["entities"][0]["lines"][0]["points"];
   EXPECT_NEAR(strip[0]["x"].get<double>(), 0.95, 1e-9);  // joined to second 0's last point
   EXPECT_EQ(strip.size(), 21u);
