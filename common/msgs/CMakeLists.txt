@@ -3,4 +3,4 @@
 dg_add_library(dg_msgs SOURCES validate.cpp json.cpp
   PUBLIC_LIBS dg_msg_types nlohmann_json::nlohmann_json PRIVATE_LIBS dg_limits)
 dg_add_library(dg_msgconv SOURCES convert.cpp
-  PUBLIC_LIBS dg_msg_types dg_traj dg_formation)
+  PUBLIC_LIBS dg_msg_types dg_traj dg_formation dg_map)

@@ -6,6 +6,7 @@
 #include "DvsTrajectory.h"
 #include "FormationAssignment.h"
 #include "FormationShape.h"
+#include "OccupancyMap.h"
 #include "PointCloud.h"
 #include "SwarmEvent.h"
 
@@ -172,6 +173,11 @@ void to_msg(int agent, const map::Cloud& c, msg::PointCloud& m) {
     m.points()[i].y(c.points[i].y());
     m.points()[i].z(c.points[i].z());
   }
+}
+
+map::OccupancyMap from_msg(const msg::OccupancyMap& m) {
+  return map::OccupancyMap::decode(m.octree(), Eigen::AlignedBox3d(from_vec3(m.min()), from_vec3(m.max())),
+                                   m.resolution());
 }
 
 }  // namespace dg::msgs

@@ -4,6 +4,7 @@
 // Every from-message function expects a sample that passed msgs::validate.
 #include "formation/paas.hpp"
 #include "map/cloud.hpp"
+#include "map/occupancy_map.hpp"
 #include "msgs/fwd.hpp"
 #include "traj/trajectory.hpp"
 
@@ -33,5 +34,8 @@ void to_msg(const formation::SwarmEvent& e, msg::SwarmEvent& m);
 // Point clouds (dg/agent/scan, dg/swarm/cloud): sensor origin and world-frame points.
 map::Cloud from_msg(const msg::PointCloud& m);
 void to_msg(int agent, const map::Cloud& c, msg::PointCloud& m);  // throws if more than MAX_CLOUD_POINTS
+
+// The swarm map (dg/map/occupancy), decoded within its bounds; throws map::MapDecodeError.
+map::OccupancyMap from_msg(const msg::OccupancyMap& m);
 
 }  // namespace dg::msgs

@@ -51,8 +51,7 @@ int run(const Options& options) {
   });
   auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
     try {
-      auto decoded = std::make_shared<const map::OccupancyMap>(map::OccupancyMap::decode(
-          m.octree(), Eigen::AlignedBox3d(msgs::from_vec3(m.min()), msgs::from_vec3(m.max())), m.resolution()));
+      auto decoded = std::make_shared<const map::OccupancyMap>(msgs::from_msg(m));
       std::lock_guard<std::mutex> lock(in.mutex);
       in.map = std::move(decoded);
     } catch (const map::MapDecodeError& e) {

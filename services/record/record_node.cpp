@@ -8,12 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "DvsTrajectory.h"
-#include "FormationAssignment.h"
 #include "OccupancyMap.h"
-#include "Odometry.h"
-#include "SwarmEvent.h"
 #include "dds/node.hpp"
+#include "hear/swarm_readers.hpp"
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
 #include "runner/intake.hpp"
@@ -35,18 +32,7 @@ int run(const Options& options) {
 
   dds::Participant node(dds::NodeOptions("dg-record", msg::SENDER_RECORD));
   runner::SwarmIntake intake(meter);
-  const auto heard = [&](const msg::Odometry& m, bool truth) {
-    intake.state(m.agent(), {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}},
-                 truth);
-  };
-  auto truth = node.reader(dds::topic::Truth, [&](const msg::Odometry& m) { heard(m, true); });
-  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) { heard(m, false); });
-  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) { intake.dvs(msgs::from_msg(m)); });
-  auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
-    intake.assignment(node.clock().now_ns(), msgs::from_msg(m));
-  });
-  auto events = node.reader(dds::topic::SwarmEvent,
-                            [&](const msg::SwarmEvent& m) { intake.event(node.clock().now_ns(), msgs::from_msg(m)); });
+  hear::SwarmReaders readers(node, intake);
   std::mutex maps_mutex;
   std::vector<std::pair<std::int64_t, msg::OccupancyMap>> maps_in;  // decoded by the loop, not on the DDS thread
   auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
@@ -82,9 +68,7 @@ int run(const Options& options) {
     for (const auto& [ns, m] : due_maps) {
       const double t = *intake.mission_time(ns);
       try {
-        recording.map(t, map::OccupancyMap::decode(
-                             m.octree(), Eigen::AlignedBox3d(msgs::from_vec3(m.min()), msgs::from_vec3(m.max())),
-                             m.resolution()));
+        recording.map(t, msgs::from_msg(m));
       } catch (const map::MapDecodeError& e) {
         ++undecoded_maps;
         spdlog::warn("t = {:.2f} s: map from sender {} not recorded: {}", t, m.header().sender(), e.what());
@@ -94,11 +78,8 @@ int run(const Options& options) {
   metrics::Summary s = meter.summary(sc ? sc->time_limit : 0.0);
   s.sim_seconds = metrics::kMaxSamplePeriod * static_cast<double>(intake.samples());
   if (sc) recording.summary(s);
-  spdlog::info(
-      "recorded {:.1f} s of mission; dropped invalid samples: truth {}, odometry {}, dvs {}, assignments {}, "
-      "events {}, maps {} (and {} not decoded)",
-      s.sim_seconds, truth->dropped(), odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped(),
-      maps->dropped(), undecoded_maps);
+  spdlog::info("recorded {:.1f} s of mission; dropped invalid samples: {}, maps {} (and {} not decoded)", s.sim_seconds,
+               readers.dropped(), maps->dropped(), undecoded_maps);
   return 0;
 }
 

@@ -11,12 +11,9 @@
 #include <utility>
 #include <vector>
 
-#include "DvsTrajectory.h"
-#include "FormationAssignment.h"
 #include "OccupancyMap.h"
-#include "Odometry.h"
-#include "SwarmEvent.h"
 #include "dds/node.hpp"
+#include "hear/swarm_readers.hpp"
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
 #include "report/assets.hpp"
@@ -77,19 +74,7 @@ int run(const NodeOptions& options) {
 
   dds::Participant node(dds::NodeOptions("dg-viz", msg::SENDER_RECORD));
   std::atomic<std::int64_t> last_odometry_wall{0};  // the newest sample a /drones frame can show
-  const auto heard = [&](const msg::Odometry& m, bool truth) {
-    intake.state(m.agent(), {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}},
-                 truth);
-    last_odometry_wall = util::MissionClock::wall_ns();
-  };
-  auto truth = node.reader(dds::topic::Truth, [&](const msg::Odometry& m) { heard(m, true); });
-  auto odom = node.reader(dds::topic::Odometry, [&](const msg::Odometry& m) { heard(m, false); });
-  auto dvs = node.reader(dds::topic::Dvs, [&](const msg::DvsTrajectory& m) { intake.dvs(msgs::from_msg(m)); });
-  auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
-    intake.assignment(node.clock().now_ns(), msgs::from_msg(m));
-  });
-  auto events = node.reader(dds::topic::SwarmEvent,
-                            [&](const msg::SwarmEvent& m) { intake.event(node.clock().now_ns(), msgs::from_msg(m)); });
+  hear::SwarmReaders readers(node, intake, [&] { last_odometry_wall = util::MissionClock::wall_ns(); });
   std::mutex map_mutex;
   std::optional<std::pair<std::int64_t, msg::OccupancyMap>> latest_map;  // each map is the whole map so far
   auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
@@ -123,11 +108,7 @@ int run(const NodeOptions& options) {
     }
     if (!m) continue;
     try {
-      live.map(*intake.mission_time(m->first),
-               map::OccupancyMap::decode(
-                   m->second.octree(),
-                   Eigen::AlignedBox3d(msgs::from_vec3(m->second.min()), msgs::from_vec3(m->second.max())),
-                   m->second.resolution()));
+      live.map(*intake.mission_time(m->first), msgs::from_msg(m->second));
     } catch (const map::MapDecodeError& e) {
       ++undecoded_maps;
       spdlog::warn("map from sender {} not shown: {}", m->second.header().sender(), e.what());
@@ -137,11 +118,9 @@ int run(const NodeOptions& options) {
   const ServerStats s = server.stats();
   spdlog::info(
       "dg-viz: {} clients; {} frames sent, {} dropped for slow clients; {} clients closed for bad input; sample to "
-      "frame p50 {:.1f} ms, p99 {:.1f} ms; dropped invalid samples: truth {}, odometry {}, dvs {}, assignments {}, "
-      "events {}, maps {} (and {} not decoded)",
+      "frame p50 {:.1f} ms, p99 {:.1f} ms; dropped invalid samples: {}, maps {} (and {} not decoded)",
       s.clients_total, s.frames_sent, s.frames_dropped, s.clients_closed_for_bad_input, s.latency_p50_ms,
-      s.latency_p99_ms, truth->dropped(), odom->dropped(), dvs->dropped(), assignments->dropped(), events->dropped(),
-      maps->dropped(), undecoded_maps);
+      s.latency_p99_ms, readers.dropped(), maps->dropped(), undecoded_maps);
   if (!options.stats.empty()) write_stats(options.stats, s);
   return 0;
 }

@@ -1,0 +1,37 @@
+#include "hear/swarm_readers.hpp"
+
+#include <spdlog/fmt/fmt.h>
+
+#include "DvsTrajectory.h"
+#include "FormationAssignment.h"
+#include "Odometry.h"
+#include "SwarmEvent.h"
+#include "msgs/convert.hpp"
+
+namespace dg::hear {
+
+SwarmReaders::SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, std::function<void()> on_odometry) {
+  const auto heard = [&intake, on_odometry](const msg::Odometry& m, bool truth) {
+    intake.state(m.agent(), {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}},
+                 truth);
+    if (on_odometry) on_odometry();
+  };
+  truth_ = node.reader(dds::topic::Truth, [heard](const msg::Odometry& m) { heard(m, true); });
+  odometry_ = node.reader(dds::topic::Odometry, [heard](const msg::Odometry& m) { heard(m, false); });
+  dvs_ = node.reader(dds::topic::Dvs, [&intake](const msg::DvsTrajectory& m) { intake.dvs(msgs::from_msg(m)); });
+  assignments_ = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
+    intake.assignment(node.clock().now_ns(), msgs::from_msg(m));
+  });
+  events_ = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
+    intake.event(node.clock().now_ns(), msgs::from_msg(m));
+  });
+}
+
+SwarmReaders::~SwarmReaders() = default;
+
+std::string SwarmReaders::dropped() const {
+  return fmt::format("truth {}, odometry {}, dvs {}, assignments {}, events {}", truth_->dropped(),
+                     odometry_->dropped(), dvs_->dropped(), assignments_->dropped(), events_->dropped());
+}
+
+}  // namespace dg::hear

@@ -1,0 +1,33 @@
+#pragma once
+// The readers with which a process that measures a mission heard over DDS (dg-record, dg-viz) feeds
+// its runner::SwarmIntake: dg-sim's truth and the drones' odometry, the DVS, the assignments and the
+// events, each stamped on arrival with the participant's mission clock. The swarm map is the
+// process's own business (dg-record keeps every one, dg-viz the latest).
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "dds/node.hpp"
+#include "msgs/fwd.hpp"
+#include "runner/intake.hpp"
+
+namespace dg::hear {
+
+class SwarmReaders {
+ public:
+  // node and intake must outlive the readers. on_odometry runs on the DDS thread after each
+  // odometry or truth sample is handed over.
+  SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, std::function<void()> on_odometry = {});
+  ~SwarmReaders();
+
+  // "truth N, odometry N, dvs N, assignments N, events N": the invalid samples each dropped.
+  std::string dropped() const;
+
+ private:
+  std::unique_ptr<dds::Reader<msg::Odometry>> truth_, odometry_;
+  std::unique_ptr<dds::Reader<msg::DvsTrajectory>> dvs_;
+  std::unique_ptr<dds::Reader<msg::FormationAssignment>> assignments_;
+  std::unique_ptr<dds::Reader<msg::SwarmEvent>> events_;
+};
+
+}  // namespace dg::hear
