@@ -36,3 +36,4 @@ target_link_libraries(dg_msg_types PUBLIC fastcdr)
 
 add_library(dg_msg_pubsub STATIC ${pubsub_sources})
 target_link_libraries(dg_msg_pubsub PUBLIC dg_msg_types fastrtps)
+add_subdirectory(ros2)
