@@ -252,6 +252,7 @@ Participant::~Participant() = default;
 const util::MissionClock& Participant::clock() const { return core_->clock; }
 const std::string& Participant::profile() const { return core_->profile; }
 int Participant::domain() const { return core_->domain; }
+fdds::DomainParticipant* Participant::native() const { return core_->participant; }
 
 // ---------------------------------------------------------------------------------------------
 template <class M>

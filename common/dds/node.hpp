@@ -21,6 +21,10 @@
 #include "dds/delivery.hpp"
 #include "util/clock.hpp"
 
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}  // namespace eprosima::fastdds::dds
+
 namespace dg::dds {
 
 // Participant ids 0..kParticipantIds-1: local.xml's unicast peers are their ports (maxInitialPeersRange).
@@ -81,6 +85,10 @@ class Participant {
   const util::MissionClock& clock() const;
   const std::string& profile() const;
   int domain() const;
+  // The Fast DDS participant, for endpoints of types outside the topic table: dg-ros2 writes ROS 2
+  // messages by ROS 2's names and QoS, and does so here so that they leave on this participant's
+  // profile, domain and id rather than on a second participant's.
+  eprosima::fastdds::dds::DomainParticipant* native() const;
 
  private:
   // Defined, with Fast DDS, in node.cpp for every message type.
