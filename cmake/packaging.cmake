@@ -3,8 +3,8 @@
 #   deformguide-common  QoS profiles, /etc/deformguide/deformguide.env, the service user, dg-ctl: what
 #                       every host needs (and dg-ctl to check a host is on the swarm's DDS domain)
 #   deformguide-agent   dg-agent + dg-agent@.service: every drone
-#   deformguide-ground  dg-mapper, dg-paas, dg-guidance, dg-record, dg-report, their units and the
-#                       discovery server's: the ground station (or the one drone that hosts DG)
+#   deformguide-ground  dg-mapper, dg-paas, dg-guidance, dg-record, dg-report, dg-ros2, their units and
+#                       the discovery server's: the ground station (or the one drone that hosts DG)
 #   deformguide-tools   emulation, measurement and benchmarks: dg-launch, dg-sim, dg-run, dg-bench,
 #                       dg-latency, dg-netem, dg-netns, dg-paas-solve: a development machine
 # The paths the programs search are fixed: QoS in /usr/share/deformguide/qos (common/dds/node.cpp),
@@ -24,7 +24,7 @@ install(FILES docs/deploy.md docs/cli.md DESTINATION ${CMAKE_INSTALL_DATADIR}/do
 install(TARGETS dg-agent RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT agent)
 install(FILES deploy/systemd/dg-agent@.service DESTINATION ${dg_units} COMPONENT agent)
 
-install(TARGETS dg-mapper dg-paas dg-guidance dg-record dg-report
+install(TARGETS dg-mapper dg-paas dg-guidance dg-record dg-report dg-ros2
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ground)
 install(FILES deploy/systemd/dg-mapper.service deploy/systemd/dg-paas.service deploy/systemd/dg-guidance.service
   deploy/systemd/dg-record.service deploy/systemd/dg-discovery.service DESTINATION ${dg_units} COMPONENT ground)
@@ -61,8 +61,8 @@ Shared by every host of a deformguide swarm: the Fast DDS QoS profiles, /etc/def
 set(CPACK_DEBIAN_AGENT_DESCRIPTION "deformguide: per-drone planner (dg-agent)
 dg-agent and its systemd unit dg-agent@.service; enable dg-agent@N on drone N.")
 set(CPACK_DEBIAN_GROUND_DESCRIPTION "deformguide: ground station services
-dg-mapper, dg-paas, dg-guidance, dg-record and dg-report with their systemd units, and the unit of the
-Fast DDS discovery server that the 5g profile needs.")
+dg-mapper, dg-paas, dg-guidance, dg-record and dg-report with their systemd units, dg-ros2 (the swarm
+as ROS 2 topics), and the unit of the Fast DDS discovery server that the 5g profile needs.")
 set(CPACK_DEBIAN_TOOLS_DESCRIPTION "deformguide: emulation, measurement and benchmark tools
 dg-launch, dg-sim, dg-run, dg-bench, dg-latency, dg-netem, dg-netns and dg-paas-solve.")
 set(CPACK_COMPONENT_AGENT_DEPENDS common)

@@ -22,7 +22,7 @@ has common /usr/bin/dg-ctl /usr/share/deformguide/qos/local.xml /usr/share/defor
   /usr/share/deformguide/qos/5g.xml /etc/deformguide/deformguide.env /usr/lib/sysusers.d/deformguide.conf \
   /usr/share/doc/deformguide-common/deploy.md
 has agent /usr/bin/dg-agent /usr/lib/systemd/system/dg-agent@.service
-has ground /usr/bin/dg-mapper /usr/bin/dg-paas /usr/bin/dg-guidance /usr/bin/dg-record /usr/bin/dg-report \
+has ground /usr/bin/dg-mapper /usr/bin/dg-paas /usr/bin/dg-guidance /usr/bin/dg-record /usr/bin/dg-report /usr/bin/dg-ros2 \
   /usr/share/deformguide/report.js /usr/share/deformguide/foxglove/SceneUpdate.json \
   /usr/lib/systemd/system/dg-mapper.service /usr/lib/systemd/system/dg-paas.service \
   /usr/lib/systemd/system/dg-guidance.service /usr/lib/systemd/system/dg-record.service \
