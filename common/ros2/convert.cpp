@@ -87,7 +87,8 @@ nav_msgs::msg::Odometry to_odometry(const msg::Odometry& m) {
 }
 
 nav_msgs::msg::Path to_path(const traj::Trajectory& plan, int poses) {
-  if (plan.empty() || plan.dim() != 3) throw std::invalid_argument("to_path: the plan must be a non-empty 3-D trajectory");
+  if (plan.empty() || plan.dim() != 3)
+    throw std::invalid_argument("to_path: the plan must be a non-empty 3-D trajectory");
   const Eigen::MatrixXd p = plan.sample(poses);
   nav_msgs::msg::Path out;
   out.header(header(plan.t0_ns(), kWorldFrame));

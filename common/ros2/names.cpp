@@ -15,6 +15,8 @@ WireName wire_name(const std::string& ros_topic, const std::string& ros_type) {
   return {"rt" + ros_topic, ros_type.substr(0, first) + "::msg::dds_::" + ros_type.substr(last + 1) + "_"};
 }
 
-std::string drone_topic(int drone, const std::string& leaf) { return "/dg/drone_" + std::to_string(drone) + "/" + leaf; }
+std::string drone_topic(int drone, const std::string& leaf) {
+  return "/dg/drone_" + std::to_string(drone) + "/" + leaf;
+}
 
 }  // namespace dg::ros2

@@ -194,10 +194,11 @@ int run(const Options& options) {
         formation_mirror.write(out);
       });
   }
-  spdlog::info("mirrored {} drones; skipped {}; dropped invalid samples: odometry {}, plans {}, maps {}, dvs {}, "
-               "assignments {}",
-               drones.size(), skipped, odom->dropped(), plans->dropped(), maps->dropped(), dvs->dropped(),
-               assignments->dropped());
+  spdlog::info(
+      "mirrored {} drones; skipped {}; dropped invalid samples: odometry {}, plans {}, maps {}, dvs {}, "
+      "assignments {}",
+      drones.size(), skipped, odom->dropped(), plans->dropped(), maps->dropped(), dvs->dropped(),
+      assignments->dropped());
   return 0;
 }
 

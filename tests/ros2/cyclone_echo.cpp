@@ -70,10 +70,11 @@ void print_odometry(int drone, const void* sample) {
   const auto& m = *static_cast<const nav_msgs_msg_Odometry*>(sample);
   const auto& p = m.pose.pose;
   const auto& v = m.twist.twist.linear;
-  std::printf("odom drone=%d sec=%d nanosec=%u frame=%s child=%s x=%.6f y=%.6f z=%.6f qz=%.6f qw=%.6f vx=%.6f "
-              "vy=%.6f vz=%.6f\n",
-              drone, m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id, m.child_frame_id, p.position.x,
-              p.position.y, p.position.z, p.orientation.z, p.orientation.w, v.x, v.y, v.z);
+  std::printf(
+      "odom drone=%d sec=%d nanosec=%u frame=%s child=%s x=%.6f y=%.6f z=%.6f qz=%.6f qw=%.6f vx=%.6f "
+      "vy=%.6f vz=%.6f\n",
+      drone, m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id, m.child_frame_id, p.position.x,
+      p.position.y, p.position.z, p.orientation.z, p.orientation.w, v.x, v.y, v.z);
 }
 
 void print_path(int drone, const void* sample) {
@@ -89,8 +90,8 @@ void print_cloud(const void* sample) {
   std::string fields;
   for (uint32_t i = 0; i < m.fields._length; ++i) {
     const auto& f = m.fields._buffer[i];
-    fields += (i ? "," : "") + std::string(f.name) + ":" + std::to_string(f.offset) + ":" +
-              std::to_string(f.datatype) + ":" + std::to_string(f.count);
+    fields += (i ? "," : "") + std::string(f.name) + ":" + std::to_string(f.offset) + ":" + std::to_string(f.datatype) +
+              ":" + std::to_string(f.count);
   }
   std::printf("map frame=%s height=%u width=%u point_step=%u row_step=%u bytes=%u dense=%d fields=%s\n",
               m.header.frame_id, m.height, m.width, m.point_step, m.row_step, m.data._length, m.is_dense ? 1 : 0,
@@ -145,8 +146,8 @@ int main(int argc, char** argv) {
               [drone](const void* s) { print_path(drone, s); });
   }
   subscribe(sensor_msgs_msg_PointCloud2_desc, "sensor_msgs::msg::dds_::PointCloud2_", "rt/dg/map", print_cloud);
-  subscribe(visualization_msgs_msg_MarkerArray_desc, "visualization_msgs::msg::dds_::MarkerArray_",
-            "rt/dg/formation", print_markers);
+  subscribe(visualization_msgs_msg_MarkerArray_desc, "visualization_msgs::msg::dds_::MarkerArray_", "rt/dg/formation",
+            print_markers);
   const dds_entity_t writers = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
   if (writers < 0) {
     std::fprintf(stderr, "cyclone-echo: cannot read DCPSPublication: %s\n", dds_strretcode(writers));

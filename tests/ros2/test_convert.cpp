@@ -122,7 +122,7 @@ TEST(Ros2Convert, FormationMarkersPlaceEverySlotOnTheDvs) {
   EXPECT_EQ(m[0].action(), 3);
   EXPECT_EQ(m[1].ns(), "dvs");
   EXPECT_EQ(m[1].pose().position().x(), 10.0);
-  EXPECT_EQ(m[2].type(), 3);  // CYLINDER
+  EXPECT_EQ(m[2].type(), 3);                // CYLINDER
   EXPECT_DOUBLE_EQ(m[2].scale().x(), 8.0);  // 2 alpha r
   EXPECT_DOUBLE_EQ(m[2].scale().y(), 2.0);  // 2 r / alpha
   EXPECT_EQ(m[3].ns(), "slots");

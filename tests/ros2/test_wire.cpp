@@ -166,12 +166,11 @@ TEST(Ros2Wire, CycloneReadsEveryMirrorByRos2NamesTypesAndQos) {
                     << std::ifstream(log).rdbuf();
 
   // Every mirror's writer, as Cyclone discovered it.
-  const std::map<std::string, std::string> types = {
-      {"rt/dg/drone_0/odom", "nav_msgs::msg::dds_::Odometry_"},
-      {"rt/dg/drone_1/odom", "nav_msgs::msg::dds_::Odometry_"},
-      {"rt/dg/drone_0/path", "nav_msgs::msg::dds_::Path_"},
-      {"rt/dg/map", "sensor_msgs::msg::dds_::PointCloud2_"},
-      {"rt/dg/formation", "visualization_msgs::msg::dds_::MarkerArray_"}};
+  const std::map<std::string, std::string> types = {{"rt/dg/drone_0/odom", "nav_msgs::msg::dds_::Odometry_"},
+                                                    {"rt/dg/drone_1/odom", "nav_msgs::msg::dds_::Odometry_"},
+                                                    {"rt/dg/drone_0/path", "nav_msgs::msg::dds_::Path_"},
+                                                    {"rt/dg/map", "sensor_msgs::msg::dds_::PointCloud2_"},
+                                                    {"rt/dg/formation", "visualization_msgs::msg::dds_::MarkerArray_"}};
   for (const auto& [topic, type] : types) {
     const auto writers = of(lines, "writer", "topic", topic);
     ASSERT_EQ(writers.size(), 1u) << topic;
