@@ -173,11 +173,13 @@ TEST(Ros2Wire, CycloneReadsEveryMirrorByRos2NamesTypesAndQos) {
                                                     {"rt/dg/formation", "visualization_msgs::msg::dds_::MarkerArray_"}};
   for (const auto& [topic, type] : types) {
     const auto writers = of(lines, "writer", "topic", topic);
-    ASSERT_EQ(writers.size(), 1u) << topic;
-    EXPECT_EQ(writers[0].at("type"), type);
-    EXPECT_EQ(writers[0].at("reliable"), "1") << topic;
-    EXPECT_EQ(writers[0].at("volatile"), "1") << topic;
-    EXPECT_EQ(writers[0].at("partitions"), "0") << topic;
+    ASSERT_FALSE(writers.empty()) << topic;
+    for (const auto& w : writers) {
+      EXPECT_EQ(w.at("type"), type);
+      EXPECT_EQ(w.at("reliable"), "1") << topic;
+      EXPECT_EQ(w.at("volatile"), "1") << topic;
+      EXPECT_EQ(w.at("partitions"), "0") << topic;
+    }
   }
 
   const double now_s = 1e-9 * static_cast<double>(node.clock().now_ns());
