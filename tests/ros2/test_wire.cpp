@@ -84,7 +84,9 @@ TEST(Ros2Wire, CycloneReadsEveryMirrorByRos2NamesTypesAndQos) {
   auto dvs = node.writer(dds::topic::Dvs);
   auto assignments = node.writer(dds::topic::FormationAssignment);
 
-  test::Child ros2("dg-ros2", {"--log-level", "warn"});
+  // More poses than fastddsgen estimates a sequence at (100), so the writers must size each sample,
+  // and over 64 KiB a path, so it travels to Cyclone in fragments.
+  test::Child ros2("dg-ros2", {"--log-level", "warn", "--path-poses", "1000"});
   ASSERT_TRUE(ros2.started());
   ASSERT_TRUE(odom1->wait_for_readers(1, 20s)) << "dg-ros2 does not hear the odometry";
   test::Child echo("cyclone-echo", {std::getenv("DG_DOMAIN"), "40", "0", "1"}, log);
@@ -94,7 +96,8 @@ TEST(Ros2Wire, CycloneReadsEveryMirrorByRos2NamesTypesAndQos) {
   const Eigen::AlignedBox3d bounds(Eigen::Vector3d(-4, -4, 0), Eigen::Vector3d(4, 4, 3));
   map::Mapper mapper(map::MapperParams{bounds, 0.2});
   map::Points wall;
-  for (float z = 0.5f; z < 2.5f; z += 0.1f) wall.emplace_back(2.0f, 0.0f, z);
+  for (float y = -3.0f; y < 3.0f; y += 0.1f)
+    for (float z = 0.5f; z < 2.5f; z += 0.1f) wall.emplace_back(2.0f, y, z);
   mapper.insert(Eigen::Vector3d(-3, 0, 1.5), wall);
   msg::OccupancyMap map_msg;
   map_msg.min(msgs::to_vec3(bounds.min()));
@@ -102,7 +105,7 @@ TEST(Ros2Wire, CycloneReadsEveryMirrorByRos2NamesTypesAndQos) {
   map_msg.resolution(0.2);
   map_msg.octree(mapper.serialize());
   const auto voxels = map::OccupancyMap::decode(map_msg.octree(), bounds, 0.2).occupied_centres().size();
-  ASSERT_GT(voxels, 0u);
+  ASSERT_GT(voxels, 200u);  // beyond the estimate too (12 bytes each)
 
   Eigen::MatrixXd plan_coeffs = Eigen::MatrixXd::Zero(6, 3);
   plan_coeffs(1, 0) = 1.0;
@@ -206,7 +209,7 @@ TEST(Ros2Wire, CycloneReadsEveryMirrorByRos2NamesTypesAndQos) {
 
   const Fields path = of(lines, "path", "drone", "0").back();
   EXPECT_EQ(path.at("frame"), "world");
-  EXPECT_EQ(path.at("poses"), "50");
+  EXPECT_EQ(path.at("poses"), "1000");
   EXPECT_NEAR(num(path, "first_x"), 0.0, 1e-6);
   EXPECT_NEAR(num(path, "last_x"), 2.0, 1e-6);
 
