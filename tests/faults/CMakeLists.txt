@@ -6,4 +6,4 @@ dg_add_test(test_faults
   LABELS faults)
 target_compile_definitions(test_faults PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   DG_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/deploy/scenarios")
-add_dependencies(test_faults dg-run dg-agent dg-ctl dg-paas-solve dg-bench)
+add_dependencies(test_faults dg-run dg-agent dg-ctl dg-paas-solve dg-bench dg-ros2)

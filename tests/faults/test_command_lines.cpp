@@ -34,6 +34,11 @@ TEST(FaultyFlags, PositionsSpeedsAndCountsBeyondTheLimitsAreRefused) {
   expect_refused("dg-paas-solve", "--shape square --n 100000", "--n: Value 100000 not in range 1 to 1024");
 }
 
+TEST(FaultyFlags, Ros2MirrorRatesAndPathsOutOfRangeAreRefused) {
+  expect_refused("dg-ros2", "--rate 0", "--rate: Value 0 not in range");
+  expect_refused("dg-ros2", "--path-poses 1", "--path-poses: Value 1 not in range 2 to 10000");
+}
+
 TEST(FaultyFlags, BadSeedRangesAreRefusedBeforeAnyMissionFlies) {
   expect_refused("dg-bench", "missions --seeds 4-3", "--seeds: '4-3': the range ends before it starts");
   expect_refused("dg-bench", "missions --seeds 1-", "--seeds: '1-': expected N or A-B with A <= B");
