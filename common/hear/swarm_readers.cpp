@@ -22,9 +22,8 @@ SwarmReaders::SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, 
   assignments_ = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
     intake.assignment(node.clock().now_ns(), msgs::from_msg(m));
   });
-  events_ = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
-    intake.event(node.clock().now_ns(), msgs::from_msg(m));
-  });
+  events_ = node.reader(dds::topic::SwarmEvent,
+                        [&](const msg::SwarmEvent& m) { intake.event(node.clock().now_ns(), msgs::from_msg(m)); });
 }
 
 SwarmReaders::~SwarmReaders() = default;

@@ -37,6 +37,7 @@ struct Options {
   std::string params_file;
   std::optional<sim::Level> disturbance;
   std::optional<int> viz_port;
+  bool ros2 = false;
   util::ProcessOptions process;
 };
 
@@ -92,6 +93,7 @@ int run(const Options& o) {
   po.time_scale = o.time_scale;
   po.disturbance = o.disturbance;
   po.viz_port = o.viz_port;
+  po.ros2 = o.ros2;
   if (o.domain) {
     po.domain = *o.domain;
   } else if (const char* d = std::getenv("DG_DOMAIN"); d && *d) {
@@ -184,6 +186,7 @@ int main(int argc, char** argv) {
       ->expected(0, 1)
       ->default_str("8765")
       ->check(CLI::Range(1, 65535));
+  app.add_flag("--ros2", o.ros2, "also run dg-ros2: the swarm as ROS 2 topics (docs/ros2.md)");
   util::add_params_option(app, o.params_file);
   params::add_disturbance_option(app, o.disturbance,
                                  std::string("the scenario's disturbance: key, else ") +

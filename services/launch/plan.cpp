@@ -126,6 +126,11 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     viz.stops_first = true;  // as dg-record: it ends while the swarm it watches is still there
     add(viz);
   }
+  if (o.ros2) {
+    ProcessSpec ros2 = service("dg-ros2", "dg-ros2", {});
+    ros2.stops_first = true;
+    add(ros2);
+  }
   plan.clouds_delivery = o.out + "/logs/dg-mapper.delivery.json";
   plan.plans_delivery = o.out + "/logs/dg-guidance.delivery.json";
   ProcessSpec mapper = flying("dg-mapper", "dg-mapper", {"--scenario", file, "--delivery", plan.clouds_delivery});

@@ -55,6 +55,7 @@ struct PlanOptions {
   std::optional<params::Params> params;   // what every process flies; default: the scenario's
   std::optional<sim::Level> disturbance;  // what the dg-sims fly; default: the scenario's
   std::optional<int> viz_port;            // dg-viz's, when it runs
+  bool ros2 = false;                      // dg-ros2 runs
 };
 
 struct ProcessSpec {

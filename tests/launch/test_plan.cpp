@@ -220,6 +220,28 @@ TEST(LaunchPlan, RecorderAndCtlStopFirstCtlEndsTheMissionAndOnlyServicesAndHosts
                                       "dg-agent-1", "dg-sim-2", "dg-agent-2", "dg-sim-3", "dg-agent-3"}));
 }
 
+// --viz and --ros2 add their watchers after dg-record, stopped first as it is, never faulted; dg-viz
+// on the port, with the scenario, writing its statistics into the run folder.
+TEST(LaunchPlan, TheLiveViewAndTheRos2MirrorsWatchBesideTheRecorder) {
+  PlanOptions o = options(kDiamond);
+  EXPECT_THROW(process(launch::make_plan(scenario::load_scenario(kDiamond), o), "dg-viz"), std::runtime_error);
+  o.viz_port = 8799;
+  o.ros2 = true;
+  const Plan plan = launch::make_plan(scenario::load_scenario(kDiamond), o);
+  const auto n = names(plan);
+  ASSERT_GE(n.size(), 3u);
+  EXPECT_EQ((std::vector<std::string>(n.begin(), n.begin() + 3)),
+            (std::vector<std::string>{"dg-record", "dg-viz", "dg-ros2"}));
+  const ProcessSpec& viz = process(plan, "dg-viz");
+  EXPECT_EQ(viz.argv[0], "/opt/dg/bin/dg-viz");
+  EXPECT_EQ(args_of(viz),
+            (Args{"--scenario", kDiamond, "--port", "8799", "--stats", "/tmp/run/logs/dg-viz.stats.json"}));
+  for (const char* name : {"dg-viz", "dg-ros2"}) {
+    EXPECT_TRUE(process(plan, name).stops_first) << name;
+    EXPECT_FALSE(process(plan, name).faultable) << name;
+  }
+}
+
 TEST(LaunchPlan, FaultsAreSortedByTimeAndMustNameAFaultableProcessBeforeTheTimeLimit) {
   const auto sc = scenario::load_scenario(kDiamond);
   auto o = options(kDiamond);
