@@ -27,6 +27,7 @@ async function livePage(browser, firstDrones) {
   page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
   await page.goto(`http://127.0.0.1:${PORT}/`, { waitUntil: "load" });
   await page.locator('[data-plot="topview"] canvas').waitFor({ timeout: 10000 });
+  await page.locator('[data-plot="dvs_alpha"]').waitFor({ timeout: 10000 });  // two seconds of series
   // The top view is drawn anew each second: its section stays.
   const topSection = page.locator("section", { has: page.locator('[data-plot="topview"]') });
   const shot = async () => ({
@@ -38,7 +39,9 @@ async function livePage(browser, firstDrones) {
   await sleep(1000);
   const b = await shot();
   const plots = await page.$$eval("[data-plot]", (els) => els.map((e) => e.dataset.plot));
-  return { a, b, plots, problems };
+  const pixels = {};
+  for (const name of plots) pixels[name] = await plotPixels(page, name);
+  return { a, b, plots, pixels, problems };
 }
 
 test("three clients and the live page watch a mission, which still succeeds", async () => {
@@ -72,8 +75,10 @@ test("three clients and the live page watch a mission, which still succeeds", as
     assert.deepEqual(w.drones, [0, 1, 2, 3], `client ${i}: the three drones and the one that joins`);
   }
   assert.deepEqual(page.problems, [], "no console or page error on the live page");
-  for (const name of ["topview", "e_dist", "agent_distance", "dvs_r", "replay"])
+  for (const name of ["topview", "e_dist", "agent_distance", "obstacle_clearance", "dvs_r", "dvs_alpha", "replay"]) {
     assert.ok(page.plots.includes(name), `the live page has ${name}: ${page.plots.join(", ")}`);
+    assert.ok(page.pixels[name] > 150, `${name} drew its data (${page.pixels[name]} coloured pixels)`);
+  }
   assert.ok(page.a.replayPixels > 150, `the 3-D view shows drones (${page.a.replayPixels} coloured pixels)`);
   assert.ok(!page.a.top.equals(page.b.top), "the top view moved between two screenshots a second apart");
   assert.ok(!page.a.view.equals(page.b.view), "the 3-D view moved between two screenshots a second apart");

@@ -1,16 +1,18 @@
 // dg-viz's live page: the mission as it flies, from dg-viz's own WebSocket (Foxglove protocol,
 // @foxglove/ws-protocol's client). It gathers the drones, the DVS, the safety series and the events
 // into the shape of a report's data and draws the report's top view, plots and 3-D view from it:
-// the 3-D view ten times a second, the rest each second. A lost connection is retried.
+// the 3-D view ten times a second, the rest each second (the plots are made once, when the series
+// have data, and redrawn as their arrays grow). A lost connection is retried.
 import { FoxgloveClient } from "@foxglove/ws-protocol";
 import { el, fmt, section } from "./dom.js";
-import { linePlot } from "./plots.js";
 import { replay } from "./replay.js";
+import { dvsPlots, eventMarks, safetyPlots } from "./series.js";
 import { topView } from "./topview.js";
 import { endTime } from "./tracks.js";
 
 const CHANNELS = ["/drones", "/dvs", "/safety", "/events"];
 const RETRY_MS = 1000;
+const PLOT_FROM = 40;  // samples (20 Hz): plots.js marks each point below that
 
 function seconds(ns) {
   return Number(ns) / 1e9;
@@ -37,17 +39,6 @@ function gather(data, topic, t, m) {
   }
 }
 
-function plots(parent, data) {
-  parent.replaceChildren();
-  const th = data.thresholds;
-  const marks = data.events.filter((e) => e.t > 0).map((e) => ({ x: e.t, label: `${e.kind} ${e.agents.join(",")}` }));
-  const s = data.safety;
-  linePlot(parent, "e_dist", s.t, [{ label: "e_dist", values: s.e_dist, color: "#1f77b4" }], { yLabel: "e_dist", yFrom0: true, marks });
-  linePlot(parent, "agent_distance", s.t, [{ label: "min agent distance [m]", values: s.min_agent_distance, color: "#ff7f0e" }],
-    { yLabel: "m", yFrom0: true, marks, limits: [{ value: th.agent_distance, label: `collision below ${th.agent_distance} m (2 r_a)` }] });
-  linePlot(parent, "dvs_r", data.dvs.t, [{ label: "r", values: data.dvs.r, color: "#9467bd" }], { yLabel: "r", yFrom0: true, marks });
-}
-
 export function renderLive(app, page) {
   const data = {
     ...page,
@@ -58,17 +49,26 @@ export function renderLive(app, page) {
   };
   const status = el("span", { class: "note" }, "connecting…");
   app.append(el("h1", {}, `Live: ${page.title} `), el("p", {}, status));
-  const top = section(app, "Top view", "The drones to scale (radius r_a) and their paths so far, obstacles in grey, the goal (+).");
-  const series = section(app, "Formation and safety", "e_dist, the closest pair against 2 r_a, the DVS scale r, growing as the mission flies.");
+  const top = el("div");
+  section(app, "Top view", "The drones to scale (radius r_a) and their paths so far, obstacles in grey, the goal (+).").append(top);
+  const series = section(app, "Formation, safety and the DVS", "The report's series, growing as the mission flies: each point the worst of its five 100 Hz samples; dashed black: collision limits; grey: events.");
   const view = replay(section(app, "3-D view", "Drag to orbit, scroll to zoom."), data, { live: true });
 
-  let changed = false;
+  let changed = false, plotted = false;
+  const marks = [];
   const redraw = () => {
     if (!changed) return;
     changed = false;
     top.replaceChildren();
     topView(top, "topview", data, { t: endTime(data) });
-    plots(series, data);
+    marks.splice(0, marks.length, ...eventMarks(data));
+    // Made once two seconds are in, so that uPlot draws lines, not a point per sample.
+    if (!plotted && data.safety.t.length >= PLOT_FROM && data.dvs.t.length >= PLOT_FROM) {
+      plotted = true;
+      safetyPlots(series, data, marks);
+      dvsPlots(series, data, marks);
+    }
+    for (const plot of series.querySelectorAll("[data-plot]")) plot.uplot.setData(plot.uplot.data);
     const n = data.agents.filter((a) => a.t.length && a.t[a.t.length - 1] >= endTime(data) - 0.2).length;
     status.textContent = `t = ${fmt(endTime(data), 1)} s, ${n} drones flying, ${data.events.length} events`;
   };

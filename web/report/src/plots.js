@@ -85,6 +85,7 @@ export function linePlot(parent, name, x, series, opts = {}) {
     div,
   );
   new ResizeObserver(() => u.setSize({ width: Math.max(320, div.clientWidth), height: HEIGHT })).observe(div);
+  div.uplot = u;  // the live page redraws it as its arrays grow
   return div;
 }
 

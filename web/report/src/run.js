@@ -2,8 +2,9 @@
 // against their limits, the DVS, compute time per component, and the 3-D replay.
 import { agentColor } from "./colors.js";
 import { el, fmt, section, table } from "./dom.js";
-import { barChart, linePlot } from "./plots.js";
+import { barChart } from "./plots.js";
 import { replay } from "./replay.js";
+import { dvsPlots, safetyPlots } from "./series.js";
 import { topView } from "./topview.js";
 import { endTime } from "./tracks.js";
 
@@ -63,12 +64,8 @@ function snapshots(parent, data) {
   topView(row, "snapshot-end", data, { t: tEnd, width, caption: `t = ${tEnd.toFixed(2)} s` });
 }
 
-const hasData = (values) => values.some((v) => v !== null && Number.isFinite(v));
-
 export function renderRun(app, data) {
   const m = data.metrics;
-  const th = data.thresholds;
-  const marks = data.events.filter((e) => e.t > 0).map((e) => ({ x: e.t, label: `${e.kind} ${e.agents.join(",")}` }));
   app.append(el("h1", {}, `Run ${data.title} `, el("span", { class: m.success ? "ok" : "bad" }, m.success ? "success" : "FAILED")));
 
   summary(section(app, "Summary", "metrics.json of the run (design.md §7)"), data);
@@ -79,19 +76,8 @@ export function renderRun(app, data) {
 
   snapshots(section(app, "Snapshots at each event", "Positions to scale (radius r_a) at the event and once the formation recovered; the paths so far are faded."), data);
 
-  const s = data.safety;
-  const series = section(app, "Formation and safety over time", "Each sample bucket keeps its worst value: max e_dist, min distances. Dashed black: collision limits; grey: events.");
-  linePlot(series, "e_dist", s.t, [{ label: "e_dist", values: s.e_dist, color: "#1f77b4" }], { yLabel: "e_dist", yFrom0: true, marks });
-  linePlot(series, "agent_distance", s.t, [{ label: "min agent distance [m]", values: s.min_agent_distance, color: "#ff7f0e" }],
-    { yLabel: "m", yFrom0: true, marks, limits: [{ value: th.agent_distance, label: `collision below ${th.agent_distance} m (2 r_a)` }] });
-  if (hasData(s.min_obstacle_clearance))
-    linePlot(series, "obstacle_clearance", s.t, [{ label: "min obstacle clearance [m]", values: s.min_obstacle_clearance, color: "#2ca02c" }],
-      { yLabel: "m", yFrom0: true, marks, limits: [{ value: th.obstacle_clearance, label: `collision below ${th.obstacle_clearance} m (r_a)` }] });
-  else series.append(el("p", { class: "note" }, "No obstacle clearance: the world has no obstacles."));
-
-  const dvs = section(app, "Distributed virtual structure", "Scale r(t) and affine deformation α(t) of the DVS that guidance plans.");
-  linePlot(dvs, "dvs_r", data.dvs.t, [{ label: "r", values: data.dvs.r, color: "#9467bd" }], { yLabel: "r", yFrom0: true, marks });
-  linePlot(dvs, "dvs_alpha", data.dvs.t, [{ label: "α", values: data.dvs.alpha, color: "#d62728" }], { yLabel: "α", marks });
+  safetyPlots(section(app, "Formation and safety over time", "Each sample bucket keeps its worst value: max e_dist, min distances. Dashed black: collision limits; grey: events."), data);
+  dvsPlots(section(app, "Distributed virtual structure", "Scale r(t) and affine deformation α(t) of the DVS that guidance plans."), data);
 
   const names = Object.keys(m.compute);
   const compute = section(app, "Compute time per component", "Wall time per cycle on this machine.");
