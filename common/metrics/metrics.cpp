@@ -1,6 +1,7 @@
 #include "metrics/metrics.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -41,6 +42,14 @@ void MetricsRecorder::add_sample(double t, const std::map<int, Eigen::Vector3d>&
     if (!p.allFinite())
       throw std::invalid_argument("MetricsRecorder: non-finite position of agent " + std::to_string(id));
   last_t_ = t;
+
+  std::set<int> out_of_bounds;
+  for (const auto& [id, p] : positions)
+    if (!world_.bounds().contains(p)) {
+      out_of_bounds.insert(id);
+      if (!out_of_bounds_.count(id)) ++outside_;
+    }
+  out_of_bounds_ = std::move(out_of_bounds);
 
   sample_obstacle_ = sample_agent_ = kInf;
   std::set<int> in_obstacle;
@@ -163,8 +172,28 @@ std::map<std::string, ComputeStats> ComputeRecorder::stats() const {
   return out;
 }
 
-bool mission_success(const CollisionCounts& c, std::optional<double> t_goal, double time_limit) {
-  return c.obstacle == 0 && c.agent == 0 && t_goal && *t_goal <= time_limit;
+bool recovered(const Recovery& r, bool dvs_flew) { return r.seconds && (r.scale_seconds || !dvs_flew); }
+
+std::vector<std::string> mission_failures(const CollisionCounts& c, int outside_bounds,
+                                          const std::vector<Recovery>& recovery, bool dvs_flew,
+                                          std::optional<double> t_goal, double time_limit) {
+  std::vector<std::string> out;
+  const auto episodes = [](int n, const char* what) { return std::to_string(n) + " " + what; };
+  if (c.obstacle) out.push_back(episodes(c.obstacle, "obstacle collision(s)"));
+  if (c.agent) out.push_back(episodes(c.agent, "agent collision(s)"));
+  if (outside_bounds) out.push_back(episodes(outside_bounds, "time(s) a drone left the mission box"));
+  for (const Recovery& r : recovery)
+    if (!recovered(r, dvs_flew)) {
+      char what[96];
+      std::snprintf(what, sizeof what, "the %s at %.2f s (%d -> %d) never recovered %s", r.kind.c_str(), r.t,
+                    r.n_before, r.n_after, r.seconds ? "its scale" : "its shape");
+      out.emplace_back(what);
+    }
+  if (!t_goal)
+    out.emplace_back("the swarm never formed at the goal");
+  else if (*t_goal > time_limit)
+    out.emplace_back("the swarm formed at the goal after the time limit");
+  return out;
 }
 
 nlohmann::json to_json(const Summary& s) {
@@ -191,7 +220,9 @@ nlohmann::json to_json(const Summary& s) {
               {"activations", s.safety_filter->activations},
               {"max_correction", s.safety_filter->max_correction}};
   return {{"success", s.success},
+          {"failures", s.failures},
           {"collisions", {{"obstacle", s.collisions.obstacle}, {"agent", s.collisions.agent}}},
+          {"outside_bounds", s.outside_bounds},
           {"min_obstacle_clearance", number(s.min_obstacle_clearance)},
           {"min_agent_distance", number(s.min_agent_distance)},
           {"t_f", number(s.t_f)},

@@ -48,6 +48,8 @@ class MetricsRecorder {
   void add_sample(double t, const std::map<int, Eigen::Vector3d>& positions);
 
   const CollisionCounts& collisions() const { return counts_; }
+  // Episodes of a drone's centre outside the mission box (sim::World::bounds).
+  int outside_bounds() const { return outside_; }
   double min_obstacle_clearance() const { return min_obstacle_; }
   double min_agent_distance() const { return min_agent_; }
   // The same two minima over the last sample only (+inf when it had nothing to measure).
@@ -63,6 +65,8 @@ class MetricsRecorder {
   double min_obstacle_;
   double min_agent_;
   double sample_obstacle_, sample_agent_;
+  int outside_ = 0;
+  std::set<int> out_of_bounds_;               // agents outside the mission box now
   std::set<int> in_obstacle_;                 // agents in an obstacle episode
   std::set<std::pair<int, int>> in_contact_;  // pairs (a < b) in an agent episode
 };
@@ -151,7 +155,9 @@ struct FilterSummary {
 // Exactly the JSON the runner prints.
 struct Summary {
   bool success = false;
+  std::vector<std::string> failures;  // why not, one line each (mission_failures)
   CollisionCounts collisions;
+  int outside_bounds = 0;  // MetricsRecorder::outside_bounds
   double min_obstacle_clearance = 0.0;
   double min_agent_distance = 0.0;
   std::optional<double> t_f;
@@ -163,8 +169,14 @@ struct Summary {
   double sim_seconds = 0.0, wall_seconds = 0.0;
 };
 
-// Success: no collision of either kind and the goal reached within the time limit.
-bool mission_success(const CollisionCounts& collisions, std::optional<double> t_goal, double time_limit);
+// Why a mission failed, one line each; none: it succeeded. A mission succeeds with no collision of
+// either kind, no drone outside the mission box, every event recovered — in shape and, where a DVS
+// flew, at the new assignment's scale — and the swarm formed at the goal within the time limit.
+std::vector<std::string> mission_failures(const CollisionCounts& collisions, int outside_bounds,
+                                          const std::vector<Recovery>& recovery, bool dvs_flew,
+                                          std::optional<double> t_goal, double time_limit);
+// In shape and, where a DVS flew, at its scale: when an event counts as recovered.
+bool recovered(const Recovery& r, bool dvs_flew);
 
 // Non-finite numbers and empty optionals become null (JSON has no infinity).
 nlohmann::json to_json(const Summary& summary);

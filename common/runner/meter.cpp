@@ -82,6 +82,7 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
     if (dvs && assignment_) recovery_.add_scale(t, dvs->r, assignment_->r);
   }
   at_goal_ = whole && (centroid - goal_).norm() <= metrics::kGoalTolerance;
+  dvs_flew_ = dvs_flew_ || dvs.has_value();
   if (dvs && samples_ % kScaleEvery == 0) scale_.push_back({t, dvs->r, dvs->alpha});
   if (sink_) {
     sink_->safety(t, e_dist_, recorder_.sample_agent_distance(), recorder_.sample_obstacle_clearance());
@@ -98,7 +99,7 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
 bool MissionMeter::done(std::size_t events) const {
   if (events_ < events) return false;
   for (const auto& r : recovery_.recoveries())
-    if (!r.seconds) return false;
+    if (!metrics::recovered(r, dvs_flew_)) return false;
   return at_goal_ && e_dist_ < metrics::kFormedError;
 }
 
@@ -108,8 +109,11 @@ metrics::Summary MissionMeter::summary(double time_limit) const {
   s.min_obstacle_clearance = recorder_.min_obstacle_clearance();
   s.min_agent_distance = recorder_.min_agent_distance();
   s.t_f = flight_.t_f();
-  s.success = metrics::mission_success(s.collisions, flight_.t_goal(), time_limit);
+  s.outside_bounds = recorder_.outside_bounds();
   s.recovery = recovery_.recoveries();
+  s.failures =
+      metrics::mission_failures(s.collisions, s.outside_bounds, s.recovery, dvs_flew_, flight_.t_goal(), time_limit);
+  s.success = s.failures.empty();
   s.e_dist_final = e_dist_;
   s.scale = scale_;
   return s;

@@ -76,6 +76,7 @@ class MissionMeter {
   Eigen::Vector3d goal_;
   double e_dist_ = 0.0;
   bool at_goal_ = false;
+  bool dvs_flew_ = false;             // a DVS was sampled: recoveries then wait for its scale
   bool awaiting_assignment_ = false;  // an event happened, its assignment has not come yet
   long samples_ = 0;
   std::size_t events_ = 0;  // told through event()

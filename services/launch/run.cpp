@@ -31,21 +31,28 @@ void write_json(const fs::path& path, const nlohmann::json& j) { util::write_fil
 
 // metrics.json as dg-record wrote it (the schema of dg-run --inproc), with what only dg-launch
 // knows: the wall time, the network and how it delivered. `failed`: the run failed whatever
-// dg-record says; set also when dg-record wrote nothing usable.
-nlohmann::json complete_metrics(const Plan& plan, bool& failed, double wall_seconds) {
+// dg-record says, for the reason `end` (the mission's end); set also when dg-record wrote nothing
+// usable.
+nlohmann::json complete_metrics(const Plan& plan, bool& failed, const std::string& end, double wall_seconds) {
   const fs::path file = fs::path(plan.out) / "metrics.json";
+  const bool ended_badly = failed;
   nlohmann::json m = metrics::to_json(metrics::Summary{});  // the schema, should dg-record have written nothing
+  std::string wrong;
   if (std::ifstream in(file); in) {
     m = nlohmann::json::parse(in, nullptr, false);
   } else {
-    spdlog::error("dg-record wrote no metrics.json");
-    failed = true;
+    wrong = "dg-record wrote no metrics.json";
   }
   if (m.is_discarded()) {
-    spdlog::error("{}: not valid JSON", file.string());
+    wrong = file.string() + ": not valid JSON";
     m = metrics::to_json(metrics::Summary{});
+  }
+  if (!wrong.empty()) {
+    spdlog::error("{}", wrong);
+    m["failures"].push_back(wrong);
     failed = true;
   }
+  if (ended_badly) m["failures"].push_back("the run ended: " + end);
   if (failed) m["success"] = false;
   m["wall_seconds"] = wall_seconds;
   m["network"] = {{"profile", plan.profile}, {"link", plan.link}, {"qos", plan.qos}};
@@ -188,7 +195,7 @@ int fly(const Plan& plan) {
     spdlog::info("removed {} stale Fast DDS shared-memory file(s): {}", removed.size(), fmt::join(removed, " "));
   processes_json();
 
-  const nlohmann::json m = complete_metrics(plan, failed, wall_seconds);
+  const nlohmann::json m = complete_metrics(plan, failed, end, wall_seconds);
   const bool success = m["success"].get<bool>();
   const auto f = [](const nlohmann::json& v) { return v.is_number() ? fmt::format("{:.2f}", v.get<double>()) : "-"; };
   std::string recoveries;
@@ -201,6 +208,8 @@ int fly(const Plan& plan) {
       plan.name, success ? "success" : "FAILED", end, m["collisions"]["obstacle"].dump(),
       m["collisions"]["agent"].dump(), f(m["min_obstacle_clearance"]), f(m["min_agent_distance"]), f(m["t_f"]),
       recoveries.empty() ? " none;" : recoveries, wall_seconds, plan.out);
+  for (const auto& why : m.value("failures", nlohmann::json::array()))
+    spdlog::error("{}: failed: {}", plan.name, why.get<std::string>());
   return success ? 0 : 1;
 }
 

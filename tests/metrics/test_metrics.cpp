@@ -281,12 +281,36 @@ TEST(Compute, MeanNearestRankMedianP99MaxAndCalls) {
   EXPECT_THROW(rec.add("dvs", -1.0), std::invalid_argument);
 }
 
-TEST(Success, NoCollisionAndGoalWithinLimit) {
-  EXPECT_TRUE(mission_success({0, 0}, 30.0, 60.0));
-  EXPECT_FALSE(mission_success({1, 0}, 30.0, 60.0));
-  EXPECT_FALSE(mission_success({0, 1}, 30.0, 60.0));
-  EXPECT_FALSE(mission_success({0, 0}, 61.0, 60.0));
-  EXPECT_FALSE(mission_success({0, 0}, std::nullopt, 60.0));
+// Success needs no collision, no drone out of the box, every event recovered in shape and (with a
+// DVS) in scale, and the goal within the limit; each miss is one line saying what happened.
+TEST(Success, EveryFailureIsSaid) {
+  const std::vector<Recovery> recovered = {{5.0, "join", 7, 8, 1.25, 3.5}};
+  EXPECT_TRUE(mission_failures({0, 0}, 0, recovered, true, 30.0, 60.0).empty());
+  EXPECT_EQ(mission_failures({1, 0}, 0, recovered, true, 30.0, 60.0),
+            std::vector<std::string>{"1 obstacle collision(s)"});
+  EXPECT_EQ(mission_failures({0, 2}, 0, recovered, true, 30.0, 60.0), std::vector<std::string>{"2 agent collision(s)"});
+  EXPECT_EQ(mission_failures({0, 0}, 1, recovered, true, 30.0, 60.0),
+            std::vector<std::string>{"1 time(s) a drone left the mission box"});
+  EXPECT_EQ(mission_failures({0, 0}, 0, recovered, true, 61.0, 60.0),
+            std::vector<std::string>{"the swarm formed at the goal after the time limit"});
+  EXPECT_EQ(mission_failures({0, 0}, 0, recovered, true, std::nullopt, 60.0),
+            std::vector<std::string>{"the swarm never formed at the goal"});
+  // In shape but never at its scale: recovered only where no DVS flew.
+  const std::vector<Recovery> shape_only = {{9.0, "leave", 12, 0, 0.0, std::nullopt}};
+  EXPECT_EQ(mission_failures({0, 0}, 0, shape_only, true, 30.0, 60.0),
+            std::vector<std::string>{"the leave at 9.00 s (12 -> 0) never recovered its scale"});
+  EXPECT_TRUE(mission_failures({0, 0}, 0, shape_only, false, 30.0, 60.0).empty());
+  const std::vector<Recovery> never = {{9.0, "join", 3, 4, std::nullopt, std::nullopt}};
+  EXPECT_EQ(mission_failures({0, 0}, 0, never, true, 30.0, 60.0),
+            std::vector<std::string>{"the join at 9.00 s (3 -> 4) never recovered its shape"});
+}
+
+// A drone outside the mission box is one episode until it is back.
+TEST(MetricsRecorder, CountsEachTimeADroneLeavesTheMissionBox) {
+  MetricsRecorder rec(sim::World(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 10, 5))), 0.2);
+  double t = 0.0;
+  for (double x : {5.0, 10.5, 11.0, 9.0, 10.2, 5.0}) rec.add_sample(t += 0.01, {{0, {x, 5, 1}}, {1, {2, 2, 1}}});
+  EXPECT_EQ(rec.outside_bounds(), 2);
 }
 
 TEST(Summary, JsonHasExactlyTheRunnerSchema) {
@@ -304,9 +328,9 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   const nlohmann::json j = to_json(s);
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
-  EXPECT_EQ(keys, (std::vector<std::string>{"collisions", "compute", "e_dist_final", "min_agent_distance",
-                                            "min_obstacle_clearance", "recovery", "safety_filter", "scale",
-                                            "sim_seconds", "success", "t_f", "wall_seconds"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"collisions", "compute", "e_dist_final", "failures", "min_agent_distance",
+                                            "min_obstacle_clearance", "outside_bounds", "recovery", "safety_filter",
+                                            "scale", "sim_seconds", "success", "t_f", "wall_seconds"}));
   EXPECT_EQ(j["collisions"], (nlohmann::json{{"obstacle", 1}, {"agent", 2}}));
   EXPECT_TRUE(j["min_obstacle_clearance"].is_null());
   EXPECT_TRUE(j["t_f"].is_null());

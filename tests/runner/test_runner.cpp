@@ -299,6 +299,32 @@ TEST(MissionMeter, AnAssignedDroneNotYetHeardFromKeepsTheSwarmUnformed) {
   EXPECT_NEAR(*s.recovery[0].seconds, 1.0, 1e-9);
 }
 
+// A swarm in its new shape whose DVS has not reached the new scale has not recovered: the mission
+// is not done, and a run that ends so is not a success, and says why.
+TEST(MissionMeter, AnEventRecoversOnlyInShapeAndAtItsNewScale) {
+  DiamondJoin j;
+  j.meter.assignment(0.0, j.three);
+  j.meter.event(1.0, formation::SwarmEvent{1, formation::SwarmEvent::Kind::Join, {3}, {{1, 1, 1}}});
+  j.meter.assignment(1.0, j.four);
+  formation::Dvs small;
+  small.r = 0.9 * j.four.r;  // 10 % short of PAAS's scale, beyond kScaleTolerance
+  for (int k = 100; k <= 200; ++k) j.meter.sample(k / 100.0, DiamondJoin::at_slots(j.four), small);
+  EXPECT_FALSE(j.meter.done(2));
+  auto s = j.meter.summary(60);
+  ASSERT_EQ(s.recovery.size(), 1u);
+  EXPECT_TRUE(s.recovery[0].seconds);  // in shape at once
+  EXPECT_FALSE(s.success);
+  ASSERT_FALSE(s.failures.empty());
+  EXPECT_EQ(s.failures[0], "the join at 1.00 s (3 -> 4) never recovered its scale");
+  formation::Dvs there = small;
+  there.r = j.four.r;
+  j.meter.sample(2.01, DiamondJoin::at_slots(j.four), there);
+  s = j.meter.summary(60);
+  ASSERT_TRUE(s.recovery[0].scale_seconds);
+  EXPECT_NEAR(*s.recovery[0].scale_seconds, 1.01, 1e-9);
+  EXPECT_EQ(s.failures, std::vector<std::string>{"the swarm never formed at the goal"});  // (40, 0, 1) is far
+}
+
 // A drone dg-paas takes as gone for its planner's silence still flies, and flying into it is a
 // collision; one that left on command is gone, and where its last odometry put it counts no more.
 TEST(MissionMeter, ADroneTakenAsGoneForItsSilenceIsStillMeasured) {

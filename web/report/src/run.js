@@ -16,7 +16,9 @@ function summary(parent, data) {
   const ok = (good) => el("span", { class: good ? "ok" : "bad" }, good ? "ok" : "VIOLATED");
   const rows = [
     ["success", el("span", { class: m.success ? "ok" : "bad" }, m.success ? "yes" : "NO")],
+    ...(m.failures && m.failures.length ? [["why it failed", el("span", { class: "bad" }, m.failures.join("; "))]] : []),
     ["collisions (obstacle / agent)", `${m.collisions.obstacle} / ${m.collisions.agent}`],
+    ...(m.outside_bounds === undefined ? [] : [["times a drone left the mission box", String(m.outside_bounds)]]),
     ["flight time t_f", m.t_f === null ? "not formed at the goal" : `${fmt(m.t_f, 2)} s`],
     ["final formation error e_dist", fmt(m.e_dist_final, 4)],
     [`min obstacle clearance (limit ${th.obstacle_clearance} m)`,
