@@ -1,7 +1,5 @@
 #include "hear/swarm_readers.hpp"
 
-#include <spdlog/fmt/fmt.h>
-
 #include "DvsTrajectory.h"
 #include "FormationAssignment.h"
 #include "Odometry.h"
@@ -28,9 +26,12 @@ SwarmReaders::SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, 
 
 SwarmReaders::~SwarmReaders() = default;
 
-std::string SwarmReaders::dropped() const {
-  return fmt::format("truth {}, odometry {}, dvs {}, assignments {}, events {}", truth_->dropped(),
-                     odometry_->dropped(), dvs_->dropped(), assignments_->dropped(), events_->dropped());
+std::map<std::string, std::uint64_t> SwarmReaders::dropped() const {
+  return {{"truth", truth_->dropped()},
+          {"odometry", odometry_->dropped()},
+          {"dvs", dvs_->dropped()},
+          {"assignments", assignments_->dropped()},
+          {"events", events_->dropped()}};
 }
 
 }  // namespace dg::hear

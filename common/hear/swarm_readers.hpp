@@ -3,7 +3,9 @@
 // its runner::SwarmIntake: dg-sim's truth and the drones' odometry, the DVS, the assignments and the
 // events, each stamped on arrival with the participant's mission clock. The swarm map is the
 // process's own business (dg-record keeps every one, dg-viz the latest).
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -20,8 +22,8 @@ class SwarmReaders {
   SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, std::function<void()> on_odometry = {});
   ~SwarmReaders();
 
-  // "truth N, odometry N, dvs N, assignments N, events N": the invalid samples each dropped.
-  std::string dropped() const;
+  // The invalid samples each reader dropped, by topic: truth, odometry, dvs, assignments, events.
+  std::map<std::string, std::uint64_t> dropped() const;
 
  private:
   std::unique_ptr<dds::Reader<msg::Odometry>> truth_, odometry_;

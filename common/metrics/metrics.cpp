@@ -231,6 +231,7 @@ nlohmann::json to_json(const Summary& s) {
           {"scale", scale},
           {"compute", compute},
           {"safety_filter", filter},
+          {"dropped_samples", s.dropped_samples},
           {"sim_seconds", s.sim_seconds},
           {"wall_seconds", s.wall_seconds}};
 }

@@ -166,6 +166,9 @@ struct Summary {
   std::vector<ScaleSample> scale;
   std::map<std::string, ComputeStats> compute;
   std::optional<FilterSummary> safety_filter;  // none: no filter flew (ideal vehicles, or switched off)
+  // Samples refused on arrival, by topic (dg-record: invalid samples its readers dropped, maps it
+  // could not decode); empty in process, where nothing arrives over the wire.
+  std::map<std::string, std::uint64_t> dropped_samples;
   double sim_seconds = 0.0, wall_seconds = 0.0;
 };
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <utility>
 #include <vector>
 
@@ -77,9 +78,12 @@ int run(const Options& options) {
   }
   metrics::Summary s = meter.summary(sc ? sc->time_limit : 0.0);
   s.sim_seconds = metrics::kMaxSamplePeriod * static_cast<double>(intake.samples());
+  s.dropped_samples = readers.dropped();
+  s.dropped_samples["maps"] = maps->dropped();
+  s.dropped_samples["maps_undecoded"] = undecoded_maps;
   if (sc) recording.summary(s);
-  spdlog::info("recorded {:.1f} s of mission; dropped invalid samples: {}, maps {} (and {} not decoded)", s.sim_seconds,
-               readers.dropped(), maps->dropped(), undecoded_maps);
+  spdlog::info("recorded {:.1f} s of mission; dropped samples: {}", s.sim_seconds,
+               nlohmann::json(s.dropped_samples).dump());
   return 0;
 }
 

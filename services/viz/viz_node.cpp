@@ -120,7 +120,7 @@ int run(const NodeOptions& options) {
       "dg-viz: {} clients; {} frames sent, {} dropped for slow clients; {} clients closed for bad input; sample to "
       "frame p50 {:.1f} ms, p99 {:.1f} ms; dropped invalid samples: {}, maps {} (and {} not decoded)",
       s.clients_total, s.frames_sent, s.frames_dropped, s.clients_closed_for_bad_input, s.latency_p50_ms,
-      s.latency_p99_ms, readers.dropped(), maps->dropped(), undecoded_maps);
+      s.latency_p99_ms, nlohmann::json(readers.dropped()).dump(), maps->dropped(), undecoded_maps);
   if (!options.stats.empty()) write_stats(options.stats, s);
   return 0;
 }
