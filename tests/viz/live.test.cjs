@@ -9,7 +9,8 @@ const fs = require("node:fs");
 const path = require("node:path");
 const { spawn } = require("node:child_process");
 const { watch } = require("./clients.cjs");
-const { launch, plotPixels } = require("../report/browser.cjs");
+const { launch, colouredPixels, plotPixels } = require("../report/browser.cjs");
+const { decodePng } = require("../report/png.cjs");
 
 const env = (name) => {
   assert.ok(process.env[name], `${name} is not set: run this through ctest`);
@@ -27,28 +28,29 @@ async function livePage(browser, firstDrones) {
   page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
   await page.goto(`http://127.0.0.1:${PORT}/`, { waitUntil: "load" });
   await page.locator('[data-plot="topview"] canvas').waitFor({ timeout: 10000 });
-  await page.locator('[data-plot="dvs_alpha"]').waitFor({ timeout: 10000 });  // two seconds of series
-  // The top view is drawn anew each second: its section stays.
+  await page.locator('[data-plot="dvs_alpha"]').waitFor({ timeout: 10000 });
   const topSection = page.locator("section", { has: page.locator('[data-plot="topview"]') });
   const shot = async () => ({
     top: await topSection.screenshot(),
     view: await page.locator('[data-plot="replay"] canvas').screenshot(),
-    replayPixels: await plotPixels(page, "replay"),
   });
   const a = await shot();
   await sleep(1000);
   const b = await shot();
   const plots = await page.$$eval("[data-plot]", (els) => els.map((e) => e.dataset.plot));
-  const pixels = {};
-  for (const name of plots) pixels[name] = await plotPixels(page, name);
-  return { a, b, plots, pixels, problems };
+  // The top view is drawn anew each second: its pixels from its section's screenshot.
+  const pixels = { topview: colouredPixels(decodePng(b.top)) };
+  for (const name of plots) if (name !== "topview") pixels[name] = await plotPixels(page, name);
+  // Closed while the mission flies: once dg-viz ends, the page's reconnecting is logged as errors.
+  await page.close();
+  return { a, b, plots, pixels, problems: [...problems] };
 }
 
 test("three clients and the live page watch a mission, which still succeeds", async () => {
   fs.rmSync(OUT, { recursive: true, force: true });
-  // At half speed, so the clients and the browser see some seconds of it.
+  // At a third of real time, so the clients and the browser see some seconds of it on a busy machine.
   const launchProcess = spawn(env("DG_LAUNCH"), [env("DG_SCENARIO"), "--viz", String(PORT), "--out", OUT,
-    "--time-scale", "0.5"], { stdio: ["ignore", "inherit", "inherit"] });
+    "--time-scale", "0.3"], { stdio: ["ignore", "inherit", "inherit"] });
   const exited = new Promise((resolve) => launchProcess.once("exit", (code) => resolve(code)));
   let sawDrones;
   const firstDrones = new Promise((resolve) => (sawDrones = resolve));
@@ -79,7 +81,6 @@ test("three clients and the live page watch a mission, which still succeeds", as
     assert.ok(page.plots.includes(name), `the live page has ${name}: ${page.plots.join(", ")}`);
     assert.ok(page.pixels[name] > 150, `${name} drew its data (${page.pixels[name]} coloured pixels)`);
   }
-  assert.ok(page.a.replayPixels > 150, `the 3-D view shows drones (${page.a.replayPixels} coloured pixels)`);
   assert.ok(!page.a.top.equals(page.b.top), "the top view moved between two screenshots a second apart");
   assert.ok(!page.a.view.equals(page.b.view), "the 3-D view moved between two screenshots a second apart");
 

@@ -12,7 +12,6 @@ import { endTime } from "./tracks.js";
 
 const CHANNELS = ["/drones", "/dvs", "/safety", "/events"];
 const RETRY_MS = 1000;
-const PLOT_FROM = 40;  // samples (20 Hz): plots.js marks each point below that
 
 function seconds(ns) {
   return Number(ns) / 1e9;
@@ -62,8 +61,7 @@ export function renderLive(app, page) {
     top.replaceChildren();
     topView(top, "topview", data, { t: endTime(data) });
     marks.splice(0, marks.length, ...eventMarks(data));
-    // Made once two seconds are in, so that uPlot draws lines, not a point per sample.
-    if (!plotted && data.safety.t.length >= PLOT_FROM && data.dvs.t.length >= PLOT_FROM) {
+    if (!plotted && data.safety.t.length > 1 && data.dvs.t.length > 1) {
       plotted = true;
       safetyPlots(series, data, marks);
       dvsPlots(series, data, marks);

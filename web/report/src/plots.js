@@ -60,7 +60,8 @@ function overlay(limits, marks) {
 export function linePlot(parent, name, x, series, opts = {}) {
   const div = holder(parent, name, finiteCount(series.map((s) => s.values)));
   const limits = opts.limits ?? [];
-  const few = x.length < 40;
+  // A dot per sample while there are few (a live plot grows out of it).
+  const few = (self) => self.data[0].length < 40;
   // yFrom0: from 0 unless the data goes below (a negative clearance is a collision, to be seen).
   const yRange = (u, min, max) => {
     let lo = opts.yFrom0 ? Math.min(0, min ?? 0) : min ?? 0;
