@@ -1,5 +1,6 @@
 add_subdirectory(limits)
 add_subdirectory(util)
+add_subdirectory(security)
 add_subdirectory(msgs)
 add_subdirectory(dds)
 add_subdirectory(traj)
