@@ -1,2 +1,5 @@
 dg_add_test(test_policy SOURCES test_policy.cpp LIBS dg_security dg_dds LABELS security)
 target_compile_definitions(test_policy PRIVATE DG_POLICY="${PROJECT_SOURCE_DIR}/deploy/security/policy.yaml")
+dg_add_test(test_keys SOURCES test_keys.cpp LIBS dg_security LABELS security)
+target_compile_definitions(test_keys PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+add_dependencies(test_keys dg-keys)

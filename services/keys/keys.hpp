@@ -1,0 +1,32 @@
+#pragma once
+// dg-keys: a keystore's CAs, participants and signed documents, made with the openssl command
+// (common/security/keystore.hpp says where each file lives).
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "security/policy.hpp"
+
+namespace dg::keys {
+
+// A refusal the user can fix: a missing CA, an unknown role, an id out of range, an expired CA.
+// dg-keys exits 2 with its message.
+struct KeysError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The identity CA and the permissions CA (ECDSA P-256), valid `days`; refuses a DIR that has them.
+void init(const std::string& dir, int days);
+// The participant's key, its certificate from the identity CA and its permissions from `policy`,
+// valid `days`. Returns the participant's name (drone-3).
+std::string enroll(const std::string& dir, const security::Policy& policy, const std::string& role,
+                   std::optional<int> id, int days);
+// The signed governance.
+void governance(const std::string& dir);
+// One line a participant: name, certificate expiry, and whether it holds permissions.
+std::string list(const std::string& dir);
+// Deletes the participant's permissions, records it in DIR/revoked and adds its certificate to
+// the identity CRL, so that participants loading that CRL refuse it.
+void revoke(const std::string& dir, const std::string& name);
+
+}  // namespace dg::keys
