@@ -32,6 +32,7 @@
 #include "PointCloudPubSubTypes.h"
 #include "SwarmEventPubSubTypes.h"
 #include "msgs/validate.hpp"
+#include "security/keystore.hpp"
 #include "util/env.hpp"
 
 namespace dg::dds {
@@ -134,6 +135,32 @@ void topic_qos(Topic t, Q& q) {
 
 std::mutex g_xml_mutex;
 
+// The builtin plugins of DDS-Security, pointed at the identity's files in the keystore. Fast DDS
+// refuses a participant with a bare "initialization error" when one is missing: each is checked
+// here first, so that the error names it.
+void secure(fdds::DomainParticipantQos& q, const std::string& keystore, const std::string& identity) {
+  if (identity.empty())
+    throw std::runtime_error("DG_KEYSTORE=" + keystore + " but no DG_IDENTITY: which enrolled participant is this?");
+  const security::Keystore ks{keystore};
+  auto& p = q.properties().properties();
+  const auto file = [&](const char* property, const std::string& path) {
+    if (!std::filesystem::exists(path))
+      throw std::runtime_error(path + ": missing (" + property + "; dg-keys makes it)");
+    p.emplace_back(property, "file://" + std::filesystem::absolute(path).string());
+  };
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  file("dds.sec.auth.builtin.PKI-DH.identity_ca", ks.identity_ca());
+  file("dds.sec.auth.builtin.PKI-DH.identity_certificate", ks.certificate(identity));
+  file("dds.sec.auth.builtin.PKI-DH.private_key", ks.private_key(identity));
+  // Optional: a keystore copied without its CRL still authenticates, and revokes nothing.
+  if (std::filesystem::exists(ks.identity_crl())) file("dds.sec.auth.builtin.PKI-DH.identity_crl", ks.identity_crl());
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  file("dds.sec.access.builtin.Access-Permissions.permissions_ca", ks.permissions_ca());
+  file("dds.sec.access.builtin.Access-Permissions.governance", ks.governance());
+  file("dds.sec.access.builtin.Access-Permissions.permissions", ks.permissions(identity));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 // The partition of a drone's samples on a per-drone topic; readers of every drone use "*".
 std::string drone_partition(int id) { return "agent/" + std::to_string(id); }
 
@@ -174,6 +201,7 @@ struct ParticipantCore {
   int domain = 0;
   int sender = 0;
   bool default_endpoint_qos = false;
+  bool secure = false;
   std::mutex mutex;
   std::map<Topic, fdds::Topic*> topic_handles;
 
@@ -237,6 +265,13 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
   limiter->max_bytes_per_period = 250000;  // per 100 ms: 20 Mbit/s, well inside a busy 5G uplink
   limiter->period_ms = 100;
   pqos.flow_controllers().push_back(limiter);
+  const std::string keystore = options.keystore.empty() ? env_or("DG_KEYSTORE", "") : options.keystore;
+  core_->secure = !keystore.empty();
+  if (core_->secure)
+    secure(pqos, keystore, options.identity.empty() ? env_or("DG_IDENTITY", "") : options.identity);
+  else
+    spdlog::warn("DDS-Security off (no DG_KEYSTORE): any process on domain {} can read and write every topic",
+                 core_->domain);
 
   core_->participant = factory->create_participant(core_->domain, pqos);
   if (!core_->participant)
@@ -317,6 +352,8 @@ std::unique_ptr<Writer<M>> Participant::make_writer(Topic t, std::optional<int> 
     core_->publisher->get_datawriter_qos_from_profile("dg_writer_" + core_->profile, qos);  // optional
     topic_qos(t, qos);
   }
+  // Data sharing hands samples over in shared memory past the crypto plugin.
+  if (core_->secure) qos.data_sharing().off();
   if (t == Topic::OccupancyMap && !core_->default_endpoint_qos) {
     qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
     qos.publish_mode().flow_controller_name = kMapFlowController;
@@ -462,6 +499,7 @@ std::unique_ptr<Reader<M>> Participant::make_reader(Topic t, std::function<void(
     core_->subscriber->get_datareader_qos_from_profile("dg_reader_" + core_->profile, qos);  // optional
     topic_qos(t, qos);
   }
+  if (core_->secure) qos.data_sharing().off();
   auto impl = std::make_unique<typename Reader<M>::Impl>();
   impl->core = core_;
   impl->topic = t;

@@ -44,6 +44,11 @@ struct NodeOptions {
   // settings (the participant keeps the profile's transports): dg-latency --qos default compares both.
   // Also on when $DG_ENDPOINT_QOS is `default` (dg-launch --qos default sets it for every process).
   bool default_endpoint_qos = false;
+  // DDS-Security (docs/security.md): a keystore made by dg-keys and the enrolled identity this
+  // process speaks as (drone-3, ground, operator...). Empty: $DG_KEYSTORE and $DG_IDENTITY. No
+  // keystore: a plain participant, which every process on the domain can hear and impersonate.
+  std::string keystore;
+  std::string identity;
 };
 
 // The XML file of a profile: $DG_QOS_DIR/<profile>.xml, else the source tree's deploy/qos, else
