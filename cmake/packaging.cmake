@@ -6,7 +6,7 @@
 #   deformguide-ground  dg-mapper, dg-paas, dg-guidance, dg-record, dg-report, dg-viz, dg-ros2, their
 #                       units and the discovery server's: the ground station (or the one drone that hosts DG)
 #   deformguide-tools   emulation, measurement and benchmarks: dg-launch, dg-sim, dg-run, dg-bench,
-#                       dg-latency, dg-netem, dg-netns, dg-paas-solve: a development machine
+#                       dg-latency, dg-netem, dg-netns, dg-paas-solve, dg-keys: a development machine
 # The paths the programs search are fixed: QoS in /usr/share/deformguide/qos (common/dds/node.cpp),
 # dg-report's viewer in ../share/deformguide beside the executable, dg-netns in
 # /usr/share/deformguide/netem, so the packages install under /usr.
@@ -33,9 +33,11 @@ install(DIRECTORY ${PROJECT_BINARY_DIR}/share/deformguide/foxglove DESTINATION $
 # Shapes for dg-paas --shape / dg-ctl shape, scenarios for dg-ctl start / dg-mapper --scenario.
 install(DIRECTORY deploy/shapes deploy/scenarios DESTINATION ${dg_share} COMPONENT ground)
 
-install(TARGETS dg-launch dg-sim dg-run dg-bench dg-latency dg-netem dg-paas-solve
+install(TARGETS dg-launch dg-sim dg-run dg-bench dg-latency dg-netem dg-paas-solve dg-keys
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 install(PROGRAMS deploy/netem/dg-netns DESTINATION ${dg_share}/netem COMPONENT tools)
+# dg-keys's roles policy, where it looks when it does not run from the source tree.
+install(FILES deploy/security/policy.yaml DESTINATION ${dg_share}/security COMPONENT tools)
 # dg-netns on PATH too: a relative link to its copy, which dg-latency looks up by that path.
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/packaging)
 file(CREATE_LINK ../share/deformguide/netem/dg-netns ${PROJECT_BINARY_DIR}/packaging/dg-netns SYMBOLIC)
@@ -64,7 +66,7 @@ set(CPACK_DEBIAN_GROUND_DESCRIPTION "deformguide: ground station services
 dg-mapper, dg-paas, dg-guidance, dg-record and dg-report with their systemd units, dg-viz (the swarm
 live over the Foxglove WebSocket protocol), dg-ros2 (the swarm as ROS 2 topics), and the unit of the Fast DDS discovery server that the 5g profile needs.")
 set(CPACK_DEBIAN_TOOLS_DESCRIPTION "deformguide: emulation, measurement and benchmark tools
-dg-launch, dg-sim, dg-run, dg-bench, dg-latency, dg-netem, dg-netns and dg-paas-solve.")
+dg-launch, dg-sim, dg-run, dg-bench, dg-latency, dg-netem, dg-netns, dg-paas-solve, and dg-keys with its roles policy.")
 set(CPACK_COMPONENT_AGENT_DEPENDS common)
 set(CPACK_COMPONENT_GROUND_DEPENDS common)
 # dg-launch starts the agent and ground programs installed beside it.
@@ -77,6 +79,6 @@ set(CPACK_DEBIAN_AGENT_PACKAGE_CONTROL_EXTRA ${dg_control}/units/postinst ${dg_c
 set(CPACK_DEBIAN_GROUND_PACKAGE_CONTROL_EXTRA ${CPACK_DEBIAN_AGENT_PACKAGE_CONTROL_EXTRA})
 # The discovery server's unit runs fast-discovery-server; the tools' dg-netns runs ip and iptables.
 set(CPACK_DEBIAN_GROUND_PACKAGE_DEPENDS "fastdds-tools (>= 2.9)")
-set(CPACK_DEBIAN_TOOLS_PACKAGE_DEPENDS "iproute2, iptables")
+set(CPACK_DEBIAN_TOOLS_PACKAGE_DEPENDS "iproute2, iptables, openssl")
 set(CPACK_DEBIAN_COMMON_PACKAGE_DEPENDS "systemd")
 include(CPack)

@@ -28,7 +28,8 @@ has ground /usr/bin/dg-mapper /usr/bin/dg-paas /usr/bin/dg-guidance /usr/bin/dg-
   /usr/lib/systemd/system/dg-guidance.service /usr/lib/systemd/system/dg-record.service \
   /usr/lib/systemd/system/dg-discovery.service /usr/share/deformguide/shapes/ring.yaml
 has tools /usr/bin/dg-launch /usr/bin/dg-sim /usr/bin/dg-run /usr/bin/dg-bench /usr/bin/dg-latency \
-  /usr/bin/dg-netem /usr/bin/dg-netns /usr/share/deformguide/netem/dg-netns
+  /usr/bin/dg-netem /usr/bin/dg-netns /usr/share/deformguide/netem/dg-netns /usr/bin/dg-keys \
+  /usr/share/deformguide/security/policy.yaml
 
 # A drone needs only common + agent: the agent package must not drag in the ground or tools ones.
 depends() { dpkg-deb -f "$(deb "$1")" Depends; }
