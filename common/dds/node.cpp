@@ -270,7 +270,7 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
   if (core_->secure)
     secure(pqos, keystore, options.identity.empty() ? env_or("DG_IDENTITY", "") : options.identity);
   else
-    spdlog::warn("DDS-Security off (no DG_KEYSTORE): any process on domain {} can read and write every topic",
+    spdlog::info("DDS-Security off (no DG_KEYSTORE): any process on domain {} can read and write every topic",
                  core_->domain);
 
   core_->participant = factory->create_participant(core_->domain, pqos);
