@@ -121,8 +121,7 @@ const Role& Policy::role(const std::string& name) const {
 }
 
 Validity validity(std::time_t from, int days) {
-  const std::time_t to = from + static_cast<std::time_t>(days) * 86400;
-  return days >= 0 ? Validity{iso8601(from), iso8601(to)} : Validity{iso8601(to - 86400), iso8601(to)};
+  return {iso8601(from), iso8601(from + static_cast<std::time_t>(days) * 86400)};
 }
 
 std::string participant_name(const Policy& policy, const std::string& role, std::optional<int> id) {

@@ -41,7 +41,7 @@ struct Validity {
   std::string not_before;
   std::string not_after;
 };
-// From `from` for `days` days; negative days give an interval already over (a test's expired grant).
+// From `from` for `days` days.
 Validity validity(std::time_t from, int days);
 
 // "drone-3" for a role with ids, else the role's name: the participant's directory in a keystore

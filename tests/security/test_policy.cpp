@@ -70,12 +70,6 @@ TEST(Policy, Names) {
   EXPECT_EQ(certificate_subject("drone-3"), "/O=deformguide/CN=drone-3");
 }
 
-TEST(Policy, ExpiredValidityEndsInThePast) {
-  const Validity v = validity(1767225600, -2);
-  EXPECT_EQ(v.not_before, "2025-12-29T00:00:00");
-  EXPECT_EQ(v.not_after, "2025-12-30T00:00:00");
-}
-
 TEST(Policy, GovernanceProtectsEverything) {
   const std::string g = governance_xml();
   for (const char* line :
