@@ -1,5 +1,7 @@
 #include "security/policy.hpp"
 
+#include <filesystem>
+
 #include <algorithm>
 #include <cctype>
 #include <sstream>
@@ -65,24 +67,31 @@ Policy from_yaml(const util::Yaml& root) {
   return policy;
 }
 
-std::string partition_of(const Grant& g, std::optional<int> id) {
+std::vector<std::string> partitions_of(const Grant& g, const Drones& drones) {
   switch (g.partition) {
-    case Grant::Partition::Own:
-      return "agent/" + std::to_string(*id);
+    case Grant::Partition::Own: {
+      std::vector<std::string> out;
+      for (int id : drones) out.push_back("agent/" + std::to_string(id));
+      return out;
+    }
     case Grant::Partition::Any:
-      return "*";
+      return {"*"};
     case Grant::Partition::None:
       break;
   }
-  return "";
+  return {};
 }
 
-void criteria(std::ostringstream& x, const char* kind, const std::vector<Grant>& list, std::optional<int> id) {
-  // One criteria per partition: a criteria's topics and partitions combine every with every.
+void criteria(std::ostringstream& x, const char* kind, const std::vector<Grant>& list, const Drones& drones) {
+  // One criteria per grant: a criteria's topics and partitions combine every with every.
   for (const Grant& g : list) {
     x << "        <" << kind << ">\n          <topics><topic>" << g.topic << "</topic></topics>\n";
-    const std::string p = partition_of(g, id);
-    if (!p.empty()) x << "          <partitions><partition>" << p << "</partition></partitions>\n";
+    const auto partitions = partitions_of(g, drones);
+    if (!partitions.empty()) {
+      x << "          <partitions>";
+      for (const auto& p : partitions) x << "<partition>" << p << "</partition>";
+      x << "</partitions>\n";
+    }
     x << "        </" << kind << ">\n";
   }
 }
@@ -120,19 +129,30 @@ const Role& Policy::role(const std::string& name) const {
   throw std::invalid_argument("unknown role '" + name + "' (the policy has " + known + ")");
 }
 
+std::string Policy::default_path() {
+  return std::filesystem::exists(DG_SOURCE_POLICY) ? DG_SOURCE_POLICY : "/usr/share/deformguide/security/policy.yaml";
+}
+
 Validity validity(std::time_t from, int days) {
   return {iso8601(from), iso8601(from + static_cast<std::time_t>(days) * 86400)};
 }
 
-std::string participant_name(const Policy& policy, const std::string& role, std::optional<int> id) {
+std::string participant_name(const Policy& policy, const std::string& role, const Drones& drones) {
   const bool needs_id = policy.role(role).needs_id();
-  if (needs_id && !id) throw std::invalid_argument("role " + role + " is enrolled per drone: give --id");
-  if (!needs_id && id) throw std::invalid_argument("role " + role + " has no partition of its own: no --id");
-  if (!id) return role;
-  if (*id < 0 || *id > limits::kMaxAgentId)
-    throw std::invalid_argument("--id " + std::to_string(*id) + " is outside 0.." +
-                                std::to_string(limits::kMaxAgentId));
-  return role + "-" + std::to_string(*id);
+  if (needs_id && drones.empty())
+    throw std::invalid_argument("role " + role + " is enrolled per drone: give --id or --ids");
+  if (!needs_id && !drones.empty())
+    throw std::invalid_argument("role " + role + " has no partition of its own: no --id or --ids");
+  if (drones.empty()) return role;
+  for (std::size_t i = 0; i < drones.size(); ++i) {
+    if (drones[i] < 0 || drones[i] > limits::kMaxAgentId)
+      throw std::invalid_argument("drone " + std::to_string(drones[i]) + " is outside 0.." +
+                                  std::to_string(limits::kMaxAgentId));
+    if (i > 0 && drones[i] != drones[i - 1] + 1)
+      throw std::invalid_argument("the drones of one participant must be consecutive");
+  }
+  const std::string first = role + "-" + std::to_string(drones.front());
+  return drones.size() == 1 ? first : first + "-" + std::to_string(drones.back());
 }
 
 std::string certificate_subject(const std::string& name) { return std::string("/O=") + kOrganisation + "/CN=" + name; }
@@ -169,9 +189,9 @@ std::string governance_xml() {
   return x.str();
 }
 
-std::string permissions_xml(const Policy& policy, const std::string& role, std::optional<int> id,
+std::string permissions_xml(const Policy& policy, const std::string& role, const Drones& drones,
                             const Validity& validity) {
-  const std::string name = participant_name(policy, role, id);
+  const std::string name = participant_name(policy, role, drones);
   const Role& r = policy.role(role);
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -194,8 +214,8 @@ std::string permissions_xml(const Policy& policy, const std::string& role, std::
        "      <allow_rule>\n"
        "        "
     << kDomains << "\n";
-  criteria(x, "publish", r.publish, id);
-  criteria(x, "subscribe", r.subscribe, id);
+  criteria(x, "publish", r.publish, drones);
+  criteria(x, "subscribe", r.subscribe, drones);
   x << "      </allow_rule>\n"
        "      <default>DENY</default>\n"
        "    </grant>\n"

@@ -5,7 +5,6 @@
 // in agent/3 and nowhere else.
 #include <ctime>
 #include <map>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +28,8 @@ struct Role {
 
 struct Policy {
   std::map<std::string, Role> roles;
+  // deploy/security/policy.yaml beside the sources, else the installed one.
+  static std::string default_path();
   // Throw util::ConfigError naming the file, the key and the reason.
   static Policy load(const std::string& path);
   static Policy parse(const std::string& text, const std::string& name);
@@ -44,10 +45,14 @@ struct Validity {
 // From `from` for `days` days.
 Validity validity(std::time_t from, int days);
 
-// "drone-3" for a role with ids, else the role's name: the participant's directory in a keystore
-// and its certificate's common name. Throws std::invalid_argument for a missing, needless or
-// out-of-range (limits::kMaxAgentId) id.
-std::string participant_name(const Policy& policy, const std::string& role, std::optional<int> id);
+// The drones a participant of a role with ids serves, in increasing order: one (a dg-agent of one
+// drone) or a consecutive range (a dg-agent host of drones A..B); empty for a role without ids.
+using Drones = std::vector<int>;
+// "drone-3" (or "drone-3-7" for drones 3..7) for a role with ids, else the role's name: the
+// participant's directory in a keystore and its certificate's common name. Throws
+// std::invalid_argument for missing, needless, out-of-range (limits::kMaxAgentId) or not
+// consecutive ids.
+std::string participant_name(const Policy& policy, const std::string& role, const Drones& drones);
 // The certificate subject as openssl -subj takes it, and the same in RFC 2253 order, which is how
 // Fast DDS compares a permissions grant's subject_name with the certificate.
 std::string certificate_subject(const std::string& name);
@@ -56,8 +61,8 @@ std::string subject_name(const std::string& name);
 // Discovery, liveliness and payloads encrypted, RTPS messages signed, only authenticated
 // participants that hold permissions for the domain.
 std::string governance_xml();
-// The permissions of one participant: its role's grants, `id` filling in its own partition.
-std::string permissions_xml(const Policy& policy, const std::string& role, std::optional<int> id,
+// The permissions of one participant: its role's grants, its drones' partitions as its own.
+std::string permissions_xml(const Policy& policy, const std::string& role, const Drones& drones,
                             const Validity& validity);
 
 }  // namespace dg::security

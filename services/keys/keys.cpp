@@ -104,9 +104,9 @@ void init(const std::string& dir, int days) {
 }
 
 std::string enroll(const std::string& dir, const security::Policy& policy, const std::string& role,
-                   std::optional<int> id, int days) {
+                   const security::Drones& drones, int days) {
   const Keystore ks{dir};
-  const std::string name = security::participant_name(policy, role, id);
+  const std::string name = security::participant_name(policy, role, drones);
   require_ca(ks.identity_ca(), ks.identity_ca_key(), "identity CA");
   require_ca(ks.permissions_ca(), ks.permissions_ca_key(), "permissions CA");
   if (is_revoked(ks, name)) throw KeysError(name + " is revoked (" + ks.revoked() + ")");
@@ -120,7 +120,7 @@ std::string enroll(const std::string& dir, const security::Policy& policy, const
                ks.certificate(name)});
   fs::remove(request);
   const std::string xml = ks.participant(name) + "/permissions.xml";
-  write(xml, security::permissions_xml(policy, role, id, security::validity(std::time(nullptr), days)));
+  write(xml, security::permissions_xml(policy, role, drones, security::validity(std::time(nullptr), days)));
   sign(ks, xml, ks.permissions(name));
   return name;
 }

@@ -18,9 +18,9 @@ struct KeysError : std::runtime_error {
 // The identity CA and the permissions CA (ECDSA P-256), valid `days`; refuses a DIR that has them.
 void init(const std::string& dir, int days);
 // The participant's key, its certificate from the identity CA and its permissions from `policy`,
-// valid `days`. Returns the participant's name (drone-3).
+// valid `days`. Returns the participant's name (drone-3, or drone-3-7 for a host of drones 3..7).
 std::string enroll(const std::string& dir, const security::Policy& policy, const std::string& role,
-                   std::optional<int> id, int days);
+                   const security::Drones& drones, int days);
 // The signed governance.
 void governance(const std::string& dir);
 // One line a participant: name, certificate expiry, and whether it holds permissions.

@@ -8,26 +8,18 @@
 #include <spdlog/spdlog.h>
 
 #include "keys/keys.hpp"
-#include "limits/limits.hpp"
 #include "util/process.hpp"
 #include "util/yaml.hpp"
 
-namespace {
-
-// The policy beside the sources, else the installed one.
-std::string default_policy() {
-  return std::filesystem::exists(DG_SOURCE_POLICY) ? DG_SOURCE_POLICY : "/usr/share/deformguide/security/policy.yaml";
-}
-
-}  // namespace
+namespace {}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"dg-keys: the CAs, certificates, permissions and governance of a DDS-Security keystore"};
   app.require_subcommand(1);
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
-  std::string dir, name, role, policy_file = default_policy();
-  std::optional<int> id;
+  std::string dir, name, role, policy_file = dg::security::Policy::default_path();
+  dg::security::Drones drones;
   int days = 365, ca_days = 3650;
   const auto day_range = CLI::Range(1, 3650);
 
@@ -38,7 +30,7 @@ int main(int argc, char** argv) {
   auto* enroll = app.add_subcommand("enroll", "a participant's key, certificate and signed permissions");
   enroll->add_option("dir", dir, "keystore directory")->required();
   enroll->add_option("--role", role, "drone, ground, operator, recorder or sim (the policy's roles)")->required();
-  enroll->add_option("--id", id, "the drone's id")->check(CLI::Range(0, dg::limits::kMaxAgentId));
+  dg::util::add_drone_options(*enroll, drones, "flies (a role with ids: drone)");
   enroll->add_option("--days", days, "how long the certificate and permissions are valid")
       ->capture_default_str()
       ->check(day_range);
@@ -61,7 +53,7 @@ int main(int argc, char** argv) {
     if (*init) dg::keys::init(dir, ca_days);
     if (*enroll) {
       const auto policy = dg::security::Policy::load(policy_file);
-      std::printf("%s\n", dg::keys::enroll(dir, policy, role, id, days).c_str());
+      std::printf("%s\n", dg::keys::enroll(dir, policy, role, drones, days).c_str());
     }
     if (*governance) dg::keys::governance(dir);
     if (*list) std::fputs(dg::keys::list(dir).c_str(), stdout);

@@ -37,7 +37,7 @@ struct Options {
   std::string params_file;
   std::optional<sim::Level> disturbance;
   std::optional<int> viz_port;
-  bool ros2 = false;
+  bool ros2 = false, secure = false;
   util::ProcessOptions process;
 };
 
@@ -104,6 +104,7 @@ int run(const Options& o) {
   launch::Plan plan;
   try {
     po.params = params::load(sc->params, o.params_file);
+    if (o.secure) po.policy = security::Policy::load(security::Policy::default_path());
     plan = launch::make_plan(*sc, po);
     if (plan.profile != o.profile)
       spdlog::info("--link {}: DDS profile lan instead of local (shared memory would not cross the link)", o.link);
@@ -114,6 +115,10 @@ int run(const Options& o) {
   }
   if (plan.discovery_server && access(launch::kDiscoveryServer, X_OK) != 0) {
     spdlog::error("--link with --profile 5g needs {} (Debian package fastdds-tools)", launch::kDiscoveryServer);
+    return 2;
+  }
+  if (!plan.keys_tool.empty() && access(plan.keys_tool.c_str(), X_OK) != 0) {
+    spdlog::error("--secure: {} not found (or not executable) beside dg-launch", plan.keys_tool);
     return 2;
   }
   for (const auto& p : plan.processes)
@@ -187,6 +192,9 @@ int main(int argc, char** argv) {
       ->default_str("8765")
       ->check(CLI::Range(1, 65535));
   app.add_flag("--ros2", o.ros2, "also run dg-ros2: the swarm as ROS 2 topics (docs/ros2.md)");
+  app.add_flag("--secure", o.secure,
+               "DDS-Security: a keystore in DIR/keys made with dg-keys, every process with its role's identity "
+               "(docs/security.md)");
   util::add_params_option(app, o.params_file);
   params::add_disturbance_option(app, o.disturbance,
                                  std::string("the scenario's disturbance: key, else ") +

@@ -93,8 +93,30 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   const auto hosts = agent_hosts(sc, o.agents_per_host);
   plan.agent_hosts = static_cast<int>(hosts.size());
 
+  if (o.policy) {
+    if (plan.discovery_server)
+      throw PlanError("--secure: not with a discovery server (--link with --profile 5g): it runs plain");
+    if (o.ros2) throw PlanError("--secure: not with --ros2, whose mirrors are for plain ROS 2 tools");
+    plan.keystore = o.out + "/keys";
+    plan.keys_tool = o.bin_dir + "/dg-keys";
+    plan.env.push_back("DG_KEYSTORE=" + plan.keystore);
+  }
+  // The role of each process in the policy (deploy/security/policy.yaml).
+  const auto role_of = [](const std::string& name) -> std::string {
+    if (name == "dg-record" || name == "dg-viz") return "recorder";
+    if (name == "dg-mapper" || name == "dg-paas" || name == "dg-guidance") return "ground";
+    if (name == "dg-ctl") return "operator";
+    if (name.rfind("dg-sim-", 0) == 0) return "sim";
+    if (name.rfind("dg-agent-", 0) == 0) return "drone";
+    throw PlanError("--secure: no role for " + name);
+  };
   const auto add = [&](ProcessSpec spec) {
-    spec.env = participant_env(static_cast<int>(plan.processes.size()));
+    if (o.policy) {
+      spec.role = role_of(spec.name);
+      spec.identity =
+          security::participant_name(*o.policy, spec.role, spec.role == "drone" ? spec.drones : std::vector<int>{});
+    }
+    spec.env = process_env(static_cast<int>(plan.processes.size()), spec);
     plan.processes.push_back(std::move(spec));
   };
   const auto service = [&](const std::string& name, const std::string& exe, std::vector<std::string> args) {
@@ -217,10 +239,16 @@ std::vector<std::string> participant_env(int participant) {
   return {"DG_PARTICIPANT_ID=" + std::to_string(participant)};
 }
 
+std::vector<std::string> process_env(int participant, const ProcessSpec& spec) {
+  auto env = participant_env(participant);
+  if (!spec.identity.empty()) env.push_back("DG_IDENTITY=" + spec.identity);
+  return env;
+}
+
 ProcessSpec restarted(const ProcessSpec& spec, int participant) {
   ProcessSpec again = spec;
   again.name += "-restart";
-  again.env = participant_env(participant);
+  again.env = process_env(participant, spec);
   return again;
 }
 
@@ -229,7 +257,8 @@ std::vector<std::string> child_env(const std::vector<std::string>& inherited, co
   set.push_back("DG_MISSION_T0_NS=" + std::to_string(t0_ns));
   set.push_back("DG_MISSION_WALL0_NS=" + std::to_string(t0_ns));
   const auto key = [](const std::string& kv) { return kv.substr(0, kv.find('=') + 1); };
-  std::set<std::string> ours = {"DG_PARTICIPANT_ID="};
+  // A keystore and an identity are the plan's to give (--secure), never inherited.
+  std::set<std::string> ours = {"DG_PARTICIPANT_ID=", "DG_KEYSTORE=", "DG_IDENTITY="};
   for (const auto& kv : set) ours.insert(key(kv));
   std::vector<std::string> env;
   for (const auto& kv : inherited)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "params/params.hpp"
+#include "security/policy.hpp"
 #include "scenario/scenario.hpp"
 
 namespace dg::launch {
@@ -56,6 +57,8 @@ struct PlanOptions {
   std::optional<sim::Level> disturbance;  // what the dg-sims fly; default: the scenario's
   std::optional<int> viz_port;            // dg-viz's, when it runs
   bool ros2 = false;                      // dg-ros2 runs
+  // --secure: every process a DDS-Security identity of this policy's roles (docs/security.md).
+  std::optional<security::Policy> policy;
 };
 
 struct ProcessSpec {
@@ -73,6 +76,8 @@ struct ProcessSpec {
   // now and then aborts (assertion in PDP::check_remote_participant_liveliness).
   bool stops_first = false;
   bool ends_mission = false;  // its clean exit is the time limit (dg-ctl start)
+  // --secure: its role in the policy and its identity (drone-3-7, ground, ...), as dg-keys names it.
+  std::string role, identity;
 };
 
 struct Plan {
@@ -84,6 +89,8 @@ struct Plan {
   double time_scale = 1.0;
   double time_limit = 0.0;        // the scenario's, in mission seconds
   bool discovery_server = false;  // --link with 5g: dg-discovery runs on the ground station
+  std::string keystore;           // --secure: DIR/keys, which run.cpp fills with keys_tool; empty: plain
+  std::string keys_tool;          // --secure: dg-keys beside dg-launch
   int agent_hosts = 0;            // with --link, namespaces d1..d<agent_hosts>
   // "KEY=VALUE" every process gets over the inherited environment; the mission clock's start is
   // added when the mission starts (child_env).
@@ -115,6 +122,8 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& options);
 // over while the others keep writing into the old one, and a restarted dg-guidance heard none of
 // the transient-local samples. Past the ids local.xml's peers cover, none: Fast DDS picks.
 std::vector<std::string> participant_env(int participant);
+// The same, and a secured process's DG_IDENTITY.
+std::vector<std::string> process_env(int participant, const ProcessSpec& spec);
 
 // `spec` started again by a restart fault, as the `participant`-th process: the same command line.
 ProcessSpec restarted(const ProcessSpec& spec, int participant);

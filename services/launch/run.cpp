@@ -63,6 +63,33 @@ nlohmann::json complete_metrics(const Plan& plan, bool& failed, const std::strin
   return m;
 }
 
+// --secure: the keystore of this run, made with dg-keys: the CAs, the signed
+// governance and one identity per role and drones of the plan. False (logged) when dg-keys failed.
+bool make_keystore(const Plan& plan) {
+  const std::string log = plan.out + "/logs/dg-keys.log";
+  const auto run = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), plan.keys_tool);
+    if (util::run_command_logged(args, log) == 0) return true;
+    spdlog::error("--secure: {} failed; see {}", fmt::join(args, " "), log);
+    return false;
+  };
+  std::error_code ec;
+  fs::remove_all(plan.keystore, ec);  // an earlier run's keys in a reused folder
+  if (!run({"init", plan.keystore}) || !run({"governance", plan.keystore})) return false;
+  std::set<std::string> enrolled;
+  for (const ProcessSpec& p : plan.processes) {
+    if (!enrolled.insert(p.identity).second) continue;
+    std::vector<std::string> args = {"enroll", plan.keystore, "--role", p.role};
+    if (p.role == "drone") {
+      const std::string range = std::to_string(p.drones.front()) + "-" + std::to_string(p.drones.back());
+      args.insert(args.end(), {"--ids", range});
+    }
+    if (!run(args)) return false;
+  }
+  spdlog::info("--secure: keystore {} with {} identities", plan.keystore, enrolled.size());
+  return true;
+}
+
 }  // namespace
 
 int fly(const Plan& plan) {
@@ -76,6 +103,7 @@ int fly(const Plan& plan) {
       return 1;
     }
   }
+  if (!plan.keystore.empty() && !make_keystore(plan)) return 1;
   const auto shm_before = util::dds_shm_files();
   std::vector<std::string> inherited;
   for (char** e = environ; *e; ++e) inherited.emplace_back(*e);

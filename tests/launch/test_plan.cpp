@@ -242,6 +242,35 @@ TEST(LaunchPlan, TheLiveViewAndTheRos2MirrorsWatchBesideTheRecorder) {
   }
 }
 
+// --secure: the run's keystore for every process, and each its role's identity, kept on a restart;
+// a plan that would run plain processes beside secured ones is refused.
+TEST(LaunchPlan, SecuredEveryProcessHasItsRolesIdentity) {
+  PlanOptions o = options(kDiamond);
+  o.policy = security::Policy::load(security::Policy::default_path());
+  o.agents_per_host = 2;
+  const Plan plan = launch::make_plan(scenario::load_scenario(kDiamond), o);
+  EXPECT_EQ(plan.keystore, "/tmp/run/keys");
+  EXPECT_NE(std::find(plan.env.begin(), plan.env.end(), "DG_KEYSTORE=/tmp/run/keys"), plan.env.end());
+  const std::map<std::string, std::string> expected = {
+      {"dg-record", "recorder"}, {"dg-mapper", "ground"},       {"dg-paas", "ground"},
+      {"dg-guidance", "ground"}, {"dg-sim-0-1", "sim"},         {"dg-agent-0-1", "drone-0-1"},
+      {"dg-sim-2-3", "sim"},     {"dg-agent-2-3", "drone-2-3"}, {"dg-ctl", "operator"}};
+  for (const auto& [name, identity] : expected) {
+    const ProcessSpec& p = process(plan, name);
+    EXPECT_EQ(p.identity, identity) << name;
+    EXPECT_NE(std::find(p.env.begin(), p.env.end(), "DG_IDENTITY=" + identity), p.env.end()) << name;
+  }
+  const ProcessSpec again = launch::restarted(process(plan, "dg-guidance"), 40);
+  EXPECT_NE(std::find(again.env.begin(), again.env.end(), "DG_IDENTITY=ground"), again.env.end());
+  // Never an inherited keystore or identity in a plain run.
+  const auto env = launch::child_env({"DG_KEYSTORE=/elsewhere", "DG_IDENTITY=drone-9", "HOME=/root"},
+                                     launch::make_plan(scenario::load_scenario(kDiamond), options(kDiamond)), 0);
+  for (const auto& kv : env) EXPECT_FALSE(kv.rfind("DG_KEYSTORE=", 0) == 0 || kv.rfind("DG_IDENTITY=", 0) == 0) << kv;
+  EXPECT_NE(std::find(env.begin(), env.end(), "HOME=/root"), env.end());
+  o.ros2 = true;
+  EXPECT_THROW(launch::make_plan(scenario::load_scenario(kDiamond), o), launch::PlanError);
+}
+
 TEST(LaunchPlan, FaultsAreSortedByTimeAndMustNameAFaultableProcessBeforeTheTimeLimit) {
   const auto sc = scenario::load_scenario(kDiamond);
   auto o = options(kDiamond);

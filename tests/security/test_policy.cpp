@@ -55,19 +55,33 @@ TEST(Policy, DronePermissions) {
 </dds>
 )";
   const std::time_t new_year = 1767225600;  // 2026-01-01T00:00:00Z
-  EXPECT_EQ(permissions_xml(p, "drone", 3, validity(new_year, 365)), expected);
+  EXPECT_EQ(permissions_xml(p, "drone", {3}, validity(new_year, 365)), expected);
 }
 
 TEST(Policy, Names) {
   const Policy p = Policy::parse(kSmall, "small.yaml");
-  EXPECT_EQ(participant_name(p, "drone", 4095), "drone-4095");
-  EXPECT_EQ(participant_name(p, "recorder", std::nullopt), "recorder");
-  EXPECT_THROW(participant_name(p, "drone", std::nullopt), std::invalid_argument);
-  EXPECT_THROW(participant_name(p, "drone", 4096), std::invalid_argument);
-  EXPECT_THROW(participant_name(p, "drone", -1), std::invalid_argument);
-  EXPECT_THROW(participant_name(p, "recorder", 1), std::invalid_argument);
-  EXPECT_THROW(participant_name(p, "pilot", std::nullopt), std::invalid_argument);
+  EXPECT_EQ(participant_name(p, "drone", {4095}), "drone-4095");
+  EXPECT_EQ(participant_name(p, "drone", {5, 6, 7}), "drone-5-7");
+  EXPECT_EQ(participant_name(p, "recorder", {}), "recorder");
+  EXPECT_THROW(participant_name(p, "drone", {}), std::invalid_argument);
+  EXPECT_THROW(participant_name(p, "drone", {4096}), std::invalid_argument);
+  EXPECT_THROW(participant_name(p, "drone", {5, 7}), std::invalid_argument);
+  EXPECT_THROW(participant_name(p, "drone", {-1}), std::invalid_argument);
+  EXPECT_THROW(participant_name(p, "recorder", {1}), std::invalid_argument);
+  EXPECT_THROW(participant_name(p, "pilot", {}), std::invalid_argument);
   EXPECT_EQ(certificate_subject("drone-3"), "/O=deformguide/CN=drone-3");
+}
+
+// A host of drones 5..7 may write its trajectory in each of their partitions and no other.
+TEST(Policy, AHostOfDronesOwnsEachOfTheirPartitions) {
+  const Policy p = Policy::parse(kSmall, "small.yaml");
+  const std::string x = permissions_xml(p, "drone", {5, 6, 7}, validity(0, 1));
+  EXPECT_NE(x.find("<grant name=\"drone-5-7\">"), std::string::npos);
+  EXPECT_NE(x.find("<partitions><partition>agent/5</partition><partition>agent/6</partition>"
+                   "<partition>agent/7</partition></partitions>"),
+            std::string::npos);
+  EXPECT_EQ(x.find("agent/4"), std::string::npos);
+  EXPECT_EQ(x.find("agent/8"), std::string::npos);
 }
 
 TEST(Policy, GovernanceProtectsEverything) {

@@ -174,6 +174,27 @@ TEST(Launch, AtOutdoorEveryDgSimFiltersAndNoDroneCollides) {
   }
 }
 
+// --secure: every process joins with its role's identity from the run's own keystore, and the
+// secured mission flies as a plain one does.
+TEST(Launch, ASecuredMissionFliesWithAnIdentityPerRole) {
+  const auto sc = scenario::load_scenario(kDiamond);
+  test::private_domain(140);
+  const test::ShmCleanup cleanup;
+  RunDir dir("secure");
+  test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string(), "--secure"}, dir.log());
+  const auto code = launch.wait(std::chrono::seconds(static_cast<int>(sc.time_limit) + 40));
+  ASSERT_TRUE(code) << slurp(dir.log());
+  EXPECT_EQ(*code, 0) << slurp(dir.log());
+  const json recorded = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
+  ASSERT_TRUE(recorded.is_object()) << slurp(dir.log());
+  EXPECT_TRUE(recorded["success"].get<bool>()) << recorded.dump();
+  for (const char* identity : {"ground", "recorder", "operator", "sim", "drone-0", "drone-3"})
+    EXPECT_TRUE(std::filesystem::exists(dir.path / "keys" / identity / "permissions.p7s")) << identity;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path / "logs"))
+    if (entry.path().extension() == ".log")
+      EXPECT_EQ(slurp(entry.path()).find("DDS-Security off"), std::string::npos) << entry.path();
+}
+
 TEST(Launch, SigintStopsEveryProcessWithinThreeSecondsAndLeavesNoSharedMemory) {
   test::private_domain(30);
   const auto shm_before = util::dds_shm_files();
