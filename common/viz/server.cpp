@@ -144,7 +144,7 @@ struct Session : std::enable_shared_from_this<Session> {
   http::response<http::string_body> response;
   std::map<std::uint32_t, std::size_t> subscriptions;  // id -> channel
   std::deque<Out> queue;
-  std::size_t queued_bytes = 0;
+  std::size_t queued_bytes = 0, peak_bytes = 0;
   bool writing = false, open = false, closing = false;
 
   void start() {
@@ -286,7 +286,11 @@ struct Session : std::enable_shared_from_this<Session> {
   void push(Out out) {
     if (closing) return;
     queued_bytes += out.data.size();
-    server.count([&](ServerStats& s) { s.queued_bytes_max = std::max(s.queued_bytes_max, queued_bytes); });
+    // The statistics' lock only when this client's queue is fuller than it has been.
+    if (queued_bytes > peak_bytes) {
+      peak_bytes = queued_bytes;
+      server.count([&](ServerStats& s) { s.queued_bytes_max = std::max(s.queued_bytes_max, peak_bytes); });
+    }
     queue.push_back(std::move(out));
     if (!writing) write();
   }

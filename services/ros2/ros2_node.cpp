@@ -181,10 +181,7 @@ int run(const Options& options) {
       });
     if (new_map)
       mirror("map", [&] {
-        const auto& m = *new_map;
-        const auto decoded = map::OccupancyMap::decode(
-            m.octree(), Eigen::AlignedBox3d(msgs::from_vec3(m.min()), msgs::from_vec3(m.max())), m.resolution());
-        auto out = ros2::to_cloud(decoded.occupied_centres(), m.header().stamp_ns());
+        auto out = ros2::to_cloud(msgs::from_msg(*new_map).occupied_centres(), new_map->header().stamp_ns());
         map_mirror.write(out);
       });
     if (dvs_now)
