@@ -391,6 +391,8 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
   std::map<fdds::InstanceHandle_t, std::set<int>> writer_keys;  // the keys each writer wrote
   std::atomic<std::uint64_t> accepted{0};
   std::atomic<std::uint64_t> dropped{0};
+  mutable std::mutex dropped_mutex;
+  std::map<std::string, std::uint64_t> dropped_by;  // msgs::name(Invalid) -> count
   mutable std::mutex delivery_mutex;
   Delivery delivery;
 
@@ -399,9 +401,14 @@ struct Reader<M>::Impl : fdds::DataReaderListener {
     fdds::SampleInfo si;
     while (r->take_next_sample(&sample, &si) == ReturnCode_t::RETCODE_OK) {
       if (si.valid_data) {
-        const std::string why = msgs::validate(sample);
+        msgs::Invalid kind = msgs::Invalid::None;
+        const std::string why = msgs::validate(sample, &kind);
         if (!why.empty()) {
           const auto n = ++dropped;
+          {
+            const std::lock_guard<std::mutex> lock(dropped_mutex);
+            ++dropped_by[msgs::name(kind)];
+          }
           if (n <= 10 || n % 100 == 0)
             spdlog::warn("dropped invalid sample on {} from sender {}: {} ({} dropped so far)", info(topic).name,
                          sample.header().sender(), why, n);
@@ -472,6 +479,11 @@ std::uint64_t Reader<M>::accepted() const {
 template <class M>
 std::uint64_t Reader<M>::dropped() const {
   return impl_->dropped.load();
+}
+template <class M>
+std::map<std::string, std::uint64_t> Reader<M>::dropped_by_reason() const {
+  const std::lock_guard<std::mutex> lock(impl_->dropped_mutex);
+  return impl_->dropped_by;
 }
 template <class M>
 DeliveryStats Reader<M>::delivery() const {

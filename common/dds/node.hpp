@@ -132,6 +132,7 @@ class Reader {
   ~Reader();
   std::uint64_t accepted() const;  // valid samples handed to the callback
   std::uint64_t dropped() const;   // invalid samples rejected
+  std::map<std::string, std::uint64_t> dropped_by_reason() const;  // by msgs::name(Invalid)
   // How the valid samples arrived: losses from each sender's seq, latency from its stamp.
   DeliveryStats delivery() const;
   int matched_writers() const;

@@ -210,7 +210,7 @@ Assignment solve_paas(const Shape& shape, const std::vector<int>& agents, const 
 
 Paas::Paas(Shape shape, FormationParams params) : shape_(std::move(shape)), params_(std::move(params)) {}
 
-void Paas::check(const SwarmEvent& event) const {
+void Membership::check(const SwarmEvent& event) const {
   const bool join = event.kind == SwarmEvent::Kind::Join;
   if (event.agents.size() > static_cast<std::size_t>(limits::kMaxEventAgents))
     throw FormationError(limits::too_many(double(event.agents.size()), limits::kMaxEventAgents, "agents"));
@@ -237,26 +237,20 @@ void Paas::check(const SwarmEvent& event) const {
     throw FormationError("the swarm would have " + limits::too_many(double(members), limits::kMaxAgents, "agents"));
 }
 
-bool Paas::apply(const SwarmEvent& event) {
-  const bool join = event.kind == SwarmEvent::Kind::Join;
-  const std::string what = "paas: event " + std::to_string(event.id) + " (" + (join ? "join" : "leave") + ")";
-  if (!applied_.insert(event.id).second) {
-    spdlog::info("{}: already applied, ignored", what);
-    return false;
-  }
+Membership::Outcome Membership::apply(const SwarmEvent& event) {
+  using Kind = Outcome::Kind;
+  if (!applied_.insert(event.id).second) return {Kind::Repeated, {}, "already applied"};
   last_event_id_ = event.id;
   try {
     check(event);
   } catch (const FormationError& e) {
-    ++refused_;
-    spdlog::warn("{}: refused, nothing changed: {}", what, e.what());
-    return false;
+    return {Kind::Refused, {}, e.what()};
   }
+  const bool join = event.kind == SwarmEvent::Kind::Join;
   std::vector<int> changed, ignored;
   for (std::size_t i = 0; i < event.agents.size(); ++i) {
     const int id = event.agents[i];
-    const bool present = agents_.count(id) > 0;
-    if (join == present) {
+    if (join == (agents_.count(id) > 0)) {
       ignored.push_back(id);
     } else {
       changed.push_back(id);
@@ -266,11 +260,34 @@ bool Paas::apply(const SwarmEvent& event) {
         agents_.erase(id);
     }
   }
-  if (!ignored.empty())
-    spdlog::warn("{}: {} {} ignored", what, join ? "already present:" : "unknown:", ids_text(ignored));
-  if (changed.empty()) return false;
-  spdlog::info("{}: {} {} -> {} agents", what, join ? "joined" : "left", ids_text(changed), agents_.size());
-  return true;
+  const std::string why = ignored.empty() ? "" : (join ? "already present: " : "unknown: ") + ids_text(ignored);
+  if (changed.empty()) return {Kind::Unchanged, {}, why};
+  return {Kind::Applied, std::move(changed), why};
+}
+
+bool Paas::apply(const SwarmEvent& event) {
+  using Kind = Membership::Outcome::Kind;
+  const bool join = event.kind == SwarmEvent::Kind::Join;
+  const std::string what = "paas: event " + std::to_string(event.id) + " (" + (join ? "join" : "leave") + ")";
+  const Membership::Outcome out = members_.apply(event);
+  switch (out.kind) {
+    case Kind::Repeated:
+      spdlog::info("{}: already applied, ignored", what);
+      return false;
+    case Kind::Refused:
+      ++refused_;
+      spdlog::warn("{}: refused, nothing changed: {}", what, out.reason);
+      return false;
+    case Kind::Unchanged:
+      spdlog::warn("{}: {}, nothing changed", what, out.reason);
+      return false;
+    case Kind::Applied:
+      if (!out.reason.empty()) spdlog::warn("{}: {} ignored", what, out.reason);
+      spdlog::info("{}: {} {} -> {} agents", what, join ? "joined" : "left", ids_text(out.changed),
+                   members_.agents().size());
+      return true;
+  }
+  return false;
 }
 
 void Paas::set_shape(Shape shape, double width) {
@@ -278,6 +295,10 @@ void Paas::set_shape(Shape shape, double width) {
   if (width > limits::kMaxWidth)
     throw FormationError("desired width " + limits::number(width) + " m is above the limit of " +
                          limits::number(limits::kMaxWidth) + " m");
+  const std::size_t n = members_.agents().size();
+  if (n > 0 && n < shape.layers().size())
+    throw FormationError("its " + std::to_string(shape.layers().size()) + " layers need at least as many drones, and " +
+                         std::to_string(n) + " fly");
   spdlog::info("paas: shape '{}' -> '{}' ({} layers, width {} m)", shape_.name(), shape.name(), shape.layers().size(),
                width);
   shape_ = std::move(shape);
@@ -285,10 +306,10 @@ void Paas::set_shape(Shape shape, double width) {
 }
 
 const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, const std::optional<DvsState>& given_dvs) {
-  if (agents_.empty()) throw FormationError("no agents to assign");
+  if (members_.agents().empty()) throw FormationError("no agents to assign");
   std::vector<int> ids;
   std::vector<Vector3d> current;
-  for (const auto& [id, last] : agents_) {
+  for (const auto& [id, last] : members_.agents()) {
     const auto given = positions.find(id);
     ids.push_back(id);
     current.push_back(given == positions.end() ? last : given->second);
@@ -301,15 +322,15 @@ const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, cons
   }
   Assignment next = solve_paas(shape_, ids, current, dvs, params_);  // throws before any change
   next.seq = assignment_ ? assignment_->seq + 1 : 1;
-  next.last_event_id = last_event_id_;
-  for (std::size_t i = 0; i < ids.size(); ++i) agents_[ids[i]] = current[i];
+  next.last_event_id = members_.last_event_id();
+  for (std::size_t i = 0; i < ids.size(); ++i) members_.moved(ids[i], current[i]);
   assignment_ = std::move(next);
 
   std::string counts;
   for (const LayerSummary& l : assignment_->layers) counts += (counts.empty() ? "" : ", ") + std::to_string(l.count);
   double motion = 0;  // the minimized objective, Σ‖slot − p_i‖²
   for (const Slot& s : assignment_->slots)
-    motion += (slot_world(*assignment_, s, dvs) - agents_.at(s.agent)).squaredNorm();
+    motion += (slot_world(*assignment_, s, dvs) - members_.agents().at(s.agent)).squaredNorm();
   spdlog::info(
       "paas: assignment {}: {} agents on '{}', r = {:.3f} m, l_min = {:.4f}, agents per layer [{}], "
       "total squared motion {:.3f} m²",
@@ -319,7 +340,7 @@ const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, cons
 
 std::vector<int> Paas::agents() const {
   std::vector<int> ids;
-  for (const auto& entry : agents_) ids.push_back(entry.first);
+  for (const auto& entry : members_.agents()) ids.push_back(entry.first);
   return ids;
 }
 

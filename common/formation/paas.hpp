@@ -130,6 +130,37 @@ inline bool inferred_leave(const SwarmEvent& e) {
   return e.kind == SwarmEvent::Kind::Leave && (e.reason == kReasonPlannerLost || e.reason == kReasonNeverHeard);
 }
 
+// Who is in the formation, changed by events under one rule, which PAAS applies and the mission
+// meter applies again to the same events, so that the verdict knows which events PAAS took, which
+// changed nothing and which it refused, without PAAS having to say.
+class Membership {
+ public:
+  struct Outcome {
+    enum class Kind { Applied, Unchanged, Refused, Repeated };
+    Kind kind = Kind::Applied;
+    std::vector<int> changed;  // Applied: who joined or left
+    std::string reason;        // Unchanged, Refused: why, for the log and metrics.json
+  };
+
+  // Each event id once, in the order given. Already present joiners and unknown leavers change
+  // nothing. An event that is malformed or beyond the limits (limits/limits.hpp: an id out of range
+  // or repeated, a position not finite or beyond the coordinate limit, a size mismatch, a JOIN that
+  // would make the swarm larger than the agent limit) is refused whole: it never enters the agent
+  // set, where it would fail every later recompute and with it every later LEAVE.
+  Outcome apply(const SwarmEvent& event);
+
+  const std::map<int, Eigen::Vector3d>& agents() const { return agents_; }  // id -> last known position
+  void moved(int id, const Eigen::Vector3d& p) { agents_.at(id) = p; }
+  std::uint64_t last_event_id() const { return last_event_id_; }  // of the last event told
+
+ private:
+  void check(const SwarmEvent& event) const;  // throws FormationError: why the event is refused
+
+  std::map<int, Eigen::Vector3d> agents_;
+  std::set<std::uint64_t> applied_;  // event ids seen
+  std::uint64_t last_event_id_ = 0;
+};
+
 // The stateful, transport-free step that dg-paas and the in-process runner wrap. Inputs (agent set,
 // shape) change through apply() and set_shape(); the output changes only through recompute(),
 // which computes into a temporary and commits it whole, so a failure leaves every state unchanged.
@@ -137,15 +168,11 @@ class Paas {
  public:
   explicit Paas(Shape shape, FormationParams params = {});
 
-  // Applies the event once, in the order given. Returns whether the agent set changed. Already
-  // present joiners, unknown leavers and repeated event ids change nothing and are logged. An event
-  // that is malformed or beyond the limits (limits/limits.hpp: an id out of range or repeated, a
-  // position not finite or beyond the coordinate limit, a size mismatch, a JOIN that would make the
-  // swarm larger than the agent limit) is refused whole, logged with the reason and counted
-  // (refused()): it never enters the agent set, where it would fail every later recompute and with
-  // it every later LEAVE.
+  // Membership::apply, logged; a refusal is counted (refused()). Returns whether the agent set
+  // changed.
   bool apply(const SwarmEvent& event);
-  // Takes effect at the next recompute(); width as in FormationParams.
+  // Takes effect at the next recompute(); width as in FormationParams. Throws FormationError,
+  // changing nothing, for a bad width or a shape of more layers than the drones of the swarm.
   void set_shape(Shape shape, double width);
 
   // A new assignment (seq + 1) for the current agents. `positions` gives current positions (e.g.
@@ -162,13 +189,9 @@ class Paas {
   std::size_t refused() const { return refused_; }  // events refused by apply()
 
  private:
-  void check(const SwarmEvent& event) const;  // throws FormationError: why the event is refused
-
   Shape shape_;
   FormationParams params_;
-  std::map<int, Eigen::Vector3d> agents_;  // id -> last known position
-  std::set<std::uint64_t> applied_;        // event ids seen
-  std::uint64_t last_event_id_ = 0;
+  Membership members_;
   std::size_t refused_ = 0;
   std::optional<Assignment> assignment_;
 };

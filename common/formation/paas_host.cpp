@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "limits/limits.hpp"
 #include "util/clock.hpp"
 
 namespace dg::formation {
@@ -16,7 +17,12 @@ PaasHost::PaasHost(std::optional<Shape> shape, FormationParams params, Liveness 
 
 bool PaasHost::on_event(const SwarmEvent& event) {
   if (!paas_) {
-    spdlog::warn("event {} before any shape: ignored (start dg-paas with --shape)", event.id);
+    if (held_.size() < static_cast<std::size_t>(limits::kMaxEvents)) {
+      spdlog::info("event {} before any shape: held until one comes", event.id);
+      held_.push_back(event);
+    } else {
+      spdlog::warn("event {} before any shape, with {} held already: dropped", event.id, held_.size());
+    }
     return false;
   }
   const bool applied = paas_->apply(event);
@@ -31,11 +37,26 @@ bool PaasHost::on_event(const SwarmEvent& event) {
   return applied;
 }
 
-void PaasHost::on_shape(Shape shape, double width) {
-  spdlog::info("shape is now '{}' ({} layers, width {} m)", shape.name(), shape.layers().size(), width);
-  if (!paas_) paas_.emplace(shape, params_);
-  paas_->set_shape(std::move(shape), width);
+bool PaasHost::on_shape(Shape shape, double width) {
+  const std::string name = shape.name();
+  try {
+    if (paas_) {
+      paas_->set_shape(std::move(shape), width);
+    } else {
+      Paas first(shape, params_);
+      first.set_shape(std::move(shape), width);
+      paas_.emplace(std::move(first));
+    }
+  } catch (const FormationError& e) {
+    spdlog::warn("shape '{}' refused, the shape stays{}: {}", name, paas_ ? " '" + paas_->shape().name() + "'" : "",
+                 e.what());
+    return false;
+  }
   changed_ = true;
+  std::vector<SwarmEvent> held;
+  held.swap(held_);
+  for (const SwarmEvent& e : held) on_event(e);
+  return true;
 }
 
 void PaasHost::on_trajectory(int id, traj::Trajectory plan) {

@@ -23,12 +23,15 @@ struct Liveness {
 
 class PaasHost {
  public:
-  // No shape: events wait for the first one (set_shape), and are dropped with a warning until then.
+  // No shape: events wait for the first one (on_shape), up to limits::kMaxEvents of them; the shape
+  // and the start JOIN can arrive in either order.
   PaasHost(std::optional<Shape> shape, FormationParams params, Liveness liveness);
 
   // Returns whether it was applied and changed the agent set.
   bool on_event(const SwarmEvent& event);
-  void on_shape(Shape shape, double width);
+  // Returns whether the shape was taken. One that cannot be formed (Paas::set_shape) is refused,
+  // logged with why, and the shape in force stays.
+  bool on_shape(Shape shape, double width);
   void on_trajectory(int id, traj::Trajectory plan);  // an older one than the latest is dropped
   void on_lost(int id);                               // the drone's plan writer lost its liveliness
   void on_dvs(traj::Trajectory dvs);
@@ -62,6 +65,7 @@ class PaasHost {
 
  private:
   std::optional<Paas> paas_;
+  std::vector<SwarmEvent> held_;  // events before the first shape
   FormationParams params_;
   Liveness liveness_;
   bool changed_ = false;

@@ -26,12 +26,12 @@ SwarmReaders::SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, 
 
 SwarmReaders::~SwarmReaders() = default;
 
-std::map<std::string, std::uint64_t> SwarmReaders::dropped() const {
-  return {{"truth", truth_->dropped()},
-          {"odometry", odometry_->dropped()},
-          {"dvs", dvs_->dropped()},
-          {"assignments", assignments_->dropped()},
-          {"events", events_->dropped()}};
+std::map<std::string, std::map<std::string, std::uint64_t>> SwarmReaders::dropped() const {
+  return {{"truth", truth_->dropped_by_reason()},
+          {"odometry", odometry_->dropped_by_reason()},
+          {"dvs", dvs_->dropped_by_reason()},
+          {"assignments", assignments_->dropped_by_reason()},
+          {"events", events_->dropped_by_reason()}};
 }
 
 }  // namespace dg::hear

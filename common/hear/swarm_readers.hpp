@@ -22,8 +22,9 @@ class SwarmReaders {
   SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, std::function<void()> on_odometry = {});
   ~SwarmReaders();
 
-  // The invalid samples each reader dropped, by topic: truth, odometry, dvs, assignments, events.
-  std::map<std::string, std::uint64_t> dropped() const;
+  // The invalid samples each reader dropped, by topic (truth, odometry, dvs, assignments, events)
+  // and reason (msgs::name(Invalid)).
+  std::map<std::string, std::map<std::string, std::uint64_t>> dropped() const;
 
  private:
   std::unique_ptr<dds::Reader<msg::Odometry>> truth_, odometry_;

@@ -214,6 +214,9 @@ nlohmann::json to_json(const Summary& s) {
                      {"p99_ms", c.p99_ms},
                      {"max_ms", c.max_ms},
                      {"calls", c.calls}};
+  nlohmann::json refused = nlohmann::json::array();
+  for (const RefusedEvent& e : s.refused_events)
+    refused.push_back({{"t", e.t}, {"kind", e.kind}, {"agents", e.agents}, {"reason", e.reason}});
   nlohmann::json filter = nullptr;
   if (s.safety_filter)
     filter = {{"calls", s.safety_filter->calls},
@@ -232,6 +235,7 @@ nlohmann::json to_json(const Summary& s) {
           {"compute", compute},
           {"safety_filter", filter},
           {"dropped_samples", s.dropped_samples},
+          {"refused_events", refused},
           {"sim_seconds", s.sim_seconds},
           {"wall_seconds", s.wall_seconds}};
 }

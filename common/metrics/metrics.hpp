@@ -152,6 +152,13 @@ struct FilterSummary {
   double max_correction = 0.0;  // m/s^2
 };
 
+struct RefusedEvent {
+  double t = 0.0;
+  std::string kind;  // join, leave
+  std::vector<int> agents;
+  std::string reason;
+};
+
 // Exactly the JSON the runner prints.
 struct Summary {
   bool success = false;
@@ -166,9 +173,13 @@ struct Summary {
   std::vector<ScaleSample> scale;
   std::map<std::string, ComputeStats> compute;
   std::optional<FilterSummary> safety_filter;  // none: no filter flew (ideal vehicles, or switched off)
-  // Samples refused on arrival, by topic (dg-record: invalid samples its readers dropped, maps it
-  // could not decode); empty in process, where nothing arrives over the wire.
-  std::map<std::string, std::uint64_t> dropped_samples;
+  // Samples refused on arrival, by topic and reason (dg-record: invalid samples its readers
+  // dropped, by msgs::name(Invalid), and maps it could not decode); empty in process, where nothing
+  // arrives over the wire.
+  std::map<std::string, std::map<std::string, std::uint64_t>> dropped_samples;
+  // Events that changed nothing (formation::Membership: refused, or naming only present joiners or
+  // unknown leavers), with why: they need no recovery.
+  std::vector<RefusedEvent> refused_events;
   double sim_seconds = 0.0, wall_seconds = 0.0;
 };
 

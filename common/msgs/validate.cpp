@@ -21,15 +21,20 @@ namespace {
 
 static_assert(msg::MAX_AGENT_ID == limits::kMaxAgentId, "the wire's id bound is the limits table's");
 
-// Collects the first problem found; later checks are skipped once one failed.
+// Collects the first problem found and its class; later checks are skipped once one failed.
 class Check {
  public:
   bool ok() const { return reason_.empty(); }
-  std::string reason() const { return reason_; }
-  void require(bool cond, const std::string& what) {
-    if (ok() && !cond) reason_ = what;
+  std::string result(Invalid* why) const {
+    if (why) *why = kind_;
+    return reason_;
   }
-  void finite(double v, const std::string& name) { require(std::isfinite(v), name + " is not finite"); }
+  void require(bool cond, const std::string& what, Invalid kind = Invalid::Malformed) {
+    if (ok() && !cond) reason_ = what, kind_ = kind;
+  }
+  void finite(double v, const std::string& name) {
+    require(std::isfinite(v), name + " is not finite", Invalid::NotFinite);
+  }
   void finite(const msg::Vec3& v, const std::string& name) {
     finite(v.x(), name + ".x");
     finite(v.y(), name + ".y");
@@ -38,7 +43,7 @@ class Check {
   // Finite and within the coordinate limit, which a reader knows without the mission's own box.
   void coordinate(double v, const std::string& name, double bound, const std::string& unit = "m") {
     finite(v, name);
-    require(limits::within(v, bound), limits::outside(name, v, bound, unit));
+    require(limits::within(v, bound), limits::outside(name, v, bound, unit), Invalid::BeyondLimit);
   }
   void position(const msg::Vec3& v, const std::string& name, double bound = limits::kMaxCoordinate) {
     coordinate(v.x(), name + ".x", bound);
@@ -46,26 +51,29 @@ class Check {
     coordinate(v.z(), name + ".z", bound);
   }
   void at_most(double v, double bound, const std::string& name) {
-    require(v <= bound, name + " = " + limits::number(v) + " is above the limit of " + limits::number(bound));
+    require(v <= bound, name + " = " + limits::number(v) + " is above the limit of " + limits::number(bound),
+            Invalid::BeyondLimit);
   }
   void count(std::size_t n, int bound, const std::string& what, const std::string& where = "") {
     require(n <= static_cast<std::size_t>(bound),
-            (where.empty() ? "" : where + ": ") + limits::too_many(double(n), bound, what));
+            (where.empty() ? "" : where + ": ") + limits::too_many(double(n), bound, what), Invalid::BeyondLimit);
   }
   void agent_id(int id, const std::string& name) {
     require(id >= 0 && id <= limits::kMaxAgentId,
-            name + " = " + std::to_string(id) + " is outside [0, " + std::to_string(limits::kMaxAgentId) + "]");
+            name + " = " + std::to_string(id) + " is outside [0, " + std::to_string(limits::kMaxAgentId) + "]",
+            Invalid::BadId);
   }
   void header(const msg::Header& h) {
     require(h.sender() >= msg::SENDER_MIN && h.sender() <= limits::kMaxAgentId,
-            "header.sender = " + std::to_string(h.sender()) + " is not an agent or service id");
+            "header.sender = " + std::to_string(h.sender()) + " is not an agent or service id", Invalid::BadId);
     require(h.seq() >= 1, "header.seq must start at 1");
   }
   // Piecewise polynomial: durations > 0 and finite, coeffs = 6 * dims per piece, all finite.
   void pieces(const std::vector<double>& durations, const std::vector<double>& coeffs, int dims,
               std::size_t max_pieces) {
     require(!durations.empty(), "durations is empty");
-    require(durations.size() <= max_pieces, "more than " + std::to_string(max_pieces) + " pieces");
+    require(durations.size() <= max_pieces, "more than " + std::to_string(max_pieces) + " pieces",
+            Invalid::BeyondLimit);
     require(coeffs.size() == durations.size() * 6 * dims, "coeffs has " + std::to_string(coeffs.size()) +
                                                               " values, expected " +
                                                               std::to_string(durations.size() * 6 * dims));
@@ -77,11 +85,12 @@ class Check {
 
  private:
   std::string reason_;
+  Invalid kind_ = Invalid::None;
 };
 
 }  // namespace
 
-std::string validate(const msg::Odometry& m) {
+std::string validate(const msg::Odometry& m, Invalid* why) {
   Check c;
   c.header(m.header());
   c.agent_id(m.agent(), "agent");
@@ -89,41 +98,44 @@ std::string validate(const msg::Odometry& m) {
   c.finite(m.velocity(), "velocity");
   c.finite(m.acceleration(), "acceleration");
   c.finite(m.yaw(), "yaw");
-  return c.reason();
+  return c.result(why);
 }
 
-std::string validate(const msg::PointCloud& m) {
+std::string validate(const msg::PointCloud& m, Invalid* why) {
   Check c;
   c.header(m.header());
   c.agent_id(m.agent(), "agent");
   c.position(m.origin(), "origin");
   c.require(m.points().size() <= static_cast<std::size_t>(msg::MAX_CLOUD_POINTS),
-            std::to_string(m.points().size()) + " points, more than " + std::to_string(msg::MAX_CLOUD_POINTS));
+            std::to_string(m.points().size()) + " points, more than " + std::to_string(msg::MAX_CLOUD_POINTS),
+            Invalid::BeyondLimit);
   for (std::size_t i = 0; c.ok() && i < m.points().size(); ++i) {
     const auto& p = m.points()[i];
     const auto in = [](float v) { return limits::within(v, limits::kMaxCoordinate); };
-    c.require(in(p.x()) && in(p.y()) && in(p.z()), "points[" + std::to_string(i) + "] is not finite or outside ±" +
-                                                       limits::number(limits::kMaxCoordinate) + " m");
+    c.require(in(p.x()) && in(p.y()) && in(p.z()),
+              "points[" + std::to_string(i) + "] is not finite or outside ±" + limits::number(limits::kMaxCoordinate) +
+                  " m",
+              Invalid::BeyondLimit);
   }
-  return c.reason();
+  return c.result(why);
 }
 
-std::string validate(const msg::AgentTrajectory& m) {
+std::string validate(const msg::AgentTrajectory& m, Invalid* why) {
   Check c;
   c.header(m.header());
   c.agent_id(m.agent(), "agent");
   c.pieces(m.durations(), m.coeffs(), 3, msg::MAX_TRAJ_PIECES);
-  return c.reason();
+  return c.result(why);
 }
 
-std::string validate(const msg::DvsTrajectory& m) {
+std::string validate(const msg::DvsTrajectory& m, Invalid* why) {
   Check c;
   c.header(m.header());
   c.pieces(m.durations(), m.coeffs(), 5, msg::MAX_TRAJ_PIECES);
-  return c.reason();
+  return c.result(why);
 }
 
-std::string validate(const msg::OccupancyMap& m) {
+std::string validate(const msg::OccupancyMap& m, Invalid* why) {
   Check c;
   c.header(m.header());
   c.position(m.min(), "min", limits::kMaxWorldCoordinate);
@@ -132,20 +144,21 @@ std::string validate(const msg::OccupancyMap& m) {
             "min must be below max on every axis");
   c.require(std::isfinite(m.resolution()) && m.resolution() > 0.0, "resolution must be finite and > 0");
   c.require(!m.octree().empty(), "octree is empty");
-  return c.reason();
+  return c.result(why);
 }
 
-std::string validate(const msg::SwarmEvent& m) {
+std::string validate(const msg::SwarmEvent& m, Invalid* why) {
   Check c;
   c.header(m.header());
-  c.require(m.event_id() != 0, "event_id must not be 0");
+  c.require(m.event_id() != 0, "event_id must not be 0", Invalid::BadId);
   c.require(m.kind() == msg::JOIN || m.kind() == msg::LEAVE, "kind is neither JOIN nor LEAVE");
   c.require(!m.agents().empty(), "agents is empty");
   c.count(m.agents().size(), limits::kMaxEventAgents, "agents");
   std::set<int> seen;
   for (std::size_t i = 0; c.ok() && i < m.agents().size(); ++i) {
     c.agent_id(m.agents()[i], "agents[" + std::to_string(i) + "]");
-    c.require(seen.insert(m.agents()[i]).second, "agent " + std::to_string(m.agents()[i]) + " listed twice");
+    c.require(seen.insert(m.agents()[i]).second, "agent " + std::to_string(m.agents()[i]) + " listed twice",
+              Invalid::BadId);
   }
   if (m.kind() == msg::JOIN) {
     c.require(m.positions().size() == m.agents().size(), "JOIN needs one position per agent");
@@ -154,10 +167,10 @@ std::string validate(const msg::SwarmEvent& m) {
   } else {
     c.require(m.positions().empty(), "LEAVE carries no positions");
   }
-  return c.reason();
+  return c.result(why);
 }
 
-std::string validate(const msg::FormationShape& m) {
+std::string validate(const msg::FormationShape& m, Invalid* why) {
   Check c;
   c.header(m.header());
   c.require(!m.layers().empty(), "no layers");
@@ -167,7 +180,7 @@ std::string validate(const msg::FormationShape& m) {
   c.at_most(m.width(), limits::kMaxWidth, "width");
   auto ring = [&c](const msg::Ring& r, const std::string& name) {
     c.require(r.points().size() >= 3 && r.points().size() <= static_cast<std::size_t>(limits::kMaxVertices),
-              name + " needs 3 to " + std::to_string(limits::kMaxVertices) + " points");
+              name + " needs 3 to " + std::to_string(limits::kMaxVertices) + " points", Invalid::BeyondLimit);
     for (std::size_t i = 0; c.ok() && i < r.points().size(); ++i) {
       const std::string point = name + "[" + std::to_string(i) + "]";
       c.coordinate(r.points()[i].x(), point + ".x", limits::kMaxShapeCoordinate, "shape units");
@@ -183,10 +196,10 @@ std::string validate(const msg::FormationShape& m) {
     for (std::size_t h = 0; c.ok() && h < layer.holes().size(); ++h)
       ring(layer.holes()[h], name + ".holes[" + std::to_string(h) + "]");
   }
-  return c.reason();
+  return c.result(why);
 }
 
-std::string validate(const msg::FormationAssignment& m) {
+std::string validate(const msg::FormationAssignment& m, Invalid* why) {
   Check c;
   c.header(m.header());
   c.require(m.seq() >= 1, "seq must start at 1");
@@ -198,14 +211,14 @@ std::string validate(const msg::FormationAssignment& m) {
     const auto& s = m.slots()[i];
     const std::string name = "slots[" + std::to_string(i) + "]";
     c.agent_id(s.agent(), name + ".agent");
-    c.require(seen.insert(s.agent()).second, "agent " + std::to_string(s.agent()) + " has two slots");
+    c.require(seen.insert(s.agent()).second, "agent " + std::to_string(s.agent()) + " has two slots", Invalid::BadId);
     c.require(s.layer() >= 0 && s.layer() < limits::kMaxLayers, name + ".layer out of range");
     c.finite(s.offset(), name + ".offset");
   }
-  return c.reason();
+  return c.result(why);
 }
 
-std::string validate(const msg::MissionGoal& m) {
+std::string validate(const msg::MissionGoal& m, Invalid* why) {
   Check c;
   c.header(m.header());
   c.position(m.position(), "position");
@@ -213,7 +226,23 @@ std::string validate(const msg::MissionGoal& m) {
   c.at_most(m.v_max(), limits::kMaxSpeed, "v_max");
   c.require(std::isfinite(m.a_max()) && m.a_max() > 0.0, "a_max must be finite and > 0");
   c.at_most(m.a_max(), limits::kMaxAcceleration, "a_max");
-  return c.reason();
+  return c.result(why);
+}
+
+const char* name(Invalid why) {
+  switch (why) {
+    case Invalid::None:
+      return "valid";
+    case Invalid::Malformed:
+      return "malformed";
+    case Invalid::NotFinite:
+      return "not finite";
+    case Invalid::BeyondLimit:
+      return "beyond a limit";
+    case Invalid::BadId:
+      return "bad id";
+  }
+  return "?";
 }
 
 }  // namespace dg::msgs

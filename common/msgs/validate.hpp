@@ -6,20 +6,26 @@
 // positions must be within the limits, durations positive. A reader knows no mission box, so a
 // position is checked against the coordinate limit (the largest world plus a margin); the scenario
 // loader checks the mission's own box.
+//
+// The class of the reason, for counting refusals (metrics.json's dropped_samples), comes out through
+// `why` when given.
 #include <string>
 
 #include "msgs/fwd.hpp"
 
 namespace dg::msgs {
 
-std::string validate(const msg::Odometry& m);
-std::string validate(const msg::PointCloud& m);
-std::string validate(const msg::AgentTrajectory& m);
-std::string validate(const msg::DvsTrajectory& m);
-std::string validate(const msg::OccupancyMap& m);
-std::string validate(const msg::SwarmEvent& m);
-std::string validate(const msg::FormationShape& m);
-std::string validate(const msg::FormationAssignment& m);
-std::string validate(const msg::MissionGoal& m);
+enum class Invalid { None, Malformed, NotFinite, BeyondLimit, BadId };
+const char* name(Invalid why);  // "malformed", "not finite", "beyond a limit", "bad id"
+
+std::string validate(const msg::Odometry& m, Invalid* why = nullptr);
+std::string validate(const msg::PointCloud& m, Invalid* why = nullptr);
+std::string validate(const msg::AgentTrajectory& m, Invalid* why = nullptr);
+std::string validate(const msg::DvsTrajectory& m, Invalid* why = nullptr);
+std::string validate(const msg::OccupancyMap& m, Invalid* why = nullptr);
+std::string validate(const msg::SwarmEvent& m, Invalid* why = nullptr);
+std::string validate(const msg::FormationShape& m, Invalid* why = nullptr);
+std::string validate(const msg::FormationAssignment& m, Invalid* why = nullptr);
+std::string validate(const msg::MissionGoal& m, Invalid* why = nullptr);
 
 }  // namespace dg::msgs

@@ -29,23 +29,27 @@ void MissionMeter::assignment(double t, const formation::Assignment& a) {
 }
 
 void MissionMeter::event(double t, const formation::SwarmEvent& e, bool starts_recovery) {
+  using Kind = formation::Membership::Outcome::Kind;
   ++events_;
-  const int n_before = static_cast<int>(members_.size());
+  if (sink_) sink_->event(t, e);
+  const int n_before = static_cast<int>(members_.agents().size());
   const bool join = e.kind == formation::SwarmEvent::Kind::Join;
-  for (int id : e.agents) {
-    if (join) {
-      members_.insert(id);
+  const formation::Membership::Outcome out = members_.apply(e);
+  if (out.kind == Kind::Repeated) return;
+  if (out.kind != Kind::Applied) {  // PAAS made no new assignment for it: nothing to recover
+    refused_.push_back({t, join ? "join" : "leave", e.agents, out.reason});
+    return;
+  }
+  for (int id : out.changed) {
+    if (join)
       flying_.insert(id);
-    } else {
-      members_.erase(id);
-      if (!formation::inferred_leave(e)) flying_.erase(id);
-    }
+    else if (!formation::inferred_leave(e))
+      flying_.erase(id);
   }
   if (starts_recovery) {
-    recovery_.event(t, join ? "join" : "leave", n_before, static_cast<int>(members_.size()));
+    recovery_.event(t, join ? "join" : "leave", n_before, static_cast<int>(members_.agents().size()));
     awaiting_assignment_ = true;
   }
-  if (sink_) sink_->event(t, e);
 }
 
 double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
@@ -111,6 +115,7 @@ metrics::Summary MissionMeter::summary(double time_limit) const {
   s.t_f = flight_.t_f();
   s.outside_bounds = recorder_.outside_bounds();
   s.recovery = recovery_.recoveries();
+  s.refused_events = refused_;
   s.failures =
       metrics::mission_failures(s.collisions, s.outside_bounds, s.recovery, dvs_flew_, flight_.t_goal(), time_limit);
   s.success = s.failures.empty();

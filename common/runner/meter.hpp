@@ -46,8 +46,9 @@ class MissionMeter {
   MissionMeter(sim::World world, double r_agent, Eigen::Vector3d goal, MeterSink* sink = nullptr);
 
   void assignment(double t, const formation::Assignment& assignment);
-  // starts_recovery: false for the mission's start JOIN, which is no join into a formation. The
-  // events say who is measured: a JOIN adds its drones, a LEAVE on command takes them out, and a
+  // starts_recovery: false for the mission's start JOIN, which is no join into a formation. Every
+  // event heard is told, and judged by PAAS's own rule (formation::Membership): one PAAS refuses or
+  // that changes nothing is listed as refused and needs no recovery. The events say who is measured: a JOIN adds its drones, a LEAVE on command takes them out, and a
   // LEAVE dg-paas inferred from a planner's silence (formation::inferred_leave) takes them out of
   // the formation only: their vehicles fly on, and a collision with one is a collision (dg-record
   // stopped watching such a drone until its JOIN back).
@@ -80,8 +81,9 @@ class MissionMeter {
   bool awaiting_assignment_ = false;  // an event happened, its assignment has not come yet
   long samples_ = 0;
   std::size_t events_ = 0;  // told through event()
-  std::set<int> members_;   // of the formation: a recovery's counts
-  std::set<int> flying_;    // measured
+  formation::Membership members_;  // of the formation, by PAAS's rule: a recovery's counts
+  std::vector<metrics::RefusedEvent> refused_;
+  std::set<int> flying_;  // measured
 };
 
 }  // namespace dg::runner

@@ -173,7 +173,10 @@ class Mission {
   // The event reaches PAAS, the simulator (a joiner hovers at its position, a leaver is gone) and the
   // agents at once. Returns whether the agent set changed.
   bool apply(const formation::SwarmEvent& e, bool starts_recovery) {
-    if (!paas_.on_event(e)) return false;
+    if (!paas_.on_event(e)) {
+      meter_.event(to_s(now_), e, starts_recovery);  // listed as refused
+      return false;
+    }
     for (std::size_t i = 0; i < e.agents.size(); ++i) {
       const int id = e.agents[i];
       if (e.kind == formation::SwarmEvent::Kind::Leave) {

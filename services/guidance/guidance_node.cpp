@@ -17,6 +17,7 @@
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
 #include "util/file.hpp"
+#include "util/latest_worker.hpp"
 #include "util/process.hpp"
 
 namespace dg::guidance_node {
@@ -49,7 +50,8 @@ int run(const Options& options) {
     std::lock_guard<std::mutex> lock(in.mutex);
     in.goal = m;
   });
-  auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) {
+  // Decoding a map takes milliseconds: not on the listener thread, which also delivers the plans.
+  util::LatestWorker<msg::OccupancyMap> map_decoder([&](msg::OccupancyMap& m) {
     try {
       auto decoded = std::make_shared<const map::OccupancyMap>(msgs::from_msg(m));
       std::lock_guard<std::mutex> lock(in.mutex);
@@ -58,6 +60,7 @@ int run(const Options& options) {
       spdlog::warn("map from sender {} not decoded, keeping the last one: {}", m.header().sender(), e.what());
     }
   });
+  auto maps = node.reader(dds::topic::OccupancyMap, [&](const msg::OccupancyMap& m) { map_decoder.post(m); });
   auto trajectories = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     std::lock_guard<std::mutex> lock(in.mutex);
     in.trajectories.insert_or_assign(m.agent(), msgs::from_msg(m));

@@ -14,6 +14,7 @@
 #include "formation/paas_host.hpp"
 #include "util/clock.hpp"
 #include "util/inbox.hpp"
+#include "util/latest_worker.hpp"
 #include "util/process.hpp"
 
 namespace dg::paas {
@@ -30,7 +31,9 @@ int run(const Options& options) {
   auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     in.push([e = msgs::from_msg(m)](formation::PaasHost& h) { h.on_event(e); });
   });
-  auto shapes = node.reader(dds::topic::FormationShape, [&](const msg::FormationShape& m) {
+  // A shape's validation costs up to 0.6 s at the limits (docs/benchmarks.md): not on the listener
+  // thread, which also delivers the plans liveness is judged on, nor on the loop.
+  util::LatestWorker<msg::FormationShape> shape_checker([&](msg::FormationShape& m) {
     try {
       in.push([s = msgs::from_msg(m), width = m.width()](formation::PaasHost& h) mutable {
         h.on_shape(std::move(s), width);
@@ -39,6 +42,7 @@ int run(const Options& options) {
       spdlog::warn("ignored shape '{}' from sender {}: {}", m.name().to_string(), m.header().sender(), e.what());
     }
   });
+  auto shapes = node.reader(dds::topic::FormationShape, [&](const msg::FormationShape& m) { shape_checker.post(m); });
   auto trajectories = node.reader(dds::topic::AgentTrajectory, [&](const msg::AgentTrajectory& m) {
     in.push([id = static_cast<int>(m.agent()), t = msgs::from_msg(m)](formation::PaasHost& h) mutable {
       h.on_trajectory(id, std::move(t));

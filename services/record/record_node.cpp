@@ -79,8 +79,8 @@ int run(const Options& options) {
   metrics::Summary s = meter.summary(sc ? sc->time_limit : 0.0);
   s.sim_seconds = metrics::kMaxSamplePeriod * static_cast<double>(intake.samples());
   s.dropped_samples = readers.dropped();
-  s.dropped_samples["maps"] = maps->dropped();
-  s.dropped_samples["maps_undecoded"] = undecoded_maps;
+  s.dropped_samples["maps"] = maps->dropped_by_reason();
+  if (undecoded_maps > 0) s.dropped_samples["maps"]["not decoded"] = undecoded_maps;
   if (sc) recording.summary(s);
   spdlog::info("recorded {:.1f} s of mission; dropped samples: {}", s.sim_seconds,
                nlohmann::json(s.dropped_samples).dump());

@@ -155,3 +155,24 @@ TEST(Validate, RejectsOversizeAndOutOfRange) {
   map.max().z(-1);
   EXPECT_REJECTED(map, "min must be below max");
 }
+
+// metrics.json counts refused samples by these classes of reason.
+TEST(Validate, SaysTheClassOfEachReason) {
+  const auto why = [](const auto& m) {
+    msgs::Invalid kind = msgs::Invalid::Malformed;
+    msgs::validate(m, &kind);
+    return std::string(msgs::name(kind));
+  };
+  EXPECT_EQ(why(t::goal()), "valid");
+  auto goal = t::goal();
+  goal.position().y(-1e300);
+  EXPECT_EQ(why(goal), "beyond a limit");
+  goal.position().y(std::nan(""));
+  EXPECT_EQ(why(goal), "not finite");
+  auto odom = t::odometry();
+  odom.agent(msg::MAX_AGENT_ID + 1);
+  EXPECT_EQ(why(odom), "bad id");
+  auto traj = t::agent_trajectory();
+  traj.durations()[0] = 0.0;
+  EXPECT_EQ(why(traj), "malformed");
+}

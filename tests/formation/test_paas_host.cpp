@@ -25,18 +25,37 @@ SwarmEvent join(std::uint64_t id, std::vector<int> agents) {
   return e;
 }
 
+// The start JOIN can reach dg-paas before the shape (dg-paas checks shapes on a thread of its own):
+// it waits for the shape instead of being lost, which left a mission without any assignment.
 TEST(PaasHost, ANewAssignmentOnlyAfterAChangeAndEventsWaitForAShape) {
   PaasHost host(std::nullopt, {}, kLiveness);
-  EXPECT_FALSE(host.on_event(join(1, {0, 1, 2})));  // no shape yet: dropped
+  EXPECT_FALSE(host.on_event(join(1, {0, 1, 2})));  // no shape yet: held
   EXPECT_EQ(host.step(0), nullptr);
-  host.on_shape(dg::formation::builtin_shape("triangle"), 0.0);
-  EXPECT_TRUE(host.on_event(join(2, {0, 1, 2})));
+  EXPECT_TRUE(host.on_shape(dg::formation::builtin_shape("triangle"), 0.0));
+  EXPECT_EQ(host.paas()->agents(), (std::vector<int>{0, 1, 2}));
   const dg::formation::Assignment* a = host.step(0);
   ASSERT_NE(a, nullptr);
   EXPECT_EQ(a->slots.size(), 3u);
   EXPECT_EQ(host.step(kS), nullptr);          // nothing changed since
-  EXPECT_FALSE(host.on_event(join(2, {3})));  // an event id seen before
+  EXPECT_FALSE(host.on_event(join(1, {3})));  // an event id seen before
   EXPECT_EQ(host.step(kS), nullptr);
+}
+
+// The probe's 32-layer shape sent to a swarm of 3: it cannot be formed, so it is refused whole and
+// the triangle stays, for this and every later event.
+TEST(PaasHost, AShapeOfMoreLayersThanDronesIsRefusedAndTheShapeInForceStays) {
+  PaasHost host(dg::formation::builtin_shape("triangle"), {}, kLiveness);
+  host.on_event(join(1, {0, 1, 2}));
+  ASSERT_NE(host.step(0), nullptr);
+  std::vector<dg::formation::ShapeLayer> layers;
+  for (int z = 0; z < 32; ++z) layers.push_back({double(z), {{{0, 0}, {1, 0}, {0, 1}}, {}}});
+  EXPECT_FALSE(host.on_shape(dg::formation::Shape("tower", layers), 0.0));
+  EXPECT_EQ(host.paas()->shape().name(), "triangle");
+  EXPECT_EQ(host.step(kS), nullptr);
+  host.on_event(join(2, {3}));
+  const dg::formation::Assignment* a = host.step(kS);
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->slots.size(), 4u);
 }
 
 // dg-paas's loop: every 20 ms, the plans heard since (each drone in `planning` replans every

@@ -331,7 +331,7 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   EXPECT_EQ(keys,
             (std::vector<std::string>{"collisions", "compute", "dropped_samples", "e_dist_final", "failures",
                                       "min_agent_distance", "min_obstacle_clearance", "outside_bounds", "recovery",
-                                      "safety_filter", "scale", "sim_seconds", "success", "t_f", "wall_seconds"}));
+                                      "refused_events", "safety_filter", "scale", "sim_seconds", "success", "t_f", "wall_seconds"}));
   EXPECT_EQ(j["collisions"], (nlohmann::json{{"obstacle", 1}, {"agent", 2}}));
   EXPECT_TRUE(j["min_obstacle_clearance"].is_null());
   EXPECT_TRUE(j["t_f"].is_null());

@@ -249,7 +249,10 @@ struct DiamondJoin {
     return drones;
   }
   // The mission's start JOIN of the first three, told as the runner and dg-record tell it.
-  DiamondJoin() { meter.event(0.0, formation::SwarmEvent{0, formation::SwarmEvent::Kind::Join, {0, 1, 2}, {}}, false); }
+  DiamondJoin() {
+    meter.event(0.0, formation::SwarmEvent{9, formation::SwarmEvent::Kind::Join, {0, 1, 2}, {{0, 0, 1}, {1, 0, 1}, {2, 0, 1}}},
+                false);
+  }
   const formation::Assignment three = diamond(3), four = diamond(4);
   MissionMeter meter{sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50))),
                      0.2, Eigen::Vector3d(40, 0, 1)};
@@ -378,4 +381,24 @@ TEST(StatesAt, DronesHeardAtDifferentTimesAreComparedAtOneTime) {
 }
 
 }  // namespace
+// An event PAAS refuses, or one that changes nothing, gets no new assignment: the meter judges it
+// by PAAS's own rule, lists it with why, and waits for no recovery of it (a LEAVE of unknown ids
+// kept a mission from ever being done).
+TEST(MissionMeter, EventsPaasRefusesOrThatChangeNothingAreListedAndNeedNoRecovery) {
+  DiamondJoin j;
+  j.meter.assignment(0.0, j.three);
+  j.meter.event(1.0, formation::SwarmEvent{2, formation::SwarmEvent::Kind::Leave, {900, 901}, {}});
+  j.meter.event(1.5, formation::SwarmEvent{3, formation::SwarmEvent::Kind::Join, {7}, {{1e300, 0, 1.5}}});
+  j.meter.event(1.7, formation::SwarmEvent{2, formation::SwarmEvent::Kind::Leave, {0}, {}});  // id seen: ignored
+  for (int k = 100; k <= 200; ++k) j.meter.sample(k / 100.0, DiamondJoin::at_slots(j.three), std::nullopt);
+  const auto s = j.meter.summary(60);
+  EXPECT_TRUE(s.recovery.empty());
+  EXPECT_EQ(s.failures, std::vector<std::string>{"the swarm never formed at the goal"});  // (40, 0, 1) is far
+  ASSERT_EQ(s.refused_events.size(), 2u);
+  EXPECT_EQ(s.refused_events[0].kind, "leave");
+  EXPECT_EQ(s.refused_events[0].reason, "unknown: [900, 901]");
+  EXPECT_EQ(s.refused_events[1].agents, std::vector<int>{7});
+  EXPECT_NE(s.refused_events[1].reason.find("is outside ±1100 m"), std::string::npos) << s.refused_events[1].reason;
+}
+
 }  // namespace dg::runner
