@@ -130,8 +130,8 @@ template <class M>
 class Reader {
  public:
   ~Reader();
-  std::uint64_t accepted() const;  // valid samples handed to the callback
-  std::uint64_t dropped() const;   // invalid samples rejected
+  std::uint64_t accepted() const;                                  // valid samples handed to the callback
+  std::uint64_t dropped() const;                                   // invalid samples rejected
   std::map<std::string, std::uint64_t> dropped_by_reason() const;  // by msgs::name(Invalid)
   // How the valid samples arrived: losses from each sender's seq, latency from its stamp.
   DeliveryStats delivery() const;

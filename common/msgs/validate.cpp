@@ -112,10 +112,10 @@ std::string validate(const msg::PointCloud& m, Invalid* why) {
   for (std::size_t i = 0; c.ok() && i < m.points().size(); ++i) {
     const auto& p = m.points()[i];
     const auto in = [](float v) { return limits::within(v, limits::kMaxCoordinate); };
-    c.require(in(p.x()) && in(p.y()) && in(p.z()),
-              "points[" + std::to_string(i) + "] is not finite or outside ±" + limits::number(limits::kMaxCoordinate) +
-                  " m",
-              Invalid::BeyondLimit);
+    c.require(
+        in(p.x()) && in(p.y()) && in(p.z()),
+        "points[" + std::to_string(i) + "] is not finite or outside ±" + limits::number(limits::kMaxCoordinate) + " m",
+        Invalid::BeyondLimit);
   }
   return c.result(why);
 }

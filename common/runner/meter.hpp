@@ -48,10 +48,10 @@ class MissionMeter {
   void assignment(double t, const formation::Assignment& assignment);
   // starts_recovery: false for the mission's start JOIN, which is no join into a formation. Every
   // event heard is told, and judged by PAAS's own rule (formation::Membership): one PAAS refuses or
-  // that changes nothing is listed as refused and needs no recovery. The events say who is measured: a JOIN adds its drones, a LEAVE on command takes them out, and a
-  // LEAVE dg-paas inferred from a planner's silence (formation::inferred_leave) takes them out of
-  // the formation only: their vehicles fly on, and a collision with one is a collision (dg-record
-  // stopped watching such a drone until its JOIN back).
+  // that changes nothing is listed as refused and needs no recovery. The events say who is measured: a JOIN adds its
+  // drones, a LEAVE on command takes them out, and a LEAVE dg-paas inferred from a planner's silence
+  // (formation::inferred_leave) takes them out of the formation only: their vehicles fly on, and a collision with one
+  // is a collision (dg-record stopped watching such a drone until its JOIN back).
   void event(double t, const formation::SwarmEvent& event, bool starts_recovery = true);
   // drones: every drone's state that is known; those not flying (see event) are not measured. dvs:
   // the DVS at t, if there is one. Returns e_dist against the assignment.
@@ -80,7 +80,7 @@ class MissionMeter {
   bool dvs_flew_ = false;             // a DVS was sampled: recoveries then wait for its scale
   bool awaiting_assignment_ = false;  // an event happened, its assignment has not come yet
   long samples_ = 0;
-  std::size_t events_ = 0;  // told through event()
+  std::size_t events_ = 0;         // told through event()
   formation::Membership members_;  // of the formation, by PAAS's rule: a recovery's counts
   std::vector<metrics::RefusedEvent> refused_;
   std::set<int> flying_;  // measured

@@ -328,10 +328,10 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   const nlohmann::json j = to_json(s);
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
-  EXPECT_EQ(keys,
-            (std::vector<std::string>{"collisions", "compute", "dropped_samples", "e_dist_final", "failures",
-                                      "min_agent_distance", "min_obstacle_clearance", "outside_bounds", "recovery",
-                                      "refused_events", "safety_filter", "scale", "sim_seconds", "success", "t_f", "wall_seconds"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"collisions", "compute", "dropped_samples", "e_dist_final", "failures",
+                                            "min_agent_distance", "min_obstacle_clearance", "outside_bounds",
+                                            "recovery", "refused_events", "safety_filter", "scale", "sim_seconds",
+                                            "success", "t_f", "wall_seconds"}));
   EXPECT_EQ(j["collisions"], (nlohmann::json{{"obstacle", 1}, {"agent", 2}}));
   EXPECT_TRUE(j["min_obstacle_clearance"].is_null());
   EXPECT_TRUE(j["t_f"].is_null());

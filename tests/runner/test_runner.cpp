@@ -250,8 +250,9 @@ struct DiamondJoin {
   }
   // The mission's start JOIN of the first three, told as the runner and dg-record tell it.
   DiamondJoin() {
-    meter.event(0.0, formation::SwarmEvent{9, formation::SwarmEvent::Kind::Join, {0, 1, 2}, {{0, 0, 1}, {1, 0, 1}, {2, 0, 1}}},
-                false);
+    meter.event(
+        0.0, formation::SwarmEvent{9, formation::SwarmEvent::Kind::Join, {0, 1, 2}, {{0, 0, 1}, {1, 0, 1}, {2, 0, 1}}},
+        false);
   }
   const formation::Assignment three = diamond(3), four = diamond(4);
   MissionMeter meter{sim::World(Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-50), Eigen::Vector3d::Constant(50))),

@@ -19,7 +19,7 @@ dg_add_test(test_agent_service SOURCES test_agent_service.cpp LIBS dg_dds dg_msg
 target_compile_definitions(test_agent_service PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 add_dependencies(test_agent_service dg-agent)
 
-dg_add_test(test_launch_faults SOURCES test_launch_faults.cpp LIBS dg_formation dg_util nlohmann_json::nlohmann_json
+dg_add_test(test_launch_faults SOURCES test_launch_faults.cpp LIBS dg_dds dg_formation dg_util nlohmann_json::nlohmann_json
   LABELS faults LOCK dds_shm)
 target_compile_definitions(test_launch_faults PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   DG_SCENARIOS="${PROJECT_SOURCE_DIR}/deploy/scenarios")

@@ -49,7 +49,9 @@ TEST(LatestWorker, PostingNeverWaitsForTheWorkAndOnlyTheNewestWaitingInputIsWork
 
 TEST(LatestWorker, StopsWithNothingPosted) {
   int calls = 0;
-  { LatestWorker<int> work([&](int&) { ++calls; }); }
+  {
+    LatestWorker<int> work([&](int&) { ++calls; });
+  }
   EXPECT_EQ(calls, 0);
 }
 
