@@ -295,25 +295,23 @@ void Paas::set_shape(Shape shape, double width) {
   if (width > limits::kMaxWidth)
     throw FormationError("desired width " + limits::number(width) + " m is above the limit of " +
                          limits::number(limits::kMaxWidth) + " m");
-  const std::size_t n = members_.agents().size();
-  if (n > 0 && n < shape.layers().size())
-    throw FormationError("its " + std::to_string(shape.layers().size()) + " layers need at least as many drones, and " +
-                         std::to_string(n) + " fly");
   spdlog::info("paas: shape '{}' -> '{}' ({} layers, width {} m)", shape_.name(), shape.name(), shape.layers().size(),
                width);
   shape_ = std::move(shape);
   params_.width = width;
 }
 
-const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, const std::optional<DvsState>& given_dvs) {
-  if (members_.agents().empty()) throw FormationError("no agents to assign");
+const Assignment& Paas::recompute(const std::map<int, Vector3d>& positions, const std::optional<DvsState>& given_dvs,
+                                  const std::set<int>& without) {
   std::vector<int> ids;
   std::vector<Vector3d> current;
   for (const auto& [id, last] : members_.agents()) {
+    if (without.count(id)) continue;
     const auto given = positions.find(id);
     ids.push_back(id);
     current.push_back(given == positions.end() ? last : given->second);
   }
+  if (ids.empty()) throw FormationError("no agents to assign");
   DvsState dvs;
   if (given_dvs) {
     dvs = *given_dvs;

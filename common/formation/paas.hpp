@@ -172,19 +172,21 @@ class Paas {
   // changed.
   bool apply(const SwarmEvent& event);
   // Takes effect at the next recompute(); width as in FormationParams. Throws FormationError,
-  // changing nothing, for a bad width or a shape of more layers than the drones of the swarm.
+  // changing nothing, for a bad width.
   void set_shape(Shape shape, double width);
 
-  // A new assignment (seq + 1) for the current agents. `positions` gives current positions (e.g.
-  // from trajectories); an agent not listed keeps its last known one (its join position at first);
-  // ids that are not current agents are ignored. Throws FormationError, changing nothing, on a
-  // non-finite position, no agents or fewer agents than layers. Slots are placed by `dvs`; without
-  // one (no DVS flies yet) at the agents' centroid, undeformed at the new scale.
+  // A new assignment (seq + 1) for the current agents but those `without` a slot. `positions`
+  // gives current positions (e.g. from trajectories); an agent not listed keeps its last known one
+  // (its join position at first); ids that are not current agents are ignored. Throws
+  // FormationError, changing nothing, on a non-finite position, no agents or fewer agents than
+  // layers. Slots are placed by `dvs`; without one (no DVS flies yet) at the agents' centroid,
+  // undeformed at the new scale.
   const Assignment& recompute(const std::map<int, Eigen::Vector3d>& positions = {},
-                              const std::optional<DvsState>& dvs = std::nullopt);
+                              const std::optional<DvsState>& dvs = std::nullopt, const std::set<int>& without = {});
 
   const std::optional<Assignment>& assignment() const { return assignment_; }
   std::vector<int> agents() const;  // sorted ids
+  bool is_agent(int id) const { return members_.agents().count(id) > 0; }
   const Shape& shape() const { return shape_; }
   std::size_t refused() const { return refused_; }  // events refused by apply()
 

@@ -40,6 +40,14 @@ bool PaasHost::on_event(const SwarmEvent& event) {
 bool PaasHost::on_shape(Shape shape, double width) {
   const std::string name = shape.name();
   try {
+    // Counted over the drones heard: JOINs of drones that do not exist must not let in a shape the
+    // real ones cannot form once those have left.
+    std::size_t heard = 0;
+    if (paas_)
+      for (int id : paas_->agents()) heard += present_.count(id);
+    if (heard > 0 && heard < shape.layers().size())
+      throw FormationError("its " + std::to_string(shape.layers().size()) +
+                           " layers need at least as many drones, and " + std::to_string(heard) + " fly");
     if (paas_) {
       paas_->set_shape(std::move(shape), width);
     } else {
@@ -61,9 +69,15 @@ bool PaasHost::on_shape(Shape shape, double width) {
 
 void PaasHost::on_trajectory(int id, traj::Trajectory plan) {
   if (const auto it = plans_.find(id); it != plans_.end() && it->second.t0_ns() > plan.t0_ns()) return;  // late
+  on_heard(id);
   plans_.insert_or_assign(id, std::move(plan));
   heard_awake_ns_[id] = awake_ns_;
   lost_.erase(id);  // a writer heard again has its liveliness back
+}
+
+void PaasHost::on_heard(int id) {
+  if (!present_.insert(id).second) return;
+  if (paas_ && paas_->is_agent(id)) changed_ = true;  // a joiner heard: its slot
 }
 
 void PaasHost::on_lost(int id) { lost_.insert(id); }
@@ -89,6 +103,7 @@ std::vector<SwarmEvent> PaasHost::liveness(std::int64_t now_ns) {
   for (const auto& [id, plan] : plans_) newest = std::max(newest, plan.t0_ns());
   const std::int64_t silent_ns = util::to_ns(liveness_.silent_s), unheard_ns = util::to_ns(liveness_.unheard_s);
   const std::vector<int> members = paas_ ? paas_->agents() : std::vector<int>{};
+  std::vector<int> never_heard;
   for (int id : members) {
     if (gone_t0_ns_.count(id)) continue;  // its LEAVE is on its way
     const auto it = plans_.find(id);
@@ -96,7 +111,7 @@ std::vector<SwarmEvent> PaasHost::liveness(std::int64_t now_ns) {
       const auto joined = joined_awake_ns_.find(id);
       if (joined == joined_awake_ns_.end() || awake_ns_ - joined->second <= unheard_ns) continue;
       gone_t0_ns_[id] = std::numeric_limits<std::int64_t>::min();  // any plan brings it back
-      out.push_back({0, SwarmEvent::Kind::Leave, {id}, {}, kReasonNeverHeard});
+      never_heard.push_back(id);
       continue;
     }
     const std::int64_t unheard_for = awake_ns_ - heard_awake_ns_.at(id);
@@ -107,11 +122,26 @@ std::vector<SwarmEvent> PaasHost::liveness(std::int64_t now_ns) {
     gone_t0_ns_[id] = it->second.t0_ns();
     out.push_back({0, SwarmEvent::Kind::Leave, {id}, {}, kReasonPlannerLost});
   }
+  // As few LEAVEs as the event limit allows: 500 joiners that never came are two events, not 500.
+  for (std::size_t i = 0; i < never_heard.size(); i += limits::kMaxEventAgents) {
+    const auto end = never_heard.begin() + static_cast<long>(std::min(never_heard.size(), i + limits::kMaxEventAgents));
+    out.push_back(
+        {0, SwarmEvent::Kind::Leave, {never_heard.begin() + static_cast<long>(i), end}, {}, kReasonNeverHeard});
+  }
   return out;
 }
 
 const Assignment* PaasHost::step(std::int64_t now_ns) {
   if (!changed_ || !paas_ || paas_->agents().empty()) return nullptr;
+  std::set<int> unheard;
+  for (int id : paas_->agents()) {
+    if (present_.count(id)) continue;
+    const auto joined = joined_awake_ns_.find(id);
+    if (joined != joined_awake_ns_.end() && awake_ns_ - joined->second < util::to_ns(liveness_.admit_s))
+      return nullptr;  // its first plan may yet come
+    unheard.insert(id);
+  }
+  if (unheard.size() == paas_->agents().size()) return nullptr;  // nobody to assign yet
   changed_ = false;
   std::map<int, Eigen::Vector3d> positions;
   for (const auto& [id, t] : plans_) positions[id] = t.position(t.local_time(now_ns));
@@ -121,7 +151,7 @@ const Assignment* PaasHost::step(std::int64_t now_ns) {
     dvs = DvsState{d.p_W, std::nullopt, d.alpha};
   }
   try {
-    return &paas_->recompute(positions, dvs);
+    return &paas_->recompute(positions, dvs, unheard);
   } catch (const FormationError& e) {
     spdlog::error("no new assignment, the last one stays: {}", e.what());
     return nullptr;

@@ -19,6 +19,7 @@ namespace dg::formation {
 struct Liveness {
   double silent_s;   // no plan for this long, while the others' plans came
   double unheard_s;  // no plan at all this long after its JOIN
+  double admit_s;    // the assignment waits this long for a joiner's first plan (PaasHost::step)
 };
 
 class PaasHost {
@@ -29,11 +30,14 @@ class PaasHost {
 
   // Returns whether it was applied and changed the agent set.
   bool on_event(const SwarmEvent& event);
-  // Returns whether the shape was taken. One that cannot be formed (Paas::set_shape) is refused,
-  // logged with why, and the shape in force stays.
+  // Returns whether the shape was taken. One that cannot be formed (more layers than the drones
+  // heard, or a bad width) is refused, logged with why, and the shape in force stays.
   bool on_shape(Shape shape, double width);
   void on_trajectory(int id, traj::Trajectory plan);  // an older one than the latest is dropped
   void on_lost(int id);                               // the drone's plan writer lost its liveliness
+  // Evidence that drone `id` exists: its first plan (on_trajectory), or in process the vehicle the
+  // runner made for its JOIN. Only such a drone gets a slot (step).
+  void on_heard(int id);
   void on_dvs(traj::Trajectory dvs);
 
   // The events the drones' own evidence calls for, for the caller to number (SwarmEvent::id) and
@@ -59,7 +63,12 @@ class PaasHost {
   // A new assignment when an input changed the agent set or the shape since the last one, the
   // slots placed on the DVS where it is at now_ns, or on the swarm before there is one. A failure is
   // logged and leaves the last assignment in force.
+  // A joiner gets a slot once it is heard (on_heard): the assignment waits up to admit_s after a
+  // JOIN for the joiners' first plans, then goes out without those still unheard, who get theirs
+  // when they are heard. A JOIN of drones that do not exist so never scales the formation for them (500
+  // such joiners once sent the four drones of a mission out of its box).
   const Assignment* step(std::int64_t now_ns);
+  bool due() const { return changed_; }  // step() has an assignment to make, now or once joiners are heard
 
   const std::optional<Paas>& paas() const { return paas_; }
 
@@ -70,6 +79,7 @@ class PaasHost {
   Liveness liveness_;
   bool changed_ = false;
   std::map<int, traj::Trajectory> plans_;        // every drone's latest
+  std::set<int> present_;                        // on_heard
   std::map<int, std::int64_t> heard_awake_ns_;   // awake_ns_ when it was last heard
   std::set<int> lost_;                           // liveliness lost, not yet judged
   std::map<int, std::int64_t> joined_awake_ns_;  // awake_ns_ at its JOIN

@@ -229,6 +229,7 @@ void fields(V& v, Params& p) {
   v.section("paas", [&](V& s) {
     s("silent_s", p.paas_liveness.silent_s, Range::positive);
     s("unheard_s", p.paas_liveness.unheard_s, Range::positive);
+    s("admit_s", p.paas_liveness.admit_s, Range::positive);
     fields(s, p.paas);
   });
   v.section("guidance", [&](V& s) {

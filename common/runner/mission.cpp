@@ -114,7 +114,7 @@ class Mission {
         changed = apply(sc_.events[next_event].event, true) || changed;
       }
       changed = announce_liveness(now) || changed;
-      if (changed) recompute();
+      if (changed || paas_.due()) recompute();
       feed_guards(now);
       for (auto& [id, d] : drones_) d.vehicle.advance(now);
       const bool replan = now % plan_period_ == plan_period_ / 2;
@@ -195,6 +195,7 @@ class Mission {
         it->second.guard = &guards_->add(id);
         it->second.vehicle.set_guard(it->second.guard);
       }
+      paas_.on_heard(id);  // its vehicle is made: no phantom (between processes, its first plan says so)
     }
     host_.on_event(e, now_);
     meter_.event(to_s(now_), e, starts_recovery);
@@ -225,8 +226,8 @@ class Mission {
   bool announce_liveness(std::int64_t now) {
     bool changed = false;
     for (formation::SwarmEvent e : paas_.liveness(now)) {
-      spdlog::warn("t = {:.2f} s: agent {}: {}, it {} the formation", to_s(now), e.agents.front(), e.reason,
-                   e.kind == formation::SwarmEvent::Kind::Leave ? "leaves" : "joins");
+      spdlog::warn("t = {:.2f} s: {} agent(s) from {}: {}, they {} the formation", to_s(now), e.agents.size(),
+                   e.agents.front(), e.reason, e.kind == formation::SwarmEvent::Kind::Leave ? "leave" : "join");
       e.id = kLivenessEventIds + liveness_events_++;
       changed = apply(e, true) || changed;
     }

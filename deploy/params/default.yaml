@@ -12,6 +12,10 @@ paas:
   # A joiner that has sent no plan this long after its JOIN (mission s) leaves: it never came up.
   # dg-launch's hosts are up before the start JOIN; over 5g-busy a first plan took up to 1.6 s.
   unheard_s: 5
+  # A joiner gets its slot once its planner is heard; the assignment after a JOIN waits up to this
+  # long (mission s) for the joiners' first plans, then goes without those still unheard. Locally a
+  # first plan comes within 0.2 s; over 5g-busy it took up to 1.6 s.
+  admit_s: 2
   # Reference scale of the slot offsets (any value > 0: the DVS scale r does not depend on it).
   r0: 1
   # Lloyd partitioning: lattice samples per generator and the convergence rule.

@@ -62,7 +62,8 @@ int play(const std::string& file, double wait_s) {
     spdlog::error("no reader of dg/swarm/event and dg/formation/shape within {} s (is dg-paas running?)", wait_s);
     return 1;
   }
-  // The shape first, acknowledged: dg-paas ignores a JOIN that arrives before it has a shape.
+  // The shape first, acknowledged, so that the start JOIN finds it (dg-paas would hold the JOIN
+  // until a shape came).
   msg::FormationShape shape;
   msgs::to_msg(sc.shape, shape);
   shape.width(sc.width);

@@ -202,7 +202,9 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
       add(*s);
     }
   }
-  ProcessSpec ctl = service("dg-ctl", "dg-ctl", {"start", file});
+  // dg-ctl waits for dg-paas's readers, which a secured run's authentication (or a slow link) can
+  // hold up beyond dg-ctl's default of 5 s.
+  ProcessSpec ctl = service("dg-ctl", "dg-ctl", {"--wait", "30", "start", file});
   ctl.stops_first = true;
   ctl.ends_mission = true;
   add(ctl);

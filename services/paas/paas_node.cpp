@@ -1,5 +1,6 @@
 #include "paas/paas_node.hpp"
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <optional>
@@ -64,7 +65,7 @@ int run(const Options& options) {
     for (const formation::SwarmEvent& e : host.liveness(now())) {
       const int agent = e.agents.front();
       if (e.kind == formation::SwarmEvent::Kind::Leave)
-        spdlog::warn("agent {}: its planner is gone ({}): announcing its LEAVE", agent, e.reason);
+        spdlog::warn("agent {}: its planner is gone ({}): announcing its LEAVE", fmt::join(e.agents, ", "), e.reason);
       else
         spdlog::warn("agent {}: its planner is back: announcing its JOIN", agent);
       msg::SwarmEvent m;

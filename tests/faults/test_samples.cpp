@@ -47,12 +47,13 @@ TEST(FaultySamples, OdometryAndCloudsBeyondTheCoordinateLimitAreRefused) {
 // The probe of issue 35: a JOIN at 1e300 was taken in, every later assignment then failed on a
 // non-finite cost, and with it every later LEAVE.
 TEST(FaultyEvents, ARefusedJoinLeavesTheSwarmAsItWasAndLaterLeavesApply) {
-  formation::PaasHost host(formation::builtin_shape("square"), {}, {1.25, 5.0});
+  formation::PaasHost host(formation::builtin_shape("square"), {}, {1.25, 5.0, 2.0});
   const SwarmEvent start{1,
                          SwarmEvent::Kind::Join,
                          {0, 1, 2, 3},
                          {Vector3d(0, 0, 1.5), Vector3d(1, 0, 1.5), Vector3d(0, 1, 1.5), Vector3d(1, 1, 1.5)}};
   ASSERT_TRUE(host.on_event(start));
+  for (int id : start.agents) host.on_heard(id);
   ASSERT_NE(host.step(0), nullptr);
   EXPECT_FALSE(host.on_event(SwarmEvent{2, SwarmEvent::Kind::Join, {4}, {Vector3d(1e300, 0, 1.5)}}));
   EXPECT_FALSE(host.on_event(SwarmEvent{3, SwarmEvent::Kind::Join, {5000}, {Vector3d(2, 2, 1.5)}}));

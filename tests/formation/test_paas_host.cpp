@@ -11,7 +11,7 @@ using dg::formation::SwarmEvent;
 using Eigen::Vector3d;
 
 constexpr std::int64_t kS = 1'000'000'000;
-constexpr dg::formation::Liveness kLiveness{1.25, 5.0};
+constexpr dg::formation::Liveness kLiveness{1.25, 5.0, 2.0};
 
 dg::traj::Trajectory hover(const Vector3d& p, std::int64_t t0) {
   Eigen::MatrixXd coeffs = Eigen::MatrixXd::Zero(dg::traj::kCoeffs, 3);
@@ -29,6 +29,7 @@ SwarmEvent join(std::uint64_t id, std::vector<int> agents) {
 // it waits for the shape instead of being lost, which left a mission without any assignment.
 TEST(PaasHost, ANewAssignmentOnlyAfterAChangeAndEventsWaitForAShape) {
   PaasHost host(std::nullopt, {}, kLiveness);
+  for (int id : {0, 1, 2}) host.on_heard(id);
   EXPECT_FALSE(host.on_event(join(1, {0, 1, 2})));  // no shape yet: held
   EXPECT_EQ(host.step(0), nullptr);
   EXPECT_TRUE(host.on_shape(dg::formation::builtin_shape("triangle"), 0.0));
@@ -45,6 +46,7 @@ TEST(PaasHost, ANewAssignmentOnlyAfterAChangeAndEventsWaitForAShape) {
 // the triangle stays, for this and every later event.
 TEST(PaasHost, AShapeOfMoreLayersThanDronesIsRefusedAndTheShapeInForceStays) {
   PaasHost host(dg::formation::builtin_shape("triangle"), {}, kLiveness);
+  for (int id : {0, 1, 2, 3}) host.on_heard(id);
   host.on_event(join(1, {0, 1, 2}));
   ASSERT_NE(host.step(0), nullptr);
   std::vector<dg::formation::ShapeLayer> layers;
@@ -81,6 +83,14 @@ PaasHost three_drones() {
   PaasHost host(dg::formation::builtin_shape("triangle"), {}, kLiveness);
   host.on_event(join(1, {0, 1, 2}));
   return host;
+}
+
+// The slots of the latest assignment, by drone.
+std::set<int> slotted(const dg::formation::Assignment* a) {
+  std::set<int> out;
+  if (a)
+    for (const auto& slot : a->slots) out.insert(slot.agent);
+  return out;
 }
 
 TEST(PaasHost, ADroneWhosePlansStopLeavesOnceAndJoinsAgainWhereItIsWhenItPlansAgain) {
@@ -126,26 +136,49 @@ TEST(PaasHost, AJudgeThatHearsNoDroneTakesNoneForGone) {
   EXPECT_TRUE(loop.events.empty());
 }
 
-// 500 JOINs of drones that never come up must not hold slots for ever; one that comes up late
-// joins again.
-TEST(PaasHost, AJoinerNeverHeardFromLeavesAndJoinsAgainIfItComesUp) {
+// 500 JOINs of drones that never come up: no assignment ever gives them a slot (between processes
+// the formation scaled for 504 sent the four real drones out of the mission box), they leave in two
+// events after unheard_s, and one that comes up late joins again.
+TEST(PaasHost, AJoinerNeverHeardFromGetsNoSlotLeavesAndJoinsAgainIfItComesUp) {
   PaasHost host = three_drones();
   Loop loop{host};
   loop.run_until(kS, {0, 1, 2});
+  ASSERT_EQ(slotted(host.step(loop.now)), (std::set<int>{0, 1, 2}));
   std::vector<int> phantoms;
   for (int id = 100; id < 600; ++id) phantoms.push_back(id);
   host.on_event(join(2, {phantoms.begin(), phantoms.begin() + 250}));  // at most 256 drones per event
   host.on_event(join(3, {phantoms.begin() + 250, phantoms.end()}));
-  loop.run_until(7 * kS, {0, 1, 2});
-  ASSERT_EQ(loop.events.size(), phantoms.size());
+  std::set<int> ever_slotted;
+  for (std::int64_t end = 2 * kS; end <= 7 * kS; end += kS / 10) {
+    loop.run_until(end, {0, 1, 2});
+    for (int id : slotted(host.step(loop.now))) ever_slotted.insert(id);
+  }
+  EXPECT_EQ(ever_slotted, (std::set<int>{0, 1, 2}));
+  ASSERT_EQ(loop.events.size(), 2u);
+  std::set<int> left;
   for (const SwarmEvent& e : loop.events) {
     EXPECT_EQ(e.kind, SwarmEvent::Kind::Leave);
     EXPECT_EQ(e.reason, dg::formation::kReasonNeverHeard);
+    left.insert(e.agents.begin(), e.agents.end());
   }
+  EXPECT_EQ(left, std::set<int>(phantoms.begin(), phantoms.end()));
   EXPECT_EQ(host.paas()->agents(), (std::vector<int>{0, 1, 2}));
   loop.run_until(8 * kS, {0, 1, 2, 100});
   EXPECT_EQ(loop.events.back().kind, SwarmEvent::Kind::Join);
   EXPECT_EQ(host.paas()->agents(), (std::vector<int>{0, 1, 2, 100}));
+}
+
+// A real joiner is heard within the admission window: one assignment, with it.
+TEST(PaasHost, TheAssignmentAfterAJoinWaitsForTheJoinersFirstPlan) {
+  PaasHost host = three_drones();
+  Loop loop{host};
+  loop.run_until(kS, {0, 1, 2});
+  ASSERT_EQ(slotted(host.step(loop.now)), (std::set<int>{0, 1, 2}));
+  host.on_event(join(2, {3}));
+  loop.run_until(kS + kS / 2, {0, 1, 2});
+  EXPECT_EQ(host.step(loop.now), nullptr);  // not heard yet, inside admit_s
+  loop.run_until(2 * kS, {0, 1, 2, 3});
+  EXPECT_EQ(slotted(host.step(loop.now)), (std::set<int>{0, 1, 2, 3}));
 }
 
 TEST(PaasHost, AMemberWhoseWriterLostItsLivelinessLeavesOnceAndNoOtherDoes) {

@@ -116,7 +116,7 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
       args_of(process(plan, "dg-agent-2")),
       (Args{"--id", "2", "--r-agent", r_plan, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
             std::to_string(sc.agents.a_max), "--ground-z", std::to_string(sc.world.ground_z()), "--lead", "0.050000"}));
-  EXPECT_EQ(args_of(process(plan, "dg-ctl")), (Args{"start", kDiamond}));
+  EXPECT_EQ(args_of(process(plan, "dg-ctl")), (Args{"--wait", "30", "start", kDiamond}));
   EXPECT_EQ(process(plan, "dg-agent-2").drones, std::vector<int>{2});
   EXPECT_EQ(process(plan, "dg-sim-2").drones, std::vector<int>{2});
 }

@@ -35,6 +35,7 @@ pid_t spawn_planner(int agent) {
   for (int k = 0;; ++k) {
     msg::AgentTrajectory m = test::agent_trajectory(k);
     m.agent(agent);
+    m.start_ns(node.clock().now_ns());  // its plans start when they are made, as a planner's do
     out->write(m);
     std::this_thread::sleep_for(100ms);
   }
@@ -45,15 +46,18 @@ pid_t spawn_planner(int agent) {
 TEST(PaasFault, APlannerKilledMidMissionLeavesTheFormation) {
   test::private_domain(65);
   const test::ShmCleanup cleanup;  // the killed planner's shared-memory port
-  const pid_t planner = spawn_planner(2);
-  ASSERT_GT(planner, 0);
+  // Every drone's planner is up (dg-paas gives a slot only to a drone it hears); drone 2's dies.
   struct Reap {
     pid_t pid;
     ~Reap() {
       kill(pid, SIGKILL);
       waitpid(pid, nullptr, 0);
     }
-  } reap{planner};
+  } reap0{spawn_planner(0)}, reap1{spawn_planner(1)}, reap{spawn_planner(2)};
+  const pid_t planner = reap.pid;
+  ASSERT_GT(reap0.pid, 0);
+  ASSERT_GT(reap1.pid, 0);
+  ASSERT_GT(planner, 0);
   test::Child paas("dg-paas", {"--log-level", "warn"});
   ASSERT_TRUE(paas.started());
 

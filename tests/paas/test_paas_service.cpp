@@ -11,7 +11,9 @@
 #include "FormationAssignment.h"
 #include "FormationShape.h"
 #include "SwarmEvent.h"
+#include "AgentTrajectory.h"
 #include "dds/node.hpp"
+#include "dds/samples.hpp"
 #include "formation/shape.hpp"
 #include "msgs/convert.hpp"
 #include "support/child.hpp"
@@ -36,6 +38,14 @@ class PaasService : public ::testing::Test {
       received_.push_back(msgs::from_msg(a));
     });
     ASSERT_TRUE(events_->wait_for_readers(1, 20s)) << "dg-paas did not come up";
+    // dg-paas gives a slot only to a drone it hears: one plan of each, stamped alike.
+    for (int id = 0; id < 7; ++id) {
+      plans_.push_back(node_->writer(dds::topic::AgentTrajectory, id));
+      ASSERT_TRUE(plans_.back()->wait_for_readers(1, 20s));
+      msg::AgentTrajectory m = test::agent_trajectory(id);
+      m.agent(id);
+      ASSERT_TRUE(plans_.back()->write(m));
+    }
   }
   void TearDown() override { EXPECT_TRUE(paas_->stop()) << "dg-paas did not stop cleanly"; }
 
@@ -82,6 +92,7 @@ class PaasService : public ::testing::Test {
   std::unique_ptr<dds::Participant> node_;
   std::unique_ptr<dds::Writer<msg::SwarmEvent>> events_;
   std::unique_ptr<dds::Writer<msg::FormationShape>> shapes_;
+  std::vector<std::unique_ptr<dds::Writer<msg::AgentTrajectory>>> plans_;
   std::unique_ptr<dds::Reader<msg::FormationAssignment>> assignments_;
   std::mutex mutex_;
   std::vector<formation::Assignment> received_;

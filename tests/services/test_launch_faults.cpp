@@ -131,10 +131,12 @@ TEST(LaunchFaults, ADroneHostStopped3sLeavesJoinsAgainAndTheMissionSucceeds) {
 }
 
 // Sent into a flying mission by a plain participant: a JOIN at 1e300 and a goal at 1e300 (every
-// reader drops them), a LEAVE of drones that never were (PAAS changes nothing), and the 9 MB
-// 32-layer shape, valid but not formable by four drones (dg-paas validates it off its loop and
+// reader drops them), a LEAVE of drones that never were (PAAS changes nothing), JOINs of 500 drones
+// that do not exist (no slot for them, as none is heard; they leave after paas.unheard_s), and the
+// 9 MB 32-layer shape, valid but not formable by four drones (dg-paas validates it off its loop and
 // refuses it). Before, the shape kept dg-paas busy 24 s and it took all four drones as gone; the
-// JOIN failed every later assignment; the LEAVE kept the run from ever being done.
+// JOIN failed every later assignment; the LEAVE kept the run from ever being done; the formation
+// scaled for 504 sent the four out of the mission box.
 TEST(LaunchFaults, AbsurdSamplesSentIntoAFlyingMissionAreRefusedAndItSucceeds) {
   const RunDir dir("absurd");
   dg::test::private_domain(23);
@@ -164,6 +166,15 @@ TEST(LaunchFaults, AbsurdSamplesSentIntoAFlyingMissionAreRefusedAndItSucceeds) {
     dg::msg::MissionGoal goal;
     goal.position(vec3(0, 1e300, 1.5)), goal.v_max(1.0), goal.a_max(2.0);
     goals->write(goal);
+    for (int k = 0; k < 2; ++k) {  // 500 drones that do not exist, 250 per JOIN
+      dg::msg::SwarmEvent phantoms;
+      phantoms.event_id(7100 + k), phantoms.kind(dg::msg::JOIN);
+      for (int i = 0; i < 250; ++i) {
+        phantoms.agents().push_back(100 + 250 * k + i);
+        phantoms.positions().push_back(vec3(-15 + 0.5 * (i % 50), 6 + 0.5 * (i / 50) + 3 * k, 1.5));
+      }
+      events->write(phantoms);
+    }
     dg::msg::FormationShape shape = tower();
     shapes->write(shape);
     EXPECT_TRUE(events->wait_for_acks(5000ms) && shapes->wait_for_acks(10000ms));
@@ -172,7 +183,9 @@ TEST(LaunchFaults, AbsurdSamplesSentIntoAFlyingMissionAreRefusedAndItSucceeds) {
   std::vector<json> events;
   std::istringstream lines(slurp(dir.path / "events.jsonl"));
   for (std::string line; std::getline(lines, line);) events.push_back(json::parse(line));
-  EXPECT_EQ(left(events), (std::set<int>{900, 901})) << json(events).dump();  // no drone of the mission
+  std::set<int> never{900, 901};
+  for (int id = 100; id < 600; ++id) never.insert(id);
+  EXPECT_EQ(left(events), never) << json(events).dump();  // no drone of the mission
   ASSERT_EQ(metrics["refused_events"].size(), 1u) << metrics.dump();
   EXPECT_EQ(metrics["refused_events"][0]["reason"], "unknown: [900, 901]");
   EXPECT_EQ(metrics["dropped_samples"]["events"]["beyond a limit"], 1) << metrics.dump();
