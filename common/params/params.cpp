@@ -223,6 +223,24 @@ void fields(V& v, sim::LevelParams& p) {
   v("margin", p.margin, Range::non_negative);
 }
 
+template <class V>
+void fields(V& v, px4::BridgeParams& p) {
+  v("warmup_s", p.warmup_s, Range::positive);
+  v("command_retry_s", p.command_retry_s, Range::positive);
+  v("plan_timeout_s", p.plan_timeout_s, Range::positive);
+  v("status_timeout_s", p.status_timeout_s, Range::positive);
+  v("clock_window_s", p.clock_window_s, Range::positive);
+}
+
+template <class V>
+void fields(V& v, px4::AutopilotParams& p) {
+  v("heartbeat_window_s", p.heartbeat_window_s, Range::positive);
+  v("heartbeat_min_hz", p.heartbeat_min_hz, Range::positive);
+  v("offboard_loss_s", p.offboard_loss_s, Range::positive);
+  v("setpoint_span_s", p.setpoint_span_s, Range::positive);
+  v("land_speed", p.land_speed, Range::positive);
+}
+
 // The file's sections. A section with several structs lists their keys side by side.
 template <class V>
 void fields(V& v, Params& p) {
@@ -248,6 +266,10 @@ void fields(V& v, Params& p) {
   v.nest("safety", p.safety);
   v.section("disturbance", [&](V& s) {
     for (const sim::Level l : sim::kLevels) s.nest(sim::to_string(l), p.disturbance[static_cast<std::size_t>(l)]);
+  });
+  v.section("px4", [&](V& s) {
+    s.nest("bridge", p.px4_bridge);
+    s.nest("autopilot", p.px4_autopilot);
   });
 }
 
@@ -353,6 +375,12 @@ class Reader {
   // What one key's range cannot say: a structure whose keys only make sense together.
   template <class S>
   void validate(const S&) const {}
+  void validate(const px4::BridgeParams& p) const {
+    if (const std::string why = px4::problem(p); !why.empty()) node_.fail(why);
+  }
+  void validate(const px4::AutopilotParams& p) const {
+    if (const std::string why = px4::problem(p); !why.empty()) node_.fail(why);
+  }
   void validate(const sim::LevelParams& p) const {
     // A level given in part is checked whole: its other keys are the base's, read before.
     if (const std::string why = sim::problem(p.disturbance); !why.empty()) node_.fail(why);

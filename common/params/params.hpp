@@ -15,6 +15,7 @@
 #include "guidance/guidance.hpp"
 #include "planner/agent_host.hpp"
 #include "planner/global_path.hpp"
+#include "px4/params.hpp"
 #include "safety/filter.hpp"
 #include "sim/disturbance.hpp"
 #include "sim/lidar.hpp"
@@ -47,6 +48,8 @@ struct Params {
   safety::Sizing safety;       // the last-line filter; distances, braking and gust are the mission's and level's
   // The named levels, in sim::kLevels order: sim::flight puts one on `vehicle`.
   std::array<sim::LevelParams, sim::kLevels.size()> disturbance;
+  px4::BridgeParams px4_bridge;        // dg-px4 (docs/px4.md)
+  px4::AutopilotParams px4_autopilot;  // the emulated PX4 of dg-sim --px4
 
   const sim::LevelParams& level(sim::Level l) const { return disturbance[static_cast<std::size_t>(l)]; }
   // The radius every planner (PAAS's spacing, the DVS, each drone's plan) keeps around a drone of

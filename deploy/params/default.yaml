@@ -279,3 +279,29 @@ disturbance:
     localisation: {position_noise: 0.02, velocity_noise: 0.05, drift: 0.06, drift_tau: 100}
     delay: 0.03
     margin: 0.1
+# A drone flown through PX4 (docs/px4.md): dg-px4's bridge, and the emulated PX4 of dg-sim --px4.
+px4:
+  bridge:
+    # The heartbeat and a hold setpoint stream this long before offboard is asked for: PX4 wants
+    # the heartbeat above 2 Hz over the last second, so a little over a second.
+    warmup_s: 1.2
+    # Offboard and arming are asked for again this often until the status shows them.
+    command_retry_s: 0.5
+    # Two of the agents' replan periods (agent.rate_hz 5): a drone whose agent stopped holds 0.4 s
+    # and one tick after its last plan came, within the 0.5 s of issue 32, and one late solve
+    # does not make it hold.
+    plan_timeout_s: 0.4
+    # PX4 publishes its status at 5 Hz or more: a second of silence is a lost link.
+    status_timeout_s: 1
+    # The boot clock's map is the fastest delivery of the last 5 s.
+    clock_window_s: 5
+  autopilot:
+    # PX4's offboard entry check: the heartbeat above 2 Hz over the last second.
+    heartbeat_window_s: 1
+    heartbeat_min_hz: 2
+    # COM_OF_LOSS_T's default.
+    offboard_loss_s: 1
+    # A setpoint is extrapolated this long (five of the bridge's 50 Hz ticks) before it is held.
+    setpoint_span_s: 0.1
+    # MPC_LAND_SPEED's default.
+    land_speed: 0.7
