@@ -310,14 +310,14 @@ template <class M>
 Writer<M>::~Writer() = default;
 
 template <class M>
-bool Writer<M>::write(M& sample) {
+bool Writer<M>::write(M& sample, std::optional<std::int64_t> stamp_ns) {
   if constexpr (PubSub<M>::keyed_by_agent)
     if (impl_->topic->per_drone && sample.agent() != impl_->sender)
       throw std::logic_error(std::string("drone ") + std::to_string(impl_->sender) + "'s writer on " +
                              impl_->topic->name + " got a sample of drone " + std::to_string(sample.agent()));
   sample.header().sender(impl_->sender);
   sample.header().seq(++impl_->seq);
-  sample.header().stamp_ns(impl_->core->clock.now_ns());
+  sample.header().stamp_ns(stamp_ns ? *stamp_ns : impl_->core->clock.now_ns());
   return impl_->writer->write(&sample);
 }
 

@@ -110,9 +110,10 @@ template <class M>
 class Writer {
  public:
   ~Writer();
-  // Fills header (sender, next seq, mission time now) and publishes. Reliable topics may block up
-  // to 100 ms when the reader side is behind; false means the sample was not accepted.
-  bool write(M& sample);
+  // Fills header (sender, next seq, mission time now, or `stamp_ns`: when what it says was measured,
+  // as dg-px4 stamps PX4's odometry) and publishes. Reliable topics may block up to 100 ms when the
+  // reader side is behind; false means the sample was not accepted.
+  bool write(M& sample, std::optional<std::int64_t> stamp_ns = std::nullopt);
   int matched_readers() const;
   // True once at least n readers are matched (discovery done), false on timeout or stop.
   bool wait_for_readers(int n, std::chrono::milliseconds timeout) const;
