@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--a-max", a_max, "acceleration limit, m/s^2 (the filter brakes at safety.brake_fraction of it)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_flag("--px4", options.px4,
+               "fly each drone by an emulated PX4 over its uXRCE-DDS topics (rt/px4_<id>/fmu/..., for dg-px4) "
+               "instead of dg/agent/trajectory and dg/agent/odom; it stands in for PX4 SITL (docs/px4.md)");
   bool no_filter = false;
   app.add_flag("--no-safety-filter", no_filter,
                "fly every plan unfiltered (default: the last-line filter on every second-order vehicle, as dg-run)");
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
   return dg::util::run_main("dg-sim", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.lidar = p.lidar;
+    options.autopilot = p.px4_autopilot;
     options.flight = dg::sim::flight(p.vehicle, p.level(level.value_or(dg::sim::kDefaultLevel)),
                                      vehicle.empty() ? std::nullopt : dg::sim::parse_model(vehicle), accel_noise);
     if (!no_filter) options.filter = p.guard(options.flight, r_a, a_max);

@@ -14,7 +14,11 @@
 #include "SwarmEvent.h"
 #include "dds/node.hpp"
 #include "msgs/convert.hpp"
+#include "px4/autopilot.hpp"
+#include "px4/link.hpp"
+#include "px4/names.hpp"
 #include "sim/world.hpp"
+#include "util/percentile.hpp"
 #include "util/process.hpp"
 #include "util/seed.hpp"
 #include "util/yaml.hpp"
@@ -28,12 +32,29 @@ struct Drone {
   sim::Lidar lidar;
   std::int64_t next_scan_ns = 0;
   safety::Guard* guard = nullptr;  // guards' own, between its plans and its vehicle
+  std::optional<px4::Autopilot> autopilot;  // --px4: flies `vehicle` on PX4's rules
 };
+
+// PX4's client publishes vehicle_status at up to 5 Hz (its dds_topics.yaml); the emulated PX4 at
+// that rate and at once on a change of arming, mode or failsafe.
+constexpr std::int64_t kStatusPeriodNs = 200'000'000;
+
+void log_autopilot(int id, const px4::Autopilot& a) {
+  const px4::AutopilotStats& s = a.stats();
+  spdlog::info(
+      "drone {}: the emulated PX4 heard {} heartbeats (largest gap in offboard {:.3f} s) and flew {} setpoints "
+      "(intervals {}); {} failsafes, {} commands refused",
+      id, s.heartbeats, s.max_heartbeat_gap_s, s.setpoints, util::spread(s.setpoint_interval_ms, "ms"), s.failsafes,
+      s.refused);
+}
 
 // A drone's own writers: odometry, truth and scans travel in its partition (dds::TopicInfo::per_drone).
 struct Outputs {
   std::unique_ptr<dds::Writer<msg::Odometry>> odom, truth;
   std::unique_ptr<dds::Writer<msg::PointCloud>> scan;
+  std::unique_ptr<px4_link::Link> px4;  // --px4: the emulated PX4's topics, instead of odom
+  std::int64_t status_ns = 0;           // when the last VehicleStatus went out
+  std::tuple<bool, int, bool> said{};   // armed, nav_state, failsafe it said
 };
 
 msg::Odometry odometry(int id, const sim::VehicleState& x) {
@@ -95,6 +116,7 @@ int run(const Options& options) {
       const int id = m.agents()[i];
       const bool our = ours.empty() || ours.count(id);
       if (m.kind() == msg::LEAVE) {
+        if (our && drones.count(id) && drones.at(id).autopilot) log_autopilot(id, *drones.at(id).autopilot);
         if (our) drones.erase(id);
         if (guards) guards->remove(id);
       } else if (our && !drones.count(id)) {
@@ -105,17 +127,20 @@ int run(const Options& options) {
         auto& d = drones
                       .emplace(id, Drone{sim::make_vehicle(options.flight, options.lidar.seed, id,
                                                            msgs::from_vec3(m.positions()[i]), node.clock().now_ns()),
-                                         sim::Lidar(lidar), 0, nullptr})
+                                         sim::Lidar(lidar), 0, nullptr, std::nullopt})
                       .first->second;
         if (guards) {
           d.guard = &guards->add(id);
           d.vehicle.set_guard(d.guard);
         }
+        if (options.px4) d.autopilot.emplace(d.vehicle, id + 1, world.ground_z(), options.autopilot);
       }
     }
   });
   LatePlans late;
-  auto plans = node.reader(
+  std::unique_ptr<dds::Reader<msg::AgentTrajectory>> plans;  // none with --px4: PX4 flies setpoints
+  if (!options.px4)
+    plans = node.reader(
       dds::topic::AgentTrajectory,
       [&](const msg::AgentTrajectory& m) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -154,9 +179,40 @@ int run(const Options& options) {
     }
     // Outside the lock: creating a writer waits for Fast DDS's threads, which may be waiting for
     // the lock in a callback (the mission stopped at the first join).
-    for (int id : joined)
-      outputs[id] = {node.writer(dds::topic::Odometry, id), node.writer(dds::topic::Truth, id),
-                     node.writer(dds::topic::Scan, id)};
+    for (int id : joined) {
+      Outputs& o = outputs[id];
+      o.truth = node.writer(dds::topic::Truth, id);
+      o.scan = node.writer(dds::topic::Scan, id);
+      if (!options.px4) {
+        o.odom = node.writer(dds::topic::Odometry, id);
+        continue;
+      }
+      // What the bridge writes, applied to the drone's PX4 on the DDS thread, as plans are.
+      const auto with = [&, id](auto&& f) {
+        std::lock_guard<std::mutex> lock(mutex);
+        const auto it = drones.find(id);
+        if (it != drones.end()) f(*it->second.autopilot, node.clock().now_ns());
+      };
+      px4_link::Handlers h;
+      h.heartbeat = [with](const px4_msgs::msg::OffboardControlMode&) {
+        with([](px4::Autopilot& a, std::int64_t t) { a.on_heartbeat(t); });
+      };
+      h.setpoint = [with](const px4_msgs::msg::TrajectorySetpoint& m) {
+        with([&](px4::Autopilot& a, std::int64_t t) { a.on_setpoint(m, t); });
+      };
+      h.command = [with, id](const px4_msgs::msg::VehicleCommand& m) {
+        with([&](px4::Autopilot& a, std::int64_t t) {
+          std::string why;
+          const auto answer = a.on_command(m, t, &why);
+          if (answer == px4::Autopilot::Answer::Denied)
+            spdlog::warn("drone {}: PX4 refused command {}: {}", id, m.command(), why);
+          else if (answer == px4::Autopilot::Answer::Accepted)
+            spdlog::info("drone {}: PX4 took command {} ({}, {})", id, m.command(), m.param1(), m.param2());
+        });
+      };
+      o.px4 = std::make_unique<px4_link::Link>(node, px4::px4_namespace("px4_{id}", id),
+                                               px4_link::Side::Autopilot, std::move(h));
+    }
     std::vector<std::tuple<int, safety::Mover, std::int64_t>> news;
     {
       std::lock_guard<std::mutex> lock(heard_mutex);
@@ -168,9 +224,24 @@ int run(const Options& options) {
     for (auto& [id, drone] : drones) {
       const auto out = outputs.find(id);
       if (out == outputs.end()) continue;  // joined just now: next period
-      drone.vehicle.advance(now);
-      msg::Odometry estimate = odometry(id, drone.vehicle.estimate()), truth = odometry(id, drone.vehicle.state());
-      out->second.odom->write(estimate);
+      msg::Odometry truth;
+      if (drone.autopilot) {
+        px4::Autopilot& a = *drone.autopilot;
+        a.advance(now);
+        Outputs& o = out->second;
+        o.px4->write(a.odometry());
+        const std::tuple<bool, int, bool> says{a.armed(), a.nav_state(), a.failsafe()};
+        if (says != o.said || now - o.status_ns >= kStatusPeriodNs) {
+          o.px4->write(a.status());
+          o.said = says;
+          o.status_ns = now;
+        }
+      } else {
+        drone.vehicle.advance(now);
+        msg::Odometry estimate = odometry(id, drone.vehicle.estimate());
+        out->second.odom->write(estimate);
+      }
+      truth = odometry(id, drone.vehicle.state());
       out->second.truth->write(truth);
       if (now < drone.next_scan_ns) continue;
       drone.next_scan_ns = now + scan_period_ns;
@@ -186,8 +257,13 @@ int run(const Options& options) {
     spdlog::info("safety filter: {} of {} control steps changed, by up to {:.2f} m/s^2", f.activations, f.calls,
                  f.max_correction);
   }
-  spdlog::info("events: {} applied, {} dropped; trajectories: {} accepted, {} dropped", events->accepted(),
-               events->dropped(), plans->accepted(), plans->dropped());
+  for (const auto& [id, drone] : drones)
+    if (drone.autopilot) log_autopilot(id, *drone.autopilot);
+  if (plans)
+    spdlog::info("events: {} applied, {} dropped; trajectories: {} accepted, {} dropped", events->accepted(),
+                 events->dropped(), plans->accepted(), plans->dropped());
+  else
+    spdlog::info("events: {} applied, {} dropped", events->accepted(), events->dropped());
   spdlog::info(
       "{} new plans arrived after their start (up to {:.3f} s of mission time; the state jumped up to "
       "{:.2f} m, {:.2f} m/s; {} warned)",

@@ -6,10 +6,17 @@
 // planners; its truth on dg/sim/truth, which only dg-record hears, for the metrics. Between each
 // plan and its vehicle flies the runner's last-line filter (safety::Guard), on what the drone has on
 // board: its own estimate and scans, and every drone's odometry on dg/agent/odom.
+//
+// With `px4` (dg-sim --px4, docs/px4.md) each vehicle is flown by an emulated PX4 (px4::Autopilot)
+// instead: it hears no plan but PX4's offboard topics in its namespace (rt/px4_<id>/fmu/in/...,
+// written by dg-px4), and its estimate goes out as PX4's VehicleOdometry and VehicleStatus
+// (rt/px4_<id>/fmu/out/...), which dg-px4 turns into dg/agent/odom. The truth and the scans are
+// the same either way, so the metrics measure both alike.
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "px4/params.hpp"
 #include "sim/disturbance.hpp"
 #include "sim/lidar.hpp"
 
@@ -25,6 +32,9 @@ struct Options {
   // on a real drone the autopilot and the LiDAR are on board, so a plan and the odometry never cross
   // the link between the drone's planner and its vehicle.
   std::vector<int> ids;
+  // The emulated PX4 of each drone: its namespace (px4_<id>), MAV_SYS_ID id + 1, its rules.
+  bool px4 = false;
+  px4::AutopilotParams autopilot;
 };
 
 int run(const Options& options);
