@@ -37,7 +37,7 @@ struct Options {
   std::string params_file;
   std::optional<sim::Level> disturbance;
   std::optional<int> viz_port;
-  bool ros2 = false, secure = false;
+  bool ros2 = false, secure = false, px4 = false;
   util::ProcessOptions process;
 };
 
@@ -94,6 +94,7 @@ int run(const Options& o) {
   po.disturbance = o.disturbance;
   po.viz_port = o.viz_port;
   po.ros2 = o.ros2;
+  po.px4 = o.px4;
   if (o.domain) {
     po.domain = *o.domain;
   } else if (const char* d = std::getenv("DG_DOMAIN"); d && *d) {
@@ -192,6 +193,9 @@ int main(int argc, char** argv) {
       ->default_str("8765")
       ->check(CLI::Range(1, 65535));
   app.add_flag("--ros2", o.ros2, "also run dg-ros2: the swarm as ROS 2 topics (docs/ros2.md)");
+  app.add_flag("--px4", o.px4,
+               "fly every drone through dg-px4 to an emulated PX4 in its dg-sim, over PX4's uXRCE-DDS topics "
+               "(docs/px4.md)");
   app.add_flag("--secure", o.secure,
                "DDS-Security: a keystore in DIR/keys made with dg-keys, every process with its role's identity "
                "(docs/security.md)");

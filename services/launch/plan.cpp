@@ -97,6 +97,8 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     if (plan.discovery_server)
       throw PlanError("--secure: not with a discovery server (--link with --profile 5g): it runs plain");
     if (o.ros2) throw PlanError("--secure: not with --ros2, whose mirrors are for plain ROS 2 tools");
+    // PX4's uXRCE-DDS Agent speaks plain DDS: its topics have no place in the roles policy.
+    if (o.px4) throw PlanError("--secure: not with --px4, whose PX4 topics are plain as PX4's Agent writes them");
     plan.keystore = o.out + "/keys";
     plan.keys_tool = o.bin_dir + "/dg-keys";
     plan.env.push_back("DG_KEYSTORE=" + plan.keystore);
@@ -193,9 +195,13 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
                              agent_args = drones;
     sim_args.insert(sim_args.end(), drones.begin(), drones.end());
     agent_args.insert(agent_args.end(), limits.begin(), limits.end());
+    if (o.px4) sim_args.push_back("--px4");
     ProcessSpec sim = flying("dg-sim-" + range, "dg-sim", sim_args);
+    ProcessSpec bridge = flying("dg-px4-" + range, "dg-px4", drones);
     ProcessSpec agent = flying("dg-agent-" + range, "dg-agent", agent_args);
-    for (ProcessSpec* s : {&sim, &agent}) {
+    std::vector<ProcessSpec*> host = {&sim, &agent};
+    if (o.px4) host.insert(host.begin() + 1, &bridge);
+    for (ProcessSpec* s : host) {
       s->host = "d" + std::to_string(h + 1);
       for (int id = hosts[h].first; id <= hosts[h].second; ++id) s->drones.push_back(id);
       s->faultable = true;

@@ -3,7 +3,8 @@
 // function of the scenario and the options, which starts nothing (launch/run.hpp flies a plan).
 //
 // The order of design.md §2: dg-record first so it hears everything, then dg-mapper, dg-paas,
-// dg-guidance, each agent host with the dg-sim of its drones beside it (the autopilot is on board),
+// dg-guidance, each agent host with the dg-sim of its drones beside it (the autopilot is on board;
+// with --px4 their dg-px4 between the two),
 // and `dg-ctl start` last, once every reader of the scenario's events is up.
 #include <cstdint>
 #include <optional>
@@ -57,6 +58,9 @@ struct PlanOptions {
   std::optional<sim::Level> disturbance;  // what the dg-sims fly; default: the scenario's
   std::optional<int> viz_port;            // dg-viz's, when it runs
   bool ros2 = false;                      // dg-ros2 runs
+  // --px4: each host's drones fly through a dg-px4 beside their agent, to the emulated PX4s of
+  // their dg-sim (--px4), which stand in for PX4 SITL (docs/px4.md).
+  bool px4 = false;
   // --secure: every process a DDS-Security identity of this policy's roles (docs/security.md).
   std::optional<security::Policy> policy;
 };

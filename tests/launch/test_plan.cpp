@@ -242,6 +242,30 @@ TEST(LaunchPlan, TheLiveViewAndTheRos2MirrorsWatchBesideTheRecorder) {
   }
 }
 
+// --px4: each host's dg-px4 between its dg-sim (flying emulated PX4s) and its agent, for the same
+// drones, on the run's parameters; faultable like the host's other processes; never secured.
+TEST(LaunchPlan, ThroughPx4EachHostsBridgeStandsBetweenItsSimAndItsAgent) {
+  PlanOptions o = options(kDiamond);
+  o.px4 = true;
+  o.agents_per_host = 2;
+  const Plan plan = launch::make_plan(scenario::load_scenario(kDiamond), o);
+  EXPECT_EQ(names(plan), (std::vector<std::string>{"dg-record", "dg-mapper", "dg-paas", "dg-guidance", "dg-sim-0-1",
+                                                   "dg-px4-0-1", "dg-agent-0-1", "dg-sim-2-3", "dg-px4-2-3",
+                                                   "dg-agent-2-3", "dg-ctl"}));
+  const ProcessSpec& bridge = process(plan, "dg-px4-2-3");
+  EXPECT_EQ(bridge.argv[0], "/opt/dg/bin/dg-px4");
+  EXPECT_EQ(args_of(bridge), (Args{"--ids", "2-3"}));
+  EXPECT_EQ(bridge.argv[4], "/tmp/run/params.yaml");
+  EXPECT_EQ(bridge.drones, (std::vector<int>{2, 3}));
+  EXPECT_TRUE(bridge.faultable);
+  for (const char* name : {"dg-sim-0-1", "dg-sim-2-3"}) {
+    const Args sim = args_of(process(plan, name));
+    EXPECT_EQ(std::count(sim.begin(), sim.end(), std::string("--px4")), 1) << name;
+  }
+  o.policy = security::Policy::load(security::Policy::default_path());
+  EXPECT_THROW(launch::make_plan(scenario::load_scenario(kDiamond), o), launch::PlanError);
+}
+
 // --secure: the run's keystore for every process, and each its role's identity, kept on a restart;
 // a plan that would run plain processes beside secured ones is refused.
 TEST(LaunchPlan, SecuredEveryProcessHasItsRolesIdentity) {

@@ -26,40 +26,16 @@
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
 #include "support/child.hpp"
+#include "support/echo_lines.hpp"
 
 using namespace dg;
 using namespace std::chrono_literals;
+using test::Fields;
+using test::num;
+using test::of;
+using test::read_echo;
 
 namespace {
-
-using Fields = std::map<std::string, std::string>;
-
-// cyclone-echo's lines, "kind key=value ...", by kind.
-std::multimap<std::string, Fields> read_echo(const std::string& log) {
-  std::multimap<std::string, Fields> lines;
-  std::ifstream in(log);
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream words(line);
-    std::string kind, word;
-    words >> kind;
-    Fields f;
-    while (words >> word)
-      if (const auto eq = word.find('='); eq != std::string::npos) f[word.substr(0, eq)] = word.substr(eq + 1);
-    lines.emplace(kind, f);
-  }
-  return lines;
-}
-
-std::vector<Fields> of(const std::multimap<std::string, Fields>& lines, const std::string& kind, const std::string& key,
-                       const std::string& value) {
-  std::vector<Fields> out;
-  const auto [from, to] = lines.equal_range(kind);
-  for (auto it = from; it != to; ++it)
-    if (it->second.count(key) && it->second.at(key) == value) out.push_back(it->second);
-  return out;
-}
-
-double num(const Fields& f, const std::string& key) { return std::stod(f.at(key)); }
 
 msg::Odometry odometry(int drone) {
   msg::Odometry m;
