@@ -104,7 +104,12 @@ int run(const Options& options) {
     if (t > next_ns + period_ns) next_ns = t;  // stalled for a period or more: no burst to catch up
     for (auto& [id, d] : drones) {
       d.in.drain(d.bridge);
+      const bool was_holding = d.bridge.holding();
       const px4::BridgeOutput out = d.bridge.tick(t);
+      // Mission time in the line: how soon a stopped agent's drone held is read off it.
+      if (d.bridge.phase() == px4::Bridge::Phase::Engaged && d.bridge.holding() != was_holding)
+        spdlog::info("drone {}: {} at mission time {:.3f} s", id,
+                     d.bridge.holding() ? "holds (no fresh plan)" : "flies its plan", 1e-9 * static_cast<double>(t));
       for (std::size_t i = 0; i < out.commands.size(); ++i) {
         spdlog::info("drone {}: asking PX4 to {}", id, px4::to_string(out.command_kinds[i]));
         d.link->write(out.commands[i]);

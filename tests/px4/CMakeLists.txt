@@ -19,3 +19,10 @@ target_compile_definitions(test_px4_wire PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DI
   DG_SCENARIOS="${PROJECT_SOURCE_DIR}/deploy/scenarios"
   DG_CYCLONE_CONFIG="${PROJECT_SOURCE_DIR}/tests/ros2/cyclone-loopback.xml")
 add_dependencies(test_px4_wire dg-px4 dg-sim cyclone-px4-echo)
+
+# One mission at a time, as tests/services' launches: stale shared memory is not told apart.
+dg_add_test(test_px4_mission SOURCES test_mission.cpp LIBS dg_util nlohmann_json::nlohmann_json LABELS px4
+  LOCK dds_shm)
+target_compile_definitions(test_px4_mission PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+  DG_SCENARIOS="${PROJECT_SOURCE_DIR}/deploy/scenarios")
+add_dependencies(test_px4_mission dg-launch dg-px4 dg-sim)
