@@ -133,6 +133,7 @@ BridgeOutput Bridge::tick(std::int64_t now_ns) {
   if (phase_ == Phase::Engaging) {
     if (armed && offboard) {
       phase_ = Phase::Engaged;
+      engaged_ns_ = now_ns;
     } else if (now_ns >= next_command_ns_) {
       // Offboard first, then arming in it, as PX4's own offboard example asks.
       for (const Command c : {Command::Offboard, Command::Arm})
@@ -151,7 +152,8 @@ BridgeOutput Bridge::tick(std::int64_t now_ns) {
     Plan& p = plans_.front();
     if (!p.flown) {
       p.flown = true;
-      stats_.plan_wait_ms.push_back(1e-6 * static_cast<double>(now_ns - std::max(p.heard_ns, p.plan.t0_ns())));
+      const std::int64_t flyable = std::max({p.heard_ns, p.plan.t0_ns(), engaged_ns_});
+      stats_.plan_wait_ms.push_back(1e-6 * static_cast<double>(now_ns - flyable));
     }
     holding_ = false;
     out.setpoint = follow(p.plan, now_ns, yaw_, stamp);

@@ -55,7 +55,8 @@ struct BridgeOutput {
 struct BridgeStats {
   std::uint64_t setpoints = 0, followed = 0, held = 0;
   std::uint64_t holds = 0;  // times an engaged drone went from following to holding
-  // ms from when each plan could first be flown (heard, and its start reached) to its first setpoint.
+  // ms from when each plan could first be flown (heard, its start reached, PX4 in offboard) to its
+  // first setpoint.
   std::vector<double> plan_wait_ms;
 };
 
@@ -102,7 +103,7 @@ class Bridge {
   std::optional<WorldPose> pose_;  // the latest odometry
   std::optional<px4_msgs::msg::VehicleStatus> status_;
   std::int64_t status_ns_ = 0;
-  std::int64_t warm_ns_ = 0, next_command_ns_ = 0;
+  std::int64_t warm_ns_ = 0, next_command_ns_ = 0, engaged_ns_ = 0;
 
   std::vector<Plan> plans_;  // by increasing t0: the current one first, then any not yet started
   std::int64_t newest_plan_ns_ = 0;
