@@ -84,6 +84,15 @@ struct Link::Impl {
     using M = typename PubSub::type;
     const bool writes = px4::info(s).from_px4 == (side == Side::Autopilot);
     if (side == Side::Monitor && writes) return;
+    // As every endpoint of the project's (docs/architecture.md): no data sharing, which Fast DDS
+    // would turn on by itself for these plain types between processes of one host (with it on, one
+    // mission's drone never got its commands to the emulated PX4 while its heartbeat did).
+    const auto common = [](auto& qos) {
+      qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      qos.data_sharing().off();
+      qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+    };
     const ros2::WireName name = px4::wire_name(ns, s);
     fdds::TypeSupport type(new PubSub());
     // A wrong type name would match nothing of PX4's: the generated one must be the wire's.
@@ -96,20 +105,19 @@ struct Link::Impl {
     if (!e.topic) throw std::runtime_error("cannot create topic " + name.topic);
     if (writes) {
       fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
-      qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      common(qos);
       // PX4's writers keep their last sample for a late reader; the bridge's stream is renewed at
       // every tick, so a late PX4 needs nothing old.
       qos.durability().kind =
           side == Side::Autopilot ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
-      qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-      qos.history().depth = 1;
+      // The newest setpoint or heartbeat is all that counts; commands go out two at a time.
+      qos.history().depth = s == Stream::Command ? 10 : 1;
       e.writer = publisher->create_datawriter(e.topic, qos);
       if (!e.writer) throw std::runtime_error("cannot create writer on " + name.topic);
     } else {
       fdds::DataReaderQos qos = subscriber->get_default_datareader_qos();
-      qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      common(qos);
       qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-      qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       qos.history().depth = 10;
       e.listener = std::make_unique<Listener<M>>(name.topic, e, std::move(handler));
       e.reader = subscriber->create_datareader(e.topic, qos, e.listener.get());
