@@ -81,7 +81,8 @@ void Autopilot::on_heartbeat(std::int64_t now_ns) {
 void Autopilot::on_setpoint(const px4_msgs::msg::TrajectorySetpoint& m, std::int64_t now_ns) {
   if (!armed_ || nav_state_ != S::NAVIGATION_STATE_OFFBOARD) return;  // PX4 flies setpoints in offboard only
   ++stats_.setpoints;
-  if (last_setpoint_ns_ >= 0) stats_.setpoint_interval_ms.push_back(1e-6 * static_cast<double>(now_ns - last_setpoint_ns_));
+  if (last_setpoint_ns_ >= 0)
+    stats_.setpoint_interval_ms.push_back(1e-6 * static_cast<double>(now_ns - last_setpoint_ns_));
   last_setpoint_ns_ = now_ns;
   vehicle_.advance(now_ns);
   const Eigen::Vector3d p = enu_or(m.position(), vehicle_.estimate().p);
@@ -103,8 +104,7 @@ void Autopilot::set_mode(std::uint8_t nav_state, std::int64_t now_ns) {
   failsafe_ = false;
 }
 
-Autopilot::Answer Autopilot::on_command(const px4_msgs::msg::VehicleCommand& m, std::int64_t now_ns,
-                                        std::string* why) {
+Autopilot::Answer Autopilot::on_command(const px4_msgs::msg::VehicleCommand& m, std::int64_t now_ns, std::string* why) {
   if (m.target_system() != 0 && m.target_system() != system_id_) return Answer::NotForUs;
   const auto deny = [&](const char* reason) {
     ++stats_.refused;

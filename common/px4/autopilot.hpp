@@ -35,7 +35,7 @@ namespace dg::px4 {
 
 struct AutopilotStats {
   std::uint64_t heartbeats = 0, setpoints = 0, failsafes = 0, refused = 0;
-  double max_heartbeat_gap_s = 0.0;        // between two heartbeats while in offboard
+  double max_heartbeat_gap_s = 0.0;          // between two heartbeats while in offboard
   std::vector<double> setpoint_interval_ms;  // between two setpoints while in offboard
 };
 
@@ -60,8 +60,6 @@ class Autopilot {
   bool armed() const { return armed_; }
   std::uint8_t nav_state() const { return nav_state_; }
   bool failsafe() const { return failsafe_; }
-  const sim::Vehicle& vehicle() const { return vehicle_; }
-  sim::Vehicle& vehicle() { return vehicle_; }
   const AutopilotStats& stats() const { return stats_; }
 
  private:

@@ -72,9 +72,9 @@ void Bridge::on_status(const px4_msgs::msg::VehicleStatus& m, std::int64_t heard
 
 void Bridge::on_plan(traj::Trajectory plan, std::int64_t heard_ns) {
   // A plan covers every time from its start: those starting no earlier are superseded.
-  plans_.erase(std::remove_if(plans_.begin(), plans_.end(),
-                              [&](const Plan& p) { return p.plan.t0_ns() >= plan.t0_ns(); }),
-               plans_.end());
+  plans_.erase(
+      std::remove_if(plans_.begin(), plans_.end(), [&](const Plan& p) { return p.plan.t0_ns() >= plan.t0_ns(); }),
+      plans_.end());
   plans_.push_back({std::move(plan), heard_ns});
   newest_plan_ns_ = heard_ns;
 }

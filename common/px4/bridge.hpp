@@ -110,7 +110,7 @@ class Bridge {
 
   bool holding_ = true;
   Eigen::Vector3d hold_at_ = Eigen::Vector3d::Zero();
-  double yaw_ = 0.0;                                    // held from when the bridge took over
+  double yaw_ = 0.0;                                        // held from when the bridge took over
   Eigen::Vector3d feed_forward_ = Eigen::Vector3d::Zero();  // ENU, the setpoint's acceleration
   BridgeStats stats_;
 };

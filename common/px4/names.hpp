@@ -20,10 +20,10 @@ enum class Stream {
 };
 
 struct StreamInfo {
-  bool from_px4;              // PX4 writes it (fmu/out), else it reads it (fmu/in)
-  const char* name;           // vehicle_status
-  const char* ros_type;       // px4_msgs/msg/VehicleStatus
-  std::uint32_t version;      // the message's MESSAGE_VERSION
+  bool from_px4;          // PX4 writes it (fmu/out), else it reads it (fmu/in)
+  const char* name;       // vehicle_status
+  const char* ros_type;   // px4_msgs/msg/VehicleStatus
+  std::uint32_t version;  // the message's MESSAGE_VERSION
 };
 const StreamInfo& info(Stream s);
 

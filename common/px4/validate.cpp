@@ -27,15 +27,15 @@ std::string problem(const px4_msgs::msg::VehicleStatus& m) {
   namespace C = px4_msgs::msg::VehicleStatus_Constants;
   if (m.arming_state() != C::ARMING_STATE_DISARMED && m.arming_state() != C::ARMING_STATE_ARMED)
     return "arming_state " + std::to_string(m.arming_state()) + " is neither disarmed nor armed";
-  if (m.nav_state() >= C::NAVIGATION_STATE_MAX) return "nav_state " + std::to_string(m.nav_state()) + " is past the last";
+  if (m.nav_state() >= C::NAVIGATION_STATE_MAX)
+    return "nav_state " + std::to_string(m.nav_state()) + " is past the last";
   return "";
 }
 
 std::string problem(const px4_msgs::msg::TrajectorySetpoint& m) {
-  for (const std::string& p :
-       {check3("position", m.position(), limits::kMaxCoordinate, false),
-        check3("velocity", m.velocity(), limits::kMaxSpeed, true),
-        check3("acceleration", m.acceleration(), limits::kMaxAcceleration, true)})
+  for (const std::string& p : {check3("position", m.position(), limits::kMaxCoordinate, false),
+                               check3("velocity", m.velocity(), limits::kMaxSpeed, true),
+                               check3("acceleration", m.acceleration(), limits::kMaxAcceleration, true)})
     if (!p.empty()) return p;
   if (!std::isnan(m.yaw()) && !(std::abs(m.yaw()) <= M_PI + 1e-6)) return "yaw is not in [-pi, pi]";
   return "";

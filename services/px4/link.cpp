@@ -53,7 +53,8 @@ class Listener : public fdds::DataReaderListener {
       if (!info.valid_data) continue;
       if (const std::string why = px4::problem(m); !why.empty()) {
         const auto n = ++e_.dropped;
-        if (n <= 10 || n % 100 == 0) spdlog::warn("dropped invalid sample on {}: {} ({} dropped so far)", topic_, why, n);
+        if (n <= 10 || n % 100 == 0)
+          spdlog::warn("dropped invalid sample on {}: {} ({} dropped so far)", topic_, why, n);
         continue;
       }
       ++e_.accepted;

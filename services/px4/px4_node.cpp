@@ -68,8 +68,8 @@ int run(const Options& options) {
       d.in.push([m, at = now()](px4::Bridge& b) { b.on_status(m, at); });
     };
     d.odom = node.writer(dds::topic::Odometry, id);
-    d.link = std::make_unique<px4_link::Link>(node, px4::px4_namespace(options.ns_pattern, id), px4_link::Side::Companion,
-                                              std::move(h));
+    d.link = std::make_unique<px4_link::Link>(node, px4::px4_namespace(options.ns_pattern, id),
+                                              px4_link::Side::Companion, std::move(h));
     spdlog::info("drone {}: PX4 system {} on rt/{}/fmu/...", id, system_id_of(options, id),
                  px4::px4_namespace(options.ns_pattern, id));
   }
@@ -78,7 +78,8 @@ int run(const Options& options) {
       [&](const msg::AgentTrajectory& m) {
         const auto it = drones.find(m.agent());
         if (it == drones.end()) return;
-        it->second.in.push([t = msgs::from_msg(m), at = now()](px4::Bridge& b) mutable { b.on_plan(std::move(t), at); });
+        it->second.in.push(
+            [t = msgs::from_msg(m), at = now()](px4::Bridge& b) mutable { b.on_plan(std::move(t), at); });
       },
       options.ids);
   // A LEAVE dg-paas inferred from the planner's silence is not taken: the drone holds on its own
@@ -137,10 +138,12 @@ int run(const Options& options) {
   for (auto& [id, d] : drones) {
     const px4::BridgeStats& s = d.bridge.stats();
     spdlog::info(
-        "drone {}: {}; {} setpoints ({} following, {} holding), {} holds; plan to setpoint {}; PX4 samples "
-        "dropped: odometry {}, status {}",
+        "drone {}: {}; {} setpoints ({} following, {} holding), {} holds; plan to setpoint {}; PX4 samples: "
+        "odometry {} taken, {} dropped; status {} taken, {} dropped",
         id, px4::to_string(d.bridge.phase()), s.setpoints, s.followed, s.held, s.holds,
-        util::spread(s.plan_wait_ms, "ms"), d.link->dropped(px4::Stream::Odometry), d.link->dropped(px4::Stream::Status));
+        util::spread(s.plan_wait_ms, "ms"), d.link->accepted(px4::Stream::Odometry),
+        d.link->dropped(px4::Stream::Odometry), d.link->accepted(px4::Stream::Status),
+        d.link->dropped(px4::Stream::Status));
   }
   spdlog::info("plans: {} accepted, {} dropped; events: {} accepted, {} dropped", plans->accepted(), plans->dropped(),
                events->accepted(), events->dropped());
@@ -167,8 +170,8 @@ int check(const Options& options, double seconds) {
       std::lock_guard<std::mutex> lock(h.mutex);
       h.status = m;
     };
-    links[id] = std::make_unique<px4_link::Link>(node, px4::px4_namespace(options.ns_pattern, id), px4_link::Side::Monitor,
-                                                 std::move(handlers));
+    links[id] = std::make_unique<px4_link::Link>(node, px4::px4_namespace(options.ns_pattern, id),
+                                                 px4_link::Side::Monitor, std::move(handlers));
   }
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end && util::sleep_while_running(std::chrono::milliseconds(100))) {

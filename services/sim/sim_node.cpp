@@ -31,7 +31,7 @@ struct Drone {
   sim::Vehicle vehicle;  // flies the latest trajectory
   sim::Lidar lidar;
   std::int64_t next_scan_ns = 0;
-  safety::Guard* guard = nullptr;  // guards' own, between its plans and its vehicle
+  safety::Guard* guard = nullptr;           // guards' own, between its plans and its vehicle
   std::optional<px4::Autopilot> autopilot;  // --px4: flies `vehicle` on PX4's rules
 };
 
@@ -141,16 +141,16 @@ int run(const Options& options) {
   std::unique_ptr<dds::Reader<msg::AgentTrajectory>> plans;  // none with --px4: PX4 flies setpoints
   if (!options.px4)
     plans = node.reader(
-      dds::topic::AgentTrajectory,
-      [&](const msg::AgentTrajectory& m) {
-        std::lock_guard<std::mutex> lock(mutex);
-        const auto it = drones.find(m.agent());
-        if (it == drones.end()) return;
-        auto plan = msgs::from_msg(m);
-        late.note(m.agent(), it->second.vehicle, plan);
-        it->second.vehicle.set_plan(std::move(plan));
-      },
-      options.ids);
+        dds::topic::AgentTrajectory,
+        [&](const msg::AgentTrajectory& m) {
+          std::lock_guard<std::mutex> lock(mutex);
+          const auto it = drones.find(m.agent());
+          if (it == drones.end()) return;
+          auto plan = msgs::from_msg(m);
+          late.note(m.agent(), it->second.vehicle, plan);
+          it->second.vehicle.set_plan(std::move(plan));
+        },
+        options.ids);
   // Every drone's odometry, this process's own included (it comes back through DDS): what each of
   // its drones' guards hears of the others, the estimate of the level's delay ago. Kept aside under
   // a lock of its own: the main loop writes odometry holding `mutex`, and Fast DDS delivers a
@@ -210,8 +210,8 @@ int run(const Options& options) {
             spdlog::info("drone {}: PX4 took command {} ({}, {})", id, m.command(), m.param1(), m.param2());
         });
       };
-      o.px4 = std::make_unique<px4_link::Link>(node, px4::px4_namespace("px4_{id}", id),
-                                               px4_link::Side::Autopilot, std::move(h));
+      o.px4 = std::make_unique<px4_link::Link>(node, px4::px4_namespace("px4_{id}", id), px4_link::Side::Autopilot,
+                                               std::move(h));
     }
     std::vector<std::tuple<int, safety::Mover, std::int64_t>> news;
     {

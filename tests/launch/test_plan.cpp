@@ -249,9 +249,9 @@ TEST(LaunchPlan, ThroughPx4EachHostsBridgeStandsBetweenItsSimAndItsAgent) {
   o.px4 = true;
   o.agents_per_host = 2;
   const Plan plan = launch::make_plan(scenario::load_scenario(kDiamond), o);
-  EXPECT_EQ(names(plan), (std::vector<std::string>{"dg-record", "dg-mapper", "dg-paas", "dg-guidance", "dg-sim-0-1",
-                                                   "dg-px4-0-1", "dg-agent-0-1", "dg-sim-2-3", "dg-px4-2-3",
-                                                   "dg-agent-2-3", "dg-ctl"}));
+  EXPECT_EQ(names(plan),
+            (std::vector<std::string>{"dg-record", "dg-mapper", "dg-paas", "dg-guidance", "dg-sim-0-1", "dg-px4-0-1",
+                                      "dg-agent-0-1", "dg-sim-2-3", "dg-px4-2-3", "dg-agent-2-3", "dg-ctl"}));
   const ProcessSpec& bridge = process(plan, "dg-px4-2-3");
   EXPECT_EQ(bridge.argv[0], "/opt/dg/bin/dg-px4");
   EXPECT_EQ(args_of(bridge), (Args{"--ids", "2-3"}));

@@ -86,8 +86,9 @@ void print_heartbeat(const void* sample) {
 
 void print_command(const void* sample) {
   const auto& m = *static_cast<const px4_msgs_msg_VehicleCommand*>(sample);
-  std::printf("command command=%u param1=%.1f param2=%.1f param3=%.1f target_system=%u target_component=%u external=%d\n",
-              m.command, m.param1, m.param2, m.param3, m.target_system, m.target_component, m.from_external);
+  std::printf(
+      "command command=%u param1=%.1f param2=%.1f param3=%.1f target_system=%u target_component=%u external=%d\n",
+      m.command, m.param1, m.param2, m.param3, m.target_system, m.target_component, m.from_external);
 }
 
 void print_odometry(const void* sample) {
@@ -98,8 +99,8 @@ void print_odometry(const void* sample) {
 
 void print_status(const void* sample) {
   const auto& m = *static_cast<const px4_msgs_msg_VehicleStatus*>(sample);
-  std::printf("status arming_state=%u nav_state=%u failsafe=%d system_id=%u\n", m.arming_state, m.nav_state,
-              m.failsafe, m.system_id);
+  std::printf("status arming_state=%u nav_state=%u failsafe=%d system_id=%u\n", m.arming_state, m.nav_state, m.failsafe,
+              m.system_id);
 }
 
 // How each writer was discovered: its type name and the QoS it offers on the wire.

@@ -120,8 +120,7 @@ TEST(Px4Autopilot, OffboardIsRefusedWithoutAHeartbeatAndAcceptedAfterASecondOfIt
   for (std::int64_t t = 0; t <= 2000 * kMs; t += 500 * kMs) pilot.on_heartbeat(t);
   EXPECT_FALSE(pilot.heartbeat_ok(2000 * kMs));
   // A command for another vehicle is not its own.
-  EXPECT_EQ(pilot.on_command(px4::command(px4::Command::Offboard, 4, 0), 2000 * kMs),
-            px4::Autopilot::Answer::NotForUs);
+  EXPECT_EQ(pilot.on_command(px4::command(px4::Command::Offboard, 4, 0), 2000 * kMs), px4::Autopilot::Answer::NotForUs);
   // 50 Hz for a second.
   for (std::int64_t t = 2000 * kMs; t <= 3000 * kMs; t += 20 * kMs) pilot.on_heartbeat(t);
   EXPECT_EQ(pilot.on_command(px4::command(px4::Command::Offboard, 3, 0), 3000 * kMs), px4::Autopilot::Answer::Accepted);

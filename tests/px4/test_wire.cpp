@@ -35,7 +35,7 @@ const std::string kScenario = std::string(DG_SCENARIOS) + "/triangle3-join.yaml"
 const Eigen::Vector3d kJoinAt(1.0, 2.0, 1.5);  // ENU: NED (2, 1, -1.5)
 
 // Drone 0 joins the swarm where it hovers (the emulated PX4 is made there, disarmed, in hold).
-void join(dds::Participant& node, dds::Writer<msg::SwarmEvent>& events) {
+void join(dds::Writer<msg::SwarmEvent>& events) {
   formation::SwarmEvent e;
   e.kind = formation::SwarmEvent::Kind::Join;
   e.agents = {0};
@@ -45,7 +45,6 @@ void join(dds::Participant& node, dds::Writer<msg::SwarmEvent>& events) {
   msgs::to_msg(e, m);
   m.event_id(util::unique_event_id(0));
   events.write(m);
-  (void)node;
 }
 
 std::vector<std::string> sim_args() {
@@ -65,17 +64,18 @@ TEST(Px4Wire, CycloneReadsTheBridgesAndTheEmulatedPx4sTopicsByPx4sNamesTypesAndQ
   test::Child sim("dg-sim", sim_args());
   test::Child bridge("dg-px4", {"--id", "0", "--log-level", "warn"});
   ASSERT_TRUE(sim.started() && bridge.started());
-  join(node, *events);
+  join(*events);
   // Engaged: Cyclone hears PX4 say armed and in offboard.
-  const bool engaged = test::eventually(
-      [&] { return !of(test::read_echo(log), "status", "nav_state", "14").empty(); }, 20s);
+  const bool engaged =
+      test::eventually([&] { return !of(test::read_echo(log), "status", "nav_state", "14").empty(); }, 20s);
   std::this_thread::sleep_for(500ms);
   EXPECT_TRUE(bridge.stop()) << "dg-px4 did not exit cleanly";
   EXPECT_TRUE(sim.stop()) << "dg-sim did not exit cleanly";
   echo.signal(SIGTERM);
   echo.wait(5s);
   const auto lines = test::read_echo(log);
-  ASSERT_TRUE(engaged) << "Cyclone never heard the emulated PX4 in offboard; it printed:\n" << std::ifstream(log).rdbuf();
+  ASSERT_TRUE(engaged) << "Cyclone never heard the emulated PX4 in offboard; it printed:\n"
+                       << std::ifstream(log).rdbuf();
 
   // Every writer as Cyclone discovered it: PX4's types, best effort; PX4's own writers (here the
   // emulated one's) transient local, as its client makes them.
@@ -170,7 +170,7 @@ TEST(Px4Wire, AVehicleTakenOutOfOffboardLeavesTheSwarmWithinASecond) {
   test::Child sim("dg-sim", sim_args());
   test::Child bridge("dg-px4", {"--id", "0", "--log-level", "warn"});
   ASSERT_TRUE(sim.started() && bridge.started());
-  join(node, *events);
+  join(*events);
   ASSERT_TRUE(test::eventually([&] { return status_nav == 14; }, 20s)) << "never in offboard";
   const std::int64_t switched = node.clock().now_ns();
   station.write(px4::command(px4::Command::Hold, 1, 0));
