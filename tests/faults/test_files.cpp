@@ -1,6 +1,6 @@
 // The absurd files of issue 35: each is refused by the loader naming the file, the key and the
 // bound, in well under a second and before it builds what it asks for (a loose 5 s bound catches a
-// hang, a 500 MB one a build; the numbers with dg-run: docs/decisions.md D40).
+// hang, the issue's 200 MB one a build; the numbers with dg-run: docs/decisions.md D40).
 #include <gtest/gtest.h>
 
 #include "faults/inputs.hpp"
@@ -16,7 +16,7 @@ void expect_refused(const Folder& folder, const std::string& text, const std::ve
   EXPECT_NE(r.message.find(file), std::string::npos) << r.message;
   for (const std::string& p : parts) EXPECT_NE(r.message.find(p), std::string::npos) << r.message;
   EXPECT_LT(r.seconds, 5.0) << r.message;
-  EXPECT_LT(peak_mb(), 500.0) << r.message;
+  EXPECT_LT(peak_mb(), 200.0) << r.message;
 }
 
 std::string with_shape_file(const std::string& name) {

@@ -13,6 +13,7 @@ idlc_generate(TARGET dg_px4_cyclone_types FILES ${DG_PX4_IDL} BASE_DIR ${PROJECT
   INCLUDES ${PROJECT_SOURCE_DIR}/idl/px4 NO_TYPE_INFO DEFAULT_EXTENSIBILITY final FEATURES case-sensitive)
 add_executable(cyclone-px4-echo cyclone_px4_echo.cpp)
 target_link_libraries(cyclone-px4-echo PRIVATE dg_px4_cyclone_types CycloneDDS::ddsc)
+target_include_directories(cyclone-px4-echo PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 dg_add_test(test_px4_wire SOURCES test_wire.cpp LIBS dg_px4_link dg_msgconv dg_formation LABELS px4)
 target_compile_definitions(test_px4_wire PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"

@@ -15,6 +15,7 @@ idlc_generate(TARGET dg_ros2_cyclone_types FILES ${DG_ROS2_IDL} BASE_DIR ${PROJE
   INCLUDES ${PROJECT_SOURCE_DIR}/idl/ros2 NO_TYPE_INFO DEFAULT_EXTENSIBILITY final FEATURES case-sensitive)
 add_executable(cyclone-echo cyclone_echo.cpp)
 target_link_libraries(cyclone-echo PRIVATE dg_ros2_cyclone_types CycloneDDS::ddsc)
+target_include_directories(cyclone-echo PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 dg_add_test(test_ros2_wire SOURCES test_wire.cpp LIBS dg_dds dg_msgconv dg_map LABELS ros2)
 target_compile_definitions(test_ros2_wire PRIVATE DG_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
