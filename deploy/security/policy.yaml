@@ -52,6 +52,13 @@ roles:
       - {topic: dg/formation/assignment}
       - {topic: dg/guidance/dvs}
       - {topic: dg/mission/goal}
+  latency:  # dg-latency --secure: its pinger and its echo
+    publish:
+      - {topic: dg/latency/ping}
+      - {topic: dg/latency/pong}
+    subscribe:
+      - {topic: dg/latency/ping}
+      - {topic: dg/latency/pong}
   sim:  # dg-sim: the vehicles of the drones it flies, any of them
     publish:
       - {topic: dg/agent/odom, partition: any}

@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
 
   auto* enroll = app.add_subcommand("enroll", "a participant's key, certificate and signed permissions");
   enroll->add_option("dir", dir, "keystore directory")->required();
-  enroll->add_option("--role", role, "drone, ground, operator, recorder or sim (the policy's roles)")->required();
+  enroll->add_option("--role", role, "drone, ground, operator, recorder, sim or latency (the policy's roles)")
+      ->required();
   dg::util::add_drone_options(*enroll, drones, "flies (a role with ids: drone)");
   enroll->add_option("--days", days, "how long the certificate and permissions are valid")
       ->capture_default_str()

@@ -1,11 +1,16 @@
 // dg-latency: point-cloud ping-pong over DDS, one-way latency per cloud size (issue 9; paper V-E).
 #include <CLI/CLI.hpp>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
+#include <stdlib.h>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <optional>
 
@@ -46,6 +51,24 @@ std::vector<int> parse_points(const std::string& list, std::string& error) {
   return out;
 }
 
+// --secure: a keystore of the run's own in a fresh temporary folder, made by dg-keys beside this
+// binary, with one identity of the policy's `latency` role that the pinger and its echo both use.
+// Empty (logged) when dg-keys failed.
+std::string make_keystore() {
+  char tmpl[] = "/tmp/dg-latency-keys-XXXXXX";
+  if (!mkdtemp(tmpl)) return "";
+  const std::string dir = tmpl, keys = (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "dg-keys");
+  for (const std::vector<std::string>& args :
+       std::vector<std::vector<std::string>>{{keys, "init", dir + "/keys"},
+                                             {keys, "governance", dir + "/keys"},
+                                             {keys, "enroll", dir + "/keys", "--role", "latency"}})
+    if (util::run_command_logged(args, dir + "/dg-keys.log") != 0) {
+      spdlog::error("--secure: {} failed; see {}/dg-keys.log", fmt::join(args, " "), dir);
+      return "";
+    }
+  return dir + "/keys";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,6 +106,10 @@ int main(int argc, char** argv) {
   app.add_flag("--echo", echo, "be the echo peer: return every ping as a pong until stopped");
   app.add_flag("--external-echo", external_echo,
                "do not start an echo peer; use the one already on the domain (e.g. on another host)");
+  bool secure = false;
+  app.add_flag("--secure", secure,
+               "both peers under DDS-Security, with a keystore of their own made by dg-keys in a temporary folder "
+               "(docs/security.md); against a run without it, the cost of the encryption");
   app.add_option("--parent-pid", parent_pid, "echo: exit when this process is gone")->group("");
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
 
@@ -101,6 +128,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dg-latency: %s\n", error.c_str());
     return 2;
   }
+  if (secure && external_echo) {
+    std::fprintf(stderr, "dg-latency: --secure makes its own keystore, which an external echo does not have\n");
+    return 2;
+  }
+  std::string keystore;  // removed after the run
+  if (secure) {
+    keystore = make_keystore();
+    if (keystore.empty()) return 1;
+    setenv("DG_KEYSTORE", keystore.c_str(), 1);  // the echo inherits both
+    setenv("DG_IDENTITY", "latency", 1);
+  }
   options.default_qos = qos == "default";
   options.spawn_echo = !external_echo;
   options.log_level = process.log_level;
@@ -111,7 +149,7 @@ int main(int argc, char** argv) {
     setenv("DG_PROFILE", "lan", 1);
   }
 
-  return util::run_main("dg-latency", process, [&] {
+  const int exit_code = util::run_main("dg-latency", process, [&] {
     std::optional<netem::Netns> netns;
     if (emulated) {
       netns.emplace("dgl", link, 1);
@@ -124,7 +162,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     const auto& rows = result->rows;
-    const std::string title = "dg-latency, profile " + result->profile + ", " + qos + " QoS, link " + link;
+    const std::string title =
+        "dg-latency, profile " + result->profile + ", " + qos + " QoS, link " + link + (secure ? ", secured" : "");
     std::printf("%s; one-way latency = round trip / 2, ms; %d warm-up round trips per size not counted\n%s",
                 title.c_str(), options.warmup, latency::table(rows).c_str());
     if (emulated)
@@ -152,4 +191,6 @@ int main(int argc, char** argv) {
     if (!svg_path.empty() && !util::write_file(svg_path, latency::svg(rows, title))) code = 1;
     return code;
   });
+  if (!keystore.empty()) std::filesystem::remove_all(std::filesystem::path(keystore).parent_path());
+  return exit_code;
 }

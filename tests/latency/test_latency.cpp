@@ -183,6 +183,25 @@ TEST(LatencyTool, LoopbackPingPongMeasuresEverySizeAndLeavesNothingBehind) {
   EXPECT_TRUE(left.empty()) << "shared memory left in /dev/shm: " << testing::PrintToString(left);
 }
 
+// Both peers secured with a keystore of the run's own, which is gone afterwards; every pong comes
+// back (the overhead against plain: docs/security.md).
+TEST(LatencyTool, SecuredPeersPingPongWithAKeystoreOfTheirOwn) {
+  test::private_domain(61);
+  const auto keystores = [] {
+    std::set<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator("/tmp"))
+      if (e.path().filename().string().rfind("dg-latency-keys-", 0) == 0) out.insert(e.path());
+    return out;
+  };
+  const auto before = keystores();
+  Invocation run({"--points", "100", "--samples", "10", "--secure"});
+  ASSERT_EQ(run.wait(), 0) << run.err();
+  EXPECT_NE(run.out().find("secured"), std::string::npos) << run.out();
+  EXPECT_EQ(run.err().find("DDS-Security off"), std::string::npos) << run.err();  // pinger and echo
+  EXPECT_EQ(run.out().find("no pong"), std::string::npos) << run.out();
+  EXPECT_EQ(keystores(), before);
+}
+
 TEST(LatencyTool, SigtermStopsThePingerAndItsEcho) {
   test::private_domain(70);
   Invocation run({"--points", "100", "--samples", "1000000"});

@@ -122,7 +122,7 @@ TEST(Policy, BadFilesNameKeyAndReason) {
 // others without, and every role's grants the services need (docs/security.md lists them).
 TEST(Policy, ShippedPolicyMatchesTheTopicTable) {
   const Policy p = Policy::load(DG_POLICY);
-  for (const char* role : {"drone", "ground", "operator", "recorder", "sim"}) EXPECT_NO_THROW(p.role(role));
+  for (const char* role : {"drone", "ground", "operator", "recorder", "sim", "latency"}) EXPECT_NO_THROW(p.role(role));
   EXPECT_TRUE(p.role("drone").needs_id());
   for (const auto& [name, role] : p.roles)
     for (const auto* list : {&role.publish, &role.subscribe})
