@@ -3,6 +3,7 @@ dg_add_library(dg_latency_stats SOURCES stats.cpp PUBLIC_LIBS nlohmann_json::nlo
 target_include_directories(dg_latency_stats PUBLIC ${PROJECT_SOURCE_DIR}/services)
 
 add_executable(dg-latency main.cpp ping.cpp peer.cpp)
-target_link_libraries(dg-latency PRIVATE dg_latency_stats dg_netem dg_netns dg_dds CLI11::CLI11)
+target_link_libraries(dg-latency PRIVATE dg_latency_stats dg_netem dg_netns dg_dds dg_security CLI11::CLI11)
+add_dependencies(dg-latency dg-keys)
 # --link starts dg-netem in the namespaces.
 add_dependencies(dg-latency dg-netem)

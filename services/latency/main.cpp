@@ -1,6 +1,5 @@
 // dg-latency: point-cloud ping-pong over DDS, one-way latency per cloud size (issue 9; paper V-E).
 #include <CLI/CLI.hpp>
-#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <stdlib.h>
 
@@ -18,6 +17,7 @@
 #include "netem/netns.hpp"
 #include "latency/ping.hpp"
 #include "netem/link.hpp"
+#include "security/make_keystore.hpp"
 #include "util/file.hpp"
 #include "util/process.hpp"
 
@@ -57,15 +57,9 @@ std::vector<int> parse_points(const std::string& list, std::string& error) {
 std::string make_keystore() {
   char tmpl[] = "/tmp/dg-latency-keys-XXXXXX";
   if (!mkdtemp(tmpl)) return "";
-  const std::string dir = tmpl, keys = (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "dg-keys");
-  for (const std::vector<std::string>& args :
-       std::vector<std::vector<std::string>>{{keys, "init", dir + "/keys"},
-                                             {keys, "governance", dir + "/keys"},
-                                             {keys, "enroll", dir + "/keys", "--role", "latency"}})
-    if (util::run_command_logged(args, dir + "/dg-keys.log") != 0) {
-      spdlog::error("--secure: {} failed; see {}/dg-keys.log", fmt::join(args, " "), dir);
-      return "";
-    }
+  const std::string dir = tmpl;
+  const auto keys_tool = std::filesystem::read_symlink("/proc/self/exe").parent_path() / "dg-keys";
+  if (!security::make_keystore(keys_tool, dir + "/keys", {{"--role", "latency"}}, dir + "/dg-keys.log")) return "";
   return dir + "/keys";
 }
 

@@ -14,6 +14,7 @@
 #include "launch/supervisor.hpp"
 #include "metrics/metrics.hpp"
 #include "netem/netns.hpp"
+#include "security/make_keystore.hpp"
 #include "util/clock.hpp"
 #include "util/file.hpp"
 #include "util/process.hpp"
@@ -63,29 +64,20 @@ nlohmann::json complete_metrics(const Plan& plan, bool& failed, const std::strin
   return m;
 }
 
-// --secure: the keystore of this run, made with dg-keys: the CAs, the signed
-// governance and one identity per role and drones of the plan. False (logged) when dg-keys failed.
+// --secure: the keystore of this run, one identity per role and drones of the plan. False (logged)
+// when dg-keys failed.
 bool make_keystore(const Plan& plan) {
-  const std::string log = plan.out + "/logs/dg-keys.log";
-  const auto run = [&](std::vector<std::string> args) {
-    args.insert(args.begin(), plan.keys_tool);
-    if (util::run_command_logged(args, log) == 0) return true;
-    spdlog::error("--secure: {} failed; see {}", fmt::join(args, " "), log);
-    return false;
-  };
-  std::error_code ec;
-  fs::remove_all(plan.keystore, ec);  // an earlier run's keys in a reused folder
-  if (!run({"init", plan.keystore}) || !run({"governance", plan.keystore})) return false;
   std::set<std::string> enrolled;
+  std::vector<std::vector<std::string>> enrollments;
   for (const ProcessSpec& p : plan.processes) {
     if (!enrolled.insert(p.identity).second) continue;
-    std::vector<std::string> args = {"enroll", plan.keystore, "--role", p.role};
-    if (p.role == "drone") {
-      const std::string range = std::to_string(p.drones.front()) + "-" + std::to_string(p.drones.back());
-      args.insert(args.end(), {"--ids", range});
-    }
-    if (!run(args)) return false;
+    enrollments.push_back({"--role", p.role});
+    if (p.role == "drone")
+      enrollments.back().insert(enrollments.back().end(),
+                                {"--ids", std::to_string(p.drones.front()) + "-" + std::to_string(p.drones.back())});
   }
+  if (!security::make_keystore(plan.keys_tool, plan.keystore, enrollments, plan.out + "/logs/dg-keys.log"))
+    return false;
   spdlog::info("--secure: keystore {} with {} identities", plan.keystore, enrolled.size());
   return true;
 }
