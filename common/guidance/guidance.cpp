@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "traj/minco.hpp"
+#include "util/close_pairs.hpp"
 
 namespace dg::guidance {
 
@@ -39,7 +40,6 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
                      double dt, double span) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   PlanCheck c{inf, inf, 0.0, 0.0, inf, inf};
-  const int n_slots = static_cast<int>(formation.slots.size());
   const double end = std::min(span, dvs.duration());
   const int steps = std::max(1, static_cast<int>(std::ceil(end / dt)));
   const std::vector<Eigen::Vector2d> corners = hull_corners(formation);
@@ -51,11 +51,9 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
     c.min_alpha = std::min(c.min_alpha, sigma.alpha);
     if (!(sigma.r > 0.0) || !(sigma.alpha > 0.0)) continue;  // no slots to speak of
     const Eigen::Matrix3Xd slots = slot_positions(formation, sigma);
-    for (int i = 0; i < n_slots; ++i) {
-      if (env) c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
-      for (int j = i + 1; j < n_slots; ++j)
-        c.min_spacing = std::min(c.min_spacing, (slots.col(i) - slots.col(j)).norm());
-    }
+    if (env)
+      for (Eigen::Index i = 0; i < slots.cols(); ++i) c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
+    c.min_spacing = std::min(c.min_spacing, util::closest_pair(slots));
     const GainRates rx = gain_rates(gain_x(sigma.r, sigma.alpha), vel.r, vel.alpha, acc.r, acc.alpha);
     const GainRates ry = gain_rates(gain_y(sigma.r, sigma.alpha), vel.r, vel.alpha, acc.r, acc.alpha);
     for (const Eigen::Vector2d& corner : corners) {

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "util/close_pairs.hpp"
 #include "util/percentile.hpp"
 
 namespace dg::metrics {
@@ -63,17 +64,19 @@ void MetricsRecorder::add_sample(double t, const std::map<int, Eigen::Vector3d>&
   }
   in_obstacle_ = std::move(in_obstacle);
 
+  std::vector<int> ids;
+  Eigen::Matrix3Xd points(3, positions.size());
+  for (const auto& [id, p] : positions) {
+    points.col(ids.size()) = p;
+    ids.push_back(id);
+  }
+  std::vector<std::pair<int, int>> close;
+  sample_agent_ = util::closest_pair(points, 2.0 * r_agent_, &close);
   std::set<std::pair<int, int>> in_contact;
-  for (auto a = positions.begin(); a != positions.end(); ++a) {
-    for (auto b = std::next(a); b != positions.end(); ++b) {
-      const double d = (a->second - b->second).norm();
-      sample_agent_ = std::min(sample_agent_, d);
-      if (d < 2.0 * r_agent_) {
-        const std::pair<int, int> pair{a->first, b->first};  // map order: a < b
-        in_contact.insert(pair);
-        if (!in_contact_.count(pair)) ++counts_.agent;
-      }
-    }
+  for (const auto& [i, j] : close) {
+    const std::pair<int, int> pair{ids[i], ids[j]};  // i < j in map order: ids[i] < ids[j]
+    in_contact.insert(pair);
+    if (!in_contact_.count(pair)) ++counts_.agent;
   }
   in_contact_ = std::move(in_contact);
   min_obstacle_ = std::min(min_obstacle_, sample_obstacle_);
