@@ -111,20 +111,70 @@ void FilterStats::add(const Filtered& f) {
   max_correction = std::max(max_correction, f.correction);
 }
 
-Guard::Guard(FilterParams params, double max_carry_s) : params_(params), max_carry_s_(max_carry_s) { check(params_); }
-
-void Guard::on_neighbour(int id, const Mover& estimate, std::int64_t stamp_ns) {
-  // 1 m past the range: what a neighbour may close in before it is heard again, and more.
-  const double reach = params_.range + 1.0;
-  if (self_ && (estimate.p - self_->p).squaredNorm() > reach * reach) {
-    neighbours_.erase(id);
-    return;
-  }
-  auto [it, fresh] = neighbours_.try_emplace(id, Heard{estimate, stamp_ns});
-  if (!fresh && stamp_ns >= it->second.stamp_ns) it->second = {estimate, stamp_ns};
+Neighbourhood::Neighbourhood(double reach) : reach_(reach) {
+  if (!(reach > 0.0) || !std::isfinite(reach)) throw std::invalid_argument("Neighbourhood: reach must be finite and > 0");
 }
 
-void Guard::forget(int id) { neighbours_.erase(id); }
+std::int64_t Neighbourhood::cell_of(const Eigen::Vector3d& p) const {
+  // 21 bits a coordinate: 2^20 cells of a metre or more each way hold any mission.
+  constexpr std::int64_t half = std::int64_t(1) << 20;
+  std::int64_t key = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double c = std::clamp(std::floor(p[k] / reach_), double(-half), double(half - 1));
+    key = (key << 21) | (static_cast<std::int64_t>(c) + half);
+  }
+  return key;
+}
+
+void Neighbourhood::heard(int id, const Mover& estimate, std::int64_t stamp_ns) {
+  if (!estimate.p.allFinite() || !estimate.v.allFinite()) return;
+  const std::int64_t cell = cell_of(estimate.p);
+  const auto [it, fresh] = drones_.try_emplace(id, Heard{estimate, stamp_ns, cell});
+  if (!fresh) {
+    if (stamp_ns < it->second.stamp_ns) return;
+    if (it->second.cell != cell) {
+      std::vector<int>& old = cells_[it->second.cell];
+      old.erase(std::find(old.begin(), old.end(), id));
+      if (old.empty()) cells_.erase(it->second.cell);
+    }
+  }
+  if (fresh || it->second.cell != cell) cells_[cell].push_back(id);
+  it->second = {estimate, stamp_ns, cell};
+}
+
+void Neighbourhood::forget(int id) {
+  const auto it = drones_.find(id);
+  if (it == drones_.end()) return;
+  std::vector<int>& in = cells_[it->second.cell];
+  in.erase(std::find(in.begin(), in.end(), id));
+  if (in.empty()) cells_.erase(it->second.cell);
+  drones_.erase(it);
+}
+
+void Neighbourhood::near(int self, const Eigen::Vector3d& p, std::int64_t t_ns, double max_carry_s,
+                         std::vector<std::pair<int, Mover>>& out) const {
+  out.clear();
+  if (!p.allFinite()) return;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto cell = cells_.find(cell_of(p + reach_ * Eigen::Vector3d(dx, dy, dz)));
+        if (cell == cells_.end()) continue;
+        for (const int id : cell->second) {
+          const Heard& h = drones_.at(id);
+          if (id == self || (h.m.p - p).squaredNorm() > reach_ * reach_) continue;
+          const double dt = std::clamp(1e-9 * static_cast<double>(t_ns - h.stamp_ns), 0.0, max_carry_s);
+          out.emplace_back(id, Mover{h.m.p + dt * h.m.v, h.m.v});
+        }
+      }
+  // Id order, so that the filter's projections run in an order that does not depend on the cells.
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
+Guard::Guard(FilterParams params, const Neighbourhood& heard, int self, double max_carry_s)
+    : params_(params), heard_(heard), self_(self), max_carry_s_(max_carry_s) {
+  check(params_);
+}
 
 void Guard::on_scan(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3f>& points) {
   scan_.clear();
@@ -140,20 +190,20 @@ void Guard::on_scan(const Eigen::Vector3d& origin, const std::vector<Eigen::Vect
 }
 
 Eigen::Vector3d Guard::operator()(const Mover& self, const Eigen::Vector3d& commanded, std::int64_t t_ns) {
-  self_ = self;
+  heard_.near(self_, self.p, t_ns, max_carry_s_, near_);
   now_.clear();
-  for (const auto& [id, h] : neighbours_) {
-    const double dt = std::clamp(1e-9 * static_cast<double>(t_ns - h.stamp_ns), 0.0, max_carry_s_);
-    now_.push_back({h.m.p + dt * h.m.v, h.m.v});
-  }
+  for (const auto& [id, m] : near_) now_.push_back(m);
   const Filtered f = filter(self, commanded, now_, scan_, params_);
   stats_.add(f);
   return f.a;
 }
 
+GuardSet::GuardSet(FilterParams params)
+    : params_(params), heard_(std::make_unique<Neighbourhood>(params.range + 1.0)) {}
+
 Guard& GuardSet::add(int id) {
   auto& guard = guards_[id];
-  if (!guard) guard = std::make_unique<Guard>(params_);
+  if (!guard) guard = std::make_unique<Guard>(params_, *heard_, id);
   return *guard;
 }
 
@@ -162,12 +212,11 @@ void GuardSet::remove(int id) {
     gone_.add(it->second->stats());
     guards_.erase(it);
   }
-  for (auto& [other, guard] : guards_) guard->forget(id);
+  heard_->forget(id);
 }
 
 void GuardSet::on_odometry(int id, const Mover& estimate, std::int64_t stamp_ns) {
-  for (auto& [other, guard] : guards_)
-    if (other != id) guard->on_neighbour(id, estimate, stamp_ns);
+  heard_->heard(id, estimate, stamp_ns);
 }
 
 FilterStats GuardSet::stats() const {

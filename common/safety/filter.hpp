@@ -22,7 +22,8 @@
 #include <cstdint>
 #include <map>
 #include <memory>
-#include <optional>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace dg::safety {
@@ -73,16 +74,37 @@ struct FilterStats {
   void add(const FilterStats& other);
 };
 
-// One drone's filter with what it last heard: the neighbours' odometry (carried along their
-// velocity to the time asked, over at most max_carry_s) and its own latest scan. The runner and
-// dg-sim each keep one per vehicle and call it from the vehicle's control loop.
+// What one process last heard of every drone's odometry, filed in cells of `reach` so that a guard
+// finds the drones near it without looking at every drone of the swarm.
+class Neighbourhood {
+ public:
+  explicit Neighbourhood(double reach);  // m: the farthest a guard looks
+  // An estimate stamped before the one held is ignored, as is one that is not finite.
+  void heard(int id, const Mover& estimate, std::int64_t stamp_ns);
+  void forget(int id);
+  // Every drone but `self` last heard within reach of p, with its id, in id order, carried along its
+  // velocity to t_ns over at most max_carry_s.
+  void near(int self, const Eigen::Vector3d& p, std::int64_t t_ns, double max_carry_s,
+            std::vector<std::pair<int, Mover>>& out) const;
+
+ private:
+  struct Heard {
+    Mover m;
+    std::int64_t stamp_ns;
+    std::int64_t cell;
+  };
+  std::int64_t cell_of(const Eigen::Vector3d& p) const;
+  double reach_;
+  std::unordered_map<int, Heard> drones_;
+  std::unordered_map<std::int64_t, std::vector<int>> cells_;
+};
+
+// One drone's filter with what its process heard of the others and the drone's own latest scan.
+// The runner and dg-sim each keep one per vehicle and call it from the vehicle's control loop.
 class Guard {
  public:
-  explicit Guard(FilterParams params, double max_carry_s = 0.2);
+  Guard(FilterParams params, const Neighbourhood& heard, int self, double max_carry_s = 0.2);
 
-  // A neighbour out of reach of where the drone last was (range + 1 m) is forgotten instead.
-  void on_neighbour(int id, const Mover& estimate, std::int64_t stamp_ns);
-  void forget(int id);  // gone on command
   // Keeps the scan's points nearest `origin` (the drone moves little before the next one).
   void on_scan(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3f>& points);
 
@@ -91,16 +113,13 @@ class Guard {
   const FilterStats& stats() const { return stats_; }
 
  private:
-  struct Heard {
-    Mover m;
-    std::int64_t stamp_ns;
-  };
   FilterParams params_;
+  const Neighbourhood& heard_;
+  int self_;
   double max_carry_s_;
-  std::map<int, Heard> neighbours_;
-  std::optional<Mover> self_;  // at the last control step
   std::vector<Eigen::Vector3d> scan_;
-  std::vector<Mover> now_;  // scratch
+  std::vector<std::pair<int, Mover>> near_;  // scratch
+  std::vector<Mover> now_;                    // scratch
   FilterStats stats_;
 };
 
@@ -109,7 +128,7 @@ class Guard {
 // drones gone too. A guard stays where it is while its drone flies: its vehicle holds a pointer.
 class GuardSet {
  public:
-  explicit GuardSet(FilterParams params) : params_(params) {}
+  explicit GuardSet(FilterParams params);
 
   Guard& add(int id);   // id's guard, new if it had none
   void remove(int id);  // id is gone on command: its guard goes, every other forgets it
@@ -119,6 +138,9 @@ class GuardSet {
 
  private:
   FilterParams params_;
+  // Range + 1 m: what a neighbour may close in before it is heard again, and more. Held apart, where
+  // the guards find it when the set is moved.
+  std::unique_ptr<Neighbourhood> heard_;
   std::map<int, std::unique_ptr<Guard>> guards_;
   FilterStats gone_;
 };

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <random>
 #include <stdexcept>
 
 #include "safety/filter.hpp"
@@ -140,14 +142,49 @@ TEST(FilterStats, CountsTheCallsThatChangedTheCommand) {
 
 // The guard carries a neighbour heard 0.1 s ago along its velocity: where it is now, not where it was.
 TEST(Guard, CarriesANeighbourAlongItsVelocityToTheTimeAsked) {
-  dg::safety::Guard guard(params());
+  dg::safety::Neighbourhood heard(4.0);
+  dg::safety::Guard guard(params(), heard, 1);
   const Mover self{{0, 0, 2}, {0, 0, 0}};
   // Heard at 1.0 m, closing at 2 m/s: at 1.1 s it is at 0.8 m, already under D + braking room.
-  guard.on_neighbour(7, {{1.0, 0, 2}, {-2, 0, 0}}, 1'000'000'000);
+  heard.heard(7, {{1.0, 0, 2}, {-2, 0, 0}}, 1'000'000'000);
   const Vector3d a = guard(self, Vector3d::Zero(), 1'000'000'000);
   const Vector3d later = guard(self, Vector3d::Zero(), 1'100'000'000);
   EXPECT_LT(later.x(), a.x());  // pushed away harder
   EXPECT_EQ(guard.stats().calls, 2);
-  guard.forget(7);
+  heard.forget(7);
   EXPECT_EQ(guard(self, Vector3d::Zero(), 1'100'000'000), Vector3d::Zero());
+}
+
+// The cells find exactly the drones a scan of all of them would, in id order, as the swarm moves.
+TEST(Neighbourhood, FindsWhatAScanOfEveryDroneFindsAsTheDronesMove) {
+  constexpr double kReach = 4.0;
+  dg::safety::Neighbourhood heard(kReach);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> place(-20.0, 20.0);
+  std::map<int, Mover> truth;
+  std::vector<std::pair<int, Mover>> found;
+  for (int round = 0; round < 50; ++round) {
+    for (int k = 0; k < 100; ++k) {  // some heard anew, some moved, some forgotten
+      const int id = static_cast<int>(rng() % 300);
+      if (rng() % 10 == 0) {
+        heard.forget(id);
+        truth.erase(id);
+        continue;
+      }
+      const Mover m{{place(rng), place(rng), 0.1 * place(rng)}, {1.0, 0.0, 0.0}};
+      heard.heard(id, m, round);
+      truth[id] = m;
+    }
+    heard.heard(0, {{std::nan(""), 0, 0}, {0, 0, 0}}, round + 1);  // not finite: not heard
+    const Eigen::Vector3d p(place(rng), place(rng), 0.0);
+    heard.near(5, p, round, 0.0, found);
+    std::vector<std::pair<int, Mover>> expected;
+    for (const auto& [id, m] : truth)
+      if (id != 5 && (m.p - p).norm() <= kReach) expected.emplace_back(id, m);
+    ASSERT_EQ(found.size(), expected.size()) << "round " << round;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      EXPECT_EQ(found[i].first, expected[i].first);
+      EXPECT_EQ(found[i].second.p, expected[i].second.p);
+    }
+  }
 }
