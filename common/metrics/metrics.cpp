@@ -83,15 +83,23 @@ void MetricsRecorder::add_sample(double t, const std::map<int, Eigen::Vector3d>&
   min_agent_ = std::min(min_agent_, sample_agent_);
 }
 
+double diameter(const std::vector<Eigen::Vector3d>& points) {
+  double L = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) L = std::max(L, (points[i] - points[j]).norm());
+  return L;
+}
+
 FormationFit formation_error(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& d) {
+  return formation_error(p, d, diameter(d));
+}
+
+FormationFit formation_error(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& d, double L) {
   if (p.size() != d.size()) throw std::invalid_argument("formation_error: positions and offsets differ in size");
   if (p.empty()) throw std::invalid_argument("formation_error: no agents");
   const std::size_t n = p.size();
-  double L = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i)
     if (!p[i].allFinite() || !d[i].allFinite()) throw std::invalid_argument("formation_error: non-finite input");
-    for (std::size_t j = 0; j < i; ++j) L = std::max(L, (d[i] - d[j]).norm());
-  }
   if (n == 1) return {0.0, 1.0, p[0] - d[0]};
   if (!(L > 0.0)) throw std::invalid_argument("formation_error: coincident offsets (L = 0)");
 

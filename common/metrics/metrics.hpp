@@ -86,6 +86,11 @@ struct FormationFit {
 // agents, non-finite input, or n >= 2 coincident offsets (L = 0).
 FormationFit formation_error(const std::vector<Eigen::Vector3d>& positions,
                              const std::vector<Eigen::Vector3d>& offsets);
+// The same with L given: the caller that scores one set of offsets many times finds L once.
+FormationFit formation_error(const std::vector<Eigen::Vector3d>& positions, const std::vector<Eigen::Vector3d>& offsets,
+                             double L);
+// L: the largest distance between two of the points (0 for fewer than two).
+double diameter(const std::vector<Eigen::Vector3d>& points);
 
 // Flight time t_f (paper V-B): first sample with the centroid within kGoalTolerance of the goal and
 // e_dist < kFormedError. Reaching the goal (centroid only) is what mission success asks for.

@@ -74,7 +74,11 @@ double MissionMeter::sample(double t, const std::map<int, DroneState>& drones,
       centroid += it->second;
     }
   }
-  e_dist_ = p.empty() ? 0.0 : metrics::formation_error(p, offsets).error;
+  if (offsets != scored_offsets_) {
+    scored_offsets_ = offsets;
+    scored_diameter_ = metrics::diameter(offsets);
+  }
+  e_dist_ = p.empty() ? 0.0 : metrics::formation_error(p, offsets, scored_diameter_).error;
   // A swarm with a member not yet heard from is not formed, whatever the others do.
   const bool whole = all_heard && !p.empty();
   if (whole) {

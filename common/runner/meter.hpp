@@ -76,6 +76,9 @@ class MissionMeter {
   MeterSink* sink_;
   Eigen::Vector3d goal_;
   double e_dist_ = 0.0;
+  // The offsets e_dist was last scored against and their diameter L: the same while the assignment is.
+  std::vector<Eigen::Vector3d> scored_offsets_;
+  double scored_diameter_ = 0.0;
   bool at_goal_ = false;
   bool dvs_flew_ = false;             // a DVS was sampled: recoveries then wait for its scale
   bool awaiting_assignment_ = false;  // an event happened, its assignment has not come yet
