@@ -16,6 +16,8 @@ namespace dg::launch {
 
 namespace {
 
+constexpr double kOdometryHz = 50.0;  // per mission second, each drone (below)
+
 // "3" or "20-24": a host's ids as dg-agent takes them; its process is dg-agent-<range>.
 std::string id_range(const std::pair<int, int>& host) {
   return std::to_string(host.first) + (host.first == host.second ? "" : "-" + std::to_string(host.second));
@@ -177,15 +179,16 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
                                            "--a-max",    num(sc.agents.a_max),
                                            "--ground-z", num(sc.world.ground_z()),
                                            "--lead",     num(lead)};
-  // Odometry at 50 Hz: dg-record carries each drone along its velocity between samples (a
-  // millimetre over 20 ms at a_max), and at 100 Hz it was most of what the hosts sent over an
-  // emulated link.
+  // Odometry at 50 Hz of mission time: dg-record carries each drone along its velocity between
+  // samples (a millimetre over 20 ms at a_max), and at 100 Hz it was most of what the hosts sent
+  // over an emulated link. At 50 Hz of wall time, a slowed mission of 200 drones spent most of
+  // the 2 cores on odometry that every dg-sim's guards hear: half the CPU at 0.1 x real time.
   for (std::size_t h = 0; h < hosts.size(); ++h) {
     const std::string range = id_range(hosts[h]);
     const std::vector<std::string> drones = {hosts[h].first == hosts[h].second ? "--id" : "--ids", range};
     std::vector<std::string> sim_args = {file,
                                          "--odom-rate",
-                                         "50",
+                                         num(kOdometryHz * plan.time_scale),
                                          "--r-agent",
                                          num(sc.agents.radius),
                                          "--a-max",

@@ -110,7 +110,7 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
   EXPECT_EQ(plan.clouds_delivery, "/tmp/run/logs/dg-mapper.delivery.json");
   EXPECT_EQ(plan.plans_delivery, "/tmp/run/logs/dg-guidance.delivery.json");
   EXPECT_EQ(args_of(process(plan, "dg-sim-2")),
-            (Args{kDiamond, "--odom-rate", "50", "--r-agent", r, "--a-max", std::to_string(sc.agents.a_max),
+            (Args{kDiamond, "--odom-rate", std::to_string(50.0), "--r-agent", r, "--a-max", std::to_string(sc.agents.a_max),
                   "--disturbance", sim::to_string(sim::kDefaultLevel), "--id", "2"}));
   EXPECT_EQ(
       args_of(process(plan, "dg-agent-2")),
@@ -153,6 +153,10 @@ TEST(LaunchPlan, TheEnvironmentSaysProfileQosDomainAndTimeScale) {
   plan = launch::make_plan(sc, o);
   EXPECT_EQ(plan.time_scale, 0.25);
   EXPECT_EQ(plan.env.back(), "DG_TIME_SCALE=0.250000");
+  // Odometry at 50 Hz of mission time, whatever the time scale: a slowed mission costs no more per
+  // mission second.
+  const Args sim = args_of(process(plan, "dg-sim-2"));
+  EXPECT_EQ(sim[std::size_t(std::find(sim.begin(), sim.end(), "--odom-rate") - sim.begin()) + 1], std::to_string(12.5));
 }
 
 TEST(LaunchPlan, ManyDronesShareAtMostSixHostsOfConsecutiveIds) {
