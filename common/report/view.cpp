@@ -141,7 +141,7 @@ struct BenchKind {
   std::vector<const char*> numbers;
 };
 
-// The record layouts of services/bench (gap, paas) and of dg-latency (issue 9).
+// The record layouts of services/bench (gap, paas, scale) and of dg-latency (issue 9).
 const std::vector<BenchKind> kBenches = {
     {"gap",
      {"method", "formation", "width", "trials", "success_rate", "t_f_mean", "t_f_std", "min_clearance",
@@ -150,6 +150,11 @@ const std::vector<BenchKind> kBenches = {
     {"paas",
      {"shape", "n", "mean_ms", "max_ms", "min_spacing", "l_s", "inside", "energy", "energy_converged", "r"},
      {"n", "mean_ms", "max_ms"}},
+    {"scale",
+     {"agents", "world", "sim_s", "wall_per_sim_s", "replan_median_ms", "replan_p99_ms", "guidance_ms",
+      "paas_ms_per_event", "swarm_evaluations_per_replan", "max_rss_mb", "collisions"},
+     {"agents", "sim_s", "wall_per_sim_s", "replan_median_ms", "replan_p99_ms", "guidance_ms", "paas_ms_per_event",
+      "swarm_evaluations_per_replan", "max_rss_mb"}},
     {"latency",
      {"points", "samples", "avg_ms", "min_ms", "max_ms", "p50_ms", "p99_ms"},
      {"points", "samples", "avg_ms", "min_ms", "max_ms", "p50_ms", "p99_ms"}},
@@ -161,13 +166,13 @@ nlohmann::json bench_view(const std::string& path) {
   const auto rows = parse_json(read_file(path), path);
   if (!rows.is_array() || rows.empty() || !rows[0].is_object())
     throw InputError(path +
-                     ": expected a non-empty JSON list of records (dg-bench gap|paas --json, dg-latency --json)");
+                     ": expected a non-empty JSON list of records (dg-bench gap|paas|scale --json, dg-latency --json)");
   const BenchKind* kind = nullptr;
   for (const auto& k : kBenches)
     if (std::all_of(k.keys.begin(), k.keys.end(), [&](const char* key) { return rows[0].contains(key); })) kind = &k;
   if (!kind)
     throw InputError(path +
-                     ": not the JSON of dg-bench gap, dg-bench paas or dg-latency (its first record has none of "
+                     ": not the JSON of dg-bench gap, paas or scale, or of dg-latency (its first record has none of "
                      "their key sets)");
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::string where = path + ", record " + std::to_string(i + 1);

@@ -17,8 +17,8 @@ nlohmann::json run_view(const Run& run, const std::string& title);
 // {"kind": "live", title, world, thresholds}: dg-viz's page, which gets the rest from its WebSocket.
 nlohmann::json live_view(const World& world, const std::string& title);
 
-// {"kind": "bench", "bench": "gap" | "paas" | "latency", title, rows} from the JSON of dg-bench gap,
-// dg-bench paas or dg-latency, told apart by their keys. InputError naming the file otherwise.
+// {"kind": "bench", "bench": "gap" | "paas" | "scale" | "latency", title, rows} from the JSON of dg-bench gap,
+// dg-bench paas, dg-bench scale or dg-latency, told apart by their keys. InputError naming the file otherwise.
 nlohmann::json bench_view(const std::string& path);
 
 }  // namespace dg::report

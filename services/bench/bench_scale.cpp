@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -138,6 +139,55 @@ const nlohmann::json* record_of(const nlohmann::json& records, int n) {
 
 }  // namespace
 
+// The ms columns against the drones on log-log axes, in text: a cost that grows as n^k is a line of
+// slope k (a decade up per decade across), one that stays flat a row of its letter.
+void print_log_log(const nlohmann::json& rows) {
+  struct Series {
+    const char* key;
+    char mark;
+  };
+  const Series series[] = {{"replan_median_ms", 'r'}, {"replan_p99_ms", 'p'}, {"guidance_ms", 'g'}, {"paas_ms_per_event", 'a'}};
+  constexpr int kRowsPerDecade = 4, kColumnsPerDecade = 16;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+  for (const auto& r : rows) {
+    x_lo = std::min(x_lo, std::log10(r["agents"].get<double>()));
+    x_hi = std::max(x_hi, std::log10(r["agents"].get<double>()));
+    for (const Series& s : series)
+      if (const double v = r[s.key].get<double>(); v > 0.0) {
+        y_lo = std::min(y_lo, std::floor(std::log10(v)));
+        y_hi = std::max(y_hi, std::ceil(std::log10(v)));
+      }
+  }
+  if (!(x_hi > x_lo) || !(y_hi >= y_lo)) return;
+  const int height = static_cast<int>(y_hi - y_lo) * kRowsPerDecade + 1;
+  const int width = static_cast<int>(std::lround((x_hi - x_lo) * kColumnsPerDecade)) + 1;
+  std::vector<std::string> grid(height, std::string(width, ' '));
+  for (const auto& r : rows) {
+    const int column = static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
+    for (const Series& s : series)
+      if (const double v = r[s.key].get<double>(); v > 0.0) {
+        char& cell = grid[std::lround((y_hi - std::log10(v)) * kRowsPerDecade)][column];
+        cell = cell == ' ' ? s.mark : '*';
+      }
+  }
+  std::printf("\nms against drones, log-log: r replan median, p replan p99, g guidance cycle, a PAAS per event, * two at once\n");
+  for (int row = 0; row < height; ++row) {
+    if (row % kRowsPerDecade == 0)
+      std::printf("%9g |%s\n", std::pow(10.0, y_hi - row / kRowsPerDecade), grid[row].c_str());
+    else
+      std::printf("%9s |%s\n", "", grid[row].c_str());
+  }
+  std::string axis(width, '-'), labels(width + 8, ' ');
+  for (const auto& r : rows) {
+    const int column = static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
+    axis[column] = '+';
+    const std::string n = std::to_string(r["agents"].get<int>());
+    labels.replace(column, n.size(), n);
+  }
+  std::printf("%9s +%s\n%9s  %s drones\n", "", axis.c_str(), "", labels.c_str());
+}
+
 int bench_scale(int argc, char** argv) {
   CLI::App app{"dg-bench scale: cost against the number of drones, one generated mission per size"};
   std::vector<int> sizes = {10, 30, 100, 300, 1000};
@@ -209,5 +259,12 @@ int bench_scale(int argc, char** argv) {
     const double ratio = (*at1000)["replan_median_ms"].get<double>() / (*at100)["replan_median_ms"].get<double>();
     std::printf("replan median at 1000 / at 100: %.2f (target <= 1.5: %s)\n", ratio, verdict(ratio <= 1.5));
   }
+  if (at1000) {
+    const double share = 1.0 / (*at1000)["wall_per_sim_s"].get<double>();
+    const bool clean = (*at1000)["collisions"]["agent"] == 0 && (*at1000)["collisions"]["obstacle"] == 0;
+    std::printf("1000 drones: %.3f x real time, %s (target >= 0.1 x with no collision: %s)\n", share,
+                clean ? "no collision" : "COLLISIONS", verdict(share >= 0.1 && clean));
+  }
+  if (out.size() > 1) print_log_log(out);
   return std::max(code, write_json(json_path, out, "scale"));
 }

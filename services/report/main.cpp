@@ -27,14 +27,14 @@ void write_text(const std::string& path, const std::string& text) {
 int main(int argc, char** argv) {
   CLI::App app{
       "dg-report: writes RUN_DIR/report.html (plots, snapshots, 3-D replay; offline), and with --mcap "
-      "RUN_DIR/run.mcap for Foxglove; with --bench, FILE.html from dg-bench gap|paas or dg-latency JSON"};
+      "RUN_DIR/run.mcap for Foxglove; with --bench, FILE.html from dg-bench gap|paas|scale or dg-latency JSON"};
   dg::util::ProcessOptions process;
   dg::util::add_process_options(app, process);
   std::string input, out;
   bool mcap = false, bench = false;
   app.add_option("input", input, "run folder, or with --bench a benchmark JSON file")->required();
   app.add_flag("--mcap", mcap, "also write RUN_DIR/run.mcap (Foxglove scene, swarm map, DVS, safety, events)");
-  app.add_flag("--bench", bench, "INPUT is the JSON of dg-bench gap|paas --json or dg-latency --json");
+  app.add_flag("--bench", bench, "INPUT is the JSON of dg-bench gap|paas|scale --json or dg-latency --json");
   app.add_option("-o,--out", out, "the HTML file (default RUN_DIR/report.html, or FILE.html beside FILE.json)");
   app.callback([&] {
     if (mcap && bench) throw CLI::ValidationError("--mcap", "a benchmark has no MCAP: use --mcap with a run folder");

@@ -96,6 +96,7 @@ test("a run's report shows every plot with its data", async () => {
 for (const [file, plots] of [
   ["bench-gap.json", ["gap_success", "gap_t_f", "gap_clearance"]],
   ["bench-paas.json", ["paas_max_ms", "paas_mean_ms"]],
+  ["bench-scale.json", ["scale_ms_free", "scale_ms_forest", "scale_wall"]],
   ["latency.json", ["latency"]],
 ]) {
   test(`the page of ${file} shows its table and plots`, async () => {

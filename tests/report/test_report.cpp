@@ -218,12 +218,13 @@ TEST(RunFolder, NotAFolder) {
 }
 
 TEST(Bench, TellsTheBenchmarksApartByTheirKeys) {
-  for (const auto* name : {"bench-gap.json", "bench-paas.json", "latency.json"}) {
+  for (const auto* name : {"bench-gap.json", "bench-paas.json", "bench-scale.json", "latency.json"}) {
     const auto view = bench_view(std::string(DG_TEST_DATA) + "/" + name);
     EXPECT_EQ(view["kind"], "bench");
     EXPECT_FALSE(view["rows"].empty());
   }
   EXPECT_EQ(bench_view(std::string(DG_TEST_DATA) + "/latency.json")["bench"], "latency");
+  EXPECT_EQ(bench_view(std::string(DG_TEST_DATA) + "/bench-scale.json")["bench"], "scale");
   const auto dir = fresh_dir("bench");
   write(dir / "other.json", R"([{"name": "x"}])");
   EXPECT_THROW(bench_view((dir / "other.json").string()), InputError);

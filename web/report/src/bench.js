@@ -1,6 +1,7 @@
 // The page of a benchmark's JSON: dg-bench gap (success and flight time per gap width and method),
-// dg-bench paas (PAAS time per shape and agent count) or dg-latency (end-to-end latency per cloud
-// size). A table with every record, and plots of the numbers the benchmark is about.
+// dg-bench paas (PAAS time per shape and agent count), dg-bench scale (cost per swarm size) or
+// dg-latency (end-to-end latency per cloud size). A table with every record, and plots of the
+// numbers the benchmark is about.
 import { PALETTE } from "./colors.js";
 import { el, fmt, section, table } from "./dom.js";
 import { linePlot } from "./plots.js";
@@ -44,6 +45,28 @@ function paas(app, rows) {
     rows.map((r) => [r.shape, r.n, fmt(r.mean_ms, 2), fmt(r.max_ms, 2), fmt(r.min_spacing, 4), fmt(r.l_s), fmt(r.r, 2), r.inside ? "yes" : "NO", `${fmt(100 * (r.energy / r.energy_converged - 1), 3)} %`])));
 }
 
+const REAL_TIME_SHARE = 0.1;  // of real time the largest swarm must keep up with (issue 34)
+
+function scale(app, rows) {
+  const s = section(app, "Scale (dg-bench scale)", `${rows[0].sim_s} mission seconds per size, in the in-process runner.`);
+  const sorted = [...rows].sort((a, b) => a.agents - b.agents);
+  for (const world of [...new Set(sorted.map((r) => r.world))]) {
+    const of = sorted.filter((r) => r.world === world);
+    const keys = [["replan_median_ms", "agent replan median"], ["replan_p99_ms", "agent replan p99"],
+      ["guidance_ms", "guidance cycle median"], ["paas_ms_per_event", "PAAS per event"]];
+    linePlot(s, `scale_ms_${world}`, of.map((r) => r.agents),
+      keys.map(([k, label], i) => ({ label, color: PALETTE[i], values: of.map((r) => r[k]) })),
+      { xLabel: `drones (${world})`, yLabel: "ms", xLog: true, yLog: true });
+  }
+  plotBy(s, "scale_wall", sorted, "agents", "world", "wall_per_sim_s", { xLabel: "drones", yLabel: "wall s per mission s",
+    xLog: true, yLog: true, limits: [{ value: 1 / REAL_TIME_SHARE, label: `${REAL_TIME_SHARE} x real time` }] });
+  s.append(table(["drones", "world", "wall / mission s", "replan md ms", "replan p99 ms", "guidance ms", "PAAS / event ms",
+    "swarm evals / replan", "RSS MB", "collisions agent / obstacle"],
+    sorted.map((r) => [r.agents, r.world, fmt(r.wall_per_sim_s, 2), fmt(r.replan_median_ms, 2), fmt(r.replan_p99_ms, 2),
+      fmt(r.guidance_ms, 2), fmt(r.paas_ms_per_event, 2), fmt(r.swarm_evaluations_per_replan, 0), fmt(r.max_rss_mb, 0),
+      `${r.collisions.agent} / ${r.collisions.obstacle}`])));
+}
+
 function latency(app, rows) {
   const s = section(app, "Latency (dg-latency)", "End to end, per point cloud size.");
   const sorted = [...rows].sort((a, b) => a.points - b.points);
@@ -57,5 +80,5 @@ function latency(app, rows) {
 
 export function renderBench(app, data) {
   app.append(el("h1", {}, `Benchmark ${data.title}`));
-  ({ gap, paas, latency })[data.bench](app, data.rows);
+  ({ gap, paas, scale, latency })[data.bench](app, data.rows);
 }

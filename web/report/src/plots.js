@@ -56,7 +56,7 @@ function overlay(limits, marks) {
 }
 
 // series: [{label, values, color}] over the shared ascending x. Options: xLabel, yLabel, limits,
-// marks, xLog, yFrom0 (the y axis starts at 0 and always shows the limits).
+// marks, xLog, yLog, yFrom0 (the y axis starts at 0 and always shows the limits).
 export function linePlot(parent, name, x, series, opts = {}) {
   const div = holder(parent, name, finiteCount(series.map((s) => s.values)));
   const limits = opts.limits ?? [];
@@ -70,11 +70,16 @@ export function linePlot(parent, name, x, series, opts = {}) {
     const pad = (hi - lo) * 0.06;
     return [lo === 0 ? 0 : lo - pad, hi + pad];
   };
+  // Log y: a factor 1.5 beyond the data and the limits, which must show too.
+  const yLogRange = (u, min, max) => {
+    const values = [min, max, ...limits.map((l) => l.value)].filter((v) => v > 0);
+    return values.length ? [Math.min(...values) / 1.5, Math.max(...values) * 1.5] : [0.1, 10];
+  };
   const u = new uPlot(
     {
       width: Math.max(320, div.clientWidth || 900),
       height: HEIGHT,
-      scales: { x: { time: false, distr: opts.xLog ? 3 : 1 }, y: { range: yRange } },
+      scales: { x: { time: false, distr: opts.xLog ? 3 : 1 }, y: opts.yLog ? { distr: 3, range: yLogRange } : { range: yRange } },
       axes: [{ label: opts.xLabel ?? "t [s]" }, { label: opts.yLabel ?? "", size: 60 }],
       series: [
         { label: opts.xLabel ?? "t [s]" },
