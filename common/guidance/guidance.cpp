@@ -52,7 +52,8 @@ PlanCheck check_plan(const traj::Trajectory& dvs, const formation::Formation& fo
     if (!(sigma.r > 0.0) || !(sigma.alpha > 0.0)) continue;  // no slots to speak of
     const Eigen::Matrix3Xd slots = slot_positions(formation, sigma);
     if (env)
-      for (Eigen::Index i = 0; i < slots.cols(); ++i) c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
+      for (Eigen::Index i = 0; i < slots.cols(); ++i)
+        c.min_clearance = std::min(c.min_clearance, env->distance(slots.col(i)));
     c.min_spacing = std::min(c.min_spacing, util::closest_pair(slots));
     const GainRates rx = gain_rates(gain_x(sigma.r, sigma.alpha), vel.r, vel.alpha, acc.r, acc.alpha);
     const GainRates ry = gain_rates(gain_y(sigma.r, sigma.alpha), vel.r, vel.alpha, acc.r, acc.alpha);

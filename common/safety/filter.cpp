@@ -112,7 +112,8 @@ void FilterStats::add(const Filtered& f) {
 }
 
 Neighbourhood::Neighbourhood(double reach) : reach_(reach) {
-  if (!(reach > 0.0) || !std::isfinite(reach)) throw std::invalid_argument("Neighbourhood: reach must be finite and > 0");
+  if (!(reach > 0.0) || !std::isfinite(reach))
+    throw std::invalid_argument("Neighbourhood: reach must be finite and > 0");
 }
 
 std::int64_t Neighbourhood::cell_of(const Eigen::Vector3d& p) const {

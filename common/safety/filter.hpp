@@ -119,7 +119,7 @@ class Guard {
   double max_carry_s_;
   std::vector<Eigen::Vector3d> scan_;
   std::vector<std::pair<int, Mover>> near_;  // scratch
-  std::vector<Mover> now_;                    // scratch
+  std::vector<Mover> now_;                   // scratch
   FilterStats stats_;
 };
 

@@ -146,7 +146,8 @@ void print_log_log(const nlohmann::json& rows) {
     const char* key;
     char mark;
   };
-  const Series series[] = {{"replan_median_ms", 'r'}, {"replan_p99_ms", 'p'}, {"guidance_ms", 'g'}, {"paas_ms_per_event", 'a'}};
+  const Series series[] = {
+      {"replan_median_ms", 'r'}, {"replan_p99_ms", 'p'}, {"guidance_ms", 'g'}, {"paas_ms_per_event", 'a'}};
   constexpr int kRowsPerDecade = 4, kColumnsPerDecade = 16;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
@@ -164,14 +165,17 @@ void print_log_log(const nlohmann::json& rows) {
   const int width = static_cast<int>(std::lround((x_hi - x_lo) * kColumnsPerDecade)) + 1;
   std::vector<std::string> grid(height, std::string(width, ' '));
   for (const auto& r : rows) {
-    const int column = static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
+    const int column =
+        static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
     for (const Series& s : series)
       if (const double v = r[s.key].get<double>(); v > 0.0) {
         char& cell = grid[std::lround((y_hi - std::log10(v)) * kRowsPerDecade)][column];
         cell = cell == ' ' ? s.mark : '*';
       }
   }
-  std::printf("\nms against drones, log-log: r replan median, p replan p99, g guidance cycle, a PAAS per event, * two at once\n");
+  std::printf(
+      "\nms against drones, log-log: r replan median, p replan p99, g guidance cycle, a PAAS per event, * two at "
+      "once\n");
   for (int row = 0; row < height; ++row) {
     if (row % kRowsPerDecade == 0)
       std::printf("%9g |%s\n", std::pow(10.0, y_hi - row / kRowsPerDecade), grid[row].c_str());
@@ -180,7 +184,8 @@ void print_log_log(const nlohmann::json& rows) {
   }
   std::string axis(width, '-'), labels(width + 8, ' ');
   for (const auto& r : rows) {
-    const int column = static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
+    const int column =
+        static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
     axis[column] = '+';
     const std::string n = std::to_string(r["agents"].get<int>());
     labels.replace(column, n.size(), n);

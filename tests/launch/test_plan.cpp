@@ -110,8 +110,8 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
   EXPECT_EQ(plan.clouds_delivery, "/tmp/run/logs/dg-mapper.delivery.json");
   EXPECT_EQ(plan.plans_delivery, "/tmp/run/logs/dg-guidance.delivery.json");
   EXPECT_EQ(args_of(process(plan, "dg-sim-2")),
-            (Args{kDiamond, "--odom-rate", std::to_string(50.0), "--r-agent", r, "--a-max", std::to_string(sc.agents.a_max),
-                  "--disturbance", sim::to_string(sim::kDefaultLevel), "--id", "2"}));
+            (Args{kDiamond, "--odom-rate", std::to_string(50.0), "--r-agent", r, "--a-max",
+                  std::to_string(sc.agents.a_max), "--disturbance", sim::to_string(sim::kDefaultLevel), "--id", "2"}));
   EXPECT_EQ(
       args_of(process(plan, "dg-agent-2")),
       (Args{"--id", "2", "--r-agent", r_plan, "--v-max", std::to_string(sc.agents.v_max), "--a-max",

@@ -80,7 +80,8 @@ TEST(SecureWire, NoByteOfTheSampleIsInALoopbackCaptureOfASecuredMissionAndItIsIn
   ASSERT_EQ(dg_keys("governance " + keys.dir).code, 0);
   keys.enroll("--role operator");
   keys.enroll("--role recorder");
-  const std::filesystem::path dir = std::filesystem::path(keys.dir).parent_path() / ("dg-capture-" + std::to_string(getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::path(keys.dir).parent_path() / ("dg-capture-" + std::to_string(getpid()));
   for (const bool secured : {false, true}) {
     SCOPED_TRACE(secured ? "secured" : "plain");
     std::filesystem::remove_all(dir);
