@@ -1,8 +1,12 @@
 #include "keys/keys.hpp"
 
+#include <pwd.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -152,6 +156,53 @@ std::string list(const std::string& dir) {
     out += name + "\t" + state + "\tuntil " + end + "\n";
   }
   return out;
+}
+
+void install(const std::string& dir, const std::string& dest, const std::vector<std::string>& names,
+             const std::string& owner) {
+  const Keystore from{dir}, to{dest};
+  for (const std::string& f : {from.identity_ca(), from.permissions_ca(), from.governance()})
+    if (!fs::exists(f)) throw KeysError(f + ": missing (dg-keys init and governance make it)");
+  if (fs::exists(dest) && fs::equivalent(dir, dest)) throw KeysError(dest + ": is the keystore itself");
+  if (names.empty()) throw KeysError("install: name at least one participant");
+  for (const std::string& name : names) {
+    if (is_revoked(from, name)) throw KeysError(name + " is revoked (" + from.revoked() + ")");
+    for (const std::string& f : {from.certificate(name), from.private_key(name), from.permissions(name)})
+      if (!fs::exists(f)) throw KeysError(f + ": missing (dg-keys enroll makes it)");
+    if (expired(from.certificate(name))) throw KeysError(from.certificate(name) + ": expired");
+  }
+  std::optional<std::pair<uid_t, gid_t>> ids;
+  if (!owner.empty()) {
+    const passwd* user = getpwnam(owner.c_str());
+    if (!user) throw KeysError("--owner " + owner + ": no such user");
+    ids.emplace(user->pw_uid, user->pw_gid);
+  }
+  const auto own = [&](const std::string& path) {
+    if (ids && chown(path.c_str(), ids->first, ids->second) != 0)
+      throw KeysError("cannot give " + path + " to " + owner + " (root may)");
+  };
+  const auto directory = [&](const std::string& path) {
+    fs::create_directories(path);
+    fs::permissions(path, fs::perms::owner_all);
+    own(path);
+  };
+  const auto copy = [&](const std::string& source, const std::string& target) {
+    fs::copy_file(source, target, fs::copy_options::overwrite_existing);
+    fs::permissions(target, fs::perms::owner_read | fs::perms::owner_write);
+    own(target);
+  };
+  directory(dest);
+  directory(to.ca_dir());
+  copy(from.identity_ca(), to.identity_ca());
+  copy(from.permissions_ca(), to.permissions_ca());
+  if (fs::exists(from.identity_crl())) copy(from.identity_crl(), to.identity_crl());
+  copy(from.governance(), to.governance());
+  for (const std::string& name : names) {
+    directory(to.participant(name));
+    copy(from.certificate(name), to.certificate(name));
+    copy(from.private_key(name), to.private_key(name));
+    copy(from.permissions(name), to.permissions(name));
+  }
 }
 
 void revoke(const std::string& dir, const std::string& name) {

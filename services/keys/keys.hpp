@@ -4,6 +4,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "security/policy.hpp"
 
@@ -25,6 +26,13 @@ std::string enroll(const std::string& dir, const security::Policy& policy, const
 void governance(const std::string& dir);
 // One line a participant: name, certificate expiry, and whether it holds permissions.
 std::string list(const std::string& dir);
+// What one host needs to speak as each of `names`, copied from the keystore DIR into DEST in the
+// same layout: the two CA certificates, the CRL, the governance and each participant's files, never
+// a CA's private key. Directories 0700, files 0600, owned by `owner` when given (a user name; the
+// services' user on a drone or ground station). Refuses a name not enrolled, revoked or expired,
+// and a DEST that is the keystore itself; files of another name already in DEST stay.
+void install(const std::string& dir, const std::string& dest, const std::vector<std::string>& names,
+             const std::string& owner);
 // Deletes the participant's permissions, records it in DIR/revoked and adds its certificate to
 // the identity CRL, so that participants loading that CRL refuse it.
 void revoke(const std::string& dir, const std::string& name);

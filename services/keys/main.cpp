@@ -11,8 +11,6 @@
 #include "util/process.hpp"
 #include "util/yaml.hpp"
 
-namespace {}  // namespace
-
 int main(int argc, char** argv) {
   CLI::App app{"dg-keys: the CAs, certificates, permissions and governance of a DDS-Security keystore"};
   app.require_subcommand(1);
@@ -43,6 +41,14 @@ int main(int argc, char** argv) {
   auto* list = app.add_subcommand("list", "the participants, their state and certificate expiry");
   list->add_option("dir", dir, "keystore directory")->required();
 
+  std::string dest, owner;
+  std::vector<std::string> names;
+  auto* install = app.add_subcommand("install", "copy what a host needs to speak as NAME..., without the CA keys");
+  install->add_option("dir", dir, "keystore directory")->required();
+  install->add_option("dest", dest, "the host's keystore, e.g. /etc/deformguide/keys")->required();
+  install->add_option("names", names, "participants, e.g. drone-3 (or ground recorder)")->required();
+  install->add_option("--owner", owner, "user to own DEST and its files (the services' user: deformguide)");
+
   auto* revoke = app.add_subcommand("revoke", "remove a participant's permissions and revoke its certificate");
   revoke->add_option("dir", dir, "keystore directory")->required();
   revoke->add_option("name", name, "participant, e.g. drone-3")->required();
@@ -58,6 +64,7 @@ int main(int argc, char** argv) {
     }
     if (*governance) dg::keys::governance(dir);
     if (*list) std::fputs(dg::keys::list(dir).c_str(), stdout);
+    if (*install) dg::keys::install(dir, dest, names, owner);
     if (*revoke) dg::keys::revoke(dir, name);
     return 0;
   } catch (const std::runtime_error& e) {  // a missing or expired CA, a bad policy file, a file not written

@@ -46,6 +46,18 @@ dpkg-deb -e "$(deb common)" "$tmp/common.ctl"
 grep -qxF /etc/deformguide/deformguide.env "$tmp/common.ctl/conffiles" || fail "env file is not a conffile"
 grep -q systemd-sysusers "$tmp/common.ctl/postinst" || fail "common postinst does not create the user"
 
+# Secured, each unit speaks as its role's identity (docs/security.md), and the env file names the
+# host's keystore.
+units="$tmp/root-units"
+for p in agent ground; do dpkg-deb -x "$(deb $p)" "$units"; done
+for unit_identity in dg-agent@.service:drone-%i dg-mapper.service:ground dg-paas.service:ground \
+  dg-guidance.service:ground dg-record.service:recorder; do
+  grep -qxF "Environment=DG_IDENTITY=${unit_identity#*:}" "$units/usr/lib/systemd/system/${unit_identity%%:*}" ||
+    fail "${unit_identity%%:*} does not speak as ${unit_identity#*:}"
+done
+dpkg-deb --fsys-tarfile "$(deb common)" | tar -xOf - ./etc/deformguide/deformguide.env | grep -q '^DG_KEYSTORE=' ||
+  fail "the env file has no DG_KEYSTORE"
+
 # Every unpacked file where it will live, every dependency of the units present: systemd-analyze
 # prints nothing for units it finds sound (unknown keys are only warnings, so any output fails).
 root="$tmp/root"

@@ -1,6 +1,8 @@
 // dg-keys as a user runs it: the files it makes, their modes, and the refusals that exit 2.
 #include <gtest/gtest.h>
+#include <pwd.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -98,6 +100,53 @@ TEST(Keys, RevokeRemovesPermissionsAndListsTheCertificateInTheCrl) {
   const auto again = dg_keys("enroll " + ks.dir + " --role drone --id 2");
   EXPECT_EQ(again.code, 2);
   EXPECT_TRUE(contains(again.printed, "drone-2 is revoked")) << again.printed;
+}
+
+// A drone gets its own identity and the CAs' certificates, never a CA's key, readable by the
+// services' user alone, and flies secured from that copy.
+TEST(Keys, InstallCopiesOneHostsIdentityWithoutTheCaKeys) {
+  TempKeystore ks("install");
+  const security::Keystore from{ks.dir}, to{ks.dir + "-drone3"};
+  ks.enroll("--role drone --id 3");
+  ks.enroll("--role drone --id 4");
+  ks.enroll("--role ground");
+  ASSERT_EQ(dg_keys("governance " + ks.dir).code, 0);
+  ASSERT_EQ(dg_keys("revoke " + ks.dir + " drone-4").code, 0);
+  const bool root = geteuid() == 0;
+  const auto r = dg_keys("install " + ks.dir + " " + to.dir + " drone-3" + (root ? " --owner nobody" : ""));
+  ASSERT_EQ(r.code, 0) << r.printed;
+  for (const auto& f : {to.identity_ca(), to.permissions_ca(), to.identity_crl(), to.governance(),
+                        to.certificate("drone-3"), to.private_key("drone-3"), to.permissions("drone-3")}) {
+    ASSERT_TRUE(fs::exists(f)) << f;
+    EXPECT_EQ(mode_of(f), 0600u) << f;
+    if (root) {
+      struct stat st {};
+      stat(f.c_str(), &st);
+      EXPECT_EQ(st.st_uid, getpwnam("nobody")->pw_uid) << f;
+    }
+  }
+  for (const auto& d : {to.dir, to.ca_dir(), to.participant("drone-3")}) EXPECT_EQ(mode_of(d), 0700u) << d;
+  EXPECT_FALSE(fs::exists(to.identity_ca_key()));
+  EXPECT_FALSE(fs::exists(to.permissions_ca_key()));
+  EXPECT_FALSE(fs::exists(to.participant("ground")));
+  EXPECT_FALSE(fs::exists(to.participant("drone-4")));
+  // The copy is a keystore a participant starts secured from.
+  const auto echo = run_command_line("DG_DOMAIN=231 DG_KEYSTORE=" + to.dir + " DG_IDENTITY=drone-3 " + DG_BIN_DIR +
+                                     "/dg-ctl echo dg/swarm/event --timeout 0.5");
+  EXPECT_EQ(echo.code, 0) << echo.printed;
+  EXPECT_FALSE(contains(echo.printed, "DDS-Security off")) << echo.printed;
+  struct Case {
+    std::string args, says;
+  };
+  for (const Case& c : {Case{"install " + ks.dir + " " + to.dir + " drone-4", "drone-4 is revoked"},
+                        Case{"install " + ks.dir + " " + to.dir + " drone-9", "drone-9/cert.pem: missing"},
+                        Case{"install " + ks.dir + " " + ks.dir + " drone-3", "is the keystore itself"},
+                        Case{"install " + ks.dir + " " + to.dir + " drone-3 --owner no-such-user", "no such user"}}) {
+    const auto refused = dg_keys(c.args);
+    EXPECT_EQ(refused.code, 2) << c.args << "\n" << refused.printed;
+    EXPECT_TRUE(contains(refused.printed, c.says)) << c.args << "\n" << refused.printed;
+  }
+  fs::remove_all(to.dir);
 }
 
 }  // namespace
