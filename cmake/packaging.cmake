@@ -2,7 +2,7 @@
 # Four packages, by who runs what on a real deployment:
 #   deformguide-common  QoS profiles, /etc/deformguide/deformguide.env, the service user, dg-ctl: what
 #                       every host needs (and dg-ctl to check a host is on the swarm's DDS domain)
-#   deformguide-agent   dg-agent + dg-agent@.service, and dg-px4 (its PX4 bridge): every drone
+#   deformguide-agent   dg-agent + dg-agent@.service, and dg-px4 + dg-px4@.service (its PX4 bridge): every drone
 #   deformguide-ground  dg-mapper, dg-paas, dg-guidance, dg-record, dg-report, dg-viz, dg-ros2, their
 #                       units and the discovery server's: the ground station (or the one drone that hosts DG)
 #   deformguide-tools   emulation, measurement and benchmarks: dg-launch, dg-sim, dg-run, dg-bench,
@@ -22,7 +22,7 @@ install(FILES deploy/systemd/deformguide.sysusers DESTINATION lib/sysusers.d REN
 install(FILES docs/deploy.md docs/cli.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/deformguide-common COMPONENT common)
 
 install(TARGETS dg-agent dg-px4 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT agent)
-install(FILES deploy/systemd/dg-agent@.service DESTINATION ${dg_units} COMPONENT agent)
+install(FILES deploy/systemd/dg-agent@.service deploy/systemd/dg-px4@.service DESTINATION ${dg_units} COMPONENT agent)
 
 install(TARGETS dg-mapper dg-paas dg-guidance dg-record dg-report dg-viz dg-ros2
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ground)

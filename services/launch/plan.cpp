@@ -17,6 +17,9 @@ namespace dg::launch {
 namespace {
 
 constexpr double kOdometryHz = 50.0;  // per mission second, each drone (below)
+// dg-px4's priority, as deploy/systemd/dg-px4@.service's Nice=: at 0, beside 30 drones' processes
+// on 2 cores, heart20's setpoint intervals reached a p99 of 26.7 ms; at -10, 24.4 at worst.
+constexpr int kBridgeNice = -10;
 
 // "3" or "20-24": a host's ids as dg-agent takes them; its process is dg-agent-<range>.
 std::string id_range(const std::pair<int, int>& host) {
@@ -201,6 +204,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     if (o.px4) sim_args.push_back("--px4");
     ProcessSpec sim = flying("dg-sim-" + range, "dg-sim", sim_args);
     ProcessSpec bridge = flying("dg-px4-" + range, "dg-px4", drones);
+    bridge.nice = kBridgeNice;
     ProcessSpec agent = flying("dg-agent-" + range, "dg-agent", agent_args);
     std::vector<ProcessSpec*> host = {&sim, &agent};
     if (o.px4) host.insert(host.begin() + 1, &bridge);

@@ -82,6 +82,9 @@ struct ProcessSpec {
   bool ends_mission = false;  // its clean exit is the time limit (dg-ctl start)
   // --secure: its role in the policy and its identity (drone-3-7, ground, ...), as dg-keys names it.
   std::string role, identity;
+  // Its nice value: dg-px4's setpoints must keep their 50 Hz on a machine the whole swarm shares,
+  // as the PX4 bridge's unit (dg-px4@.service, Nice=) gives it on a drone.
+  int nice = 0;
 };
 
 struct Plan {

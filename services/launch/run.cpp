@@ -107,7 +107,7 @@ int fly(const Plan& plan) {
       const auto in_host = netns->exec_in(spec.host);
       argv.insert(argv.begin(), in_host.begin(), in_host.end());
     }
-    const Process& started = sup.start(spec.name, argv, spec.env);
+    const Process& started = sup.start(spec.name, argv, spec.env, spec.nice);
     specs.push_back(spec);
     return started;
   };

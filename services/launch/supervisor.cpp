@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <spdlog/spdlog.h>
+
 namespace dg::launch {
 
 std::string ExitStatus::describe() const {
@@ -29,7 +31,7 @@ Supervisor::~Supervisor() {
 }
 
 const Process& Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
-                                 const std::vector<std::string>& env) {
+                                 const std::vector<std::string>& env, int nice) {
   const std::string log = log_dir_ + "/" + name + ".log";
   const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error(log + ": " + std::strerror(errno));
@@ -64,6 +66,8 @@ const Process& Supervisor::start(const std::string& name, const std::vector<std:
   close(fd);
   if (pid < 0) throw std::runtime_error(name + ": fork: " + std::strerror(fork_errno));
   setpgid(pid, pid);  // also here, so that a signal to the group right after start reaches it
+  if (nice != 0 && setpriority(PRIO_PROCESS, static_cast<id_t>(pid), nice) != 0)
+    spdlog::warn("{}: cannot set its nice value to {} ({}): it runs at 0", name, nice, std::strerror(errno));
   processes_.push_back({name, pid, log, env, std::nullopt, 0.0, 0.0});
   return processes_.back();
 }

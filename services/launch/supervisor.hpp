@@ -41,11 +41,12 @@ class Supervisor {
   Supervisor(const Supervisor&) = delete;
   Supervisor& operator=(const Supervisor&) = delete;
 
-  // argv[0] is the executable's path; `env` is added to the common environment. Throws
+  // argv[0] is the executable's path; `env` is added to the common environment; `nice` its nice
+  // value (one below 0 needs root: without, a warning, and it runs at 0). Throws
   // std::runtime_error when the log cannot be opened or the process cannot be created (a failing
   // exec shows up as exit 127).
   const Process& start(const std::string& name, const std::vector<std::string>& argv,
-                       const std::vector<std::string>& env = {});
+                       const std::vector<std::string>& env = {}, int nice = 0);
 
   // Reaps, without blocking, every child that ended since the last call; returns their indices
   // into processes().

@@ -21,7 +21,7 @@ has() {  # has PACKAGE PATH...: each path is in the package
 has common /usr/bin/dg-ctl /usr/share/deformguide/qos/local.xml /usr/share/deformguide/qos/lan.xml \
   /usr/share/deformguide/qos/5g.xml /etc/deformguide/deformguide.env /usr/lib/sysusers.d/deformguide.conf \
   /usr/share/doc/deformguide-common/deploy.md
-has agent /usr/bin/dg-agent /usr/lib/systemd/system/dg-agent@.service
+has agent /usr/bin/dg-agent /usr/bin/dg-px4 /usr/lib/systemd/system/dg-agent@.service /usr/lib/systemd/system/dg-px4@.service
 has ground /usr/bin/dg-mapper /usr/bin/dg-paas /usr/bin/dg-guidance /usr/bin/dg-record /usr/bin/dg-report /usr/bin/dg-ros2 \
   /usr/share/deformguide/report.js /usr/share/deformguide/foxglove/SceneUpdate.json \
   /usr/lib/systemd/system/dg-mapper.service /usr/lib/systemd/system/dg-paas.service \
@@ -69,7 +69,7 @@ if command -v systemd-analyze >/dev/null; then
   cp /lib/systemd/system/*.target "$root/usr/lib/systemd/system/"
   cp "$(command -v fast-discovery-server)" "$root/usr/bin/"  # from fastdds-tools, not ours
   cp /bin/sh "$root/bin/sh"                                  # dg-record's ExecStart
-  out="$(cd "$root/usr/lib/systemd/system" && systemd-analyze verify --root="$root" dg-agent@3.service \
+  out="$(cd "$root/usr/lib/systemd/system" && systemd-analyze verify --root="$root" dg-agent@3.service dg-px4@3.service \
     dg-mapper.service dg-paas.service dg-guidance.service dg-record.service dg-discovery.service 2>&1)" ||
     fail "systemd-analyze: $out"
   [ -z "$out" ] || fail "systemd-analyze: $out"

@@ -262,6 +262,8 @@ TEST(LaunchPlan, ThroughPx4EachHostsBridgeStandsBetweenItsSimAndItsAgent) {
   EXPECT_EQ(bridge.argv[4], "/tmp/run/params.yaml");
   EXPECT_EQ(bridge.drones, (std::vector<int>{2, 3}));
   EXPECT_TRUE(bridge.faultable);
+  EXPECT_EQ(bridge.nice, -10) << "the setpoints' 50 Hz before the others";
+  EXPECT_EQ(process(plan, "dg-agent-2-3").nice, 0);
   for (const char* name : {"dg-sim-0-1", "dg-sim-2-3"}) {
     const Args sim = args_of(process(plan, name));
     EXPECT_EQ(std::count(sim.begin(), sim.end(), std::string("--px4")), 1) << name;
