@@ -116,20 +116,24 @@ Neighbourhood::Neighbourhood(double reach) : reach_(reach) {
     throw std::invalid_argument("Neighbourhood: reach must be finite and > 0");
 }
 
-std::int64_t Neighbourhood::cell_of(const Eigen::Vector3d& p) const {
-  // 21 bits a coordinate: 2^20 cells of a metre or more each way hold any mission.
-  constexpr std::int64_t half = std::int64_t(1) << 20;
+Eigen::Vector3i Neighbourhood::cell_of(const Eigen::Vector3d& p) const {
+  // 2^20 cells of a metre or more each way from the origin hold any mission.
+  constexpr double half = double(1 << 20);
+  Eigen::Vector3i c;
+  for (int k = 0; k < 3; ++k) c[k] = static_cast<int>(std::clamp(std::floor(p[k] / reach_), -half, half - 1.0));
+  return c;
+}
+
+std::int64_t Neighbourhood::key(const Eigen::Vector3i& c) {
+  constexpr std::int64_t half = std::int64_t(1) << 20, mask = (std::int64_t(1) << 21) - 1;
   std::int64_t key = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double c = std::clamp(std::floor(p[k] / reach_), double(-half), double(half - 1));
-    key = (key << 21) | (static_cast<std::int64_t>(c) + half);
-  }
+  for (int k = 0; k < 3; ++k) key = (key << 21) | ((std::int64_t(c[k]) + half) & mask);
   return key;
 }
 
 void Neighbourhood::heard(int id, const Mover& estimate, std::int64_t stamp_ns) {
   if (!estimate.p.allFinite() || !estimate.v.allFinite()) return;
-  const std::int64_t cell = cell_of(estimate.p);
+  const std::int64_t cell = key(cell_of(estimate.p));
   const auto [it, fresh] = drones_.try_emplace(id, Heard{estimate, stamp_ns, cell});
   if (!fresh) {
     if (stamp_ns < it->second.stamp_ns) return;
@@ -156,10 +160,11 @@ void Neighbourhood::near(int self, const Eigen::Vector3d& p, std::int64_t t_ns, 
                          std::vector<std::pair<int, Mover>>& out) const {
   out.clear();
   if (!p.allFinite()) return;
+  const Eigen::Vector3i centre = cell_of(p);
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
-        const auto cell = cells_.find(cell_of(p + reach_ * Eigen::Vector3d(dx, dy, dz)));
+        const auto cell = cells_.find(key(centre + Eigen::Vector3i(dx, dy, dz)));
         if (cell == cells_.end()) continue;
         for (const int id : cell->second) {
           const Heard& h = drones_.at(id);

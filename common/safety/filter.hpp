@@ -93,7 +93,8 @@ class Neighbourhood {
     std::int64_t stamp_ns;
     std::int64_t cell;
   };
-  std::int64_t cell_of(const Eigen::Vector3d& p) const;
+  Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const;
+  static std::int64_t key(const Eigen::Vector3i& cell);  // 21 bits a coordinate
   double reach_;
   std::unordered_map<int, Heard> drones_;
   std::unordered_map<std::int64_t, std::vector<int>> cells_;

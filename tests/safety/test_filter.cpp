@@ -171,12 +171,14 @@ TEST(Neighbourhood, FindsWhatAScanOfEveryDroneFindsAsTheDronesMove) {
         truth.erase(id);
         continue;
       }
-      const Mover m{{place(rng), place(rng), 0.1 * place(rng)}, {1.0, 0.0, 0.0}};
+      Mover m{{place(rng), place(rng), 0.1 * place(rng)}, {1.0, 0.0, 0.0}};
+      if (k % 4 == 0) m.p.x() = kReach * std::round(m.p.x() / kReach);  // on a cell's face
       heard.heard(id, m, round);
       truth[id] = m;
     }
     heard.heard(0, {{std::nan(""), 0, 0}, {0, 0, 0}}, round + 1);  // not finite: not heard
-    const Eigen::Vector3d p(place(rng), place(rng), 0.0);
+    Eigen::Vector3d p(place(rng), place(rng), 0.0);
+    if (round % 2 == 0) p.y() = kReach * std::round(p.y() / kReach) - 1e-12;  // just short of a face
     heard.near(5, p, round, 0.0, found);
     std::vector<std::pair<int, Mover>> expected;
     for (const auto& [id, m] : truth)
