@@ -26,6 +26,15 @@ inline double above_ground(double d, const Eigen::Vector3d& p, double ground_z, 
   return height;
 }
 
+// The same with a ceiling at ceiling_z, which no scan shows: the top of the mission box, a
+// geofence's altitude limit (d/dp = -z where it is nearer).
+inline double below_ceiling(double d, const Eigen::Vector3d& p, double ceiling_z, Eigen::Vector3d* gradient) {
+  const double room = ceiling_z - p.z();
+  if (room >= d) return d;
+  if (gradient) *gradient = -Eigen::Vector3d::UnitZ();
+  return room;
+}
+
 struct GridGeometry {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // min corner, m
   double resolution = 0.1;                           // cell edge, m

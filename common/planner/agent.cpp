@@ -51,7 +51,8 @@ PlanInput Agent::common_input(std::int64_t t0_ns, const State& odom, const Swarm
 double Agent::obstacle_distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
   // The field's zero level runs through occupied cell centres: the surface may be half a cell nearer.
   const double d = map_.distance(p, gradient) - 0.5 * std::sqrt(3.0) * params_.map.resolution;
-  return params_.ground_z ? map::above_ground(d, p, *params_.ground_z, gradient) : d;
+  const double floored = params_.ground_z ? map::above_ground(d, p, *params_.ground_z, gradient) : d;
+  return params_.ceiling_z ? map::below_ceiling(floored, p, *params_.ceiling_z, gradient) : floored;
 }
 
 PlanResult Agent::plan(std::int64_t t0_ns, const State& odom, const formation::Assignment* assignment,

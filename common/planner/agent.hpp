@@ -30,6 +30,9 @@ struct AgentParams {
   // under every window, and ground rays were most of each scan: in open space that was most of the
   // map, EDT and swarm-map work (docs/benchmarks.md). Unset: the ground is mapped.
   std::optional<double> ground_z;
+  // Height of the mission box's top, m: plans keep below it as below any obstacle (a drone's
+  // geofence). Under gusts, drones with no ceiling climbed out of the box. Unset: no ceiling.
+  std::optional<double> ceiling_z;
 };
 
 // Whether `mine` comes closer than 2 r_a (downwash metric) to `other`, another drone's newer plan,

@@ -152,6 +152,7 @@ class Mission {
     agent.planner.v_max = sc_.agents.v_max;
     agent.planner.a_max = sc_.agents.a_max;
     agent.ground_z = sc_.world.ground_z();
+    agent.ceiling_z = sc_.world.bounds().max().z();
     return agent;
   }
   static double wall_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }

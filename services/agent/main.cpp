@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   dg::util::add_drone_options(app, options.ids, "plans for");
   // The mission's vehicle: the only planner values not in the parameter file.
   double r_a = 0.2, v_max = 2.0, a_max = 7.0;
-  std::optional<double> ground_z, lead_s;
+  std::optional<double> ground_z, ceiling_z, lead_s;
   app.add_option("--r-agent", r_a, "drone radius r_a, m")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--v-max", v_max, "speed limit, m/s")
       ->capture_default_str()
@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   app.add_option("--ground-z", ground_z,
                  "height of a known flat ground, m: its returns stay out of the local map and plans keep above it "
                  "(default: the ground is mapped like any obstacle)");
+  app.add_option("--ceiling-z", ceiling_z, "height plans keep below, m: the mission box's top (default: none)");
   app.add_option(
          "--lead", lead_s,
          "s (mission time) a plan starts ahead of now, instead of the parameter file's agent.lead_s: its "
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     options.agent.planner.v_max = v_max;
     options.agent.planner.a_max = a_max;
     options.agent.ground_z = ground_z;
+    options.agent.ceiling_z = ceiling_z;
     options.host = p.host;
     if (lead_s) options.host.lead_s = *lead_s;
     return dg::agent_node::run(options);

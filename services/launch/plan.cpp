@@ -177,11 +177,12 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   // a round trip), in wall time, so times k in mission time.
   const double lead =
       plan.params.host.lead_s + plan.time_scale * 1e-3 * (3 * (link->delay_ms + link->jitter_ms) + (linked ? 100 : 0));
-  const std::vector<std::string> limits = {"--r-agent",  r_plan,
-                                           "--v-max",    num(sc.agents.v_max),
-                                           "--a-max",    num(sc.agents.a_max),
-                                           "--ground-z", num(sc.world.ground_z()),
-                                           "--lead",     num(lead)};
+  const std::vector<std::string> limits = {"--r-agent",   r_plan,
+                                           "--v-max",     num(sc.agents.v_max),
+                                           "--a-max",     num(sc.agents.a_max),
+                                           "--ground-z",  num(sc.world.ground_z()),
+                                           "--ceiling-z", num(sc.world.bounds().max().z()),
+                                           "--lead",      num(lead)};
   // Odometry at 50 Hz of mission time: dg-record carries each drone along its velocity between
   // samples (a millimetre over 20 ms at a_max), and at 100 Hz it was most of what the hosts sent
   // over an emulated link. At 50 Hz of wall time, a slowed mission of 200 drones spent most of

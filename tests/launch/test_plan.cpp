@@ -112,10 +112,10 @@ TEST(LaunchPlan, CommandLinesCarryTheScenarioTheRunFolderAndTheDronesLimits) {
   EXPECT_EQ(args_of(process(plan, "dg-sim-2")),
             (Args{kDiamond, "--odom-rate", std::to_string(50.0), "--r-agent", r, "--a-max",
                   std::to_string(sc.agents.a_max), "--disturbance", sim::to_string(sim::kDefaultLevel), "--id", "2"}));
-  EXPECT_EQ(
-      args_of(process(plan, "dg-agent-2")),
-      (Args{"--id", "2", "--r-agent", r_plan, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
-            std::to_string(sc.agents.a_max), "--ground-z", std::to_string(sc.world.ground_z()), "--lead", "0.050000"}));
+  EXPECT_EQ(args_of(process(plan, "dg-agent-2")),
+            (Args{"--id", "2", "--r-agent", r_plan, "--v-max", std::to_string(sc.agents.v_max), "--a-max",
+                  std::to_string(sc.agents.a_max), "--ground-z", std::to_string(sc.world.ground_z()), "--ceiling-z",
+                  std::to_string(sc.world.bounds().max().z()), "--lead", "0.050000"}));
   EXPECT_EQ(args_of(process(plan, "dg-ctl")), (Args{"--wait", "30", "start", kDiamond}));
   EXPECT_EQ(process(plan, "dg-agent-2").drones, std::vector<int>{2});
   EXPECT_EQ(process(plan, "dg-sim-2").drones, std::vector<int>{2});

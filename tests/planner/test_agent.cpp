@@ -57,6 +57,21 @@ TEST(Agent, AKnownGroundIsAPlaneUnderItsPlansNotCellsOfItsMap) {
   EXPECT_LT(g.x(), -0.5);
 }
 
+// The mission box's top is a plane above the plans, as the ground is one below them.
+TEST(Agent, ACeilingIsAPlaneAboveItsPlans) {
+  AgentParams params = dg::planner::test::agent_params();
+  params.ground_z = 0.0;
+  params.ceiling_z = 3.0;
+  const Agent agent = scanned(params);
+  Vector3d g;
+  EXPECT_NEAR(agent.obstacle_distance({-2.0, 1.0, 2.7}, &g), 0.3, 1e-12);
+  EXPECT_TRUE(g.isApprox(-Vector3d::UnitZ()));
+  EXPECT_LT(agent.obstacle_distance({-2.0, 1.0, 3.1}), 0.0);
+  EXPECT_NEAR(agent.obstacle_distance({-2.0, 1.0, 0.4}), 0.4, 1e-12) << "the ground still below";
+  params.ceiling_z.reset();
+  EXPECT_GT(scanned(params).obstacle_distance({-2.0, 1.0, 2.7}), 0.3) << "no ceiling without one";
+}
+
 TEST(Agent, WithoutAKnownGroundTheGroundIsMapped) {
   const Agent agent = scanned(dg::planner::test::agent_params());
   EXPECT_GT(occupied_near_ground(agent), 1000);
