@@ -164,9 +164,11 @@ void print_log_log(const nlohmann::json& rows) {
   const int height = static_cast<int>(y_hi - y_lo) * kRowsPerDecade + 1;
   const int width = static_cast<int>(std::lround((x_hi - x_lo) * kColumnsPerDecade)) + 1;
   std::vector<std::string> grid(height, std::string(width, ' '));
+  const auto column_of = [&](const nlohmann::json& r) {
+    return static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
+  };
   for (const auto& r : rows) {
-    const int column =
-        static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
+    const int column = column_of(r);
     for (const Series& s : series)
       if (const double v = r[s.key].get<double>(); v > 0.0) {
         char& cell = grid[std::lround((y_hi - std::log10(v)) * kRowsPerDecade)][column];
@@ -184,8 +186,7 @@ void print_log_log(const nlohmann::json& rows) {
   }
   std::string axis(width, '-'), labels(width + 8, ' ');
   for (const auto& r : rows) {
-    const int column =
-        static_cast<int>(std::lround((std::log10(r["agents"].get<double>()) - x_lo) * kColumnsPerDecade));
+    const int column = column_of(r);
     axis[column] = '+';
     const std::string n = std::to_string(r["agents"].get<int>());
     labels.replace(column, n.size(), n);

@@ -15,6 +15,7 @@
 #include <atomic>
 #include <stdexcept>
 
+#include "dds/wire_topic.hpp"
 #include "px4/frames.hpp"
 #include "px4/validate.hpp"
 #include "px4_msgs/msg/OffboardControlModePubSubTypes.h"
@@ -95,15 +96,8 @@ struct Link::Impl {
       qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
     };
     const ros2::WireName name = px4::wire_name(ns, s);
-    fdds::TypeSupport type(new PubSub());
-    // A wrong type name would match nothing of PX4's: the generated one must be the wire's.
-    if (type.get_type_name() != name.type)
-      throw std::logic_error("generated type " + type.get_type_name() + " is not PX4's " + name.type);
-    if (participant->find_type(name.type).empty() && type.register_type(participant) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("cannot register type " + name.type);
     Endpoint& e = at(s);
-    e.topic = participant->create_topic(name.topic, name.type, fdds::TOPIC_QOS_DEFAULT);
-    if (!e.topic) throw std::runtime_error("cannot create topic " + name.topic);
+    e.topic = dds::wire_topic(*participant, fdds::TypeSupport(new PubSub()), name.topic, name.type, "PX4's");
     if (writes) {
       fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
       common(qos);

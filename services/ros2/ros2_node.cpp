@@ -19,6 +19,7 @@
 #include "OccupancyMap.h"
 #include "Odometry.h"
 #include "dds/node.hpp"
+#include "dds/wire_topic.hpp"
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
@@ -47,14 +48,7 @@ class Mirror {
          const std::string& ros_type)
       : participant_(participant), publisher_(publisher) {
     const ros2::WireName name = ros2::wire_name(ros_topic, ros_type);
-    fdds::TypeSupport type(new PubSub());
-    // A wrong type name would match no ROS 2 reader: the generated one must be ROS 2's.
-    if (type.get_type_name() != name.type)
-      throw std::logic_error("generated type " + type.get_type_name() + " is not ROS 2's " + name.type);
-    if (participant->find_type(name.type).empty() && type.register_type(participant) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("cannot register type " + name.type);
-    topic_ = participant->create_topic(name.topic, name.type, fdds::TOPIC_QOS_DEFAULT);
-    if (!topic_) throw std::runtime_error("cannot create topic " + name.topic);
+    topic_ = dds::wire_topic(*participant, fdds::TypeSupport(new PubSub()), name.topic, name.type, "ROS 2's");
     fdds::DataWriterQos qos = publisher->get_default_datawriter_qos();
     qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
