@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <vector>
 
 #include "traj/banded.hpp"
 #include "traj/trajectory.hpp"
@@ -23,10 +24,16 @@
 namespace dg::traj {
 
 // Dim: the dimension D at compile time (3 for an agent, 5 for the DVS: centroid xyz, r, alpha), or
-// Eigen::Dynamic for any D at run time (Minco, the reference the tests and dg-bench minco compare
-// with). A fixed D makes every block of the solve and of the gradients fixed-size, so that the row
-// operations unroll instead of looping over D; the arithmetic is the same. Instantiated for 3, 5 and
-// Eigen::Dynamic (minco.cpp).
+// Eigen::Dynamic for any D at run time (Minco). The two solve the same problem two ways, and the tests
+// and dg-bench minco hold one against the other:
+// - Minco, the reference, solves the full banded system M(T) c = b(q) above.
+// - A fixed D writes each piece in Hermite form, from the states (p, v, a) at its two ends. Position
+//   and continuity up to acceleration then hold by construction, and optimality (jerk and snap
+//   continuous at every interior waypoint) is a block-tridiagonal system in the interior waypoints'
+//   (v, a) alone: M - 1 blocks of 2 x 2, one matrix for all D columns, symmetric positive definite
+//   (half the Hessian of the jerk energy in those states), solved by block elimination. That is
+//   about a sixth of the banded system's rows, and its adjoint is the same solve.
+// Instantiated for 3, 5 and Eigen::Dynamic (minco.cpp).
 template <int Dim>
 class MincoN {
  public:
@@ -64,15 +71,32 @@ class MincoN {
   void propagate_grad(const Coeffs& gc, const Eigen::VectorXd& gT, Waypoints& gq, Eigen::VectorXd& gT_total);
 
  private:
+  static constexpr bool kReduced = Dim != Eigen::Dynamic;
+  using States = Eigen::Matrix<double, Dim, Eigen::Dynamic>;  // D x (M+1), column j: waypoint j
+
   void require_solved() const;
+  void solve_banded(const Eigen::Ref<const Eigen::MatrixXd>& q);
+  void solve_reduced(const Eigen::Ref<const Eigen::MatrixXd>& q);
+  void propagate_banded(const Coeffs& gc, Waypoints& gq, Eigen::VectorXd& gT_total);
+  void propagate_reduced(const Coeffs& gc, Waypoints& gq, Eigen::VectorXd& gT_total);
+  // (x_j, y_j) <- H^-1 (x_j, y_j) over the interior waypoints j = 1..M-1: x the velocity rows of
+  // each 2 x D block, y the acceleration rows. Requires solve_reduced().
+  void solve_blocks(States& x, States& y) const;
 
   int pieces_ = 0;
   Eigen::Matrix<double, Dim, 3> head_, tail_;
   Eigen::VectorXd T_;
-  BandedSystem<6, 6> system_;  // M(T), factorized
   Coeffs coeffs_;
-  Coeffs adjoint_;  // M(T)^-T gc
   bool solved_ = false;
+  // The reference: M(T), factorized, and M(T)^-T gc.
+  BandedSystem<6, 6> system_;
+  Coeffs adjoint_;
+  // A fixed D: the states at every waypoint, and H factorized. upper_[i] couples waypoint i to i+1
+  // (through piece i; H's lower blocks are its transposes), lower_[j] = upper_[j-1]' S_{j-1}^-1 is
+  // the elimination factor, and inv_pivot_[j] = S_j^-1 the inverse of the eliminated diagonal block.
+  States p_, v_, a_;
+  States lambda_v_, lambda_a_;  // the adjoint: H^-1 dK/d(v, a)
+  std::vector<Eigen::Matrix2d> upper_, lower_, inv_pivot_;
 };
 
 using Minco = MincoN<Eigen::Dynamic>;

@@ -66,44 +66,77 @@ Eigen::MatrixXd dense_kkt_coeffs(const Problem& p) {
   return K.fullPivLu().solve(rhs).topRows(n);
 }
 
-Minco solved(const Problem& p) {
-  Minco minco(p.head, p.tail, static_cast<int>(p.T.size()));
+template <int Dim = Eigen::Dynamic>
+MincoN<Dim> solved(const Problem& p) {
+  MincoN<Dim> minco(p.head, p.tail, static_cast<int>(p.T.size()));
   minco.set_parameters(p.q, p.T);
   return minco;
 }
 
-TEST(Minco, MatchesDenseKktSolve) {
-  std::mt19937 rng(1);
-  for (int D : {1, 3, 5})
+// The solver of D = Dim (Dim = Eigen::Dynamic: the banded reference for each D in {1, 3, 5}) against
+// the dense KKT solve. (Durations of 0.5-2 s: with pieces of 0.05 and 20 s the dense LU of the KKT
+// system is the one that is wrong, while both MINCO solvers still meet every condition.)
+template <int Dim>
+void expect_matches_dense_kkt(std::mt19937& rng) {
+  for (int D : {1, 3, 5}) {
+    if (Dim != Eigen::Dynamic && D != Dim) continue;
     for (int M : {1, 2, 5, 12}) {
       const Problem p = random_problem(D, M, rng);
       const Eigen::MatrixXd expected = dense_kkt_coeffs(p);
-      const Eigen::MatrixXd got = solved(p).coeffs();
+      const Eigen::MatrixXd got = solved<Dim>(p).coeffs();
       ASSERT_EQ(got.rows(), 6 * M);
       ASSERT_EQ(got.cols(), D);
       EXPECT_LE((got - expected).cwiseAbs().maxCoeff(), 1e-8 * expected.cwiseAbs().maxCoeff())
           << "D=" << D << " M=" << M;
     }
+  }
 }
 
-TEST(Minco, ContinuousUpToSnapAndThroughWaypoints) {
-  std::mt19937 rng(2);
-  const Problem p = random_problem(3, 6, rng, 0.2, 3.0);
-  const Eigen::MatrixXd c = solved(p).coeffs();
+TEST(Minco, MatchesDenseKktSolve) {
+  std::mt19937 rng(1);
+  expect_matches_dense_kkt<Eigen::Dynamic>(rng);
+}
+
+// The reduced form of a fixed D is another algorithm than the reference: it meets the dense solve on
+// its own.
+TEST(MincoN, MatchesDenseKktSolve) {
+  std::mt19937 rng(11);
+  expect_matches_dense_kkt<3>(rng);
+  expect_matches_dense_kkt<5>(rng);
+}
+
+// Every condition of the solution, at durations drawn from [t_min, t_max]: boundary states, waypoints and
+// continuity up to snap, relative to the largest coefficient.
+template <int Dim>
+void expect_continuous_through_waypoints(std::mt19937& rng, double t_min, double t_max, double tolerance) {
+  const Problem p = random_problem(3, 6, rng, t_min, t_max);
+  const Eigen::MatrixXd c = solved<Dim>(p).coeffs();
   const double scale = c.cwiseAbs().maxCoeff();
   auto eval = [&](int piece, double s, int k) {
     return Eigen::VectorXd(c.middleRows(6 * piece, 6).transpose() * beta(s, k).transpose());
   };
   for (int k = 0; k < 3; ++k) {
-    EXPECT_LE((eval(0, 0, k) - p.head.col(k)).norm(), 1e-10 * scale);
-    EXPECT_LE((eval(5, p.T(5), k) - p.tail.col(k)).norm(), 1e-10 * scale);
+    EXPECT_LE((eval(0, 0, k) - p.head.col(k)).norm(), tolerance * scale);
+    EXPECT_LE((eval(5, p.T(5), k) - p.tail.col(k)).norm(), tolerance * scale);
   }
   for (int i = 0; i < 5; ++i) {
-    EXPECT_LE((eval(i, p.T(i), 0) - p.q.col(i)).norm(), 1e-10 * scale) << "waypoint " << i;
+    EXPECT_LE((eval(i, p.T(i), 0) - p.q.col(i)).norm(), tolerance * scale) << "waypoint " << i;
     for (int k = 0; k <= 4; ++k)
-      EXPECT_LE((eval(i, p.T(i), k) - eval(i + 1, 0, k)).norm(), 1e-9 * scale)
+      EXPECT_LE((eval(i, p.T(i), k) - eval(i + 1, 0, k)).norm(), tolerance * scale)
           << "waypoint " << i << " derivative " << k;
   }
+}
+
+TEST(Minco, ContinuousUpToSnapAndThroughWaypoints) {
+  std::mt19937 rng(2);
+  expect_continuous_through_waypoints<Eigen::Dynamic>(rng, 0.2, 3.0, 1e-10);
+  expect_continuous_through_waypoints<Eigen::Dynamic>(rng, 0.05, 20.0, 1e-9);
+}
+
+TEST(MincoN, ContinuousUpToSnapAndThroughWaypoints) {
+  std::mt19937 rng(12);
+  expect_continuous_through_waypoints<3>(rng, 0.2, 3.0, 1e-10);
+  expect_continuous_through_waypoints<3>(rng, 0.05, 20.0, 1e-8);
 }
 
 TEST(Minco, EnergyMatchesQuadratureOfSquaredJerk) {
@@ -122,30 +155,43 @@ TEST(Minco, EnergyMatchesQuadratureOfSquaredJerk) {
   EXPECT_NEAR(minco.energy(), integral, 1e-10 * integral);
 }
 
-// K(q, T) = jerk energy, differentiated through the coefficients and directly, against differences.
-TEST(Minco, EnergyGradientMatchesFiniteDifferences) {
+// K(q, T) = jerk energy + w . c (w random, so that every coefficient's partial is in play),
+// differentiated through the coefficients and directly, against differences.
+template <int Dim>
+void expect_gradient_matches_differences(int D, std::mt19937& rng) {
+  const int M = 7;
+  const Problem p = random_problem(D, M, rng);
+  MincoN<Dim> minco(p.head, p.tail, M);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::MatrixXd w = Eigen::MatrixXd::NullaryExpr(6 * M, D, [&] { return u(rng); });
+  const Eigen::Index nq = static_cast<Eigen::Index>(D) * (M - 1);
+  auto cost = [&](const Eigen::VectorXd& x) {
+    minco.set_parameters(Eigen::Map<const Eigen::MatrixXd>(x.data(), D, M - 1), x.tail(M));
+    return minco.energy() + (w.array() * minco.coeffs().array()).sum();
+  };
+  Eigen::VectorXd x(nq + M);
+  x << Eigen::Map<const Eigen::VectorXd>(p.q.data(), nq), p.T;
+  cost(x);
+  typename MincoN<Dim>::Coeffs gc = w;
+  typename MincoN<Dim>::Waypoints gq;
+  Eigen::VectorXd gT = Eigen::VectorXd::Zero(M), gT_total;
+  minco.add_energy_grad(gc, gT);
+  minco.propagate_grad(gc, gT, gq, gT_total);
+  const Eigen::VectorXd numeric = test::numeric_gradient(cost, x, 1e-4);
+  EXPECT_LE(test::relative_error(Eigen::Map<const Eigen::VectorXd>(gq.data(), nq), numeric.head(nq)), 1e-6)
+      << "Dim=" << Dim << " D=" << D;
+  EXPECT_LE(test::relative_error(gT_total, numeric.tail(M)), 1e-6) << "Dim=" << Dim << " D=" << D;
+}
+
+TEST(Minco, GradientMatchesFiniteDifferences) {
   std::mt19937 rng(4);
-  for (int D : {3, 5}) {
-    const int M = 7;
-    const Problem p = random_problem(D, M, rng);
-    Minco minco(p.head, p.tail, M);
-    const Eigen::Index nq = static_cast<Eigen::Index>(D) * (M - 1);
-    auto energy = [&](const Eigen::VectorXd& x) {
-      minco.set_parameters(Eigen::Map<const Eigen::MatrixXd>(x.data(), D, M - 1), x.tail(M));
-      return minco.energy();
-    };
-    Eigen::VectorXd x(nq + M);
-    x << Eigen::Map<const Eigen::VectorXd>(p.q.data(), nq), p.T;
-    energy(x);
-    Eigen::MatrixXd gc = Eigen::MatrixXd::Zero(6 * M, D), gq;
-    Eigen::VectorXd gT = Eigen::VectorXd::Zero(M), gT_total;
-    minco.add_energy_grad(gc, gT);
-    minco.propagate_grad(gc, gT, gq, gT_total);
-    const Eigen::VectorXd numeric = test::numeric_gradient(energy, x, 1e-4);
-    EXPECT_LE(test::relative_error(Eigen::Map<const Eigen::VectorXd>(gq.data(), nq), numeric.head(nq)), 1e-6)
-        << "D=" << D;
-    EXPECT_LE(test::relative_error(gT_total, numeric.tail(M)), 1e-6) << "D=" << D;
-  }
+  for (int D : {3, 5}) expect_gradient_matches_differences<Eigen::Dynamic>(D, rng);
+}
+
+TEST(MincoN, GradientMatchesFiniteDifferences) {
+  std::mt19937 rng(14);
+  expect_gradient_matches_differences<3>(3, rng);
+  expect_gradient_matches_differences<5>(5, rng);
 }
 
 TEST(Minco, RejectsBadInputAndKeepsPreviousSolution) {
