@@ -37,6 +37,7 @@ void MincoN<Dim>::set_conditions(const Eigen::Ref<const Eigen::MatrixXd>& head,
   solved_ = false;
   if constexpr (kReduced) {
     for (States* s : {&p_, &v_, &a_, &lambda_v_, &lambda_a_}) s->setZero(Dim, pieces + 1);
+    inv_T_.resize(pieces);
     upper_.resize(pieces);
     lower_.resize(pieces);
     inv_pivot_.resize(pieces);
@@ -208,13 +209,14 @@ void MincoN<Dim>::solve_reduced(const Eigen::Ref<const Eigen::MatrixXd>& q) {
   p_.col(M) = tail_.col(0);
   v_.col(M) = tail_.col(1);
   a_.col(M) = tail_.col(2);
-  for (int i = 0; i < M; ++i) {  // d(waypoint i's rows) / d(v, a)_{i+1}
-    const double i1 = 1.0 / T_(i), i2 = i1 * i1, i3 = i2 * i1;
-    upper_[i] << 168.0 * i3, -24.0 * i2, 24.0 * i2, -3.0 * i1;
+  for (int i = 0; i < M; ++i) {
+    const double i1 = 1.0 / T_(i), i2 = i1 * i1, i3 = i2 * i1, i4 = i3 * i1, i5 = i4 * i1;
+    inv_T_[i] = {i1, i2, i3, i4, i5, i5 * i1};
+    upper_[i] << 168.0 * i3, -24.0 * i2, 24.0 * i2, -3.0 * i1;  // d(waypoint i's rows) / d(v, a)_{i+1}
   }
   for (int j = 1; j < M; ++j) {
-    const double a1 = 1.0 / T_(j - 1), a2 = a1 * a1, a3 = a2 * a1, a4 = a3 * a1;
-    const double b1 = 1.0 / T_(j), b2 = b1 * b1, b3 = b2 * b1, b4 = b3 * b1;
+    const auto [a1, a2, a3, a4, a5, a6] = inv_T_[j - 1];
+    const auto [b1, b2, b3, b4, b5, b6] = inv_T_[j];
     const auto d0 = p_.col(j) - p_.col(j - 1), d1 = p_.col(j + 1) - p_.col(j);
     v_.col(j) = 360.0 * (a4 * d0 + b4 * d1);  // the right-hand side, -F at (v, a) = 0
     a_.col(j) = 60.0 * (b3 * d1 - a3 * d0);
@@ -235,7 +237,7 @@ void MincoN<Dim>::solve_reduced(const Eigen::Ref<const Eigen::MatrixXd>& q) {
     solve_blocks(v_, a_);
   }
   for (int i = 0; i < M; ++i) {
-    const double i1 = 1.0 / T_(i), i2 = i1 * i1, i3 = i2 * i1, i4 = i3 * i1, i5 = i4 * i1;
+    const auto [i1, i2, i3, i4, i5, i6] = inv_T_[i];
     const auto d = p_.col(i + 1) - p_.col(i), v0 = v_.col(i), v1 = v_.col(i + 1), a0 = a_.col(i), a1 = a_.col(i + 1);
     coeffs_.row(6 * i) = p_.col(i).transpose();
     coeffs_.row(6 * i + 1) = v0.transpose();
@@ -272,7 +274,7 @@ void MincoN<Dim>::propagate_reduced(const Coeffs& gc, Waypoints& gq, Eigen::Vect
   lambda_v_.col(0).setZero();
   lambda_a_.col(0).setZero();
   for (int i = 0; i < M; ++i) {
-    const double i1 = 1.0 / T_(i), i2 = i1 * i1, i3 = i2 * i1, i4 = i3 * i1;
+    const auto [i1, i2, i3, i4, i5, i6] = inv_T_[i];
     const Vec g3 = gc.row(6 * i + 3).transpose(), g4 = gc.row(6 * i + 4).transpose(),
               g5 = gc.row(6 * i + 5).transpose();
     lambda_v_.col(i) += gc.row(6 * i + 1).transpose() - 6.0 * i2 * g3 + 8.0 * i3 * g4 - 3.0 * i4 * g5;
@@ -286,7 +288,8 @@ void MincoN<Dim>::propagate_reduced(const Coeffs& gc, Waypoints& gq, Eigen::Vect
   lambda_a_.col(M).setZero();
   if (M > 1) solve_blocks(lambda_v_, lambda_a_);
   for (int i = 0; i < M; ++i) {
-    const double t = T_(i), i1 = 1.0 / t, i2 = i1 * i1, i3 = i2 * i1, i4 = i3 * i1, i5 = i4 * i1, i6 = i5 * i1;
+    const double t = T_(i);
+    const auto [i1, i2, i3, i4, i5, i6] = inv_T_[i];
     const auto lv0 = lambda_v_.col(i), la0 = lambda_a_.col(i), lv1 = lambda_v_.col(i + 1), la1 = lambda_a_.col(i + 1);
     // piece i's part of lambda . F = lv0 . snap(0) - la0 . jerk(0) - lv1 . snap(T) + la1 . jerk(T)
     const Vec g3 = gc.row(6 * i + 3).transpose() - 6.0 * (la1 - la0);

@@ -94,8 +94,12 @@ class MincoN {
   // A fixed D: the states at every waypoint, and H factorized. upper_[i] couples waypoint i to i+1
   // (through piece i; H's lower blocks are its transposes), lower_[j] = upper_[j-1]' S_{j-1}^-1 is
   // the elimination factor, and inv_pivot_[j] = S_j^-1 the inverse of the eliminated diagonal block.
+  struct InversePowers {  // 1/T^k of a piece, k = 1..6: the Hermite form is polynomial in them
+    double i1, i2, i3, i4, i5, i6;
+  };
   States p_, v_, a_;
   States lambda_v_, lambda_a_;  // the adjoint: H^-1 dK/d(v, a)
+  std::vector<InversePowers> inv_T_;
   std::vector<Eigen::Matrix2d> upper_, lower_, inv_pivot_;
 };
 

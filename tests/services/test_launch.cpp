@@ -190,9 +190,11 @@ TEST(Launch, ASecuredMissionFliesWithAnIdentityPerRole) {
   EXPECT_TRUE(recorded["success"].get<bool>()) << recorded.dump();
   for (const char* identity : {"ground", "recorder", "operator", "sim", "drone-0", "drone-3"})
     EXPECT_TRUE(std::filesystem::exists(dir.path / "keys" / identity / "permissions.p7s")) << identity;
-  for (const auto& entry : std::filesystem::directory_iterator(dir.path / "logs"))
-    if (entry.path().extension() == ".log")
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path / "logs")) {
+    if (entry.path().extension() == ".log") {
       EXPECT_EQ(slurp(entry.path()).find("DDS-Security off"), std::string::npos) << entry.path();
+    }
+  }
 }
 
 TEST(Launch, SigintStopsEveryProcessWithinThreeSecondsAndLeavesNoSharedMemory) {
