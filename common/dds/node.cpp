@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -14,9 +15,11 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <set>
 #include <mutex>
 #include <stdexcept>
@@ -68,6 +71,28 @@ DG_PUBSUB(FormationShape)
 DG_PUBSUB(FormationAssignment)
 DG_PUBSUB(MissionGoal)
 #undef DG_PUBSUB
+
+// Fast DDS's own log (its security plugins say why a pair does not match only there) to stderr
+// beside the process's log, not to stdout, where `dg-ctl echo` writes its samples. Its warnings at
+// --log-level debug or trace, its errors always. Written with fprintf: Fast DDS's log thread can
+// outlive spdlog's loggers at exit.
+class StderrConsumer : public fdds::LogConsumer {
+ public:
+  void Consume(const fdds::Log::Entry& entry) override {
+    const char* kind = entry.kind == fdds::Log::Error ? "error" : entry.kind == fdds::Log::Warning ? "warning" : "info";
+    std::fprintf(stderr, "[fastdds] [%s] %s: %s (%s)\n", kind, entry.context.category ? entry.context.category : "",
+                 entry.message.c_str(), entry.context.function ? entry.context.function : "");
+  }
+};
+
+void route_fastdds_log() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    fdds::Log::ClearConsumers();
+    fdds::Log::RegisterConsumer(std::make_unique<StderrConsumer>());
+    fdds::Log::SetVerbosity(spdlog::get_level() <= spdlog::level::debug ? fdds::Log::Warning : fdds::Log::Error);
+  });
+}
 
 constexpr const char* kMapFlowController = "dg_map_limiter";
 constexpr int kMaxInstances = 1000;  // drones in one mission; every id fits (scenario ids are small)
@@ -254,6 +279,7 @@ Participant::Participant(const NodeOptions& options, util::MissionClock clock)
     throw std::runtime_error("profile 5g discovers through a discovery server: set ROS_DISCOVERY_SERVER=HOST:PORT");
 
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  route_fastdds_log();
   load_profile(core_->profile);
   fdds::DomainParticipantQos pqos;
   factory->get_participant_qos_from_profile("dg_" + core_->profile, pqos);

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "dds/node.hpp"
@@ -154,6 +156,31 @@ TEST(SecureDds, RevokedDroneIsRefusedByParticipantsWithTheCrl) {
   auto plans = recorder.reader(dds::topic::AgentTrajectory, [](const msg::AgentTrajectory&) {});
   EXPECT_EQ(peer({"trajectory", "5"}, kept.dir, "drone-5").code, 0);
   EXPECT_EQ(heard(plans), 0u);
+}
+
+std::string slurp_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Fast DDS's own log goes to stderr: `dg-ctl echo`'s stdout is a stream of samples for a program
+// to parse, and Fast DDS printed its errors there. A recorder holding the operator's permissions is
+// refused by Fast DDS at its start, which it logs as errors.
+TEST(SecureDds, FastDdsErrorsGoToStderrAndLeaveStdoutToTheSamples) {
+  Swarm swarm("log-route", 17);
+  swarm.keys.enroll("--role operator");
+  const security::Keystore ks{swarm.keys.dir};
+  std::filesystem::copy_file(ks.permissions("operator"), ks.permissions("recorder"),
+                             std::filesystem::copy_options::overwrite_existing);
+  const std::string out = swarm.keys.dir + "/echo.out", err = swarm.keys.dir + "/echo.err";
+  const auto r =
+      run_command_line("(DG_KEYSTORE=" + swarm.keys.dir + " DG_IDENTITY=recorder timeout 20 " +
+                       std::string(DG_BIN_DIR) + "/dg-ctl echo dg/swarm/event --count 1 > " + out + " 2> " + err + ")");
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(slurp_file(out), "");
+  EXPECT_NE(slurp_file(err).find("[fastdds] [error]"), std::string::npos) << slurp_file(err);
 }
 
 }  // namespace
