@@ -20,6 +20,11 @@ constexpr double kOdometryHz = 50.0;  // per mission second, each drone (below)
 // dg-px4's priority, as deploy/systemd/dg-px4@.service's Nice=: at 0, beside 30 drones' processes
 // on 2 cores, heart20's setpoint intervals reached a p99 of 26.7 ms; at -10, 24.4 at worst.
 constexpr int kBridgeNice = -10;
+// Seconds between two processes' starts in a secured run. Fast DDS 2.9.1 lets some pairs of
+// participants that all start at once never exchange their keys (security.md): 20 secured
+// participants started together over UDP on one host all stayed deaf for 30 s, started 0.5 or 1 s
+// apart all heard within seconds.
+constexpr double kSecuredStartGap = 1.0;
 
 // "3" or "20-24": a host's ids as dg-agent takes them; its process is dg-agent-<range>.
 std::string id_range(const std::pair<int, int>& host) {
@@ -105,6 +110,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     // PX4's uXRCE-DDS Agent speaks plain DDS: its topics have no place in the roles policy.
     if (o.px4) throw PlanError("--secure: not with --px4, whose PX4 topics are plain as PX4's Agent writes them");
     plan.keystore = o.out + "/keys";
+    plan.start_gap_s = kSecuredStartGap;
     plan.keys_tool = o.bin_dir + "/dg-keys";
     plan.env.push_back("DG_KEYSTORE=" + plan.keystore);
   }

@@ -97,6 +97,7 @@ struct Plan {
   double time_limit = 0.0;        // the scenario's, in mission seconds
   bool discovery_server = false;  // --link with 5g: dg-discovery runs on the ground station
   std::string keystore;           // --secure: DIR/keys, which run.cpp fills with keys_tool; empty: plain
+  double start_gap_s = 0.0;       // wall seconds between process starts (a secured run's, plan.cpp)
   std::string keys_tool;          // --secure: dg-keys beside dg-launch
   int agent_hosts = 0;            // with --link, namespaces d1..d<agent_hosts>
   // "KEY=VALUE" every process gets over the inherited environment; the mission clock's start is

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -112,7 +113,13 @@ int fly(const Plan& plan) {
     return started;
   };
   const auto processes_json = [&] { write_json(dir / "processes.json", sup.to_json()); };
-  for (const ProcessSpec& spec : plan.processes) start(spec);
+  for (const ProcessSpec& spec : plan.processes) {
+    if (plan.start_gap_s > 0.0 && &spec != &plan.processes.front()) {
+      util::sleep_while_running(std::chrono::milliseconds(std::lround(1000 * plan.start_gap_s)));
+      if (!util::running()) break;
+    }
+    start(spec);
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   std::vector<std::size_t> targets;  // of plan.faults, the index of the process each hits
   for (const Fault& f : plan.faults)

@@ -273,13 +273,16 @@ TEST(LaunchPlan, ThroughPx4EachHostsBridgeStandsBetweenItsSimAndItsAgent) {
 }
 
 // --secure: the run's keystore for every process, and each its role's identity, kept on a restart;
-// a plan that would run plain processes beside secured ones is refused.
+// the processes start a second apart (a plain run's at once); a plan that would run plain processes
+// beside secured ones is refused.
 TEST(LaunchPlan, SecuredEveryProcessHasItsRolesIdentity) {
   PlanOptions o = options(kDiamond);
   o.policy = security::Policy::load(security::Policy::default_path());
   o.agents_per_host = 2;
   const Plan plan = launch::make_plan(scenario::load_scenario(kDiamond), o);
   EXPECT_EQ(plan.keystore, "/tmp/run/keys");
+  EXPECT_EQ(plan.start_gap_s, 1.0);
+  EXPECT_EQ(launch::make_plan(scenario::load_scenario(kDiamond), options(kDiamond)).start_gap_s, 0.0);
   EXPECT_NE(std::find(plan.env.begin(), plan.env.end(), "DG_KEYSTORE=/tmp/run/keys"), plan.env.end());
   const std::map<std::string, std::string> expected = {
       {"dg-record", "recorder"}, {"dg-mapper", "ground"},       {"dg-paas", "ground"},
