@@ -22,20 +22,15 @@
 
 #include "latency/stats.hpp"
 #include "support/child.hpp"
+#include "support/file.hpp"
 #include "util/shm.hpp"
 
 using namespace dg;
+using dg::test::slurp;
 using namespace std::chrono_literals;
 using nlohmann::json;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // dg-latency with stdout and stderr in files of the test's own.
 class Invocation {

@@ -16,6 +16,8 @@
 #include <sstream>
 #include <thread>
 
+#include "support/file.hpp"
+
 extern char** environ;
 
 using namespace std::chrono_literals;
@@ -125,12 +127,7 @@ struct Latency {
     pid = -1;
     return true;
   }
-  std::string err() const {
-    std::ifstream in(err_path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  std::string err() const { return dg::test::slurp(err_path); }
   pid_t pid = -1;
   std::string err_path, prefix;
 };

@@ -7,14 +7,13 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "dds/node.hpp"
 #include "dds/samples.hpp"
 #include "security/keystore.hpp"
 #include "support/child.hpp"
+#include "support/file.hpp"
 #include "support/shm_cleanup.hpp"
 #include "temp_keystore.hpp"
 
@@ -158,13 +157,6 @@ TEST(SecureDds, RevokedDroneIsRefusedByParticipantsWithTheCrl) {
   EXPECT_EQ(heard(plans), 0u);
 }
 
-std::string slurp_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // Fast DDS's own log goes to stderr: `dg-ctl echo`'s stdout is a stream of samples for a program
 // to parse, and Fast DDS printed its errors there. A recorder holding the operator's permissions is
 // refused by Fast DDS at its start, which it logs as errors.
@@ -179,8 +171,8 @@ TEST(SecureDds, FastDdsErrorsGoToStderrAndLeaveStdoutToTheSamples) {
       run_command_line("(DG_KEYSTORE=" + swarm.keys.dir + " DG_IDENTITY=recorder timeout 20 " +
                        std::string(DG_BIN_DIR) + "/dg-ctl echo dg/swarm/event --count 1 > " + out + " 2> " + err + ")");
   EXPECT_NE(r.code, 0);
-  EXPECT_EQ(slurp_file(out), "");
-  EXPECT_NE(slurp_file(err).find("[fastdds] [error]"), std::string::npos) << slurp_file(err);
+  EXPECT_EQ(slurp(out), "");
+  EXPECT_NE(slurp(err).find("[fastdds] [error]"), std::string::npos) << slurp(err);
 }
 
 }  // namespace

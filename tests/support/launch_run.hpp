@@ -14,15 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "support/child.hpp"
+#include "support/file.hpp"
 
 namespace dg::test {
-
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A run folder of the test's own, removed afterwards.
 struct RunDir {
