@@ -86,7 +86,7 @@ TEST(Launch, Diamond4ThroughTheGap17MultiProcess) {
   test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string()}, dir.log());
   const auto code = launch.wait(std::chrono::seconds(static_cast<int>(sc.time_limit) + 30));
   ASSERT_TRUE(code) << "dg-launch still running after the time limit:\n" << slurp(dir.log());
-  EXPECT_EQ(*code, 0) << slurp(dir.log());
+  EXPECT_EQ(*code, 0) << slurp(dir.log()) << test::process_logs(dir);
 
   const json recorded = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
   ASSERT_TRUE(recorded.is_object()) << "no metrics.json:\n" << slurp(dir.log());
@@ -159,7 +159,7 @@ TEST(Launch, AtOutdoorEveryDgSimFiltersAndNoDroneCollides) {
   test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string(), "--disturbance", "outdoor"}, dir.log());
   const auto code = launch.wait(std::chrono::seconds(static_cast<int>(sc.time_limit) + 30));
   ASSERT_TRUE(code) << slurp(dir.log());
-  EXPECT_EQ(*code, 0) << slurp(dir.log());
+  EXPECT_EQ(*code, 0) << slurp(dir.log()) << test::process_logs(dir);
   const json recorded = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
   ASSERT_TRUE(recorded.is_object()) << slurp(dir.log());
   EXPECT_TRUE(recorded["success"].get<bool>()) << recorded.dump();
@@ -184,7 +184,7 @@ TEST(Launch, ASecuredMissionFliesWithAnIdentityPerRole) {
   test::Child launch("dg-launch", {kDiamond, "--out", dir.path.string(), "--secure"}, dir.log());
   const auto code = launch.wait(std::chrono::seconds(static_cast<int>(sc.time_limit) + 40));
   ASSERT_TRUE(code) << slurp(dir.log());
-  EXPECT_EQ(*code, 0) << slurp(dir.log());
+  EXPECT_EQ(*code, 0) << slurp(dir.log()) << test::process_logs(dir);
   const json recorded = json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
   ASSERT_TRUE(recorded.is_object()) << slurp(dir.log());
   EXPECT_TRUE(recorded["success"].get<bool>()) << recorded.dump();

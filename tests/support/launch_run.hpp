@@ -2,14 +2,17 @@
 // A dg-launch mission run by a test: its run folder, its log, and what every mission must show.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -32,6 +35,24 @@ struct RunDir {
   std::filesystem::path path;
 };
 
+// The last lines of every process's log in a run folder: what a failed mission's test prints,
+// since the folder goes with the test.
+inline std::string process_logs(const RunDir& dir, std::size_t lines = 25) {
+  std::string out;
+  if (!std::filesystem::is_directory(dir.path / "logs")) return out;
+  std::vector<std::filesystem::path> logs;
+  for (const auto& f : std::filesystem::directory_iterator(dir.path / "logs"))
+    if (f.path().extension() == ".log") logs.push_back(f.path());
+  std::sort(logs.begin(), logs.end());
+  for (const auto& f : logs) {
+    const std::string text = slurp(f);
+    std::size_t from = text.size();
+    for (std::size_t n = 0; n <= lines && from > 0; ++n) from = text.rfind('\n', from - 1);
+    out += "--- " + f.filename().string() + "\n" + text.substr(from == std::string::npos ? 0 : from + 1);
+  }
+  return out;
+}
+
 // Waits for a mission's dg-launch and checks what every mission run must show: exit code 0 and a
 // metrics.json with success and no collision. Returns the metrics (not an object when there are
 // none) and dg-launch's log.
@@ -40,7 +61,7 @@ inline std::pair<nlohmann::json, std::string> finished_mission(Child& launch, co
   const auto code = launch.wait(timeout);
   const std::string log = slurp(dir.log());
   EXPECT_TRUE(code) << "dg-launch still running:\n" << log;
-  EXPECT_EQ(code.value_or(-1), 0) << log;
+  EXPECT_EQ(code.value_or(-1), 0) << log << process_logs(dir);
   const nlohmann::json metrics = nlohmann::json::parse(slurp(dir.path / "metrics.json"), nullptr, false);
   EXPECT_TRUE(metrics.is_object()) << "no metrics.json:\n" << log;
   if (metrics.is_object()) {
@@ -51,16 +72,20 @@ inline std::pair<nlohmann::json, std::string> finished_mission(Child& launch, co
   return {metrics, log};
 }
 
-// The wall-clock time of the first log line containing `what` (spdlog's "[HH:MM:SS.mmm]"), in s.
-inline std::optional<double> logged_at(const std::string& log, const std::string& what) {
-  const auto at = log.find(what);
-  if (at == std::string::npos) return std::nullopt;
-  const auto line = log.rfind('\n', at);
-  int h = 0, m = 0;
-  double sec = 0.0;
-  if (std::sscanf(log.c_str() + (line == std::string::npos ? 0 : line + 1), "[%d:%d:%lf]", &h, &m, &sec) != 3)
-    return std::nullopt;
-  return 3600.0 * h + 60.0 * m + sec;
+// The wall-clock time of the first log line containing `what` (spdlog's "[HH:MM:SS.mmm]"), in s,
+// at or after `after` (a time of the same clock).
+inline std::optional<double> logged_at(const std::string& log, const std::string& what,
+                                       double after = -std::numeric_limits<double>::infinity()) {
+  for (auto at = log.find(what); at != std::string::npos; at = log.find(what, at + what.size())) {
+    const auto line = log.rfind('\n', at);
+    int h = 0, m = 0;
+    double sec = 0.0;
+    if (std::sscanf(log.c_str() + (line == std::string::npos ? 0 : line + 1), "[%d:%d:%lf]", &h, &m, &sec) != 3)
+      continue;
+    const double t = 3600.0 * h + 60.0 * m + sec;
+    if (t >= after) return t;
+  }
+  return std::nullopt;
 }
 
 }  // namespace dg::test
