@@ -45,9 +45,10 @@ TEST(Px4Mission, Diamond4ThroughDgPx4AndTheEmulatedPx4sWithAnAgentKilled) {
   }
   const auto killed = test::logged_at(log, "fault: killed dg-agent-3");
   const std::string bridge = slurp(dir.path / "logs" / "dg-px4-3.log");
-  const auto held = test::logged_at(bridge, "drone 3: holds (no fresh plan)");
-  ASSERT_TRUE(killed && held) << log << bridge;
+  ASSERT_TRUE(killed) << log;
+  // The first hold after the kill: a start on loaded cores can hold before the first plan.
+  const auto held = test::logged_at(bridge, "drone 3: holds (no fresh plan)", *killed);
+  ASSERT_TRUE(held) << log << bridge;
   std::printf("drone 3 held %.3f s after its agent was killed\n", *held - *killed);
   EXPECT_LT(*held - *killed, 0.5);
-  EXPECT_GT(*held - *killed, 0.0);
 }
