@@ -23,6 +23,7 @@
 #include "msgs/json.hpp"
 #include "samples.hpp"
 #include "support/child.hpp"
+#include "support/file.hpp"
 #include "support/shm_cleanup.hpp"
 
 using namespace dg;
@@ -322,6 +323,37 @@ TEST(TransportRestart, AReaderStartedAfterAKillOnAFreshParticipantIdHearsTheGoal
   EXPECT_EQ(json::parse(line), msgs::to_json(last));
   in.close();
   std::filesystem::remove_all(dir);
+}
+
+// A reader whose process stops for 4 s (SIGSTOP: a starved CPU, a swapping host; the fault tests
+// stall a service for 3 s) hears, once it goes on, the sample sent meanwhile. Every process with the
+// reader's shared-memory port open checks that its listener wakes within Fast DDS's health-check
+// timeout (1 s); past it the port is marked broken and the reader rebuilds it when it goes on, which
+// this prints. That rebuild is where Fast DDS 2.9.1 can race (decisions.md D57).
+TEST(TransportStall, AReaderStopped4sHearsTheSampleSentMeanwhileWhenItGoesOn) {
+  t::private_domain(9);
+  const t::ShmCleanup cleanup;
+  const std::string log = ::testing::TempDir() + "/dg-transport-stall-" + std::to_string(getpid()) + ".log";
+  dds::Participant node(dds::NodeOptions("test-stall-writer", msg::SENDER_TEST));
+  auto writer = node.writer(dds::topic::MissionGoal);
+  t::Child echo(
+      "dg-ctl",
+      {"--log-level", "debug", "echo", dds::info(dds::topic::MissionGoal).name, "--count", "2", "--timeout", "30"},
+      log);
+  ASSERT_TRUE(writer->wait_for_readers(1, std::chrono::seconds(10)));
+  auto first = t::goal(1), second = t::goal(3);
+  ASSERT_TRUE(writer->write(first));
+  ASSERT_TRUE(writer->wait_for_acks(std::chrono::seconds(10)));
+  echo.signal(SIGSTOP);
+  ASSERT_TRUE(writer->write(second));
+  std::this_thread::sleep_for(std::chrono::seconds(4));
+  echo.signal(SIGCONT);
+  EXPECT_EQ(echo.wait(std::chrono::seconds(15)).value_or(-2), 0) << t::slurp(log);
+  const std::string text = t::slurp(log);
+  EXPECT_NE(text.find(msgs::to_json(second).dump()), std::string::npos) << text;
+  std::printf("the stopped reader's port: %s\n",
+              text.find("SHM Listener") == std::string::npos ? "kept" : "marked broken and rebuilt");
+  std::filesystem::remove(log);
 }
 
 TEST_F(Transport, KeepAllEventTopicLosesNoneOfTenThousandEvents) {
