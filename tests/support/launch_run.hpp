@@ -46,9 +46,10 @@ inline std::string process_logs(const RunDir& dir, std::size_t lines = 25) {
   std::sort(logs.begin(), logs.end());
   for (const auto& f : logs) {
     const std::string text = slurp(f);
-    std::size_t from = text.size();
-    for (std::size_t n = 0; n <= lines && from > 0; ++n) from = text.rfind('\n', from - 1);
-    out += "--- " + f.filename().string() + "\n" + text.substr(from == std::string::npos ? 0 : from + 1);
+    std::size_t from = text.size(), breaks = 0;  // back to the start of its last `lines` lines
+    while (from > 0 && !(text[from - 1] == '\n' && from < text.size() && ++breaks == lines)) --from;
+    out += "--- " + f.filename().string() + "\n" + text.substr(from);
+    if (!text.empty() && text.back() != '\n') out += '\n';
   }
   return out;
 }
