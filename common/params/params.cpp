@@ -152,6 +152,7 @@ void fields(V& v, planner::HostParams& p) {
   v("dvs_timeout_s", p.dvs_timeout_s, Range::positive);
   v("vehicle_timeout_s", p.vehicle_timeout_s, Range::positive);
   v("max_pending_scans", p.max_pending_scans, Range::positive);
+  v("unheard_restart_s", p.unheard_restart_s, Range::positive);
 }
 
 template <class V>

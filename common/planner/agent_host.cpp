@@ -36,6 +36,7 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
     const int id = event.agents[i];
     if (event.kind == formation::SwarmEvent::Kind::Join) {
       left_.erase(id);
+      unheard_planned_since_.erase(id);
       if (!heard_.count(id) && i < event.positions.size())  // a brake from rest: held from now on (a_max is moot)
         unheard_[id] =
             brake_trajectory({event.positions[i], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, 1.0, now_ns);
@@ -43,6 +44,7 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
       continue;
     }
     if (formation::inferred_leave(event)) {
+      if (hosted(id)) unheard_planned_since_.emplace(id, std::nullopt);
       // Its planner fell silent and its vehicle flies on: on the last plan, then still at its end.
       for (auto* plans : {&published_, &heard_})
         if (const auto it = plans->find(id); it != plans->end()) it->second = held_at_end(it->second);
@@ -50,6 +52,7 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
       continue;
     }
     left_.insert(id);
+    unheard_planned_since_.erase(id);
     heard_.erase(id);
     published_.erase(id);
     unheard_.erase(id);
@@ -74,6 +77,7 @@ void AgentHost::on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns
 
 void AgentHost::on_odometry(int id, const State& state, std::int64_t stamp_ns) {
   const auto it = drones_.find(id);
+  if (it != drones_.end()) odometry_ns_ = std::max(odometry_ns_.value_or(stamp_ns), stamp_ns);
   if (it == drones_.end() || left_.count(id) || (it->second.odom && stamp_ns < it->second.odom_ns)) return;
   const bool first = !it->second.odom;
   it->second.odom = state;
@@ -161,6 +165,8 @@ Replan AgentHost::replan_with(int id, std::int64_t now_ns, Plan&& plan) {
   ++stats_.plans;
   if (d.last_t0) stats_.intervals_s.push_back(1e-9 * static_cast<double>(out.t0_ns - *d.last_t0));
   d.last_t0 = out.t0_ns;
+  if (const auto it = unheard_planned_since_.find(id); it != unheard_planned_since_.end() && !it->second)
+    it->second = out.t0_ns;
   published_[id] = out.result.trajectory;
   unheard_.erase(id);
   refresh(id);
@@ -185,6 +191,30 @@ HostStats AgentHost::stats() const {
   HostStats s = stats_;
   for (const auto& [id, d] : drones_) s.scans_dropped += d.scans_dropped;
   return s;
+}
+
+std::vector<int> AgentHost::unheard_by_ground(std::int64_t now_ns) const {
+  std::vector<int> out;
+  for (const auto& [id, since] : unheard_planned_since_) {
+    const std::optional<std::int64_t>& last = drones_.at(id).last_t0;
+    if (since && now_ns - *since >= to_ns(params_.unheard_restart_s) && now_ns - *last <= to_ns(2.0 / params_.rate_hz))
+      out.push_back(id);
+  }
+  return out;
+}
+
+void AgentHost::on_vehicle_writers(int matched, std::int64_t now_ns) {
+  if (!started_ns_) started_ns_ = now_ns;
+  if (matched == 0)
+    vehicles_matched_ns_.reset();
+  else if (!vehicles_matched_ns_)
+    vehicles_matched_ns_ = now_ns;
+}
+
+bool AgentHost::deaf(std::int64_t now_ns) const {
+  const std::int64_t window = to_ns(params_.unheard_restart_s);
+  if (!odometry_ns_) return started_ns_ && now_ns - *started_ns_ >= window;
+  return vehicles_matched_ns_ && now_ns - std::max(*vehicles_matched_ns_, *odometry_ns_) >= window;
 }
 
 void AgentHost::solved(const Replan& replan, std::int64_t solved_ns) {

@@ -29,6 +29,10 @@ struct HostParams {
   // gone (a crash, a dead autopilot link), so its plans stop and dg-paas takes it as gone.
   double vehicle_timeout_s;
   int max_pending_scans;  // per drone; a stalled host drops the oldest beyond this
+  // A hosted drone dg-paas took as gone for its silence (never heard, liveliness lost) while this
+  // host went on planning it for this long, and not taken back: the ground does not hear this host
+  // (unheard_by_ground).
+  double unheard_restart_s;
 };
 
 // One replan's outcome, for the caller to send.
@@ -98,6 +102,18 @@ class AgentHost {
   const std::map<int, traj::Trajectory>& published() const { return published_; }
   HostStats stats() const;
   const std::vector<int>& ids() const { return ids_; }
+  // The hosted drones dg-paas took as gone for their silence and did not take back though this host
+  // has planned each of them for unheard_restart_s since, and still does: its plans do not reach
+  // the ground. A secured host whose key exchange with dg-paas never completed is such a one (Fast DDS
+  // 2.9.1, docs/security.md); a new participant pairs up afresh, so dg-agent exits to be restarted.
+  std::vector<int> unheard_by_ground(std::int64_t now_ns) const;
+  // How many vehicles' odometry writers the host is matched with, as DDS says, at now_ns; the
+  // first call is the host's start.
+  void on_vehicle_writers(int matched, std::int64_t now_ns);
+  // No odometry for unheard_restart_s while matched with a vehicle, or none at all that long after
+  // the start: the host hears nothing of its own vehicles (the same unfinished key exchange, with
+  // its dg-sim or its PX4 bridge). A vehicle that reported and is gone (unmatched) is no such sign.
+  bool deaf(std::int64_t now_ns) const;
 
  private:
   struct Drone {
@@ -147,7 +163,13 @@ class AgentHost {
   // gone for its silence may still fly: its last plan counts (a stalled host under 5g-busy was
   // taken as gone and resumed).
   std::set<int> left_;
-  SwarmIndex index_;  // of others()
+  // Hosted drones dg-paas inferred gone and did not take back: the start of the first plan this host
+  // made for each since (none yet while it stalls).
+  std::map<int, std::optional<std::int64_t>> unheard_planned_since_;
+  std::optional<std::int64_t> started_ns_;           // the first on_vehicle_writers
+  std::optional<std::int64_t> vehicles_matched_ns_;  // since when a vehicle's odometry writer is matched
+  std::optional<std::int64_t> odometry_ns_;          // the latest odometry arrival of any hosted drone
+  SwarmIndex index_;                                 // of others()
   HostStats stats_;
 };
 

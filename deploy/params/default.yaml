@@ -113,6 +113,10 @@ agent:
   dvs_timeout_s: 1
   vehicle_timeout_s: 0.5
   max_pending_scans: 10
+  # A hosted drone dg-paas took as gone for its silence and did not take back while the host planned
+  # it for this long: the ground does not hear the host, and dg-agent exits (code 3) to be started
+  # again on a new participant. dg-paas takes back a drone heard again at its next plan.
+  unheard_restart_s: 5
   # m dg-agent adds to planner.swarm_margin. Between processes a drone hears a neighbour's new plan a
   # lead, a delivery and a solve later than in the runner: with 0.15 in all, a drone cruising 0.55 m
   # behind one that braked hard closed in to 0.24 m in heart20 runs on local. 0.3 in the runner too

@@ -1,5 +1,6 @@
 #include "agent/agent_node.hpp"
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -82,8 +83,22 @@ int run(const Options& options) {
   // The host's drones replan one at a time, each from a start taken just before its own replan and
   // against what arrived up to then: with one start for all, the last drones' plans started in the
   // past, and dg-sim jumped into them (a brake from 2 m/s became a dead stop).
+  int code = 0;
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     in.drain(host);
+    host.on_vehicle_writers(static_cast<int>(odom->matched_writers()), now());
+    if (const std::vector<int> unheard = host.unheard_by_ground(now()); !unheard.empty()) {
+      spdlog::error("drone(s) {}: dg-paas has not heard this host for {} s of planning; exiting to be started again",
+                    fmt::join(unheard, ", "), options.host.unheard_restart_s);
+      code = util::kExitUnheard;
+      break;
+    }
+    if (host.deaf(now())) {
+      spdlog::error("no odometry from this host's vehicles for {} s; exiting to be started again",
+                    options.host.unheard_restart_s);
+      code = util::kExitUnheard;
+      break;
+    }
     host.tick(now());
     for (std::optional<int> id; (id = host.next(now())); in.drain(host)) {
       const planner::Replan r = host.replan(*id, now());
@@ -112,7 +127,7 @@ int run(const Options& options) {
   spdlog::info("dropped invalid samples: assignments {}, dvs {}, trajectories {}, odometry {}, scans {}, events {}",
                assignments->dropped(), dvs->dropped(), trajectories->dropped(), odom->dropped(), scans->dropped(),
                events->dropped());
-  return 0;
+  return code;
 }
 
 }  // namespace dg::agent_node

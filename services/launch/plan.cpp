@@ -213,6 +213,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     ProcessSpec bridge = flying("dg-px4-" + range, "dg-px4", drones);
     bridge.nice = kBridgeNice;
     ProcessSpec agent = flying("dg-agent-" + range, "dg-agent", agent_args);
+    agent.restart_unheard = true;
     std::vector<ProcessSpec*> host = {&sim, &agent};
     if (o.px4) host.insert(host.begin() + 1, &bridge);
     for (ProcessSpec* s : host) {

@@ -75,6 +75,9 @@ struct ProcessSpec {
   // Started again (as NAME-restart, at most kMaxRespawns times) when it ends during the mission,
   // whatever ended it: --respawn.
   bool respawn = false;
+  // Started again likewise when it exits with util::kExitUnheard: a dg-agent whose plans the ground
+  // does not hear, which a new participant mends (a secured key exchange that never completed).
+  bool restart_unheard = false;
   // Stopped before the others: dg-record writes metrics.json while every service is still up,
   // and it is not among those that see dozens of participants leave at once — there Fast DDS 2.9
   // now and then aborts (assertion in PDP::check_remote_participant_liveliness).

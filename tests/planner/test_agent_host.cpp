@@ -16,7 +16,7 @@ using dg::planner::State;
 using dg::planner::test::at;
 using Eigen::Vector3d;
 
-const dg::planner::HostParams kHost{5.0, 0.05, 1.0, 10.0, 10};
+const dg::planner::HostParams kHost{5.0, 0.05, 1.0, 10.0, 10, 5.0};
 
 dg::traj::Trajectory moving(const Vector3d& p, const Vector3d& v, double t) {
   return dg::planner::brake_trajectory({p, v, Vector3d::Zero()}, 1.0, at(t));
@@ -127,7 +127,7 @@ TEST(AgentHost, TheCycleComesAtTheRateFromTheFirstTick) {
 // Its vehicle is gone (a crash, a dead autopilot link): its plans must stop, so that dg-paas takes
 // it as gone and the others close its slot, and come again when the vehicle reports again.
 TEST(AgentHost, ADroneWhoseVehicleStoppedReportingIsNotReplannedUntilItReportsAgain) {
-  AgentHost host({0, 1}, dg::planner::test::agent_params(), {5.0, 0.05, 1.0, 0.5, 10});
+  AgentHost host({0, 1}, dg::planner::test::agent_params(), {5.0, 0.05, 1.0, 0.5, 10, 5.0});
   const State hover{Vector3d(0, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()};
   host.on_odometry(0, hover, at(0.0));
   host.on_odometry(1, {Vector3d(2, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(0.0));
@@ -204,6 +204,59 @@ TEST(AgentHost, FedThroughTheListenersInboxOrInLockstepItDecidesTheSame) {
   ASSERT_GE(lockstep.size(), 7u);
   EXPECT_EQ(lockstep[3].id, 2);
   for (std::size_t i = 6; i < lockstep.size(); ++i) EXPECT_NE(lockstep[i].id, 1);
+}
+
+// The ground does not hear a host that plans its drone for unheard_restart_s (5 s) after dg-paas
+// took it as gone, and is not taken back; a host that stalled (no plans meanwhile) and is taken back
+// once it plans again is heard.
+TEST(AgentHost, APlannedDroneTakenAsGoneAndNotTakenBackMeansTheGroundDoesNotHearTheHost) {
+  AgentHost host = hovering({0, 1});
+  const auto fly = [&](double from, double to) {
+    for (double t = from; t < to + 1e-9; t += 0.2) {
+      host.on_odometry(0, {Vector3d(0, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(t));
+      host.on_odometry(1, {Vector3d(2, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(t));
+      host.tick(at(t));
+      drain(host, t);
+    }
+  };
+  fly(0.0, 1.0);
+  host.on_event(leave(1, 0, dg::formation::kReasonNeverHeard), at(1.0));
+  fly(1.2, 6.0);
+  EXPECT_TRUE(host.unheard_by_ground(at(6.0)).empty()) << "planned for 4.8 s of the 5 s";
+  fly(6.2, 6.4);
+  EXPECT_EQ(host.unheard_by_ground(at(6.4)), std::vector<int>{0});
+  host.on_event({2, SwarmEvent::Kind::Join, {0}, {Vector3d(0, 0, 1.5)}, dg::formation::kReasonPlannerBack}, at(6.5));
+  fly(6.6, 12.0);
+  EXPECT_TRUE(host.unheard_by_ground(at(12.0)).empty()) << "taken back";
+
+  // Stalled 4 s: taken as gone at its start, then 3 s of plans and taken back at the first that came.
+  host.on_event(leave(3, 1, dg::formation::kReasonPlannerLost), at(13.0));
+  fly(17.0, 19.8);
+  EXPECT_TRUE(host.unheard_by_ground(at(19.8)).empty()) << "3 s of plans since the stall";
+  host.on_event({4, SwarmEvent::Kind::Join, {1}, {Vector3d(2, 0, 1.5)}, dg::formation::kReasonPlannerBack}, at(19.9));
+  fly(20.0, 30.0);
+  EXPECT_TRUE(host.unheard_by_ground(at(30.0)).empty());
+
+  // A drone that left on command, or whose host stopped planning it, is nobody's concern here.
+  host.on_event(leave(5, 1, dg::formation::kReasonNeverHeard), at(30.0));
+  host.on_event(leave(6, 1), at(30.1));
+  fly(30.2, 40.0);
+  EXPECT_TRUE(host.unheard_by_ground(at(40.0)).empty());
+}
+
+// A host that hears nothing of its own vehicles: no odometry 5 s after its start, or 5 s while
+// matched with them. A vehicle that reported and is gone (unmatched) is no such sign.
+TEST(AgentHost, NoOdometryFromItsVehiclesFor5sIsADeafHost) {
+  AgentHost host({0, 1}, dg::planner::test::agent_params(), kHost);
+  host.on_vehicle_writers(0, at(1.0));
+  EXPECT_FALSE(host.deaf(at(5.9)));
+  EXPECT_TRUE(host.deaf(at(6.0))) << "none since the start";
+  host.on_vehicle_writers(2, at(6.0));
+  host.on_odometry(1, {Vector3d(2, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(6.1));
+  EXPECT_FALSE(host.deaf(at(11.0)));
+  EXPECT_TRUE(host.deaf(at(11.1))) << "matched, and 5 s since the last odometry";
+  host.on_vehicle_writers(0, at(11.2));
+  EXPECT_FALSE(host.deaf(at(40.0))) << "its vehicles are gone, not unheard";
 }
 
 }  // namespace
