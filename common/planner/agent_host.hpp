@@ -29,9 +29,9 @@ struct HostParams {
   // gone (a crash, a dead autopilot link), so its plans stop and dg-paas takes it as gone.
   double vehicle_timeout_s;
   int max_pending_scans;  // per drone; a stalled host drops the oldest beyond this
-  // A hosted drone dg-paas took as gone for its silence (never heard, liveliness lost) while this
-  // host went on planning it for this long, and not taken back: the ground does not hear this host
-  // (unheard_by_ground).
+  // How long a host may be cut off before dg-agent exits to be started again: a hosted drone dg-paas
+  // took as gone and did not take back while the host planned it (unheard_by_ground), or no
+  // odometry from its own vehicles (deaf).
   double unheard_restart_s;
 };
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <memory>
+#include <string>
 
 #include "AgentTrajectory.h"
 #include "DvsTrajectory.h"
@@ -87,15 +88,13 @@ int run(const Options& options) {
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     in.drain(host);
     host.on_vehicle_writers(static_cast<int>(odom->matched_writers()), now());
-    if (const std::vector<int> unheard = host.unheard_by_ground(now()); !unheard.empty()) {
-      spdlog::error("drone(s) {}: dg-paas has not heard this host for {} s of planning; exiting to be started again",
-                    fmt::join(unheard, ", "), options.host.unheard_restart_s);
-      code = util::kExitUnheard;
-      break;
-    }
-    if (host.deaf(now())) {
-      spdlog::error("no odometry from this host's vehicles for {} s; exiting to be started again",
-                    options.host.unheard_restart_s);
+    std::string cut_off;
+    if (const std::vector<int> unheard = host.unheard_by_ground(now()); !unheard.empty())
+      cut_off = fmt::format("drone(s) {}: dg-paas has not heard this host", fmt::join(unheard, ", "));
+    else if (host.deaf(now()))
+      cut_off = "no odometry from this host's vehicles";
+    if (!cut_off.empty()) {
+      spdlog::error("{} for {} s; exiting to be started again", cut_off, options.host.unheard_restart_s);
       code = util::kExitUnheard;
       break;
     }

@@ -180,11 +180,12 @@ int fly(const Plan& plan) {
       const auto& p = sup.processes()[i];
       const std::string root = specs[i].name.substr(0, specs[i].name.find("-restart"));
       const bool unheard = specs[i].restart_unheard && p.exit->code == util::kExitUnheard;
+      constexpr const char* kCutOff = " (cut off from the swarm, see its log)";
       if ((specs[i].respawn || unheard) && !replaced.count(i) && respawns[root] < kMaxRespawns) {
         ++respawns[root];
         replaced.insert(i);
-        const std::string ended = fmt::format("{} (pid {}) ended: {}{}", p.name, p.pid, p.exit->describe(),
-                                              unheard ? " (cut off from the swarm, see its log)" : "");
+        const std::string ended =
+            fmt::format("{} (pid {}) ended: {}{}", p.name, p.pid, p.exit->describe(), unheard ? kCutOff : "");
         const auto& again = start(restarted(specs[i], static_cast<int>(specs.size())));  // p is stale now
         spdlog::warn("{}; started it again as {} (pid {})", ended, again.name, again.pid);
         processes_json();
@@ -192,8 +193,7 @@ int fly(const Plan& plan) {
       }
       if (faulted.count(i)) continue;
       if (unheard) {  // restarted kMaxRespawns times already: its drones fly on without it, as gone
-        spdlog::warn("{} (pid {}) ended: {} (cut off from the swarm, see its log); not started again", p.name, p.pid,
-                     p.exit->describe());
+        spdlog::warn("{} (pid {}) ended: {}{}; not started again", p.name, p.pid, p.exit->describe(), kCutOff);
         continue;
       }
       if (specs[i].ends_mission && p.exit->clean()) {
