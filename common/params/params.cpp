@@ -254,6 +254,7 @@ void fields(V& v, Params& p) {
   v.section("guidance", [&](V& s) {
     s("rate_hz", p.guidance_rate_hz, Range::positive);
     s("lead_s", p.guidance_lead_s, Range::non_negative);
+    s("unheard_restart_s", p.guidance_unheard_restart_s, Range::positive);
     fields(s, p.guidance);
   });
   v.section("agent", [&](V& s) { fields(s, p.agent, p.host, p.swarm_margin_between_processes); });

@@ -45,8 +45,9 @@ void init_process(const std::string& name, const ProcessOptions& options);
 // exit code: body's, or 1 after an exception.
 int run_main(const std::string& name, const ProcessOptions& options, const std::function<int()>& body);
 
-// dg-agent's exit code when it is cut off from the swarm (planner::AgentHost::unheard_by_ground,
-// deaf): started again, a new participant pairs up afresh (systemd's Restart=on-failure, dg-launch).
+// The exit code of a process cut off from the swarm: a dg-agent (planner::AgentHost::unheard_by_ground,
+// deaf), a dg-guidance (guidance::PaasWatch), a dg-ctl that no reader acknowledged. Started again,
+// a new participant pairs up afresh (systemd's Restart=on-failure, dg-launch).
 inline constexpr int kExitUnheard = 3;
 
 // False once SIGINT or SIGTERM arrived (or request_stop() was called).

@@ -29,6 +29,10 @@ guidance:
   rate_hz: 5
   # A plan starts this far ahead of its cycle: compute time plus link delay (dg-launch adds the link's).
   lead_s: 0.1
+  # Mission s that dg-guidance hears the agents' plans with no assignment and no dg-paas matched
+  # before it takes itself as cut off from dg-paas and exits (code 3) to be started again on a new
+  # participant (guidance::PaasWatch).
+  unheard_restart_s: 5
   # Slots keep r_a + margin from obstacles.
   margin: 0.1
   # m a finished plan may dip under r_a + margin and still be flown. The agents keep r_a from

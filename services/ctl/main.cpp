@@ -34,13 +34,13 @@ int deliver(dds::TopicTag<M, T> topic, M& sample, double wait_s) {
         "no reader of {} appeared within {} s: nothing sent (is the mission running, same domain "
         "and profile?)",
         dds::info(topic).name, wait_s);
-    return 1;
+    return util::kExitUnheard;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the other readers match too
   const int readers = writer->matched_readers();
   if (!writer->write(sample) || !writer->wait_for_acks(wait)) {
     spdlog::error("{}: not acknowledged within {} s", dds::info(topic).name, wait_s);
-    return 1;
+    return util::kExitUnheard;
   }
   spdlog::info("{}: delivered to {} reader(s)", dds::info(topic).name, readers);
   return 0;
@@ -60,7 +60,7 @@ int play(const std::string& file, double wait_s) {
   const auto wait = std::chrono::milliseconds(static_cast<long>(1000 * wait_s));
   if (!events->wait_for_readers(1, wait) || !shapes->wait_for_readers(1, wait)) {
     spdlog::error("no reader of dg/swarm/event and dg/formation/shape within {} s (is dg-paas running?)", wait_s);
-    return 1;
+    return util::kExitUnheard;
   }
   // The shape first, acknowledged, so that the start JOIN finds it (dg-paas would hold the JOIN
   // until a shape came).
@@ -69,7 +69,7 @@ int play(const std::string& file, double wait_s) {
   shape.width(sc.width);
   if (!shapes->write(shape) || !shapes->wait_for_acks(wait)) {
     spdlog::error("dg/formation/shape not acknowledged within {} s", wait_s);
-    return 1;
+    return util::kExitUnheard;
   }
   const unsigned long long base = new_event_id() & ~0xFFFFull;  // ids unique to this run
   formation::SwarmEvent start{base, formation::SwarmEvent::Kind::Join, {}, sc.start, scenario::kReasonScenarioStart};

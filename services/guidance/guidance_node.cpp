@@ -14,6 +14,7 @@
 #include "OccupancyMap.h"
 #include "SwarmEvent.h"
 #include "dds/node.hpp"
+#include "guidance/paas_watch.hpp"
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
 #include "util/file.hpp"
@@ -81,6 +82,8 @@ int run(const Options& options) {
 
   std::optional<traj::Trajectory> last;
   int waited = 0;  // planning periods without an assignment or a goal
+  guidance::PaasWatch paas(options.unheard_restart_s);
+  int code = 0;
   // The rate is per mission second: at time scale k < 1 the loop waits 1/k times longer in wall time.
   const std::chrono::nanoseconds period(node.clock().to_wall_ns(static_cast<std::int64_t>(1e9 / options.rate_hz)));
   while (util::sleep_while_running(period)) {
@@ -91,6 +94,15 @@ int run(const Options& options) {
     std::map<int, Eigen::Vector3d> positions, velocities;
     {
       std::lock_guard<std::mutex> lock(in.mutex);
+      const std::int64_t now_ns = node.clock().now_ns();
+      paas.update(now_ns, trajectories->accepted(), static_cast<int>(assignments->matched_writers()),
+                  in.assignment.has_value());
+      if (paas.cut_off(now_ns)) {
+        spdlog::error("no dg-paas matched for {} s while the agents' plans arrive; exiting to be started again",
+                      options.unheard_restart_s);
+        code = util::kExitUnheard;
+        break;
+      }
       if (!in.assignment || !in.goal) {
         // Every few seconds, with what has arrived: a reader that hears nothing at all while
         // writers are matched tells a deaf transport from a silent publisher.
@@ -135,7 +147,7 @@ int run(const Options& options) {
   if (!options.delivery_out.empty() &&
       !util::write_file(options.delivery_out, dds::to_json(trajectories->delivery()).dump(2) + "\n"))
     return 1;
-  return 0;
+  return code;
 }
 
 }  // namespace dg::guidance_node

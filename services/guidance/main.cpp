@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     options.params.r_agent = r_a;
     options.rate_hz = p.guidance_rate_hz;
     options.lead_s = p.guidance_lead_s;
+    options.unheard_restart_s = p.guidance_unheard_restart_s;
     return dg::guidance_node::run(options);
   });
 }

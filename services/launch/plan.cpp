@@ -174,6 +174,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   const std::string r_plan = num(plan.params.planning_radius(sc.agents.radius, level));
   ProcessSpec paas = flying("dg-paas", "dg-paas", {"--r-agent", r_plan, "--h", num(sc.h)});
   ProcessSpec guidance = flying("dg-guidance", "dg-guidance", {"--r-agent", r_plan, "--delivery", plan.plans_delivery});
+  guidance.restart_unheard = true;
   for (ProcessSpec* s : {&mapper, &paas, &guidance}) {
     s->faultable = true;
     add(*s);
@@ -226,6 +227,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
   // dg-ctl waits for dg-paas's readers, which a secured run's authentication (or a slow link) can
   // hold up beyond dg-ctl's default of 5 s.
   ProcessSpec ctl = service("dg-ctl", "dg-ctl", {"--wait", "30", "start", file});
+  ctl.restart_unheard = true;
   ctl.stops_first = true;
   ctl.ends_mission = true;
   add(ctl);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <thread>
 
+#include "AgentTrajectory.h"
 #include "DvsTrajectory.h"
 #include "FormationAssignment.h"
 #include "MissionGoal.h"
@@ -16,6 +17,7 @@
 #include "formation/paas.hpp"
 #include "msgs/convert.hpp"
 #include "support/child.hpp"
+#include "util/process.hpp"
 
 using namespace dg;
 using namespace std::chrono_literals;
@@ -81,4 +83,35 @@ TEST(GuidanceService, PlansTheDvsFromTheFormationTowardTheGoal) {
     const Eigen::VectorXd on_before = before.position(before.local_time(next.t0_ns()));
     EXPECT_LT((next.position(0.0) - on_before).norm(), 1e-3) << "plan " << k;
   }
+}
+
+// Cut off from dg-paas (guidance::PaasWatch): the agents' plans arrive and no dg-paas is matched.
+// While one is matched, dg-guidance waits however long its assignment takes; once none is, it
+// exits with util::kExitUnheard after guidance.unheard_restart_s (5 s) to be started again.
+TEST(GuidanceService, HearingTheAgentsButNoPaasFor5sExitsToBeStartedAgain) {
+  test::private_domain(81);
+  test::Child guidance("dg-guidance", {"--log-level", "warn"});
+  ASSERT_TRUE(guidance.started());
+  dds::Participant node(dds::NodeOptions("test-guidance", msg::SENDER_TEST));
+  auto plans = node.writer(dds::topic::AgentTrajectory, 0);
+  auto paas = node.writer(dds::topic::FormationAssignment);
+  ASSERT_TRUE(paas->wait_for_readers(1, 20s));
+  Eigen::MatrixXd hover = Eigen::MatrixXd::Zero(traj::kCoeffs, 3);
+  hover.row(0) = Eigen::Vector3d(0, 0, 1.5).transpose();
+  const auto publish_for = [&](std::chrono::milliseconds span) -> std::optional<int> {
+    const auto end = std::chrono::steady_clock::now() + span;
+    while (std::chrono::steady_clock::now() < end) {
+      msg::AgentTrajectory m;
+      msgs::to_msg(traj::Trajectory(node.clock().now_ns(), Eigen::VectorXd::Constant(1, 1.0), hover), 0, m);
+      plans->write(m);
+      if (const auto code = guidance.wait(200ms)) return code;
+    }
+    return std::nullopt;
+  };
+  EXPECT_EQ(publish_for(8s), std::nullopt) << "gave up on a dg-paas that is matched but has no assignment yet";
+  paas.reset();
+  const auto gone = std::chrono::steady_clock::now();
+  EXPECT_EQ(publish_for(4s), std::nullopt) << "gave up on dg-paas sooner than guidance.unheard_restart_s";
+  EXPECT_EQ(publish_for(10s), util::kExitUnheard);
+  EXPECT_LT(std::chrono::steady_clock::now() - gone, 8s);
 }
