@@ -152,13 +152,16 @@ void FlightTimer::add(double t, const Eigen::Vector3d& centroid, double e_dist) 
 }
 
 void RecoveryTimer::event(double t, std::string kind, int n_before, int n_after) {
-  recoveries_.push_back({t, std::move(kind), n_before, n_after, std::nullopt, std::nullopt});
+  recoveries_.push_back({t, std::move(kind), n_before, n_after, std::nullopt, std::nullopt, std::nullopt});
 }
 
 void RecoveryTimer::add(double t, double e_dist) {
-  if (!(e_dist < kFormedError)) return;
-  for (Recovery& r : recoveries_)
-    if (!r.seconds && t >= r.t) r.seconds = t - r.t;
+  if (!(e_dist < kRealWorldFormedError)) return;
+  for (Recovery& r : recoveries_) {
+    if (t < r.t) continue;
+    if (!r.real_world_seconds) r.real_world_seconds = t - r.t;
+    if (!r.seconds && e_dist < kFormedError) r.seconds = t - r.t;
+  }
 }
 
 void RecoveryTimer::add_scale(double t, double r, double r_target) {
@@ -215,6 +218,7 @@ nlohmann::json to_json(const Summary& s) {
                         {"n_before", r.n_before},
                         {"n_after", r.n_after},
                         {"seconds", number(r.seconds)},
+                        {"real_world_seconds", number(r.real_world_seconds)},
                         {"scale_seconds", number(r.scale_seconds)}});
   nlohmann::json scale = nlohmann::json::array();
   for (const ScaleSample& x : s.scale) scale.push_back({{"t", x.t}, {"r", x.r}, {"alpha", x.alpha}});

@@ -30,8 +30,12 @@ namespace dg::metrics {
 
 inline constexpr double kMaxSamplePeriod = 0.01;  // [s]: 100 Hz
 inline constexpr double kFormedError = 0.05;      // e_dist below which the swarm is "in formation"
-inline constexpr double kScaleTolerance = 0.02;   // |r / r_PAAS - 1| within which the DVS has its scale
-inline constexpr double kGoalTolerance = 0.5;     // [m]: centroid distance that counts as at the goal
+// e_dist below which the paper's real-world join and leave count as recovered (V-D: "converges
+// below the formation error threshold e_dist = 0.1 within 3 seconds"): a real vehicle's tracking
+// error alone keeps a small formation's e_dist near kFormedError.
+inline constexpr double kRealWorldFormedError = 0.1;
+inline constexpr double kScaleTolerance = 0.02;  // |r / r_PAAS - 1| within which the DVS has its scale
+inline constexpr double kGoalTolerance = 0.5;    // [m]: centroid distance that counts as at the goal
 
 struct CollisionCounts {
   int obstacle = 0;  // agent episodes
@@ -110,7 +114,8 @@ struct Recovery {
   double t = 0.0;    // event time [s]
   std::string kind;  // "join" | "leave"
   int n_before = 0, n_after = 0;
-  std::optional<double> seconds;  // empty: never recovered
+  std::optional<double> seconds;             // empty: never recovered
+  std::optional<double> real_world_seconds;  // until e_dist < kRealWorldFormedError; empty: never
   // Until the DVS scale r first comes within kScaleTolerance of the new assignment's r. e_dist
   // does not depend on scale, so a swarm can be in shape (recovered) at a scale still growing or
   // shrinking toward PAAS's. Empty: never, or no DVS.

@@ -153,6 +153,7 @@ void fields(V& v, planner::HostParams& p) {
   v("vehicle_timeout_s", p.vehicle_timeout_s, Range::positive);
   v("max_pending_scans", p.max_pending_scans, Range::positive);
   v("unheard_restart_s", p.unheard_restart_s, Range::positive);
+  v("silent_start_s", p.silent_start_s, Range::positive);
 }
 
 template <class V>

@@ -21,20 +21,24 @@ AgentHost::AgentHost(std::vector<int> ids, AgentParams agent, HostParams params)
 }
 
 void AgentHost::on_assignment(formation::Assignment assignment) {
+  heard_swarm_ = true;
   outline_ = formation::outline_agents(assignment);
   assignment_ = std::move(assignment);
 }
 
 void AgentHost::on_dvs(traj::Trajectory dvs, std::int64_t now_ns) {
+  heard_swarm_ = true;
   dvs_ = std::move(dvs);
   dvs_received_ns_ = now_ns;
 }
 
 void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns) {
+  heard_swarm_ = true;
   index_.cover(now_ns);
   for (std::size_t i = 0; i < event.agents.size(); ++i) {
     const int id = event.agents[i];
     if (event.kind == formation::SwarmEvent::Kind::Join) {
+      if (hosted(id)) joined_.insert(id);
       left_.erase(id);
       unheard_planned_since_.erase(id);
       if (!heard_.count(id) && i < event.positions.size())  // a brake from rest: held from now on (a_max is moot)
@@ -52,6 +56,7 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
       continue;
     }
     left_.insert(id);
+    joined_.erase(id);
     unheard_planned_since_.erase(id);
     heard_.erase(id);
     published_.erase(id);
@@ -63,9 +68,14 @@ void AgentHost::on_event(const formation::SwarmEvent& event, std::int64_t now_ns
     }
     refresh(id);
   }
+  if (joined_.empty())
+    joined_ns_.reset();
+  else if (!joined_ns_)
+    joined_ns_ = now_ns;
 }
 
 void AgentHost::on_trajectory(int id, traj::Trajectory plan, std::int64_t now_ns) {
+  heard_swarm_ = true;
   if (left_.count(id)) return;  // still in flight when its LEAVE came
   index_.cover(now_ns);
   if (!hosted(id))
@@ -213,8 +223,14 @@ void AgentHost::on_vehicle_writers(int matched, std::int64_t now_ns) {
 
 bool AgentHost::deaf(std::int64_t now_ns) const {
   const std::int64_t window = to_ns(params_.unheard_restart_s);
-  if (!odometry_ns_) return started_ns_ && now_ns - *started_ns_ >= window;
-  return vehicles_matched_ns_ && now_ns - std::max(*vehicles_matched_ns_, *odometry_ns_) >= window;
+  if (!heard_swarm_) return started_ns_ && now_ns - *started_ns_ >= to_ns(params_.silent_start_s);
+  if (!joined_ns_) return false;
+  std::int64_t since = *joined_ns_;
+  if (odometry_ns_) {
+    if (!vehicles_matched_ns_) return false;
+    since = std::max({since, *vehicles_matched_ns_, *odometry_ns_});
+  }
+  return now_ns - since >= window;
 }
 
 void AgentHost::solved(const Replan& replan, std::int64_t solved_ns) {

@@ -33,6 +33,9 @@ struct HostParams {
   // took as gone and did not take back while the host planned it (unheard_by_ground), or no
   // odometry from its own vehicles (deaf).
   double unheard_restart_s;
+  // How long a host that has heard nothing at all of the swarm since its start waits before it takes
+  // itself as deaf: longer than the rest of the swarm may take to start.
+  double silent_start_s;
 };
 
 // One replan's outcome, for the caller to send.
@@ -110,9 +113,11 @@ class AgentHost {
   // How many vehicles' odometry writers the host is matched with, as DDS says, at now_ns; the
   // first call is the host's start.
   void on_vehicle_writers(int matched, std::int64_t now_ns);
-  // No odometry for unheard_restart_s while matched with a vehicle, or none at all that long after
-  // the start: the host hears nothing of its own vehicles (the same unfinished key exchange, with
-  // its dg-sim or its PX4 bridge). A vehicle that reported and is gone (unmatched) is no such sign.
+  // The host hears nothing of its own vehicles (the same unfinished key exchange, with its dg-sim or
+  // its PX4 bridge), or nothing at all: for unheard_restart_s, no odometry while a hosted drone has
+  // joined (since its JOIN, and while matched with a vehicle once one reported); for silent_start_s,
+  // nothing of the swarm since the start. A vehicle that reported and is gone (unmatched), a joiner whose JOIN has
+  // not come yet (an emulated vehicle reports from its JOIN on) and a drone that left are no such sign.
   bool deaf(std::int64_t now_ns) const;
 
  private:
@@ -167,6 +172,9 @@ class AgentHost {
   // made for each since (none yet while it stalls).
   std::map<int, std::optional<std::int64_t>> unheard_planned_since_;
   std::optional<std::int64_t> started_ns_;           // the first on_vehicle_writers
+  bool heard_swarm_ = false;                         // an event, assignment, DVS or plan has arrived
+  std::set<int> joined_;                             // hosted drones joined and not left on command
+  std::optional<std::int64_t> joined_ns_;            // since when joined_ is not empty
   std::optional<std::int64_t> vehicles_matched_ns_;  // since when a vehicle's odometry writer is matched
   std::optional<std::int64_t> odometry_ns_;          // the latest odometry arrival of any hosted drone
   SwarmIndex index_;                                 // of others()

@@ -118,9 +118,14 @@ agent:
   vehicle_timeout_s: 0.5
   max_pending_scans: 10
   # A hosted drone dg-paas took as gone for its silence and did not take back while the host planned
-  # it for this long: the ground does not hear the host, and dg-agent exits (code 3) to be started
-  # again on a new participant. dg-paas takes back a drone heard again at its next plan.
+  # it for this long, or no odometry from its vehicles for this long since a hosted drone joined:
+  # the host is cut off, and dg-agent exits (code 3) to be started again on a new participant.
+  # dg-paas takes back a drone heard again at its next plan.
   unheard_restart_s: 5
+  # The same exit when nothing at all of the swarm (no event, assignment, DVS or plan) has come this
+  # long since the host's start. Longer than the rest may take to start: a secured dg-launch starts
+  # heart20's 17 processes 1 s apart, about 6 mission s at its time scale 0.4.
+  silent_start_s: 15
   # m dg-agent adds to planner.swarm_margin. Between processes a drone hears a neighbour's new plan a
   # lead, a delivery and a solve later than in the runner: with 0.15 in all, a drone cruising 0.55 m
   # behind one that braked hard closed in to 0.24 m in heart20 runs on local. 0.3 in the runner too

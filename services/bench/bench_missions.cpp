@@ -28,9 +28,21 @@ using namespace dg;
 
 namespace {
 
-// Paper V-A and V-D: seconds to recover after each event, in scenario order.
-const std::map<std::string, std::vector<double>> kPaperRecovery = {
-    {"pentagram80-join-leave", {6.0, 5.0, 7.0}}, {"triangle3-join", {3.0}}, {"diamond4-leave", {3.0}}};
+// Paper V-A and V-D: seconds to recover after each event, in scenario order, and whether at the
+// real-world flights' e_dist threshold (metrics::kRealWorldFormedError) or the simulations' (kFormedError).
+struct PaperRecovery {
+  std::vector<double> seconds;
+  bool real_world;
+};
+const std::map<std::string, PaperRecovery> kPaperRecovery = {{"pentagram80-join-leave", {{6.0, 5.0, 7.0}, false}},
+                                                             {"triangle3-join", {{3.0}, true}},
+                                                             {"diamond4-leave", {{3.0}, true}}};
+
+// The recovery the paper's number for `name` is measured as.
+std::optional<double> paper_measure(const std::string& name, const metrics::Recovery& r) {
+  const auto it = kPaperRecovery.find(name);
+  return it != kPaperRecovery.end() && it->second.real_world ? r.real_world_seconds : r.seconds;
+}
 
 // "+1: 1.71 s" per event, in order.
 std::string recoveries(const metrics::Summary& s) {
@@ -62,9 +74,12 @@ std::string scale_settling(const metrics::Summary& s) {
 std::optional<bool> recovery_met(const std::string& name, const metrics::Summary& s) {
   const auto it = kPaperRecovery.find(name);
   if (it == kPaperRecovery.end()) return std::nullopt;
-  if (s.recovery.size() != it->second.size()) return false;
-  for (std::size_t i = 0; i < s.recovery.size(); ++i)
-    if (!s.recovery[i].seconds || *s.recovery[i].seconds > it->second[i]) return false;
+  const std::vector<double>& paper = it->second.seconds;
+  if (s.recovery.size() != paper.size()) return false;
+  for (std::size_t i = 0; i < s.recovery.size(); ++i) {
+    const auto seconds = paper_measure(name, s.recovery[i]);
+    if (!seconds || *seconds > paper[i]) return false;
+  }
   return true;
 }
 
@@ -92,14 +107,29 @@ void print_run(const std::string& name, const metrics::Summary& s) {
 
 // One row per scenario over its runs: the table with --seeds.
 void print_seeds_header() {
-  std::printf("%-24s %5s %7s %-9s %6s %7s %7s %9s %8s\n", "scenario", "runs", "success", "collide", "clear", "spacing",
-              "t_f md", "recovery", "vs paper");
+  std::printf("%-24s %5s %7s %-9s %6s %7s %7s %9s %9s %8s\n", "scenario", "runs", "success", "collide", "clear",
+              "spacing", "t_f md", "recovery", "at 0.1", "vs paper");
+}
+
+// "4.31 s": the slowest recovery of any event in any run, as `seconds` measures it; "never" if one
+// did not recover; "-" without events.
+std::string slowest(const std::vector<metrics::Summary>& runs, std::optional<double> metrics::Recovery::*seconds) {
+  double worst = 0.0;
+  bool events = false;
+  for (const metrics::Summary& s : runs)
+    for (const auto& r : s.recovery) {
+      events = true;
+      if (!(r.*seconds)) return "never";
+      worst = std::max(worst, *(r.*seconds));
+    }
+  char out[16] = "-";
+  if (events) std::snprintf(out, sizeof out, "%.2f s", worst);
+  return out;
 }
 
 void print_seeds(const std::string& name, const std::vector<metrics::Summary>& runs) {
   int successes = 0, obstacle = 0, agent = 0, met = 0;
-  double clear = std::numeric_limits<double>::infinity(), spacing = clear, slowest = 0.0;
-  bool events = false, never = false;
+  double clear = std::numeric_limits<double>::infinity(), spacing = clear;
   std::vector<double> t_f;
   for (const metrics::Summary& s : runs) {
     successes += s.success;
@@ -108,22 +138,17 @@ void print_seeds(const std::string& name, const std::vector<metrics::Summary>& r
     clear = std::min(clear, s.min_obstacle_clearance);
     spacing = std::min(spacing, s.min_agent_distance);
     if (s.t_f) t_f.push_back(*s.t_f);
-    for (const auto& r : s.recovery) {
-      events = true;
-      never = never || !r.seconds;
-      slowest = std::max(slowest, r.seconds.value_or(0.0));
-    }
     met += recovery_met(name, s).value_or(false);
   }
-  char median[16] = "-", recovery[16] = "-", vs_paper[16] = "-";
+  char median[16] = "-", vs_paper[16] = "-";
   if (!t_f.empty()) {
     std::sort(t_f.begin(), t_f.end());
     std::snprintf(median, sizeof median, "%.2f", util::nearest_rank(t_f, 0.5));
   }
-  if (events) std::snprintf(recovery, sizeof recovery, never ? "never" : "%.2f s", slowest);
   if (kPaperRecovery.count(name)) std::snprintf(vs_paper, sizeof vs_paper, "%d/%zu", met, runs.size());
-  std::printf("%-24s %5zu %7d %4d/%-4d %6.3f %7.3f %7s %9s %8s\n", name.c_str(), runs.size(), successes, obstacle,
-              agent, clear, spacing, median, recovery, vs_paper);
+  std::printf("%-24s %5zu %7d %4d/%-4d %6.3f %7.3f %7s %9s %9s %8s\n", name.c_str(), runs.size(), successes, obstacle,
+              agent, clear, spacing, median, slowest(runs, &metrics::Recovery::seconds).c_str(),
+              slowest(runs, &metrics::Recovery::real_world_seconds).c_str(), vs_paper);
 }
 
 }  // namespace
@@ -186,14 +211,16 @@ int bench_missions(int argc, char** argv) {
         "\nruns: one per seed. success: runs without a collision that reached the goal. collide: obstacle/agent\n"
         "collisions over all runs. clear / spacing: the least obstacle clearance / agent distance of any run (m;\n"
         "collision below 0.2 / 0.4). t_f md: median t_f over the runs formed at the goal. recovery: the slowest\n"
-        "recovery of any event in any run (never: one did not recover). vs paper: runs whose every recovery was\n"
-        "no slower than the paper (pentagram 6.0/5.0/7.0 s, the real-world join and leave 3 s). %s\n",
+        "recovery (e_dist < 0.05) of any event in any run (never: one did not recover); at 0.1: the same until\n"
+        "e_dist < 0.1, the paper's real-world threshold. vs paper: runs whose every recovery was no slower than\n"
+        "the paper (pentagram 6.0/5.0/7.0 s at 0.05, the real-world join and leave 3 s at 0.1). %s\n",
         all ? "every run met its targets" : "some runs did NOT meet their targets");
   else
     std::printf(
         "\ncollide: obstacle/agent collisions. clear / spacing: min obstacle clearance / min agent distance (m;\n"
-        "collision below 0.2 / 0.4). vs paper: recovery no slower than the paper (pentagram 6.0/5.0/7.0 s, the\n"
-        "real-world join and leave 3 s). r within 2 %%: s from each event until the DVS scale first came within\n"
+        "collision below 0.2 / 0.4). recovery: s from each event until e_dist < 0.05. vs paper: recovery no\n"
+        "slower than the paper (pentagram 6.0/5.0/7.0 s at e_dist 0.05, the real-world join and leave 3 s at\n"
+        "its threshold 0.1). r within 2 %%: s from each event until the DVS scale first came within\n"
         "2 %% of PAAS's r. agent md: median agent replan, ms (target <= 5 with 20 agents).\n"
         "sim/wall > 1: faster than real time. %s\n",
         all ? "all scenarios met their targets" : "some scenarios did NOT meet their targets");

@@ -139,7 +139,7 @@ int fly(const Plan& plan) {
   std::set<std::size_t> replaced;              // started again already
   std::map<std::string, int> respawns;         // per process name
   bool failed = false;
-  std::set<std::size_t> crashed;  // ended on their own during the mission
+  std::set<std::size_t> ended;  // ended on their own during the mission, and said so
   std::string end;
   while (end.empty()) {
     if (!util::running()) {
@@ -184,16 +184,18 @@ int fly(const Plan& plan) {
       if ((specs[i].respawn || unheard) && !replaced.count(i) && respawns[root] < kMaxRespawns) {
         ++respawns[root];
         replaced.insert(i);
-        const std::string ended =
+        ended.insert(i);
+        const std::string what =
             fmt::format("{} (pid {}) ended: {}{}", p.name, p.pid, p.exit->describe(), unheard ? kCutOff : "");
         const auto& again = start(restarted(specs[i], static_cast<int>(specs.size())));  // p is stale now
-        spdlog::warn("{}; started it again as {} (pid {})", ended, again.name, again.pid);
+        spdlog::warn("{}; started it again as {} (pid {})", what, again.name, again.pid);
         processes_json();
         continue;
       }
       if (faulted.count(i)) continue;
       if (unheard) {  // restarted kMaxRespawns times already: its drones fly on without it, as gone
         spdlog::warn("{} (pid {}) ended: {}{}; not started again", p.name, p.pid, p.exit->describe(), kCutOff);
+        ended.insert(i);
         continue;
       }
       if (specs[i].ends_mission && p.exit->clean()) {
@@ -201,7 +203,7 @@ int fly(const Plan& plan) {
         continue;
       }
       spdlog::error("{} (pid {}) ended unexpectedly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
-      crashed.insert(i);
+      ended.insert(i);
       end = "a process failed";
       failed = true;
     }
@@ -219,7 +221,7 @@ int fly(const Plan& plan) {
   // The mission is over by now: an unclean stop is reported, and the verdict stays dg-record's.
   for (std::size_t i = 0; i < sup.processes().size(); ++i) {
     const auto& p = sup.processes()[i];
-    if (!p.exit->clean() && !crashed.count(i) && !faulted.count(i))
+    if (!p.exit->clean() && !ended.count(i) && !faulted.count(i))
       spdlog::warn("{} (pid {}) did not stop cleanly: {}; see {}", p.name, p.pid, p.exit->describe(), p.log);
   }
   auto removed = util::remove_stale_dds_shm(shm_before, plan.domain);

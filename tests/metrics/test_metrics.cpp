@@ -248,6 +248,22 @@ TEST(Recovery, MeasuredFromEachEventUntilFormed) {
   EXPECT_FALSE(r[2].seconds);
 }
 
+// The paper's real-world threshold: formed below e_dist 0.1, reached on the way to 0.05.
+TEST(Recovery, RealWorldIsUntilTheErrorIsBelowATenth) {
+  RecoveryTimer timer;
+  timer.event(2.0, "join", 3, 4);
+  timer.add(3.0, 0.1);   // not below
+  timer.add(3.5, 0.08);  // below 0.1, not 0.05
+  timer.add(6.0, 0.04);
+  timer.event(8.0, "leave", 4, 3);
+  timer.add(9.0, 0.2);  // never recovers
+  const auto& r = timer.recoveries();
+  ASSERT_TRUE(r[0].real_world_seconds && r[0].seconds);
+  EXPECT_DOUBLE_EQ(*r[0].real_world_seconds, 1.5);
+  EXPECT_DOUBLE_EQ(*r[0].seconds, 4.0);
+  EXPECT_FALSE(r[1].real_world_seconds);
+}
+
 TEST(Recovery, ScaleMeasuredUntilTheDvsFirstComesWithin2PercentOfPaas) {
   RecoveryTimer timer;
   timer.event(2.0, "join", 3, 4);
@@ -319,7 +335,7 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   s.collisions = {1, 2};
   s.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   s.min_agent_distance = 0.7;
-  s.recovery = {{5.0, "join", 7, 8, 1.25, 3.5}, {9.0, "leave", 8, 6, std::nullopt, std::nullopt}};
+  s.recovery = {{5.0, "join", 7, 8, 1.25, 0.75, 3.5}, {9.0, "leave", 8, 6, std::nullopt, std::nullopt, std::nullopt}};
   s.e_dist_final = 0.01;
   s.scale = {{0.0, 1.2, 1.0}};
   s.compute = {{"paas", {1.0, 1.5, 2.0, 3.0, 4}}};
@@ -338,11 +354,15 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   EXPECT_TRUE(j["safety_filter"].is_null());
   s.safety_filter = FilterSummary{100, 7, 2.5};
   EXPECT_EQ(to_json(s)["safety_filter"], (nlohmann::json{{"calls", 100}, {"activations", 7}, {"max_correction", 2.5}}));
-  EXPECT_EQ(
-      j["recovery"][0],
-      (nlohmann::json{
-          {"t", 5.0}, {"kind", "join"}, {"n_before", 7}, {"n_after", 8}, {"seconds", 1.25}, {"scale_seconds", 3.5}}));
+  EXPECT_EQ(j["recovery"][0], (nlohmann::json{{"t", 5.0},
+                                              {"kind", "join"},
+                                              {"n_before", 7},
+                                              {"n_after", 8},
+                                              {"seconds", 1.25},
+                                              {"real_world_seconds", 0.75},
+                                              {"scale_seconds", 3.5}}));
   EXPECT_TRUE(j["recovery"][1]["seconds"].is_null());
+  EXPECT_TRUE(j["recovery"][1]["real_world_seconds"].is_null());
   EXPECT_TRUE(j["recovery"][1]["scale_seconds"].is_null());
   EXPECT_EQ(j["scale"][0], (nlohmann::json{{"t", 0.0}, {"r", 1.2}, {"alpha", 1.0}}));
   EXPECT_EQ(j["compute"]["paas"],

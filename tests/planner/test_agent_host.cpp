@@ -16,7 +16,7 @@ using dg::planner::State;
 using dg::planner::test::at;
 using Eigen::Vector3d;
 
-const dg::planner::HostParams kHost{5.0, 0.05, 1.0, 10.0, 10, 5.0};
+const dg::planner::HostParams kHost{5.0, 0.05, 1.0, 10.0, 10, 5.0, 8.0};
 
 dg::traj::Trajectory moving(const Vector3d& p, const Vector3d& v, double t) {
   return dg::planner::brake_trajectory({p, v, Vector3d::Zero()}, 1.0, at(t));
@@ -244,19 +244,43 @@ TEST(AgentHost, APlannedDroneTakenAsGoneAndNotTakenBackMeansTheGroundDoesNotHear
   EXPECT_TRUE(host.unheard_by_ground(at(40.0)).empty());
 }
 
-// A host that hears nothing of its own vehicles: no odometry 5 s after its start, or 5 s while
-// matched with them. A vehicle that reported and is gone (unmatched) is no such sign.
+// A host that hears nothing at all 8 s (silent_start_s) after its start, or nothing of its own
+// vehicles: no odometry 5 s (unheard_restart_s) after its drone's JOIN, or 5 s while matched with
+// them. A vehicle that reported and is gone (unmatched) is no such sign.
 TEST(AgentHost, NoOdometryFromItsVehiclesFor5sIsADeafHost) {
+  AgentHost deaf({0, 1}, dg::planner::test::agent_params(), kHost);
+  deaf.on_vehicle_writers(0, at(1.0));
+  EXPECT_FALSE(deaf.deaf(at(8.9)));
+  EXPECT_TRUE(deaf.deaf(at(9.0))) << "nothing at all since the start";
+
   AgentHost host({0, 1}, dg::planner::test::agent_params(), kHost);
   host.on_vehicle_writers(0, at(1.0));
-  EXPECT_FALSE(host.deaf(at(5.9)));
-  EXPECT_TRUE(host.deaf(at(6.0))) << "none since the start";
-  host.on_vehicle_writers(2, at(6.0));
-  host.on_odometry(1, {Vector3d(2, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(6.1));
-  EXPECT_FALSE(host.deaf(at(11.0)));
-  EXPECT_TRUE(host.deaf(at(11.1))) << "matched, and 5 s since the last odometry";
-  host.on_vehicle_writers(0, at(11.2));
+  host.on_event({1, SwarmEvent::Kind::Join, {0, 1}, {Vector3d(0, 0, 1.5), Vector3d(2, 0, 1.5)}}, at(2.0));
+  EXPECT_FALSE(host.deaf(at(6.9)));
+  EXPECT_TRUE(host.deaf(at(7.0))) << "none since its drones' JOIN";
+  host.on_vehicle_writers(2, at(7.0));
+  host.on_odometry(1, {Vector3d(2, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(7.1));
+  EXPECT_FALSE(host.deaf(at(12.0)));
+  EXPECT_TRUE(host.deaf(at(12.1))) << "matched, and 5 s since the last odometry";
+  host.on_vehicle_writers(0, at(12.2));
   EXPECT_FALSE(host.deaf(at(40.0))) << "its vehicles are gone, not unheard";
+}
+
+// An emulated vehicle reports from its JOIN on: a host of joiners hears the swarm and waits, and a
+// host whose drones all left on command expects nothing of them.
+TEST(AgentHost, AHostOfJoinersOrOfLeaversIsNotDeaf) {
+  AgentHost host({0, 1}, dg::planner::test::agent_params(), kHost);
+  host.on_vehicle_writers(1, at(0.0));
+  host.on_event({1, SwarmEvent::Kind::Join, {5, 6}, {Vector3d(0, 0, 1.5), Vector3d(2, 0, 1.5)}}, at(0.5));
+  EXPECT_FALSE(host.deaf(at(30.0))) << "its drones have not joined yet";
+  host.on_event({2, SwarmEvent::Kind::Join, {0, 1}, {Vector3d(0, 3, 1.5), Vector3d(2, 3, 1.5)}}, at(30.0));
+  for (double t = 30.2; t < 40.0; t += 0.2) {
+    host.on_odometry(0, {Vector3d(0, 3, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(t));
+    EXPECT_FALSE(host.deaf(at(t)));
+  }
+  host.on_event(leave(3, 0), at(40.0));
+  host.on_event(leave(4, 1), at(40.0));
+  EXPECT_FALSE(host.deaf(at(60.0))) << "its drones left on command and their vehicles stopped reporting";
 }
 
 }  // namespace
