@@ -36,7 +36,7 @@ struct Params {
   formation::Liveness paas_liveness;  // when dg-paas takes a drone as gone
   guidance::GuidanceParams guidance;  // r_agent is the mission's
   double guidance_rate_hz, guidance_lead_s;
-  double guidance_unheard_restart_s;  // guidance::PaasWatch's window
+  double guidance_unheard_restart_s;  // util::PeerWatch's window
   planner::AgentParams agent;         // r_a, v_max, a_max and ground_z are the mission's
   planner::HostParams host;
   // m dg-agent adds to agent.planner.swarm_margin: between processes a neighbour's new plan arrives

@@ -31,7 +31,7 @@ guidance:
   lead_s: 0.1
   # Mission s that dg-guidance hears the agents' plans with no assignment and no dg-paas matched
   # before it takes itself as cut off from dg-paas and exits (code 3) to be started again on a new
-  # participant (guidance::PaasWatch).
+  # participant (util::PeerWatch).
   unheard_restart_s: 5
   # Slots keep r_a + margin from obstacles.
   margin: 0.1

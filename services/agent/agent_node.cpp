@@ -18,6 +18,7 @@
 #include "msgs/convert.hpp"
 #include "util/inbox.hpp"
 #include "util/percentile.hpp"
+#include "util/peer_watch.hpp"
 #include "util/process.hpp"
 
 namespace dg::agent_node {
@@ -85,14 +86,24 @@ int run(const Options& options) {
   // against what arrived up to then: with one start for all, the last drones' plans started in the
   // past, and dg-sim jumped into them (a brake from 2 m/s became a dead stop).
   int code = 0;
+  // The plans it hears (its own among them) say the swarm is up; then a dg-paas or dg-guidance
+  // never heard and not even matched is a pairing that never completed.
+  util::PeerWatch paas(options.host.unheard_restart_s), guidance(options.host.unheard_restart_s);
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     in.drain(host);
     host.on_vehicle_writers(static_cast<int>(odom->matched_writers()), now());
+    const bool planning = trajectories->accepted() > 0;
+    paas.update(now(), planning, static_cast<int>(assignments->matched_writers()), assignments->accepted() > 0);
+    guidance.update(now(), planning, static_cast<int>(dvs->matched_writers()), dvs->accepted() > 0);
     std::string cut_off;
     if (const std::vector<int> unheard = host.unheard_by_ground(now()); !unheard.empty())
       cut_off = fmt::format("drone(s) {}: dg-paas has not heard this host", fmt::join(unheard, ", "));
     else if (host.deaf(now()))
       cut_off = "no odometry from this host's vehicles";
+    else if (paas.cut_off(now()))
+      cut_off = "no assignment and no dg-paas matched";
+    else if (guidance.cut_off(now()))
+      cut_off = "no DVS and no dg-guidance matched";
     if (!cut_off.empty()) {
       spdlog::error("{} for {} s; exiting to be started again", cut_off, options.host.unheard_restart_s);
       code = util::kExitUnheard;

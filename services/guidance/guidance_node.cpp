@@ -14,11 +14,11 @@
 #include "OccupancyMap.h"
 #include "SwarmEvent.h"
 #include "dds/node.hpp"
-#include "guidance/paas_watch.hpp"
 #include "map/occupancy_map.hpp"
 #include "msgs/convert.hpp"
 #include "util/file.hpp"
 #include "util/latest_worker.hpp"
+#include "util/peer_watch.hpp"
 #include "util/process.hpp"
 
 namespace dg::guidance_node {
@@ -82,7 +82,7 @@ int run(const Options& options) {
 
   std::optional<traj::Trajectory> last;
   int waited = 0;  // planning periods without an assignment or a goal
-  guidance::PaasWatch paas(options.unheard_restart_s);
+  util::PeerWatch paas(options.unheard_restart_s);
   int code = 0;
   // The rate is per mission second: at time scale k < 1 the loop waits 1/k times longer in wall time.
   const std::chrono::nanoseconds period(node.clock().to_wall_ns(static_cast<std::int64_t>(1e9 / options.rate_hz)));
@@ -95,7 +95,7 @@ int run(const Options& options) {
     {
       std::lock_guard<std::mutex> lock(in.mutex);
       const std::int64_t now_ns = node.clock().now_ns();
-      paas.update(now_ns, trajectories->accepted(), static_cast<int>(assignments->matched_writers()),
+      paas.update(now_ns, trajectories->accepted() > 0, static_cast<int>(assignments->matched_writers()),
                   in.assignment.has_value());
       if (paas.cut_off(now_ns)) {
         spdlog::error("no dg-paas matched for {} s while the agents' plans arrive; exiting to be started again",

@@ -11,7 +11,7 @@ struct Options {
   guidance::GuidanceParams params;
   double rate_hz;
   double lead_s;             // a plan starts this far in the future: compute time + link delay
-  double unheard_restart_s;  // guidance::PaasWatch's window
+  double unheard_restart_s;  // util::PeerWatch's window
   std::string delivery_out;  // non-empty: how the agents' trajectories arrived (dds/delivery.hpp), JSON at exit
 };
 

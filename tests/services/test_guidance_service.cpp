@@ -85,7 +85,7 @@ TEST(GuidanceService, PlansTheDvsFromTheFormationTowardTheGoal) {
   }
 }
 
-// Cut off from dg-paas (guidance::PaasWatch): the agents' plans arrive and no dg-paas is matched.
+// Cut off from dg-paas (util::PeerWatch): the agents' plans arrive and no dg-paas is matched.
 // While one is matched, dg-guidance waits however long its assignment takes; once none is, it
 // exits with util::kExitUnheard after guidance.unheard_restart_s (5 s) to be started again.
 TEST(GuidanceService, HearingTheAgentsButNoPaasFor5sExitsToBeStartedAgain) {
