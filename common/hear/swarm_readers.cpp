@@ -8,14 +8,23 @@
 
 namespace dg::hear {
 
-SwarmReaders::SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, std::function<void()> on_odometry) {
+StateReaders::StateReaders(dds::Participant& node, runner::SwarmIntake& intake, const std::vector<int>& drones,
+                           std::function<void()> on_odometry) {
   const auto heard = [&intake, on_odometry](const msg::Odometry& m, bool truth) {
     intake.state(m.agent(), {m.header().stamp_ns(), {msgs::from_vec3(m.position()), msgs::from_vec3(m.velocity())}},
                  truth);
     if (on_odometry) on_odometry();
   };
-  truth_ = node.reader(dds::topic::Truth, [heard](const msg::Odometry& m) { heard(m, true); });
-  odometry_ = node.reader(dds::topic::Odometry, [heard](const msg::Odometry& m) { heard(m, false); });
+  truth = node.reader(
+      dds::topic::Truth, [heard](const msg::Odometry& m) { heard(m, true); }, drones);
+  odometry = node.reader(
+      dds::topic::Odometry, [heard](const msg::Odometry& m) { heard(m, false); }, drones);
+}
+
+StateReaders::~StateReaders() = default;
+
+SwarmReaders::SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, std::function<void()> on_odometry)
+    : states_(node, intake, {}, std::move(on_odometry)) {
   dvs_ = node.reader(dds::topic::Dvs, [&intake](const msg::DvsTrajectory& m) { intake.dvs(msgs::from_msg(m)); });
   assignments_ = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
     intake.assignment(node.clock().now_ns(), msgs::from_msg(m));
@@ -27,8 +36,8 @@ SwarmReaders::SwarmReaders(dds::Participant& node, runner::SwarmIntake& intake, 
 SwarmReaders::~SwarmReaders() = default;
 
 std::map<std::string, std::map<std::string, std::uint64_t>> SwarmReaders::dropped() const {
-  return {{"truth", truth_->dropped_by_reason()},
-          {"odometry", odometry_->dropped_by_reason()},
+  return {{"truth", states_.truth->dropped_by_reason()},
+          {"odometry", states_.odometry->dropped_by_reason()},
           {"dvs", dvs_->dropped_by_reason()},
           {"assignments", assignments_->dropped_by_reason()},
           {"events", events_->dropped_by_reason()}};

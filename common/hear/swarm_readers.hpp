@@ -8,12 +8,22 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "dds/node.hpp"
 #include "msgs/fwd.hpp"
 #include "runner/intake.hpp"
 
 namespace dg::hear {
+
+// The drones' states alone: dg-sim's truth and their odometry, of `drones` (empty: all).
+class StateReaders {
+ public:
+  StateReaders(dds::Participant& node, runner::SwarmIntake& intake, const std::vector<int>& drones = {},
+               std::function<void()> on_odometry = {});
+  ~StateReaders();
+  std::unique_ptr<dds::Reader<msg::Odometry>> truth, odometry;
+};
 
 class SwarmReaders {
  public:
@@ -27,7 +37,7 @@ class SwarmReaders {
   std::map<std::string, std::map<std::string, std::uint64_t>> dropped() const;
 
  private:
-  std::unique_ptr<dds::Reader<msg::Odometry>> truth_, odometry_;
+  StateReaders states_;
   std::unique_ptr<dds::Reader<msg::DvsTrajectory>> dvs_;
   std::unique_ptr<dds::Reader<msg::FormationAssignment>> assignments_;
   std::unique_ptr<dds::Reader<msg::SwarmEvent>> events_;

@@ -30,7 +30,20 @@ void SwarmIntake::assignment(std::int64_t now_ns, formation::Assignment a) {
 void SwarmIntake::event(std::int64_t now_ns, formation::SwarmEvent e) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!t0_ns_ && e.kind == formation::SwarmEvent::Kind::Join) t0_ns_ = now_ns;
+  for (int id : e.agents)
+    if (e.kind == formation::SwarmEvent::Kind::Join)
+      joined_.emplace(id, now_ns);
+    else if (!formation::inferred_leave(e))
+      joined_.erase(id);
   events_.emplace_back(now_ns, std::move(e));
+}
+
+std::vector<int> SwarmIntake::unheard(std::int64_t now_ns, double window_s) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<int> out;
+  for (const auto& [id, since] : joined_)
+    if (now_ns - since >= util::to_ns(window_s) && !drones_.count(id)) out.push_back(id);
+  return out;
 }
 
 std::optional<double> SwarmIntake::mission_time(std::int64_t ns) const {

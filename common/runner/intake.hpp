@@ -41,12 +41,17 @@ class SwarmIntake {
   std::optional<double> mission_time(std::int64_t ns) const;
   // Samples fed so far (10 ms each).
   std::int64_t samples() const;
+  // The drones that joined at least window_s before now_ns (and did not leave on command) and have
+  // never been heard: a listener cut off from their vehicles (a secured key exchange that never
+  // completed, docs/security.md).
+  std::vector<int> unheard(std::int64_t now_ns, double window_s) const;
 
  private:
   MissionMeter& meter_;
   mutable std::mutex mutex_;
   std::optional<std::int64_t> t0_ns_;
   std::map<int, StampedState> drones_;  // every drone heard; the meter picks who is flying
+  std::map<int, std::int64_t> joined_;  // the drones joined and not left on command, and since when
   std::set<int> true_state_;
   std::optional<traj::Trajectory> dvs_;
   std::vector<std::pair<std::int64_t, formation::Assignment>> assignments_;

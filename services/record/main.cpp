@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
   dg::record::Options options;
   app.add_option("--out", options.out, "run folder (created)")->required();
   app.add_option("--scenario", options.scenario, "scenario YAML: world, radius, goal and time limit for metrics.json");
+  app.add_option("--repair-after", options.repair_after_s,
+                 "mission s a joined drone may go unheard before one more participant listens for it")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   if (const auto code = dg::util::parse_command_line(app, argc, argv)) return *code;
   return dg::util::run_main("dg-record", process, [&] { return dg::record::run(options); });
 }

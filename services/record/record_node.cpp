@@ -1,5 +1,6 @@
 #include "record/record_node.hpp"
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <fstream>
@@ -47,9 +48,27 @@ int run(const Options& options) {
   spdlog::info("recording into {} on domain {} ({}){}", options.out, node.domain(), node.profile(),
                sc ? ", metrics for " + sc->name : "");
 
+  // Each with its own participant id from the top of the range, which dg-launch hands out from the bottom.
+  struct Repair {
+    std::unique_ptr<dds::Participant> node;
+    std::unique_ptr<hear::StateReaders> states;
+  };
+  std::vector<Repair> repairs;
+  std::int64_t repaired_ns = 0;
   bool done_written = false;
   while (util::sleep_while_running(std::chrono::milliseconds(10))) {
     const std::int64_t now = node.clock().now_ns();
+    if (const std::vector<int> unheard = intake.unheard(now, options.repair_after_s);
+        !unheard.empty() && repairs.size() < kMaxRepairs && now - repaired_ns >= util::to_ns(options.repair_after_s)) {
+      dds::NodeOptions again("dg-record", msg::SENDER_RECORD);
+      again.participant_id = dds::kParticipantIds - 1 - static_cast<int>(repairs.size());
+      Repair r{std::make_unique<dds::Participant>(again), nullptr};
+      r.states = std::make_unique<hear::StateReaders>(*r.node, intake, unheard);
+      spdlog::warn("drone(s) {} joined and never heard for {} s: listening for them on a new participant (id {})",
+                   fmt::join(unheard, ", "), options.repair_after_s, again.participant_id);
+      repairs.push_back(std::move(r));
+      repaired_ns = now;
+    }
     const auto t_last = intake.advance(now, [&](double t) {
       // Where dg-run --inproc stops: every event of the scenario played, recovered, and the swarm
       // formed at the goal. dg-launch ends the mission on this file.

@@ -18,7 +18,13 @@ namespace dg::record {
 struct Options {
   std::string out;       // run folder
   std::string scenario;  // world, radius, goal and time limit for the metrics; empty: no metrics.json
+  // Mission s a joined drone may go unheard before dg-record opens one more participant for the
+  // drones it does not hear (at most kMaxRepairs): one that a stalled key exchange cut off from a
+  // dg-sim pairs up afresh, and the measurements so far are kept, which a restart would lose.
+  double repair_after_s = 5.0;
 };
+
+inline constexpr int kMaxRepairs = 3;
 
 int run(const Options& options);
 

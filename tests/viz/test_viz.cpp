@@ -92,6 +92,24 @@ TEST(SwarmIntake, SamplesEveryTenMillisecondsFromTheFirstJoin) {
   EXPECT_EQ(events[0].message["kind"], "join");
 }
 
+// dg-record opens one more participant for the drones that joined and stayed unheard for its
+// window: not for a drone heard, nor one that left on command; one taken as gone may still fly.
+TEST(SwarmIntake, UnheardAreTheJoinedNeverHeardForTheWindow) {
+  runner::MissionMeter meter(open_world(), 0.2, Eigen::Vector3d(5, 0, 1));
+  runner::SwarmIntake intake(meter);
+  const std::int64_t t0 = 1'000'000'000'000, s = 1'000'000'000;
+  intake.event(t0, join({0, 1, 2, 3}));
+  intake.state(0, {t0, {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero()}}, true);
+  formation::SwarmEvent leave{2, formation::SwarmEvent::Kind::Leave, {2}, {}};
+  intake.event(t0 + s, leave);
+  formation::SwarmEvent gone{3, formation::SwarmEvent::Kind::Leave, {3}, {}, formation::kReasonNeverHeard};
+  intake.event(t0 + s, gone);
+  EXPECT_TRUE(intake.unheard(t0 + 4 * s, 5.0).empty()) << "not 5 s yet";
+  EXPECT_EQ(intake.unheard(t0 + 5 * s, 5.0), (std::vector<int>{1, 3}));
+  intake.state(1, {t0 + 5 * s, {Eigen::Vector3d(1, 0, 1), Eigen::Vector3d::Zero()}}, false);
+  EXPECT_EQ(intake.unheard(t0 + 6 * s, 5.0), std::vector<int>{3});
+}
+
 // /drones: the drones the meter says fly, where they are now, a drone gone deleted; /paths: each
 // finished second as one scene of every drone's strip, joined to the second before; /safety: the
 // worst of five samples.
