@@ -82,7 +82,11 @@ int run(const Options& options) {
 
   std::optional<traj::Trajectory> last;
   int waited = 0;  // planning periods without an assignment or a goal
-  util::PeerWatch paas(options.unheard_restart_s);
+  // dg-paas's assignment once the agents plan, and the operator's goal once dg-paas has assigned
+  // (so an operator has started the mission): a peer never heard and not even matched is a pairing
+  // that never completed. Waiting for an operator who gave drones and a shape but no goal yet
+  // restarts it every few seconds, which costs nothing: a new one hears the goal as well.
+  util::PeerWatch paas(options.unheard_restart_s), operator_goal(options.unheard_restart_s);
   int code = 0;
   // The rate is per mission second: at time scale k < 1 the loop waits 1/k times longer in wall time.
   const std::chrono::nanoseconds period(node.clock().to_wall_ns(static_cast<std::int64_t>(1e9 / options.rate_hz)));
@@ -95,11 +99,15 @@ int run(const Options& options) {
     {
       std::lock_guard<std::mutex> lock(in.mutex);
       const std::int64_t now_ns = node.clock().now_ns();
-      paas.update(now_ns, trajectories->accepted() > 0, static_cast<int>(assignments->matched_writers()),
-                  in.assignment.has_value());
-      if (paas.cut_off(now_ns)) {
-        spdlog::error("no dg-paas matched for {} s while the agents' plans arrive; exiting to be started again",
-                      options.unheard_restart_s);
+      const bool planning = trajectories->accepted() > 0;
+      paas.update(now_ns, planning, static_cast<int>(assignments->matched_writers()), in.assignment.has_value());
+      operator_goal.update(now_ns, planning && in.assignment, static_cast<int>(goals->matched_writers()),
+                           in.goal.has_value());
+      if (paas.cut_off(now_ns) || operator_goal.cut_off(now_ns)) {
+        spdlog::error(
+            "no {} and no writer of it matched for {} s while the agents' plans arrive; exiting to be "
+            "started again",
+            paas.cut_off(now_ns) ? "assignment" : "goal", options.unheard_restart_s);
         code = util::kExitUnheard;
         break;
       }

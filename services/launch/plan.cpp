@@ -215,6 +215,7 @@ Plan make_plan(const scenario::Scenario& sc, const PlanOptions& o) {
     bridge.nice = kBridgeNice;
     ProcessSpec agent = flying("dg-agent-" + range, "dg-agent", agent_args);
     agent.restart_unheard = true;
+    sim.restart_unheard = !o.px4;
     std::vector<ProcessSpec*> host = {&sim, &agent};
     if (o.px4) host.insert(host.begin() + 1, &bridge);
     for (ProcessSpec* s : host) {

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   return dg::util::run_main("dg-sim", process, [&] {
     const dg::params::Params p = dg::params::load(dg::params::defaults(), params_file);
     options.lidar = p.lidar;
+    options.unheard_restart_s = 2.0 * p.host.unheard_restart_s;
     options.autopilot = p.px4_autopilot;
     options.flight = dg::sim::flight(p.vehicle, p.level(level.value_or(dg::sim::kDefaultLevel)),
                                      vehicle.empty() ? std::nullopt : dg::sim::parse_model(vehicle), accel_noise);

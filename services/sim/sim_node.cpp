@@ -19,6 +19,7 @@
 #include "px4/names.hpp"
 #include "sim/world.hpp"
 #include "util/percentile.hpp"
+#include "util/peer_watch.hpp"
 #include "util/process.hpp"
 #include "util/seed.hpp"
 #include "util/yaml.hpp"
@@ -170,7 +171,26 @@ int run(const Options& options) {
 
   const auto odom_period = std::chrono::duration<double>(1.0 / options.odom_hz);
   const auto scan_period_ns = static_cast<std::int64_t>(1e9 / options.lidar.rate_hz);
+  // Its drones joined and none ever had a plan: they still wait where they joined, so a new
+  // participant loses nothing of them. It cannot tell a planner not paired from one not planning
+  // (no matched-writer test), hence the longer window.
+  util::PeerWatch planner(options.unheard_restart_s);
+  int code = 0;
   while (util::sleep_while_running(std::chrono::duration_cast<std::chrono::nanoseconds>(odom_period))) {
+    if (plans) {
+      bool flying = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        flying = !drones.empty();
+      }
+      planner.update(node.clock().now_ns(), flying, 0, plans->accepted() > 0);
+      if (planner.cut_off(node.clock().now_ns())) {
+        spdlog::error("no plan for its drones {} s after they joined; exiting to be started again",
+                      options.unheard_restart_s);
+        code = util::kExitUnheard;
+        break;
+      }
+    }
     std::vector<int> joined;
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -268,7 +288,7 @@ int run(const Options& options) {
       "{} new plans arrived after their start (up to {:.3f} s of mission time; the state jumped up to "
       "{:.2f} m, {:.2f} m/s; {} warned)",
       late.count, late.latest_s, late.largest_m, late.largest_mps, late.warned);
-  return 0;
+  return code;
 }
 
 }  // namespace dg::sim_node

@@ -210,7 +210,7 @@ TEST(LaunchPlan, FiveGOverALinkStartsADiscoveryServerFirst) {
 }
 
 // And only the processes that tell when they are cut off (util::kExitUnheard) are started again
-// for it: the agent hosts, dg-guidance and dg-ctl.
+// for it: the agent hosts and their dg-sims, dg-guidance and dg-ctl.
 TEST(LaunchPlan, RecorderAndCtlStopFirstCtlEndsTheMissionAndOnlyServicesAndHostsTakeFaults) {
   const Plan plan = launch::make_plan(scenario::load_scenario(kDiamond), options(kDiamond));
   std::vector<std::string> first, faultable, ends, unheard;
@@ -220,8 +220,8 @@ TEST(LaunchPlan, RecorderAndCtlStopFirstCtlEndsTheMissionAndOnlyServicesAndHosts
     if (p.ends_mission) ends.push_back(p.name);
     if (p.restart_unheard) unheard.push_back(p.name);
   }
-  EXPECT_EQ(unheard, (std::vector<std::string>{"dg-guidance", "dg-agent-0", "dg-agent-1", "dg-agent-2", "dg-agent-3",
-                                               "dg-ctl"}));
+  EXPECT_EQ(unheard, (std::vector<std::string>{"dg-guidance", "dg-sim-0", "dg-agent-0", "dg-sim-1", "dg-agent-1",
+                                               "dg-sim-2", "dg-agent-2", "dg-sim-3", "dg-agent-3", "dg-ctl"}));
   EXPECT_EQ(first, (std::vector<std::string>{"dg-record", "dg-ctl"}));
   EXPECT_EQ(ends, std::vector<std::string>{"dg-ctl"});
   EXPECT_EQ(faultable,
