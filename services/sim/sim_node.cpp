@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "AgentTrajectory.h"
+#include "FormationAssignment.h"
 #include "Odometry.h"
 #include "PointCloud.h"
 #include "SwarmEvent.h"
@@ -138,6 +139,15 @@ int run(const Options& options) {
       }
     }
   });
+  // The drones of dg-paas's latest assignment: one of ours among them that never joined here means
+  // this dg-sim did not hear the operator's JOIN that dg-paas heard.
+  std::set<int> assigned;
+  auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    assigned.clear();
+    for (const auto& slot : m.slots())
+      if (ours.empty() || ours.count(slot.agent())) assigned.insert(slot.agent());
+  });
   LatePlans late;
   std::unique_ptr<dds::Reader<msg::AgentTrajectory>> plans;  // none with --px4: PX4 flies setpoints
   if (!options.px4)
@@ -174,18 +184,23 @@ int run(const Options& options) {
   // Its drones joined and none ever had a plan: they still wait where they joined, so a new
   // participant loses nothing of them. It cannot tell a planner not paired from one not planning
   // (no matched-writer test), hence the longer window.
-  util::PeerWatch planner(options.unheard_restart_s);
+  util::PeerWatch planner(options.unheard_restart_s), operator_join(options.unheard_restart_s);
   int code = 0;
   while (util::sleep_while_running(std::chrono::duration_cast<std::chrono::nanoseconds>(odom_period))) {
     if (plans) {
-      bool flying = false;
+      bool flying = false, unjoined = false;
       {
         std::lock_guard<std::mutex> lock(mutex);
         flying = !drones.empty();
+        for (int id : assigned) unjoined = unjoined || !drones.count(id);
       }
-      planner.update(node.clock().now_ns(), flying, 0, plans->accepted() > 0);
-      if (planner.cut_off(node.clock().now_ns())) {
-        spdlog::error("no plan for its drones {} s after they joined; exiting to be started again",
+      const std::int64_t now = node.clock().now_ns();
+      planner.update(now, flying, 0, plans->accepted() > 0);
+      operator_join.update(now, unjoined, 0, false);
+      if (planner.cut_off(now) || operator_join.cut_off(now)) {
+        spdlog::error("{} for {} s; exiting to be started again",
+                      planner.cut_off(now) ? "no plan for its drones since they joined"
+                                           : "drones dg-paas assigned never joined here",
                       options.unheard_restart_s);
         code = util::kExitUnheard;
         break;
