@@ -68,3 +68,5 @@ roles:
       - {topic: dg/agent/odom, partition: any}
       - {topic: dg/agent/trajectory, partition: any}
       - {topic: dg/swarm/event}
+      # the drones dg-paas assigned it: one that never joined here means it missed the JOIN
+      - {topic: dg/formation/assignment}
