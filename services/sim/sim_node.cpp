@@ -110,6 +110,10 @@ int run(const Options& options) {
 
   std::map<int, Outputs> outputs;  // main loop only: DDS entities are not made in a callback
   const std::set<int> ours(options.ids.begin(), options.ids.end());
+  // Our drones dg-paas has assigned and those that joined here, ever: one assigned that never joined
+  // here means this dg-sim did not hear the operator's JOIN that dg-paas heard (dg-paas then soon
+  // takes it as never heard and assigns it no more).
+  std::set<int> assigned, joined_here;
   auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     // A drone dg-paas takes as gone for its planner's silence flies on: its vehicle is still there.
     if (formation::inferred_leave(msgs::from_msg(m))) return;
@@ -122,6 +126,7 @@ int run(const Options& options) {
         if (our) drones.erase(id);
         if (guards) guards->remove(id);
       } else if (our && !drones.count(id)) {
+        joined_here.insert(id);
         // Independent noise per drone, seeded as in dg-run: the same whatever the join order. The
         // shared gust is a function of mission time: the same in every dg-sim of a run.
         sim::LidarParams lidar = options.lidar;
@@ -139,12 +144,8 @@ int run(const Options& options) {
       }
     }
   });
-  // The drones of dg-paas's latest assignment: one of ours among them that never joined here means
-  // this dg-sim did not hear the operator's JOIN that dg-paas heard.
-  std::set<int> assigned;
   auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
     std::lock_guard<std::mutex> lock(mutex);
-    assigned.clear();
     for (const auto& slot : m.slots())
       if (ours.empty() || ours.count(slot.agent())) assigned.insert(slot.agent());
   });
@@ -192,7 +193,7 @@ int run(const Options& options) {
       {
         std::lock_guard<std::mutex> lock(mutex);
         flying = !drones.empty();
-        for (int id : assigned) unjoined = unjoined || !drones.count(id);
+        for (int id : assigned) unjoined = unjoined || !joined_here.count(id);
       }
       const std::int64_t now = node.clock().now_ns();
       planner.update(now, flying, 0, plans->accepted() > 0);
