@@ -114,12 +114,12 @@ struct Recovery {
   double t = 0.0;    // event time [s]
   std::string kind;  // "join" | "leave"
   int n_before = 0, n_after = 0;
-  std::optional<double> seconds;             // empty: never recovered
-  std::optional<double> real_world_seconds;  // until e_dist < kRealWorldFormedError; empty: never
+  std::optional<double> seconds;  // empty: never recovered
   // Until the DVS scale r first comes within kScaleTolerance of the new assignment's r. e_dist
   // does not depend on scale, so a swarm can be in shape (recovered) at a scale still growing or
   // shrinking toward PAAS's. Empty: never, or no DVS.
   std::optional<double> scale_seconds;
+  std::optional<double> real_world_seconds;  // until e_dist < kRealWorldFormedError; empty: never
 };
 
 // Recovery time: from an event until e_dist < kFormedError. The caller feeds e_dist against the

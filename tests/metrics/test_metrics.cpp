@@ -300,7 +300,7 @@ TEST(Compute, MeanNearestRankMedianP99MaxAndCalls) {
 // Success needs no collision, no drone out of the box, every event recovered in shape and (with a
 // DVS) in scale, and the goal within the limit; each miss is one line saying what happened.
 TEST(Success, EveryFailureIsSaid) {
-  const std::vector<Recovery> recovered = {{5.0, "join", 7, 8, 1.25, 3.5}};
+  const std::vector<Recovery> recovered = {{5.0, "join", 7, 8, 1.25, 3.5, 1.0}};
   EXPECT_TRUE(mission_failures({0, 0}, 0, recovered, true, 30.0, 60.0).empty());
   EXPECT_EQ(mission_failures({1, 0}, 0, recovered, true, 30.0, 60.0),
             std::vector<std::string>{"1 obstacle collision(s)"});
@@ -312,11 +312,11 @@ TEST(Success, EveryFailureIsSaid) {
   EXPECT_EQ(mission_failures({0, 0}, 0, recovered, true, std::nullopt, 60.0),
             std::vector<std::string>{"the swarm never formed at the goal"});
   // In shape but never at its scale: recovered only where no DVS flew.
-  const std::vector<Recovery> shape_only = {{9.0, "leave", 12, 0, 0.0, std::nullopt}};
+  const std::vector<Recovery> shape_only = {{9.0, "leave", 12, 0, 0.0, std::nullopt, 0.0}};
   EXPECT_EQ(mission_failures({0, 0}, 0, shape_only, true, 30.0, 60.0),
             std::vector<std::string>{"the leave at 9.00 s (12 -> 0) never recovered its scale"});
   EXPECT_TRUE(mission_failures({0, 0}, 0, shape_only, false, 30.0, 60.0).empty());
-  const std::vector<Recovery> never = {{9.0, "join", 3, 4, std::nullopt, std::nullopt}};
+  const std::vector<Recovery> never = {{9.0, "join", 3, 4, std::nullopt, std::nullopt, std::nullopt}};
   EXPECT_EQ(mission_failures({0, 0}, 0, never, true, 30.0, 60.0),
             std::vector<std::string>{"the join at 9.00 s (3 -> 4) never recovered its shape"});
 }
@@ -335,7 +335,7 @@ TEST(Summary, JsonHasExactlyTheRunnerSchema) {
   s.collisions = {1, 2};
   s.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   s.min_agent_distance = 0.7;
-  s.recovery = {{5.0, "join", 7, 8, 1.25, 0.75, 3.5}, {9.0, "leave", 8, 6, std::nullopt, std::nullopt, std::nullopt}};
+  s.recovery = {{5.0, "join", 7, 8, 1.25, 3.5, 0.75}, {9.0, "leave", 8, 6, std::nullopt, std::nullopt, std::nullopt}};
   s.e_dist_final = 0.01;
   s.scale = {{0.0, 1.2, 1.0}};
   s.compute = {{"paas", {1.0, 1.5, 2.0, 3.0, 4}}};

@@ -127,7 +127,7 @@ TEST(AgentHost, TheCycleComesAtTheRateFromTheFirstTick) {
 // Its vehicle is gone (a crash, a dead autopilot link): its plans must stop, so that dg-paas takes
 // it as gone and the others close its slot, and come again when the vehicle reports again.
 TEST(AgentHost, ADroneWhoseVehicleStoppedReportingIsNotReplannedUntilItReportsAgain) {
-  AgentHost host({0, 1}, dg::planner::test::agent_params(), {5.0, 0.05, 1.0, 0.5, 10, 5.0});
+  AgentHost host({0, 1}, dg::planner::test::agent_params(), {5.0, 0.05, 1.0, 0.5, 10, 5.0, 15.0});
   const State hover{Vector3d(0, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()};
   host.on_odometry(0, hover, at(0.0));
   host.on_odometry(1, {Vector3d(2, 0, 1.5), Vector3d::Zero(), Vector3d::Zero()}, at(0.0));
