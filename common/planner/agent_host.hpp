@@ -116,8 +116,9 @@ class AgentHost {
   // The host hears nothing of its own vehicles (the same unfinished key exchange, with its dg-sim or
   // its PX4 bridge), or nothing at all: for unheard_restart_s, no odometry while a hosted drone has
   // joined (since its JOIN, and while matched with a vehicle once one reported); for silent_start_s,
-  // nothing of the swarm since the start. A vehicle that reported and is gone (unmatched), a joiner whose JOIN has
-  // not come yet (an emulated vehicle reports from its JOIN on) and a drone that left are no such sign.
+  // nothing of the swarm since the start. A vehicle that reported and is gone (unmatched), a joiner
+  // whose JOIN has not come yet (an emulated vehicle reports from its JOIN on) and a drone that left
+  // are no such sign.
   bool deaf(std::int64_t now_ns) const;
 
  private:

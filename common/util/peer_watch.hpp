@@ -4,9 +4,10 @@
 // matched. Over DDS-Security a pair of participants whose key exchange stalled never match (Fast DDS
 // 2.9.1, docs/security.md), and a new participant pairs up afresh: so the process exits
 // (util::kExitUnheard) to be started again. dg-guidance watches dg-paas's assignments and the
-// operator's goal so, and dg-agent the assignments and dg-guidance's DVS. A peer heard once is waited for however long
-// it then takes (it stalled or died, and comes back), and so is one whose writer is matched (it has nothing to say yet:
-// a dg-paas waiting for a shape).
+// operator's goal so, dg-agent the assignments and dg-guidance's DVS, and sim::CutOff its drones'
+// plans. A peer heard once is waited for however long it then takes (it stalled or died, and comes
+// back), and so is one whose writer is matched (it has nothing to say yet: a dg-paas waiting for a
+// shape).
 #include <cstdint>
 #include <optional>
 

@@ -46,9 +46,9 @@ void init_process(const std::string& name, const ProcessOptions& options);
 int run_main(const std::string& name, const ProcessOptions& options, const std::function<int()>& body);
 
 // The exit code of a process cut off from the swarm: a dg-agent (planner::AgentHost::unheard_by_ground,
-// deaf; util::PeerWatch), a dg-guidance or a dg-sim (util::PeerWatch), a dg-ctl that no reader
-// acknowledged. Started again,
-// a new participant pairs up afresh (systemd's Restart=on-failure, dg-launch).
+// deaf; util::PeerWatch), a dg-guidance (util::PeerWatch), a dg-sim (sim::CutOff), a dg-ctl that no
+// reader acknowledged. Started again, a new participant pairs up afresh (systemd's
+// Restart=on-failure, dg-launch).
 inline constexpr int kExitUnheard = 3;
 
 // False once SIGINT or SIGTERM arrived (or request_stop() was called).

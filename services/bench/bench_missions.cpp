@@ -38,12 +38,6 @@ const std::map<std::string, PaperRecovery> kPaperRecovery = {{"pentagram80-join-
                                                              {"triangle3-join", {{3.0}, true}},
                                                              {"diamond4-leave", {{3.0}, true}}};
 
-// The recovery the paper's number for `name` is measured as.
-std::optional<double> paper_measure(const std::string& name, const metrics::Recovery& r) {
-  const auto it = kPaperRecovery.find(name);
-  return it != kPaperRecovery.end() && it->second.real_world ? r.real_world_seconds : r.seconds;
-}
-
 // "+1: 1.71 s" per event, in order.
 std::string recoveries(const metrics::Summary& s) {
   std::string out;
@@ -74,11 +68,12 @@ std::string scale_settling(const metrics::Summary& s) {
 std::optional<bool> recovery_met(const std::string& name, const metrics::Summary& s) {
   const auto it = kPaperRecovery.find(name);
   if (it == kPaperRecovery.end()) return std::nullopt;
-  const std::vector<double>& paper = it->second.seconds;
-  if (s.recovery.size() != paper.size()) return false;
+  const PaperRecovery& paper = it->second;
+  if (s.recovery.size() != paper.seconds.size()) return false;
   for (std::size_t i = 0; i < s.recovery.size(); ++i) {
-    const auto seconds = paper_measure(name, s.recovery[i]);
-    if (!seconds || *seconds > paper[i]) return false;
+    const metrics::Recovery& r = s.recovery[i];
+    const std::optional<double>& seconds = paper.real_world ? r.real_world_seconds : r.seconds;
+    if (!seconds || *seconds > paper.seconds[i]) return false;
   }
   return true;
 }

@@ -77,7 +77,8 @@ struct ProcessSpec {
   bool respawn = false;
   // Started again likewise when it exits with util::kExitUnheard: a dg-agent whose plans the ground
   // does not hear, a dg-sim whose drones get no plan, a dg-guidance that hears no dg-paas, a dg-ctl
-  // whose scenario no dg-paas acknowledged. A new participant mends it (a secured key exchange that never completed).
+  // whose scenario no dg-paas acknowledged. A new participant mends it (a secured key exchange
+  // that never completed).
   bool restart_unheard = false;
   // Stopped before the others: dg-record writes metrics.json while every service is still up,
   // and it is not among those that see dozens of participants leave at once — there Fast DDS 2.9

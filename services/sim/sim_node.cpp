@@ -18,9 +18,9 @@
 #include "px4/autopilot.hpp"
 #include "px4/link.hpp"
 #include "px4/names.hpp"
+#include "sim/cut_off.hpp"
 #include "sim/world.hpp"
 #include "util/percentile.hpp"
-#include "util/peer_watch.hpp"
 #include "util/process.hpp"
 #include "util/seed.hpp"
 #include "util/yaml.hpp"
@@ -110,10 +110,7 @@ int run(const Options& options) {
 
   std::map<int, Outputs> outputs;  // main loop only: DDS entities are not made in a callback
   const std::set<int> ours(options.ids.begin(), options.ids.end());
-  // Our drones dg-paas has assigned and those that joined here, ever: one assigned that never joined
-  // here means this dg-sim did not hear the operator's JOIN that dg-paas heard (dg-paas then soon
-  // takes it as never heard and assigns it no more).
-  std::set<int> assigned, joined_here;
+  sim::CutOff cut_off(options.unheard_restart_s);
   auto events = node.reader(dds::topic::SwarmEvent, [&](const msg::SwarmEvent& m) {
     // A drone dg-paas takes as gone for its planner's silence flies on: its vehicle is still there.
     if (formation::inferred_leave(msgs::from_msg(m))) return;
@@ -126,7 +123,7 @@ int run(const Options& options) {
         if (our) drones.erase(id);
         if (guards) guards->remove(id);
       } else if (our && !drones.count(id)) {
-        joined_here.insert(id);
+        cut_off.on_join(id);
         // Independent noise per drone, seeded as in dg-run: the same whatever the join order. The
         // shared gust is a function of mission time: the same in every dg-sim of a run.
         sim::LidarParams lidar = options.lidar;
@@ -147,7 +144,7 @@ int run(const Options& options) {
   auto assignments = node.reader(dds::topic::FormationAssignment, [&](const msg::FormationAssignment& m) {
     std::lock_guard<std::mutex> lock(mutex);
     for (const auto& slot : m.slots())
-      if (ours.empty() || ours.count(slot.agent())) assigned.insert(slot.agent());
+      if (ours.empty() || ours.count(slot.agent())) cut_off.on_assigned(slot.agent());
   });
   LatePlans late;
   std::unique_ptr<dds::Reader<msg::AgentTrajectory>> plans;  // none with --px4: PX4 flies setpoints
@@ -182,27 +179,18 @@ int run(const Options& options) {
 
   const auto odom_period = std::chrono::duration<double>(1.0 / options.odom_hz);
   const auto scan_period_ns = static_cast<std::int64_t>(1e9 / options.lidar.rate_hz);
-  // Its drones joined and none ever had a plan: they still wait where they joined, so a new
-  // participant loses nothing of them. It cannot tell a planner not paired from one not planning
-  // (no matched-writer test), hence the longer window.
-  util::PeerWatch planner(options.unheard_restart_s), operator_join(options.unheard_restart_s);
   int code = 0;
   while (util::sleep_while_running(std::chrono::duration_cast<std::chrono::nanoseconds>(odom_period))) {
-    if (plans) {
-      bool flying = false, unjoined = false;
+    if (plans) {  // with --px4 the plans go to the bridges, not here
+      const std::int64_t now = node.clock().now_ns();
+      std::optional<std::string> why;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        flying = !drones.empty();
-        for (int id : assigned) unjoined = unjoined || !joined_here.count(id);
+        cut_off.update(now, !drones.empty(), plans->accepted() > 0);
+        why = cut_off.why(now);
       }
-      const std::int64_t now = node.clock().now_ns();
-      planner.update(now, flying, 0, plans->accepted() > 0);
-      operator_join.update(now, unjoined, 0, false);
-      if (planner.cut_off(now) || operator_join.cut_off(now)) {
-        spdlog::error("{} for {} s; exiting to be started again",
-                      planner.cut_off(now) ? "no plan for its drones since they joined"
-                                           : "drones dg-paas assigned never joined here",
-                      options.unheard_restart_s);
+      if (why) {
+        spdlog::error("{} for {} s; exiting to be started again", *why, options.unheard_restart_s);
         code = util::kExitUnheard;
         break;
       }

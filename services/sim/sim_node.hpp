@@ -35,9 +35,8 @@ struct Options {
   // The emulated PX4 of each drone: its namespace (px4_<id>), MAV_SYS_ID id + 1, its rules.
   bool px4 = false;
   px4::AutopilotParams autopilot;
-  // Mission s its drones may have joined with no plan for any of them before dg-sim takes itself as
-  // cut off from their planner and exits (util::kExitUnheard) to be started again (decisions.md D59).
-  // Longer than dg-agent's own window, so that a host cut off restarts first. Not with --px4.
+  // sim::CutOff's window: then dg-sim exits (util::kExitUnheard) to be started again. Longer than
+  // dg-agent's own, so that a host cut off restarts first. Not with --px4.
   double unheard_restart_s = 10.0;
 };
 
